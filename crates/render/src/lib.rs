@@ -1,0 +1,22 @@
+//! Brazo's wgpu renderer: plots and the arm's workspace, drawn into any render pass.
+//!
+//! No egui or winit dependency: [`Renderer::prepare`] and [`Renderer::paint`] fit an
+//! `egui_wgpu` paint callback, and [`Renderer::render_to_view`] draws offscreen for tests.
+//! Everything runs on the WebGL2 (wgpu GL, downlevel) backend: vertex buffers, instancing and
+//! uniform buffers only — no storage buffers, no compute.
+//!
+//! - Lines: one instance per segment, the points' vertex buffer bound twice (at point `i` and
+//!   `i + 1`), a quad expanded in the vertex shader and a distance-to-segment fragment shader
+//!   (anti-aliased, round caps and joins).
+//! - Discs, capsules, grid lines, markers and bands: the same signed-distance approach.
+//! - Traces: GPU-resident, append-only, with a min/max LOD pyramid (see [`trace`]).
+
+mod frame;
+mod renderer;
+pub mod trace;
+
+pub use frame::{
+    Band, Capsule, Disc, Frame, Grid, Length, Marker, Outline, Polyline, Rgba, TraceDraw, Transform2, ViewId,
+};
+pub use renderer::Renderer;
+pub use trace::{AppendStats, TraceId, TraceSet, TraceStats, LOD_LEVELS};
