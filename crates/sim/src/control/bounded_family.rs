@@ -1,0 +1,257 @@
+//! Seed 003's family of bounded regulators with variable gains, eq. (8):
+//! `τ = K_p(q̃, q̇) f(q̃) − K_v(q̃, q̇) f(q̇) + g(q)`, `q̃ = q_d − q`.
+//!
+//! - Bounded function (9): `f(x_i) = tanh(ψ_i x_i) / √(1 + arctan²(ψ_i x_i))`. The seed's
+//!   first row prints `√(1 + arctan(ψ1 x1))` without the square; the text, the other rows and
+//!   the definitions after (9) all square it, so Brazo squares it (the unsquared form is not
+//!   even defined for `ψ x < −tan 1`).
+//! - Its derivative (Property 8, eq. (11)) is printed garbled; Brazo uses the derived
+//!   `f'(x) = ψ [sech²u / √(1+atan²u) − tanh u · atan u / ((1+u²)(1+atan²u)^{3/2})]`, `u = ψ x`.
+//! - Variable gains (13), (15): `k_pi = k̂_pi cosh(s(q̃_i + q̇_i))`, `k_vi = k̂_vi cosh(s(q̃_i + q̇_i))`
+//!   with the shapes `s` of (17) `tanh z`, (18) `arctan z`, (19) `z / √(1+z²)`.
+//! - Tuning rule (30): `k̂_pi = 2 δ_i √τ_i^max`, `k̂_vi = γ_i √((2 δ_i √τ_i^max + 1)²)
+//!   = γ_i (2 δ_i √τ_i^max + 1)`, for `δ_i ∈ (0, ω_i)`, `ω_i = √τ_i^max / 2`, `γ_i ∈ (0, 1)`.
+//!   Note: most of Table II's δ lie **outside** that interval for the Table I torque limits
+//!   (e.g. δ = 3 with τ^max = 15 N m gives ω = 1.94); Brazo applies the rule as printed and
+//!   reports each violation.
+//! - Strict Lyapunov function (23)/(24):
+//!   `V = ∫_0^q̃ f(σ)ᵀ K_p(σ, q̇) dσ + ½ wᵀ M w`, `w = q̇ − ε0/(1+‖q̃‖) f(q̃)`; the integral is
+//!   computed per joint by 24-point Gauss–Legendre quadrature. `ε0 = 0` gives the energy-like
+//!   function `½ q̇ᵀMq̇ + ∫…`. `V̇` is the exact time derivative (Leibniz rule, as in (25)),
+//!   the `∂/∂q̇` integral of Definition 4 included, evaluated with the actual `q̈`.
+//!   The seed defines `V` for a constant `q_d`; with a moving reference Brazo uses
+//!   `d q̃/dt = q̇_d − q̇`.
+
+use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::linalg::Vector;
+
+/// Shape of the variable gains' argument function, seed 003 eq. (17)–(19).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GainShape {
+    /// (17) `tanh(q̃ + q̇)`.
+    #[default]
+    Tanh,
+    /// (18) `arctan(q̃ + q̇)`.
+    Atan,
+    /// (19) `z / √(1 + z²)`, `z = q̃ + q̇`.
+    Algebraic,
+}
+
+impl GainShape {
+    /// `s(z)`.
+    #[inline]
+    pub fn value(self, z: f64) -> f64 {
+        match self {
+            Self::Tanh => z.tanh(),
+            Self::Atan => z.atan(),
+            Self::Algebraic => z / (1.0 + z * z).sqrt(),
+        }
+    }
+
+    /// `s'(z)`.
+    #[inline]
+    pub fn derivative(self, z: f64) -> f64 {
+        match self {
+            Self::Tanh => {
+                let c = z.cosh();
+                1.0 / (c * c)
+            }
+            Self::Atan => 1.0 / (1.0 + z * z),
+            Self::Algebraic => (1.0 + z * z).powf(-1.5),
+        }
+    }
+}
+
+/// The bounded function `f` of seed 003 eq. (9) for one joint.
+#[inline]
+pub fn bounded_f(psi: f64, x: f64) -> f64 {
+    let u = psi * x;
+    let a = u.atan();
+    u.tanh() / (1.0 + a * a).sqrt()
+}
+
+/// `df/dx` of [`bounded_f`] (derived; seed 003 eq. (11) is misprinted).
+#[inline]
+pub fn bounded_f_derivative(psi: f64, x: f64) -> f64 {
+    let u = psi * x;
+    let a = u.atan();
+    let w = 1.0 + a * a;
+    let c = u.cosh();
+    psi * (1.0 / (c * c * w.sqrt()) - u.tanh() * a / ((1.0 + u * u) * w * w.sqrt()))
+}
+
+/// How `k̂_p`, `k̂_v` were obtained.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuningRule {
+    /// `δ_i`.
+    pub delta: Vec<f64>,
+    /// `γ_i`.
+    pub gamma: Vec<f64>,
+    /// The torque limits the rule used (N m).
+    pub torque_max_nm: Vec<f64>,
+}
+
+impl TuningRule {
+    /// Rule (30): `(k̂_p, k̂_v)` per joint, and a warning for every `δ_i ∉ (0, ω_i)` or
+    /// `γ_i ∉ (0, 1)`.
+    pub fn gains(&self) -> (Vec<f64>, Vec<f64>, Vec<String>) {
+        let mut kp = Vec::new();
+        let mut kv = Vec::new();
+        let mut warnings = Vec::new();
+        for (i, ((&d, &g), &t)) in self.delta.iter().zip(&self.gamma).zip(&self.torque_max_nm).enumerate() {
+            let root = t.sqrt();
+            let omega = root / 2.0;
+            if !(d > 0.0 && d < omega) {
+                warnings.push(format!(
+                    "joint {}: delta = {d} lies outside rule (30)'s interval (0, {omega:.3}) for \
+                     tau_max = {t} N m (omega = sqrt(tau_max)/2); the rule no longer guarantees \
+                     unsaturated torques",
+                    i + 1
+                ));
+            }
+            if !(g > 0.0 && g < 1.0) {
+                warnings.push(format!(
+                    "joint {}: gamma = {g} lies outside rule (30)'s interval (0, 1)",
+                    i + 1
+                ));
+            }
+            let kp_i = 2.0 * d * root;
+            kp.push(kp_i);
+            kv.push(g * (kp_i + 1.0));
+        }
+        (kp, kv, warnings)
+    }
+}
+
+/// Law (8) with per-joint `ψ`, `k̂_p`, `k̂_v`, gain shape and `ε0`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundedFamily<const N: usize> {
+    /// `ψ_i > 0` of (9).
+    pub psi: Vector<N>,
+    /// `k̂_pi > 0` of (13).
+    pub kp_hat: Vector<N>,
+    /// `k̂_vi > 0` of (15).
+    pub kv_hat: Vector<N>,
+    /// Gain shape (17)–(19).
+    pub shape: GainShape,
+    /// `ε0 ≥ 0` of the strict Lyapunov function (23).
+    pub epsilon0: f64,
+}
+
+/// 24-point Gauss–Legendre nodes and weights on [−1, 1] (positive half; symmetric).
+const GL_NODES: [f64; 12] = [
+    0.064_056_892_862_605_63,
+    0.191_118_867_473_616_3,
+    0.315_042_679_696_163_4,
+    0.433_793_507_626_045_1,
+    0.545_421_471_388_839_5,
+    0.648_093_651_936_975_6,
+    0.740_124_191_578_554_4,
+    0.820_001_985_973_902_9,
+    0.886_415_527_004_401_0,
+    0.938_274_552_002_732_8,
+    0.974_728_555_971_309_5,
+    0.995_187_219_997_021_4,
+];
+const GL_WEIGHTS: [f64; 12] = [
+    0.127_938_195_346_752_2,
+    0.125_837_456_346_828_3,
+    0.121_670_472_927_803_4,
+    0.115_505_668_053_725_6,
+    0.107_444_270_115_965_6,
+    0.097_618_652_104_113_9,
+    0.086_190_161_531_953_3,
+    0.073_346_481_411_080_3,
+    0.059_298_584_915_436_8,
+    0.044_277_438_817_419_8,
+    0.028_531_388_628_933_7,
+    0.012_341_229_799_987_2,
+];
+
+/// `∫_0^x h(σ) dσ` by 24-point Gauss–Legendre.
+fn integrate_0_to(x: f64, h: impl Fn(f64) -> f64) -> f64 {
+    let half = 0.5 * x;
+    let mut s = 0.0;
+    for (node, w) in GL_NODES.iter().zip(GL_WEIGHTS.iter()) {
+        s += w * (h(half * (1.0 + node)) + h(half * (1.0 - node)));
+    }
+    s * half
+}
+
+impl<const N: usize> BoundedFamily<N> {
+    /// `k_p,i(q̃_i, q̇_i)` of eq. (13).
+    #[inline]
+    pub fn kp(&self, i: usize, qt: f64, dq: f64) -> f64 {
+        self.kp_hat[i] * self.shape.value(qt + dq).cosh()
+    }
+
+    /// `k_v,i(q̃_i, q̇_i)` of eq. (15).
+    #[inline]
+    pub fn kv(&self, i: usize, qt: f64, dq: f64) -> f64 {
+        self.kv_hat[i] * self.shape.value(qt + dq).cosh()
+    }
+
+    /// Largest `|τ_i − g_i|` the law can command (N m): `(k̂_p + k̂_v) cosh(s_max) f_max`.
+    pub fn torque_bound(&self, i: usize) -> f64 {
+        let s_max: f64 = match self.shape {
+            GainShape::Tanh | GainShape::Algebraic => 1.0,
+            GainShape::Atan => std::f64::consts::FRAC_PI_2,
+        };
+        // max over u of tanh u / sqrt(1 + atan² u), found numerically once.
+        let f_max = (1..4000)
+            .map(|k| bounded_f(1.0, f64::from(k) * 0.002))
+            .fold(0.0_f64, f64::max);
+        (self.kp_hat[i] + self.kv_hat[i]) * s_max.cosh() * f_max
+    }
+}
+
+impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
+    #[inline]
+    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+        let mut tau = x.dynamics.gravity;
+        for i in 0..N {
+            let qt = x.reference.q[i] - x.q[i];
+            let dq = x.dq[i];
+            let gain = self.shape.value(qt + dq).cosh();
+            tau[i] += gain
+                * (self.kp_hat[i] * bounded_f(self.psi[i], qt) - self.kv_hat[i] * bounded_f(self.psi[i], dq));
+        }
+        tau
+    }
+
+    fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
+        let qt: Vector<N> = x.reference.q - x.q;
+        let dqt: Vector<N> = x.reference.dq - x.dq;
+        let m = &x.dynamics.inertia;
+        let mut integral = 0.0;
+        let mut integral_rate = 0.0;
+        let mut f = Vector::<N>::zeros();
+        let mut gamma = Vector::<N>::zeros();
+        for i in 0..N {
+            let (psi, dqi) = (self.psi[i], x.dq[i]);
+            f[i] = bounded_f(psi, qt[i]);
+            gamma[i] = bounded_f_derivative(psi, qt[i]);
+            integral += integrate_0_to(qt[i], |s| bounded_f(psi, s) * self.kp(i, s, dqi));
+            // ∂/∂q̇_i of the integral (Definition 4).
+            let rho = integrate_0_to(qt[i], |s| {
+                let z = s + dqi;
+                bounded_f(psi, s) * self.kp_hat[i] * self.shape.value(z).sinh() * self.shape.derivative(z)
+            });
+            integral_rate += f[i] * self.kp(i, qt[i], dqi) * dqt[i] + rho * ddq[i];
+        }
+        let norm = qt.norm();
+        let a = self.epsilon0 / (1.0 + norm);
+        let a_dot = if norm > 0.0 {
+            -self.epsilon0 * qt.dot(&dqt) / (norm * (1.0 + norm) * (1.0 + norm))
+        } else {
+            0.0
+        };
+        let w = x.dq - a * f;
+        let w_dot = ddq - a_dot * f - a * gamma.component_mul(&dqt);
+        Some(Lyapunov {
+            v: integral + 0.5 * w.dot(&(m * w)),
+            vdot: integral_rate + w.dot(&(m * w_dot)) + 0.5 * w.dot(&(x.inertia_rate() * w)),
+        })
+    }
+}

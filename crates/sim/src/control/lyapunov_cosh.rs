@@ -1,0 +1,43 @@
+//! Seed 000 Lyapunov law (19), from the candidate (10):
+//! `V = ½ ėᵀ M ė + ½ cosh(e)ᵀ α cosh(e)`,
+//! `τ = M θ̈_d + C θ̇_d + g − diag(sinh e) α cosh e − ė`.
+//! The feedback term is exactly `∇_e` of the potential part (for symmetric `α`), so in the
+//! nominal case `V̇ = −ėᵀė` (eq. (18)). Note that `V` does not vanish at `e = 0`
+//! (`cosh 0 = 1`): its minimum is `½ 1ᵀα1`, as printed.
+
+use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::linalg::{Matrix, Vector};
+
+/// Law (19) with a symmetric positive definite gain `α`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LyapunovCosh<const N: usize> {
+    /// `α`, symmetric positive definite.
+    pub alpha: Matrix<N>,
+}
+
+impl<const N: usize> LyapunovCosh<N> {
+    #[inline]
+    fn gradient(&self, e: &Vector<N>) -> (Vector<N>, Vector<N>) {
+        let ch = e.map(f64::cosh);
+        let grad = e.map(f64::sinh).component_mul(&(self.alpha * ch));
+        (grad, ch)
+    }
+}
+
+impl<const N: usize> ControlLaw<N> for LyapunovCosh<N> {
+    #[inline]
+    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+        let (grad, _) = self.gradient(&x.error());
+        x.tracking_feedforward() - grad - x.error_rate()
+    }
+
+    fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
+        let e = x.error();
+        let (grad, ch) = self.gradient(&e);
+        let (vk, vkdot) = x.tracking_kinetic(ddq);
+        Some(Lyapunov {
+            v: vk + 0.5 * ch.dot(&(self.alpha * ch)),
+            vdot: vkdot + grad.dot(&x.error_rate()),
+        })
+    }
+}

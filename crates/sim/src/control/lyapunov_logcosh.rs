@@ -1,0 +1,71 @@
+//! Seed 000 Lyapunov law (21), from the candidate (20):
+//! `V = ½ ėᵀ M ė + ln(cosh e)ᵀ α ln(cosh e)`.
+//!
+//! ## Erratum (both readings offered)
+//! `∇_e` of the potential part of (20) is `2 diag(tanh e) α ln cosh e`, but the printed law
+//! (21) uses `diag(tanh e) α ln cosh e` — half of it. With the printed law,
+//! `V̇ = −ėᵀė + ėᵀ diag(tanh e) α ln cosh e`, which is **not** negative semidefinite, so
+//! "the analogous reasoning" of the seed does not hold; the printed law is also what makes
+//! controller 2 stall far from `e = 0` in the seed's figures 6 and 9 (`tanh e · ln cosh e`
+//! is cubic near 0, so the restoring torque is weak). [`LogCoshVariant::Gradient`] uses the
+//! factor 2 and recovers `V̇ = −ėᵀė` in the nominal case.
+
+use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::linalg::{Matrix, Vector};
+
+/// Which feedback term law (21) uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LogCoshVariant {
+    /// `diag(tanh e) α ln cosh e`, as printed in (21).
+    #[default]
+    Printed,
+    /// `2 diag(tanh e) α ln cosh e`, the gradient of (20).
+    Gradient,
+}
+
+/// Law (21).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LyapunovLogCosh<const N: usize> {
+    /// `α`, symmetric positive definite.
+    pub alpha: Matrix<N>,
+    /// Printed or gradient-consistent feedback.
+    pub variant: LogCoshVariant,
+}
+
+impl<const N: usize> LyapunovLogCosh<N> {
+    /// `(diag(tanh e) α ln cosh e, ln cosh e)`.
+    #[inline]
+    fn half_gradient(&self, e: &Vector<N>) -> (Vector<N>, Vector<N>) {
+        let lc = e.map(log_cosh);
+        (e.map(f64::tanh).component_mul(&(self.alpha * lc)), lc)
+    }
+}
+
+/// `ln cosh x`, accurate for large `|x|` (no overflow).
+#[inline]
+pub(crate) fn log_cosh(x: f64) -> f64 {
+    let a = x.abs();
+    a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
+}
+
+impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {
+    #[inline]
+    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+        let (half, _) = self.half_gradient(&x.error());
+        let feedback = match self.variant {
+            LogCoshVariant::Printed => half,
+            LogCoshVariant::Gradient => 2.0 * half,
+        };
+        x.tracking_feedforward() - feedback - x.error_rate()
+    }
+
+    fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
+        let (half, lc) = self.half_gradient(&x.error());
+        let (vk, vkdot) = x.tracking_kinetic(ddq);
+        Some(Lyapunov {
+            v: vk + lc.dot(&(self.alpha * lc)),
+            vdot: vkdot + 2.0 * half.dot(&x.error_rate()),
+        })
+    }
+}

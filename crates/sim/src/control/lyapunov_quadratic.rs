@@ -1,0 +1,30 @@
+//! Seed 000 Lyapunov law (23), from the candidate (22):
+//! `V = ½ ėᵀ M ė + eᵀ α e`, `τ = M θ̈_d + C θ̇_d + g − 2 α e − ė`.
+//! Consistent as printed (for symmetric `α`): nominal `V̇ = −ėᵀė`.
+
+use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::linalg::{Matrix, Vector};
+
+/// Law (23).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LyapunovQuadratic<const N: usize> {
+    /// `α`, symmetric positive definite.
+    pub alpha: Matrix<N>,
+}
+
+impl<const N: usize> ControlLaw<N> for LyapunovQuadratic<N> {
+    #[inline]
+    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+        x.tracking_feedforward() - 2.0 * (self.alpha * x.error()) - x.error_rate()
+    }
+
+    fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
+        let e = x.error();
+        let ae = self.alpha * e;
+        let (vk, vkdot) = x.tracking_kinetic(ddq);
+        Some(Lyapunov {
+            v: vk + e.dot(&ae),
+            vdot: vkdot + 2.0 * ae.dot(&x.error_rate()),
+        })
+    }
+}

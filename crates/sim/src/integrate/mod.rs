@@ -1,0 +1,55 @@
+//! Plant integrators: classical fixed-step RK4 and adaptive Dormand–Prince 5(4).
+//!
+//! Both advance the state over one simulation step `h`; the adaptive one subdivides that
+//! step as its error control requires, so every run has the same output grid.
+
+mod dopri5;
+mod rk4;
+
+pub use dopri5::{dopri5_step, Dopri5Failure, Dopri5State};
+pub use rk4::rk4_step;
+
+use crate::linalg::Vector;
+
+/// Joint positions and velocities.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State<const N: usize> {
+    /// `q` (rad).
+    pub q: Vector<N>,
+    /// `q̇` (rad/s).
+    pub dq: Vector<N>,
+}
+
+impl<const N: usize> State<N> {
+    /// `self + h · d`.
+    #[inline]
+    pub fn add_scaled(&self, d: &Derivative<N>, h: f64) -> Self {
+        Self {
+            q: self.q + d.dq * h,
+            dq: self.dq + d.ddq * h,
+        }
+    }
+}
+
+/// Time derivative of a [`State`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Derivative<const N: usize> {
+    /// `q̇`.
+    pub dq: Vector<N>,
+    /// `q̈`.
+    pub ddq: Vector<N>,
+}
+
+/// Which integrator, with its settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator {
+    /// Classical 4th-order Runge–Kutta with fixed step.
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive inside each simulation step.
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+}

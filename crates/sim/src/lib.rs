@@ -1,0 +1,30 @@
+//! # brazo-sim
+//!
+//! The physics and control core of Brazo: rigid-body models of the seeds' robot arms,
+//! every controller of the two seed papers, fixed-step and adaptive integrators,
+//! continuous or sampled (zero-order hold) control, metrics with the seeds'
+//! definitions, and TOML scenarios.
+//!
+//! Seeds: *000* is the 2-DOF planar feeding arm (Lagrange model, Lyapunov laws
+//! (19), (21), (23), sliding mode (49)); *003* is the family of bounded PD
+//! regulators with variable gains (8)–(19) and tuning rule (30).
+//!
+//! This crate depends on no rendering, windowing or web crate.
+#![forbid(unsafe_code)]
+
+pub mod control;
+pub mod error;
+pub mod integrate;
+pub mod linalg;
+pub mod metrics;
+pub mod reference;
+pub mod robot;
+pub mod scenario;
+pub mod session;
+pub mod simulation;
+pub mod stiffness;
+pub mod trace;
+
+pub use error::{ConfigError, SimError};
+pub use scenario::Scenario;
+pub use session::{Sample, Session};

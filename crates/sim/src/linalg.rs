@@ -1,0 +1,24 @@
+//! Fixed-size linear algebra aliases (nalgebra, stack allocated, monomorphised per joint count).
+
+/// A column vector of `N` joint quantities.
+pub type Vector<const N: usize> = nalgebra::SVector<f64, N>;
+/// An `N × N` joint-space matrix.
+pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
+
+/// Solves `M x = b` for a symmetric positive definite `M` (the inertia matrix).
+///
+/// 2×2 and 3×3 use the closed-form inverse (fast path of every RK4 stage); larger sizes
+/// use a Cholesky factorisation. Returns `None` when `M` is singular or not finite.
+#[inline]
+pub fn solve_spd<const N: usize>(m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<N>> {
+    if N <= 3 {
+        m.try_inverse().map(|inv| inv * b)
+    } else {
+        m.cholesky().map(|c| c.solve(b))
+    }
+}
+
+/// Builds a vector from a slice that must hold exactly `N` values.
+pub fn vector_from_slice<const N: usize>(values: &[f64]) -> Option<Vector<N>> {
+    (values.len() == N).then(|| Vector::<N>::from_column_slice(values))
+}

@@ -1,0 +1,240 @@
+//! Performance metrics with the seeds' definitions, accumulated while the simulation runs
+//! (no trace needed, memory constant).
+//!
+//! - Effort `E_τi = ∫ τ_i² dt` of the applied torque (seed 000 Tables 1, 2, 4): composite
+//!   trapezoid for continuous control, exact rectangle sum for a zero-order hold.
+//! - Reaching time `t_r,i`: first instant with `|S_i| ≤ tol` or a sign change of `S_i`
+//!   (seed 000 eq. (36), Tables 2–3; sliding-mode law only).
+//! - Settling time: the first instant after which `|e_i|` stays below a threshold
+//!   (seed 000 Tables 3, 5).
+//! - `L2[q̃] = √(1/T_e ∫_0^{T_e} ‖q̃‖² dt)` (seed 003 eq. (31)), rectangle rule.
+//! - Peak `|τ|`, share of samples where the command exceeded the limit, and a chattering
+//!   index: sign changes of `S_i` per second and total variation of `τ_i` per second.
+
+use crate::linalg::Vector;
+use crate::simulation::Evaluation;
+
+/// Thresholds and windows of the metrics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetricsConfig {
+    /// Settling threshold on `|e_i|` (rad).
+    pub settle_threshold_rad: f64,
+    /// Reaching tolerance on `|S_i|`.
+    pub reach_tolerance: f64,
+    /// `T_e` of the L2 norm (s); the whole run when `None`.
+    pub l2_window_s: Option<f64>,
+    /// Simulation step (s).
+    pub step_s: f64,
+    /// Torques are held between samples (zero-order hold).
+    pub zero_order_hold: bool,
+}
+
+/// Per-joint results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointMetrics {
+    /// `∫ τ_i² dt` ((N m)² s).
+    pub effort_nm2_s: f64,
+    /// Reaching time (s), sliding-mode law only.
+    pub reaching_s: Option<f64>,
+    /// Settling time (s); `None` if `|e_i|` was above the threshold at the end.
+    pub settling_s: Option<f64>,
+    /// Peak applied `|τ_i|` (N m).
+    pub peak_tau_nm: f64,
+    /// Peak commanded `|τ_i|` (N m).
+    pub peak_tau_cmd_nm: f64,
+    /// Share of samples whose command exceeded the limit.
+    pub saturated_share: f64,
+    /// Sign changes of `S_i` per second (sliding-mode law only).
+    pub s_sign_changes_per_s: Option<f64>,
+    /// Total variation of applied `τ_i` per second (N m/s).
+    pub tau_variation_nm_per_s: f64,
+    /// Final `|e_i|` (rad).
+    pub final_error_rad: f64,
+}
+
+/// All results of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricsReport {
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Per joint.
+    pub joints: Vec<JointMetrics>,
+    /// `L2[q̃]` (rad).
+    pub l2_rad: f64,
+    /// `T_e` used (s).
+    pub l2_window_s: f64,
+    /// Settling threshold used (rad).
+    pub settle_threshold_rad: f64,
+}
+
+impl MetricsReport {
+    /// `L2[q̃]` in degrees (the unit of seed 003's figures).
+    pub fn l2_deg(&self) -> f64 {
+        self.l2_rad.to_degrees()
+    }
+}
+
+/// Streaming accumulator.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricsAccumulator<const N: usize> {
+    cfg: MetricsConfig,
+    samples: u64,
+    t_last: f64,
+    tau2_sum: [f64; N],
+    tau2_first: [f64; N],
+    tau2_last: [f64; N],
+    l2_sum: f64,
+    l2_samples: u64,
+    peak_tau: [f64; N],
+    peak_cmd: [f64; N],
+    saturated: [u64; N],
+    reach_s: [Option<f64>; N],
+    prev_s: Option<[f64; N]>,
+    sign_changes: [u64; N],
+    has_surface: bool,
+    settle_candidate: [Option<f64>; N],
+    above: [bool; N],
+    tv: [f64; N],
+    prev_tau: Option<[f64; N]>,
+    final_err: [f64; N],
+}
+
+impl<const N: usize> MetricsAccumulator<N> {
+    /// An empty accumulator.
+    pub fn new(cfg: MetricsConfig) -> Self {
+        Self {
+            cfg,
+            samples: 0,
+            t_last: 0.0,
+            tau2_sum: [0.0; N],
+            tau2_first: [0.0; N],
+            tau2_last: [0.0; N],
+            l2_sum: 0.0,
+            l2_samples: 0,
+            peak_tau: [0.0; N],
+            peak_cmd: [0.0; N],
+            saturated: [0; N],
+            reach_s: [None; N],
+            prev_s: None,
+            sign_changes: [0; N],
+            has_surface: false,
+            settle_candidate: [Some(0.0); N],
+            above: [false; N],
+            tv: [0.0; N],
+            prev_tau: None,
+            final_err: [0.0; N],
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MetricsConfig {
+        &self.cfg
+    }
+
+    /// Adds the evaluation at one grid point (every step, in order).
+    #[inline]
+    pub fn record(&mut self, e: &Evaluation<N>, surface: Option<&Vector<N>>, limit: Option<&Vector<N>>) {
+        let t = e.t_s;
+        let first = self.samples == 0;
+        let err = e.state.q - e.reference.q;
+        let in_window = self.cfg.l2_window_s.is_none_or(|w| t < w - 1e-9 * self.cfg.step_s);
+        if in_window {
+            self.l2_sum += err.norm_squared();
+            self.l2_samples += 1;
+        }
+        let mut tau_now = [0.0; N];
+        for i in 0..N {
+            let tau = e.tau[i];
+            tau_now[i] = tau;
+            let t2 = tau * tau;
+            self.tau2_sum[i] += t2;
+            if first {
+                self.tau2_first[i] = t2;
+            }
+            self.tau2_last[i] = t2;
+            self.peak_tau[i] = self.peak_tau[i].max(tau.abs());
+            self.peak_cmd[i] = self.peak_cmd[i].max(e.tau_cmd[i].abs());
+            if let Some(l) = limit {
+                if e.tau_cmd[i].abs() > l[i] {
+                    self.saturated[i] += 1;
+                }
+            }
+            let ae = err[i].abs();
+            self.final_err[i] = ae;
+            if ae > self.cfg.settle_threshold_rad {
+                self.above[i] = true;
+                self.settle_candidate[i] = None;
+            } else if self.above[i] || first {
+                self.above[i] = false;
+                self.settle_candidate[i] = Some(t);
+            }
+            if let Some(prev) = self.prev_tau {
+                self.tv[i] += (tau - prev[i]).abs();
+            }
+        }
+        self.prev_tau = Some(tau_now);
+        if let Some(s) = surface {
+            self.has_surface = true;
+            let mut now = [0.0; N];
+            for i in 0..N {
+                now[i] = s[i];
+                let crossed = self.prev_s.is_some_and(|p| p[i] * s[i] < 0.0);
+                if self.reach_s[i].is_none() && (s[i].abs() <= self.cfg.reach_tolerance || crossed) {
+                    self.reach_s[i] = Some(t);
+                }
+                if crossed {
+                    self.sign_changes[i] += 1;
+                }
+            }
+            self.prev_s = Some(now);
+        }
+        self.samples += 1;
+        self.t_last = t;
+    }
+
+    /// The results so far.
+    pub fn report(&self) -> MetricsReport {
+        let h = self.cfg.step_s;
+        let duration = self.t_last;
+        let per_s = |x: f64| if duration > 0.0 { x / duration } else { 0.0 };
+        let joints = (0..N)
+            .map(|i| {
+                let effort = if self.samples < 2 {
+                    0.0
+                } else if self.cfg.zero_order_hold {
+                    h * (self.tau2_sum[i] - self.tau2_last[i])
+                } else {
+                    h * (self.tau2_sum[i] - 0.5 * (self.tau2_first[i] + self.tau2_last[i]))
+                };
+                JointMetrics {
+                    effort_nm2_s: effort,
+                    reaching_s: self.reach_s[i],
+                    settling_s: self.settle_candidate[i],
+                    peak_tau_nm: self.peak_tau[i],
+                    peak_tau_cmd_nm: self.peak_cmd[i],
+                    saturated_share: if self.samples > 0 {
+                        self.saturated[i] as f64 / self.samples as f64
+                    } else {
+                        0.0
+                    },
+                    s_sign_changes_per_s: self.has_surface.then(|| per_s(self.sign_changes[i] as f64)),
+                    tau_variation_nm_per_s: per_s(self.tv[i]),
+                    final_error_rad: self.final_err[i],
+                }
+            })
+            .collect();
+        let window = self.cfg.l2_window_s.unwrap_or(duration).min(duration.max(h));
+        let l2 = if window > 0.0 {
+            (self.l2_sum * h / window).sqrt()
+        } else {
+            0.0
+        };
+        MetricsReport {
+            duration_s: duration,
+            joints,
+            l2_rad: l2,
+            l2_window_s: window,
+            settle_threshold_rad: self.cfg.settle_threshold_rad,
+        }
+    }
+}

@@ -1,0 +1,107 @@
+//! Desired trajectories `q_d(t)` with their velocities and accelerations.
+//!
+//! - [`Reference::Ramp`]: `θ_d(t) = θ_d0 + w t` — seed 000's straight-line joint
+//!   trajectories ("movimiento circular uniforme para cada una de las articulaciones").
+//! - [`Reference::Setpoint`]: constant `q_d` (seed 003's regulation problem).
+//! - [`Reference::Sine`]: `q_d,i = c_i + a_i sin(2π f_i t + φ_i)` per joint.
+//! - [`Reference::TipCircle`]: a circle of the spoon tip, turned into joint references by
+//!   closed-form inverse kinematics (see [`tip_circle`]).
+
+pub mod tip_circle;
+
+use crate::linalg::Vector;
+pub use tip_circle::TipCircle;
+
+/// Desired position, velocity and acceleration at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReferenceSample<const N: usize> {
+    /// `q_d` (rad).
+    pub q: Vector<N>,
+    /// `q̇_d` (rad/s).
+    pub dq: Vector<N>,
+    /// `q̈_d` (rad/s²).
+    pub ddq: Vector<N>,
+}
+
+/// A joint-space reference trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reference<const N: usize> {
+    /// `q_d(t) = q0 + rate · t`.
+    Ramp {
+        /// Start (rad).
+        q0: Vector<N>,
+        /// Constant rate (rad/s).
+        rate: Vector<N>,
+    },
+    /// Constant `q_d`.
+    Setpoint {
+        /// Target (rad).
+        q: Vector<N>,
+    },
+    /// Per-joint sinusoid.
+    Sine {
+        /// Offset (rad).
+        offset: Vector<N>,
+        /// Amplitude (rad).
+        amplitude: Vector<N>,
+        /// Frequency (Hz).
+        frequency_hz: Vector<N>,
+        /// Phase (rad).
+        phase: Vector<N>,
+    },
+    /// A circle of the tool tip (planar two-link arms only).
+    TipCircle(TipCircle),
+}
+
+impl<const N: usize> Reference<N> {
+    /// Evaluates the reference at `t_s`.
+    #[inline]
+    pub fn sample(&self, t_s: f64) -> ReferenceSample<N> {
+        match self {
+            Self::Ramp { q0, rate } => ReferenceSample {
+                q: q0 + rate * t_s,
+                dq: *rate,
+                ddq: Vector::<N>::zeros(),
+            },
+            Self::Setpoint { q } => ReferenceSample {
+                q: *q,
+                dq: Vector::<N>::zeros(),
+                ddq: Vector::<N>::zeros(),
+            },
+            Self::Sine {
+                offset,
+                amplitude,
+                frequency_hz,
+                phase,
+            } => {
+                let mut s = ReferenceSample {
+                    q: *offset,
+                    dq: Vector::<N>::zeros(),
+                    ddq: Vector::<N>::zeros(),
+                };
+                for i in 0..N {
+                    let w = std::f64::consts::TAU * frequency_hz[i];
+                    let (sn, cs) = (w * t_s + phase[i]).sin_cos();
+                    s.q[i] += amplitude[i] * sn;
+                    s.dq[i] = amplitude[i] * w * cs;
+                    s.ddq[i] = -amplitude[i] * w * w * sn;
+                }
+                s
+            }
+            Self::TipCircle(c) => {
+                let (q, dq, ddq) = c.joint_sample(t_s);
+                let mut s = ReferenceSample {
+                    q: Vector::<N>::zeros(),
+                    dq: Vector::<N>::zeros(),
+                    ddq: Vector::<N>::zeros(),
+                };
+                for i in 0..N.min(2) {
+                    s.q[i] = q[i];
+                    s.dq[i] = dq[i];
+                    s.ddq[i] = ddq[i];
+                }
+                s
+            }
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The CICESE 2-DOF direct-drive arm (Kelly, Santibáñez & Loría, *Control of Robot
+//! Manipulators in Joint Space*, ch. 5), angles from the **downward** vertical.
+//!
+//! ```text
+//! M11 = m1 lc1² + m2 (l1² + lc2² + 2 l1 lc2 cos q2) + I1 + I2
+//! M12 = m2 (lc2² + l1 lc2 cos q2) + I2,     M22 = m2 lc2² + I2
+//! C   = h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]],    h = m2 l1 lc2 sin q2
+//! g1  = (m1 lc1 + m2 l1) g sin q1 + m2 lc2 g sin(q1+q2),   g2 = m2 lc2 g sin(q1+q2)
+//! U   = −(m1 lc1 + m2 l1) g cos q1 − m2 lc2 g cos(q1+q2)
+//! ```
+
+use super::{Dynamics, Robot, TwoLinkGeometry, STANDARD_GRAVITY_M_S2};
+use crate::linalg::{Matrix, Vector};
+
+/// Parameters of the CICESE arm (defaults from the book's Table 5.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cicese2 {
+    /// Link 1 length (m).
+    pub l1_m: f64,
+    /// Link 2 length, to the tool tip (m).
+    pub l2_m: f64,
+    /// Distance from joint 1 to link 1's centre of mass (m).
+    pub lc1_m: f64,
+    /// Distance from joint 2 to link 2's centre of mass (m).
+    pub lc2_m: f64,
+    /// Link masses (kg).
+    pub m_kg: [f64; 2],
+    /// Link inertias about their centres of mass (kg m²).
+    pub inertia_kg_m2: [f64; 2],
+    /// Viscous friction (N m s/rad).
+    pub friction_nm_s_rad: [f64; 2],
+    /// Torque limits (N m).
+    pub torque_limit_nm: [f64; 2],
+    /// Gravity (m/s²).
+    pub gravity_m_s2: f64,
+}
+
+impl Default for Cicese2 {
+    fn default() -> Self {
+        Self {
+            l1_m: 0.45,
+            l2_m: 0.45,
+            lc1_m: 0.091,
+            lc2_m: 0.048,
+            m_kg: [23.902, 3.880],
+            inertia_kg_m2: [1.266, 0.093],
+            friction_nm_s_rad: [2.288, 0.175],
+            torque_limit_nm: [150.0, 15.0],
+            gravity_m_s2: STANDARD_GRAVITY_M_S2,
+        }
+    }
+}
+
+impl Cicese2 {
+    #[inline]
+    fn inertia_from_cos(&self, c2: f64) -> Matrix<2> {
+        let [m1, m2] = self.m_kg;
+        let [i1, i2] = self.inertia_kg_m2;
+        let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
+        let m22 = m2 * lc2 * lc2 + i2;
+        let m12 = m22 + m2 * l1 * lc2 * c2;
+        let m11 = m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2.0 * l1 * lc2 * c2) + i1 + i2;
+        Matrix::<2>::new(m11, m12, m12, m22)
+    }
+
+    #[inline]
+    fn coriolis_from_sin(&self, s2: f64, dq: &Vector<2>) -> Matrix<2> {
+        let h = self.m_kg[1] * self.l1_m * self.lc2_m * s2;
+        Matrix::<2>::new(-h * dq[1], -h * (dq[0] + dq[1]), h * dq[0], 0.0)
+    }
+
+    #[inline]
+    fn gravity_from_sin(&self, s1: f64, s12: f64) -> Vector<2> {
+        let g = self.gravity_m_s2;
+        let [m1, m2] = self.m_kg;
+        let g2 = m2 * self.lc2_m * g * s12;
+        Vector::<2>::new((m1 * self.lc1_m + m2 * self.l1_m) * g * s1 + g2, g2)
+    }
+}
+
+impl Robot<2> for Cicese2 {
+    fn name(&self) -> &'static str {
+        "cicese2"
+    }
+
+    fn inertia(&self, q: &Vector<2>) -> Matrix<2> {
+        self.inertia_from_cos(q[1].cos())
+    }
+
+    fn inertia_partials(&self, q: &Vector<2>) -> [Matrix<2>; 2] {
+        let k = -self.m_kg[1] * self.l1_m * self.lc2_m * q[1].sin();
+        [Matrix::<2>::zeros(), Matrix::<2>::new(2.0 * k, k, k, 0.0)]
+    }
+
+    fn coriolis(&self, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
+        self.coriolis_from_sin(q[1].sin(), dq)
+    }
+
+    fn gravity(&self, q: &Vector<2>) -> Vector<2> {
+        self.gravity_from_sin(q[0].sin(), (q[0] + q[1]).sin())
+    }
+
+    fn potential_energy(&self, q: &Vector<2>) -> f64 {
+        let [m1, m2] = self.m_kg;
+        -self.gravity_m_s2
+            * ((m1 * self.lc1_m + m2 * self.l1_m) * q[0].cos()
+                + m2 * self.lc2_m * (q[0] + q[1]).cos())
+    }
+
+    fn friction(&self) -> Vector<2> {
+        Vector::<2>::from(self.friction_nm_s_rad)
+    }
+
+    fn torque_limits(&self) -> Vector<2> {
+        Vector::<2>::from(self.torque_limit_nm)
+    }
+
+    fn forward_kinematics(&self, q: &Vector<2>) -> Vec<[f64; 3]> {
+        let (s1, c1) = q[0].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let elbow = [self.l1_m * s1, -self.l1_m * c1, 0.0];
+        let tip = [elbow[0] + self.l2_m * s12, elbow[1] - self.l2_m * c12, 0.0];
+        vec![[0.0; 3], elbow, tip]
+    }
+
+    fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {
+        Some(TwoLinkGeometry {
+            l1_m: self.l1_m,
+            l2_m: self.l2_m,
+            y_sign: -1.0,
+        })
+    }
+
+    #[inline]
+    fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
+        let (s2, c2) = q[1].sin_cos();
+        Dynamics {
+            inertia: self.inertia_from_cos(c2),
+            coriolis: self.coriolis_from_sin(s2, dq),
+            gravity: self.gravity_from_sin(q[0].sin(), (q[0] + q[1]).sin()),
+        }
+    }
+}

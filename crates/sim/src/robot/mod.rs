@@ -1,0 +1,127 @@
+//! Robot models: rigid-body dynamics `M(q) q̈ + C(q, q̇) q̇ + g(q) + B q̇ = τ`
+//! (seed 000 eq. (3), seed 003 eq. (1)) and forward kinematics.
+//!
+//! Every model gives the inertia matrix, the Coriolis/centrifugal **matrix** built from
+//! the Christoffel symbols of `M` (so that `Ṁ − 2C` is skew-symmetric, seed 000 eq. (7)–(9),
+//! seed 003 Property 4), gravity as the gradient of the potential energy, viscous friction,
+//! torque limits and the positions of every joint and the tool tip.
+
+mod buap3;
+mod cicese2;
+mod planar2;
+
+pub use buap3::Buap3;
+pub use cicese2::Cicese2;
+pub use planar2::{printed_coriolis_matrix, printed_coriolis_vector, Planar2};
+
+use crate::linalg::{Matrix, Vector};
+
+/// Everything the plant and the model-based controllers need at one state, computed once
+/// per integrator stage (the trigonometric terms are shared).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dynamics<const N: usize> {
+    /// Inertia matrix `M(q)`, symmetric positive definite.
+    pub inertia: Matrix<N>,
+    /// Coriolis/centrifugal matrix `C(q, q̇)` (Christoffel symbols of the first kind).
+    pub coriolis: Matrix<N>,
+    /// Gravity torques `g(q) = ∂U/∂q`.
+    pub gravity: Vector<N>,
+}
+
+/// Geometry of a planar two-link arm, used by the closed-form inverse kinematics of the
+/// `tip_circle` reference. The tip is
+/// `x = l1 sin q1 + l2 sin(q1 + q2)`, `y = y_sign · (l1 cos q1 + l2 cos(q1 + q2))`:
+/// `y_sign = +1` for angles measured from the upward vertical (seed 000),
+/// `−1` for angles from the downward vertical (CICESE arm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoLinkGeometry {
+    /// First link length (m).
+    pub l1_m: f64,
+    /// Second link length, joint 2 to tool tip (m).
+    pub l2_m: f64,
+    /// +1: angles from the upward vertical; −1: from the downward vertical.
+    pub y_sign: f64,
+}
+
+/// A serial robot arm with `N` revolute joints.
+pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
+    /// Model name as used in scenario files (`planar2`, `cicese2`, `buap3`).
+    fn name(&self) -> &'static str;
+
+    /// Inertia matrix `M(q)`.
+    fn inertia(&self, q: &Vector<N>) -> Matrix<N>;
+
+    /// Partial derivatives `∂M/∂q_i`, one matrix per joint.
+    fn inertia_partials(&self, q: &Vector<N>) -> [Matrix<N>; N];
+
+    /// Coriolis matrix from the Christoffel symbols:
+    /// `C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i`.
+    /// Models may override this with an equal closed form.
+    fn coriolis(&self, q: &Vector<N>, dq: &Vector<N>) -> Matrix<N> {
+        christoffel_coriolis(&self.inertia_partials(q), dq)
+    }
+
+    /// Gravity vector `g(q) = ∂U/∂q`.
+    fn gravity(&self, q: &Vector<N>) -> Vector<N>;
+
+    /// Potential energy `U(q)` (J), with the same zero as the model's documentation.
+    fn potential_energy(&self, q: &Vector<N>) -> f64;
+
+    /// Diagonal of the viscous friction matrix `B` (N m s/rad).
+    fn friction(&self) -> Vector<N>;
+
+    /// Motor torque limits (N m), positive.
+    fn torque_limits(&self) -> Vector<N>;
+
+    /// World positions (m) of every joint (joint 1 at the base first) and of the tool tip:
+    /// `N + 1` points. Planar arms lie in the z = 0 plane with y up; spatial arms use z up.
+    fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]>;
+
+    /// Planar two-link geometry, when the arm is one.
+    fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {
+        None
+    }
+
+    /// `M`, `C` and `g` at one state. Models override this to share trigonometry.
+    fn dynamics(&self, q: &Vector<N>, dq: &Vector<N>) -> Dynamics<N> {
+        Dynamics {
+            inertia: self.inertia(q),
+            coriolis: self.coriolis(q, dq),
+            gravity: self.gravity(q),
+        }
+    }
+
+    /// Kinetic energy `½ q̇ᵀ M q̇`.
+    fn kinetic_energy(&self, q: &Vector<N>, dq: &Vector<N>) -> f64 {
+        0.5 * dq.dot(&(self.inertia(q) * dq))
+    }
+}
+
+/// `C(q, q̇)` from the partial derivatives of `M` (Christoffel symbols of the first kind).
+pub fn christoffel_coriolis<const N: usize>(
+    partials: &[Matrix<N>; N],
+    dq: &Vector<N>,
+) -> Matrix<N> {
+    let mut c = Matrix::<N>::zeros();
+    for k in 0..N {
+        for j in 0..N {
+            let mut s = 0.0;
+            for (i, dm_i) in partials.iter().enumerate() {
+                s += 0.5 * (dm_i[(k, j)] + partials[j][(k, i)] - partials[k][(i, j)]) * dq[i];
+            }
+            c[(k, j)] = s;
+        }
+    }
+    c
+}
+
+/// Time derivative of the inertia matrix along `q̇`: `Ṁ = Σ_i ∂M/∂q_i q̇_i`.
+pub fn inertia_rate<const N: usize>(partials: &[Matrix<N>; N], dq: &Vector<N>) -> Matrix<N> {
+    partials
+        .iter()
+        .zip(dq.iter())
+        .fold(Matrix::<N>::zeros(), |acc, (p, v)| acc + p * *v)
+}
+
+/// Default standard gravity (m/s²) used by every model.
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;

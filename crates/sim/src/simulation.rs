@@ -1,0 +1,391 @@
+//! The simulation loop, monomorphised per robot and joint count.
+//!
+//! Each step evaluates the closed loop at the current state first; that evaluation is both
+//! RK4's first stage and the output row for the current instant (so a row's torque is the
+//! controller output at that row's state, at no extra cost). Control is either continuous
+//! (evaluated at every integrator stage) or sampled with period `Ts` and a zero-order hold
+//! (`Ts` a multiple of the step `h`); saturation acts between the controller and the plant.
+//! A gain change requested while running takes effect at the next control sample.
+
+use crate::control::{ControlInput, ControlLaw, Controller, Lyapunov};
+use crate::error::SimError;
+use crate::integrate::{dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Integrator, State};
+use crate::linalg::{solve_spd, Vector};
+use crate::metrics::MetricsAccumulator;
+use crate::reference::{Reference, ReferenceSample};
+use crate::robot::{Dynamics, Robot};
+use crate::stiffness;
+
+/// Bounds past which a run is declared diverged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DivergenceBounds {
+    /// Largest plausible joint speed (rad/s).
+    pub max_speed_rad_s: f64,
+    /// Largest plausible joint angle magnitude (rad).
+    pub max_angle_rad: f64,
+}
+
+impl Default for DivergenceBounds {
+    fn default() -> Self {
+        Self {
+            max_speed_rad_s: 1.0e4,
+            max_angle_rad: 1.0e4,
+        }
+    }
+}
+
+/// Settings of a run that do not depend on the joint count.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopSettings {
+    /// Simulation step `h` (s).
+    pub step_s: f64,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Control period in steps; 0 = continuous.
+    pub control_period_steps: u64,
+    /// Divergence bounds.
+    pub bounds: DivergenceBounds,
+}
+
+/// The closed loop evaluated at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation<const N: usize> {
+    /// Time (s).
+    pub t_s: f64,
+    /// State.
+    pub state: State<N>,
+    /// Reference at `t_s`.
+    pub reference: ReferenceSample<N>,
+    /// Controller output (N m).
+    pub tau_cmd: Vector<N>,
+    /// Torque applied to the plant after saturation (N m).
+    pub tau: Vector<N>,
+    /// Plant acceleration under `tau`.
+    pub ddq: Vector<N>,
+    /// Model terms at the state.
+    pub dynamics: Dynamics<N>,
+}
+
+/// A running simulation of robot `R` with `N` joints.
+#[derive(Clone, Debug)]
+pub struct Simulation<R: Robot<N>, const N: usize> {
+    robot: R,
+    friction: Vector<N>,
+    controller: Controller<N>,
+    pending: Option<Controller<N>>,
+    reference: Reference<N>,
+    settings: LoopSettings,
+    torque_limit: Option<Vector<N>>,
+    state: State<N>,
+    step: u64,
+    held_cmd: Vector<N>,
+    dopri: Dopri5State,
+    metrics: MetricsAccumulator<N>,
+    /// Steps at which a new controller took effect.
+    retunes: Vec<u64>,
+}
+
+impl<R: Robot<N>, const N: usize> Simulation<R, N> {
+    /// A simulation starting at `initial` at t = 0.
+    pub fn new(
+        robot: R,
+        controller: Controller<N>,
+        reference: Reference<N>,
+        initial: State<N>,
+        settings: LoopSettings,
+        torque_limit: Option<Vector<N>>,
+        metrics: MetricsAccumulator<N>,
+    ) -> Self {
+        let friction = robot.friction();
+        Self {
+            robot,
+            friction,
+            controller,
+            pending: None,
+            reference,
+            settings,
+            torque_limit,
+            state: initial,
+            step: 0,
+            held_cmd: Vector::<N>::zeros(),
+            dopri: Dopri5State::new(settings.step_s),
+            metrics,
+            retunes: Vec::new(),
+        }
+    }
+
+    /// The robot model.
+    pub fn robot(&self) -> &R {
+        &self.robot
+    }
+
+    /// The controller in effect.
+    pub fn controller(&self) -> &Controller<N> {
+        &self.controller
+    }
+
+    /// The reference.
+    pub fn reference(&self) -> &Reference<N> {
+        &self.reference
+    }
+
+    /// Loop settings.
+    pub fn settings(&self) -> &LoopSettings {
+        &self.settings
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &State<N> {
+        &self.state
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// Current time (s), `steps · h` (no accumulated rounding).
+    pub fn time_s(&self) -> f64 {
+        self.step as f64 * self.settings.step_s
+    }
+
+    /// Torque limits in force, if any.
+    pub fn torque_limit(&self) -> Option<&Vector<N>> {
+        self.torque_limit.as_ref()
+    }
+
+    /// Streaming metrics so far.
+    pub fn metrics(&self) -> &MetricsAccumulator<N> {
+        &self.metrics
+    }
+
+    /// Steps at which a retuned controller took effect.
+    pub fn retunes(&self) -> &[u64] {
+        &self.retunes
+    }
+
+    /// Asks for a new controller; it takes effect at the next control sample (the next step
+    /// for continuous control).
+    pub fn set_controller(&mut self, controller: Controller<N>) {
+        self.pending = Some(controller);
+    }
+
+    /// Changes the torque limits at once.
+    pub fn set_torque_limit(&mut self, limit: Option<Vector<N>>) {
+        self.torque_limit = limit;
+    }
+
+    #[inline]
+    fn saturate(&self, cmd: &Vector<N>) -> Vector<N> {
+        match &self.torque_limit {
+            None => *cmd,
+            Some(l) => Vector::<N>::from_fn(|i, _| cmd[i].clamp(-l[i], l[i])),
+        }
+    }
+
+    #[inline]
+    fn is_sampled(&self) -> bool {
+        self.settings.control_period_steps > 0
+    }
+
+    /// Plant and (for continuous control) controller at `(t, x)`.
+    #[inline]
+    fn evaluate_at(&self, t_s: f64, x: &State<N>) -> Result<Evaluation<N>, SimError> {
+        let dynamics = self.robot.dynamics(&x.q, &x.dq);
+        let reference = self.reference.sample(t_s);
+        let tau_cmd = if self.is_sampled() {
+            self.held_cmd
+        } else {
+            self.controller.torque(&ControlInput {
+                t_s,
+                q: &x.q,
+                dq: &x.dq,
+                reference: &reference,
+                dynamics: &dynamics,
+                friction: &self.friction,
+            })
+        };
+        let tau = self.saturate(&tau_cmd);
+        let rhs = tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
+        let ddq = solve_spd(&dynamics.inertia, &rhs).ok_or(SimError::SingularInertia { t_s })?;
+        Ok(Evaluation {
+            t_s,
+            state: *x,
+            reference,
+            tau_cmd,
+            tau,
+            ddq,
+            dynamics,
+        })
+    }
+
+    #[inline]
+    fn derivative(&self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, SimError> {
+        let e = self.evaluate_at(t_s, x)?;
+        Ok(Derivative { dq: x.dq, ddq: e.ddq })
+    }
+
+    /// Applies a pending controller and refreshes the held torque when a control sample
+    /// falls on the current step.
+    #[inline]
+    fn control_update(&mut self) {
+        let period = self.settings.control_period_steps;
+        let at_sample = period == 0 || self.step % period == 0;
+        if !at_sample {
+            return;
+        }
+        if let Some(c) = self.pending.take() {
+            self.controller = c;
+            self.retunes.push(self.step);
+        }
+        if period > 0 {
+            let t_s = self.time_s();
+            let x = self.state;
+            let dynamics = self.robot.dynamics(&x.q, &x.dq);
+            let reference = self.reference.sample(t_s);
+            self.held_cmd = self.controller.torque(&ControlInput {
+                t_s,
+                q: &x.q,
+                dq: &x.dq,
+                reference: &reference,
+                dynamics: &dynamics,
+                friction: &self.friction,
+            });
+        }
+    }
+
+    /// The closed loop at the current state (the output row for now).
+    pub fn evaluate(&self) -> Result<Evaluation<N>, SimError> {
+        self.evaluate_at(self.time_s(), &self.state)
+    }
+
+    /// `V`, `V̇` (if the law defines them) and the sliding variable at an evaluation.
+    pub fn lyapunov(&self, e: &Evaluation<N>) -> (Option<Lyapunov>, Option<Vector<N>>) {
+        let input = ControlInput {
+            t_s: e.t_s,
+            q: &e.state.q,
+            dq: &e.state.dq,
+            reference: &e.reference,
+            dynamics: &e.dynamics,
+            friction: &self.friction,
+        };
+        (self.controller.lyapunov(&input, &e.ddq), self.controller.sliding_surface(&input))
+    }
+
+    /// Takes one step of size `h`; returns the evaluation at the state the step started from.
+    pub fn step(&mut self) -> Result<Evaluation<N>, SimError> {
+        self.control_update();
+        let t = self.time_s();
+        let h = self.settings.step_s;
+        let x = self.state;
+        let e0 = self.evaluate_at(t, &x)?;
+        self.check_torque(&e0)?;
+        let k1 = Derivative { dq: x.dq, ddq: e0.ddq };
+        let next = match self.settings.integrator {
+            Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(tt, s))?,
+            Integrator::Dopri5 { rtol, atol } => {
+                let mut st = self.dopri;
+                let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut st, |tt, s| self.derivative(tt, s));
+                self.dopri = st;
+                match r {
+                    Ok(s) => s,
+                    Err(Dopri5Failure::Derivative(err)) => return Err(err),
+                    Err(Dopri5Failure::Underflow { t_s, substep_s }) => {
+                        return Err(SimError::StepSizeUnderflow { t_s, min_step_s: substep_s })
+                    }
+                }
+            }
+        };
+        let sliding = self.controller_surface(&e0);
+        self.metrics.record(&e0, sliding.as_ref(), self.torque_limit.as_ref());
+        self.check_state(&next, t + h)?;
+        self.state = next;
+        self.step += 1;
+        Ok(e0)
+    }
+
+    #[inline]
+    fn controller_surface(&self, e: &Evaluation<N>) -> Option<Vector<N>> {
+        if !matches!(self.controller, Controller::Sliding(_)) {
+            return None;
+        }
+        self.controller.sliding_surface(&ControlInput {
+            t_s: e.t_s,
+            q: &e.state.q,
+            dq: &e.state.dq,
+            reference: &e.reference,
+            dynamics: &e.dynamics,
+            friction: &self.friction,
+        })
+    }
+
+    /// Records the final state into the metrics (call once after the last step).
+    pub fn finish(&mut self) -> Result<Evaluation<N>, SimError> {
+        self.control_update();
+        let e = self.evaluate()?;
+        let sliding = self.controller_surface(&e);
+        self.metrics.record(&e, sliding.as_ref(), self.torque_limit.as_ref());
+        Ok(e)
+    }
+
+    fn check_torque(&self, e: &Evaluation<N>) -> Result<(), SimError> {
+        if let Some(i) = (0..N).find(|&i| !e.tau_cmd[i].is_finite() || !e.ddq[i].is_finite()) {
+            let (quantity, value) = if e.tau_cmd[i].is_finite() {
+                ("acceleration", e.ddq[i])
+            } else {
+                ("torque", e.tau_cmd[i])
+            };
+            return Err(self.diverged(e.t_s, i, quantity, value));
+        }
+        Ok(())
+    }
+
+    fn check_state(&self, next: &State<N>, t_next: f64) -> Result<(), SimError> {
+        let b = self.settings.bounds;
+        for i in 0..N {
+            let (p, v) = (next.q[i], next.dq[i]);
+            if !(p.is_finite() && p.abs() <= b.max_angle_rad) {
+                return Err(self.diverged(t_next, i, "position", p));
+            }
+            if !(v.is_finite() && v.abs() <= b.max_speed_rad_s) {
+                return Err(self.diverged(t_next, i, "velocity", v));
+            }
+        }
+        Ok(())
+    }
+
+    fn diverged(&self, t_s: f64, joint: usize, quantity: &'static str, value: f64) -> SimError {
+        let advice = match stiffness::estimate(self, self.time_s(), &self.state) {
+            Some(est) => est.advice(self.settings.step_s, self.settings.control_period_steps, self.settings.integrator),
+            None => "The closed-loop Jacobian could not be estimated at the last good state; reduce step_s \
+                     or the gains."
+                .to_string(),
+        };
+        SimError::Diverged {
+            t_s,
+            step: self.step,
+            joint: joint + 1,
+            quantity,
+            value,
+            advice,
+        }
+    }
+
+    /// Closed-loop vector field with the controller evaluated continuously (used by the
+    /// stiffness estimate).
+    pub(crate) fn continuous_field(&self, t_s: f64, x: &State<N>) -> Option<Derivative<N>> {
+        let dynamics = self.robot.dynamics(&x.q, &x.dq);
+        let reference = self.reference.sample(t_s);
+        let cmd = self.controller.torque(&ControlInput {
+            t_s,
+            q: &x.q,
+            dq: &x.dq,
+            reference: &reference,
+            dynamics: &dynamics,
+            friction: &self.friction,
+        });
+        let tau = self.saturate(&cmd);
+        let rhs = tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
+        solve_spd(&dynamics.inertia, &rhs).map(|ddq| Derivative { dq: x.dq, ddq })
+    }
+}

@@ -1,0 +1,97 @@
+//! Estimates of the fastest closed-loop pole, to choose or explain the integration step.
+//!
+//! The closed-loop vector field (controller evaluated continuously) is linearised at a
+//! state by central finite differences; the spectral radius of that `2N × 2N` Jacobian is
+//! the fastest pole `|λ|`. Classical RK4 is stable for `h |λ| ≲ 2.78`; a zero-order-hold
+//! controller needs `Ts |λ|` well below 2.
+
+use crate::integrate::{Integrator, State};
+use crate::robot::Robot;
+use crate::simulation::Simulation;
+
+/// RK4's stability limit on the negative real axis.
+pub const RK4_STABILITY_LIMIT: f64 = 2.78;
+
+/// The fastest closed-loop pole at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StiffnessEstimate {
+    /// Spectral radius `|λ|_max` of the closed-loop Jacobian (1/s).
+    pub fastest_pole_per_s: f64,
+    /// Real part of that eigenvalue (1/s).
+    pub real_part_per_s: f64,
+}
+
+impl StiffnessEstimate {
+    /// Largest stable RK4 step (s).
+    pub fn max_rk4_step_s(&self) -> f64 {
+        RK4_STABILITY_LIMIT / self.fastest_pole_per_s
+    }
+
+    /// Whether RK4 at `step_s` is inside its stability region for this pole.
+    pub fn rk4_stable(&self, step_s: f64) -> bool {
+        step_s * self.fastest_pole_per_s < RK4_STABILITY_LIMIT
+    }
+
+    /// A sentence saying what to change.
+    pub fn advice(&self, step_s: f64, period_steps: u64, integrator: Integrator) -> String {
+        let lam = self.fastest_pole_per_s;
+        let mut s = format!(
+            "The fastest closed-loop pole is about {lam:.3e} 1/s (real part {:.3e}).",
+            self.real_part_per_s
+        );
+        if matches!(integrator, Integrator::Rk4) {
+            s.push_str(&format!(
+                " RK4 needs step_s < {:.3e} s for it (step_s = {step_s:.3e} s gives h·|λ| = {:.2}, limit {RK4_STABILITY_LIMIT}).",
+                self.max_rk4_step_s(),
+                step_s * lam
+            ));
+        }
+        if period_steps > 0 {
+            let ts = period_steps as f64 * step_s;
+            s.push_str(&format!(
+                " With sampled control, period_s = {ts:.3e} s gives Ts·|λ| = {:.2}; keep it well below 2 or use continuous control.",
+                ts * lam
+            ));
+        }
+        s.push_str(" Reduce step_s (or period_s), or lower the gains / raise the inertia.");
+        s
+    }
+}
+
+/// Linearises the closed loop of `sim` at `(t_s, x)`.
+pub fn estimate<R: Robot<N>, const N: usize>(
+    sim: &Simulation<R, N>,
+    t_s: f64,
+    x: &State<N>,
+) -> Option<StiffnessEstimate> {
+    let n2 = 2 * N;
+    let mut jac = nalgebra::DMatrix::<f64>::zeros(n2, n2);
+    for col in 0..n2 {
+        let base = if col < N { x.q[col] } else { x.dq[col - N] };
+        let eps = 1e-6 * (1.0 + base.abs());
+        let mut plus = *x;
+        let mut minus = *x;
+        if col < N {
+            plus.q[col] += eps;
+            minus.q[col] -= eps;
+        } else {
+            plus.dq[col - N] += eps;
+            minus.dq[col - N] -= eps;
+        }
+        let fp = sim.continuous_field(t_s, &plus)?;
+        let fm = sim.continuous_field(t_s, &minus)?;
+        for row in 0..N {
+            jac[(row, col)] = (fp.dq[row] - fm.dq[row]) / (2.0 * eps);
+            jac[(row + N, col)] = (fp.ddq[row] - fm.ddq[row]) / (2.0 * eps);
+        }
+    }
+    if jac.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let eig = jac.complex_eigenvalues();
+    let fastest = eig.iter().max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
+    Some(StiffnessEstimate {
+        fastest_pole_per_s: fastest.norm(),
+        real_part_per_s: fastest.re,
+    })
+}
