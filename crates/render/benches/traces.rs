@@ -37,7 +37,9 @@ struct Brazo {
 impl Brazo {
     fn new(n: usize) -> Self {
         let (device, queue) = pollster::block_on(async {
-            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+            let instance = wgpu::Instance::new(
+                wgpu::InstanceDescriptor::new_without_display_handle_from_env(),
+            );
             let adapter = wgpu::util::initialize_adapter_from_env_or_default(&instance, None)
                 .await
                 .expect("no wgpu adapter (install mesa-vulkan-drivers libvulkan1)");
@@ -51,7 +53,9 @@ impl Brazo {
         for k in 0..TRACES {
             let id = renderer.create_trace(&device, n);
             renderer.append_trace(&device, &queue, id, &samples(n, k));
-            frame.traces.push(TraceDraw::new(id, [0.2, 0.6, 1.0, 1.0], 1.5));
+            frame
+                .traces
+                .push(TraceDraw::new(id, [0.2, 0.6, 1.0, 1.0], 1.5));
         }
         queue.submit([]);
         let target = device
@@ -84,8 +88,11 @@ impl Brazo {
     /// staged uniform writes.
     fn frame(&mut self) -> wgpu::CommandBuffer {
         let view = ViewId(0);
-        self.renderer.prepare(&self.device, &self.queue, view, &self.frame);
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+        self.renderer
+            .prepare(&self.device, &self.queue, view, &self.frame);
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: None,
@@ -178,8 +185,14 @@ fn bench(c: &mut Criterion) {
     group.finish();
 
     // Ratio summary (median of a few frames each).
-    println!("\nframe with {TRACES} traces, {}x{} px:", VIEWPORT[0], VIEWPORT[1]);
-    println!("{:>10} {:>14} {:>14} {:>8}", "points", "brazo-render", "egui_plot", "ratio");
+    println!(
+        "\nframe with {TRACES} traces, {}x{} px:",
+        VIEWPORT[0], VIEWPORT[1]
+    );
+    println!(
+        "{:>10} {:>14} {:>14} {:>8}",
+        "points", "brazo-render", "egui_plot", "ratio"
+    );
     for n in SIZES {
         let mut brazo = Brazo::new(n);
         let t_brazo = median_time(9, || {

@@ -16,7 +16,8 @@ mod renderer;
 pub mod trace;
 
 pub use frame::{
-    Band, Capsule, Disc, Frame, Grid, Length, Marker, Outline, Polyline, Rgba, TraceDraw, Transform2, ViewId,
+    Band, Capsule, Disc, Frame, Grid, Length, Marker, Outline, Polyline, Rgba, TraceDraw,
+    Transform2, ViewId,
 };
 pub use renderer::Renderer;
 pub use trace::{AppendStats, TraceId, TraceSet, TraceStats, LOD_LEVELS};

@@ -37,9 +37,22 @@ const KIND_RECT: f32 = 1.0;
 
 #[derive(Clone, Debug)]
 enum DrawCmd {
-    Shapes { slot: u32, instances: std::ops::Range<u32> },
-    Polyline { slot: u32, first_vertex: u64, segments: u32 },
-    Trace { slot: u32, id: TraceId, level: usize, first_point: u64, segments: u32 },
+    Shapes {
+        slot: u32,
+        instances: std::ops::Range<u32>,
+    },
+    Polyline {
+        slot: u32,
+        first_vertex: u64,
+        segments: u32,
+    },
+    Trace {
+        slot: u32,
+        id: TraceId,
+        level: usize,
+        first_point: u64,
+        segments: u32,
+    },
 }
 
 /// A buffer that is rewritten every frame and reallocated when too small.
@@ -51,7 +64,12 @@ struct FrameBuffer {
 }
 
 impl FrameBuffer {
-    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, size: u64) -> Self {
+    fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        size: u64,
+    ) -> Self {
         let usage = usage | wgpu::BufferUsages::COPY_DST;
         let size = size.max(256);
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -60,7 +78,12 @@ impl FrameBuffer {
             usage,
             mapped_at_creation: false,
         });
-        Self { buffer, size, usage, label }
+        Self {
+            buffer,
+            size,
+            usage,
+            label,
+        }
     }
 
     /// Uploads `data`; returns true when the buffer was reallocated.
@@ -108,7 +131,11 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, sample_count: u32) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Self {
         let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("brazo-render draw uniform"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -167,9 +194,15 @@ impl Renderer {
         let shape_attrs = wgpu::vertex_attr_array![
             0 => Float32x2, 1 => Float32x2, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4
         ];
-        let shape_buffers = [Some(instance_layout(size_of::<ShapeInstance>() as u64, &shape_attrs))];
+        let shape_buffers = [Some(instance_layout(
+            size_of::<ShapeInstance>() as u64,
+            &shape_attrs,
+        ))];
 
-        let make = |label: &str, module: &wgpu::ShaderModule, vs: &str, buffers: &[Option<wgpu::VertexBufferLayout<'_>>]| {
+        let make = |label: &str,
+                    module: &wgpu::ShaderModule,
+                    vs: &str,
+                    buffers: &[Option<wgpu::VertexBufferLayout<'_>>]| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -203,7 +236,12 @@ impl Renderer {
             })
         };
         let trace_pipeline = make("brazo-render traces", &lines, "vs_trace", &trace_buffers);
-        let polyline_pipeline = make("brazo-render polylines", &lines, "vs_polyline", &poly_buffers);
+        let polyline_pipeline = make(
+            "brazo-render polylines",
+            &lines,
+            "vs_polyline",
+            &poly_buffers,
+        );
         let shape_pipeline = make("brazo-render shapes", &shapes, "vs_main", &shape_buffers);
 
         let align = u64::from(device.limits().min_uniform_buffer_offset_alignment);
@@ -236,7 +274,13 @@ impl Renderer {
     ///
     /// # Panics
     /// If `id` was not created by this renderer.
-    pub fn append_trace(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, id: TraceId, samples: &[[f32; 2]]) -> AppendStats {
+    pub fn append_trace(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        id: TraceId,
+        samples: &[[f32; 2]],
+    ) -> AppendStats {
         self.traces.append(device, queue, id, samples)
     }
 
@@ -254,7 +298,13 @@ impl Renderer {
     }
 
     /// Upload this frame's immediate geometry and view uniforms for one view.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, view: ViewId, frame: &Frame) {
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        view: ViewId,
+        frame: &Frame,
+    ) {
         let vp = [frame.viewport_px[0].max(1.0), frame.viewport_px[1].max(1.0)];
         let t = &frame.screen_from_world;
         let mut uniforms: Vec<DrawUniform> = Vec::new();
@@ -284,8 +334,14 @@ impl Renderer {
             let r = 0.5 * grid.width_px;
             for axis in 0..2 {
                 let spacing = grid.spacing[axis];
-                let (lo, hi) = (world_lo[axis].min(world_hi[axis]), world_lo[axis].max(world_hi[axis]));
-                if spacing <= 0.0 || !spacing.is_finite() || (hi - lo) / spacing > f64::from(vp[axis]) {
+                let (lo, hi) = (
+                    world_lo[axis].min(world_hi[axis]),
+                    world_lo[axis].max(world_hi[axis]),
+                );
+                if spacing <= 0.0
+                    || !spacing.is_finite()
+                    || (hi - lo) / spacing > f64::from(vp[axis])
+                {
                     continue;
                 }
                 let mut k = (lo / spacing).ceil();
@@ -306,11 +362,18 @@ impl Renderer {
         for marker in &frame.markers {
             let x = t.apply([marker.x, 0.0])[0] as f32;
             let r = 0.5 * marker.width_px;
-            shapes.push(rect([x - r, -fringe], [x + r, vp[1] + fringe], self.color(marker.color)));
+            shapes.push(rect(
+                [x - r, -fringe],
+                [x + r, vp[1] + fringe],
+                self.color(marker.color),
+            ));
         }
         let background = shapes.len() as u32;
         if background > 0 {
-            draws.push(DrawCmd::Shapes { slot: 0, instances: 0..background });
+            draws.push(DrawCmd::Shapes {
+                slot: 0,
+                instances: 0..background,
+            });
         }
 
         // Traces.
@@ -320,7 +383,8 @@ impl Renderer {
             };
             // px = local_x * sx + ox for trace-local x, composed in f64.
             let sx = td.x_scale * t.scale[0];
-            let ox = (f64::from(trace.origin[0]) * td.x_scale + td.x_offset) * t.scale[0] + t.offset[0];
+            let ox =
+                (f64::from(trace.origin[0]) * td.x_scale + td.x_offset) * t.scale[0] + t.offset[0];
             let sy = t.scale[1];
             let oy = f64::from(trace.origin[1]) * sy + t.offset[1];
             let local_x0 = (0.0 - ox) / sx;
@@ -366,7 +430,12 @@ impl Renderer {
             uniforms.push(DrawUniform {
                 scale_offset: [1.0, 1.0, 0.0, 0.0],
                 color: self.color(line.color),
-                params: [vp[0], vp[1], half_width, line.dash_px.unwrap_or(0.0).max(0.0)],
+                params: [
+                    vp[0],
+                    vp[1],
+                    half_width,
+                    line.dash_px.unwrap_or(0.0).max(0.0),
+                ],
                 extra: [coverage, 0.0, 0.0, 0.0],
             });
             draws.push(DrawCmd::Polyline {
@@ -389,32 +458,55 @@ impl Renderer {
         }
         let fg_end = shapes.len() as u32;
         if fg_end > fg_start {
-            draws.push(DrawCmd::Shapes { slot: 0, instances: fg_start..fg_end });
+            draws.push(DrawCmd::Shapes {
+                slot: 0,
+                instances: fg_start..fg_end,
+            });
         }
 
         // Upload.
         let stride = self.uniform_stride as usize;
         let mut uniform_bytes = vec![0u8; stride * uniforms.len()];
         for (i, u) in uniforms.iter().enumerate() {
-            uniform_bytes[i * stride..i * stride + size_of::<DrawUniform>()].copy_from_slice(bytemuck::bytes_of(u));
+            uniform_bytes[i * stride..i * stride + size_of::<DrawUniform>()]
+                .copy_from_slice(bytemuck::bytes_of(u));
         }
         let layout = &self.bind_group_layout;
         let view_gpu = self.views.entry(view).or_insert_with(|| {
-            let uniforms = FrameBuffer::new(device, "brazo-render uniforms", wgpu::BufferUsages::UNIFORM, 4096);
+            let uniforms = FrameBuffer::new(
+                device,
+                "brazo-render uniforms",
+                wgpu::BufferUsages::UNIFORM,
+                4096,
+            );
             let bind_group = uniform_bind_group(device, layout, &uniforms.buffer);
             ViewGpu {
                 bind_group,
                 uniforms,
-                shapes: FrameBuffer::new(device, "brazo-render shapes", wgpu::BufferUsages::VERTEX, 4096),
-                polylines: FrameBuffer::new(device, "brazo-render polylines", wgpu::BufferUsages::VERTEX, 4096),
+                shapes: FrameBuffer::new(
+                    device,
+                    "brazo-render shapes",
+                    wgpu::BufferUsages::VERTEX,
+                    4096,
+                ),
+                polylines: FrameBuffer::new(
+                    device,
+                    "brazo-render polylines",
+                    wgpu::BufferUsages::VERTEX,
+                    4096,
+                ),
                 draws: Vec::new(),
             }
         });
         if view_gpu.uniforms.write(device, queue, &uniform_bytes) {
             view_gpu.bind_group = uniform_bind_group(device, layout, &view_gpu.uniforms.buffer);
         }
-        view_gpu.shapes.write(device, queue, bytemuck::cast_slice(&shapes));
-        view_gpu.polylines.write(device, queue, bytemuck::cast_slice(&poly_vertices));
+        view_gpu
+            .shapes
+            .write(device, queue, bytemuck::cast_slice(&shapes));
+        view_gpu
+            .polylines
+            .write(device, queue, bytemuck::cast_slice(&poly_vertices));
         view_gpu.draws = draws;
     }
 
@@ -433,17 +525,30 @@ impl Renderer {
                     pass.set_vertex_buffer(0, v.shapes.buffer.slice(..));
                     pass.draw(0..4, instances.clone());
                 }
-                DrawCmd::Polyline { slot, first_vertex, segments } => {
+                DrawCmd::Polyline {
+                    slot,
+                    first_vertex,
+                    segments,
+                } => {
                     pass.set_pipeline(&self.polyline_pipeline);
                     pass.set_bind_group(0, &v.bind_group, &[(u64::from(*slot) * stride) as u32]);
                     let s = 12;
                     let buf = &v.polylines.buffer;
                     let n = u64::from(*segments);
                     pass.set_vertex_buffer(0, buf.slice(first_vertex * s..(first_vertex + n) * s));
-                    pass.set_vertex_buffer(1, buf.slice((first_vertex + 1) * s..(first_vertex + n + 1) * s));
+                    pass.set_vertex_buffer(
+                        1,
+                        buf.slice((first_vertex + 1) * s..(first_vertex + n + 1) * s),
+                    );
                     pass.draw(0..4, 0..*segments);
                 }
-                DrawCmd::Trace { slot, id, level, first_point, segments } => {
+                DrawCmd::Trace {
+                    slot,
+                    id,
+                    level,
+                    first_point,
+                    segments,
+                } => {
                     let Some(trace) = self.traces.get(*id) else {
                         continue;
                     };
@@ -456,8 +561,15 @@ impl Renderer {
                     pass.set_pipeline(&self.trace_pipeline);
                     pass.set_bind_group(0, &v.bind_group, &[(u64::from(*slot) * stride) as u32]);
                     let s = 8;
-                    pass.set_vertex_buffer(0, buf.buffer.slice(first_point * s..(first_point + n) * s));
-                    pass.set_vertex_buffer(1, buf.buffer.slice((first_point + 1) * s..(first_point + n + 1) * s));
+                    pass.set_vertex_buffer(
+                        0,
+                        buf.buffer.slice(first_point * s..(first_point + n) * s),
+                    );
+                    pass.set_vertex_buffer(
+                        1,
+                        buf.buffer
+                            .slice((first_point + 1) * s..(first_point + n + 1) * s),
+                    );
                     pass.draw(0..4, 0..*segments);
                 }
             }
@@ -548,13 +660,25 @@ impl Renderer {
 
     fn color(&self, c: Rgba) -> [f32; 4] {
         if self.encode_srgb {
-            [srgb_from_linear(c[0]), srgb_from_linear(c[1]), srgb_from_linear(c[2]), c[3]]
+            [
+                srgb_from_linear(c[0]),
+                srgb_from_linear(c[1]),
+                srgb_from_linear(c[2]),
+                c[3],
+            ]
         } else {
             c
         }
     }
 
-    fn capsule(&self, a: [f32; 2], b: [f32; 2], radius_px: f32, fill: Rgba, outline: Option<Outline>) -> ShapeInstance {
+    fn capsule(
+        &self,
+        a: [f32; 2],
+        b: [f32; 2],
+        radius_px: f32,
+        fill: Rgba,
+        outline: Option<Outline>,
+    ) -> ShapeInstance {
         let (ow, oc) = outline.map_or((0.0, [0.0; 4]), |o| (o.width_px.max(0.0), o.color));
         ShapeInstance {
             a,
@@ -594,7 +718,10 @@ fn srgb_from_linear(c: f32) -> f32 {
     }
 }
 
-fn instance_layout<'a>(stride: u64, attributes: &'a [wgpu::VertexAttribute]) -> wgpu::VertexBufferLayout<'a> {
+fn instance_layout<'a>(
+    stride: u64,
+    attributes: &'a [wgpu::VertexAttribute],
+) -> wgpu::VertexBufferLayout<'a> {
     wgpu::VertexBufferLayout {
         array_stride: stride,
         step_mode: wgpu::VertexStepMode::Instance,
@@ -602,7 +729,11 @@ fn instance_layout<'a>(stride: u64, attributes: &'a [wgpu::VertexAttribute]) -> 
     }
 }
 
-fn uniform_bind_group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, buffer: &wgpu::Buffer) -> wgpu::BindGroup {
+fn uniform_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    buffer: &wgpu::Buffer,
+) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("brazo-render uniforms"),
         layout,
@@ -616,4 +747,3 @@ fn uniform_bind_group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, buf
         }],
     })
 }
-

@@ -64,7 +64,12 @@ impl PointBuffer {
     }
 
     /// Makes room for `needed` points, copying the current contents on the GPU.
-    fn reserve(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, needed: u64) -> Option<u64> {
+    fn reserve(
+        &mut self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        needed: u64,
+    ) -> Option<u64> {
         if needed <= self.capacity {
             return None;
         }
@@ -84,7 +89,9 @@ fn create_point_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("brazo-render trace points"),
         size: capacity * POINT_BYTES,
-        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC,
+        usage: wgpu::BufferUsages::VERTEX
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     })
 }
@@ -139,7 +146,10 @@ impl Trace {
         let mut levels = Vec::with_capacity(LOD_LEVELS + 1);
         levels.push(PointBuffer::new(device, capacity_hint));
         for k in 1..=LOD_LEVELS {
-            levels.push(PointBuffer::new(device, 2 * (capacity_hint >> (LOD_SHIFT * k as u32)) + 2));
+            levels.push(PointBuffer::new(
+                device,
+                2 * (capacity_hint >> (LOD_SHIFT * k as u32)) + 2,
+            ));
         }
         Self {
             origin: [0.0, 0.0],
@@ -163,7 +173,12 @@ impl Trace {
         self.x_index.clear();
     }
 
-    fn append(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, samples: &[[f32; 2]]) -> AppendStats {
+    fn append(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        samples: &[[f32; 2]],
+    ) -> AppendStats {
         let mut stats = AppendStats::default();
         if samples.is_empty() {
             return stats;
@@ -188,7 +203,7 @@ impl Trace {
         }
         for (i, p) in local.iter().enumerate() {
             let index = first_raw + i as u64;
-            if index % X_INDEX_STRIDE == 0 {
+            if index.is_multiple_of(X_INDEX_STRIDE) {
                 self.x_index.push(p[0]);
             }
         }
@@ -228,7 +243,11 @@ impl Trace {
         stats.raw_bytes_written = local.len() as u64 * POINT_BYTES;
         for (level, start, points) in lod_writes {
             let buf = &mut self.levels[level];
-            queue.write_buffer(&buf.buffer, start * POINT_BYTES, bytemuck::cast_slice(&points));
+            queue.write_buffer(
+                &buf.buffer,
+                start * POINT_BYTES,
+                bytemuck::cast_slice(&points),
+            );
             buf.len = start + points.len() as u64;
             stats.lod_bytes_written += points.len() as u64 * POINT_BYTES;
         }
@@ -237,7 +256,11 @@ impl Trace {
 
     /// Folds the new samples into every level's blocks; returns `(level, first point, points)`
     /// covering each level's touched blocks (completed ones and the new partial one).
-    fn update_blocks(&mut self, first_raw: u64, local: &[[f32; 2]]) -> Vec<(usize, u64, Vec<[f32; 2]>)> {
+    fn update_blocks(
+        &mut self,
+        first_raw: u64,
+        local: &[[f32; 2]],
+    ) -> Vec<(usize, u64, Vec<[f32; 2]>)> {
         let mut writes = Vec::with_capacity(LOD_LEVELS);
         for k in 0..LOD_LEVELS {
             let shift = LOD_SHIFT * (k as u32 + 1);
@@ -264,7 +287,11 @@ impl Trace {
                                 points.extend_from_slice(&done.points());
                             }
                         }
-                        block = Some(Block { index: b, min: e, max: e });
+                        block = Some(Block {
+                            index: b,
+                            min: e,
+                            max: e,
+                        });
                     }
                 }
             }
@@ -291,7 +318,10 @@ impl Trace {
         }
         let (x0, x1) = (x0.min(x1), x0.max(x1));
         // Visible sample range, to within X_INDEX_STRIDE samples on either side.
-        let c0 = self.x_index.partition_point(|&x| f64::from(x) <= x0).saturating_sub(1) as u64;
+        let c0 = self
+            .x_index
+            .partition_point(|&x| f64::from(x) <= x0)
+            .saturating_sub(1) as u64;
         let c1 = self.x_index.partition_point(|&x| f64::from(x) < x1) as u64;
         let i0 = (c0 * X_INDEX_STRIDE).min(self.len - 1);
         let i1 = (c1 * X_INDEX_STRIDE + 1).min(self.len);
@@ -304,17 +334,25 @@ impl Trace {
         let samples_per_px = (i1 - i0) as f64 / span_px;
         // Coarsest level whose block (4^k samples) is at most one pixel column wide.
         let mut level = 0;
-        while level < LOD_LEVELS && (1u64 << (LOD_SHIFT * (level as u32 + 1))) as f64 <= samples_per_px {
+        while level < LOD_LEVELS
+            && (1u64 << (LOD_SHIFT * (level as u32 + 1))) as f64 <= samples_per_px
+        {
             level += 1;
         }
         if level == 0 {
-            return Some(TraceSpan { level, points: i0..i1 });
+            return Some(TraceSpan {
+                level,
+                points: i0..i1,
+            });
         }
         let shift = LOD_SHIFT * level as u32;
         let len = self.levels[level].len;
         let p0 = (2 * (i0 >> shift)).min(len);
         let p1 = (2 * ((i1 - 1) >> shift) + 2).min(len);
-        (p1 >= p0 + 2).then_some(TraceSpan { level, points: p0..p1 })
+        (p1 >= p0 + 2).then_some(TraceSpan {
+            level,
+            points: p0..p1,
+        })
     }
 }
 
@@ -337,7 +375,13 @@ impl TraceSet {
     ///
     /// # Panics
     /// If `id` was not created by this set.
-    pub fn append(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, id: TraceId, samples: &[[f32; 2]]) -> AppendStats {
+    pub fn append(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        id: TraceId,
+        samples: &[[f32; 2]],
+    ) -> AppendStats {
         let stats = self.traces[id.0 as usize].append(device, queue, samples);
         self.stats.raw_bytes_written += stats.raw_bytes_written;
         self.stats.lod_bytes_written += stats.lod_bytes_written;

@@ -3,12 +3,15 @@
 //! Needs a wgpu adapter: on a headless Linux box `mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri
 //! libegl1` give Vulkan/lavapipe or GL/llvmpipe. With no adapter at all the tests fail loudly.
 //! `UPDATE_SNAPSHOTS=1` rewrites the snapshots.
+// Test helpers: a failed unwrap is a failed test (clippy.toml only exempts #[test] fns).
+#![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use brazo_render::{
-    Band, Capsule, Disc, Frame, Grid, Length, Marker, Outline, Polyline, Renderer, TraceDraw, Transform2, ViewId,
+    Band, Capsule, Disc, Frame, Grid, Length, Marker, Outline, Polyline, Renderer, TraceDraw,
+    Transform2, ViewId,
 };
 
 const SIZE: u32 = 256;
@@ -30,27 +33,29 @@ fn gpu() -> &'static Gpu {
                 desc.backends = wgpu::Backends::all();
             }
             let instance = wgpu::Instance::new(desc);
-            let adapter = match wgpu::util::initialize_adapter_from_env_or_default(&instance, None).await {
-                Ok(a) => a,
-                Err(first) => instance
-                    .request_adapter(&wgpu::RequestAdapterOptions {
-                        power_preference: wgpu::PowerPreference::None,
-                        force_fallback_adapter: true,
-                        compatible_surface: None,
-                        apply_limit_buckets: false,
-                    })
-                    .await
-                    .unwrap_or_else(|second| {
-                        panic!(
-                            "\n\n*** NO WGPU ADAPTER: offscreen render tests cannot run. ***\n\
+            let adapter =
+                match wgpu::util::initialize_adapter_from_env_or_default(&instance, None).await {
+                    Ok(a) => a,
+                    Err(first) => instance
+                        .request_adapter(&wgpu::RequestAdapterOptions {
+                            power_preference: wgpu::PowerPreference::None,
+                            force_fallback_adapter: true,
+                            compatible_surface: None,
+                            apply_limit_buckets: false,
+                        })
+                        .await
+                        .unwrap_or_else(|second| {
+                            panic!(
+                                "\n\n*** NO WGPU ADAPTER: offscreen render tests cannot run. ***\n\
                              Install mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1.\n\
                              default: {first}\nfallback: {second}\n"
-                        )
-                    }),
-            };
+                            )
+                        }),
+                };
             eprintln!("offscreen tests on {:?}", adapter.get_info());
             // WebGL2's limits: what fits here fits in the browser.
-            let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
+            let limits =
+                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
             let (device, queue) = adapter
                 .request_device(&wgpu::DeviceDescriptor {
                     label: Some("brazo-render tests"),
@@ -126,8 +131,13 @@ fn render(renderer: &mut Renderer, frame: &Frame) -> Image {
     );
     queue.submit(Some(encoder.finish()));
     readback.map_async(wgpu::MapMode::Read, .., |r| r.expect("map readback"));
-    device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
-    let pixels = readback.get_mapped_range(..).expect("mapped range").to_vec();
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("poll");
+    let pixels = readback
+        .get_mapped_range(..)
+        .expect("mapped range")
+        .to_vec();
     Image { pixels }
 }
 
@@ -140,7 +150,11 @@ fn write_png(path: &PathBuf, pixels: &[u8]) {
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE, SIZE);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
-    encoder.write_header().unwrap().write_image_data(pixels).unwrap();
+    encoder
+        .write_header()
+        .unwrap()
+        .write_image_data(pixels)
+        .unwrap();
 }
 
 fn read_png(path: &PathBuf) -> Vec<u8> {
@@ -148,7 +162,12 @@ fn read_png(path: &PathBuf) -> Vec<u8> {
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height), (SIZE, SIZE), "{}", path.display());
+    assert_eq!(
+        (info.width, info.height),
+        (SIZE, SIZE),
+        "{}",
+        path.display()
+    );
     assert_eq!(info.color_type, png::ColorType::Rgba, "{}", path.display());
     buf.truncate(info.buffer_size());
     buf
@@ -174,7 +193,10 @@ fn check_snapshot(name: &str, image: &Image) {
     let mut diff = vec![0u8; expected.len()];
     let mut differing = 0usize;
     for (i, (e, a)) in expected.chunks(4).zip(image.pixels.chunks(4)).enumerate() {
-        let bad = e.iter().zip(a).any(|(x, y)| x.abs_diff(*y) > CHANNEL_TOLERANCE);
+        let bad = e
+            .iter()
+            .zip(a)
+            .any(|(x, y)| x.abs_diff(*y) > CHANNEL_TOLERANCE);
         let out = &mut diff[i * 4..i * 4 + 4];
         if bad {
             differing += 1;
@@ -198,13 +220,18 @@ fn check_snapshot(name: &str, image: &Image) {
         // Remove stale failure artefacts, ignoring only "not found".
         for p in [actual_path, diff_path] {
             if let Err(e) = std::fs::remove_file(&p) {
-                assert_eq!(e.kind(), std::io::ErrorKind::NotFound, "{}: {e}", p.display());
+                assert_eq!(
+                    e.kind(),
+                    std::io::ErrorKind::NotFound,
+                    "{}: {e}",
+                    p.display()
+                );
             }
         }
     }
 }
 
-/// sRGB-encoded 8-bit value of a linear channel, as the Rgba8UnormSrgb target stores it.
+/// sRGB-encoded 8-bit value of a linear channel, as the `Rgba8UnormSrgb` target stores it.
 fn srgb8(c: f64) -> u8 {
     let s = if c <= 0.003_130_8 {
         c * 12.92
@@ -232,7 +259,11 @@ const ORANGE8: [u8; 4] = [255, 160, 63, 255];
 
 fn assert_corners_clear(image: &Image) {
     for (x, y) in [(0, 0), (SIZE - 1, 0), (0, SIZE - 1), (SIZE - 1, SIZE - 1)] {
-        assert!(near(image.at(x, y), clear8(), 2), "corner ({x},{y}) = {:?}", image.at(x, y));
+        assert!(
+            near(image.at(x, y), clear8(), 2),
+            "corner ({x},{y}) = {:?}",
+            image.at(x, y)
+        );
     }
 }
 
@@ -259,7 +290,11 @@ fn thick_polyline_zigzag() {
     // Middle of the first segment, world (64, 128) = pixel (64, 128), and the joints (round joins:
     // full colour at the vertex itself and half a width beyond it).
     for (x, y) in [(64, 128), (96, 64), (96, 58), (160, 192), (160, 198)] {
-        assert!(near(image.at(x, y), orange, 2), "({x},{y}) = {:?}", image.at(x, y));
+        assert!(
+            near(image.at(x, y), orange, 2),
+            "({x},{y}) = {:?}",
+            image.at(x, y)
+        );
     }
     // Outside the 16 px line: clear.
     assert!(near(image.at(64, 100), clear8(), 2));
@@ -285,7 +320,10 @@ fn two_link_arm() {
     let (l1, l2) = (0.25f32, 0.2f32);
     let (q1, q2) = (0.6f32, 0.9f32);
     let elbow = [l1 * q1.cos(), l1 * q1.sin()];
-    let tip = [elbow[0] + l2 * (q1 + q2).cos(), elbow[1] + l2 * (q1 + q2).sin()];
+    let tip = [
+        elbow[0] + l2 * (q1 + q2).cos(),
+        elbow[1] + l2 * (q1 + q2).sin(),
+    ];
     let link = [0.55, 0.6, 0.7, 1.0];
     frame.capsules.push(Capsule {
         a: [0.0, 0.0],
@@ -331,7 +369,9 @@ fn two_link_arm() {
         .collect();
     renderer.append_trace(&gpu.device, &gpu.queue, path, &arc);
     assert!(!renderer.traces().is_monotonic(path));
-    frame.traces.push(TraceDraw::new(path, [0.2, 0.9, 0.3, 0.7], 2.0));
+    frame
+        .traces
+        .push(TraceDraw::new(path, [0.2, 0.9, 0.3, 0.7], 2.0));
 
     let image = render(&mut renderer, &frame);
     assert_corners_clear(&image);
@@ -341,9 +381,21 @@ fn two_link_arm() {
     };
     // Joint centres are the dark fill; the link midpoint is the link colour.
     let (bx, by) = px([0.0, 0.0]);
-    assert!(near(image.at(bx, by), [srgb8(0.05), srgb8(0.05), srgb8(0.05), 255], 3));
+    assert!(near(
+        image.at(bx, by),
+        [srgb8(0.05), srgb8(0.05), srgb8(0.05), 255],
+        3
+    ));
     let (mx, my) = px([0.5 * elbow[0], 0.5 * elbow[1]]);
-    assert!(near(image.at(mx, my), [srgb8(0.55), srgb8(0.6), srgb8(0.7), 255], 3), "{:?}", image.at(mx, my));
+    assert!(
+        near(
+            image.at(mx, my),
+            [srgb8(0.55), srgb8(0.6), srgb8(0.7), 255],
+            3
+        ),
+        "{:?}",
+        image.at(mx, my)
+    );
     // The arc passes through world (0, 0.4): green dominates there.
     let (ax, ay) = px([0.0, 0.4]);
     let p = image.at(ax, ay);
@@ -375,7 +427,10 @@ fn million_point_sine_is_decimated() {
     frame.traces.push(TraceDraw::new(id, ORANGE, 2.0));
     let image = render(&mut renderer, &frame);
     let segments = renderer.trace_segments(VIEW);
-    assert!(segments < 4 * 2 * 256, "decimation drew {segments} segments for 256 px");
+    assert!(
+        segments < 4 * 2 * 256,
+        "decimation drew {segments} segments for 256 px"
+    );
     assert!(segments > 256, "too few segments: {segments}");
     assert_corners_clear(&image);
     // Peaks at x = 0.25 + k: pixel column 16 + 64 k, row for y = 1 is 256 * (1.25 - 1) / 2.5 = 25.6.
@@ -386,7 +441,10 @@ fn million_point_sine_is_decimated() {
     }
     // Every column is lit somewhere (the curve has no gaps).
     for x in 2..SIZE - 2 {
-        assert!((0..SIZE).any(|y| image.at(x, y)[0] > 128), "column {x} is empty");
+        assert!(
+            (0..SIZE).any(|y| image.at(x, y)[0] > 128),
+            "column {x} is empty"
+        );
     }
 
     // The same curve from a fresh trace in one append, and from a dense raw (level 0) polyline:
@@ -397,7 +455,10 @@ fn million_point_sine_is_decimated() {
     let mut frame2 = frame.clone();
     frame2.traces[0].id = id2;
     let image2 = render(&mut one_shot, &frame2);
-    assert_eq!(image.pixels, image2.pixels, "chunked and one-shot appends must render identically");
+    assert_eq!(
+        image.pixels, image2.pixels,
+        "chunked and one-shot appends must render identically"
+    );
 
     let mut reference = new_renderer();
     let dense = reference.create_trace(&gpu.device, 4096);
@@ -411,7 +472,10 @@ fn million_point_sine_is_decimated() {
         .zip(image3.pixels.chunks(4))
         .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 96))
         .count();
-    assert!(differing < 400, "decimated vs raw: {differing} pixels differ");
+    assert!(
+        differing < 400,
+        "decimated vs raw: {differing} pixels differ"
+    );
     check_snapshot("sine_1m", &image);
 }
 
@@ -451,7 +515,10 @@ fn grid_band_marker() {
     // The band (x in [2, 4] -> columns 51..102) is green-tinted against the background.
     let inside = image.at(77, 250);
     let outside = image.at(120, 250);
-    assert!(inside[1] > outside[1] + 20, "band {inside:?} vs {outside:?}");
+    assert!(
+        inside[1] > outside[1] + 20,
+        "band {inside:?} vs {outside:?}"
+    );
     // A grid line at x = 5 -> column 128; y = 0 -> row 128; cells between are background.
     assert!(image.at(128, 250)[2] > clear8()[2] + 20);
     assert!(near(image.at(140, 250), clear8(), 2));
@@ -475,7 +542,10 @@ fn appending_uploads_only_new_samples() {
     for (i, p) in samples[50..1050].iter().enumerate() {
         let s = renderer.append_trace(&gpu.device, &gpu.queue, id, std::slice::from_ref(p));
         assert_eq!(s.raw_bytes_written, 8, "append {i}");
-        assert!(s.lod_bytes_written <= 16 * brazo_render::LOD_LEVELS as u64, "append {i}: {s:?}");
+        assert!(
+            s.lod_bytes_written <= 16 * brazo_render::LOD_LEVELS as u64,
+            "append {i}: {s:?}"
+        );
         if s.buffers_grown > 0 {
             grown += 1;
             // Growth moves history on the GPU, never through the CPU.
@@ -486,12 +556,18 @@ fn appending_uploads_only_new_samples() {
             assert_eq!(s.gpu_bytes_copied, 0);
         }
     }
-    assert!(grown >= 1 && raw_grown, "the raw buffer (capacity 100) must have grown");
+    assert!(
+        grown >= 1 && raw_grown,
+        "the raw buffer (capacity 100) must have grown"
+    );
     // A large append: raw bytes are exactly the new samples; LOD bytes are bounded by them.
     let big = renderer.append_trace(&gpu.device, &gpu.queue, id, &samples[1050..]);
     let n = (samples.len() - 1050) as u64;
     assert_eq!(big.raw_bytes_written, n * 8);
-    assert!(big.lod_bytes_written <= n * 16 / 3 + 2 * 16 * brazo_render::LOD_LEVELS as u64, "{big:?}");
+    assert!(
+        big.lod_bytes_written <= n * 16 / 3 + 2 * 16 * brazo_render::LOD_LEVELS as u64,
+        "{big:?}"
+    );
     let stats = renderer.traces().stats();
     assert_eq!(stats.raw_bytes_written, samples.len() as u64 * 8);
 

@@ -1,4 +1,6 @@
 //! Every WGSL file under `src/shaders` parses, validates, and translates to GLSL ES 3.0 (WebGL2).
+// Test helpers: a failed unwrap is a failed test (clippy.toml only exempts #[test] fns).
+#![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
 
@@ -18,9 +20,12 @@ fn validate(path: &PathBuf) -> (naga::Module, naga::valid::ModuleInfo) {
     let source = std::fs::read_to_string(path).unwrap();
     let module = naga::front::wgsl::parse_str(&source)
         .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
-    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
     (module, info)
 }
 
@@ -35,7 +40,11 @@ fn every_shader_validates() {
 fn every_shader_translates_to_glsl_es_300() {
     for path in shader_files() {
         let (module, info) = validate(&path);
-        assert!(!module.entry_points.is_empty(), "{}: no entry points", path.display());
+        assert!(
+            !module.entry_points.is_empty(),
+            "{}: no entry points",
+            path.display()
+        );
         for ep in &module.entry_points {
             let options = naga::back::glsl::Options {
                 version: naga::back::glsl::Version::new_gles(300),
@@ -59,7 +68,12 @@ fn every_shader_translates_to_glsl_es_300() {
             writer
                 .write()
                 .unwrap_or_else(|e| panic!("{} {}: {e:?}", path.display(), ep.name));
-            assert!(out.contains("#version 300 es"), "{} {}", path.display(), ep.name);
+            assert!(
+                out.contains("#version 300 es"),
+                "{} {}",
+                path.display(),
+                ep.name
+            );
         }
     }
 }
