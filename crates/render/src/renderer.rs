@@ -420,7 +420,7 @@ impl Renderer {
             for p in &line.points {
                 let q = t.apply_f32(*p);
                 if let Some(pr) = prev {
-                    dist += ((q[0] - pr[0]).powi(2) + (q[1] - pr[1]).powi(2)).sqrt();
+                    dist += glam::Vec2::from(q).distance(glam::Vec2::from(pr));
                 }
                 poly_vertices.push([q[0], q[1], dist]);
                 prev = Some(q);
