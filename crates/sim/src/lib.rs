@@ -17,6 +17,7 @@ pub mod error;
 pub mod integrate;
 pub mod linalg;
 pub mod metrics;
+pub mod presets;
 pub mod reference;
 pub mod robot;
 pub mod scenario;
