@@ -315,6 +315,54 @@ impl ControllerConfig {
         }
     }
 
+    /// A copy with every key of `kind` set, the unset ones at their defaults (what a UI shows
+    /// as slider values). `torque_limits` are the robot's motor limits (for rule (30)'s
+    /// default `δ = 0.85 ω`).
+    pub fn filled(&self, torque_limits: &[f64]) -> Self {
+        let n = torque_limits.len();
+        let each = |v: &Option<PerJoint>, d: f64| Some(PerJoint::Each(v.as_ref().map_or_else(|| vec![d; n], |p| p.values(n))));
+        let mut c = Self::new(self.kind);
+        match self.kind {
+            ControllerKind::LyapunovCosh | ControllerKind::LyapunovQuadratic | ControllerKind::LyapunovLogcosh => {
+                c.alpha = Some(self.alpha.clone().unwrap_or_else(|| GainMatrix::Diagonal(vec![0.3; n])));
+                if self.kind == ControllerKind::LyapunovLogcosh {
+                    c.variant = Some(self.variant.unwrap_or_default());
+                }
+            }
+            ControllerKind::Sliding => {
+                c.lambda = each(&self.lambda, 1.0);
+                c.k = each(&self.k, 1.0);
+                c.switch = Some(self.switch.unwrap_or_default());
+                c.phi = Some(self.phi.unwrap_or(0.05));
+            }
+            ControllerKind::BoundedFamily => {
+                c.shape = Some(self.shape.unwrap_or_default());
+                c.psi = each(&self.psi, 1.0);
+                c.epsilon0 = Some(self.epsilon0.unwrap_or(0.0));
+                if self.kp_hat.is_some() || self.kv_hat.is_some() {
+                    c.kp_hat = each(&self.kp_hat, 1.0);
+                    c.kv_hat = each(&self.kv_hat, 1.0);
+                } else {
+                    let delta = self.delta.as_ref().map_or_else(
+                        || torque_limits.iter().map(|t| 0.85 * t.sqrt() / 2.0).collect(),
+                        |p| p.values(n),
+                    );
+                    c.delta = Some(PerJoint::Each(delta));
+                    c.gamma = each(&self.gamma, 0.8);
+                }
+            }
+            ControllerKind::PdGravity => {
+                c.kp = each(&self.kp, 10.0);
+                c.kv = each(&self.kv, 2.0);
+            }
+            ControllerKind::ComputedTorque => {
+                c.kp = each(&self.kp, 100.0);
+                c.kv = each(&self.kv, 20.0);
+            }
+        }
+        c
+    }
+
     /// Names of the keys that are set but do not belong to `kind`.
     pub fn foreign_keys(&self) -> Vec<&'static str> {
         let set: [(&'static str, bool); 15] = [
