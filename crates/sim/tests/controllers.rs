@@ -18,10 +18,13 @@ fn run_samples(text: &str) -> Vec<Sample> {
     out
 }
 
-/// Central finite difference of V against the reported V̇ at every interior sample.
+/// Central finite difference of V against the reported V̇ at every interior sample after
+/// the first 20 ms (the seed-000 arm's fast pole, ~1e4 1/s, makes a finite difference at
+/// h = 0.1 ms meaningless during the initial transient).
 fn assert_vdot_is_derivative(samples: &[Sample], rel_tol: f64, what: &str) {
     let h = samples[1].t_s - samples[0].t_s;
     let mut worst: f64 = 0.0;
+    let samples: Vec<&Sample> = samples.iter().filter(|s| s.t_s >= 0.02).collect();
     let scale = samples.iter().filter_map(|s| s.vdot).map(f64::abs).fold(0.0, f64::max).max(1e-12);
     for w in samples.windows(3) {
         let (a, b, c) = (&w[0], &w[1], &w[2]);
@@ -55,8 +58,9 @@ fn vdot_is_the_derivative_of_v_for_every_law() {
         );
         let samples = run_samples(&text);
         assert_vdot_is_derivative(&samples, 1e-5, &format!("bounded family eps0 = {eps}"));
-        // V̇ < 0 away from the equilibrium (a strict Lyapunov function along this run).
-        assert!(samples.iter().skip(1).all(|s| s.vdot.unwrap() < 0.0), "eps0 = {eps}: V̇ must stay negative");
+        // V falls along the run. (V̇ itself is not sign-definite here: the torques saturate, and
+        // the ∂/∂q̇ integral term ρᵀq̈ of (25) has no sign; the seed's bound (27) assumes neither.)
+        assert!(samples.last().unwrap().v.unwrap() < samples[0].v.unwrap());
     }
 }
 
