@@ -1,0 +1,273 @@
+//! Brazo's viewer: runs a [`brazo_sim::Session`] within a per-frame budget and shows the arm,
+//! the phase plane, the Lyapunov function and the joints, each a wgpu view (`brazo-render`)
+//! inside egui, with every gain of the chosen law live-tunable from the side panel.
+//!
+//! The native entry is `main.rs`; the browser entry is [`web::WebHandle`] (wasm32 only).
+
+pub mod controls;
+pub mod gpu;
+pub mod panels;
+pub mod plot;
+pub mod runner;
+pub mod series;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+use std::sync::{Arc, Mutex};
+
+use brazo_sim::Scenario;
+use egui::Ui;
+use web_time::Duration;
+
+use crate::controls::{ControlsState, first_gain};
+use crate::plot::PlotState;
+use crate::runner::Runner;
+
+/// The scenario opened by default (the feeding motion).
+pub const DEFAULT_PRESET: &str = "feeding_circle.toml";
+
+/// Simulation time budget per frame.
+pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
+
+/// The default scenario, from the embedded presets.
+pub fn default_scenario() -> Result<Scenario, brazo_sim::ConfigError> {
+    let toml = brazo_sim::presets::PRESETS
+        .iter()
+        .find(|p| p.0 == DEFAULT_PRESET)
+        .or(brazo_sim::presets::PRESETS.first())
+        .map_or("", |p| p.1);
+    Scenario::from_toml_str(toml)
+}
+
+/// Zoom/pan state of every plot.
+#[derive(Default)]
+pub struct Plots {
+    pub arm: PlotState,
+    pub phase: PlotState,
+    pub lyapunov: [PlotState; 2],
+    pub joints: [PlotState; 3],
+}
+
+/// A request to save the window's image after some frames, then close.
+pub struct ScreenshotPlan {
+    pub after_frames: u64,
+    pub path: std::path::PathBuf,
+    /// Filled by the screenshot callback.
+    pub image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    pub requested: bool,
+    /// Set once the file is written (or failed, with the message).
+    pub result: Arc<Mutex<Option<Result<(), String>>>>,
+}
+
+/// The app.
+pub struct BrazoApp {
+    pub runner: Runner,
+    pub controls: ControlsState,
+    pub plots: Plots,
+    pub phase_joint: usize,
+    pub log_v: bool,
+    /// Run the simulation from the wall clock each frame (off in tests: they step explicitly).
+    pub realtime: bool,
+    pub frames: u64,
+    pub screenshot: Option<ScreenshotPlan>,
+    /// The egui context (for test hooks such as [`controls::widget_rect`]).
+    pub egui_ctx: Option<egui::Context>,
+    /// Where each view was drawn last frame: arm, phase, lyapunov, joints (points).
+    pub view_rects: [egui::Rect; 4],
+    title: String,
+}
+
+impl BrazoApp {
+    /// Creates the app for `scenario`, installing the renderer into eframe's wgpu state.
+    ///
+    /// # Errors
+    /// When the scenario is invalid, or eframe runs without wgpu.
+    pub fn new(cc: &eframe::CreationContext<'_>, scenario: Scenario) -> Result<Self, String> {
+        let render_state = cc
+            .wgpu_render_state
+            .as_ref()
+            .ok_or("Brazo needs eframe's wgpu renderer")?;
+        gpu::GpuState::install(render_state);
+        let mut app = Self::without_gpu_setup(scenario)?;
+        app.egui_ctx = Some(cc.egui_ctx.clone());
+        Ok(app)
+    }
+
+    /// The app state alone (the renderer must be installed separately).
+    ///
+    /// # Errors
+    /// When the scenario is invalid.
+    pub fn without_gpu_setup(scenario: Scenario) -> Result<Self, String> {
+        let preset = brazo_sim::presets::PRESETS
+            .iter()
+            .position(|p| Scenario::from_toml_str(p.1).is_ok_and(|s| s == scenario));
+        let runner = Runner::new(scenario).map_err(|e| e.to_string())?;
+        Ok(Self {
+            runner,
+            controls: ControlsState { preset },
+            plots: Plots::default(),
+            phase_joint: 0,
+            log_v: false,
+            realtime: true,
+            frames: 0,
+            screenshot: None,
+            egui_ctx: None,
+            view_rects: [egui::Rect::NOTHING; 4],
+            title: String::new(),
+        })
+    }
+
+    /// The window title: the controller kind and its first gain, e.g. "Brazo — sliding lambda1=2.00".
+    pub fn window_title(&self) -> String {
+        let c = &self.runner.scenario.controller;
+        let n = self.runner.session.dof();
+        let filled = c.filled(&self.runner.session.robot_torque_limits());
+        match first_gain(&filled, n) {
+            Some((name, v)) => format!("Brazo — {} {name}={v:.2}", c.kind.key()),
+            None => format!("Brazo — {}", c.kind.key()),
+        }
+    }
+
+    fn update_title(&mut self, ctx: &egui::Context) {
+        let title = self.window_title();
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            #[cfg(target_arch = "wasm32")]
+            web::set_document_title(&title);
+            self.title = title;
+        }
+    }
+
+    fn screenshot_step(&mut self, ctx: &egui::Context) {
+        let Some(plan) = &mut self.screenshot else {
+            return;
+        };
+        if !plan.requested && self.frames >= plan.after_frames {
+            plan.requested = true;
+            let slot = plan.image.clone();
+            ctx.request_screenshot(move |img| {
+                *slot.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(img);
+            });
+        }
+        let image = plan
+            .image
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take();
+        if let Some(img) = image {
+            let res = write_png(&plan.path, &img);
+            *plan
+                .result
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(res);
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    /// The central area: four views in a 2 × 2 grid.
+    fn views_ui(&mut self, ui: &mut Ui) {
+        let full = ui.available_rect_before_wrap();
+        let gap = 6.0;
+        let half_w = (full.width() - gap) / 2.0;
+        let half_h = (full.height() - gap) / 2.0;
+        let cell = |i: usize, j: usize| {
+            egui::Rect::from_min_size(
+                full.min + egui::vec2(i as f32 * (half_w + gap), j as f32 * (half_h + gap)),
+                egui::vec2(half_w, half_h),
+            )
+        };
+        self.view_rects = [cell(0, 0), cell(1, 0), cell(0, 1), cell(1, 1)];
+        let header = 20.0;
+        let split = |r: egui::Rect| {
+            (
+                egui::Rect::from_min_size(r.min, egui::vec2(r.width(), header)),
+                egui::Rect::from_min_max(r.min + egui::vec2(0.0, header), r.max),
+            )
+        };
+        let (arm_head, arm_body) = split(cell(0, 0));
+        ui.scope_builder(egui::UiBuilder::new().max_rect(arm_head), |ui| {
+            ui.horizontal(|ui| {
+                ui.strong("Arm");
+                ui.weak("scroll: zoom · drag: pan · double-click: fit");
+            });
+        });
+        panels::arm::arm_ui(ui, arm_body, &mut self.plots.arm, &self.runner);
+
+        let (ph_head, ph_body) = split(cell(1, 0));
+        let dof = self.runner.session.dof();
+        self.phase_joint = self.phase_joint.min(dof.saturating_sub(1));
+        ui.scope_builder(egui::UiBuilder::new().max_rect(ph_head), |ui| {
+            ui.horizontal(|ui| {
+                ui.strong("Phase plane");
+                for j in 0..dof {
+                    ui.selectable_value(&mut self.phase_joint, j, format!("joint {}", j + 1));
+                }
+            });
+        });
+        panels::phase::phase_ui(ui, ph_body, &mut self.plots.phase, &self.runner, self.phase_joint);
+
+        let (ly_head, ly_body) = split(cell(0, 1));
+        ui.scope_builder(egui::UiBuilder::new().max_rect(ly_head), |ui| {
+            ui.horizontal(|ui| {
+                ui.strong("Lyapunov");
+                if ui.checkbox(&mut self.log_v, "log V").changed() {
+                    self.plots.lyapunov[0].auto = true;
+                }
+            });
+        });
+        panels::lyapunov::lyapunov_ui(ui, ly_body, &mut self.plots.lyapunov, &self.runner, self.log_v);
+
+        let (jo_head, jo_body) = split(cell(1, 1));
+        ui.scope_builder(egui::UiBuilder::new().max_rect(jo_head), |ui| {
+            ui.strong("Joints");
+        });
+        panels::joints::joints_ui(ui, jo_body, &mut self.plots.joints, &self.runner);
+    }
+}
+
+/// Writes an egui image as an RGBA PNG.
+#[cfg(not(target_arch = "wasm32"))]
+fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let [w, h] = img.size;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+    let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
+    writer.write_image_data(&bytes).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
+}
+
+#[cfg(target_arch = "wasm32")]
+fn write_png(_path: &std::path::Path, _img: &egui::ColorImage) -> Result<(), String> {
+    Err("screenshots are saved by the native app only".into())
+}
+
+impl eframe::App for BrazoApp {
+    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        if self.realtime {
+            self.runner.frame(FRAME_BUDGET);
+        }
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                ui.heading("Brazo");
+                controls::controls_ui(ui, &mut self.controls, &mut self.runner);
+            });
+        egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
+        self.update_title(&ctx);
+        self.frames += 1;
+        self.screenshot_step(&ctx);
+        if self.runner.running || self.screenshot.is_some() {
+            ctx.request_repaint();
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+}

@@ -1,0 +1,103 @@
+//! Per-joint time plots: `q` vs `q_ref`, `e`, commanded vs applied `τ`.
+
+use brazo_render::ViewId;
+use egui::{Rect, Ui};
+
+use crate::gpu::TraceSpec;
+use crate::plot::{plot_ui, union_bounds, PlotSpec, PlotState};
+use crate::runner::Runner;
+use crate::series::SeriesKey;
+
+use super::{joint_color, joint_ref_color};
+
+/// Draws the three joint plots stacked in `rect`.
+pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runner: &Runner) {
+    let n = runner.session.dof();
+    let store = runner.series.lock();
+    let t = super::time_bounds(&store);
+    let keys = |f: &dyn Fn(usize) -> SeriesKey| (0..n).map(f).collect::<Vec<_>>();
+    let q_keys = [keys(&SeriesKey::Q), keys(&SeriesKey::QRef)].concat();
+    let e_keys = keys(&SeriesKey::Error);
+    let tau_keys = [keys(&SeriesKey::TauCmd), keys(&SeriesKey::Tau)].concat();
+    let b = |k: &[SeriesKey]| union_bounds(&store, k).map_or((t, [-1.0, 1.0]), |b| (t, b.1));
+    let bounds = [b(&q_keys), b(&e_keys), b(&tau_keys)];
+    drop(store);
+    let markers = runner.retune_times_s();
+    let h = rect.height() / 3.0;
+    let rects: [Rect; 3] = std::array::from_fn(|i| {
+        Rect::from_min_size(
+            rect.min + egui::vec2(0.0, h * i as f32),
+            egui::vec2(rect.width(), h),
+        )
+    });
+    let pairs = |a: &dyn Fn(usize) -> SeriesKey, b: Option<&dyn Fn(usize) -> SeriesKey>, w: f32| {
+        let mut v = Vec::new();
+        for j in 0..n {
+            if let Some(b) = b {
+                v.push(TraceSpec {
+                    key: b(j),
+                    color: joint_ref_color(j),
+                    width_px: w + 1.0,
+                });
+            }
+            v.push(TraceSpec {
+                key: a(j),
+                color: joint_color(j),
+                width_px: w,
+            });
+        }
+        v
+    };
+    let legend = |a: &str, b: Option<&str>| {
+        let mut v = Vec::new();
+        for j in 0..n {
+            v.push((format!("{a}{}", j + 1), joint_color(j)));
+            if let Some(b) = b {
+                v.push((format!("{b}{}", j + 1), joint_ref_color(j)));
+            }
+        }
+        v
+    };
+    let specs = [
+        (
+            "Joints q vs q_ref",
+            "deg",
+            pairs(&SeriesKey::Q, Some(&SeriesKey::QRef), 1.5),
+            legend("q", Some("q_ref")),
+        ),
+        (
+            "Error e = q − q_ref",
+            "deg",
+            pairs(&SeriesKey::Error, None, 1.5),
+            legend("e", None),
+        ),
+        (
+            "Torque τ applied vs commanded",
+            "N·m",
+            pairs(&SeriesKey::Tau, Some(&SeriesKey::TauCmd), 1.5),
+            legend("τ", Some("τcmd")),
+        ),
+    ];
+    for (i, ((title, unit, traces, legend), state)) in specs.into_iter().zip(states.iter_mut()).enumerate() {
+        plot_ui(
+            ui,
+            rects[i],
+            state,
+            PlotSpec {
+                view: ViewId(10 + i as u32),
+                title,
+                x_label: "t (s)",
+                y_label: unit,
+                legend,
+                traces,
+                data_bounds: bounds[i],
+                equal_aspect: false,
+                markers_x: markers.clone(),
+                bands: Vec::new(),
+                log_y: false,
+            },
+            &runner.series,
+            |_, _, _| {},
+        );
+    }
+}

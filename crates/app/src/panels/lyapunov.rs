@@ -1,0 +1,98 @@
+//! `V(t)` (linear or log10) and `V̇(t)`, with the intervals where `V̇ > 0` shaded.
+
+use brazo_render::ViewId;
+use egui::{Rect, Ui};
+
+use crate::gpu::TraceSpec;
+use crate::plot::{plot_ui, union_bounds, PlotSpec, PlotState};
+use crate::runner::Runner;
+use crate::series::SeriesKey;
+
+/// `V` colour (linear).
+pub const V_COLOR: [f32; 4] = [0.6, 0.2, 0.95, 1.0];
+/// `V̇` colour (linear).
+pub const VDOT_COLOR: [f32; 4] = [0.0, 0.7, 0.7, 1.0];
+
+/// Draws the two Lyapunov plots stacked in `rect`.
+pub fn lyapunov_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    states: &mut [PlotState; 2],
+    runner: &Runner,
+    log_v: bool,
+) {
+    let store = runner.series.lock();
+    let v_key = if log_v { SeriesKey::VLog10 } else { SeriesKey::V };
+    let t = super::time_bounds(&store);
+    let v_bounds = union_bounds(&store, &[v_key]).map(|b| (t, b.1));
+    let vdot_bounds = union_bounds(&store, &[SeriesKey::Vdot]).map(|b| (t, b.1));
+    let bands = store.vdot_positive.clone();
+    drop(store);
+    let Some(v_bounds) = v_bounds else {
+        ui.painter().text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            format!(
+                "{} defines no Lyapunov function V",
+                runner.scenario.controller.kind.label()
+            ),
+            egui::FontId::proportional(13.0),
+            ui.visuals().weak_text_color(),
+        );
+        return;
+    };
+    let markers = runner.retune_times_s();
+    let (top, bottom) = rect.split_top_bottom_at_fraction(0.5);
+    let [sv, sd] = states;
+    plot_ui(
+        ui,
+        top,
+        sv,
+        PlotSpec {
+            view: ViewId(3),
+            title: if log_v { "Lyapunov V (log10)" } else { "Lyapunov V" },
+            x_label: "t (s)",
+            y_label: "V",
+            legend: vec![
+                ("V".into(), V_COLOR),
+                ("V̇ > 0".into(), crate::plot::BAND_COLOR),
+            ],
+            traces: vec![TraceSpec {
+                key: v_key,
+                color: V_COLOR,
+                width_px: 1.5,
+            }],
+            data_bounds: v_bounds,
+            equal_aspect: false,
+            markers_x: markers.clone(),
+            bands: bands.clone(),
+            log_y: log_v,
+        },
+        &runner.series,
+        |_, _, _| {},
+    );
+    plot_ui(
+        ui,
+        bottom,
+        sd,
+        PlotSpec {
+            view: ViewId(4),
+            title: "V̇",
+            x_label: "t (s)",
+            y_label: "dV/dt",
+            legend: vec![("V̇".into(), VDOT_COLOR)],
+            traces: vec![TraceSpec {
+                key: SeriesKey::Vdot,
+                color: VDOT_COLOR,
+                width_px: 1.5,
+            }],
+            data_bounds: vdot_bounds.unwrap_or((t, [-1.0, 1.0])),
+            equal_aspect: false,
+            markers_x: markers,
+            bands,
+            log_y: false,
+        },
+        &runner.series,
+        |_, _, _| {},
+    );
+}

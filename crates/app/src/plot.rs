@@ -1,0 +1,364 @@
+//! A plot: egui-drawn axes, ticks, labels and legend around a wgpu paint callback, with
+//! zoom (scroll; Shift: x only), pan (drag) and double-click to fit the data again.
+
+use brazo_render::{Band, Frame, Grid, Marker, Rgba, ViewId};
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui, Vec2};
+
+use crate::gpu::{TraceSpec, ViewCallback};
+use crate::series::SharedSeries;
+
+const LEFT_PX: f32 = 54.0;
+const BOTTOM_PX: f32 = 30.0;
+const TOP_PX: f32 = 18.0;
+const RIGHT_PX: f32 = 8.0;
+
+/// Zoom/pan state of one plot.
+#[derive(Clone, Debug)]
+pub struct PlotState {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    /// Follow the data (until the user zooms or pans).
+    pub auto: bool,
+}
+
+impl Default for PlotState {
+    fn default() -> Self {
+        Self {
+            x: [0.0, 1.0],
+            y: [-1.0, 1.0],
+            auto: true,
+        }
+    }
+}
+
+/// What a plot shows.
+pub struct PlotSpec<'a> {
+    pub view: ViewId,
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    /// Legend entries (label, colour).
+    pub legend: Vec<(String, Rgba)>,
+    pub traces: Vec<TraceSpec>,
+    /// The data's bounds for auto-fit: `(x, y)`.
+    pub data_bounds: ([f64; 2], [f64; 2]),
+    /// One world unit the same length on both axes (the arm's workspace).
+    pub equal_aspect: bool,
+    /// Vertical lines (x in world units), e.g. retune moments.
+    pub markers_x: Vec<f64>,
+    /// Shaded x intervals, e.g. where V̇ > 0.
+    pub bands: Vec<[f64; 2]>,
+    /// Tick labels of the y axis are powers of ten of the value (a log10 axis).
+    pub log_y: bool,
+}
+
+/// Marker and band colours (linear RGBA).
+pub const MARKER_COLOR: Rgba = [1.0, 0.55, 0.0, 0.9];
+pub const BAND_COLOR: Rgba = [0.8, 0.05, 0.05, 0.22];
+
+/// Linear RGBA to an egui colour (sRGB) for legends drawn by egui.
+pub fn to_color32(c: Rgba) -> Color32 {
+    let e = |v: f32| {
+        let v = v.clamp(0.0, 1.0);
+        let s = if v <= 0.003_130_8 {
+            12.92 * v
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        };
+        (s * 255.0).round() as u8
+    };
+    Color32::from_rgba_unmultiplied(e(c[0]), e(c[1]), e(c[2]), (c[3] * 255.0) as u8)
+}
+
+fn pad(r: [f64; 2], frac: f64, min_span: f64) -> [f64; 2] {
+    let mut span = r[1] - r[0];
+    let mut mid = 0.5 * (r[0] + r[1]);
+    if !span.is_finite() || !mid.is_finite() {
+        return [-1.0, 1.0];
+    }
+    if span < min_span {
+        span = min_span;
+    }
+    if mid.abs() > 1e15 {
+        mid = 0.0;
+    }
+    [mid - 0.5 * span * (1.0 + frac), mid + 0.5 * span * (1.0 + frac)]
+}
+
+/// A "nice" tick step (1, 2 or 5 times a power of ten) for about `target` ticks over `span`.
+pub fn nice_step(span: f64, target: f64) -> f64 {
+    if !(span.is_finite() && span > 0.0) {
+        return 1.0;
+    }
+    let raw = span / target.max(1.0);
+    let mag = 10f64.powf(raw.log10().floor());
+    let norm = raw / mag;
+    let m = if norm < 1.5 {
+        1.0
+    } else if norm < 3.5 {
+        2.0
+    } else if norm < 7.5 {
+        5.0
+    } else {
+        10.0
+    };
+    m * mag
+}
+
+fn format_tick(v: f64, step: f64, log: bool) -> String {
+    if log {
+        return format!("1e{v:.0}");
+    }
+    let v = if v.abs() < step * 1e-6 { 0.0 } else { v };
+    if step >= 1.0 && v.abs() < 1e6 {
+        format!("{v:.0}")
+    } else if step >= 1e-3 && v.abs() < 1e6 {
+        let decimals = (-step.log10().floor()) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+/// Draws a plot in the whole of `rect`. `extra` adds immediate geometry to the frame (world
+/// units), given the visible x and y ranges.
+pub fn plot_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    state: &mut PlotState,
+    spec: PlotSpec<'_>,
+    series: &SharedSeries,
+    extra: impl FnOnce(&mut Frame, [f64; 2], [f64; 2]),
+) -> egui::Response {
+    let inner = Rect::from_min_max(
+        rect.min + Vec2::new(LEFT_PX, TOP_PX),
+        rect.max - Vec2::new(RIGHT_PX, BOTTOM_PX),
+    );
+    let id = ui.id().with(("plot", spec.view.0));
+    let response = ui.interact(inner, id, Sense::click_and_drag());
+    let inner_w = f64::from(inner.width().max(1.0));
+    let inner_h = f64::from(inner.height().max(1.0));
+
+    // Interaction.
+    if response.double_clicked() {
+        state.auto = true;
+    } else if response.dragged() {
+        let d = response.drag_delta();
+        if d != Vec2::ZERO {
+            state.auto = false;
+            let sx = (state.x[1] - state.x[0]) / inner_w;
+            let sy = (state.y[1] - state.y[0]) / inner_h;
+            let dx = -f64::from(d.x) * sx;
+            let dy = f64::from(d.y) * sy;
+            state.x = [state.x[0] + dx, state.x[1] + dx];
+            state.y = [state.y[0] + dy, state.y[1] + dy];
+        }
+    }
+    if response.hovered() {
+        let (scroll, shift, pointer) = ui.input(|i| {
+            (
+                i.raw_scroll_delta.y + i.raw_scroll_delta.x,
+                i.modifiers.shift,
+                i.pointer.hover_pos(),
+            )
+        });
+        let zoom = ui.input(egui::InputState::zoom_delta);
+        let factor = f64::from(zoom) * (f64::from(scroll) * 0.002).exp();
+        if (factor - 1.0).abs() > 1e-6 {
+            state.auto = false;
+            let p = pointer.unwrap_or(inner.center());
+            let fx = f64::from((p.x - inner.left()) / inner.width().max(1.0));
+            let fy = f64::from((inner.bottom() - p.y) / inner.height().max(1.0));
+            let cx = state.x[0] + fx * (state.x[1] - state.x[0]);
+            let cy = state.y[0] + fy * (state.y[1] - state.y[0]);
+            let zx = |v: f64| cx + (v - cx) / factor;
+            let zy = |v: f64| cy + (v - cy) / factor;
+            state.x = [zx(state.x[0]), zx(state.x[1])];
+            if !shift {
+                state.y = [zy(state.y[0]), zy(state.y[1])];
+            }
+        }
+    }
+    if state.auto {
+        let (bx, by) = spec.data_bounds;
+        state.x = pad(bx, 0.0, 1e-9);
+        state.y = pad(by, 0.1, 1e-6);
+    }
+    if !(state.x[1] - state.x[0] > 1e-12 && state.x.iter().all(|v| v.is_finite())) {
+        state.x = [0.0, 1.0];
+    }
+    if !(state.y[1] - state.y[0] > 1e-12 && state.y.iter().all(|v| v.is_finite())) {
+        state.y = [-1.0, 1.0];
+    }
+    let (mut x, mut y) = (state.x, state.y);
+    if spec.equal_aspect {
+        // Widen one axis so that one unit has the same length on screen on both.
+        let sx = (x[1] - x[0]) / inner_w;
+        let sy = (y[1] - y[0]) / inner_h;
+        let s = sx.max(sy);
+        let cx = 0.5 * (x[0] + x[1]);
+        let cy = 0.5 * (y[0] + y[1]);
+        x = [cx - 0.5 * s * inner_w, cx + 0.5 * s * inner_w];
+        y = [cy - 0.5 * s * inner_h, cy + 0.5 * s * inner_h];
+    }
+
+    let painter = ui.painter_at(rect);
+    let visuals = ui.visuals();
+    let bg = if visuals.dark_mode {
+        Color32::from_gray(18)
+    } else {
+        Color32::from_gray(250)
+    };
+    let text_color = visuals.text_color();
+    let axis_color = visuals.weak_text_color();
+    painter.rect_filled(inner, 0.0, bg);
+
+    // The wgpu view.
+    let ppp = ui.ctx().pixels_per_point();
+    let left = (inner.left() * ppp).round();
+    let top = (inner.top() * ppp).round();
+    let viewport_px = [
+        ((inner.right() * ppp).round() - left).max(1.0),
+        ((inner.bottom() * ppp).round() - top).max(1.0),
+    ];
+    let mut frame = Frame::new(viewport_px, ppp, x, y);
+    let xstep = nice_step(x[1] - x[0], f64::from(inner.width() / 80.0));
+    let ystep = nice_step(y[1] - y[0], f64::from(inner.height() / 40.0));
+    let grid_rgb = if visuals.dark_mode { 0.05 } else { 0.75 };
+    frame.grid = Some(Grid {
+        spacing: [xstep, if spec.log_y { ystep.max(1.0) } else { ystep }],
+        color: [grid_rgb, grid_rgb, grid_rgb, 1.0],
+        width_px: 1.0,
+    });
+    frame.markers = spec
+        .markers_x
+        .iter()
+        .map(|&x| Marker {
+            x,
+            color: MARKER_COLOR,
+            width_px: 2.0,
+        })
+        .collect();
+    frame.bands = spec
+        .bands
+        .iter()
+        .map(|b| Band {
+            x0: b[0],
+            x1: b[1],
+            color: BAND_COLOR,
+        })
+        .collect();
+    extra(&mut frame, x, y);
+    painter.add(egui_wgpu::Callback::new_paint_callback(
+        inner,
+        ViewCallback {
+            view: spec.view,
+            frame,
+            traces: spec.traces,
+            series: series.clone(),
+        },
+    ));
+
+    // Axes, ticks, labels.
+    let font = FontId::proportional(11.0);
+    let to_px_x = |v: f64| inner.left() + ((v - x[0]) / (x[1] - x[0]) * inner_w) as f32;
+    let to_px_y = |v: f64| inner.bottom() - ((v - y[0]) / (y[1] - y[0]) * inner_h) as f32;
+    painter.rect_stroke(
+        inner,
+        0.0,
+        Stroke::new(1.0, axis_color),
+        egui::StrokeKind::Inside,
+    );
+    let mut v = (x[0] / xstep).ceil() * xstep;
+    let mut guard = 0;
+    while v <= x[1] && guard < 100 {
+        let px = to_px_x(v);
+        painter.line_segment(
+            [Pos2::new(px, inner.bottom()), Pos2::new(px, inner.bottom() + 4.0)],
+            Stroke::new(1.0, axis_color),
+        );
+        painter.text(
+            Pos2::new(px, inner.bottom() + 5.0),
+            Align2::CENTER_TOP,
+            format_tick(v, xstep, false),
+            font.clone(),
+            text_color,
+        );
+        v += xstep;
+        guard += 1;
+    }
+    let ystep_ticks = if spec.log_y { ystep.max(1.0) } else { ystep };
+    let mut v = (y[0] / ystep_ticks).ceil() * ystep_ticks;
+    let mut guard = 0;
+    while v <= y[1] && guard < 100 {
+        let py = to_px_y(v);
+        painter.line_segment(
+            [Pos2::new(inner.left() - 4.0, py), Pos2::new(inner.left(), py)],
+            Stroke::new(1.0, axis_color),
+        );
+        painter.text(
+            Pos2::new(inner.left() - 6.0, py),
+            Align2::RIGHT_CENTER,
+            format_tick(v, ystep_ticks, spec.log_y),
+            font.clone(),
+            text_color,
+        );
+        v += ystep_ticks;
+        guard += 1;
+    }
+    painter.text(
+        Pos2::new(inner.center().x, rect.bottom() - 1.0),
+        Align2::CENTER_BOTTOM,
+        spec.x_label,
+        font.clone(),
+        text_color,
+    );
+    painter.text(
+        Pos2::new(rect.left() + 2.0, rect.top() + 1.0),
+        Align2::LEFT_TOP,
+        format!("{}  [{}]", spec.title, spec.y_label),
+        FontId::proportional(12.0),
+        text_color,
+    );
+    // Legend, right-aligned on the title line.
+    let mut lx = rect.right() - RIGHT_PX;
+    for (label, color) in spec.legend.iter().rev() {
+        let galley = painter.layout_no_wrap(label.clone(), font.clone(), text_color);
+        lx -= galley.size().x;
+        painter.galley(Pos2::new(lx, rect.top() + 3.0), galley, text_color);
+        lx -= 16.0;
+        painter.line_segment(
+            [
+                Pos2::new(lx, rect.top() + 9.0),
+                Pos2::new(lx + 12.0, rect.top() + 9.0),
+            ],
+            Stroke::new(3.0, to_color32(*color)),
+        );
+        lx -= 10.0;
+    }
+    response
+}
+
+/// Bounds of several curves together (`None` when none has samples).
+pub fn union_bounds(
+    store: &crate::series::SeriesStore,
+    keys: &[crate::series::SeriesKey],
+) -> Option<([f64; 2], [f64; 2])> {
+    let mut out: Option<([f64; 2], [f64; 2])> = None;
+    for k in keys {
+        if let Some((lo, hi)) = store.bounds(*k) {
+            let b = (
+                [f64::from(lo[0]), f64::from(hi[0])],
+                [f64::from(lo[1]), f64::from(hi[1])],
+            );
+            out = Some(match out {
+                None => b,
+                Some(o) => (
+                    [o.0[0].min(b.0[0]), o.0[1].max(b.0[1])],
+                    [o.1[0].min(b.1[0]), o.1[1].max(b.1[1])],
+                ),
+            });
+        }
+    }
+    out
+}

@@ -1,0 +1,83 @@
+//! Browser entry (wasm32): `new WebHandle().start(canvas)`, like egui's demo app.
+
+use wasm_bindgen::prelude::*;
+
+use crate::BrazoApp;
+
+/// Sets `document.title` (the browser test reads it after a slider drag).
+pub fn set_document_title(title: &str) {
+    if let Some(doc) = web_sys::window().and_then(|w| w.document()) {
+        doc.set_title(title);
+    }
+}
+
+/// Handle to the running app, for JavaScript.
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+}
+
+#[wasm_bindgen]
+impl WebHandle {
+    /// Installs the panic handler and logger.
+    #[wasm_bindgen(constructor)]
+    #[expect(clippy::new_without_default)]
+    pub fn new() -> Self {
+        if let Err(e) = eframe::WebLogger::init(log::LevelFilter::Warn) {
+            web_sys::console::warn_1(&format!("logger: {e}").into());
+        }
+        Self {
+            runner: eframe::WebRunner::new(),
+        }
+    }
+
+    /// Starts the app in `canvas`: WebGPU where available, WebGL2 otherwise.
+    #[wasm_bindgen]
+    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let options = eframe::WebOptions::default();
+        self.runner
+            .start(
+                canvas,
+                options,
+                Box::new(|cc| {
+                    let scenario = crate::default_scenario().map_err(|e| e.to_string())?;
+                    Ok(Box::new(BrazoApp::new(cc, scenario)?))
+                }),
+            )
+            .await
+    }
+
+    /// Stops the app and frees the canvas.
+    #[wasm_bindgen]
+    pub fn destroy(&self) {
+        self.runner.destroy();
+    }
+
+    /// Test hook: `[x0, y0, x1, y1]` (CSS pixels) of the widget labelled `label`, if drawn.
+    #[wasm_bindgen]
+    pub fn widget_rect(&self, label: &str) -> Option<Vec<f32>> {
+        let app = self.runner.app_mut::<BrazoApp>()?;
+        let ctx = app.egui_ctx.as_ref()?;
+        let r = crate::controls::widget_rect(ctx, label)?;
+        let zoom = ctx.zoom_factor();
+        Some(vec![r.min.x * zoom, r.min.y * zoom, r.max.x * zoom, r.max.y * zoom])
+    }
+
+    /// Whether the app has panicked.
+    #[wasm_bindgen]
+    pub fn has_panicked(&self) -> bool {
+        self.runner.has_panicked()
+    }
+
+    /// The panic message, if it panicked.
+    #[wasm_bindgen]
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+
+    /// The panic's call stack, if it panicked.
+    #[wasm_bindgen]
+    pub fn panic_callstack(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.callstack())
+    }
+}

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Native smoke test: opens the app in a virtual X server, renders 60 frames, saves the
+# window's image and checks that it is not blank (scripts/png_stats.py counts colours and arm pixels).
+# Needs: apt xvfb xauth mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1 libxkbcommon-x11-0 (python3 checks the PNG)
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$ROOT"
+TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
+OUT="$ROOT/target/native"
+mkdir -p "$OUT"
+rm -f "$OUT/shot.png"
+
+cargo build -p brazo-app --bin brazo-app
+BIN="$TARGET_DIR/debug/brazo-app"
+
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+start=$(date +%s.%N)
+timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
+  "$BIN" --frames 60 --speed 3 --screenshot "$OUT/shot.png"
+end=$(date +%s.%N)
+echo "app ran and exited 0 in $(echo "$end - $start" | bc) s"
+
+test -s "$OUT/shot.png" || { echo "FAIL: no screenshot" >&2; exit 1; }
+read -r size colours arm trail < <(python3 "$ROOT/scripts/png_stats.py" "$OUT/shot.png" 35,180,243 255,221,0)
+echo "screenshot $size: $colours distinct colours, $arm arm-colour pixels, $trail trail-colour pixels"
+fail=0
+[ "$colours" -gt 100 ] || { echo "FAIL: screenshot looks blank" >&2; fail=1; }
+[ "$arm" -gt 200 ] || { echo "FAIL: arm not drawn" >&2; fail=1; }
+[ "$trail" -gt 30 ] || { echo "FAIL: tip trail not drawn" >&2; fail=1; }
+[ "$fail" -eq 0 ] && echo "native smoke: ok ($OUT/shot.png)"
+exit "$fail"

@@ -1,0 +1,147 @@
+// End-to-end test of web/dist in headless Chromium (WebGL2 via SwiftShader).
+// Usage: node e2e.mjs [DIST_DIR] ; exits non-zero on failure.
+import { chromium } from "playwright-core";
+import { spawn } from "node:child_process";
+import { mkdtempSync, mkdirSync, writeFileSync, existsSync } from "node:fs";
+import { createServer } from "node:net";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, "../..");
+const dist = path.resolve(process.argv[2] || path.join(root, "web/dist"));
+const outDir = path.join(root, "target/browser");
+mkdirSync(outDir, { recursive: true });
+
+// Colours drawn by the app (sRGB): arm links and the spoon-tip trail (see panels/arm.rs).
+const ARM_RGB = [35, 180, 243];
+const TRAIL_RGB = [255, 221, 0];
+
+const failures = [];
+function check(ok, what) {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures.push(what);
+}
+
+function freePort() {
+  return new Promise((resolve, reject) => {
+    const srv = createServer();
+    srv.listen(0, "127.0.0.1", () => {
+      const { port } = srv.address();
+      srv.close(() => resolve(port));
+    });
+    srv.on("error", reject);
+  });
+}
+
+async function waitForServer(url, ms) {
+  const end = Date.now() + ms;
+  while (Date.now() < end) {
+    try {
+      const r = await fetch(url);
+      if (r.ok) return;
+    } catch { /* not up yet */ }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`server at ${url} did not start`);
+}
+
+async function countColours(page, png) {
+  return page.evaluate(async ({ b64, targets }) => {
+    const img = new Image();
+    img.src = "data:image/png;base64," + b64;
+    await img.decode();
+    const c = document.createElement("canvas");
+    c.width = img.width; c.height = img.height;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const counts = targets.map(() => 0);
+    const colours = new Set();
+    for (let i = 0; i < d.length; i += 4) {
+      if (i % 64 === 0) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+      targets.forEach((t, k) => {
+        const dr = d[i] - t[0], dg = d[i + 1] - t[1], db = d[i + 2] - t[2];
+        if (dr * dr + dg * dg + db * db < 30 * 30) counts[k]++;
+      });
+    }
+    return { counts, distinct: colours.size };
+  }, { b64: png.toString("base64"), targets: [ARM_RGB, TRAIL_RGB] });
+}
+
+async function main() {
+  if (!existsSync(path.join(dist, "index.html"))) throw new Error(`no ${dist}/index.html: run web/build.sh`);
+  const port = await freePort();
+  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dist],
+    { stdio: "ignore" });
+  const url = `http://127.0.0.1:${port}/`;
+  let browser;
+  try {
+    await waitForServer(url, 10000);
+    const userDataDir = mkdtempSync(path.join(tmpdir(), "brazo-chromium-"));
+    const context = await chromium.launchPersistentContext(userDataDir, {
+      executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+      headless: true,
+      viewport: { width: 1280, height: 800 },
+      args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+    });
+    browser = context;
+    const page = context.pages()[0] || await context.newPage();
+    const consoleErrors = [];
+    page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
+    page.on("pageerror", (e) => consoleErrors.push(String(e)));
+
+    const t0 = Date.now();
+    await page.goto(url);
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined
+      || document.getElementById("crash").style.display === "block", null, { timeout: 60000 });
+    const firstFrameMs = await page.evaluate(() => window.brazo_first_frame_ms);
+    const crashText = await page.evaluate(() => document.getElementById("crash").textContent);
+    check(!crashText, `no crash message ${crashText ? "(" + crashText.slice(0, 300) + ")" : ""}`);
+    console.log(`time to first frame: ${firstFrameMs === undefined ? "n/a" : firstFrameMs.toFixed(0) + " ms"}`
+      + ` (wall ${Date.now() - t0} ms)`);
+    check(await page.evaluate(() => document.getElementById("loading").style.display === "none"),
+      "loading message hidden");
+
+    // Let the simulation run a little so the traces have content.
+    await page.waitForTimeout(3000);
+    const png = await page.screenshot({ path: path.join(outDir, "e2e.png") });
+    const { counts, distinct } = await countColours(page, png);
+    console.log(`arm-colour pixels: ${counts[0]}, trail-colour pixels: ${counts[1]}, distinct colours: ${distinct}`);
+    check(distinct > 20, "canvas is not blank");
+    check(counts[0] > 200, "arm links drawn (arm colour present)");
+    check(counts[1] > 30, "tip trail drawn (trace colour present)");
+
+    // Drag the first gain's slider (its rect comes from the app's test hook).
+    const title0 = await page.title();
+    const rect = await page.evaluate(() => window.brazo_handle.widget_rect("lambda1"));
+    check(Array.isArray(rect) && rect.length === 4, `slider "lambda1" found (${rect})`);
+    if (Array.isArray(rect)) {
+      const y = (rect[1] + rect[3]) / 2;
+      const x = rect[0] + 20;
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      for (let i = 1; i <= 10; i++) await page.mouse.move(x + 6 * i, y);
+      await page.mouse.up();
+      await page.waitForFunction((t) => document.title !== t, title0, { timeout: 5000 }).catch(() => {});
+    }
+    const title1 = await page.title();
+    console.log(`title before: "${title0}", after: "${title1}"`);
+    check(title0.startsWith("Brazo"), "title names the app and controller");
+    check(title1 !== title0, "dragging the gain slider changed document.title");
+    await page.screenshot({ path: path.join(outDir, "e2e-after-drag.png") });
+
+    check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
+    writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));
+  } finally {
+    if (browser) await browser.close();
+    server.kill();
+  }
+}
+
+main().then(() => {
+  if (failures.length) { console.error(`${failures.length} check(s) failed`); process.exit(1); }
+  console.log("browser e2e: all checks passed");
+}, (e) => { console.error(e); process.exit(1); });

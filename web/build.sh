@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Builds the web app into web/dist (offline: cargo + wasm-bindgen, no trunk, no wasm-opt).
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$ROOT"
+TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
+DIST="$ROOT/web/dist"
+
+if ! rustup target list --installed | grep -q '^wasm32-unknown-unknown$'; then
+  rustup target add wasm32-unknown-unknown
+fi
+if ! wasm-bindgen --version 2>/dev/null | grep -q ' 0\.2\.130'; then
+  # Not --locked: a locked dependency of the CLI is missing from the index.
+  cargo install wasm-bindgen-cli --version 0.2.130
+fi
+
+cargo build -p brazo-app --lib --profile wasm-release --target wasm32-unknown-unknown
+WASM="$TARGET_DIR/wasm32-unknown-unknown/wasm-release/brazo_app.wasm"
+rm -rf "$DIST"
+mkdir -p "$DIST"
+wasm-bindgen --target web --no-typescript --remove-name-section \
+  --out-dir "$DIST" --out-name brazo_app "$WASM"
+cp "$ROOT/web/index.html" "$DIST/index.html"
+
+OUT="$DIST/brazo_app_bg.wasm"
+RAW=$(stat -c %s "$OUT")
+GZ=$(gzip -9 -c "$OUT" | wc -c)
+echo "wasm: $RAW bytes raw, $GZ bytes gzipped"
+LIMIT=$((3 * 1024 * 1024))
+if [ "$GZ" -gt "$LIMIT" ]; then
+  echo "error: gzipped wasm is over 3 MiB ($GZ > $LIMIT)" >&2
+  exit 1
+fi
