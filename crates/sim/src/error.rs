@@ -115,8 +115,8 @@ pub enum SimError {
     },
     /// The adaptive integrator could not meet its tolerance.
     #[error(
-        "adaptive step fell below {min_step_s:.1e} s at t = {t_s:.6} s; the dynamics are too stiff or \
-         discontinuous for dopri5 at rtol/atol — use rk4 with a small step_s, sampled control \
+        "dopri5 could not meet its tolerance at t = {t_s:.6} s (sub-step {min_step_s:.1e} s, or more than \
+         20000 sub-steps in one step): the dynamics are too stiff or discontinuous for dopri5 at rtol/atol — use rk4 with a small step_s, sampled control \
          (period_s > 0), or a smooth switching law (sat/tanh)"
     )]
     StepSizeUnderflow {

@@ -25,6 +25,9 @@ impl Dopri5State {
     }
 }
 
+/// Most sub-steps (accepted or rejected) one simulation step may take.
+pub const MAX_SUBSTEPS_PER_STEP: u32 = 20_000;
+
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
 const C4: f64 = 4.0 / 5.0;
@@ -94,7 +97,10 @@ pub fn dopri5_step<const N: usize, E>(
     mut f: impl FnMut(f64, &State<N>) -> Result<Derivative<N>, E>,
 ) -> Result<State<N>, Dopri5Failure<E>> {
     let t_end = t + h;
-    let min_step = 1e-12 * h.max(1e-3);
+    // A discontinuous right-hand side (e.g. sign() evaluated in every stage) makes the error
+    // control shrink the sub-step without end: give up below 1e-9 h or past a sub-step budget.
+    let min_step = 1e-9 * h;
+    let mut budget: u32 = MAX_SUBSTEPS_PER_STEP;
     let mut tc = t;
     let mut xc = *x;
     let mut k1c = *k1;
@@ -110,7 +116,8 @@ pub fn dopri5_step<const N: usize, E>(
             k1c = f(tc, &xc).map_err(Dopri5Failure::Derivative)?;
         }
         loop {
-            if dt < min_step {
+            budget = budget.saturating_sub(1);
+            if dt < min_step || budget == 0 {
                 return Err(Dopri5Failure::Underflow { t_s: tc, substep_s: dt });
             }
             let ev = |s: &State<N>, tt: f64, f: &mut dyn FnMut(f64, &State<N>) -> Result<Derivative<N>, E>| {
