@@ -332,7 +332,8 @@ pub struct Scenario {
 pub const MAX_STEPS: u64 = 400_000_000;
 
 impl Scenario {
-    /// Parses and validates a scenario. Errors carry line and column.
+    /// Parses and validates a scenario (everything [`crate::Session::new`] checks included).
+    /// Errors carry the key and, where it can be found, its line and column.
     pub fn from_toml_str(src: &str) -> Result<Self, ConfigError> {
         let scenario: Self = toml::from_str(src).map_err(|e| {
             let msg = e.message().trim().to_string();
@@ -345,6 +346,9 @@ impl Scenario {
             }
         })?;
         scenario.validate().map_err(|e| locate(src, e))?;
+        // Building the simulation checks everything that depends on the robot (vector
+        // lengths, gains, workspace); its errors get the key's location too.
+        crate::session::Session::new(&scenario).map_err(|e| locate(src, e))?;
         Ok(scenario)
     }
 
