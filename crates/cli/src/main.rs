@@ -15,7 +15,11 @@ use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "brazo", version, about = "Simulate robot arms under the seeds' nonlinear controllers, headless")]
+#[command(
+    name = "brazo",
+    version,
+    about = "Simulate robot arms under the seeds' nonlinear controllers, headless"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -69,7 +73,12 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { file, csv, every } => run::run(&file, csv.as_deref(), every),
         Command::Tables => tables::tables(),
-        Command::Sweep { file, grid, csv, threads } => sweep::sweep(&file, grid, csv.as_deref(), threads),
+        Command::Sweep {
+            file,
+            grid,
+            csv,
+            threads,
+        } => sweep::sweep(&file, grid, csv.as_deref(), threads),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

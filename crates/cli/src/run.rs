@@ -45,7 +45,16 @@ pub fn print_metrics(name: &str, m: &MetricsReport) {
     );
     println!(
         "{:>5} {:>14} {:>10} {:>11} {:>12} {:>12} {:>9} {:>13} {:>14} {:>12}",
-        "joint", "effort_Nm2s", "reach_s", "settle_s", "peak_tau_Nm", "peak_cmd_Nm", "sat_%", "S_flips_per_s", "tau_TV_Nm_per_s", "final_e_rad"
+        "joint",
+        "effort_Nm2s",
+        "reach_s",
+        "settle_s",
+        "peak_tau_Nm",
+        "peak_cmd_Nm",
+        "sat_%",
+        "S_flips_per_s",
+        "tau_TV_Nm_per_s",
+        "final_e_rad"
     );
     for (i, j) in m.joints.iter().enumerate() {
         println!(
@@ -72,7 +81,8 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
     }
     let mut writer = match csv {
         Some(p) => {
-            let f = std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?;
+            let f = std::fs::File::create(p)
+                .with_context(|| format!("cannot create {}", p.display()))?;
             let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
             w.write_record(csv_header(session.dof()))?;
             Some(w)
@@ -101,7 +111,11 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
     }
     match outcome {
         Ok(()) => {
-            let name = if scenario.name.is_empty() { file.display().to_string() } else { scenario.name.clone() };
+            let name = if scenario.name.is_empty() {
+                file.display().to_string()
+            } else {
+                scenario.name.clone()
+            };
             print_metrics(&name, &session.metrics());
             Ok(())
         }

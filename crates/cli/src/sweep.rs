@@ -4,69 +4,26 @@ use std::io::Write as _;
 use std::path::Path;
 
 use anyhow::Context as _;
+use brazo_sim::sweep::{grid, run_point, SweepCell};
 use brazo_sim::Session;
 use rayon::prelude::*;
 
-/// One grid point's outcome.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Cell {
-    pub q1_0_deg: f64,
-    pub q2_0_deg: f64,
-    /// Every joint below the settling threshold at the end of the run.
-    pub settled: bool,
-    /// Largest per-joint settling time (s), when settled.
-    pub settling_s: Option<f64>,
-}
-
-/// Grid coordinates: `n` points over [−180°, 180°], ends included (0 for `n = 1`).
-pub fn axis(n: u32) -> Vec<f64> {
-    if n == 1 {
-        return vec![0.0];
-    }
-    (0..n).map(|i| -180.0 + 360.0 * f64::from(i) / f64::from(n - 1)).collect()
-}
-
 /// Runs the sweep (in parallel on the current rayon pool).
-pub fn run_grid(base: &brazo_sim::Scenario, n: u32) -> anyhow::Result<Vec<Cell>> {
-    let dof = base.dof();
+pub fn run_grid(base: &brazo_sim::Scenario, n: u32) -> anyhow::Result<Vec<SweepCell>> {
     // Validate once so a bad file fails with its own message, not N² times.
     Session::new(base)?;
-    let ax = axis(n);
-    let points: Vec<(f64, f64)> = ax.iter().flat_map(|&a| ax.iter().map(move |&b| (a, b))).collect();
-    let cells = points
+    Ok(grid(n)
         .par_iter()
-        .map(|&(a, b)| {
-            let mut sc = base.clone();
-            let mut q = match (&sc.initial.q_deg, &sc.initial.q_rad) {
-                (Some(d), _) => d.clone(),
-                (None, Some(r)) => r.iter().map(|v| v.to_degrees()).collect(),
-                (None, None) => vec![0.0; dof],
-            };
-            q[0] = a;
-            q[1] = b;
-            sc.initial.q_deg = Some(q);
-            sc.initial.q_rad = None;
-            let outcome = Session::new(&sc).map_err(anyhow::Error::from).and_then(|mut s| Ok(s.run_to_end()?));
-            let (settled, settling_s) = match outcome {
-                Ok(m) => {
-                    let settled = m.joints.iter().all(|j| j.settling_s.is_some());
-                    let t = m.joints.iter().filter_map(|j| j.settling_s).fold(0.0_f64, f64::max);
-                    (settled, settled.then_some(t))
-                }
-                Err(_) => (false, None),
-            };
-            Cell {
-                q1_0_deg: a,
-                q2_0_deg: b,
-                settled,
-                settling_s,
-            }
-        })
-        .collect();
-    Ok(cells)
+        .map(|&(a, b)| run_point(base, a, b))
+        .collect())
 }
 
-pub fn sweep(file: &Path, grid: u32, csv: Option<&Path>, threads: Option<usize>) -> anyhow::Result<()> {
+pub fn sweep(
+    file: &Path,
+    grid: u32,
+    csv: Option<&Path>,
+    threads: Option<usize>,
+) -> anyhow::Result<()> {
     let scenario = crate::load_scenario(file)?;
     if scenario.dof() < 2 {
         anyhow::bail!("sweep needs at least two joints");

@@ -27,7 +27,7 @@ pub struct CellSpec {
     pub table: &'static str,
     pub row: String,
     pub column: &'static str,
-    pub preset: &'static str,
+    pub preset: String,
     pub quantity: Quantity,
     /// The printed value; `None` where the seed prints "-".
     pub seed: Option<f64>,
@@ -41,12 +41,19 @@ pub struct CellResult {
     pub verdict: &'static str,
 }
 
-fn cell(table: &'static str, row: String, column: &'static str, preset: &'static str, quantity: Quantity, seed: Option<f64>) -> CellSpec {
+fn cell(
+    table: &'static str,
+    row: String,
+    column: &'static str,
+    preset: &str,
+    quantity: Quantity,
+    seed: Option<f64>,
+) -> CellSpec {
     CellSpec {
         table,
         row,
         column,
-        preset,
+        preset: preset.to_string(),
         quantity,
         seed,
     }
@@ -57,27 +64,86 @@ pub fn specs() -> Vec<CellSpec> {
     let mut v = Vec::new();
     // Table 1: efforts for alpha = 0.29, 2.9, 29, from [-180, 180] deg.
     let t1: [(&str, &str, [[f64; 2]; 3]); 3] = [
-        ("19", "Ctrl 1 (19)", [[1.6e4, 1.6e4], [1.8e6, 1.8e6], [1.9e8, 2.0e8]]),
-        ("21", "Ctrl 2 (21)", [[72.1, 20.3], [547.8, 513.0], [5.5e4, 5.6e4]]),
-        ("23", "Ctrl 3 (23)", [[119.2, 46.8], [3.4e3, 3.5e3], [3.8e5, 3.9e5]]),
+        (
+            "19",
+            "Ctrl 1 (19)",
+            [[1.6e4, 1.6e4], [1.8e6, 1.8e6], [1.9e8, 2.0e8]],
+        ),
+        (
+            "21",
+            "Ctrl 2 (21)",
+            [[72.1, 20.3], [547.8, 513.0], [5.5e4, 5.6e4]],
+        ),
+        (
+            "23",
+            "Ctrl 3 (23)",
+            [[119.2, 46.8], [3.4e3, 3.5e3], [3.8e5, 3.9e5]],
+        ),
     ];
     for (eq, label, rows) in t1 {
-        for (k, (alpha, tag)) in [(0.29, "0_29"), (2.9, "2_9"), (29.0, "29")].iter().enumerate() {
-            let preset: &'static str = Box::leak(format!("seed000_table1_ctrl{eq}_alpha{tag}").into_boxed_str());
-            for j in 0..2 {
-                let col = if j == 0 { "E_tau1 (Nm)^2" } else { "E_tau2 (Nm)^2" };
-                v.push(cell("Seed 000 Table 1", format!("{label}, alpha = {alpha}"), col, preset, Quantity::Effort(j), Some(rows[k][j])));
+        for (k, (alpha, tag)) in [(0.29, "0_29"), (2.9, "2_9"), (29.0, "29")]
+            .iter()
+            .enumerate()
+        {
+            let preset = format!("seed000_table1_ctrl{eq}_alpha{tag}");
+            for (j, seed) in rows[k].iter().enumerate() {
+                let col = if j == 0 {
+                    "E_tau1 (Nm)^2"
+                } else {
+                    "E_tau2 (Nm)^2"
+                };
+                v.push(cell(
+                    "Seed 000 Table 1",
+                    format!("{label}, alpha = {alpha}"),
+                    col,
+                    &preset,
+                    Quantity::Effort(j),
+                    Some(*seed),
+                ));
             }
         }
     }
     // Table 2: k sweep.
-    for (k, e1, e2, r1, r2) in [(1, 6.5, 1.8, 2.9, 3.2), (3, 9.7, 2.4, 0.9, 1.1), (10, 24.4, 14.6, 0.3, 0.3), (50, 548.1, 188.0, 0.07, 0.06)] {
-        let preset: &'static str = Box::leak(format!("seed000_table2_sliding_k{k}").into_boxed_str());
+    for (k, e1, e2, r1, r2) in [
+        (1, 6.5, 1.8, 2.9, 3.2),
+        (3, 9.7, 2.4, 0.9, 1.1),
+        (10, 24.4, 14.6, 0.3, 0.3),
+        (50, 548.1, 188.0, 0.07, 0.06),
+    ] {
+        let preset = format!("seed000_table2_sliding_k{k}");
         let row = format!("k = {k}");
-        v.push(cell("Seed 000 Table 2", row.clone(), "E_tau1 (Nm)^2", preset, Quantity::Effort(0), Some(e1)));
-        v.push(cell("Seed 000 Table 2", row.clone(), "E_tau2 (Nm)^2", preset, Quantity::Effort(1), Some(e2)));
-        v.push(cell("Seed 000 Table 2", row.clone(), "t_r1 (s)", preset, Quantity::Reaching(0), Some(r1)));
-        v.push(cell("Seed 000 Table 2", row, "t_r2 (s)", preset, Quantity::Reaching(1), Some(r2)));
+        v.push(cell(
+            "Seed 000 Table 2",
+            row.clone(),
+            "E_tau1 (Nm)^2",
+            &preset,
+            Quantity::Effort(0),
+            Some(e1),
+        ));
+        v.push(cell(
+            "Seed 000 Table 2",
+            row.clone(),
+            "E_tau2 (Nm)^2",
+            &preset,
+            Quantity::Effort(1),
+            Some(e2),
+        ));
+        v.push(cell(
+            "Seed 000 Table 2",
+            row.clone(),
+            "t_r1 (s)",
+            &preset,
+            Quantity::Reaching(0),
+            Some(r1),
+        ));
+        v.push(cell(
+            "Seed 000 Table 2",
+            row,
+            "t_r2 (s)",
+            &preset,
+            Quantity::Reaching(1),
+            Some(r2),
+        ));
     }
     // Table 3: lambda sweep.
     for (lam, tag, r1, r2, t1, t2) in [
@@ -86,26 +152,103 @@ pub fn specs() -> Vec<CellSpec> {
         (1.0, "1", 3.2, 2.9, Some(6.2), Some(5.9)),
         (1.5, "1_5", 4.8, 4.5, Some(6.3), Some(6.0)),
     ] {
-        let preset: &'static str = Box::leak(format!("seed000_table3_sliding_lambda{tag}").into_boxed_str());
+        let preset = format!("seed000_table3_sliding_lambda{tag}");
         let row = format!("lambda = {lam}");
-        v.push(cell("Seed 000 Table 3", row.clone(), "t_r1 (s)", preset, Quantity::Reaching(0), Some(r1)));
-        v.push(cell("Seed 000 Table 3", row.clone(), "t_r2 (s)", preset, Quantity::Reaching(1), Some(r2)));
-        v.push(cell("Seed 000 Table 3", row.clone(), "t_1 (s)", preset, Quantity::Settling(0), t1));
-        v.push(cell("Seed 000 Table 3", row, "t_2 (s)", preset, Quantity::Settling(1), t2));
+        v.push(cell(
+            "Seed 000 Table 3",
+            row.clone(),
+            "t_r1 (s)",
+            &preset,
+            Quantity::Reaching(0),
+            Some(r1),
+        ));
+        v.push(cell(
+            "Seed 000 Table 3",
+            row.clone(),
+            "t_r2 (s)",
+            &preset,
+            Quantity::Reaching(1),
+            Some(r2),
+        ));
+        v.push(cell(
+            "Seed 000 Table 3",
+            row.clone(),
+            "t_1 (s)",
+            &preset,
+            Quantity::Settling(0),
+            t1,
+        ));
+        v.push(cell(
+            "Seed 000 Table 3",
+            row,
+            "t_2 (s)",
+            &preset,
+            Quantity::Settling(1),
+            t2,
+        ));
     }
     // Tables 4 and 5: from [30, -60] deg.
     let t45 = [
-        ("seed000_table45_ctrl19", "Ctrl 1 (19)", 86.3, 18.2, 10.9, 12.7),
-        ("seed000_table45_ctrl23", "Ctrl 3 (23)", 75.4, 17.9, 5.6, 6.9),
-        ("seed000_table45_sliding", "Sliding (49)", 26.4, 6.0, 3.04, 4.7),
+        (
+            "seed000_table45_ctrl19",
+            "Ctrl 1 (19)",
+            86.3,
+            18.2,
+            10.9,
+            12.7,
+        ),
+        (
+            "seed000_table45_ctrl23",
+            "Ctrl 3 (23)",
+            75.4,
+            17.9,
+            5.6,
+            6.9,
+        ),
+        (
+            "seed000_table45_sliding",
+            "Sliding (49)",
+            26.4,
+            6.0,
+            3.04,
+            4.7,
+        ),
     ];
     for (preset, label, e1, e2, _, _) in t45 {
-        v.push(cell("Seed 000 Table 4", label.into(), "E_tau1 (Nm)^2", preset, Quantity::Effort(0), Some(e1)));
-        v.push(cell("Seed 000 Table 4", label.into(), "E_tau2 (Nm)^2", preset, Quantity::Effort(1), Some(e2)));
+        v.push(cell(
+            "Seed 000 Table 4",
+            label.into(),
+            "E_tau1 (Nm)^2",
+            preset,
+            Quantity::Effort(0),
+            Some(e1),
+        ));
+        v.push(cell(
+            "Seed 000 Table 4",
+            label.into(),
+            "E_tau2 (Nm)^2",
+            preset,
+            Quantity::Effort(1),
+            Some(e2),
+        ));
     }
     for (preset, label, _, _, t1, t2) in t45 {
-        v.push(cell("Seed 000 Table 5", label.into(), "t_1 (s)", preset, Quantity::Settling(0), Some(t1)));
-        v.push(cell("Seed 000 Table 5", label.into(), "t_2 (s)", preset, Quantity::Settling(1), Some(t2)));
+        v.push(cell(
+            "Seed 000 Table 5",
+            label.into(),
+            "t_1 (s)",
+            preset,
+            Quantity::Settling(0),
+            Some(t1),
+        ));
+        v.push(cell(
+            "Seed 000 Table 5",
+            label.into(),
+            "t_2 (s)",
+            preset,
+            Quantity::Settling(1),
+            Some(t2),
+        ));
     }
     // Seed 003: L2 norms, T_e = 10 s.
     for (preset, label, l2) in [
@@ -116,7 +259,14 @@ pub fn specs() -> Vec<CellSpec> {
         ("seed003_table2_tau_c", "tau_c", 25.236),
         ("seed003_table2_tau_sub", "tau_sub", 21.076),
     ] {
-        v.push(cell("Seed 003 L2 norm (31)", label.into(), "L2[q~] (deg)", preset, Quantity::L2Deg, Some(l2)));
+        v.push(cell(
+            "Seed 003 L2 norm (31)",
+            label.into(),
+            "L2[q~] (deg)",
+            preset,
+            Quantity::L2Deg,
+            Some(l2),
+        ));
     }
     v
 }
@@ -193,19 +343,20 @@ fn verdict(seed: Option<f64>, ours: Option<f64>) -> &'static str {
 /// Runs every preset the tables need (in parallel) and computes the cells.
 pub fn compute() -> anyhow::Result<Vec<CellResult>> {
     let specs = specs();
-    let mut names: Vec<&'static str> = specs.iter().map(|s| s.preset).collect();
+    let mut names: Vec<String> = specs.iter().map(|s| s.preset.clone()).collect();
     names.sort_unstable();
     names.dedup();
-    let runs: Vec<(&'static str, anyhow::Result<MetricsReport>)> = names
+    let runs: Vec<(String, anyhow::Result<MetricsReport>)> = names
         .par_iter()
-        .map(|&name| {
+        .map(|name| {
             let out = (|| {
-                let text = presets::preset(name).with_context(|| format!("preset {name} is missing"))?;
+                let text =
+                    presets::preset(name).with_context(|| format!("preset {name} is missing"))?;
                 let sc = Scenario::from_toml_str(text).with_context(|| name.to_string())?;
                 let mut s = Session::new(&sc).with_context(|| name.to_string())?;
-                Ok(s.run_to_end().with_context(|| name.to_string())?)
+                s.run_to_end().with_context(|| name.to_string())
             })();
-            (name, out)
+            (name.clone(), out)
         })
         .collect();
     let mut by_name = BTreeMap::new();
@@ -215,9 +366,13 @@ pub fn compute() -> anyhow::Result<Vec<CellResult>> {
     Ok(specs
         .into_iter()
         .map(|spec| {
-            let ours = value(&by_name[spec.preset], spec.quantity);
+            let ours = value(&by_name[&spec.preset], spec.quantity);
             let verdict = verdict(spec.seed, ours);
-            CellResult { spec, ours, verdict }
+            CellResult {
+                spec,
+                ours,
+                verdict,
+            }
         })
         .collect())
 }
@@ -237,7 +392,10 @@ pub fn tables() -> anyhow::Result<()> {
         if c.spec.table != current {
             current = c.spec.table;
             println!("\n== {current} ==");
-            println!("{:<26} {:<15} {:>12} {:>12}  {}", "row", "column", "seed", "Brazo", "verdict");
+            println!(
+                "{:<26} {:<15} {:>12} {:>12}  verdict",
+                "row", "column", "seed", "Brazo"
+            );
         }
         println!(
             "{:<26} {:<15} {:>12} {:>12}  {}",

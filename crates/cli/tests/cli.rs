@@ -1,4 +1,5 @@
 //! The `brazo` binary: the CSV contract, the tables, the sweep and the error paths.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -8,7 +9,9 @@ fn brazo() -> Command {
 }
 
 fn assets(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenarios")
+        .join(name)
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -21,7 +24,13 @@ fn short_scenario(name: &str, duration_s: f64) -> PathBuf {
     let text = std::fs::read_to_string(assets(name)).unwrap();
     let text = text
         .lines()
-        .map(|l| if l.starts_with("duration_s") { format!("duration_s = {duration_s}") } else { l.to_string() })
+        .map(|l| {
+            if l.starts_with("duration_s") {
+                format!("duration_s = {duration_s}")
+            } else {
+                l.to_string()
+            }
+        })
         .collect::<Vec<_>>()
         .join("\n");
     let p = tmp(&format!("short_{name}"));
@@ -33,14 +42,34 @@ fn short_scenario(name: &str, duration_s: f64) -> PathBuf {
 fn run_writes_the_documented_csv() {
     let scen = short_scenario("seed000_table45_sliding.toml", 0.1);
     let out = tmp("run.csv");
-    let o = brazo().args(["run"]).arg(&scen).arg("--csv").arg(&out).args(["--every", "10"]).output().unwrap();
+    let o = brazo()
+        .args(["run"])
+        .arg(&scen)
+        .arg("--csv")
+        .arg(&out)
+        .args(["--every", "10"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("effort_Nm2s") && stdout.lines().filter(|l| l.trim_start().starts_with('1') || l.trim_start().starts_with('2')).count() >= 2, "{stdout}");
+    assert!(
+        stdout.contains("effort_Nm2s")
+            && stdout
+                .lines()
+                .filter(|l| l.trim_start().starts_with('1') || l.trim_start().starts_with('2'))
+                .count()
+                >= 2,
+        "{stdout}"
+    );
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "t,q1,q2,dq1,dq2,qref1,qref2,tau_cmd1,tau_cmd2,tau1,tau2,V,Vdot");
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,q1,q2,dq1,dq2,qref1,qref2,tau_cmd1,tau_cmd2,tau1,tau2,V,Vdot"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
     // 1000 steps of 0.1 ms, a row every 10 steps, t = 0 and the final state included.
     assert_eq!(rows.len(), 101);
     assert_eq!(rows[0][0], 0.0);
@@ -58,7 +87,15 @@ fn csv_is_reproducible_byte_for_byte() {
     let scen = short_scenario("seed003_table2_tau_a.toml", 0.2);
     let (a, b) = (tmp("a.csv"), tmp("b.csv"));
     for p in [&a, &b] {
-        assert!(brazo().arg("run").arg(&scen).arg("--csv").arg(p).output().unwrap().status.success());
+        assert!(brazo()
+            .arg("run")
+            .arg(&scen)
+            .arg("--csv")
+            .arg(p)
+            .output()
+            .unwrap()
+            .status
+            .success());
     }
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
@@ -68,11 +105,21 @@ fn tables_prints_every_table_with_verdicts() {
     let o = brazo().arg("tables").output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = String::from_utf8_lossy(&o.stdout);
-    for t in ["Seed 000 Table 1", "Seed 000 Table 2", "Seed 000 Table 3", "Seed 000 Table 4", "Seed 000 Table 5", "Seed 003 L2 norm (31)"] {
+    for t in [
+        "Seed 000 Table 1",
+        "Seed 000 Table 2",
+        "Seed 000 Table 3",
+        "Seed 000 Table 4",
+        "Seed 000 Table 5",
+        "Seed 003 L2 norm (31)",
+    ] {
         assert!(s.contains(&format!("== {t} ==")), "missing {t}");
     }
     // 18 + 16 + 16 + 6 + 6 + 6 cells.
-    let cells = s.lines().filter(|l| l.ends_with("agrees") || l.ends_with("close") || l.ends_with("differs")).count();
+    let cells = s
+        .lines()
+        .filter(|l| l.ends_with("agrees") || l.ends_with("close") || l.ends_with("differs"))
+        .count();
     assert_eq!(cells, 68, "{s}");
     assert!(s.contains("Reasons where cells differ"));
 }
@@ -81,27 +128,46 @@ fn tables_prints_every_table_with_verdicts() {
 fn sweep_maps_the_grid() {
     let scen = short_scenario("seed000_ic_sweep_ctrl23.toml", 0.5);
     let out = tmp("sweep.csv");
-    let o = brazo().arg("sweep").arg(&scen).args(["--grid", "3", "--threads", "2", "--csv"]).arg(&out).output().unwrap();
+    let o = brazo()
+        .arg("sweep")
+        .arg(&scen)
+        .args(["--grid", "3", "--threads", "2", "--csv"])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines[0], "q1_0,q2_0,settled,settling_s");
     assert_eq!(lines.len(), 10);
-    assert_eq!(lines[1].split(',').take(2).collect::<Vec<_>>(), ["-180", "-180"]);
+    assert_eq!(
+        lines[1].split(',').take(2).collect::<Vec<_>>(),
+        ["-180", "-180"]
+    );
     // The centre (0, 0) starts on the reference: it settles at once.
     assert!(lines[5].starts_with("0,0,true,"), "{}", lines[5]);
 }
 
 #[test]
 fn errors_exit_nonzero_with_one_clear_line() {
-    let o = brazo().args(["run", "/nonexistent/x.toml"]).output().unwrap();
+    let o = brazo()
+        .args(["run", "/nonexistent/x.toml"])
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.starts_with("error: cannot read /nonexistent/x.toml"), "{e}");
+    assert!(
+        e.starts_with("error: cannot read /nonexistent/x.toml"),
+        "{e}"
+    );
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
 
     let bad = tmp("bad.toml");
-    std::fs::write(&bad, "duration_s = 1.0\n[robot]\nmodel = \"planar2\"\nmass = 3\n").unwrap();
+    std::fs::write(
+        &bad,
+        "duration_s = 1.0\n[robot]\nmodel = \"planar2\"\nmass = 3\n",
+    )
+    .unwrap();
     let o = brazo().arg("run").arg(&bad).output().unwrap();
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
@@ -110,18 +176,32 @@ fn errors_exit_nonzero_with_one_clear_line() {
 
     // A diverging run: exit 1, the error says when and what to change, CSV rows are kept.
     let div = tmp("div.toml");
-    let text = std::fs::read_to_string(assets("seed000_table45_ctrl19.toml")).unwrap().replace("step_s = 1e-4", "step_s = 1e-3");
+    let text = std::fs::read_to_string(assets("seed000_table45_ctrl19.toml"))
+        .unwrap()
+        .replace("step_s = 1e-4", "step_s = 1e-3");
     std::fs::write(&div, text).unwrap();
     let csv = tmp("div.csv");
-    let o = brazo().arg("run").arg(&div).arg("--csv").arg(&csv).output().unwrap();
+    let o = brazo()
+        .arg("run")
+        .arg(&div)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.contains("diverged at t =") && e.contains("RK4 needs step_s <"), "{e}");
+    assert!(
+        e.contains("diverged at t =") && e.contains("RK4 needs step_s <"),
+        "{e}"
+    );
     assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 2);
 }
 
 #[test]
 fn presets_can_be_named_without_a_path() {
-    let o = brazo().args(["run", "seed000_table45_ctrl23"]).output().unwrap();
+    let o = brazo()
+        .args(["run", "seed000_table45_ctrl23"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }

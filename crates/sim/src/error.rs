@@ -68,9 +68,9 @@ impl ConfigError {
     pub fn key(&self) -> Option<&str> {
         match self {
             Self::Parse(_) => None,
-            Self::OutOfRange { key, .. } | Self::WrongLength { key, .. } | Self::Invalid { key, .. } => {
-                Some(key)
-            }
+            Self::OutOfRange { key, .. }
+            | Self::WrongLength { key, .. }
+            | Self::Invalid { key, .. } => Some(key),
         }
     }
 
@@ -78,8 +78,12 @@ impl ConfigError {
     pub fn with_location(mut self, line: usize, column: usize) -> Self {
         let loc = format!("line {line}, column {column}: ");
         match &mut self {
-            Self::OutOfRange { location, .. } | Self::WrongLength { location, .. } => *location = loc,
-            Self::Invalid { message, .. } => *message = format!("{message} (at {})", loc.trim_end_matches(": ")),
+            Self::OutOfRange { location, .. } | Self::WrongLength { location, .. } => {
+                *location = loc
+            }
+            Self::Invalid { message, .. } => {
+                *message = format!("{message} (at {})", loc.trim_end_matches(": "))
+            }
             Self::Parse(_) => {}
         }
         self
@@ -131,7 +135,9 @@ impl SimError {
     /// Time at which the run failed (s).
     pub fn time_s(&self) -> f64 {
         match self {
-            Self::Diverged { t_s, .. } | Self::SingularInertia { t_s } | Self::StepSizeUnderflow { t_s, .. } => *t_s,
+            Self::Diverged { t_s, .. }
+            | Self::SingularInertia { t_s }
+            | Self::StepSizeUnderflow { t_s, .. } => *t_s,
         }
     }
 }

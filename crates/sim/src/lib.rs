@@ -24,6 +24,7 @@ pub mod scenario;
 pub mod session;
 pub mod simulation;
 pub mod stiffness;
+pub mod sweep;
 pub mod trace;
 
 pub use error::{ConfigError, SimError};

@@ -11,7 +11,17 @@ pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 /// use a Cholesky factorisation. Returns `None` when `M` is singular or not finite.
 #[inline]
 pub fn solve_spd<const N: usize>(m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<N>> {
-    if N <= 3 {
+    if N == 2 {
+        // Cramer's rule, the same arithmetic a hand-written loop does.
+        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+        if !(det.is_finite() && det > 0.0) {
+            return None;
+        }
+        let mut x = Vector::<N>::zeros();
+        x[0] = (m[(1, 1)] * b[0] - m[(0, 1)] * b[1]) / det;
+        x[1] = (m[(0, 0)] * b[1] - m[(1, 0)] * b[0]) / det;
+        Some(x)
+    } else if N <= 3 {
         m.try_inverse().map(|inv| inv * b)
     } else {
         m.cholesky().map(|c| c.solve(b))

@@ -133,11 +133,19 @@ impl<const N: usize> MetricsAccumulator<N> {
 
     /// Adds the evaluation at one grid point (every step, in order).
     #[inline]
-    pub fn record(&mut self, e: &Evaluation<N>, surface: Option<&Vector<N>>, limit: Option<&Vector<N>>) {
+    pub fn record(
+        &mut self,
+        e: &Evaluation<N>,
+        surface: Option<&Vector<N>>,
+        limit: Option<&Vector<N>>,
+    ) {
         let t = e.t_s;
         let first = self.samples == 0;
         let err = e.state.q - e.reference.q;
-        let in_window = self.cfg.l2_window_s.is_none_or(|w| t < w - 1e-9 * self.cfg.step_s);
+        let in_window = self
+            .cfg
+            .l2_window_s
+            .is_none_or(|w| t < w - 1e-9 * self.cfg.step_s);
         if in_window {
             self.l2_sum += err.norm_squared();
             self.l2_samples += 1;
@@ -179,7 +187,8 @@ impl<const N: usize> MetricsAccumulator<N> {
             for i in 0..N {
                 now[i] = s[i];
                 let crossed = self.prev_s.is_some_and(|p| p[i] * s[i] < 0.0);
-                if self.reach_s[i].is_none() && (s[i].abs() <= self.cfg.reach_tolerance || crossed) {
+                if self.reach_s[i].is_none() && (s[i].abs() <= self.cfg.reach_tolerance || crossed)
+                {
                     self.reach_s[i] = Some(t);
                 }
                 if crossed {
@@ -217,13 +226,19 @@ impl<const N: usize> MetricsAccumulator<N> {
                     } else {
                         0.0
                     },
-                    s_sign_changes_per_s: self.has_surface.then(|| per_s(self.sign_changes[i] as f64)),
+                    s_sign_changes_per_s: self
+                        .has_surface
+                        .then(|| per_s(self.sign_changes[i] as f64)),
                     tau_variation_nm_per_s: per_s(self.tv[i]),
                     final_error_rad: self.final_err[i],
                 }
             })
             .collect();
-        let window = self.cfg.l2_window_s.unwrap_or(duration).min(duration.max(h));
+        let window = self
+            .cfg
+            .l2_window_s
+            .unwrap_or(duration)
+            .min(duration.max(h));
         let l2 = if window > 0.0 {
             (self.l2_sum * h / window).sqrt()
         } else {

@@ -131,7 +131,14 @@ impl ReferenceKind {
         match self {
             Self::Ramp => &["q0_deg", "q0_rad", "rate_rad_s", "rate_deg_s"],
             Self::Setpoint => &["q0_deg", "q0_rad"],
-            Self::Sine => &["q0_deg", "q0_rad", "amplitude_deg", "amplitude_rad", "frequency_hz", "phase_rad"],
+            Self::Sine => &[
+                "q0_deg",
+                "q0_rad",
+                "amplitude_deg",
+                "amplitude_rad",
+                "frequency_hz",
+                "phase_rad",
+            ],
             Self::TipCircle => &["centre_m", "radius_m", "period_s", "phase_rad", "elbow"],
         }
     }
@@ -396,7 +403,9 @@ impl Scenario {
         if let Some(a) = self.integrator.atol {
             range("integrator.atol", a, 1e-16, 1.0, true)?;
         }
-        if self.integrator.kind == IntegratorKind::Rk4 && (self.integrator.rtol.is_some() || self.integrator.atol.is_some()) {
+        if self.integrator.kind == IntegratorKind::Rk4
+            && (self.integrator.rtol.is_some() || self.integrator.atol.is_some())
+        {
             return Err(ConfigError::Invalid {
                 key: "integrator.rtol".into(),
                 message: "rtol/atol apply to kind = \"dopri5\" only".into(),
@@ -414,8 +423,20 @@ impl Scenario {
             }
         }
         let m = &self.metrics;
-        range("metrics.settle_threshold_rad", m.settle_threshold_rad, 0.0, 10.0, false)?;
-        range("metrics.reach_tolerance", m.reach_tolerance, 0.0, 10.0, false)?;
+        range(
+            "metrics.settle_threshold_rad",
+            m.settle_threshold_rad,
+            0.0,
+            10.0,
+            false,
+        )?;
+        range(
+            "metrics.reach_tolerance",
+            m.reach_tolerance,
+            0.0,
+            10.0,
+            false,
+        )?;
         if let Some(w) = m.l2_window_s {
             range("metrics.l2_window_s", w, 0.0, 1.0e5, false)?;
         }
@@ -424,13 +445,23 @@ impl Scenario {
 }
 
 /// Checks `lo < v <= hi` (or `lo <= v` when `lo_inclusive`).
-pub(crate) fn range(key: &str, v: f64, lo: f64, hi: f64, lo_inclusive: bool) -> Result<f64, ConfigError> {
+pub(crate) fn range(
+    key: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    lo_inclusive: bool,
+) -> Result<f64, ConfigError> {
     let ok = v.is_finite() && v <= hi && (v > lo || (lo_inclusive && v == lo));
     if ok {
         Ok(v)
     } else {
         let open = if lo_inclusive { "[" } else { "(" };
-        Err(ConfigError::out_of_range(key, v, &format!("a number in {open}{lo}, {hi}]")))
+        Err(ConfigError::out_of_range(
+            key,
+            v,
+            &format!("a number in {open}{lo}, {hi}]"),
+        ))
     }
 }
 

@@ -8,7 +8,9 @@ use crate::linalg::Vector;
 use crate::metrics::{MetricsAccumulator, MetricsConfig, MetricsReport};
 use crate::reference::{Reference, TipCircle};
 use crate::robot::{Buap3, Cicese2, Planar2, Robot};
-use crate::scenario::{range, Elbow, IntegratorKind, ReferenceKind, RobotModel, Scenario, TorqueLimit};
+use crate::scenario::{
+    range, Elbow, IntegratorKind, ReferenceKind, RobotModel, Scenario, TorqueLimit,
+};
 use crate::simulation::{DivergenceBounds, Evaluation, LoopSettings, Simulation};
 use crate::stiffness::{self, StiffnessEstimate};
 
@@ -45,10 +47,16 @@ impl Sample {
 
     /// Velocity error `ė` (rad/s).
     pub fn error_rate(&self) -> Vec<f64> {
-        self.dq.iter().zip(&self.dq_ref).map(|(a, b)| a - b).collect()
+        self.dq
+            .iter()
+            .zip(&self.dq_ref)
+            .map(|(a, b)| a - b)
+            .collect()
     }
 }
 
+// One per session, never in a hot collection: the size difference does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 enum AnySim {
     Planar2(Simulation<Planar2, 2>),
@@ -120,14 +128,24 @@ fn angles<const N: usize>(
     for (o, v) in out.iter_mut().zip(values) {
         let r = v * scale;
         if !(r.is_finite() && r.abs() <= max_abs_rad) {
-            return Err(ConfigError::out_of_range(key, v, &format!("|value| <= {} (in its unit)", max_abs_rad / scale)));
+            return Err(ConfigError::out_of_range(
+                key,
+                v,
+                &format!("|value| <= {} (in its unit)", max_abs_rad / scale),
+            ));
         }
         *o = r;
     }
     Ok(out)
 }
 
-fn per_joint_values<const N: usize>(key: &str, v: &[f64], lo: f64, hi: f64, lo_inclusive: bool) -> Result<[f64; N], ConfigError> {
+fn per_joint_values<const N: usize>(
+    key: &str,
+    v: &[f64],
+    lo: f64,
+    hi: f64,
+    lo_inclusive: bool,
+) -> Result<[f64; N], ConfigError> {
     if v.len() != N {
         return Err(ConfigError::wrong_length(key, v.len(), N));
     }
@@ -138,7 +156,10 @@ fn per_joint_values<const N: usize>(key: &str, v: &[f64], lo: f64, hi: f64, lo_i
     Ok(out)
 }
 
-fn build_reference<R: Robot<N>, const N: usize>(robot: &R, sc: &Scenario) -> Result<Reference<N>, ConfigError> {
+fn build_reference<R: Robot<N>, const N: usize>(
+    robot: &R,
+    sc: &Scenario,
+) -> Result<Reference<N>, ConfigError> {
     let r = &sc.reference;
     let set: [(&str, bool); 12] = [
         ("q0_deg", r.q0_deg.is_some()),
@@ -157,15 +178,32 @@ fn build_reference<R: Robot<N>, const N: usize>(robot: &R, sc: &Scenario) -> Res
     if let Some((k, _)) = set.iter().find(|(k, on)| *on && !r.kind.keys().contains(k)) {
         return Err(ConfigError::Invalid {
             key: format!("reference.{k}"),
-            message: format!("does not apply to this reference kind (its keys: {})", r.kind.keys().join(", ")),
+            message: format!(
+                "does not apply to this reference kind (its keys: {})",
+                r.kind.keys().join(", ")
+            ),
         });
     }
     let big = 1.0e3;
-    let q0 = || angles::<N>("reference.q0_deg", r.q0_deg.as_ref(), "reference.q0_rad", r.q0_rad.as_ref(), big);
+    let q0 = || {
+        angles::<N>(
+            "reference.q0_deg",
+            r.q0_deg.as_ref(),
+            "reference.q0_rad",
+            r.q0_rad.as_ref(),
+            big,
+        )
+    };
     Ok(match r.kind {
         ReferenceKind::Ramp => Reference::Ramp {
             q0: q0()?,
-            rate: angles::<N>("reference.rate_deg_s", r.rate_deg_s.as_ref(), "reference.rate_rad_s", r.rate_rad_s.as_ref(), 100.0)?,
+            rate: angles::<N>(
+                "reference.rate_deg_s",
+                r.rate_deg_s.as_ref(),
+                "reference.rate_rad_s",
+                r.rate_rad_s.as_ref(),
+                100.0,
+            )?,
         },
         ReferenceKind::Setpoint => Reference::Setpoint { q: q0()? },
         ReferenceKind::Sine => {
@@ -191,15 +229,22 @@ fn build_reference<R: Robot<N>, const N: usize>(robot: &R, sc: &Scenario) -> Res
             }
         }
         ReferenceKind::TipCircle => {
-            let geometry = robot.two_link_geometry().ok_or_else(|| ConfigError::Invalid {
-                key: "reference.kind".into(),
-                message: format!("tip_circle needs a planar two-link arm; {} is not one", robot.name()),
-            })?;
+            let geometry = robot
+                .two_link_geometry()
+                .ok_or_else(|| ConfigError::Invalid {
+                    key: "reference.kind".into(),
+                    message: format!(
+                        "tip_circle needs a planar two-link arm; {} is not one",
+                        robot.name()
+                    ),
+                })?;
             let reach = geometry.l1_m + geometry.l2_m;
             let default_centre = [0.0, geometry.y_sign * 0.6 * reach];
             let phase = match &r.phase_rad {
                 Some(p) if p.len() == 1 => p[0],
-                Some(p) => return Err(ConfigError::wrong_length("reference.phase_rad", p.len(), 1)),
+                Some(p) => {
+                    return Err(ConfigError::wrong_length("reference.phase_rad", p.len(), 1))
+                }
                 None => 0.0,
             };
             Reference::TipCircle(TipCircle::new(
@@ -220,13 +265,28 @@ fn build_sim<R: Robot<N>, const N: usize>(
     warnings: &mut Vec<String>,
 ) -> Result<Simulation<R, N>, ConfigError> {
     let limits = robot.torque_limits();
-    let BuiltController { controller, warnings: w } = sc.controller.build::<N>(&limits)?;
+    let BuiltController {
+        controller,
+        warnings: w,
+    } = sc.controller.build::<N>(&limits)?;
     warnings.extend(w);
     let reference = build_reference(&robot, sc)?;
     let i = &sc.initial;
     let initial = State {
-        q: angles::<N>("initial.q_deg", i.q_deg.as_ref(), "initial.q_rad", i.q_rad.as_ref(), 1.0e3)?,
-        dq: angles::<N>("initial.dq_deg_s", i.dq_deg_s.as_ref(), "initial.dq_rad_s", i.dq_rad_s.as_ref(), 1.0e3)?,
+        q: angles::<N>(
+            "initial.q_deg",
+            i.q_deg.as_ref(),
+            "initial.q_rad",
+            i.q_rad.as_ref(),
+            1.0e3,
+        )?,
+        dq: angles::<N>(
+            "initial.dq_deg_s",
+            i.dq_deg_s.as_ref(),
+            "initial.dq_rad_s",
+            i.dq_rad_s.as_ref(),
+            1.0e3,
+        )?,
     };
     let torque_limit = match &sc.control.torque_limit_nm {
         TorqueLimit::Values(v) if v.is_empty() => None,
@@ -259,7 +319,15 @@ fn build_sim<R: Robot<N>, const N: usize>(
         step_s: sc.integrator.step_s,
         zero_order_hold: settings.control_period_steps > 0,
     });
-    let sim = Simulation::new(robot, controller, reference, initial, settings, torque_limit, metrics);
+    let sim = Simulation::new(
+        robot,
+        controller,
+        reference,
+        initial,
+        settings,
+        torque_limit,
+        metrics,
+    );
     if let Some(est) = stiffness::estimate(&sim, 0.0, sim.state()) {
         if integrator == Integrator::Rk4 && !est.rk4_stable(settings.step_s) {
             warnings.push(format!(
@@ -282,7 +350,10 @@ impl Session {
         scenario.validate()?;
         let r = &scenario.robot;
         let mut warnings = Vec::new();
-        let gravity = r.gravity_m_s2.map(|g| range("robot.gravity_m_s2", g, 0.0, 100.0, true)).transpose()?;
+        let gravity = r
+            .gravity_m_s2
+            .map(|g| range("robot.gravity_m_s2", g, 0.0, 100.0, true))
+            .transpose()?;
         let l1 = check_override("robot.l1_m", r.l1_m, 0.0, 10.0)?;
         let l2 = check_override("robot.l2_m", r.l2_m, 0.0, 10.0)?;
         let m1 = check_override("robot.m1_kg", r.m1_kg, 0.0, 1.0e4)?;
@@ -300,10 +371,12 @@ impl Session {
                 arm.m2_kg = m2.unwrap_or(arm.m2_kg);
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
                 if let Some(f) = &r.friction_nm_s_rad {
-                    arm.friction_nm_s_rad = per_joint_values::<2>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
+                    arm.friction_nm_s_rad =
+                        per_joint_values::<2>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
                 }
                 if let Some(t) = &r.torque_limit_nm {
-                    arm.torque_limit_nm = per_joint_values::<2>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
+                    arm.torque_limit_nm =
+                        per_joint_values::<2>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
                 }
                 AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
             }
@@ -319,10 +392,12 @@ impl Session {
                 arm.l2_m = l2.unwrap_or(arm.l2_m);
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
                 if let Some(f) = &r.friction_nm_s_rad {
-                    arm.friction_nm_s_rad = per_joint_values::<2>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
+                    arm.friction_nm_s_rad =
+                        per_joint_values::<2>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
                 }
                 if let Some(t) = &r.torque_limit_nm {
-                    arm.torque_limit_nm = per_joint_values::<2>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
+                    arm.torque_limit_nm =
+                        per_joint_values::<2>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
                 }
                 AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
             }
@@ -335,10 +410,12 @@ impl Session {
                 let mut arm = Buap3::default();
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
                 if let Some(f) = &r.friction_nm_s_rad {
-                    arm.friction_nm_s_rad = per_joint_values::<3>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
+                    arm.friction_nm_s_rad =
+                        per_joint_values::<3>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
                 }
                 if let Some(t) = &r.torque_limit_nm {
-                    arm.torque_limit_nm = per_joint_values::<3>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
+                    arm.torque_limit_nm =
+                        per_joint_values::<3>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
                 }
                 AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
             }
@@ -454,7 +531,10 @@ impl Session {
 
     /// Retunes the controller (any kind); it takes effect at the next control sample, without
     /// a reset. Returns the new parameters' warnings.
-    pub fn set_controller(&mut self, config: &ControllerConfig) -> Result<Vec<String>, ConfigError> {
+    pub fn set_controller(
+        &mut self,
+        config: &ControllerConfig,
+    ) -> Result<Vec<String>, ConfigError> {
         let warnings = with_sim!(&mut self.sim, s => {
             let built = config.build(&s.robot().torque_limits())?;
             s.set_controller(built.controller);
@@ -469,14 +549,19 @@ impl Session {
         let n = self.dof();
         if let Some(l) = limit {
             if l.len() != n {
-                return Err(ConfigError::wrong_length("control.torque_limit_nm", l.len(), n));
+                return Err(ConfigError::wrong_length(
+                    "control.torque_limit_nm",
+                    l.len(),
+                    n,
+                ));
             }
             for v in l {
                 range("control.torque_limit_nm", *v, 0.0, 1.0e6, false)?;
             }
         }
         with_sim!(&mut self.sim, s => s.set_torque_limit(limit.and_then(crate::linalg::vector_from_slice)));
-        self.scenario.control.torque_limit_nm = TorqueLimit::Values(limit.map(<[f64]>::to_vec).unwrap_or_default());
+        self.scenario.control.torque_limit_nm =
+            TorqueLimit::Values(limit.map(<[f64]>::to_vec).unwrap_or_default());
         Ok(())
     }
 

@@ -9,7 +9,9 @@
 
 use crate::control::{ControlInput, ControlLaw, Controller, Lyapunov};
 use crate::error::SimError;
-use crate::integrate::{dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Integrator, State};
+use crate::integrate::{
+    dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Integrator, State,
+};
 use crate::linalg::{solve_spd, Vector};
 use crate::metrics::MetricsAccumulator;
 use crate::reference::{Reference, ReferenceSample};
@@ -189,7 +191,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     /// Plant and (for continuous control) controller at `(t, x)`.
-    #[inline]
+    #[inline(always)]
     fn evaluate_at(&self, t_s: f64, x: &State<N>) -> Result<Evaluation<N>, SimError> {
         let dynamics = self.robot.dynamics(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
@@ -206,7 +208,8 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             })
         };
         let tau = self.saturate(&tau_cmd);
-        let rhs = tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
+        let rhs =
+            tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
         let ddq = solve_spd(&dynamics.inertia, &rhs).ok_or(SimError::SingularInertia { t_s })?;
         Ok(Evaluation {
             t_s,
@@ -219,10 +222,13 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         })
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, SimError> {
         let e = self.evaluate_at(t_s, x)?;
-        Ok(Derivative { dq: x.dq, ddq: e.ddq })
+        Ok(Derivative {
+            dq: x.dq,
+            ddq: e.ddq,
+        })
     }
 
     /// Applies a pending controller and refreshes the held torque when a control sample
@@ -230,7 +236,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     #[inline]
     fn control_update(&mut self) {
         let period = self.settings.control_period_steps;
-        let at_sample = period == 0 || self.step % period == 0;
+        let at_sample = period == 0 || self.step.is_multiple_of(period);
         if !at_sample {
             return;
         }
@@ -269,7 +275,10 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             dynamics: &e.dynamics,
             friction: &self.friction,
         };
-        (self.controller.lyapunov(&input, &e.ddq), self.controller.sliding_surface(&input))
+        (
+            self.controller.lyapunov(&input, &e.ddq),
+            self.controller.sliding_surface(&input),
+        )
     }
 
     /// Takes one step of size `h`; returns the evaluation at the state the step started from.
@@ -280,24 +289,33 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let x = self.state;
         let e0 = self.evaluate_at(t, &x)?;
         self.check_torque(&e0)?;
-        let k1 = Derivative { dq: x.dq, ddq: e0.ddq };
+        let k1 = Derivative {
+            dq: x.dq,
+            ddq: e0.ddq,
+        };
         let next = match self.settings.integrator {
             Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(tt, s))?,
             Integrator::Dopri5 { rtol, atol } => {
                 let mut st = self.dopri;
-                let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut st, |tt, s| self.derivative(tt, s));
+                let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut st, |tt, s| {
+                    self.derivative(tt, s)
+                });
                 self.dopri = st;
                 match r {
                     Ok(s) => s,
                     Err(Dopri5Failure::Derivative(err)) => return Err(err),
                     Err(Dopri5Failure::Underflow { t_s, substep_s }) => {
-                        return Err(SimError::StepSizeUnderflow { t_s, min_step_s: substep_s })
+                        return Err(SimError::StepSizeUnderflow {
+                            t_s,
+                            min_step_s: substep_s,
+                        })
                     }
                 }
             }
         };
         let sliding = self.controller_surface(&e0);
-        self.metrics.record(&e0, sliding.as_ref(), self.torque_limit.as_ref());
+        self.metrics
+            .record(&e0, sliding.as_ref(), self.torque_limit.as_ref());
         self.check_state(&next, t + h)?;
         self.state = next;
         self.step += 1;
@@ -324,7 +342,8 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.control_update();
         let e = self.evaluate()?;
         let sliding = self.controller_surface(&e);
-        self.metrics.record(&e, sliding.as_ref(), self.torque_limit.as_ref());
+        self.metrics
+            .record(&e, sliding.as_ref(), self.torque_limit.as_ref());
         Ok(e)
     }
 
@@ -385,7 +404,8 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             friction: &self.friction,
         });
         let tau = self.saturate(&cmd);
-        let rhs = tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
+        let rhs =
+            tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
         solve_spd(&dynamics.inertia, &rhs).map(|ddq| Derivative { dq: x.dq, ddq })
     }
 }

@@ -32,11 +32,7 @@ impl TraceStore {
 
     /// Rows stored.
     pub fn len(&self) -> usize {
-        if self.width == 0 {
-            0
-        } else {
-            self.data.len() / self.width
-        }
+        self.data.len().checked_div(self.width).unwrap_or(0)
     }
 
     /// Whether no row is stored.
@@ -55,7 +51,7 @@ impl TraceStore {
         if row.len() != self.width {
             return false;
         }
-        let keep = self.offered % self.stride == 0;
+        let keep = self.offered.is_multiple_of(self.stride);
         self.offered += 1;
         if keep {
             if self.len() == self.capacity {
@@ -87,7 +83,9 @@ impl TraceStore {
 
     /// All values of column `c`, oldest first.
     pub fn column(&self, c: usize) -> impl Iterator<Item = f64> + '_ {
-        self.data.chunks_exact(self.width.max(1)).filter_map(move |r| r.get(c).copied())
+        self.data
+            .chunks_exact(self.width.max(1))
+            .filter_map(move |r| r.get(c).copied())
     }
 
     /// Drops every row.

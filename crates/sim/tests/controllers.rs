@@ -1,9 +1,12 @@
 //! Controllers: V̇ is the exact derivative of V along the closed loop, the seed-000 nominal
 //! identities, the reaching-time law, chattering, convergence claims of both seeds.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 mod common;
 
-use brazo_sim::control::{bounded_f, bounded_f_derivative, ControllerConfig, ControllerKind, TuningRule};
+use brazo_sim::control::{
+    bounded_f, bounded_f_derivative, ControllerConfig, ControllerKind, TuningRule,
+};
 use brazo_sim::linalg::Vector;
 use brazo_sim::Sample;
 use common::{planar2, session};
@@ -25,13 +28,21 @@ fn assert_vdot_is_derivative(samples: &[Sample], rel_tol: f64, what: &str) {
     let h = samples[1].t_s - samples[0].t_s;
     let mut worst: f64 = 0.0;
     let samples: Vec<&Sample> = samples.iter().filter(|s| s.t_s >= 0.02).collect();
-    let scale = samples.iter().filter_map(|s| s.vdot).map(f64::abs).fold(0.0, f64::max).max(1e-12);
+    let scale = samples
+        .iter()
+        .filter_map(|s| s.vdot)
+        .map(f64::abs)
+        .fold(0.0, f64::max)
+        .max(1e-12);
     for w in samples.windows(3) {
         let (a, b, c) = (&w[0], &w[1], &w[2]);
         let fd = (c.v.unwrap() - a.v.unwrap()) / (2.0 * h);
         worst = worst.max((fd - b.vdot.unwrap()).abs() / scale);
     }
-    assert!(worst < rel_tol, "{what}: max |dV/dt (finite diff) − V̇| / max|V̇| = {worst:e}");
+    assert!(
+        worst < rel_tol,
+        "{what}: max |dV/dt (finite diff) − V̇| / max|V̇| = {worst:e}"
+    );
 }
 
 #[test]
@@ -77,19 +88,36 @@ fn nominal_lyapunov_laws_give_vdot_minus_edot_squared() {
     ] {
         for s in run_samples(&planar2(law, [-180.0, 180.0], 0.2, 1e-4, 0.0)) {
             let target = -error_rate_sq(&s);
-            assert!((s.vdot.unwrap() - target).abs() <= 1e-9 * (1.0 + target.abs()), "{law}: V̇ = {} vs −ėᵀė = {target}", s.vdot.unwrap());
+            assert!(
+                (s.vdot.unwrap() - target).abs() <= 1e-9 * (1.0 + target.abs()),
+                "{law}: V̇ = {} vs −ėᵀė = {target}",
+                s.vdot.unwrap()
+            );
         }
     }
     // The printed (21) lacks the factor 2 of ∇V: V̇ ≠ −ėᵀė, and V grows at times.
-    let samples = run_samples(&planar2("kind = \"lyapunov_logcosh\"\nalpha = [0.3, 0.3]\nvariant = \"printed\"", [-180.0, 180.0], 0.2, 1e-4, 0.0));
-    let worst = samples.iter().map(|s| (s.vdot.unwrap() + error_rate_sq(s)).abs()).fold(0.0, f64::max);
-    assert!(worst > 1e-3, "printed (21) should not give V̇ = −ėᵀė (worst gap {worst:e})");
+    let samples = run_samples(&planar2(
+        "kind = \"lyapunov_logcosh\"\nalpha = [0.3, 0.3]\nvariant = \"printed\"",
+        [-180.0, 180.0],
+        0.2,
+        1e-4,
+        0.0,
+    ));
+    let worst = samples
+        .iter()
+        .map(|s| (s.vdot.unwrap() + error_rate_sq(s)).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst > 1e-3,
+        "printed (21) should not give V̇ = −ėᵀė (worst gap {worst:e})"
+    );
 }
 
 #[test]
 fn sliding_mode_reaches_at_s0_over_k_then_decays_at_lambda() {
     for k in [1.0, 3.0, 10.0] {
-        let law = format!("kind = \"sliding\"\nlambda = [1.0, 1.0]\nk = [{k}, {k}]\nswitch = \"sign\"");
+        let law =
+            format!("kind = \"sliding\"\nlambda = [1.0, 1.0]\nk = [{k}, {k}]\nswitch = \"sign\"");
         let mut s = session(&planar2(&law, [-180.0, 180.0], 6.0, 1e-4, 0.0));
         let first = s.sample().unwrap();
         let s0 = first.surface.clone().unwrap();
@@ -97,7 +125,10 @@ fn sliding_mode_reaches_at_s0_over_k_then_decays_at_lambda() {
         for i in 0..2 {
             let predicted = s0[i].abs() / k;
             let got = m.joints[i].reaching_s.unwrap();
-            assert!((got - predicted).abs() < 0.01 * predicted + 2e-4, "k = {k}, joint {i}: t_r = {got}, |S(0)|/k = {predicted}");
+            assert!(
+                (got - predicted).abs() < 0.01 * predicted + 2e-4,
+                "k = {k}, joint {i}: t_r = {got}, |S(0)|/k = {predicted}"
+            );
         }
     }
     // After reaching, e decays as exp(−λ t) (seed eq. (51)).
@@ -107,7 +138,10 @@ fn sliding_mode_reaches_at_s0_over_k_then_decays_at_lambda() {
     let (e2, e4) = (at(2.0), at(4.0));
     for i in 0..2 {
         let rate = (e2[i] / e4[i]).ln() / 2.0;
-        assert!((rate - lam).abs() < 0.02 * lam, "joint {i}: decay rate {rate} vs lambda {lam}");
+        assert!(
+            (rate - lam).abs() < 0.02 * lam,
+            "joint {i}: decay rate {rate} vs lambda {lam}"
+        );
     }
 }
 
@@ -115,17 +149,25 @@ fn sliding_mode_reaches_at_s0_over_k_then_decays_at_lambda() {
 fn sign_law_chatters_under_sampling_and_boundary_layers_smooth_it() {
     let run = |switch: &str| {
         let law = format!("kind = \"sliding\"\nlambda = [1.0, 1.0]\nk = [1.0, 1.0]\nswitch = \"{switch}\"\nphi = 0.05");
-        session(&planar2(&law, [30.0, -60.0], 10.0, 1e-4, 1e-3)).run_to_end().unwrap()
+        session(&planar2(&law, [30.0, -60.0], 10.0, 1e-4, 1e-3))
+            .run_to_end()
+            .unwrap()
     };
     let sign = run("sign");
     let sat = run("sat");
     let tanh = run("tanh");
     for i in 0..2 {
         let flips = sign.joints[i].s_sign_changes_per_s.unwrap();
-        assert!(flips > 100.0, "sign at Ts = 1 ms must zig-zag across S = 0: {flips} flips/s");
+        assert!(
+            flips > 100.0,
+            "sign at Ts = 1 ms must zig-zag across S = 0: {flips} flips/s"
+        );
         for smooth in [&sat, &tanh] {
             assert!(smooth.joints[i].s_sign_changes_per_s.unwrap() < 2.0);
-            assert!(smooth.joints[i].tau_variation_nm_per_s < 0.2 * sign.joints[i].tau_variation_nm_per_s);
+            assert!(
+                smooth.joints[i].tau_variation_nm_per_s
+                    < 0.2 * sign.joints[i].tau_variation_nm_per_s
+            );
         }
     }
 }
@@ -138,31 +180,68 @@ fn seed000_convergence_claims() {
         "kind = \"lyapunov_quadratic\"\nalpha = [0.3, 0.3]",
         "kind = \"sliding\"\nlambda = [1.0, 1.0]\nk = [1.0, 1.0]\nswitch = \"sign\"",
     ] {
-        let m = session(&planar2(law, [30.0, -60.0], 20.0, 1e-4, 0.0)).run_to_end().unwrap();
+        let m = session(&planar2(law, [30.0, -60.0], 20.0, 1e-4, 0.0))
+            .run_to_end()
+            .unwrap();
         for j in &m.joints {
-            assert!(j.final_error_rad < 0.02 && j.settling_s.is_some(), "{law}: {j:?}");
+            assert!(
+                j.final_error_rad < 0.02 && j.settling_s.is_some(),
+                "{law}: {j:?}"
+            );
         }
     }
     // Law (19) converges even from [-180, 180] deg (seed section 5.1).
-    let m = session(&planar2("kind = \"lyapunov_cosh\"\nalpha = [0.3, 0.3]", [-180.0, 180.0], 20.0, 1e-4, 0.0)).run_to_end().unwrap();
+    let m = session(&planar2(
+        "kind = \"lyapunov_cosh\"\nalpha = [0.3, 0.3]",
+        [-180.0, 180.0],
+        20.0,
+        1e-4,
+        0.0,
+    ))
+    .run_to_end()
+    .unwrap();
     assert!(m.joints.iter().all(|j| j.final_error_rad < 0.05));
     // The printed law (21) stalls: "no converge a error nulo" (seed section 5.1, fig. 6, 9).
-    let printed = session(&planar2("kind = \"lyapunov_logcosh\"\nalpha = [0.3, 0.3]\nvariant = \"printed\"", [30.0, -60.0], 20.0, 1e-4, 0.0))
-        .run_to_end()
-        .unwrap();
-    assert!(printed.joints.iter().any(|j| j.final_error_rad > 0.1), "printed (21) should not converge: {printed:?}");
+    let printed = session(&planar2(
+        "kind = \"lyapunov_logcosh\"\nalpha = [0.3, 0.3]\nvariant = \"printed\"",
+        [30.0, -60.0],
+        20.0,
+        1e-4,
+        0.0,
+    ))
+    .run_to_end()
+    .unwrap();
+    assert!(
+        printed.joints.iter().any(|j| j.final_error_rad > 0.1),
+        "printed (21) should not converge: {printed:?}"
+    );
 }
 
 #[test]
 fn seed003_family_regulates_every_table2_case_within_limits() {
-    for name in ["seed003_table2_tau_so", "seed003_table2_tau_sub", "seed003_table2_tau_a", "seed003_table2_tau_b", "seed003_table2_tau_c", "seed003_pd"] {
+    for name in [
+        "seed003_table2_tau_so",
+        "seed003_table2_tau_sub",
+        "seed003_table2_tau_a",
+        "seed003_table2_tau_b",
+        "seed003_table2_tau_c",
+        "seed003_pd",
+    ] {
         let text = brazo_sim::presets::preset(name).unwrap();
         let mut s = session(text);
         let m = s.run_to_end().unwrap();
         for (i, j) in m.joints.iter().enumerate() {
-            assert!(j.final_error_rad < 0.02, "{name} joint {}: final error {}", i + 1, j.final_error_rad);
+            assert!(
+                j.final_error_rad < 0.02,
+                "{name} joint {}: final error {}",
+                i + 1,
+                j.final_error_rad
+            );
             let limit = s.robot_torque_limits()[i];
-            assert!(j.peak_tau_nm <= limit + 1e-12, "{name}: applied torque above the motor limit");
+            assert!(
+                j.peak_tau_nm <= limit + 1e-12,
+                "{name}: applied torque above the motor limit"
+            );
         }
     }
 }
@@ -180,11 +259,15 @@ fn bounded_function_and_tuning_rule() {
             assert!((fd - bounded_f_derivative(psi, x)).abs() < 1e-7 * (1.0 + fd.abs()));
         }
     }
-    let rule = TuningRule { delta: vec![1.0, 3.0], gamma: vec![0.8, 1.2], torque_max_nm: vec![16.0, 50.0] };
+    let rule = TuningRule {
+        delta: vec![1.0, 3.0],
+        gamma: vec![0.8, 1.2],
+        torque_max_nm: vec![16.0, 50.0],
+    };
     let (kp, kv, warnings) = rule.gains();
     assert_eq!(kp[0], 8.0); // 2 δ √τmax = 2·1·4
     assert_eq!(kv[0], 0.8 * 9.0); // γ (2 δ √τmax + 1)
-    // Joint 2: δ = 3 < ω = √50/2 = 3.54 is fine, γ = 1.2 is not.
+                                  // Joint 2: δ = 3 < ω = √50/2 = 3.54 is fine, γ = 1.2 is not.
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert!(warnings[0].contains("gamma"));
     // Table II's τ_so uses δ = 3 for every joint: outside (0, ω) for the 15 and 5 N m motors.
@@ -192,7 +275,16 @@ fn bounded_function_and_tuning_rule() {
     cfg.delta = Some(vec![3.0, 3.0, 3.0].into());
     cfg.gamma = Some(vec![0.8, 0.8, 0.8].into());
     let built = cfg.build::<3>(&Vector::<3>::new(15.0, 50.0, 5.0)).unwrap();
-    assert_eq!(built.warnings.iter().filter(|w| w.contains("delta = 3")).count(), 2, "{:?}", built.warnings);
+    assert_eq!(
+        built
+            .warnings
+            .iter()
+            .filter(|w| w.contains("delta = 3"))
+            .count(),
+        2,
+        "{:?}",
+        built.warnings
+    );
 }
 
 #[test]
@@ -201,14 +293,31 @@ fn controller_parameters_are_range_checked() {
     let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
     cfg.k = Some(vec![-1.0, 1.0].into());
     let err = cfg.build::<2>(&limits).unwrap_err().to_string();
-    assert!(err.contains("controller.k") && err.contains("out of range"), "{err}");
+    assert!(
+        err.contains("controller.k") && err.contains("out of range"),
+        "{err}"
+    );
     let mut cfg = ControllerConfig::new(ControllerKind::LyapunovCosh);
-    cfg.alpha = Some(brazo_sim::control::GainMatrix::Full(vec![vec![1.0, 2.0], vec![2.0, 1.0]]));
+    cfg.alpha = Some(brazo_sim::control::GainMatrix::Full(vec![
+        vec![1.0, 2.0],
+        vec![2.0, 1.0],
+    ]));
     let err = cfg.build::<2>(&limits).unwrap_err().to_string();
     assert!(err.contains("positive definite"), "{err}");
-    cfg.alpha = Some(brazo_sim::control::GainMatrix::Full(vec![vec![1.0, 0.2], vec![0.0, 1.0]]));
-    assert!(cfg.build::<2>(&limits).unwrap_err().to_string().contains("symmetric"));
+    cfg.alpha = Some(brazo_sim::control::GainMatrix::Full(vec![
+        vec![1.0, 0.2],
+        vec![0.0, 1.0],
+    ]));
+    assert!(cfg
+        .build::<2>(&limits)
+        .unwrap_err()
+        .to_string()
+        .contains("symmetric"));
     let mut cfg = ControllerConfig::new(ControllerKind::PdGravity);
     cfg.lambda = Some(vec![1.0, 1.0].into());
-    assert!(cfg.build::<2>(&limits).unwrap_err().to_string().contains("does not apply"));
+    assert!(cfg
+        .build::<2>(&limits)
+        .unwrap_err()
+        .to_string()
+        .contains("does not apply"));
 }

@@ -1,12 +1,14 @@
 //! Physics invariants of every robot model, an independent Newton–Euler cross-check, and the
 //! demonstration that seed 000's printed Coriolis terms are wrong.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 mod common;
 
 use brazo_sim::integrate::{rk4_step, Derivative, State};
 use brazo_sim::linalg::{solve_spd, Matrix, Vector};
 use brazo_sim::robot::{
-    christoffel_coriolis, inertia_rate, printed_coriolis_matrix, printed_coriolis_vector, Buap3, Cicese2, Planar2, Robot,
+    christoffel_coriolis, inertia_rate, printed_coriolis_matrix, printed_coriolis_vector, Buap3,
+    Cicese2, Planar2, Robot,
 };
 use common::rne::{terms, Link};
 use common::Rng;
@@ -25,8 +27,16 @@ fn check_invariants<R: Robot<N>, const N: usize>(robot: &R) {
         let (q, dq) = random_state::<N>(&mut rng);
         let m = robot.inertia(&q);
         // Symmetric positive definite.
-        assert!((m - m.transpose()).abs().max() < 1e-14, "{}: M not symmetric", robot.name());
-        assert!(m.cholesky().is_some(), "{}: M not positive definite at {q:?}", robot.name());
+        assert!(
+            (m - m.transpose()).abs().max() < 1e-14,
+            "{}: M not symmetric",
+            robot.name()
+        );
+        assert!(
+            m.cholesky().is_some(),
+            "{}: M not positive definite at {q:?}",
+            robot.name()
+        );
         // Ṁ by central finite differences along q̇; Ṁ − 2C skew-symmetric.
         let h = 1e-6;
         let mdot = (robot.inertia(&(q + dq * h)) - robot.inertia(&(q - dq * h))) / (2.0 * h);
@@ -34,9 +44,18 @@ fn check_invariants<R: Robot<N>, const N: usize>(robot: &R) {
         let n = mdot - 2.0 * c;
         // Finite-difference round-off is about eps·|M|/h.
         let scale = mdot.abs().max().max(1e-9) + 1e-3 * m.abs().max();
-        assert!((n + n.transpose()).abs().max() < 1e-6 * scale, "{}: Ṁ − 2C not skew: {n}", robot.name());
+        assert!(
+            (n + n.transpose()).abs().max() < 1e-6 * scale,
+            "{}: Ṁ − 2C not skew: {n}",
+            robot.name()
+        );
         // The analytic partials agree with finite differences.
-        assert!((inertia_rate(&robot.inertia_partials(&q), &dq) - mdot).abs().max() < 1e-6 * scale);
+        assert!(
+            (inertia_rate(&robot.inertia_partials(&q), &dq) - mdot)
+                .abs()
+                .max()
+                < 1e-6 * scale
+        );
         // Any closed-form C equals the Christoffel one.
         let cc = christoffel_coriolis(&robot.inertia_partials(&q), &dq);
         assert!((cc - c).abs().max() < 1e-12 * c.abs().max().max(1.0));
@@ -46,7 +65,12 @@ fn check_invariants<R: Robot<N>, const N: usize>(robot: &R) {
             let mut e = Vector::<N>::zeros();
             e[i] = 1e-6;
             let fd = (robot.potential_energy(&(q + e)) - robot.potential_energy(&(q - e))) / 2e-6;
-            assert!((fd - g[i]).abs() < 1e-6 * (1.0 + g.abs().max()), "{}: g[{i}] = {} but dU/dq = {fd}", robot.name(), g[i]);
+            assert!(
+                (fd - g[i]).abs() < 1e-6 * (1.0 + g.abs().max()),
+                "{}: g[{i}] = {} but dU/dq = {fd}",
+                robot.name(),
+                g[i]
+            );
         }
         // dynamics() agrees with the separate functions.
         let d = robot.dynamics(&q, &dq);
@@ -86,9 +110,15 @@ fn free_energy_drift<R: Robot<N>, const N: usize>(
     let f = |_t: f64, x: &State<N>| -> Result<Derivative<N>, ()> {
         let m: Matrix<N> = robot.inertia(&x.q);
         let rhs = -coriolis(&x.q, &x.dq) - robot.gravity(&x.q);
-        Ok(Derivative { dq: x.dq, ddq: solve_spd(&m, &rhs).ok_or(())? })
+        Ok(Derivative {
+            dq: x.dq,
+            ddq: solve_spd(&m, &rhs).ok_or(())?,
+        })
     };
-    let mut x = State { q: q0, dq: Vector::<N>::zeros() };
+    let mut x = State {
+        q: q0,
+        dq: Vector::<N>::zeros(),
+    };
     let e0 = total_energy(robot, &x);
     let scale = e0.abs().max(robot.potential_energy(&q0).abs()).max(1e-12);
     let steps = (10.0 / step_s).round() as usize;
@@ -105,13 +135,17 @@ fn free_energy_drift<R: Robot<N>, const N: usize>(
 #[test]
 fn free_arms_conserve_energy() {
     let p = Planar2::default();
-    let drift = free_energy_drift(&p, Vector::<2>::new(0.3, 0.5), 1e-5, |q, dq| p.coriolis(q, dq) * dq);
+    let drift = free_energy_drift(&p, Vector::<2>::new(0.3, 0.5), 1e-5, |q, dq| {
+        p.coriolis(q, dq) * dq
+    });
     assert!(drift <= 1e-9, "planar2 energy drift {drift:e}");
     let c = Cicese2 {
         friction_nm_s_rad: [0.0; 2],
         ..Cicese2::default()
     };
-    let drift = free_energy_drift(&c, Vector::<2>::new(1.0, -0.8), 1e-4, |q, dq| c.coriolis(q, dq) * dq);
+    let drift = free_energy_drift(&c, Vector::<2>::new(1.0, -0.8), 1e-4, |q, dq| {
+        c.coriolis(q, dq) * dq
+    });
     assert!(drift <= 1e-9, "cicese2 energy drift {drift:e}");
     let b = Buap3 {
         friction_nm_s_rad: [0.0; 3],
@@ -120,9 +154,15 @@ fn free_arms_conserve_energy() {
     // Start spinning about the base so all three joints couple.
     let f = |_t: f64, x: &State<3>| -> Result<Derivative<3>, ()> {
         let rhs = -b.coriolis(&x.q, &x.dq) * x.dq - b.gravity(&x.q);
-        Ok(Derivative { dq: x.dq, ddq: solve_spd(&b.inertia(&x.q), &rhs).ok_or(())? })
+        Ok(Derivative {
+            dq: x.dq,
+            ddq: solve_spd(&b.inertia(&x.q), &rhs).ok_or(())?,
+        })
     };
-    let mut x = State { q: Vector::<3>::new(0.0, 1.0, -0.5), dq: Vector::<3>::new(2.0, 0.0, 0.5) };
+    let mut x = State {
+        q: Vector::<3>::new(0.0, 1.0, -0.5),
+        dq: Vector::<3>::new(2.0, 0.0, 0.5),
+    };
     let e0 = total_energy(&b, &x);
     let h = 1e-4;
     let mut worst: f64 = 0.0;
@@ -152,14 +192,26 @@ fn seed000_printed_coriolis_is_wrong() {
         assert!((pm[0] * 1.0 - pv[0] * arm.l1_m).abs() < 1e-12);
         assert!((pm[1] - pv[1]).abs() < 1e-12);
     }
-    assert!(worst_skew > 0.5, "the printed C should break skew-symmetry, worst {worst_skew}");
+    assert!(
+        worst_skew > 0.5,
+        "the printed C should break skew-symmetry, worst {worst_skew}"
+    );
     let q0 = Vector::<2>::new(0.3, 0.5);
     let good = free_energy_drift(&arm, q0, 1e-5, |q, dq| arm.coriolis(q, dq) * dq);
-    let printed_matrix = free_energy_drift(&arm, q0, 1e-5, |q, dq| printed_coriolis_matrix(&arm, q, dq) * dq);
-    let printed_vector = free_energy_drift(&arm, q0, 1e-5, |q, dq| printed_coriolis_vector(&arm, q, dq));
+    let printed_matrix = free_energy_drift(&arm, q0, 1e-5, |q, dq| {
+        printed_coriolis_matrix(&arm, q, dq) * dq
+    });
+    let printed_vector =
+        free_energy_drift(&arm, q0, 1e-5, |q, dq| printed_coriolis_vector(&arm, q, dq));
     assert!(good < 1e-9);
-    assert!(printed_matrix > 1e-3, "printed C matrix drift {printed_matrix:e}");
-    assert!(printed_vector > 1e-3, "printed C vector drift {printed_vector:e}");
+    assert!(
+        printed_matrix > 1e-3,
+        "printed C matrix drift {printed_matrix:e}"
+    );
+    assert!(
+        printed_vector > 1e-3,
+        "printed C vector drift {printed_vector:e}"
+    );
 }
 
 fn compare_with_rne<R: Robot<N>, const N: usize>(robot: &R, links: &[Link], gravity: Vector3<f64>) {
@@ -173,10 +225,28 @@ fn compare_with_rne<R: Robot<N>, const N: usize>(robot: &R, links: &[Link], grav
         let tol = 1e-10 * (1.0 + ours_m.abs().max() + ours_g.abs().max() + ours_cq.abs().max());
         for i in 0..N {
             for j in 0..N {
-                assert!((m[i][j] - ours_m[(i, j)]).abs() < tol, "{} M[{i}][{j}]: rne {} ours {}", robot.name(), m[i][j], ours_m[(i, j)]);
+                assert!(
+                    (m[i][j] - ours_m[(i, j)]).abs() < tol,
+                    "{} M[{i}][{j}]: rne {} ours {}",
+                    robot.name(),
+                    m[i][j],
+                    ours_m[(i, j)]
+                );
             }
-            assert!((cq[i] - ours_cq[i]).abs() < tol, "{} Cq̇[{i}]: rne {} ours {}", robot.name(), cq[i], ours_cq[i]);
-            assert!((g[i] - ours_g[i]).abs() < tol, "{} g[{i}]: rne {} ours {}", robot.name(), g[i], ours_g[i]);
+            assert!(
+                (cq[i] - ours_cq[i]).abs() < tol,
+                "{} Cq̇[{i}]: rne {} ours {}",
+                robot.name(),
+                cq[i],
+                ours_cq[i]
+            );
+            assert!(
+                (g[i] - ours_g[i]).abs() < tol,
+                "{} g[{i}]: rne {} ours {}",
+                robot.name(),
+                g[i],
+                ours_g[i]
+            );
         }
     }
 }
@@ -185,8 +255,20 @@ fn compare_with_rne<R: Robot<N>, const N: usize>(robot: &R, links: &[Link], grav
 fn planar2_matches_newton_euler() {
     let a = Planar2::default();
     let links = [
-        Link { axis: -Vector3::z(), offset: Vector3::zeros(), com: Vector3::new(0.0, a.l1_m, 0.0), mass: a.m1_kg, inertia: Matrix3::zeros() },
-        Link { axis: -Vector3::z(), offset: Vector3::new(0.0, a.l1_m, 0.0), com: Vector3::new(0.0, a.l2_m, 0.0), mass: a.m2_kg, inertia: Matrix3::zeros() },
+        Link {
+            axis: -Vector3::z(),
+            offset: Vector3::zeros(),
+            com: Vector3::new(0.0, a.l1_m, 0.0),
+            mass: a.m1_kg,
+            inertia: Matrix3::zeros(),
+        },
+        Link {
+            axis: -Vector3::z(),
+            offset: Vector3::new(0.0, a.l1_m, 0.0),
+            com: Vector3::new(0.0, a.l2_m, 0.0),
+            mass: a.m2_kg,
+            inertia: Matrix3::zeros(),
+        },
     ];
     compare_with_rne(&a, &links, Vector3::new(0.0, -a.gravity_m_s2, 0.0));
 }
@@ -195,8 +277,20 @@ fn planar2_matches_newton_euler() {
 fn cicese2_matches_newton_euler() {
     let a = Cicese2::default();
     let links = [
-        Link { axis: Vector3::z(), offset: Vector3::zeros(), com: Vector3::new(0.0, -a.lc1_m, 0.0), mass: a.m_kg[0], inertia: Matrix3::identity() * a.inertia_kg_m2[0] },
-        Link { axis: Vector3::z(), offset: Vector3::new(0.0, -a.l1_m, 0.0), com: Vector3::new(0.0, -a.lc2_m, 0.0), mass: a.m_kg[1], inertia: Matrix3::identity() * a.inertia_kg_m2[1] },
+        Link {
+            axis: Vector3::z(),
+            offset: Vector3::zeros(),
+            com: Vector3::new(0.0, -a.lc1_m, 0.0),
+            mass: a.m_kg[0],
+            inertia: Matrix3::identity() * a.inertia_kg_m2[0],
+        },
+        Link {
+            axis: Vector3::z(),
+            offset: Vector3::new(0.0, -a.l1_m, 0.0),
+            com: Vector3::new(0.0, -a.lc2_m, 0.0),
+            mass: a.m_kg[1],
+            inertia: Matrix3::identity() * a.inertia_kg_m2[1],
+        },
     ];
     compare_with_rne(&a, &links, Vector3::new(0.0, -a.gravity_m_s2, 0.0));
 }
@@ -206,9 +300,27 @@ fn buap3_matches_newton_euler() {
     let a = Buap3::default();
     let perp = |i: f64| Matrix3::from_diagonal(&Vector3::new(i, i, 0.0));
     let links = [
-        Link { axis: Vector3::z(), offset: Vector3::zeros(), com: Vector3::zeros(), mass: 0.0, inertia: Matrix3::from_diagonal(&Vector3::new(0.0, 0.0, a.base_inertia_kg_m2)) },
-        Link { axis: -Vector3::y(), offset: Vector3::zeros(), com: Vector3::new(0.0, 0.0, -a.lc2_m), mass: a.m_kg[0], inertia: perp(a.inertia_kg_m2[0]) },
-        Link { axis: -Vector3::y(), offset: Vector3::new(0.0, 0.0, -a.l2_m), com: Vector3::new(0.0, 0.0, -a.lc3_m), mass: a.m_kg[1], inertia: perp(a.inertia_kg_m2[1]) },
+        Link {
+            axis: Vector3::z(),
+            offset: Vector3::zeros(),
+            com: Vector3::zeros(),
+            mass: 0.0,
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, 0.0, a.base_inertia_kg_m2)),
+        },
+        Link {
+            axis: -Vector3::y(),
+            offset: Vector3::zeros(),
+            com: Vector3::new(0.0, 0.0, -a.lc2_m),
+            mass: a.m_kg[0],
+            inertia: perp(a.inertia_kg_m2[0]),
+        },
+        Link {
+            axis: -Vector3::y(),
+            offset: Vector3::new(0.0, 0.0, -a.l2_m),
+            com: Vector3::new(0.0, 0.0, -a.lc3_m),
+            mass: a.m_kg[1],
+            inertia: perp(a.inertia_kg_m2[1]),
+        },
     ];
     compare_with_rne(&a, &links, Vector3::new(0.0, 0.0, -a.gravity_m_s2));
 }
@@ -225,5 +337,8 @@ fn forward_kinematics_matches_seed_eq_50() {
     let b = Buap3::default();
     let p = b.forward_kinematics(&Vector::<3>::zeros());
     assert_eq!(p.len(), 4);
-    assert!((p[3][2] + b.l2_m + b.l3_m).abs() < 1e-15, "q = 0 hangs straight down");
+    assert!(
+        (p[3][2] + b.l2_m + b.l3_m).abs() < 1e-15,
+        "q = 0 hangs straight down"
+    );
 }

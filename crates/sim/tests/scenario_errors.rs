@@ -1,5 +1,6 @@
 //! Bad scenario input gets a clear error naming the key, with line and column, and never a
 //! panic (property test over random parameter sets within and around the documented ranges).
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 mod common;
 
@@ -55,7 +56,10 @@ fn unknown_keys_are_rejected_with_their_location() {
     let e = err(&GOOD.replace("kind = \"rk4\"", "kind = \"rk4\"\nstpe_s = 1e-4"));
     assert!(e.contains("line 16") && e.contains("stpe_s"), "{e}");
     let e = err(&GOOD.replace("alpha = [0.29, 0.29]", "alpha = [0.29, 0.29]\nlambda = 3.0"));
-    assert!(e.contains("controller.lambda") && e.contains("does not apply"), "{e}");
+    assert!(
+        e.contains("controller.lambda") && e.contains("does not apply"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -67,18 +71,36 @@ fn wrong_enum_values_name_the_choices() {
 #[test]
 fn out_of_range_values_name_the_key_and_line() {
     let e = err(&GOOD.replace("step_s = 1e-4", "step_s = -1e-4"));
-    assert!(e.contains("integrator.step_s") && e.contains("line 16, column 1") && e.contains("out of range"), "{e}");
+    assert!(
+        e.contains("integrator.step_s")
+            && e.contains("line 16, column 1")
+            && e.contains("out of range"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("alpha = [0.29, 0.29]", "alpha = [0.29, -0.29]"));
-    assert!(e.contains("controller.alpha") && e.contains("positive definite"), "{e}");
+    assert!(
+        e.contains("controller.alpha") && e.contains("positive definite"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("q_deg = [30.0, -60.0]", "q_deg = [30.0, -60.0, 5.0]"));
-    assert!(e.contains("initial.q_deg") && e.contains("3 entries") && e.contains("line 6"), "{e}");
+    assert!(
+        e.contains("initial.q_deg") && e.contains("3 entries") && e.contains("line 6"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("period_s = 0.0", "period_s = 1.5e-4"));
     assert!(e.contains("whole multiple"), "{e}");
-    let e = err(&GOOD.replace("duration_s = 1.0", "duration_s = 1e5").replace("step_s = 1e-4", "step_s = 1e-7"));
+    let e = err(&GOOD
+        .replace("duration_s = 1.0", "duration_s = 1e5")
+        .replace("step_s = 1e-4", "step_s = 1e-7"));
     assert!(e.contains("exceeds the limit"), "{e}");
     let e = err(&GOOD.replace("torque_limit_nm = []", "torque_limit_nm = \"motor\""));
     assert!(e.contains("torque_limit_nm"), "{e}");
-    let e = err(&GOOD.replace("kind = \"ramp\"", "kind = \"tip_circle\"").replace("q0_deg = [0.0, 0.0]\nrate_rad_s = [0.2, 0.2]", "radius_m = 5.0"));
+    let e = err(&GOOD
+        .replace("kind = \"ramp\"", "kind = \"tip_circle\"")
+        .replace(
+            "q0_deg = [0.0, 0.0]\nrate_rad_s = [0.2, 0.2]",
+            "radius_m = 5.0",
+        ));
     assert!(e.contains("workspace"), "{e}");
 }
 
@@ -93,7 +115,15 @@ fn errors_are_typed() {
     }
 }
 
-fn scenario_text(kind: usize, model: usize, q: (f64, f64), gain: f64, step_exp: f64, period_mult: u32, sat: bool) -> String {
+fn scenario_text(
+    kind: usize,
+    model: usize,
+    q: (f64, f64),
+    gain: f64,
+    step_exp: f64,
+    period_mult: u32,
+    sat: bool,
+) -> String {
     let models = ["planar2", "cicese2", "buap3"];
     let model = models[model];
     let n = if model == "buap3" { 3 } else { 2 };
@@ -102,15 +132,41 @@ fn scenario_text(kind: usize, model: usize, q: (f64, f64), gain: f64, step_exp: 
     if n == 3 {
         qv.push(q.0 / 2.0);
     }
-    let qs = format!("[{}]", qv.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", "));
+    let qs = format!(
+        "[{}]",
+        qv.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let controller = match kind {
         0 => format!("kind = \"lyapunov_cosh\"\nalpha = {}", v(gain)),
-        1 => format!("kind = \"lyapunov_logcosh\"\nalpha = {}\nvariant = \"gradient\"", v(gain)),
+        1 => format!(
+            "kind = \"lyapunov_logcosh\"\nalpha = {}\nvariant = \"gradient\"",
+            v(gain)
+        ),
         2 => format!("kind = \"lyapunov_quadratic\"\nalpha = {}", v(gain)),
-        3 => format!("kind = \"sliding\"\nlambda = {}\nk = {}\nswitch = \"sign\"", v(gain), v(gain * 10.0)),
-        4 => format!("kind = \"bounded_family\"\nkp_hat = {}\nkv_hat = {}\npsi = {}", v(gain * 10.0), v(gain), v(1.0 + gain)),
-        5 => format!("kind = \"pd_gravity\"\nkp = {}\nkv = {}", v(gain * 100.0), v(gain)),
-        _ => format!("kind = \"computed_torque\"\nkp = {}\nkv = {}", v(gain * 100.0), v(gain * 10.0)),
+        3 => format!(
+            "kind = \"sliding\"\nlambda = {}\nk = {}\nswitch = \"sign\"",
+            v(gain),
+            v(gain * 10.0)
+        ),
+        4 => format!(
+            "kind = \"bounded_family\"\nkp_hat = {}\nkv_hat = {}\npsi = {}",
+            v(gain * 10.0),
+            v(gain),
+            v(1.0 + gain)
+        ),
+        5 => format!(
+            "kind = \"pd_gravity\"\nkp = {}\nkv = {}",
+            v(gain * 100.0),
+            v(gain)
+        ),
+        _ => format!(
+            "kind = \"computed_torque\"\nkp = {}\nkv = {}",
+            v(gain * 100.0),
+            v(gain * 10.0)
+        ),
     };
     let step = 10f64.powf(step_exp);
     format!(

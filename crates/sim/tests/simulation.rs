@@ -1,5 +1,6 @@
 //! The simulation loop: determinism, sampled control, saturation, live retuning, the
 //! adaptive integrator, bounded traces, and every preset running at its default step.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 mod common;
 
@@ -30,7 +31,11 @@ fn bits(s: &Sample) -> Vec<u64> {
 
 #[test]
 fn same_scenario_twice_is_bit_identical() {
-    for name in ["seed000_table45_sliding", "seed003_table2_tau_c", "feeding_circle"] {
+    for name in [
+        "seed000_table45_sliding",
+        "seed003_table2_tau_c",
+        "feeding_circle",
+    ] {
         let mut sc = scenario(presets::preset(name).unwrap());
         sc.duration_s = 1.0;
         let text = sc.to_toml_string().unwrap();
@@ -48,7 +53,10 @@ fn every_preset_runs_to_the_end_at_its_default_step() {
         let sc = Scenario::from_toml_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut s = Session::new(&sc).unwrap_or_else(|e| panic!("{name}: {e}"));
         let m = s.run_to_end().unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(m.joints.iter().all(|j| j.effort_nm2_s.is_finite()), "{name}");
+        assert!(
+            m.joints.iter().all(|j| j.effort_nm2_s.is_finite()),
+            "{name}"
+        );
         assert!((s.time_s() - sc.duration_s).abs() < 1e-9, "{name}");
     }
 }
@@ -68,18 +76,35 @@ fn every_asset_file_is_an_embedded_preset() {
 
 #[test]
 fn zero_order_hold_holds_the_torque_for_one_period() {
-    let r = rows(&planar2("kind = \"sliding\"\nswitch = \"sign\"", [30.0, -60.0], 0.05, 1e-4, 1e-3));
+    let r = rows(&planar2(
+        "kind = \"sliding\"\nswitch = \"sign\"",
+        [30.0, -60.0],
+        0.05,
+        1e-4,
+        1e-3,
+    ));
     for chunk in r.chunks(10).filter(|c| c.len() == 10) {
-        assert!(chunk.iter().all(|s| s.tau_cmd == chunk[0].tau_cmd), "torque changed inside a control period");
+        assert!(
+            chunk.iter().all(|s| s.tau_cmd == chunk[0].tau_cmd),
+            "torque changed inside a control period"
+        );
     }
     // And it does change between periods.
-    assert!(r.chunks(10).zip(r.chunks(10).skip(1)).any(|(a, b)| a[0].tau_cmd != b[0].tau_cmd));
+    assert!(r
+        .chunks(10)
+        .zip(r.chunks(10).skip(1))
+        .any(|(a, b)| a[0].tau_cmd != b[0].tau_cmd));
 }
 
 #[test]
 fn saturation_limits_the_applied_torque_only() {
-    let text = planar2("kind = \"lyapunov_quadratic\"\nalpha = [0.3, 0.3]", [30.0, -60.0], 0.05, 1e-4, 0.0)
-        + "torque_limit_nm = [0.05, 0.02]\n"; // [control] is the last table
+    let text = planar2(
+        "kind = \"lyapunov_quadratic\"\nalpha = [0.3, 0.3]",
+        [30.0, -60.0],
+        0.05,
+        1e-4,
+        0.0,
+    ) + "torque_limit_nm = [0.05, 0.02]\n"; // [control] is the last table
     let r = rows(&text);
     let mut clipped = 0;
     for s in &r {
@@ -93,7 +118,13 @@ fn saturation_limits_the_applied_torque_only() {
 
 #[test]
 fn live_retuning_takes_effect_at_the_next_control_sample() {
-    let text = planar2("kind = \"sliding\"\nk = [1.0, 1.0]\nswitch = \"sat\"\nphi = 0.5", [30.0, -60.0], 1.0, 1e-4, 1e-3);
+    let text = planar2(
+        "kind = \"sliding\"\nk = [1.0, 1.0]\nswitch = \"sat\"\nphi = 0.5",
+        [30.0, -60.0],
+        1.0,
+        1e-4,
+        1e-3,
+    );
     let mut a = session(&text);
     let mut b = session(&text);
     for _ in 0..25 {
@@ -113,9 +144,16 @@ fn live_retuning_takes_effect_at_the_next_control_sample() {
         rb.push(b.step_sample().unwrap());
     }
     for k in 0..5 {
-        assert_eq!(bits(&ra[k]), bits(&rb[k]), "before the next sample nothing changes");
+        assert_eq!(
+            bits(&ra[k]),
+            bits(&rb[k]),
+            "before the next sample nothing changes"
+        );
     }
-    assert_ne!(ra[5].tau_cmd, rb[5].tau_cmd, "at the next sample the new gain acts");
+    assert_ne!(
+        ra[5].tau_cmd, rb[5].tau_cmd,
+        "at the next sample the new gain acts"
+    );
     assert_eq!(b.retune_steps(), &[30]);
     assert_eq!(b.scenario().controller, cfg);
 }
@@ -136,7 +174,12 @@ fn dopri5_agrees_with_rk4_on_a_smooth_run() {
     dp.run_to_end().unwrap();
     let (a, b) = (rk.sample().unwrap(), dp.sample().unwrap());
     for i in 0..2 {
-        assert!((a.q[i] - b.q[i]).abs() < 1e-7, "joint {i}: rk4 {} dopri5 {}", a.q[i], b.q[i]);
+        assert!(
+            (a.q[i] - b.q[i]).abs() < 1e-7,
+            "joint {i}: rk4 {} dopri5 {}",
+            a.q[i],
+            b.q[i]
+        );
     }
 }
 
@@ -151,6 +194,9 @@ fn trace_store_stays_bounded_and_keeps_the_whole_history() {
     assert_eq!(times[0], 0.0);
     assert!(*times.last().unwrap() > 990_000.0);
     let stride = t.stride() as f64;
-    assert!(times.windows(2).all(|w| w[1] - w[0] == stride), "uniform spacing");
+    assert!(
+        times.windows(2).all(|w| w[1] - w[0] == stride),
+        "uniform spacing"
+    );
     assert!(!t.push(&[1.0]), "a row of the wrong width is refused");
 }

@@ -99,7 +99,13 @@ impl TuningRule {
         let mut kp = Vec::new();
         let mut kv = Vec::new();
         let mut warnings = Vec::new();
-        for (i, ((&d, &g), &t)) in self.delta.iter().zip(&self.gamma).zip(&self.torque_max_nm).enumerate() {
+        for (i, ((&d, &g), &t)) in self
+            .delta
+            .iter()
+            .zip(&self.gamma)
+            .zip(&self.torque_max_nm)
+            .enumerate()
+        {
             let root = t.sqrt();
             let omega = root / 2.0;
             if !(d > 0.0 && d < omega) {
@@ -148,8 +154,8 @@ const GL_NODES: [f64; 12] = [
     0.545_421_471_388_839_5,
     0.648_093_651_936_975_6,
     0.740_124_191_578_554_4,
-    0.820_001_985_973_902_9,
-    0.886_415_527_004_401_0,
+    0.820_001_985_973_903,
+    0.886_415_527_004_401,
     0.938_274_552_002_732_8,
     0.974_728_555_971_309_5,
     0.995_187_219_997_021_4,
@@ -215,7 +221,8 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
             let dq = x.dq[i];
             let gain = self.shape.value(qt + dq).cosh();
             tau[i] += gain
-                * (self.kp_hat[i] * bounded_f(self.psi[i], qt) - self.kv_hat[i] * bounded_f(self.psi[i], dq));
+                * (self.kp_hat[i] * bounded_f(self.psi[i], qt)
+                    - self.kv_hat[i] * bounded_f(self.psi[i], dq));
         }
         tau
     }
@@ -236,7 +243,10 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
             // ∂/∂q̇_i of the integral (Definition 4).
             let rho = integrate_0_to(qt[i], |s| {
                 let z = s + dqi;
-                bounded_f(psi, s) * self.kp_hat[i] * self.shape.value(z).sinh() * self.shape.derivative(z)
+                bounded_f(psi, s)
+                    * self.kp_hat[i]
+                    * self.shape.value(z).sinh()
+                    * self.shape.derivative(z)
             });
             integral_rate += f[i] * self.kp(i, qt[i], dqi) * dqt[i] + rho * ddq[i];
         }

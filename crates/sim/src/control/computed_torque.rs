@@ -19,7 +19,9 @@ impl<const N: usize> ControlLaw<N> for ComputedTorque<N> {
     #[inline]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let d = x.dynamics;
-        let a = x.reference.ddq - self.kv.component_mul(&x.error_rate()) - self.kp.component_mul(&x.error());
+        let a = x.reference.ddq
+            - self.kv.component_mul(&x.error_rate())
+            - self.kp.component_mul(&x.error());
         d.inertia * a + d.coriolis * x.dq + d.gravity + x.friction.component_mul(x.dq)
     }
 

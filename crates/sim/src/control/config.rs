@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BoundedFamily, ComputedTorque, Controller, GainShape, LogCoshVariant, LyapunovCosh, LyapunovLogCosh,
-    LyapunovQuadratic, PdGravity, Sliding, Switch, TuningRule,
+    BoundedFamily, ComputedTorque, Controller, GainShape, LogCoshVariant, LyapunovCosh,
+    LyapunovLogCosh, LyapunovQuadratic, PdGravity, Sliding, Switch, TuningRule,
 };
 use crate::error::ConfigError;
 use crate::linalg::{Matrix, Vector};
@@ -74,7 +74,9 @@ impl ControllerKind {
             Self::LyapunovCosh | Self::LyapunovQuadratic => &["alpha"],
             Self::LyapunovLogcosh => &["alpha", "variant"],
             Self::Sliding => &["lambda", "k", "switch", "phi"],
-            Self::BoundedFamily => &["shape", "psi", "delta", "gamma", "kp_hat", "kv_hat", "epsilon0"],
+            Self::BoundedFamily => &[
+                "shape", "psi", "delta", "gamma", "kp_hat", "kv_hat", "epsilon0",
+            ],
             Self::PdGravity | Self::ComputedTorque => &["kp", "kv"],
         }
     }
@@ -236,10 +238,18 @@ fn check_value(key: &str, v: f64) -> Result<f64, ConfigError> {
     }
 }
 
-fn per_joint<const N: usize>(key: &str, value: Option<&PerJoint>, default: f64) -> Result<Vector<N>, ConfigError> {
+fn per_joint<const N: usize>(
+    key: &str,
+    value: Option<&PerJoint>,
+    default: f64,
+) -> Result<Vector<N>, ConfigError> {
     let values = value.map_or_else(|| vec![default; N], |p| p.values(N));
     if values.len() != N {
-        return Err(ConfigError::wrong_length(&format!("controller.{key}"), values.len(), N));
+        return Err(ConfigError::wrong_length(
+            &format!("controller.{key}"),
+            values.len(),
+            N,
+        ));
     }
     let mut out = Vector::<N>::zeros();
     for (o, v) in out.iter_mut().zip(values) {
@@ -266,7 +276,11 @@ fn alpha_matrix<const N: usize>(value: Option<&GainMatrix>) -> Result<Matrix<N>,
             let mut m = Matrix::<N>::zeros();
             for (i, row) in rows.iter().enumerate() {
                 if row.len() != N {
-                    return Err(ConfigError::wrong_length(&format!("{key}[{i}]"), row.len(), N));
+                    return Err(ConfigError::wrong_length(
+                        &format!("{key}[{i}]"),
+                        row.len(),
+                        N,
+                    ));
                 }
                 for (j, v) in row.iter().enumerate() {
                     m[(i, j)] = *v;
@@ -276,18 +290,29 @@ fn alpha_matrix<const N: usize>(value: Option<&GainMatrix>) -> Result<Matrix<N>,
         }
     };
     if let Some(bad) = m.iter().find(|v| !v.is_finite() || v.abs() > ALPHA_MAX) {
-        return Err(ConfigError::out_of_range(key, *bad, &format!("finite entries with |a| <= {ALPHA_MAX}")));
+        return Err(ConfigError::out_of_range(
+            key,
+            *bad,
+            &format!("finite entries with |a| <= {ALPHA_MAX}"),
+        ));
     }
     let asym = (m - m.transpose()).abs().max();
     if asym > 1e-12 * m.abs().max().max(1.0) {
         return Err(ConfigError::Invalid {
             key: key.into(),
-            message: "alpha must be symmetric (the laws use the gradient 2·alpha·e of e^T alpha e)".into(),
+            message: "alpha must be symmetric (the laws use the gradient 2·alpha·e of e^T alpha e)"
+                .into(),
         });
     }
-    let min_eig = nalgebra::DMatrix::from_iterator(N, N, m.iter().copied()).symmetric_eigenvalues().min();
+    let min_eig = nalgebra::DMatrix::from_iterator(N, N, m.iter().copied())
+        .symmetric_eigenvalues()
+        .min();
     if min_eig <= 0.0 {
-        return Err(ConfigError::out_of_range(key, min_eig, "a positive definite matrix (smallest eigenvalue > 0)"));
+        return Err(ConfigError::out_of_range(
+            key,
+            min_eig,
+            "a positive definite matrix (smallest eigenvalue > 0)",
+        ));
     }
     Ok(m)
 }
@@ -320,11 +345,21 @@ impl ControllerConfig {
     /// default `δ = 0.85 ω`).
     pub fn filled(&self, torque_limits: &[f64]) -> Self {
         let n = torque_limits.len();
-        let each = |v: &Option<PerJoint>, d: f64| Some(PerJoint::Each(v.as_ref().map_or_else(|| vec![d; n], |p| p.values(n))));
+        let each = |v: &Option<PerJoint>, d: f64| {
+            Some(PerJoint::Each(
+                v.as_ref().map_or_else(|| vec![d; n], |p| p.values(n)),
+            ))
+        };
         let mut c = Self::new(self.kind);
         match self.kind {
-            ControllerKind::LyapunovCosh | ControllerKind::LyapunovQuadratic | ControllerKind::LyapunovLogcosh => {
-                c.alpha = Some(self.alpha.clone().unwrap_or_else(|| GainMatrix::Diagonal(vec![0.3; n])));
+            ControllerKind::LyapunovCosh
+            | ControllerKind::LyapunovQuadratic
+            | ControllerKind::LyapunovLogcosh => {
+                c.alpha = Some(
+                    self.alpha
+                        .clone()
+                        .unwrap_or_else(|| GainMatrix::Diagonal(vec![0.3; n])),
+                );
                 if self.kind == ControllerKind::LyapunovLogcosh {
                     c.variant = Some(self.variant.unwrap_or_default());
                 }
@@ -344,7 +379,12 @@ impl ControllerConfig {
                     c.kv_hat = each(&self.kv_hat, 1.0);
                 } else {
                     let delta = self.delta.as_ref().map_or_else(
-                        || torque_limits.iter().map(|t| 0.85 * t.sqrt() / 2.0).collect(),
+                        || {
+                            torque_limits
+                                .iter()
+                                .map(|t| 0.85 * t.sqrt() / 2.0)
+                                .collect()
+                        },
                         |p| p.values(n),
                     );
                     c.delta = Some(PerJoint::Each(delta));
@@ -383,12 +423,18 @@ impl ControllerConfig {
             ("kv", self.kv.is_some()),
         ];
         let allowed = self.kind.keys();
-        set.iter().filter(|(k, on)| *on && !allowed.contains(k)).map(|(k, _)| *k).collect()
+        set.iter()
+            .filter(|(k, on)| *on && !allowed.contains(k))
+            .map(|(k, _)| *k)
+            .collect()
     }
 
     /// Validates the parameters and builds the law for an `N`-joint robot whose motor torque
     /// limits are `torque_limits` (used by tuning rule (30)).
-    pub fn build<const N: usize>(&self, torque_limits: &Vector<N>) -> Result<BuiltController<N>, ConfigError> {
+    pub fn build<const N: usize>(
+        &self,
+        torque_limits: &Vector<N>,
+    ) -> Result<BuiltController<N>, ConfigError> {
         if let Some(k) = self.foreign_keys().first() {
             return Err(ConfigError::Invalid {
                 key: format!("controller.{k}"),
@@ -433,10 +479,16 @@ impl ControllerConfig {
                                 message: "give either kp_hat and kv_hat, or delta and gamma (rule 30), not both".into(),
                             });
                         }
-                        (per_joint("kp_hat", Some(kp), 0.0)?, per_joint("kv_hat", Some(kv), 0.0)?)
+                        (
+                            per_joint("kp_hat", Some(kp), 0.0)?,
+                            per_joint("kv_hat", Some(kv), 0.0)?,
+                        )
                     }
                     (None, None) => {
-                        let omega: Vec<f64> = torque_limits.iter().map(|t| 0.85 * t.sqrt() / 2.0).collect();
+                        let omega: Vec<f64> = torque_limits
+                            .iter()
+                            .map(|t| 0.85 * t.sqrt() / 2.0)
+                            .collect();
                         let delta = match &self.delta {
                             Some(d) => per_joint::<N>("delta", Some(d), 0.0)?,
                             None => Vector::<N>::from_column_slice(&omega),
@@ -449,7 +501,10 @@ impl ControllerConfig {
                         };
                         let (kp, kv, w) = rule.gains();
                         warnings.extend(w);
-                        (Vector::<N>::from_column_slice(&kp), Vector::<N>::from_column_slice(&kv))
+                        (
+                            Vector::<N>::from_column_slice(&kp),
+                            Vector::<N>::from_column_slice(&kv),
+                        )
                     }
                     _ => {
                         return Err(ConfigError::Invalid {
@@ -487,6 +542,9 @@ impl ControllerConfig {
                 kv: per_joint("kv", self.kv.as_ref(), 20.0)?,
             }),
         };
-        Ok(BuiltController { controller, warnings })
+        Ok(BuiltController {
+            controller,
+            warnings,
+        })
     }
 }

@@ -20,7 +20,9 @@ mod sliding;
 
 pub use bounded_family::{bounded_f, bounded_f_derivative, BoundedFamily, GainShape, TuningRule};
 pub use computed_torque::ComputedTorque;
-pub use config::{key_range, BuiltController, ControllerConfig, ControllerKind, GainMatrix, PerJoint, SwitchKind};
+pub use config::{
+    key_range, BuiltController, ControllerConfig, ControllerKind, GainMatrix, PerJoint, SwitchKind,
+};
 pub use lyapunov_cosh::LyapunovCosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;

@@ -118,30 +118,57 @@ pub fn dopri5_step<const N: usize, E>(
         loop {
             budget = budget.saturating_sub(1);
             if dt < min_step || budget == 0 {
-                return Err(Dopri5Failure::Underflow { t_s: tc, substep_s: dt });
+                return Err(Dopri5Failure::Underflow {
+                    t_s: tc,
+                    substep_s: dt,
+                });
             }
-            let ev = |s: &State<N>, tt: f64, f: &mut dyn FnMut(f64, &State<N>) -> Result<Derivative<N>, E>| {
-                f(tt, s).map_err(Dopri5Failure::Derivative)
-            };
+            let ev =
+                |s: &State<N>,
+                 tt: f64,
+                 f: &mut dyn FnMut(f64, &State<N>) -> Result<Derivative<N>, E>| {
+                    f(tt, s).map_err(Dopri5Failure::Derivative)
+                };
             let k2 = ev(&combo(&xc, dt, &[(A21, &k1c)]), tc + C2 * dt, &mut f)?;
-            let k3 = ev(&combo(&xc, dt, &[(A31, &k1c), (A32, &k2)]), tc + C3 * dt, &mut f)?;
-            let k4 = ev(&combo(&xc, dt, &[(A41, &k1c), (A42, &k2), (A43, &k3)]), tc + C4 * dt, &mut f)?;
+            let k3 = ev(
+                &combo(&xc, dt, &[(A31, &k1c), (A32, &k2)]),
+                tc + C3 * dt,
+                &mut f,
+            )?;
+            let k4 = ev(
+                &combo(&xc, dt, &[(A41, &k1c), (A42, &k2), (A43, &k3)]),
+                tc + C4 * dt,
+                &mut f,
+            )?;
             let k5 = ev(
                 &combo(&xc, dt, &[(A51, &k1c), (A52, &k2), (A53, &k3), (A54, &k4)]),
                 tc + C5 * dt,
                 &mut f,
             )?;
             let k6 = ev(
-                &combo(&xc, dt, &[(A61, &k1c), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+                &combo(
+                    &xc,
+                    dt,
+                    &[(A61, &k1c), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+                ),
                 tc + dt,
                 &mut f,
             )?;
-            let x_new = combo(&xc, dt, &[(B1, &k1c), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
+            let x_new = combo(
+                &xc,
+                dt,
+                &[(B1, &k1c), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
+            );
             let k7 = ev(&x_new, tc + dt, &mut f)?;
             let mut err: f64 = 0.0;
             for i in 0..N {
                 let eq = dt
-                    * (E1 * k1c.dq[i] + E3 * k3.dq[i] + E4 * k4.dq[i] + E5 * k5.dq[i] + E6 * k6.dq[i] + E7 * k7.dq[i]);
+                    * (E1 * k1c.dq[i]
+                        + E3 * k3.dq[i]
+                        + E4 * k4.dq[i]
+                        + E5 * k5.dq[i]
+                        + E6 * k6.dq[i]
+                        + E7 * k7.dq[i]);
                 let ed = dt
                     * (E1 * k1c.ddq[i]
                         + E3 * k3.ddq[i]
@@ -156,7 +183,11 @@ pub fn dopri5_step<const N: usize, E>(
             if !err.is_finite() {
                 err = 1e10;
             }
-            let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+            let factor = if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            };
             if err <= 1.0 {
                 st.accepted += 1;
                 tc = if dt == remaining { t_end } else { tc + dt };

@@ -6,7 +6,7 @@ use super::{Derivative, State};
 /// One RK4 step of size `h` from `(t, x)` whose first-stage derivative `k1` the caller has
 /// already evaluated (it doubles as the output sample at `t`). `f(t, x)` evaluates the
 /// closed-loop derivative.
-#[inline]
+#[inline(always)]
 pub fn rk4_step<const N: usize, E>(
     t: f64,
     x: &State<N>,

@@ -34,10 +34,18 @@ impl TipCircle {
         elbow_up: bool,
     ) -> Result<Self, ConfigError> {
         if !(radius_m > 0.0 && radius_m.is_finite()) {
-            return Err(ConfigError::out_of_range("reference.radius_m", radius_m, "> 0"));
+            return Err(ConfigError::out_of_range(
+                "reference.radius_m",
+                radius_m,
+                "> 0",
+            ));
         }
         if !(period_s > 0.0 && period_s.is_finite()) {
-            return Err(ConfigError::out_of_range("reference.period_s", period_s, "> 0"));
+            return Err(ConfigError::out_of_range(
+                "reference.period_s",
+                period_s,
+                "> 0",
+            ));
         }
         let d = (centre_m[0] * centre_m[0] + centre_m[1] * centre_m[1]).sqrt();
         let (l1, l2) = (geometry.l1_m, geometry.l2_m);
@@ -95,7 +103,10 @@ impl TipCircle {
         // J for x = l1 s1 + l2 s12, y = l1 c1 + l2 c12.
         let (s1, c1) = q1.sin_cos();
         let (s12, c12) = (q1 + q2).sin_cos();
-        let j = [[l1 * c1 + l2 * c12, l2 * c12], [-l1 * s1 - l2 * s12, -l2 * s12]];
+        let j = [
+            [l1 * c1 + l2 * c12, l2 * c12],
+            [-l1 * s1 - l2 * s12, -l2 * s12],
+        ];
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
         let solve = |b: [f64; 2]| {
             [

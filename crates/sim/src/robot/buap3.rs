@@ -78,7 +78,10 @@ impl Robot<3> for Buap3 {
         let s23 = (q[1] + q[2]).sin();
         let c3 = q[2].cos();
         let rho3 = l2 * s2 + lc3 * s23;
-        let m11 = self.base_inertia_kg_m2 + (i2 + m2 * lc2 * lc2) * s2 * s2 + i3 * s23 * s23 + m3 * rho3 * rho3;
+        let m11 = self.base_inertia_kg_m2
+            + (i2 + m2 * lc2 * lc2) * s2 * s2
+            + i3 * s23 * s23
+            + m3 * rho3 * rho3;
         let m33 = m3 * lc3 * lc3 + i3;
         let m23 = m33 + m3 * l2 * lc3 * c3;
         let m22 = m2 * lc2 * lc2 + m3 * (l2 * l2 + lc3 * lc3 + 2.0 * l2 * lc3 * c3) + i2 + i3;

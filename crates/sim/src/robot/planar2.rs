@@ -132,7 +132,7 @@ impl Robot<2> for Planar2 {
         })
     }
 
-    #[inline]
+    #[inline(always)]
     fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
         let (s2, c2) = q[1].sin_cos();
         Dynamics {

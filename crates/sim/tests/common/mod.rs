@@ -36,7 +36,13 @@ pub fn session(text: &str) -> Session {
 }
 
 /// A seed-000 scenario with the given controller table body and control period.
-pub fn planar2(controller: &str, q_deg: [f64; 2], duration_s: f64, step_s: f64, period_s: f64) -> String {
+pub fn planar2(
+    controller: &str,
+    q_deg: [f64; 2],
+    duration_s: f64,
+    step_s: f64,
+    period_s: f64,
+) -> String {
     format!(
         "name = \"test\"\nduration_s = {duration_s}\n[robot]\nmodel = \"planar2\"\n[initial]\nq_deg = [{}, {}]\n\
          [reference]\nkind = \"ramp\"\nq0_deg = [0.0, 0.0]\nrate_rad_s = [0.2, 0.2]\n[controller]\n{controller}\n\

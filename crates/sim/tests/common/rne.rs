@@ -28,12 +28,17 @@ pub fn rne(links: &[Link], gravity: Vector3<f64>, q: &[f64], dq: &[f64], ddq: &[
     let mut a = vec![Vector3::zeros(); n];
     let mut ac = vec![Vector3::zeros(); n];
     let mut c = vec![Vector3::zeros(); n];
-    let (mut r_prev, mut p_prev, mut w_prev, mut wd_prev) =
-        (Matrix3::identity(), Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+    let (mut r_prev, mut p_prev, mut w_prev, mut wd_prev) = (
+        Matrix3::identity(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
     let mut a_prev = -gravity; // base acceleration trick for gravity
     for i in 0..n {
         let axis_world = r_prev * links[i].axis;
-        let r_i = Rotation3::from_axis_angle(&Unit::new_normalize(axis_world), q[i]).into_inner() * r_prev;
+        let r_i = Rotation3::from_axis_angle(&Unit::new_normalize(axis_world), q[i]).into_inner()
+            * r_prev;
         let p_i = p_prev + r_prev * links[i].offset;
         let w_i = w_prev + axis_world * dq[i];
         let wd_i = wd_prev + axis_world * ddq[i] + w_prev.cross(&(axis_world * dq[i]));
@@ -77,11 +82,20 @@ pub fn rne(links: &[Link], gravity: Vector3<f64>, q: &[f64], dq: &[f64], ddq: &[
 }
 
 /// `(M, C q̇, g)` from RNE.
-pub fn terms(links: &[Link], gravity: Vector3<f64>, q: &[f64], dq: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+pub fn terms(
+    links: &[Link],
+    gravity: Vector3<f64>,
+    q: &[f64],
+    dq: &[f64],
+) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
     let n = links.len();
     let zero = vec![0.0; n];
     let g = rne(links, gravity, q, &zero, &zero);
-    let cq: Vec<f64> = rne(links, gravity, q, dq, &zero).iter().zip(&g).map(|(a, b)| a - b).collect();
+    let cq: Vec<f64> = rne(links, gravity, q, dq, &zero)
+        .iter()
+        .zip(&g)
+        .map(|(a, b)| a - b)
+        .collect();
     let mut m = vec![vec![0.0; n]; n];
     for j in 0..n {
         let mut e = zero.clone();

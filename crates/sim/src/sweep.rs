@@ -1,0 +1,71 @@
+//! Region-of-attraction sweeps: the outcome of a scenario from a grid of initial `(q1, q2)`.
+//! Each point is independent, so callers run them in parallel (the CLI with rayon).
+
+use crate::scenario::Scenario;
+use crate::session::Session;
+
+/// One grid point's outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepCell {
+    /// Initial `q1` (degrees).
+    pub q1_0_deg: f64,
+    /// Initial `q2` (degrees).
+    pub q2_0_deg: f64,
+    /// Every joint below the settling threshold at the end of the run (and no divergence).
+    pub settled: bool,
+    /// Largest per-joint settling time (s), when settled.
+    pub settling_s: Option<f64>,
+}
+
+/// Grid coordinates: `n` points over [−180°, 180°], ends included (0 for `n = 1`).
+pub fn axis(n: u32) -> Vec<f64> {
+    if n <= 1 {
+        return vec![0.0];
+    }
+    (0..n)
+        .map(|i| -180.0 + 360.0 * f64::from(i) / f64::from(n - 1))
+        .collect()
+}
+
+/// Every `(q1_0, q2_0)` of an `n × n` grid, row-major in `q1`.
+pub fn grid(n: u32) -> Vec<(f64, f64)> {
+    let ax = axis(n);
+    ax.iter()
+        .flat_map(|&a| ax.iter().map(move |&b| (a, b)))
+        .collect()
+}
+
+/// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
+pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
+    let mut sc = base.clone();
+    let mut q = match (&sc.initial.q_deg, &sc.initial.q_rad) {
+        (Some(d), _) => d.clone(),
+        (None, Some(r)) => r.iter().map(|v| v.to_degrees()).collect(),
+        (None, None) => vec![0.0; sc.dof()],
+    };
+    if q.len() >= 2 {
+        q[0] = q1_0_deg;
+        q[1] = q2_0_deg;
+    }
+    sc.initial.q_deg = Some(q);
+    sc.initial.q_rad = None;
+    let outcome = Session::new(&sc).ok().and_then(|mut s| s.run_to_end().ok());
+    let (settled, settling_s) = match outcome {
+        Some(m) => {
+            let settled = m.joints.iter().all(|j| j.settling_s.is_some());
+            let t = m
+                .joints
+                .iter()
+                .filter_map(|j| j.settling_s)
+                .fold(0.0_f64, f64::max);
+            (settled, settled.then_some(t))
+        }
+        None => (false, None),
+    };
+    SweepCell {
+        q1_0_deg,
+        q2_0_deg,
+        settled,
+        settling_s,
+    }
+}
