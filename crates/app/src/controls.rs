@@ -81,7 +81,7 @@ fn gain_slider(ui: &mut Ui, label: &str, key: &str, value: &mut f64) -> bool {
 }
 
 fn rect_id(label: &str) -> egui::Id {
-    egui::Id::new(("brazo_widget_rect", label))
+    egui::Id::unique(("brazo_widget_rect", label))
 }
 
 /// Remembers where a labelled widget was drawn this frame (browser tests find sliders so).
@@ -141,7 +141,7 @@ pub fn controls_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner) 
 
 fn run_ui(ui: &mut Ui, runner: &mut Runner) {
     ui.horizontal(|ui| {
-        let label = if runner.running { "⏸ Pause" } else { "▶ Play" };
+        let label = if runner.running { "Pause" } else { "Play" };
         if ui.button(label).clicked() {
             runner.running = !runner.running;
         }
@@ -183,7 +183,7 @@ fn diagnostics_ui(ui: &mut Ui, runner: &mut Runner) {
         ui.label(RichText::new(format!("Rejected: {e}")).color(ui.visuals().warn_fg_color));
     }
     for w in &runner.warnings {
-        ui.label(RichText::new(format!("⚠ {w}")).color(ui.visuals().warn_fg_color));
+        ui.label(RichText::new(format!("warning: {w}")).color(ui.visuals().warn_fg_color));
     }
     if let Some(st) = runner.session.stiffness() {
         ui.label(
@@ -392,7 +392,7 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, out: &mut ControlsOutput) {
     if kind == ControllerKind::BoundedFamily {
         let mut explicit = c.kp_hat.is_some();
         if ui
-            .checkbox(&mut explicit, "explicit k̂p, k̂v (instead of rule (30) δ, γ)")
+            .checkbox(&mut explicit, "explicit kp_hat, kv_hat (instead of rule (30) delta, gamma)")
             .changed()
         {
             let mut fresh = c.clone();

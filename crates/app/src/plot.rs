@@ -134,7 +134,7 @@ pub fn plot_ui(
         rect.min + Vec2::new(LEFT_PX, TOP_PX),
         rect.max - Vec2::new(RIGHT_PX, BOTTOM_PX),
     );
-    let id = ui.id().with(("plot", spec.view.0));
+    let id = ui.scope_id().with(("plot", spec.view.0));
     let response = ui.interact(inner, id, Sense::click_and_drag());
     let inner_w = f64::from(inner.width().max(1.0));
     let inner_h = f64::from(inner.height().max(1.0));
@@ -157,7 +157,7 @@ pub fn plot_ui(
     if response.hovered() {
         let (scroll, shift, pointer) = ui.input(|i| {
             (
-                i.raw_scroll_delta.y + i.raw_scroll_delta.x,
+                i.smooth_scroll_delta.y + i.smooth_scroll_delta.x,
                 i.modifiers.shift,
                 i.pointer.hover_pos(),
             )
@@ -223,7 +223,7 @@ pub fn plot_ui(
     ];
     let mut frame = Frame::new(viewport_px, ppp, x, y);
     let xstep = nice_step(x[1] - x[0], f64::from(inner.width() / 80.0));
-    let ystep = nice_step(y[1] - y[0], f64::from(inner.height() / 40.0));
+    let ystep = nice_step(y[1] - y[0], f64::from(inner.height() / 28.0));
     let grid_rgb = if visuals.dark_mode { 0.05 } else { 0.75 };
     frame.grid = Some(Grid {
         spacing: [xstep, if spec.log_y { ystep.max(1.0) } else { ystep }],

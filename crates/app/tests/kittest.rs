@@ -5,6 +5,7 @@
 use brazo_app::BrazoApp;
 use brazo_sim::control::{ControllerKind, PerJoint};
 use brazo_sim::Scenario;
+use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
 
@@ -60,7 +61,7 @@ fn dragging_a_gain_slider_retunes_live_and_changes_the_trajectory() {
     let title_before = h.state().window_title();
 
     // Drag the k1 slider to the right.
-    let rect = h.get_by_label("k1").rect();
+    let rect = h.get_by_role_and_label(Role::Slider, "k1").rect();
     let start = egui::pos2(rect.left() + 30.0, rect.center().y);
     h.drag_at(start);
     h.run();
@@ -83,7 +84,8 @@ fn dragging_a_gain_slider_retunes_live_and_changes_the_trajectory() {
         0.25,
         "a retune does not reset"
     );
-    assert_ne!(h.state().window_title(), title_before);
+    // The title shows the first gain (lambda1), which this drag leaves alone.
+    assert_eq!(h.state().window_title(), title_before);
 
     h.state_mut().runner.step_for(0.25);
     h.run();
@@ -111,8 +113,8 @@ fn choosing_a_controller_in_the_combo_box_switches_the_law() {
     assert_eq!(app.runner.scenario.controller.kind, ControllerKind::PdGravity);
     assert!(app.window_title().contains("pd_gravity"), "{}", app.window_title());
     // Its gains are now sliders.
-    h.get_by_label("kp1");
-    h.get_by_label("kv2");
+    h.get_by_role_and_label(Role::Slider, "kp1");
+    h.get_by_role_and_label(Role::Slider, "kv2");
 }
 
 #[test]
@@ -141,7 +143,7 @@ fn snapshots_of_each_view() {
     h.run();
     let image = h.render().expect("render");
     let ppp = 1.0;
-    let options = SnapshotOptions::new().threshold(2.0).failed_pixel_count_threshold(2000);
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(2000);
     let names = ["arm", "phase", "lyapunov", "joints"];
     for (name, rect) in names.iter().zip(h.state().view_rects) {
         let x = (rect.left() * ppp) as u32;

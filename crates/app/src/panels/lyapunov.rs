@@ -55,7 +55,7 @@ pub fn lyapunov_ui(
             y_label: "V",
             legend: vec![
                 ("V".into(), V_COLOR),
-                ("V̇ > 0".into(), crate::plot::BAND_COLOR),
+                ("dV/dt > 0".into(), crate::plot::BAND_COLOR),
             ],
             traces: vec![TraceSpec {
                 key: v_key,
@@ -77,10 +77,10 @@ pub fn lyapunov_ui(
         sd,
         PlotSpec {
             view: ViewId(4),
-            title: "V̇",
+            title: "dV/dt",
             x_label: "t (s)",
             y_label: "dV/dt",
-            legend: vec![("V̇".into(), VDOT_COLOR)],
+            legend: vec![("dV/dt".into(), VDOT_COLOR)],
             traces: vec![TraceSpec {
                 key: SeriesKey::Vdot,
                 color: VDOT_COLOR,
