@@ -145,7 +145,11 @@ fn run_ui(ui: &mut Ui, runner: &mut Runner) {
         if ui.button(label).clicked() {
             runner.running = !runner.running;
         }
-        if ui.button("Step").on_hover_text("Advance 10 ms of simulated time").clicked() {
+        if ui
+            .button("Step")
+            .on_hover_text("Advance 10 ms of simulated time")
+            .clicked()
+        {
             runner.running = false;
             runner.step_for(0.01);
         }
@@ -167,15 +171,17 @@ fn run_ui(ui: &mut Ui, runner: &mut Runner) {
         s.real_time_factor
     ));
     if runner.running && s.real_time_factor > 0.0 && s.real_time_factor < 0.9 * runner.speed {
-        ui.label(
-            RichText::new("(the frame budget limits the speed)").small(),
-        );
+        ui.label(RichText::new("(the frame budget limits the speed)").small());
     }
 }
 
 fn diagnostics_ui(ui: &mut Ui, runner: &mut Runner) {
     if let Some(e) = &runner.error {
-        ui.label(RichText::new("Simulation stopped").strong().color(ui.visuals().error_fg_color));
+        ui.label(
+            RichText::new("Simulation stopped")
+                .strong()
+                .color(ui.visuals().error_fg_color),
+        );
         ui.label(RichText::new(e).color(ui.visuals().error_fg_color));
         ui.label("Change the parameters, then press Reset.");
     }
@@ -210,14 +216,25 @@ fn resize_per_joint(p: &mut Option<PerJoint>, n: usize) {
     }
 }
 
-fn scenario_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner, out: &mut ControlsOutput) {
-    let current = state.preset.and_then(|i| PRESETS.get(i)).map_or("(custom)", |p| p.0);
+fn scenario_ui(
+    ui: &mut Ui,
+    state: &mut ControlsState,
+    runner: &mut Runner,
+    out: &mut ControlsOutput,
+) {
+    let current = state
+        .preset
+        .and_then(|i| PRESETS.get(i))
+        .map_or("(custom)", |p| p.0);
     ComboBox::from_label("preset")
         .selected_text(current)
         .width(220.0)
         .show_ui(ui, |ui| {
             for (i, (name, toml)) in PRESETS.iter().enumerate() {
-                if ui.selectable_label(state.preset == Some(i), *name).clicked() {
+                if ui
+                    .selectable_label(state.preset == Some(i), *name)
+                    .clicked()
+                {
                     match Scenario::from_toml_str(toml) {
                         Ok(s) => {
                             state.preset = Some(i);
@@ -265,7 +282,9 @@ fn scenario_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner, out:
             *r = reference_of_kind(r, ReferenceKind::Sine);
         }
         let c = &mut s.controller;
-        for key in ["lambda", "k", "psi", "delta", "gamma", "kp_hat", "kv_hat", "kp", "kv"] {
+        for key in [
+            "lambda", "k", "psi", "delta", "gamma", "kp_hat", "kv_hat", "kp", "kv",
+        ] {
             if let Some(p) = per_joint_field(c, key) {
                 resize_per_joint(p, n);
             }
@@ -275,7 +294,9 @@ fn scenario_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner, out:
             d.resize(n, last);
         }
         if let Some(GainMatrix::Full(m)) = &c.alpha {
-            let d: Vec<f64> = (0..n).map(|i| m.get(i).and_then(|r| r.get(i)).copied().unwrap_or(0.3)).collect();
+            let d: Vec<f64> = (0..n)
+                .map(|i| m.get(i).and_then(|r| r.get(i)).copied().unwrap_or(0.3))
+                .collect();
             c.alpha = Some(GainMatrix::Diagonal(d));
         }
         if let brazo_sim::scenario::TorqueLimit::Values(v) = &mut s.control.torque_limit_nm {
@@ -365,7 +386,11 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, out: &mut ControlsOutput) {
                 }
             }
             "phi" | "epsilon0" => {
-                let slot = if *key == "phi" { &mut c.phi } else { &mut c.epsilon0 };
+                let slot = if *key == "phi" {
+                    &mut c.phi
+                } else {
+                    &mut c.epsilon0
+                };
                 let mut v = slot.unwrap_or(0.0);
                 if gain_slider(ui, key, key, &mut v) {
                     *slot = Some(v);
@@ -392,7 +417,10 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, out: &mut ControlsOutput) {
     if kind == ControllerKind::BoundedFamily {
         let mut explicit = c.kp_hat.is_some();
         if ui
-            .checkbox(&mut explicit, "explicit kp_hat, kv_hat (instead of rule (30) delta, gamma)")
+            .checkbox(
+                &mut explicit,
+                "explicit kp_hat, kv_hat (instead of rule (30) delta, gamma)",
+            )
             .changed()
         {
             let mut fresh = c.clone();
@@ -434,10 +462,22 @@ fn alpha_ui(ui: &mut Ui, alpha: &mut Option<GainMatrix>, n: usize) -> bool {
             m
         }
         Some(GainMatrix::Diagonal(d)) => (0..n)
-            .map(|i| (0..n).map(|j| if i == j { d.get(i).copied().unwrap_or(0.3) } else { 0.0 }).collect())
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        if i == j {
+                            d.get(i).copied().unwrap_or(0.3)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
             .collect(),
         Some(GainMatrix::Full(m)) => m,
-        None => (0..n).map(|i| (0..n).map(|j| if i == j { 0.3 } else { 0.0 }).collect()).collect(),
+        None => (0..n)
+            .map(|i| (0..n).map(|j| if i == j { 0.3 } else { 0.0 }).collect())
+            .collect(),
     };
     let mut changed = false;
     for i in 0..n.min(full.len()) {
@@ -468,13 +508,21 @@ fn initial_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
     let mut q = init
         .q_deg
         .clone()
-        .or_else(|| init.q_rad.as_ref().map(|v| v.iter().map(|r| r.to_degrees()).collect()))
+        .or_else(|| {
+            init.q_rad
+                .as_ref()
+                .map(|v| v.iter().map(|r| r.to_degrees()).collect())
+        })
         .unwrap_or_else(|| vec![0.0; n]);
     q.resize(n, 0.0);
     let mut changed = false;
     for (j, v) in q.iter_mut().enumerate() {
         changed |= ui
-            .add(Slider::new(v, -180.0..=180.0).text(format!("q{}(0)", j + 1)).suffix("°"))
+            .add(
+                Slider::new(v, -180.0..=180.0)
+                    .text(format!("q{}(0)", j + 1))
+                    .suffix("°"),
+            )
             .changed();
     }
     if changed {
@@ -495,8 +543,18 @@ fn reference_of_kind(r: &ReferenceConfig, kind: ReferenceKind) -> ReferenceConfi
         ($($f:ident),*) => { $( if !keep(stringify!($f)) { o.$f = None; } )* };
     }
     clear!(
-        q0_deg, q0_rad, rate_rad_s, rate_deg_s, amplitude_deg, amplitude_rad, frequency_hz,
-        phase_rad, centre_m, radius_m, period_s, elbow
+        q0_deg,
+        q0_rad,
+        rate_rad_s,
+        rate_deg_s,
+        amplitude_deg,
+        amplitude_rad,
+        frequency_hz,
+        phase_rad,
+        centre_m,
+        radius_m,
+        period_s,
+        elbow
     );
     o
 }
@@ -513,7 +571,11 @@ fn vec_sliders(
     let mut changed = false;
     for (j, v) in values.iter_mut().enumerate() {
         changed |= ui
-            .add(Slider::new(v, range.clone()).text(format!("{name}{}", j + 1)).suffix(suffix))
+            .add(
+                Slider::new(v, range.clone())
+                    .text(format!("{name}{}", j + 1))
+                    .suffix(suffix),
+            )
             .changed();
     }
     changed
@@ -526,18 +588,33 @@ fn reference_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
     ComboBox::from_label("reference")
         .selected_text(format!("{kind:?}").to_lowercase())
         .show_ui(ui, |ui| {
-            for k in [ReferenceKind::Ramp, ReferenceKind::Setpoint, ReferenceKind::Sine, ReferenceKind::TipCircle] {
+            for k in [
+                ReferenceKind::Ramp,
+                ReferenceKind::Setpoint,
+                ReferenceKind::Sine,
+                ReferenceKind::TipCircle,
+            ] {
                 ui.selectable_value(&mut kind, k, format!("{k:?}").to_lowercase());
             }
         });
-    let mut r = if kind == r0.kind { r0.clone() } else { reference_of_kind(r0, kind) };
+    let mut r = if kind == r0.kind {
+        r0.clone()
+    } else {
+        reference_of_kind(r0, kind)
+    };
     let mut changed = kind != r0.kind;
     let deg = |v: &Option<Vec<f64>>, rad: &Option<Vec<f64>>| {
         v.clone()
-            .or_else(|| rad.as_ref().map(|x| x.iter().map(|r| r.to_degrees()).collect()))
+            .or_else(|| {
+                rad.as_ref()
+                    .map(|x| x.iter().map(|r| r.to_degrees()).collect())
+            })
             .unwrap_or_else(|| vec![0.0; n])
     };
-    if matches!(kind, ReferenceKind::Ramp | ReferenceKind::Setpoint | ReferenceKind::Sine) {
+    if matches!(
+        kind,
+        ReferenceKind::Ramp | ReferenceKind::Setpoint | ReferenceKind::Sine
+    ) {
         let mut q0 = deg(&r.q0_deg, &r.q0_rad);
         if vec_sliders(ui, "q0_", &mut q0, n, -180.0..=180.0, "°") {
             r.q0_deg = Some(q0);
@@ -549,7 +626,11 @@ fn reference_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
         let mut rate = r
             .rate_rad_s
             .clone()
-            .or_else(|| r.rate_deg_s.as_ref().map(|x| x.iter().map(|d| d.to_radians()).collect()))
+            .or_else(|| {
+                r.rate_deg_s
+                    .as_ref()
+                    .map(|x| x.iter().map(|d| d.to_radians()).collect())
+            })
             .unwrap_or_else(|| vec![0.0; n]);
         if vec_sliders(ui, "rate", &mut rate, n, -5.0..=5.0, " rad/s") {
             r.rate_rad_s = Some(rate);
@@ -574,11 +655,34 @@ fn reference_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
         let mut c = r.centre_m.unwrap_or([0.0, 0.15]);
         let mut rad = r.radius_m.unwrap_or(0.05);
         let mut period = r.period_s.unwrap_or(6.0);
-        let mut any = ui.add(Slider::new(&mut c[0], -0.5..=0.5).text("centre x").suffix(" m")).changed();
-        any |= ui.add(Slider::new(&mut c[1], -0.5..=0.5).text("centre y").suffix(" m")).changed();
-        any |= ui.add(Slider::new(&mut rad, 0.001..=0.3).text("radius").suffix(" m")).changed();
+        let mut any = ui
+            .add(
+                Slider::new(&mut c[0], -0.5..=0.5)
+                    .text("centre x")
+                    .suffix(" m"),
+            )
+            .changed();
         any |= ui
-            .add(Slider::new(&mut period, 0.1..=60.0).logarithmic(true).text("period").suffix(" s"))
+            .add(
+                Slider::new(&mut c[1], -0.5..=0.5)
+                    .text("centre y")
+                    .suffix(" m"),
+            )
+            .changed();
+        any |= ui
+            .add(
+                Slider::new(&mut rad, 0.001..=0.3)
+                    .text("radius")
+                    .suffix(" m"),
+            )
+            .changed();
+        any |= ui
+            .add(
+                Slider::new(&mut period, 0.1..=60.0)
+                    .logarithmic(true)
+                    .text("period")
+                    .suffix(" s"),
+            )
             .changed();
         if any || changed {
             r.centre_m = Some(c);
@@ -628,7 +732,12 @@ fn integration_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
         )
         .changed();
     changed |= ui
-        .add(Slider::new(&mut s.duration_s, 0.1..=600.0).logarithmic(true).text("duration (metrics)").suffix(" s"))
+        .add(
+            Slider::new(&mut s.duration_s, 0.1..=600.0)
+                .logarithmic(true)
+                .text("duration (metrics)")
+                .suffix(" s"),
+        )
         .changed();
     if changed {
         out.new_scenario = Some(s);

@@ -19,7 +19,7 @@ use brazo_sim::Scenario;
 use egui::Ui;
 use web_time::Duration;
 
-use crate::controls::{ControlsState, first_gain};
+use crate::controls::{first_gain, ControlsState};
 use crate::plot::PlotState;
 use crate::runner::Runner;
 
@@ -146,7 +146,9 @@ impl BrazoApp {
             plan.requested = true;
             let slot = plan.image.clone();
             ctx.request_screenshot(move |img| {
-                *slot.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(img);
+                *slot
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(img);
             });
         }
         let image = plan
@@ -204,7 +206,13 @@ impl BrazoApp {
                 }
             });
         });
-        panels::phase::phase_ui(ui, ph_body, &mut self.plots.phase, &self.runner, self.phase_joint);
+        panels::phase::phase_ui(
+            ui,
+            ph_body,
+            &mut self.plots.phase,
+            &self.runner,
+            self.phase_joint,
+        );
 
         let (ly_head, ly_body) = split(cell(0, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(ly_head), |ui| {
@@ -215,7 +223,13 @@ impl BrazoApp {
                 }
             });
         });
-        panels::lyapunov::lyapunov_ui(ui, ly_body, &mut self.plots.lyapunov, &self.runner, self.log_v);
+        panels::lyapunov::lyapunov_ui(
+            ui,
+            ly_body,
+            &mut self.plots.lyapunov,
+            &self.runner,
+            self.log_v,
+        );
 
         let (jo_head, jo_body) = split(cell(1, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(jo_head), |ui| {

@@ -58,7 +58,9 @@ fn main() -> ExitCode {
     let scenario = match &args.scenario {
         Some(path) => std::fs::read_to_string(path)
             .map_err(|e| format!("{}: {e}", path.display()))
-            .and_then(|s| Scenario::from_toml_str(&s).map_err(|e| format!("{}: {e}", path.display()))),
+            .and_then(|s| {
+                Scenario::from_toml_str(&s).map_err(|e| format!("{}: {e}", path.display()))
+            }),
         None => brazo_app::default_scenario().map_err(|e| e.to_string()),
     };
     let scenario = match scenario {
@@ -69,13 +71,16 @@ fn main() -> ExitCode {
         }
     };
     let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
-    let plan = args.screenshot.zip(args.frames).map(|(path, n)| ScreenshotPlan {
-        after_frames: n,
-        path,
-        image: Default::default(),
-        requested: false,
-        result: result_slot.clone(),
-    });
+    let plan = args
+        .screenshot
+        .zip(args.frames)
+        .map(|(path, n)| ScreenshotPlan {
+            after_frames: n,
+            path,
+            image: Default::default(),
+            requested: false,
+            result: result_slot.clone(),
+        });
     let wants_shot = plan.is_some();
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()

@@ -82,7 +82,10 @@ fn pad(r: [f64; 2], frac: f64, min_span: f64) -> [f64; 2] {
     if mid.abs() > 1e15 {
         mid = 0.0;
     }
-    [mid - 0.5 * span * (1.0 + frac), mid + 0.5 * span * (1.0 + frac)]
+    [
+        mid - 0.5 * span * (1.0 + frac),
+        mid + 0.5 * span * (1.0 + frac),
+    ]
 }
 
 /// A "nice" tick step (1, 2 or 5 times a power of ten) for about `target` ticks over `span`.
@@ -274,7 +277,10 @@ pub fn plot_ui(
     while v <= x[1] && guard < 100 {
         let px = to_px_x(v);
         painter.line_segment(
-            [Pos2::new(px, inner.bottom()), Pos2::new(px, inner.bottom() + 4.0)],
+            [
+                Pos2::new(px, inner.bottom()),
+                Pos2::new(px, inner.bottom() + 4.0),
+            ],
             Stroke::new(1.0, axis_color),
         );
         painter.text(
@@ -293,7 +299,10 @@ pub fn plot_ui(
     while v <= y[1] && guard < 100 {
         let py = to_px_y(v);
         painter.line_segment(
-            [Pos2::new(inner.left() - 4.0, py), Pos2::new(inner.left(), py)],
+            [
+                Pos2::new(inner.left() - 4.0, py),
+                Pos2::new(inner.left(), py),
+            ],
             Stroke::new(1.0, axis_color),
         );
         painter.text(

@@ -4,7 +4,7 @@ use brazo_sim::scenario::RobotModel;
 use brazo_sim::{Sample, Scenario, Session};
 use web_time::{Duration, Instant};
 
-use crate::series::{SeriesKey, SharedSeries, SeriesStore};
+use crate::series::{SeriesKey, SeriesStore, SharedSeries};
 
 /// Recorded points per curve after which the recording stride grows (keeps memory bounded at
 /// high speeds; the stride stays a multiple of the control period).
@@ -177,7 +177,8 @@ impl Runner {
             .set_torque_limit(enabled.then_some(limits.as_slice()));
         match res {
             Ok(()) => {
-                self.scenario.control.torque_limit_nm = self.session.scenario().control.torque_limit_nm.clone();
+                self.scenario.control.torque_limit_nm =
+                    self.session.scenario().control.torque_limit_nm.clone();
                 self.config_error = None;
             }
             Err(e) => self.config_error = Some(e.to_string()),

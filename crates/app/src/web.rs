@@ -60,7 +60,12 @@ impl WebHandle {
         let ctx = app.egui_ctx.as_ref()?;
         let r = crate::controls::widget_rect(ctx, label)?;
         let zoom = ctx.zoom_factor();
-        Some(vec![r.min.x * zoom, r.min.y * zoom, r.max.x * zoom, r.max.y * zoom])
+        Some(vec![
+            r.min.x * zoom,
+            r.min.y * zoom,
+            r.max.x * zoom,
+            r.max.y * zoom,
+        ])
     }
 
     /// Whether the app has panicked.

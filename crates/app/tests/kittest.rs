@@ -98,7 +98,10 @@ fn dragging_a_gain_slider_retunes_live_and_changes_the_trajectory() {
     );
     let (a, b) = (final_q(app), untouched.session.sample().expect("sample").q);
     let diff: f64 = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).sum();
-    assert!(diff > 1e-6, "trajectory unchanged by the retune: {a:?} vs {b:?}");
+    assert!(
+        diff > 1e-6,
+        "trajectory unchanged by the retune: {a:?} vs {b:?}"
+    );
 }
 
 #[test]
@@ -110,8 +113,15 @@ fn choosing_a_controller_in_the_combo_box_switches_the_law() {
     h.get_by_label(ControllerKind::PdGravity.label()).click();
     h.run();
     let app = h.state();
-    assert_eq!(app.runner.scenario.controller.kind, ControllerKind::PdGravity);
-    assert!(app.window_title().contains("pd_gravity"), "{}", app.window_title());
+    assert_eq!(
+        app.runner.scenario.controller.kind,
+        ControllerKind::PdGravity
+    );
+    assert!(
+        app.window_title().contains("pd_gravity"),
+        "{}",
+        app.window_title()
+    );
     // Its gains are now sliders.
     h.get_by_role_and_label(Role::Slider, "kp1");
     h.get_by_role_and_label(Role::Slider, "kv2");
@@ -127,7 +137,11 @@ fn a_diverging_run_shows_the_error_and_keeps_the_ui_alive() {
     h.state_mut().runner.step_for(2.0);
     h.run();
     let app = h.state();
-    let err = app.runner.error.clone().expect("the run diverges and says so");
+    let err = app
+        .runner
+        .error
+        .clone()
+        .expect("the run diverges and says so");
     assert!(!err.is_empty());
     assert!(!app.runner.running);
     // The explanation is on screen (first line is enough to find it).
@@ -143,7 +157,9 @@ fn snapshots_of_each_view() {
     h.run();
     let image = h.render().expect("render");
     let ppp = 1.0;
-    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(2000);
+    let options = SnapshotOptions::new()
+        .threshold(2.0)
+        .max_failed_pixels(2000);
     let names = ["arm", "phase", "lyapunov", "joints"];
     for (name, rect) in names.iter().zip(h.state().view_rects) {
         let x = (rect.left() * ppp) as u32;

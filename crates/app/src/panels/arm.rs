@@ -19,7 +19,12 @@ pub const TIP_REF_TRAIL_COLOR: Rgba = [0.6, 0.6, 0.6, 0.8];
 const GHOST_COLOR: Rgba = [0.7, 0.7, 0.7, 0.28];
 const SPOON_COLOR: Rgba = [0.75, 0.75, 0.8, 1.0];
 
-fn pose_shapes(points: &[[f64; 2]], link: Rgba, joint: Rgba, radius_m: f32) -> (Vec<Capsule>, Vec<Disc>) {
+fn pose_shapes(
+    points: &[[f64; 2]],
+    link: Rgba,
+    joint: Rgba,
+    radius_m: f32,
+) -> (Vec<Capsule>, Vec<Disc>) {
     let mut capsules = Vec::new();
     let mut discs = Vec::new();
     let f = |p: [f64; 2]| [p[0] as f32, p[1] as f32];
@@ -96,7 +101,12 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner) {
         .retune_times_s()
         .iter()
         .filter_map(|t| super::sample_index_at(&store, *t))
-        .filter_map(|i| store.series.get(&SeriesKey::Tip).and_then(|s| s.points.get(i).copied()))
+        .filter_map(|i| {
+            store
+                .series
+                .get(&SeriesKey::Tip)
+                .and_then(|s| s.points.get(i).copied())
+        })
         .collect();
     drop(store);
     let (title, x_label) = match model {

@@ -78,7 +78,9 @@ pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runner: &
             legend("τ", Some("τcmd")),
         ),
     ];
-    for (i, ((title, unit, traces, legend), state)) in specs.into_iter().zip(states.iter_mut()).enumerate() {
+    for (i, ((title, unit, traces, legend), state)) in
+        specs.into_iter().zip(states.iter_mut()).enumerate()
+    {
         plot_ui(
             ui,
             rects[i],

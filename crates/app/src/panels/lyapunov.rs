@@ -22,7 +22,11 @@ pub fn lyapunov_ui(
     log_v: bool,
 ) {
     let store = runner.series.lock();
-    let v_key = if log_v { SeriesKey::VLog10 } else { SeriesKey::V };
+    let v_key = if log_v {
+        SeriesKey::VLog10
+    } else {
+        SeriesKey::V
+    };
     let t = super::time_bounds(&store);
     let v_bounds = union_bounds(&store, &[v_key]).map(|b| (t, b.1));
     let vdot_bounds = union_bounds(&store, &[SeriesKey::Vdot]).map(|b| (t, b.1));
@@ -50,7 +54,11 @@ pub fn lyapunov_ui(
         sv,
         PlotSpec {
             view: ViewId(3),
-            title: if log_v { "Lyapunov V (log10)" } else { "Lyapunov V" },
+            title: if log_v {
+                "Lyapunov V (log10)"
+            } else {
+                "Lyapunov V"
+            },
             x_label: "t (s)",
             y_label: "V",
             legend: vec![

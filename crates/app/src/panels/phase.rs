@@ -22,7 +22,12 @@ pub fn phase_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner,
         .retune_times_s()
         .iter()
         .filter_map(|t| super::sample_index_at(&store, *t))
-        .filter_map(|i| store.series.get(&key).and_then(|s| s.points.get(i).copied()))
+        .filter_map(|i| {
+            store
+                .series
+                .get(&key)
+                .and_then(|s| s.points.get(i).copied())
+        })
         .collect();
     drop(store);
     let controller = &runner.scenario.controller;
