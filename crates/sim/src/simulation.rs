@@ -240,9 +240,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         if !at_sample {
             return;
         }
-        if let Some(c) = self.pending.take() {
-            self.controller = c;
-            self.retunes.push(self.step);
+        if self.pending.is_some() {
+            if let Some(c) = self.pending.take() {
+                self.controller = c;
+                self.retunes.push(self.step);
+            }
         }
         if period > 0 {
             let t_s = self.time_s();
