@@ -116,9 +116,13 @@ async function main() {
 
     // Drag the first gain's slider (its rect comes from the app's test hook).
     const title0 = await page.title();
-    const rect = await page.evaluate(() => window.brazo_handle.widget_rect("lambda1"));
+    // wasm-bindgen returns a Float32Array (or undefined): make it a plain array.
+    const rect = await page.evaluate(() => {
+      const r = window.brazo_handle.widget_rect("lambda1");
+      return r ? Array.from(r) : null;
+    });
     check(Array.isArray(rect) && rect.length === 4, `slider "lambda1" found (${rect})`);
-    if (Array.isArray(rect)) {
+    if (Array.isArray(rect) && rect.length === 4) {
       const y = (rect[1] + rect[3]) / 2;
       const x = rect[0] + 20;
       await page.mouse.move(x, y);

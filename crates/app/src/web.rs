@@ -11,6 +11,12 @@ pub fn set_document_title(title: &str) {
     }
 }
 
+impl Default for WebHandle {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// Handle to the running app, for JavaScript.
 #[wasm_bindgen]
 pub struct WebHandle {
@@ -21,10 +27,10 @@ pub struct WebHandle {
 impl WebHandle {
     /// Installs the panic handler and logger.
     #[wasm_bindgen(constructor)]
-    #[expect(clippy::new_without_default)]
     pub fn new() -> Self {
         if let Err(e) = eframe::WebLogger::init(log::LevelFilter::Warn) {
-            web_sys::console::warn_1(&format!("logger: {e}").into());
+            // Only fails when a logger is already installed, which then gets this message.
+            log::debug!("brazo: logger already set: {e}");
         }
         Self {
             runner: eframe::WebRunner::new(),
