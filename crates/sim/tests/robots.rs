@@ -126,8 +126,12 @@ fn free_energy_drift<R: Robot<N>, const N: usize>(
     for k in 0..steps {
         let t = k as f64 * step_s;
         // A blow-up (non-finite state, singular solve) counts as infinite drift.
-        let Ok(k1) = f(t, &x) else { return f64::INFINITY };
-        let Ok(next) = rk4_step(t, &x, &k1, step_s, f) else { return f64::INFINITY };
+        let Ok(k1) = f(t, &x) else {
+            return f64::INFINITY;
+        };
+        let Ok(next) = rk4_step(t, &x, &k1, step_s, f) else {
+            return f64::INFINITY;
+        };
         x = next;
         worst = worst.max((total_energy(robot, &x) - e0).abs() / scale);
         if !worst.is_finite() {
