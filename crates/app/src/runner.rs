@@ -241,7 +241,7 @@ impl Runner {
         let mut done = 0;
         while done < n {
             let k = self.session.steps();
-            let result = if k % stride == 0 {
+            let result = if k.is_multiple_of(stride) {
                 self.session.step_sample().map(|s| {
                     record(&mut store, &self.session, &s);
                 })
@@ -254,7 +254,7 @@ impl Runner {
                 return done;
             }
             done += 1;
-            if done % CLOCK_CHECK_STEPS == 0 {
+            if done.is_multiple_of(CLOCK_CHECK_STEPS) {
                 stride = self.stride(store.len(SeriesKey::Q(0)));
                 if deadline.is_some_and(|d| Instant::now() >= d) {
                     break;

@@ -1,4 +1,4 @@
-//! Drives the real `BrazoApp` headless (egui_kittest + wgpu software rendering): picks a
+//! Drives the real `BrazoApp` headless (`egui_kittest` + wgpu software rendering): picks a
 //! controller, drags a gain slider found by its accessible label, steps the simulation and
 //! checks the live retune; keeps a snapshot of each view.
 
