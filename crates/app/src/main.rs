@@ -1,126 +1,139 @@
 //! Native entry: `brazo-app [--scenario FILE.toml] [--speed X] [--frames N --screenshot OUT.png]`.
+//!
+//! On wasm32 this binary is empty: the browser entry is `brazo_app::web::WebHandle`.
 
-use std::path::PathBuf;
-use std::process::ExitCode;
-
-use brazo_app::{BrazoApp, ScreenshotPlan};
-use brazo_sim::Scenario;
-
-struct Args {
-    scenario: Option<PathBuf>,
-    frames: Option<u64>,
-    screenshot: Option<PathBuf>,
-    speed: Option<f64>,
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> std::process::ExitCode {
+    native::main()
 }
 
-const USAGE: &str =
-    "usage: brazo-app [--scenario FILE.toml] [--speed X] [--frames N --screenshot OUT.png]";
+#[cfg(target_arch = "wasm32")]
+fn main() {}
 
-fn parse_args() -> Result<Args, String> {
-    let mut args = Args {
-        scenario: None,
-        frames: None,
-        screenshot: None,
-        speed: None,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
-        match a.as_str() {
-            "--scenario" => args.scenario = Some(value("--scenario")?.into()),
-            "--screenshot" => args.screenshot = Some(value("--screenshot")?.into()),
-            "--frames" => {
-                let v = value("--frames")?;
-                args.frames = Some(v.parse().map_err(|e| format!("--frames {v}: {e}"))?);
-            }
-            "--speed" => {
-                let v = value("--speed")?;
-                args.speed = Some(v.parse().map_err(|e| format!("--speed {v}: {e}"))?);
-            }
-            "-h" | "--help" => return Err(USAGE.into()),
-            other => return Err(format!("unknown argument {other}\n{USAGE}")),
-        }
-    }
-    if args.screenshot.is_some() != args.frames.is_some() {
-        return Err(format!("--frames and --screenshot go together\n{USAGE}"));
-    }
-    Ok(args)
-}
+#[cfg(not(target_arch = "wasm32"))]
+mod native {
+    use std::path::PathBuf;
+    use std::process::ExitCode;
 
-fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("{e}");
-            return ExitCode::from(2);
+    use brazo_app::{BrazoApp, ScreenshotPlan};
+    use brazo_sim::Scenario;
+
+    struct Args {
+        scenario: Option<PathBuf>,
+        frames: Option<u64>,
+        screenshot: Option<PathBuf>,
+        speed: Option<f64>,
+    }
+
+    const USAGE: &str =
+        "usage: brazo-app [--scenario FILE.toml] [--speed X] [--frames N --screenshot OUT.png]";
+
+    fn parse_args() -> Result<Args, String> {
+        let mut args = Args {
+            scenario: None,
+            frames: None,
+            screenshot: None,
+            speed: None,
+        };
+        let mut it = std::env::args().skip(1);
+        while let Some(a) = it.next() {
+            let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
+            match a.as_str() {
+                "--scenario" => args.scenario = Some(value("--scenario")?.into()),
+                "--screenshot" => args.screenshot = Some(value("--screenshot")?.into()),
+                "--frames" => {
+                    let v = value("--frames")?;
+                    args.frames = Some(v.parse().map_err(|e| format!("--frames {v}: {e}"))?);
+                }
+                "--speed" => {
+                    let v = value("--speed")?;
+                    args.speed = Some(v.parse().map_err(|e| format!("--speed {v}: {e}"))?);
+                }
+                "-h" | "--help" => return Err(USAGE.into()),
+                other => return Err(format!("unknown argument {other}\n{USAGE}")),
+            }
         }
-    };
-    let scenario = match &args.scenario {
-        Some(path) => std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: {e}", path.display()))
-            .and_then(|s| {
-                Scenario::from_toml_str(&s).map_err(|e| format!("{}: {e}", path.display()))
+        if args.screenshot.is_some() != args.frames.is_some() {
+            return Err(format!("--frames and --screenshot go together\n{USAGE}"));
+        }
+        Ok(args)
+    }
+
+    pub fn main() -> ExitCode {
+        let args = match parse_args() {
+            Ok(a) => a,
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(2);
+            }
+        };
+        let scenario = match &args.scenario {
+            Some(path) => std::fs::read_to_string(path)
+                .map_err(|e| format!("{}: {e}", path.display()))
+                .and_then(|s| {
+                    Scenario::from_toml_str(&s).map_err(|e| format!("{}: {e}", path.display()))
+                }),
+            None => brazo_app::default_scenario().map_err(|e| e.to_string()),
+        };
+        let scenario = match scenario {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(2);
+            }
+        };
+        let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let plan = args
+            .screenshot
+            .zip(args.frames)
+            .map(|(path, n)| ScreenshotPlan {
+                after_frames: n,
+                path,
+                image: Default::default(),
+                requested: false,
+                result: result_slot.clone(),
+            });
+        let wants_shot = plan.is_some();
+        let options = eframe::NativeOptions {
+            viewport: egui::ViewportBuilder::default()
+                .with_inner_size([1280.0, 800.0])
+                .with_title("Brazo"),
+            ..Default::default()
+        };
+        let speed = args.speed;
+        let run = eframe::run_native(
+            "Brazo",
+            options,
+            Box::new(move |cc| {
+                let mut app = BrazoApp::new(cc, scenario)?;
+                if let Some(s) = speed {
+                    app.runner.speed = s;
+                }
+                app.screenshot = plan;
+                Ok(Box::new(app))
             }),
-        None => brazo_app::default_scenario().map_err(|e| e.to_string()),
-    };
-    let scenario = match scenario {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            return ExitCode::from(2);
+        );
+        if let Err(e) = run {
+            eprintln!("brazo-app: {e}");
+            return ExitCode::FAILURE;
         }
-    };
-    let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
-    let plan = args
-        .screenshot
-        .zip(args.frames)
-        .map(|(path, n)| ScreenshotPlan {
-            after_frames: n,
-            path,
-            image: Default::default(),
-            requested: false,
-            result: result_slot.clone(),
-        });
-    let wants_shot = plan.is_some();
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1280.0, 800.0])
-            .with_title("Brazo"),
-        ..Default::default()
-    };
-    let speed = args.speed;
-    let run = eframe::run_native(
-        "Brazo",
-        options,
-        Box::new(move |cc| {
-            let mut app = BrazoApp::new(cc, scenario)?;
-            if let Some(s) = speed {
-                app.runner.speed = s;
-            }
-            app.screenshot = plan;
-            Ok(Box::new(app))
-        }),
-    );
-    if let Err(e) = run {
-        eprintln!("brazo-app: {e}");
-        return ExitCode::FAILURE;
-    }
-    if wants_shot {
-        let res = result_slot
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .take();
-        match res {
-            Some(Ok(())) => {}
-            Some(Err(e)) => {
-                eprintln!("brazo-app: screenshot: {e}");
-                return ExitCode::FAILURE;
-            }
-            None => {
-                eprintln!("brazo-app: the window closed before the screenshot was taken");
-                return ExitCode::FAILURE;
+        if wants_shot {
+            let res = result_slot
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .take();
+            match res {
+                Some(Ok(())) => {}
+                Some(Err(e)) => {
+                    eprintln!("brazo-app: screenshot: {e}");
+                    return ExitCode::FAILURE;
+                }
+                None => {
+                    eprintln!("brazo-app: the window closed before the screenshot was taken");
+                    return ExitCode::FAILURE;
+                }
             }
         }
+        ExitCode::SUCCESS
     }
-    ExitCode::SUCCESS
 }

@@ -33,7 +33,10 @@ fn surface_sign_changes(switch: SwitchKind, n: usize) -> (usize, usize) {
         .iter()
         .map(|p| f64::from(p[0]) + f64::from(p[1]))
         .collect();
-    let changes = s.windows(2).filter(|w| w[0].signum() != w[1].signum()).count();
+    let changes = s
+        .windows(2)
+        .filter(|w| w[0].signum() != w[1].signum())
+        .count();
     (changes, pts.len())
 }
 

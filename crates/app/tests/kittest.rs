@@ -170,3 +170,32 @@ fn snapshots_of_each_view() {
         egui_kittest::image_snapshot_options(&crop, format!("view_{name}"), &options);
     }
 }
+
+#[test]
+fn every_robot_can_be_chosen_and_runs() {
+    let mut h = harness(preset("feeding_circle.toml"));
+    h.run();
+    for model in brazo_sim::scenario::RobotModel::ALL {
+        h.get_by_label("robot").click();
+        h.run();
+        h.get_by_label(model.key()).click();
+        h.run();
+        h.state_mut().runner.step_for(0.2);
+        h.run();
+        let app = h.state();
+        assert_eq!(
+            app.runner.scenario.robot.model, model,
+            "{:?}",
+            app.runner.config_error
+        );
+        assert_eq!(app.runner.session.dof(), model.dof());
+        assert!(
+            app.runner.error.is_none(),
+            "{model:?}: {:?}",
+            app.runner.error
+        );
+        assert!(app.runner.session.time_s() > 0.19);
+        // One slider per joint for the gains and the initial angles.
+        h.get_by_role_and_label(Role::Slider, &format!("q{}(0)", model.dof()));
+    }
+}
