@@ -19,7 +19,7 @@ start=$(date +%s.%N)
 timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
   "$BIN" --frames 60 --speed 3 --screenshot "$OUT/shot.png"
 end=$(date +%s.%N)
-echo "app ran and exited 0 in $(echo "$end - $start" | bc) s"
+echo "app ran and exited 0 in $(awk -v a="$start" -v b="$end" 'BEGIN{printf "%.1f", b-a}') s"
 
 test -s "$OUT/shot.png" || { echo "FAIL: no screenshot" >&2; exit 1; }
 read -r size colours arm trail < <(python3 "$ROOT/scripts/png_stats.py" "$OUT/shot.png" 35,180,243 255,221,0)

@@ -9,6 +9,6 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp/brazo-xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 
 cargo test --workspace
-bash scripts/browser_test.sh
+REBUILD=1 bash scripts/browser_test.sh
 bash scripts/native_smoke.sh
 echo "all Brazo tests passed"
