@@ -10,7 +10,8 @@ OUT="$ROOT/target/native"
 mkdir -p "$OUT"
 rm -f "$OUT/shot.png"
 
-cargo build -p brazo-app --bin brazo-app
+# The binary as `cargo test --workspace` builds it (same features: no second egui build).
+cargo test --workspace --no-run
 BIN="$TARGET_DIR/debug/brazo-app"
 
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"

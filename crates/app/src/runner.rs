@@ -185,14 +185,21 @@ impl Runner {
         }
     }
 
-    /// Times (s) at which a retune took effect.
+    /// Times (s) at which a retune took effect, one mark per gesture: a slider drag retunes
+    /// every frame, so a retune within `max(0.25 s, 0.5 % of the run)` of the previous
+    /// one belongs to the same gesture and is marked at the gesture's start.
     pub fn retune_times_s(&self) -> Vec<f64> {
         let h = self.session.step_s();
-        self.session
-            .retune_steps()
-            .iter()
-            .map(|k| *k as f64 * h)
-            .collect()
+        let gap = (0.005 * self.session.time_s()).max(0.25);
+        let mut marks: Vec<f64> = Vec::new();
+        let mut previous: Option<f64> = None;
+        for t in self.session.retune_steps().iter().map(|k| *k as f64 * h) {
+            if previous.is_none_or(|p| t - p > gap) {
+                marks.push(t);
+            }
+            previous = Some(t);
+        }
+        marks
     }
 
     /// Called once a frame: advances the simulation by `speed × wall dt`, stopping early when
