@@ -340,6 +340,21 @@ fn build_sim<R: Robot<N>, const N: usize>(
     Ok(sim)
 }
 
+/// Replaces `target` with the scenario's per-joint override, range-checked, when one is given.
+fn override_joints<const N: usize>(
+    target: &mut [f64; N],
+    values: Option<&[f64]>,
+    key: &str,
+    lo: f64,
+    hi: f64,
+    lo_inclusive: bool,
+) -> Result<(), ConfigError> {
+    if let Some(v) = values {
+        *target = per_joint_values::<N>(key, v, lo, hi, lo_inclusive)?;
+    }
+    Ok(())
+}
+
 fn check_override(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<Option<f64>, ConfigError> {
     v.map(|x| range(key, x, lo, hi, false)).transpose()
 }
@@ -370,14 +385,22 @@ impl Session {
                 arm.m1_kg = m1.unwrap_or(arm.m1_kg);
                 arm.m2_kg = m2.unwrap_or(arm.m2_kg);
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                if let Some(f) = &r.friction_nm_s_rad {
-                    arm.friction_nm_s_rad =
-                        per_joint_values::<2>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
-                }
-                if let Some(t) = &r.torque_limit_nm {
-                    arm.torque_limit_nm =
-                        per_joint_values::<2>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
-                }
+                override_joints(
+                    &mut arm.friction_nm_s_rad,
+                    r.friction_nm_s_rad.as_deref(),
+                    "robot.friction_nm_s_rad",
+                    0.0,
+                    1.0e4,
+                    true,
+                )?;
+                override_joints(
+                    &mut arm.torque_limit_nm,
+                    r.torque_limit_nm.as_deref(),
+                    "robot.torque_limit_nm",
+                    0.0,
+                    1.0e6,
+                    false,
+                )?;
                 AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
             }
             RobotModel::Cicese2 => {
@@ -391,14 +414,22 @@ impl Session {
                 arm.l1_m = l1.unwrap_or(arm.l1_m);
                 arm.l2_m = l2.unwrap_or(arm.l2_m);
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                if let Some(f) = &r.friction_nm_s_rad {
-                    arm.friction_nm_s_rad =
-                        per_joint_values::<2>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
-                }
-                if let Some(t) = &r.torque_limit_nm {
-                    arm.torque_limit_nm =
-                        per_joint_values::<2>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
-                }
+                override_joints(
+                    &mut arm.friction_nm_s_rad,
+                    r.friction_nm_s_rad.as_deref(),
+                    "robot.friction_nm_s_rad",
+                    0.0,
+                    1.0e4,
+                    true,
+                )?;
+                override_joints(
+                    &mut arm.torque_limit_nm,
+                    r.torque_limit_nm.as_deref(),
+                    "robot.torque_limit_nm",
+                    0.0,
+                    1.0e6,
+                    false,
+                )?;
                 AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
             }
             RobotModel::Buap3 => {
@@ -409,14 +440,22 @@ impl Session {
                 }
                 let mut arm = Buap3::default();
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                if let Some(f) = &r.friction_nm_s_rad {
-                    arm.friction_nm_s_rad =
-                        per_joint_values::<3>("robot.friction_nm_s_rad", f, 0.0, 1.0e4, true)?;
-                }
-                if let Some(t) = &r.torque_limit_nm {
-                    arm.torque_limit_nm =
-                        per_joint_values::<3>("robot.torque_limit_nm", t, 0.0, 1.0e6, false)?;
-                }
+                override_joints(
+                    &mut arm.friction_nm_s_rad,
+                    r.friction_nm_s_rad.as_deref(),
+                    "robot.friction_nm_s_rad",
+                    0.0,
+                    1.0e4,
+                    true,
+                )?;
+                override_joints(
+                    &mut arm.torque_limit_nm,
+                    r.torque_limit_nm.as_deref(),
+                    "robot.torque_limit_nm",
+                    0.0,
+                    1.0e6,
+                    false,
+                )?;
                 AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
             }
         };

@@ -177,6 +177,38 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.torque_limit = limit;
     }
 
+    /// The controller's command at `(t_s, x)`.
+    #[inline]
+    fn command(
+        &self,
+        t_s: f64,
+        x: &State<N>,
+        reference: &ReferenceSample<N>,
+        dynamics: &Dynamics<N>,
+    ) -> Vector<N> {
+        self.controller.torque(&ControlInput {
+            t_s,
+            q: &x.q,
+            dq: &x.dq,
+            reference,
+            dynamics,
+            friction: &self.friction,
+        })
+    }
+
+    /// The control input seen at an evaluation.
+    #[inline]
+    fn input_at<'a>(&'a self, e: &'a Evaluation<N>) -> ControlInput<'a, N> {
+        ControlInput {
+            t_s: e.t_s,
+            q: &e.state.q,
+            dq: &e.state.dq,
+            reference: &e.reference,
+            dynamics: &e.dynamics,
+            friction: &self.friction,
+        }
+    }
+
     #[inline]
     fn saturate(&self, cmd: &Vector<N>) -> Vector<N> {
         match &self.torque_limit {
@@ -198,14 +230,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let tau_cmd = if self.is_sampled() {
             self.held_cmd
         } else {
-            self.controller.torque(&ControlInput {
-                t_s,
-                q: &x.q,
-                dq: &x.dq,
-                reference: &reference,
-                dynamics: &dynamics,
-                friction: &self.friction,
-            })
+            self.command(t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
         let rhs =
@@ -251,14 +276,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             let x = self.state;
             let dynamics = self.robot.dynamics(&x.q, &x.dq);
             let reference = self.reference.sample(t_s);
-            self.held_cmd = self.controller.torque(&ControlInput {
-                t_s,
-                q: &x.q,
-                dq: &x.dq,
-                reference: &reference,
-                dynamics: &dynamics,
-                friction: &self.friction,
-            });
+            self.held_cmd = self.command(t_s, &x, &reference, &dynamics);
         }
     }
 
@@ -269,14 +287,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
 
     /// `V`, `V̇` (if the law defines them) and the sliding variable at an evaluation.
     pub fn lyapunov(&self, e: &Evaluation<N>) -> (Option<Lyapunov>, Option<Vector<N>>) {
-        let input = ControlInput {
-            t_s: e.t_s,
-            q: &e.state.q,
-            dq: &e.state.dq,
-            reference: &e.reference,
-            dynamics: &e.dynamics,
-            friction: &self.friction,
-        };
+        let input = self.input_at(e);
         (
             self.controller.lyapunov(&input, &e.ddq),
             self.controller.sliding_surface(&input),
@@ -329,14 +340,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         if !matches!(self.controller, Controller::Sliding(_)) {
             return None;
         }
-        self.controller.sliding_surface(&ControlInput {
-            t_s: e.t_s,
-            q: &e.state.q,
-            dq: &e.state.dq,
-            reference: &e.reference,
-            dynamics: &e.dynamics,
-            friction: &self.friction,
-        })
+        self.controller.sliding_surface(&self.input_at(e))
     }
 
     /// Records the final state into the metrics (call once after the last step).
@@ -397,14 +401,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     pub(crate) fn continuous_field(&self, t_s: f64, x: &State<N>) -> Option<Derivative<N>> {
         let dynamics = self.robot.dynamics(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
-        let cmd = self.controller.torque(&ControlInput {
-            t_s,
-            q: &x.q,
-            dq: &x.dq,
-            reference: &reference,
-            dynamics: &dynamics,
-            friction: &self.friction,
-        });
+        let cmd = self.command(t_s, x, &reference, &dynamics);
         let tau = self.saturate(&cmd);
         let rhs =
             tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
