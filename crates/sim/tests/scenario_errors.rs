@@ -93,10 +93,19 @@ fn out_of_range_values_name_the_key_and_line() {
         .replace("duration_s = 1.0", "duration_s = 1e5")
         .replace("step_s = 1e-4", "step_s = 1e-7"));
     assert!(e.contains("exceeds the limit"), "{e}");
-    let e = err(&GOOD.replace("model = \"planar2\"", "model = \"planar2\"\nfriction_nm_s_rad = [0.1, -2.0]"));
-    assert!(e.contains("robot.friction_nm_s_rad") && e.contains("line 5"), "{e}");
+    let e = err(&GOOD.replace(
+        "model = \"planar2\"",
+        "model = \"planar2\"\nfriction_nm_s_rad = [0.1, -2.0]",
+    ));
+    assert!(
+        e.contains("robot.friction_nm_s_rad") && e.contains("line 5"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("model = \"planar2\"", "model = \"buap3\"\nl1_m = 0.3"));
-    assert!(e.contains("robot.l1_m") && e.contains("not a parameter"), "{e}");
+    assert!(
+        e.contains("robot.l1_m") && e.contains("not a parameter"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("torque_limit_nm = []", "torque_limit_nm = \"motor\""));
     assert!(e.contains("torque_limit_nm"), "{e}");
     let e = err(&GOOD
