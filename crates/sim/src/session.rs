@@ -340,17 +340,17 @@ fn build_sim<R: Robot<N>, const N: usize>(
     Ok(sim)
 }
 
-/// Replaces `target` with the scenario's per-joint override, range-checked, when one is given.
-fn override_joints<const N: usize>(
-    target: &mut [f64; N],
-    values: Option<&[f64]>,
-    key: &str,
-    lo: f64,
-    hi: f64,
-    lo_inclusive: bool,
+/// Applies the scenario's per-joint friction and motor-limit overrides, range-checked.
+fn override_motors<const N: usize>(
+    friction: &mut [f64; N],
+    limits: &mut [f64; N],
+    r: &crate::scenario::RobotConfig,
 ) -> Result<(), ConfigError> {
-    if let Some(v) = values {
-        *target = per_joint_values::<N>(key, v, lo, hi, lo_inclusive)?;
+    if let Some(v) = &r.friction_nm_s_rad {
+        *friction = per_joint_values::<N>("robot.friction_nm_s_rad", v, 0.0, 1.0e4, true)?;
+    }
+    if let Some(v) = &r.torque_limit_nm {
+        *limits = per_joint_values::<N>("robot.torque_limit_nm", v, 0.0, 1.0e6, false)?;
     }
     Ok(())
 }
@@ -385,22 +385,7 @@ impl Session {
                 arm.m1_kg = m1.unwrap_or(arm.m1_kg);
                 arm.m2_kg = m2.unwrap_or(arm.m2_kg);
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                override_joints(
-                    &mut arm.friction_nm_s_rad,
-                    r.friction_nm_s_rad.as_deref(),
-                    "robot.friction_nm_s_rad",
-                    0.0,
-                    1.0e4,
-                    true,
-                )?;
-                override_joints(
-                    &mut arm.torque_limit_nm,
-                    r.torque_limit_nm.as_deref(),
-                    "robot.torque_limit_nm",
-                    0.0,
-                    1.0e6,
-                    false,
-                )?;
+                override_motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm, r)?;
                 AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
             }
             RobotModel::Cicese2 => {
@@ -414,22 +399,7 @@ impl Session {
                 arm.l1_m = l1.unwrap_or(arm.l1_m);
                 arm.l2_m = l2.unwrap_or(arm.l2_m);
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                override_joints(
-                    &mut arm.friction_nm_s_rad,
-                    r.friction_nm_s_rad.as_deref(),
-                    "robot.friction_nm_s_rad",
-                    0.0,
-                    1.0e4,
-                    true,
-                )?;
-                override_joints(
-                    &mut arm.torque_limit_nm,
-                    r.torque_limit_nm.as_deref(),
-                    "robot.torque_limit_nm",
-                    0.0,
-                    1.0e6,
-                    false,
-                )?;
+                override_motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm, r)?;
                 AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
             }
             RobotModel::Buap3 => {
@@ -440,22 +410,7 @@ impl Session {
                 }
                 let mut arm = Buap3::default();
                 arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                override_joints(
-                    &mut arm.friction_nm_s_rad,
-                    r.friction_nm_s_rad.as_deref(),
-                    "robot.friction_nm_s_rad",
-                    0.0,
-                    1.0e4,
-                    true,
-                )?;
-                override_joints(
-                    &mut arm.torque_limit_nm,
-                    r.torque_limit_nm.as_deref(),
-                    "robot.torque_limit_nm",
-                    0.0,
-                    1.0e6,
-                    false,
-                )?;
+                override_motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm, r)?;
                 AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
             }
         };

@@ -9,17 +9,7 @@ use brazo_sim::control::{
 };
 use brazo_sim::linalg::Vector;
 use brazo_sim::Sample;
-use common::{planar2, session};
-
-fn run_samples(text: &str) -> Vec<Sample> {
-    let mut s = session(text);
-    let mut out = Vec::new();
-    while !s.finished() {
-        out.push(s.step_sample().unwrap());
-    }
-    out.push(s.finish().unwrap());
-    out
-}
+use common::{planar2, run_samples, session};
 
 /// Central finite difference of V against the reported V̇ at every interior sample after
 /// the first 20 ms (the seed-000 arm's fast pole, ~1e4 1/s, makes a finite difference at

@@ -7,17 +7,7 @@ mod common;
 use brazo_sim::control::{ControllerConfig, ControllerKind, PerJoint};
 use brazo_sim::trace::TraceStore;
 use brazo_sim::{presets, Sample, Scenario, Session};
-use common::{planar2, scenario, session};
-
-fn rows(text: &str) -> Vec<Sample> {
-    let mut s = session(text);
-    let mut out = Vec::new();
-    while !s.finished() {
-        out.push(s.step_sample().unwrap());
-    }
-    out.push(s.finish().unwrap());
-    out
-}
+use common::{planar2, run_samples as rows, scenario, session};
 
 fn bits(s: &Sample) -> Vec<u64> {
     let mut v = vec![s.t_s.to_bits()];

@@ -3,7 +3,7 @@
 
 pub mod rne;
 
-use brazo_sim::{Scenario, Session};
+use brazo_sim::{Sample, Scenario, Session};
 
 /// A small deterministic pseudo-random generator (xorshift64*), so tests need no seed crate.
 pub struct Rng(u64);
@@ -33,6 +33,17 @@ pub fn scenario(text: &str) -> Scenario {
 
 pub fn session(text: &str) -> Session {
     Session::new(&scenario(text)).unwrap()
+}
+
+/// Every output row of a whole run, the final state included.
+pub fn run_samples(text: &str) -> Vec<Sample> {
+    let mut s = session(text);
+    let mut out = Vec::new();
+    while !s.finished() {
+        out.push(s.step_sample().unwrap());
+    }
+    out.push(s.finish().unwrap());
+    out
 }
 
 /// A seed-000 scenario with the given controller table body and control period.
