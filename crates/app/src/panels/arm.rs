@@ -97,17 +97,7 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner) {
         .max(0.05);
     let radius_m = (reach * 0.025) as f32;
     let store = runner.series.lock();
-    let marks: Vec<[f32; 2]> = runner
-        .retune_times_s()
-        .iter()
-        .filter_map(|t| super::sample_index_at(&store, *t))
-        .filter_map(|i| {
-            store
-                .series
-                .get(&SeriesKey::Tip)
-                .and_then(|s| s.points.get(i).copied())
-        })
-        .collect();
+    let marks = super::retune_points(&runner.retune_times_s(), &store, SeriesKey::Tip);
     drop(store);
     let (title, x_label) = match model {
         brazo_sim::scenario::RobotModel::Buap3 => ("Arm (side view)", "radial distance (m)"),

@@ -40,6 +40,18 @@ pub fn sample_index_at(store: &SeriesStore, t_s: f64) -> Option<usize> {
     (i < s.points.len()).then_some(i)
 }
 
+/// Points of curve `key` at the moments a retune took effect (for marks on XY curves).
+pub fn retune_points(times_s: &[f64], store: &SeriesStore, key: SeriesKey) -> Vec<[f32; 2]> {
+    let Some(series) = store.series.get(&key) else {
+        return Vec::new();
+    };
+    times_s
+        .iter()
+        .filter_map(|t| sample_index_at(store, *t))
+        .filter_map(|i| series.points.get(i).copied())
+        .collect()
+}
+
 /// Time bounds of a run so far: `[0, max(t, 1 s)]`.
 pub fn time_bounds(store: &SeriesStore) -> [f64; 2] {
     let t = store.last(SeriesKey::Q(0)).map_or(0.0, |p| f64::from(p[0]));

@@ -18,17 +18,7 @@ pub fn phase_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner,
     let store = runner.series.lock();
     let bounds = union_bounds(&store, &[key]).unwrap_or(([-1.0, 1.0], [-1.0, 1.0]));
     let last = store.last(key);
-    let marks: Vec<[f32; 2]> = runner
-        .retune_times_s()
-        .iter()
-        .filter_map(|t| super::sample_index_at(&store, *t))
-        .filter_map(|i| {
-            store
-                .series
-                .get(&key)
-                .and_then(|s| s.points.get(i).copied())
-        })
-        .collect();
+    let marks = super::retune_points(&runner.retune_times_s(), &store, key);
     drop(store);
     let controller = &runner.scenario.controller;
     let lambda = (controller.kind == ControllerKind::Sliding)

@@ -9,7 +9,10 @@
 //! U   = −(m1 lc1 + m2 l1) g cos q1 − m2 lc2 g cos(q1+q2)
 //! ```
 
-use super::{Dynamics, Robot, TwoLinkGeometry, STANDARD_GRAVITY_M_S2};
+use super::{
+    two_link_coriolis, two_link_inertia_partials, Dynamics, Robot, TwoLinkGeometry,
+    STANDARD_GRAVITY_M_S2,
+};
 use crate::linalg::{Matrix, Vector};
 
 /// Parameters of the CICESE arm (defaults from the book's Table 5.1).
@@ -65,8 +68,7 @@ impl Cicese2 {
 
     #[inline]
     fn coriolis_from_sin(&self, s2: f64, dq: &Vector<2>) -> Matrix<2> {
-        let h = self.m_kg[1] * self.l1_m * self.lc2_m * s2;
-        Matrix::<2>::new(-h * dq[1], -h * (dq[0] + dq[1]), h * dq[0], 0.0)
+        two_link_coriolis(self.m_kg[1] * self.l1_m * self.lc2_m * s2, dq)
     }
 
     #[inline]
@@ -88,8 +90,7 @@ impl Robot<2> for Cicese2 {
     }
 
     fn inertia_partials(&self, q: &Vector<2>) -> [Matrix<2>; 2] {
-        let k = -self.m_kg[1] * self.l1_m * self.lc2_m * q[1].sin();
-        [Matrix::<2>::zeros(), Matrix::<2>::new(2.0 * k, k, k, 0.0)]
+        two_link_inertia_partials(-self.m_kg[1] * self.l1_m * self.lc2_m * q[1].sin())
     }
 
     fn coriolis(&self, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {

@@ -115,6 +115,19 @@ pub fn christoffel_coriolis<const N: usize>(
     c
 }
 
+/// Coriolis matrix of every planar two-link arm, `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]`, where `h` is
+/// the coefficient of `−∂M12/∂q2 = h` (`M2 L1 L2 sin q2` for seed 000, `m2 l1 lc2 sin q2` for CICESE).
+#[inline]
+pub fn two_link_coriolis(h: f64, dq: &Vector<2>) -> Matrix<2> {
+    Matrix::<2>::new(-h * dq[1], -h * (dq[0] + dq[1]), h * dq[0], 0.0)
+}
+
+/// `[∂M/∂q1, ∂M/∂q2]` of a planar two-link arm with `∂M12/∂q2 = k` (`∂M11/∂q2 = 2k`).
+#[inline]
+pub fn two_link_inertia_partials(k: f64) -> [Matrix<2>; 2] {
+    [Matrix::<2>::zeros(), Matrix::<2>::new(2.0 * k, k, k, 0.0)]
+}
+
 /// Time derivative of the inertia matrix along `q̇`: `Ṁ = Σ_i ∂M/∂q_i q̇_i`.
 pub fn inertia_rate<const N: usize>(partials: &[Matrix<N>; N], dq: &Vector<N>) -> Matrix<N> {
     partials

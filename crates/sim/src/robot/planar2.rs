@@ -20,7 +20,10 @@
 //! derived terms; [`printed_coriolis_matrix`] and [`printed_coriolis_vector`] keep the
 //! printed ones for that demonstration only.
 
-use super::{Dynamics, Robot, TwoLinkGeometry, STANDARD_GRAVITY_M_S2};
+use super::{
+    two_link_coriolis, two_link_inertia_partials, Dynamics, Robot, TwoLinkGeometry,
+    STANDARD_GRAVITY_M_S2,
+};
 use crate::linalg::{Matrix, Vector};
 
 /// The seed-000 arm's parameters (defaults: seed 000 section 5).
@@ -68,8 +71,7 @@ impl Planar2 {
 
     #[inline]
     fn coriolis_from_sin(&self, s2: f64, dq: &Vector<2>) -> Matrix<2> {
-        let h = self.m2_kg * self.l1_m * self.l2_m * s2;
-        Matrix::<2>::new(-h * dq[1], -h * (dq[0] + dq[1]), h * dq[0], 0.0)
+        two_link_coriolis(self.m2_kg * self.l1_m * self.l2_m * s2, dq)
     }
 
     #[inline]
@@ -90,8 +92,7 @@ impl Robot<2> for Planar2 {
     }
 
     fn inertia_partials(&self, q: &Vector<2>) -> [Matrix<2>; 2] {
-        let k = -self.m2_kg * self.l1_m * self.l2_m * q[1].sin();
-        [Matrix::<2>::zeros(), Matrix::<2>::new(2.0 * k, k, k, 0.0)]
+        two_link_inertia_partials(-self.m2_kg * self.l1_m * self.l2_m * q[1].sin())
     }
 
     fn coriolis(&self, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
