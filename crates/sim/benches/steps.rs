@@ -7,7 +7,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use brazo_sim::control::{ControllerConfig, ControllerKind, GainMatrix, PerJoint, SwitchKind};
+use brazo_sim::control::{ControllerConfig, ControllerKind};
 use brazo_sim::{Scenario, Session};
 use criterion::{criterion_group, Criterion};
 use rayon::prelude::*;
@@ -29,25 +29,25 @@ fn config(kind: ControllerKind) -> ControllerConfig {
         ControllerKind::LyapunovCosh
         | ControllerKind::LyapunovLogcosh
         | ControllerKind::LyapunovQuadratic => {
-            c.alpha = Some(GainMatrix::Diagonal(vec![0.3, 0.3]));
+            c.set("alpha", vec![0.3, 0.3]);
         }
         ControllerKind::Sliding => {
-            c.lambda = Some(PerJoint::Each(vec![1.0, 1.0]));
-            c.k = Some(PerJoint::Each(vec![1.0, 1.0]));
-            c.switch = Some(SwitchKind::Sign);
+            c.set("lambda", vec![1.0, 1.0]);
+            c.set("k", vec![1.0, 1.0]);
+            c.set("switch", "sign");
         }
         ControllerKind::BoundedFamily => {
-            c.kp_hat = Some(PerJoint::Each(vec![0.05, 0.05]));
-            c.kv_hat = Some(PerJoint::Each(vec![0.01, 0.01]));
-            c.psi = Some(PerJoint::Each(vec![1.0, 1.0]));
+            c.set("kp_hat", vec![0.05, 0.05]);
+            c.set("kv_hat", vec![0.01, 0.01]);
+            c.set("psi", vec![1.0, 1.0]);
         }
         ControllerKind::PdGravity => {
-            c.kp = Some(PerJoint::Each(vec![0.5, 0.5]));
-            c.kv = Some(PerJoint::Each(vec![0.05, 0.05]));
+            c.set("kp", vec![0.5, 0.5]);
+            c.set("kv", vec![0.05, 0.05]);
         }
         ControllerKind::ComputedTorque => {
-            c.kp = Some(PerJoint::Each(vec![100.0, 100.0]));
-            c.kv = Some(PerJoint::Each(vec![20.0, 20.0]));
+            c.set("kp", vec![100.0, 100.0]);
+            c.set("kv", vec![20.0, 20.0]);
         }
     }
     c

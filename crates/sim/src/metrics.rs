@@ -12,7 +12,7 @@
 //!   index: sign changes of `S_i` per second and total variation of `τ_i` per second.
 
 use crate::linalg::Vector;
-use crate::simulation::Evaluation;
+use crate::record::Evaluation;
 
 /// Thresholds and windows of the metrics.
 #[derive(Clone, Copy, Debug, PartialEq)]

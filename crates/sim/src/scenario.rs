@@ -29,6 +29,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::ControllerConfig;
 use crate::error::ConfigError;
+use crate::params::{DefaultContext, DefaultRule as D, ParamSet, ParamSpec, Range, Reader, Shape};
 
 /// Robot model names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -64,52 +65,129 @@ impl RobotModel {
     }
 }
 
-/// `[robot]`: the model and optional parameter overrides.
+/// `[robot]`: the model and optional parameter overrides (declared per model by
+/// [`RobotModel::params`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct RobotConfig {
     /// Which model.
     pub model: RobotModel,
-    /// Link 1 length override (m; planar2, cicese2).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l1_m: Option<f64>,
-    /// Link 2 length override (m; planar2, cicese2).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l2_m: Option<f64>,
-    /// Elbow point mass `M1` (kg; planar2).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub m1_kg: Option<f64>,
-    /// Tip point mass `M2` (kg; planar2).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub m2_kg: Option<f64>,
-    /// Gravity (m/s²).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gravity_m_s2: Option<f64>,
-    /// Viscous friction per joint (N m s/rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub friction_nm_s_rad: Option<Vec<f64>>,
-    /// Motor torque limits (N m), used by `torque_limit_nm = "robot"` and rule (30).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub torque_limit_nm: Option<Vec<f64>>,
+    /// Overrides of the model's parameters.
+    #[serde(flatten)]
+    pub params: ParamSet,
 }
 
-/// `[initial]`: initial joint state (defaults: zeros).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InitialConfig {
-    /// Initial angles (degrees).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub q_deg: Option<Vec<f64>>,
-    /// Initial angles (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub q_rad: Option<Vec<f64>>,
-    /// Initial speeds (deg/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dq_deg_s: Option<Vec<f64>>,
-    /// Initial speeds (rad/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dq_rad_s: Option<Vec<f64>>,
+impl RobotConfig {
+    /// The model with no override.
+    pub fn new(model: RobotModel) -> Self {
+        Self {
+            model,
+            params: ParamSet::new(),
+        }
+    }
 }
+
+const LINK1: ParamSpec = ParamSpec::new(
+    "l1_m",
+    "m",
+    Shape::Scalar,
+    Range::open(0.0, 10.0),
+    D::Model,
+    "length of link 1 (shoulder to elbow); seed 000 eq. (1)",
+);
+const LINK2: ParamSpec = ParamSpec::new(
+    "l2_m",
+    "m",
+    Shape::Scalar,
+    Range::open(0.0, 10.0),
+    D::Model,
+    "length of link 2 (elbow to spoon tip); seed 000 eq. (1)",
+);
+const GRAVITY: ParamSpec = ParamSpec::new(
+    "gravity_m_s2",
+    "m/s²",
+    Shape::Scalar,
+    Range::closed(0.0, 100.0),
+    D::Model,
+    "gravitational acceleration g (0 = horizontal plane)",
+);
+const FRICTION: ParamSpec = ParamSpec::new(
+    "friction_nm_s_rad",
+    "N·m·s/rad",
+    Shape::PerJoint,
+    Range::closed(0.0, 1.0e4),
+    D::Model,
+    "viscous friction B of each joint; seed 000 eq. (3), seed 003 eq. (1)",
+);
+const MOTOR_LIMIT: ParamSpec = ParamSpec::new(
+    "torque_limit_nm",
+    "N·m",
+    Shape::PerJoint,
+    Range::open(0.0, 1.0e6),
+    D::Model,
+    "motor torque limits τ^max, used by torque_limit_nm = \"robot\" and rule (30) (seed 003 Table I)",
+);
+
+const PLANAR2_PARAMS: &[ParamSpec] = &[
+    LINK1,
+    LINK2,
+    ParamSpec::new(
+        "m1_kg",
+        "kg",
+        Shape::Scalar,
+        Range::open(0.0, 1.0e4),
+        D::Model,
+        "point mass M1 at the elbow; seed 000 eq. (1)",
+    ),
+    ParamSpec::new(
+        "m2_kg",
+        "kg",
+        Shape::Scalar,
+        Range::open(0.0, 1.0e4),
+        D::Model,
+        "point mass M2 at the spoon tip; seed 000 eq. (1)",
+    ),
+    GRAVITY,
+    FRICTION,
+    MOTOR_LIMIT,
+];
+const CICESE2_PARAMS: &[ParamSpec] = &[LINK1, LINK2, GRAVITY, FRICTION, MOTOR_LIMIT];
+const BUAP3_PARAMS: &[ParamSpec] = &[GRAVITY, FRICTION, MOTOR_LIMIT];
+
+impl RobotModel {
+    /// The parameters a scenario may override for this model.
+    pub fn params(self) -> &'static [ParamSpec] {
+        match self {
+            Self::Planar2 => PLANAR2_PARAMS,
+            Self::Cicese2 => CICESE2_PARAMS,
+            Self::Buap3 => BUAP3_PARAMS,
+        }
+    }
+}
+
+/// `[initial]`: initial joint state (declared by [`INITIAL_PARAMS`]; unset = zeros).
+pub type InitialConfig = ParamSet;
+
+/// The keys of `[initial]`.
+pub const INITIAL_PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "q_rad",
+        "rad",
+        Shape::PerJoint,
+        Range::closed(-100.0, 100.0),
+        D::Value(0.0),
+        "initial joint angles q(0)",
+    )
+    .degrees("q_deg", "°"),
+    ParamSpec::new(
+        "dq_rad_s",
+        "rad/s",
+        Shape::PerJoint,
+        Range::closed(-1.0e3, 1.0e3),
+        D::Value(0.0),
+        "initial joint speeds q̇(0)",
+    )
+    .degrees("dq_deg_s", "°/s"),
+];
 
 /// Reference kinds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -125,78 +203,160 @@ pub enum ReferenceKind {
     TipCircle,
 }
 
+const REF_Q0: ParamSpec = ParamSpec::new(
+    "q0_rad",
+    "rad",
+    Shape::PerJoint,
+    Range::closed(-100.0, 100.0),
+    D::Value(0.0),
+    "start of the ramp θ_d0 (seed 000 section 5), the setpoint q_d (seed 003), or the sine's offset",
+)
+.degrees("q0_deg", "°");
+
+const RAMP_PARAMS: &[ParamSpec] = &[
+    REF_Q0,
+    ParamSpec::new(
+        "rate_rad_s",
+        "rad/s",
+        Shape::PerJoint,
+        Range::closed(-100.0, 100.0),
+        D::Value(0.0),
+        "rate w of θ_d(t) = θ_d0 + w t; seed 000 section 5 uses 0.2 rad/s",
+    )
+    .degrees("rate_deg_s", "°/s"),
+];
+const SETPOINT_PARAMS: &[ParamSpec] = &[REF_Q0];
+const SINE_PARAMS: &[ParamSpec] = &[
+    REF_Q0,
+    ParamSpec::new(
+        "amplitude_rad",
+        "rad",
+        Shape::PerJoint,
+        Range::closed(0.0, 10.0),
+        D::Value(0.0),
+        "amplitude a_i of q_d,i = c_i + a_i sin(2π f_i t + φ_i)",
+    )
+    .degrees("amplitude_deg", "°"),
+    ParamSpec::new(
+        "frequency_hz",
+        "Hz",
+        Shape::PerJoint,
+        Range::closed(0.0, 100.0),
+        D::Value(0.1),
+        "frequency f_i of the sine",
+    ),
+    ParamSpec::new(
+        "phase_rad",
+        "rad",
+        Shape::PerJoint,
+        Range::closed(-100.0, 100.0),
+        D::Value(0.0),
+        "phase φ_i of the sine",
+    ),
+];
+const TIP_CIRCLE_PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "centre_m",
+        "m",
+        Shape::Pair,
+        Range::closed(-10.0, 10.0),
+        D::TipCentre,
+        "centre of the spoon-tip circle in the arm's plane; default (0, 0.6 reach)",
+    ),
+    ParamSpec::new(
+        "radius_m",
+        "m",
+        Shape::Scalar,
+        Range::open(0.0, 10.0),
+        D::TipRadius,
+        "radius of the spoon-tip circle; default 0.2 reach",
+    )
+    .log(),
+    ParamSpec::new(
+        "period_s",
+        "s",
+        Shape::Scalar,
+        Range::closed(0.05, 1.0e4),
+        D::Value(10.0),
+        "time for one turn of the circle (closed-form inverse kinematics)",
+    )
+    .log(),
+    ParamSpec::new(
+        "phase_rad",
+        "rad",
+        Shape::Scalar,
+        Range::closed(-100.0, 100.0),
+        D::Value(0.0),
+        "start angle on the circle",
+    ),
+    ParamSpec::new(
+        "elbow",
+        "",
+        Shape::Choice(&["up", "down"]),
+        Range::closed(0.0, 0.0),
+        D::Word("up"),
+        "branch of the two-link inverse kinematics (up: q2 > 0)",
+    ),
+];
+
 impl ReferenceKind {
-    /// Keys each kind accepts (besides `kind`).
-    pub fn keys(self) -> &'static [&'static str] {
+    /// Every kind, in display order.
+    pub const ALL: [Self; 4] = [Self::Ramp, Self::Setpoint, Self::Sine, Self::TipCircle];
+
+    /// Scenario spelling.
+    pub fn key(self) -> &'static str {
         match self {
-            Self::Ramp => &["q0_deg", "q0_rad", "rate_rad_s", "rate_deg_s"],
-            Self::Setpoint => &["q0_deg", "q0_rad"],
-            Self::Sine => &[
-                "q0_deg",
-                "q0_rad",
-                "amplitude_deg",
-                "amplitude_rad",
-                "frequency_hz",
-                "phase_rad",
-            ],
-            Self::TipCircle => &["centre_m", "radius_m", "period_s", "phase_rad", "elbow"],
+            Self::Ramp => "ramp",
+            Self::Setpoint => "setpoint",
+            Self::Sine => "sine",
+            Self::TipCircle => "tip_circle",
+        }
+    }
+
+    /// The declaration of this kind's parameters.
+    pub fn params(self) -> &'static [ParamSpec] {
+        match self {
+            Self::Ramp => RAMP_PARAMS,
+            Self::Setpoint => SETPOINT_PARAMS,
+            Self::Sine => SINE_PARAMS,
+            Self::TipCircle => TIP_CIRCLE_PARAMS,
         }
     }
 }
 
-/// Elbow branch of the two-link inverse kinematics.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Elbow {
-    /// `q2 > 0`.
-    #[default]
-    Up,
-    /// `q2 < 0`.
-    Down,
-}
-
-/// `[reference]`.
+/// `[reference]`: the kind and its written parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct ReferenceConfig {
     /// Which trajectory.
     pub kind: ReferenceKind,
-    /// Ramp start, setpoint or sine offset (degrees).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub q0_deg: Option<Vec<f64>>,
-    /// Ramp start, setpoint or sine offset (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub q0_rad: Option<Vec<f64>>,
-    /// Ramp rate (rad/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_rad_s: Option<Vec<f64>>,
-    /// Ramp rate (deg/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_deg_s: Option<Vec<f64>>,
-    /// Sine amplitude (degrees).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amplitude_deg: Option<Vec<f64>>,
-    /// Sine amplitude (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amplitude_rad: Option<Vec<f64>>,
-    /// Sine frequency per joint (Hz).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub frequency_hz: Option<Vec<f64>>,
-    /// Sine phase per joint, or circle start angle (rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub phase_rad: Option<Vec<f64>>,
-    /// Circle centre in the arm's plane (m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub centre_m: Option<[f64; 2]>,
-    /// Circle radius (m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub radius_m: Option<f64>,
-    /// Circle period (s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub period_s: Option<f64>,
-    /// Elbow branch for the circle.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub elbow: Option<Elbow>,
+    /// The written parameters; unset ones take their declared default.
+    #[serde(flatten)]
+    pub params: ParamSet,
+}
+
+impl ReferenceConfig {
+    /// A reference of `kind` with every parameter at its default.
+    pub fn new(kind: ReferenceKind) -> Self {
+        Self {
+            kind,
+            params: ParamSet::new(),
+        }
+    }
+
+    /// This reference changed to `kind`: the parameters the new kind declares are kept, the
+    /// others dropped (their keys are returned, to tell the user).
+    pub fn converted(&self, kind: ReferenceKind) -> (Self, Vec<String>) {
+        let mut out = Self::new(kind);
+        let mut dropped = Vec::new();
+        for (k, v) in &self.params {
+            if crate::params::find(kind.params(), k).is_some() {
+                out.params.insert(k.clone(), v.clone());
+            } else {
+                dropped.push(k.clone());
+            }
+        }
+        (out, dropped)
+    }
 }
 
 /// Integrator names.
@@ -208,6 +368,114 @@ pub enum IntegratorKind {
     Rk4,
     /// Adaptive Dormand–Prince 5(4).
     Dopri5,
+}
+
+/// `duration_s`.
+pub const DURATION: ParamSpec = ParamSpec::new(
+    "duration_s",
+    "s",
+    Shape::Scalar,
+    Range::open(0.0, 1.0e5),
+    D::Unset,
+    "simulated time of the run; the run pauses there (seed 000 simulates 10–20 s)",
+)
+.log();
+/// `integrator.step_s`.
+pub const STEP: ParamSpec = ParamSpec::new(
+    "step_s",
+    "s",
+    Shape::Scalar,
+    Range::closed(1.0e-7, 0.1),
+    D::Value(1.0e-4),
+    "integration step h (RK4's step, dopri5's output grid); the seed-000 arm needs h ≤ 2.5e-4 s",
+)
+.log();
+/// `integrator.rtol`.
+pub const RTOL: ParamSpec = ParamSpec::new(
+    "rtol",
+    "",
+    Shape::Scalar,
+    Range::closed(1.0e-14, 1.0),
+    D::Value(1.0e-8),
+    "relative tolerance of dopri5",
+)
+.log();
+/// `integrator.atol`.
+pub const ATOL: ParamSpec = ParamSpec::new(
+    "atol",
+    "",
+    Shape::Scalar,
+    Range::closed(1.0e-16, 1.0),
+    D::Value(1.0e-10),
+    "absolute tolerance of dopri5",
+)
+.log();
+/// `control.period_s`.
+pub const PERIOD: ParamSpec = ParamSpec::new(
+    "period_s",
+    "s",
+    Shape::Scalar,
+    Range::closed(0.0, 10.0),
+    D::Value(0.0),
+    "control period Ts of the zero-order hold, a whole multiple of step_s; 0 = continuous control",
+);
+/// `control.torque_limit_nm`.
+pub const TORQUE_LIMIT: ParamSpec = ParamSpec::new(
+    "torque_limit_nm",
+    "N·m",
+    Shape::PerJoint,
+    Range::open(0.0, 1.0e6),
+    D::Unset,
+    "saturation between controller and plant: [] unlimited, one limit per joint, or \"robot\"",
+);
+/// `metrics.settle_threshold_rad`.
+pub const SETTLE: ParamSpec = ParamSpec::new(
+    "settle_threshold_rad",
+    "rad",
+    Shape::Scalar,
+    Range::open(0.0, 10.0),
+    D::Value(0.05),
+    "settling threshold on |e_i| (seed 000 Tables 3, 5)",
+)
+.log();
+/// `metrics.reach_tolerance`.
+pub const REACH: ParamSpec = ParamSpec::new(
+    "reach_tolerance",
+    "rad/s",
+    Shape::Scalar,
+    Range::open(0.0, 10.0),
+    D::Value(1.0e-3),
+    "reaching tolerance on |S_i| (seed 000 eq. (36))",
+)
+.log();
+/// `metrics.l2_window_s`.
+pub const L2_WINDOW: ParamSpec = ParamSpec::new(
+    "l2_window_s",
+    "s",
+    Shape::Scalar,
+    Range::open(0.0, 1.0e5),
+    D::Unset,
+    "window T_e of the L2 norm (31) of seed 003, at least one step; unset = the whole run",
+);
+
+/// Every run setting with its dotted section (`""` for top-level keys), for UIs and docs.
+pub const RUN_PARAMS: &[(&str, ParamSpec)] = &[
+    ("", DURATION),
+    ("integrator", STEP),
+    ("integrator", RTOL),
+    ("integrator", ATOL),
+    ("control", PERIOD),
+    ("control", TORQUE_LIMIT),
+    ("metrics", SETTLE),
+    ("metrics", REACH),
+    ("metrics", L2_WINDOW),
+];
+
+fn default_step() -> f64 {
+    match STEP.default {
+        D::Value(v) => v,
+        _ => 1.0e-4,
+    }
 }
 
 /// `[integrator]`.
@@ -226,10 +494,6 @@ pub struct IntegratorConfig {
     /// dopri5 absolute tolerance.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub atol: Option<f64>,
-}
-
-fn default_step() -> f64 {
-    1e-4
 }
 
 impl Default for IntegratorConfig {
@@ -256,6 +520,13 @@ pub enum TorqueLimit {
 impl Default for TorqueLimit {
     fn default() -> Self {
         Self::Values(Vec::new())
+    }
+}
+
+impl TorqueLimit {
+    /// Whether a saturation is in force.
+    pub fn is_limited(&self) -> bool {
+        !matches!(self, Self::Values(v) if v.is_empty())
     }
 }
 
@@ -287,10 +558,16 @@ pub struct MetricsSettings {
 }
 
 fn default_settle() -> f64 {
-    0.05
+    match SETTLE.default {
+        D::Value(v) => v,
+        _ => 0.05,
+    }
 }
 fn default_reach() -> f64 {
-    1e-3
+    match REACH.default {
+        D::Value(v) => v,
+        _ => 1e-3,
+    }
 }
 
 impl Default for MetricsSettings {
@@ -339,27 +616,19 @@ pub struct Scenario {
 pub const MAX_STEPS: u64 = 400_000_000;
 
 impl Scenario {
-    /// Parses and validates a scenario (everything [`crate::Session::new`] checks included).
-    /// Errors carry the key and, where it can be found, its line and column.
+    /// Parses a scenario and checks everything that does not need the robot built: every number
+    /// finite, every key declared, every value in its physical range, vector lengths, step and
+    /// control period. Errors carry the key and its line and column. [`crate::load`] also builds
+    /// the simulation (once), which checks what depends on the robot (the tip circle's
+    /// workspace, the gain matrix).
     pub fn from_toml_str(src: &str) -> Result<Self, ConfigError> {
-        let scenario: Self = toml::from_str(src).map_err(|e| {
-            let msg = e.message().trim().to_string();
-            match e.span() {
-                Some(span) => {
-                    let (line, col) = line_col(src, span.start);
-                    ConfigError::Parse(format!("line {line}, column {col}: {msg}"))
-                }
-                None => ConfigError::Parse(msg),
-            }
-        })?;
-        scenario.validate().map_err(|e| locate(src, e))?;
-        // Building the simulation checks everything that depends on the robot (vector
-        // lengths, gains, workspace); its errors get the key's location too.
-        crate::session::Session::new(&scenario).map_err(|e| locate(src, e))?;
+        let spans = crate::spans::SpanIndex::parse(src)?;
+        let scenario: Self = toml::from_str(src).map_err(|e| crate::spans::toml_error(src, &e))?;
+        scenario.validate().map_err(|e| spans.locate(e))?;
         Ok(scenario)
     }
 
-    /// Serialises to TOML (for saving what the app's user tuned).
+    /// Serialises to TOML (the format [`Self::from_toml_str`] reads).
     pub fn to_toml_string(&self) -> Result<String, ConfigError> {
         toml::to_string_pretty(self).map_err(|e| ConfigError::Parse(e.to_string()))
     }
@@ -383,11 +652,57 @@ impl Scenario {
         }
     }
 
-    /// Checks ranges and consistency that serde cannot (building the session checks the rest).
+    /// Initial angles (rad): as written, zeros where unset or invalid.
+    pub fn initial_q_rad(&self) -> Vec<f64> {
+        let ctx = DefaultContext::default();
+        self.initial_reader(&ctx)
+            .per_joint("q_rad", self.dof())
+            .unwrap_or_else(|_| vec![0.0; self.dof()])
+    }
+
+    /// Sets the initial angles, written in degrees (`q_deg`; `q_rad` is dropped).
+    pub fn set_initial_q_deg(&mut self, q_deg: Vec<f64>) {
+        self.initial.remove("q_rad");
+        self.initial
+            .insert("q_deg".into(), crate::params::ParamValue::List(q_deg));
+    }
+
+    /// A reader of `[initial]`.
+    pub fn initial_reader<'a>(&'a self, context: &'a DefaultContext) -> Reader<'a> {
+        Reader {
+            section: "initial",
+            specs: INITIAL_PARAMS,
+            set: &self.initial,
+            context,
+        }
+    }
+
+    /// A reader of `[reference]`.
+    pub fn reference_reader<'a>(&'a self, context: &'a DefaultContext) -> Reader<'a> {
+        Reader {
+            section: "reference",
+            specs: self.reference.kind.params(),
+            set: &self.reference.params,
+            context,
+        }
+    }
+
+    /// A reader of `[robot]`'s overrides.
+    pub fn robot_reader<'a>(&'a self, context: &'a DefaultContext) -> Reader<'a> {
+        Reader {
+            section: "robot",
+            specs: self.robot.model.params(),
+            set: &self.robot.params,
+            context,
+        }
+    }
+
+    /// Checks keys, finiteness, ranges and lengths against the declarations, and the
+    /// consistency of step, period and duration.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        range("duration_s", self.duration_s, 0.0, 1.0e5, false)?;
-        let h = self.integrator.step_s;
-        range("integrator.step_s", h, 1.0e-7, 0.1, true)?;
+        let n = self.dof();
+        DURATION.check("duration_s", self.duration_s)?;
+        let h = STEP.check("integrator.step_s", self.integrator.step_s)?;
         if self.step_count() > MAX_STEPS {
             return Err(ConfigError::Invalid {
                 key: "duration_s".into(),
@@ -398,10 +713,10 @@ impl Scenario {
             });
         }
         if let Some(r) = self.integrator.rtol {
-            range("integrator.rtol", r, 1e-14, 1.0, true)?;
+            RTOL.check("integrator.rtol", r)?;
         }
         if let Some(a) = self.integrator.atol {
-            range("integrator.atol", a, 1e-16, 1.0, true)?;
+            ATOL.check("integrator.atol", a)?;
         }
         if self.integrator.kind == IntegratorKind::Rk4
             && (self.integrator.rtol.is_some() || self.integrator.atol.is_some())
@@ -411,8 +726,7 @@ impl Scenario {
                 message: "rtol/atol apply to kind = \"dopri5\" only".into(),
             });
         }
-        let ts = self.control.period_s;
-        range("control.period_s", ts, 0.0, 10.0, true)?;
+        let ts = PERIOD.check("control.period_s", self.control.period_s)?;
         if ts > 0.0 {
             let ratio = ts / h;
             if ratio < 0.999_999 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
@@ -422,81 +736,110 @@ impl Scenario {
                 });
             }
         }
+        self.torque_limit(None)?;
         let m = &self.metrics;
-        range(
-            "metrics.settle_threshold_rad",
-            m.settle_threshold_rad,
-            0.0,
-            10.0,
-            false,
-        )?;
-        range(
-            "metrics.reach_tolerance",
-            m.reach_tolerance,
-            0.0,
-            10.0,
-            false,
-        )?;
+        SETTLE.check("metrics.settle_threshold_rad", m.settle_threshold_rad)?;
+        REACH.check("metrics.reach_tolerance", m.reach_tolerance)?;
         if let Some(w) = m.l2_window_s {
-            range("metrics.l2_window_s", w, 0.0, 1.0e5, false)?;
+            L2_WINDOW.check("metrics.l2_window_s", w)?;
+            if w < h {
+                return Err(ConfigError::out_of_range(
+                    "metrics.l2_window_s",
+                    w,
+                    &format!("at least one step (integrator.step_s = {h} s): the L2 norm (31) averages over the window"),
+                ));
+            }
         }
-        Ok(())
-    }
-}
-
-/// Checks `lo < v <= hi` (or `lo <= v` when `lo_inclusive`).
-pub(crate) fn range(
-    key: &str,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    lo_inclusive: bool,
-) -> Result<f64, ConfigError> {
-    let ok = v.is_finite() && v <= hi && (v > lo || (lo_inclusive && v == lo));
-    if ok {
-        Ok(v)
-    } else {
-        let open = if lo_inclusive { "[" } else { "(" };
-        Err(ConfigError::out_of_range(
-            key,
-            v,
-            &format!("a number in {open}{lo}, {hi}]"),
-        ))
-    }
-}
-
-/// 1-based line and column of a byte offset.
-pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
-    let before = &src[..offset.min(src.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
-}
-
-/// Adds the line and column of the error's key, found by scanning the TOML text.
-pub fn locate(src: &str, err: ConfigError) -> ConfigError {
-    let Some(key) = err.key() else { return err };
-    let (section, name) = match key.split_once('.') {
-        Some((s, n)) => (s, n),
-        None => ("", key),
-    };
-    let name = name.split('[').next().unwrap_or(name);
-    let mut current = String::new();
-    let mut offset = 0;
-    for line in src.split_inclusive('\n') {
-        let trimmed = line.trim_start();
-        if let Some(rest) = trimmed.strip_prefix('[') {
-            current = rest.split(']').next().unwrap_or("").trim().to_string();
-        } else if current == section {
-            if let Some(rest) = trimmed.strip_prefix(name) {
-                if rest.trim_start().starts_with('=') {
-                    let col_in_line = line.len() - trimmed.len();
-                    let (l, c) = line_col(src, offset + col_in_line);
-                    return err.with_location(l, c);
+        let none = DefaultContext::default();
+        let rob = self.robot_reader(&none);
+        rob.check_keys(&format!("model = \"{}\"", self.robot.model.key()))?;
+        for spec in self.robot.model.params() {
+            if rob.is_set(spec.key) {
+                match spec.shape {
+                    Shape::PerJoint => {
+                        rob.per_joint(spec.key, n)?;
+                    }
+                    _ => {
+                        rob.scalar(spec.key)?;
+                    }
                 }
             }
         }
-        offset += line.len();
+        let init = self.initial_reader(&none);
+        init.check_keys("[initial]")?;
+        init.per_joint("q_rad", n)?;
+        init.per_joint("dq_rad_s", n)?;
+        let refr = self.reference_reader(&none);
+        refr.check_keys(&format!("reference kind = \"{}\"", self.reference.kind.key()))?;
+        for spec in self.reference.kind.params() {
+            if refr.is_set(spec.key) {
+                match spec.shape {
+                    Shape::PerJoint => {
+                        refr.per_joint(spec.key, n)?;
+                    }
+                    Shape::Pair => {
+                        refr.pair(spec.key)?;
+                    }
+                    Shape::Choice(_) => {
+                        refr.word(spec.key)?;
+                    }
+                    Shape::Scalar | Shape::Matrix => {
+                        refr.scalar(spec.key)?;
+                    }
+                }
+            }
+        }
+        let limits = vec![1.0; n];
+        let ctx = DefaultContext {
+            torque_limits_nm: limits,
+            two_link: None,
+        };
+        let ctl = self.controller.reader(&ctx);
+        ctl.check_keys(&format!("kind = \"{}\"", self.controller.kind.key()))?;
+        for spec in self.controller.kind.params() {
+            if ctl.is_set(spec.key) {
+                match spec.shape {
+                    Shape::PerJoint => {
+                        ctl.per_joint(spec.key, n)?;
+                    }
+                    Shape::Matrix => {
+                        ctl.matrix(spec.key, n)?;
+                    }
+                    Shape::Choice(_) => {
+                        ctl.word(spec.key)?;
+                    }
+                    Shape::Scalar | Shape::Pair => {
+                        ctl.scalar(spec.key)?;
+                    }
+                }
+            }
+        }
+        Ok(())
     }
-    err
+
+    /// The saturation in force: `None` = unlimited; `"robot"` takes `robot_limits` (`None`
+    /// before the robot is built: then only the spelling is checked).
+    pub fn torque_limit(&self, robot_limits: Option<&[f64]>) -> Result<Option<Vec<f64>>, ConfigError> {
+        let key = "control.torque_limit_nm";
+        match &self.control.torque_limit_nm {
+            TorqueLimit::Values(v) if v.is_empty() => Ok(None),
+            TorqueLimit::Values(v) => {
+                if v.len() != self.dof() {
+                    return Err(ConfigError::wrong_length(key, v.len(), self.dof()));
+                }
+                v.iter()
+                    .enumerate()
+                    .map(|(j, x)| TORQUE_LIMIT.check(&format!("{key}[{j}]"), *x))
+                    .collect::<Result<Vec<f64>, _>>()
+                    .map(Some)
+            }
+            TorqueLimit::Named(name) if name == "robot" => {
+                Ok(robot_limits.map(<[f64]>::to_vec))
+            }
+            TorqueLimit::Named(name) => Err(ConfigError::Invalid {
+                key: key.into(),
+                message: format!("\"{name}\" is not a limit: use [] (unlimited), a list of N m per joint, or \"robot\""),
+            }),
+        }
+    }
 }

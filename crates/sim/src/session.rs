@@ -8,11 +8,11 @@ use crate::linalg::Vector;
 use crate::metrics::{MetricsAccumulator, MetricsConfig, MetricsReport};
 use crate::reference::{Reference, TipCircle};
 use crate::robot::{Buap3, Cicese2, Planar2, Robot};
-use crate::scenario::{
-    range, Elbow, IntegratorKind, ReferenceKind, RobotModel, Scenario, TorqueLimit,
-};
-use crate::simulation::{DivergenceBounds, Evaluation, LoopSettings, Simulation};
-use crate::stiffness::{self, StiffnessEstimate};
+use crate::params::DefaultContext;
+use crate::record::Evaluation;
+use crate::scenario::{IntegratorKind, ReferenceKind, RobotModel, Scenario, TorqueLimit};
+use crate::simulation::{DivergenceBounds, LoopSettings, Simulation};
+use crate::stiffness::StiffnessEstimate;
 
 /// One output row: the closed loop at one instant (SI units, radians).
 #[derive(Clone, Debug, PartialEq)]
@@ -102,132 +102,42 @@ fn sample_of<R: Robot<N>, const N: usize>(sim: &Simulation<R, N>, e: &Evaluation
     }
 }
 
-/// Reads a per-joint vector given in degrees or radians.
-fn angles<const N: usize>(
-    key_deg: &str,
-    deg: Option<&Vec<f64>>,
-    key_rad: &str,
-    rad: Option<&Vec<f64>>,
-    max_abs_rad: f64,
-) -> Result<Vector<N>, ConfigError> {
-    let (key, values, scale) = match (deg, rad) {
-        (Some(_), Some(_)) => {
-            return Err(ConfigError::Invalid {
-                key: key_rad.into(),
-                message: format!("give either {key_deg} or {key_rad}, not both"),
-            })
-        }
-        (Some(d), None) => (key_deg, d.clone(), std::f64::consts::PI / 180.0),
-        (None, Some(r)) => (key_rad, r.clone(), 1.0),
-        (None, None) => return Ok(Vector::<N>::zeros()),
-    };
-    if values.len() != N {
-        return Err(ConfigError::wrong_length(key, values.len(), N));
-    }
-    let mut out = Vector::<N>::zeros();
-    for (o, v) in out.iter_mut().zip(values) {
-        let r = v * scale;
-        if !(r.is_finite() && r.abs() <= max_abs_rad) {
-            return Err(ConfigError::out_of_range(
-                key,
-                v,
-                &format!("|value| <= {} (in its unit)", max_abs_rad / scale),
-            ));
-        }
-        *o = r;
-    }
-    Ok(out)
+fn vector_of<const N: usize>(v: &[f64]) -> Vector<N> {
+    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(0.0))
 }
 
-fn per_joint_values<const N: usize>(
-    key: &str,
-    v: &[f64],
-    lo: f64,
-    hi: f64,
-    lo_inclusive: bool,
-) -> Result<[f64; N], ConfigError> {
-    if v.len() != N {
-        return Err(ConfigError::wrong_length(key, v.len(), N));
+/// What derived defaults of `robot` depend on.
+fn default_context<R: Robot<N>, const N: usize>(robot: &R) -> DefaultContext {
+    DefaultContext {
+        torque_limits_nm: vec_of(&robot.torque_limits()),
+        two_link: robot
+            .two_link_geometry()
+            .map(|g| (g.l1_m + g.l2_m, g.y_sign)),
     }
-    let mut out = [0.0; N];
-    for (o, x) in out.iter_mut().zip(v) {
-        *o = range(key, *x, lo, hi, lo_inclusive)?;
-    }
-    Ok(out)
 }
 
 fn build_reference<R: Robot<N>, const N: usize>(
     robot: &R,
     sc: &Scenario,
 ) -> Result<Reference<N>, ConfigError> {
-    let r = &sc.reference;
-    let set: [(&str, bool); 12] = [
-        ("q0_deg", r.q0_deg.is_some()),
-        ("q0_rad", r.q0_rad.is_some()),
-        ("rate_rad_s", r.rate_rad_s.is_some()),
-        ("rate_deg_s", r.rate_deg_s.is_some()),
-        ("amplitude_deg", r.amplitude_deg.is_some()),
-        ("amplitude_rad", r.amplitude_rad.is_some()),
-        ("frequency_hz", r.frequency_hz.is_some()),
-        ("phase_rad", r.phase_rad.is_some()),
-        ("centre_m", r.centre_m.is_some()),
-        ("radius_m", r.radius_m.is_some()),
-        ("period_s", r.period_s.is_some()),
-        ("elbow", r.elbow.is_some()),
-    ];
-    if let Some((k, _)) = set.iter().find(|(k, on)| *on && !r.kind.keys().contains(k)) {
-        return Err(ConfigError::Invalid {
-            key: format!("reference.{k}"),
-            message: format!(
-                "does not apply to this reference kind (its keys: {})",
-                r.kind.keys().join(", ")
-            ),
-        });
-    }
-    let big = 1.0e3;
-    let q0 = || {
-        angles::<N>(
-            "reference.q0_deg",
-            r.q0_deg.as_ref(),
-            "reference.q0_rad",
-            r.q0_rad.as_ref(),
-            big,
-        )
-    };
-    Ok(match r.kind {
+    let ctx = default_context(robot);
+    let r = sc.reference_reader(&ctx);
+    r.check_keys(&format!("reference kind = \"{}\"", sc.reference.kind.key()))?;
+    let joints = |key: &str| r.per_joint(key, N).map(|v| vector_of::<N>(&v));
+    Ok(match sc.reference.kind {
         ReferenceKind::Ramp => Reference::Ramp {
-            q0: q0()?,
-            rate: angles::<N>(
-                "reference.rate_deg_s",
-                r.rate_deg_s.as_ref(),
-                "reference.rate_rad_s",
-                r.rate_rad_s.as_ref(),
-                100.0,
-            )?,
+            q0: joints("q0_rad")?,
+            rate: joints("rate_rad_s")?,
         },
-        ReferenceKind::Setpoint => Reference::Setpoint { q: q0()? },
-        ReferenceKind::Sine => {
-            let freq = match &r.frequency_hz {
-                Some(f) => per_joint_values::<N>("reference.frequency_hz", f, 0.0, 100.0, true)?,
-                None => [0.1; N],
-            };
-            let phase = match &r.phase_rad {
-                Some(p) => per_joint_values::<N>("reference.phase_rad", p, -1.0e3, 1.0e3, true)?,
-                None => [0.0; N],
-            };
-            Reference::Sine {
-                offset: q0()?,
-                amplitude: angles::<N>(
-                    "reference.amplitude_deg",
-                    r.amplitude_deg.as_ref(),
-                    "reference.amplitude_rad",
-                    r.amplitude_rad.as_ref(),
-                    10.0,
-                )?,
-                frequency_hz: Vector::<N>::from(freq),
-                phase: Vector::<N>::from(phase),
-            }
-        }
+        ReferenceKind::Setpoint => Reference::Setpoint {
+            q: joints("q0_rad")?,
+        },
+        ReferenceKind::Sine => Reference::Sine {
+            offset: joints("q0_rad")?,
+            amplitude: joints("amplitude_rad")?,
+            frequency_hz: joints("frequency_hz")?,
+            phase: joints("phase_rad")?,
+        },
         ReferenceKind::TipCircle => {
             let geometry = robot
                 .two_link_geometry()
@@ -238,22 +148,13 @@ fn build_reference<R: Robot<N>, const N: usize>(
                         robot.name()
                     ),
                 })?;
-            let reach = geometry.l1_m + geometry.l2_m;
-            let default_centre = [0.0, geometry.y_sign * 0.6 * reach];
-            let phase = match &r.phase_rad {
-                Some(p) if p.len() == 1 => p[0],
-                Some(p) => {
-                    return Err(ConfigError::wrong_length("reference.phase_rad", p.len(), 1))
-                }
-                None => 0.0,
-            };
             Reference::TipCircle(TipCircle::new(
                 geometry,
-                r.centre_m.unwrap_or(default_centre),
-                r.radius_m.unwrap_or(0.2 * reach),
-                r.period_s.unwrap_or(10.0),
-                phase,
-                r.elbow.unwrap_or_default() == Elbow::Up,
+                r.pair("centre_m")?,
+                r.scalar("radius_m")?,
+                r.scalar("period_s")?,
+                r.scalar("phase_rad")?,
+                r.word("elbow")? == "up",
             )?)
         }
     })
@@ -271,34 +172,15 @@ fn build_sim<R: Robot<N>, const N: usize>(
     } = sc.controller.build::<N>(&limits)?;
     warnings.extend(w);
     let reference = build_reference(&robot, sc)?;
-    let i = &sc.initial;
+    let ctx = default_context(&robot);
+    let init = sc.initial_reader(&ctx);
     let initial = State {
-        q: angles::<N>(
-            "initial.q_deg",
-            i.q_deg.as_ref(),
-            "initial.q_rad",
-            i.q_rad.as_ref(),
-            1.0e3,
-        )?,
-        dq: angles::<N>(
-            "initial.dq_deg_s",
-            i.dq_deg_s.as_ref(),
-            "initial.dq_rad_s",
-            i.dq_rad_s.as_ref(),
-            1.0e3,
-        )?,
+        q: vector_of::<N>(&init.per_joint("q_rad", N)?),
+        dq: vector_of::<N>(&init.per_joint("dq_rad_s", N)?),
     };
-    let torque_limit = match &sc.control.torque_limit_nm {
-        TorqueLimit::Values(v) if v.is_empty() => None,
-        TorqueLimit::Values(v) => Some(Vector::<N>::from(per_joint_values::<N>("control.torque_limit_nm", v, 0.0, 1.0e6, false)?)),
-        TorqueLimit::Named(name) if name == "robot" => Some(limits),
-        TorqueLimit::Named(name) => {
-            return Err(ConfigError::Invalid {
-                key: "control.torque_limit_nm".into(),
-                message: format!("\"{name}\" is not a limit: use [] (unlimited), a list of N m per joint, or \"robot\""),
-            })
-        }
-    };
+    let torque_limit = sc
+        .torque_limit(Some(&vec_of(&limits)))?
+        .map(|v| vector_of::<N>(&v));
     let integrator = match sc.integrator.kind {
         IntegratorKind::Rk4 => Integrator::Rk4,
         IntegratorKind::Dopri5 => Integrator::Dopri5 {
@@ -328,7 +210,7 @@ fn build_sim<R: Robot<N>, const N: usize>(
         torque_limit,
         metrics,
     );
-    if let Some(est) = stiffness::estimate(&sim, 0.0, sim.state()) {
+    if let Some(est) = sim.stiffness() {
         if integrator == Integrator::Rk4 && !est.rk4_stable(settings.step_s) {
             warnings.push(format!(
                 "step_s = {:.3e} s is outside RK4's stability region at t = 0: {}",
@@ -340,77 +222,106 @@ fn build_sim<R: Robot<N>, const N: usize>(
     Ok(sim)
 }
 
-/// Applies the scenario's per-joint friction and motor-limit overrides, range-checked.
-fn override_motors<const N: usize>(
-    friction: &mut [f64; N],
-    limits: &mut [f64; N],
-    r: &crate::scenario::RobotConfig,
-) -> Result<(), ConfigError> {
-    if let Some(v) = &r.friction_nm_s_rad {
-        *friction = per_joint_values::<N>("robot.friction_nm_s_rad", v, 0.0, 1.0e4, true)?;
-    }
-    if let Some(v) = &r.torque_limit_nm {
-        *limits = per_joint_values::<N>("robot.torque_limit_nm", v, 0.0, 1.0e6, false)?;
-    }
-    Ok(())
+/// Applies the scenario's overrides of the model's parameters (declared by
+/// [`RobotModel::params`]).
+fn overrides(sc: &Scenario) -> Result<Overrides, ConfigError> {
+    let ctx = DefaultContext::default();
+    let r = sc.robot_reader(&ctx);
+    r.check_keys(&format!("model = \"{}\"", sc.robot.model.key()))?;
+    let n = sc.dof();
+    let scalar = |k: &str| {
+        if r.is_set(k) {
+            r.scalar(k).map(Some)
+        } else {
+            Ok(None)
+        }
+    };
+    let joints = |k: &str| {
+        if r.is_set(k) {
+            r.per_joint(k, n).map(Some)
+        } else {
+            Ok(None)
+        }
+    };
+    Ok(Overrides {
+        l1_m: scalar("l1_m")?,
+        l2_m: scalar("l2_m")?,
+        m1_kg: scalar("m1_kg")?,
+        m2_kg: scalar("m2_kg")?,
+        gravity_m_s2: scalar("gravity_m_s2")?,
+        friction: joints("friction_nm_s_rad")?,
+        torque_limit: joints("torque_limit_nm")?,
+    })
 }
 
-fn check_override(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<Option<f64>, ConfigError> {
-    v.map(|x| range(key, x, lo, hi, false)).transpose()
+/// The checked overrides of `[robot]`.
+struct Overrides {
+    l1_m: Option<f64>,
+    l2_m: Option<f64>,
+    m1_kg: Option<f64>,
+    m2_kg: Option<f64>,
+    gravity_m_s2: Option<f64>,
+    friction: Option<Vec<f64>>,
+    torque_limit: Option<Vec<f64>>,
+}
+
+impl Overrides {
+    fn motors<const N: usize>(&self, friction: &mut [f64; N], limits: &mut [f64; N]) {
+        if let Some(v) = &self.friction {
+            friction.copy_from_slice(v);
+        }
+        if let Some(v) = &self.torque_limit {
+            limits.copy_from_slice(v);
+        }
+    }
+}
+
+/// A scenario parsed and built once: what the CLI and the app open.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The scenario as written.
+    pub scenario: Scenario,
+    /// Its simulation at t = 0.
+    pub session: Session,
+}
+
+/// Parses, validates and builds a scenario once; every error carries its key, line and column.
+pub fn load(src: &str) -> Result<Loaded, ConfigError> {
+    let spans = crate::spans::SpanIndex::parse(src)?;
+    let scenario: Scenario = toml::from_str(src).map_err(|e| crate::spans::toml_error(src, &e))?;
+    let session = Session::new(&scenario).map_err(|e| spans.locate(e))?;
+    Ok(Loaded { scenario, session })
 }
 
 impl Session {
     /// Validates a scenario and builds its simulation at t = 0.
     pub fn new(scenario: &Scenario) -> Result<Self, ConfigError> {
         scenario.validate()?;
-        let r = &scenario.robot;
+        let o = overrides(scenario)?;
         let mut warnings = Vec::new();
-        let gravity = r
-            .gravity_m_s2
-            .map(|g| range("robot.gravity_m_s2", g, 0.0, 100.0, true))
-            .transpose()?;
-        let l1 = check_override("robot.l1_m", r.l1_m, 0.0, 10.0)?;
-        let l2 = check_override("robot.l2_m", r.l2_m, 0.0, 10.0)?;
-        let m1 = check_override("robot.m1_kg", r.m1_kg, 0.0, 1.0e4)?;
-        let m2 = check_override("robot.m2_kg", r.m2_kg, 0.0, 1.0e4)?;
-        let not_for = |key: &str| ConfigError::Invalid {
-            key: format!("robot.{key}"),
-            message: format!("is not a parameter of model {}", r.model.key()),
-        };
-        let sim = match r.model {
+        let sim = match scenario.robot.model {
             RobotModel::Planar2 => {
                 let mut arm = Planar2::default();
-                arm.l1_m = l1.unwrap_or(arm.l1_m);
-                arm.l2_m = l2.unwrap_or(arm.l2_m);
-                arm.m1_kg = m1.unwrap_or(arm.m1_kg);
-                arm.m2_kg = m2.unwrap_or(arm.m2_kg);
-                arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                override_motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm, r)?;
+                arm.l1_m = o.l1_m.unwrap_or(arm.l1_m);
+                arm.l2_m = o.l2_m.unwrap_or(arm.l2_m);
+                arm.m1_kg = o.m1_kg.unwrap_or(arm.m1_kg);
+                arm.m2_kg = o.m2_kg.unwrap_or(arm.m2_kg);
+                arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
+                o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
             }
             RobotModel::Cicese2 => {
-                if m1.is_some() {
-                    return Err(not_for("m1_kg"));
-                }
-                if m2.is_some() {
-                    return Err(not_for("m2_kg"));
-                }
                 let mut arm = Cicese2::default();
-                arm.l1_m = l1.unwrap_or(arm.l1_m);
-                arm.l2_m = l2.unwrap_or(arm.l2_m);
-                arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                override_motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm, r)?;
+                arm.l1_m = o.l1_m.unwrap_or(arm.l1_m);
+                arm.l2_m = o.l2_m.unwrap_or(arm.l2_m);
+                arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
+                o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
             }
             RobotModel::Buap3 => {
-                for (k, v) in [("l1_m", l1), ("l2_m", l2), ("m1_kg", m1), ("m2_kg", m2)] {
-                    if v.is_some() {
-                        return Err(not_for(k));
-                    }
-                }
                 let mut arm = Buap3::default();
-                arm.gravity_m_s2 = gravity.unwrap_or(arm.gravity_m_s2);
-                override_motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm, r)?;
+                arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
+                o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
             }
         };
@@ -419,6 +330,12 @@ impl Session {
             scenario: scenario.clone(),
             warnings,
         })
+    }
+
+    /// What derived defaults depend on for this session's robot (for UIs showing the value an
+    /// unset parameter takes).
+    pub fn default_context(&self) -> DefaultContext {
+        with_sim!(&self.sim, s => default_context(s.robot()))
     }
 
     /// The scenario this session was built from (with any live changes applied).
@@ -507,7 +424,7 @@ impl Session {
 
     /// Fastest closed-loop pole at the current state.
     pub fn stiffness(&self) -> Option<StiffnessEstimate> {
-        with_sim!(&self.sim, s => stiffness::estimate(s, s.time_s(), s.state()))
+        with_sim!(&self.sim, s => s.stiffness())
     }
 
     /// Joint and tip positions (m) for joint angles `q` (rad): `dof + 1` points.
@@ -538,24 +455,14 @@ impl Session {
         Ok(warnings)
     }
 
-    /// Changes the torque limits at once (`None` = unlimited).
-    pub fn set_torque_limit(&mut self, limit: Option<&[f64]>) -> Result<(), ConfigError> {
-        let n = self.dof();
-        if let Some(l) = limit {
-            if l.len() != n {
-                return Err(ConfigError::wrong_length(
-                    "control.torque_limit_nm",
-                    l.len(),
-                    n,
-                ));
-            }
-            for v in l {
-                range("control.torque_limit_nm", *v, 0.0, 1.0e6, false)?;
-            }
-        }
-        with_sim!(&mut self.sim, s => s.set_torque_limit(limit.and_then(crate::linalg::vector_from_slice)));
-        self.scenario.control.torque_limit_nm =
-            TorqueLimit::Values(limit.map(<[f64]>::to_vec).unwrap_or_default());
+    /// Changes the saturation at once (`[]` = unlimited, values per joint, or `"robot"`).
+    pub fn set_torque_limit(&mut self, limit: TorqueLimit) -> Result<(), ConfigError> {
+        let mut scenario = self.scenario.clone();
+        scenario.control.torque_limit_nm = limit;
+        let robot = self.robot_torque_limits();
+        let resolved = scenario.torque_limit(Some(&robot))?;
+        with_sim!(&mut self.sim, s => s.set_torque_limit(resolved.as_deref().and_then(crate::linalg::vector_from_slice)));
+        self.scenario = scenario;
         Ok(())
     }
 

@@ -16,7 +16,8 @@ use crate::linalg::{solve_spd, Vector};
 use crate::metrics::MetricsAccumulator;
 use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Dynamics, Robot};
-use crate::stiffness;
+pub use crate::record::Evaluation;
+use crate::stiffness::{self, StiffnessEstimate};
 
 /// Bounds past which a run is declared diverged.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,25 +48,6 @@ pub struct LoopSettings {
     pub control_period_steps: u64,
     /// Divergence bounds.
     pub bounds: DivergenceBounds,
-}
-
-/// The closed loop evaluated at one state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Evaluation<const N: usize> {
-    /// Time (s).
-    pub t_s: f64,
-    /// State.
-    pub state: State<N>,
-    /// Reference at `t_s`.
-    pub reference: ReferenceSample<N>,
-    /// Controller output (N m).
-    pub tau_cmd: Vector<N>,
-    /// Torque applied to the plant after saturation (N m).
-    pub tau: Vector<N>,
-    /// Plant acceleration under `tau`.
-    pub ddq: Vector<N>,
-    /// Model terms at the state.
-    pub dynamics: Dynamics<N>,
 }
 
 /// A running simulation of robot `R` with `N` joints.
@@ -380,7 +362,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     fn diverged(&self, t_s: f64, joint: usize, quantity: &'static str, value: f64) -> SimError {
-        let advice = match stiffness::estimate(self, self.time_s(), &self.state) {
+        let advice = match self.stiffness() {
             Some(est) => est.advice(self.settings.step_s, self.settings.control_period_steps, self.settings.integrator),
             None => "The closed-loop Jacobian could not be estimated at the last good state; reduce step_s \
                      or the gains."
@@ -394,6 +376,12 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             value,
             advice,
         }
+    }
+
+    /// The fastest closed-loop pole at the current state (controller evaluated continuously).
+    pub fn stiffness(&self) -> Option<StiffnessEstimate> {
+        let t_s = self.time_s();
+        stiffness::estimate(&self.state, |x| self.continuous_field(t_s, x))
     }
 
     /// Closed-loop vector field with the controller evaluated continuously (used by the

@@ -5,9 +5,7 @@
 //! the fastest pole `|λ|`. Classical RK4 is stable for `h |λ| ≲ 2.78`; a zero-order-hold
 //! controller needs `Ts |λ|` well below 2.
 
-use crate::integrate::{Integrator, State};
-use crate::robot::Robot;
-use crate::simulation::Simulation;
+use crate::integrate::{Derivative, Integrator, State};
 
 /// RK4's stability limit on the negative real axis.
 pub const RK4_STABILITY_LIMIT: f64 = 2.78;
@@ -58,11 +56,11 @@ impl StiffnessEstimate {
     }
 }
 
-/// Linearises the closed loop of `sim` at `(t_s, x)`.
-pub fn estimate<R: Robot<N>, const N: usize>(
-    sim: &Simulation<R, N>,
-    t_s: f64,
+/// Linearises the vector field `field` at `x` by central differences and returns its fastest
+/// eigenvalue; `None` when the field or its Jacobian is not finite there.
+pub fn estimate<const N: usize>(
     x: &State<N>,
+    field: impl Fn(&State<N>) -> Option<Derivative<N>>,
 ) -> Option<StiffnessEstimate> {
     let n2 = 2 * N;
     let mut jac = nalgebra::DMatrix::<f64>::zeros(n2, n2);
@@ -78,8 +76,8 @@ pub fn estimate<R: Robot<N>, const N: usize>(
             plus.dq[col - N] += eps;
             minus.dq[col - N] -= eps;
         }
-        let fp = sim.continuous_field(t_s, &plus)?;
-        let fm = sim.continuous_field(t_s, &minus)?;
+        let fp = field(&plus)?;
+        let fm = field(&minus)?;
         for row in 0..N {
             jac[(row, col)] = (fp.dq[row] - fm.dq[row]) / (2.0 * eps);
             jac[(row + N, col)] = (fp.ddq[row] - fm.ddq[row]) / (2.0 * eps);

@@ -38,17 +38,12 @@ pub fn grid(n: u32) -> Vec<(f64, f64)> {
 /// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
 pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
     let mut sc = base.clone();
-    let mut q = match (&sc.initial.q_deg, &sc.initial.q_rad) {
-        (Some(d), _) => d.clone(),
-        (None, Some(r)) => r.iter().map(|v| v.to_degrees()).collect(),
-        (None, None) => vec![0.0; sc.dof()],
-    };
+    let mut q: Vec<f64> = sc.initial_q_rad().iter().map(|v| v.to_degrees()).collect();
     if q.len() >= 2 {
         q[0] = q1_0_deg;
         q[1] = q2_0_deg;
     }
-    sc.initial.q_deg = Some(q);
-    sc.initial.q_rad = None;
+    sc.set_initial_q_deg(q);
     let outcome = Session::new(&sc).ok().and_then(|mut s| s.run_to_end().ok());
     let (settled, settling_s) = match outcome {
         Some(m) => {

@@ -262,8 +262,8 @@ fn bounded_function_and_tuning_rule() {
     assert!(warnings[0].contains("gamma"));
     // Table II's τ_so uses δ = 3 for every joint: outside (0, ω) for the 15 and 5 N m motors.
     let mut cfg = ControllerConfig::new(ControllerKind::BoundedFamily);
-    cfg.delta = Some(vec![3.0, 3.0, 3.0].into());
-    cfg.gamma = Some(vec![0.8, 0.8, 0.8].into());
+    cfg.set("delta", vec![3.0, 3.0, 3.0]);
+    cfg.set("gamma", vec![0.8, 0.8, 0.8]);
     let built = cfg.build::<3>(&Vector::<3>::new(15.0, 50.0, 5.0)).unwrap();
     assert_eq!(
         built
@@ -281,30 +281,24 @@ fn bounded_function_and_tuning_rule() {
 fn controller_parameters_are_range_checked() {
     let limits = Vector::<2>::new(1.0, 1.0);
     let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
-    cfg.k = Some(vec![-1.0, 1.0].into());
+    cfg.set("k", vec![-1.0, 1.0]);
     let err = cfg.build::<2>(&limits).unwrap_err().to_string();
     assert!(
         err.contains("controller.k") && err.contains("out of range"),
         "{err}"
     );
     let mut cfg = ControllerConfig::new(ControllerKind::LyapunovCosh);
-    cfg.alpha = Some(brazo_sim::control::GainMatrix::Full(vec![
-        vec![1.0, 2.0],
-        vec![2.0, 1.0],
-    ]));
+    cfg.set("alpha", vec![vec![1.0, 2.0], vec![2.0, 1.0]]);
     let err = cfg.build::<2>(&limits).unwrap_err().to_string();
     assert!(err.contains("positive definite"), "{err}");
-    cfg.alpha = Some(brazo_sim::control::GainMatrix::Full(vec![
-        vec![1.0, 0.2],
-        vec![0.0, 1.0],
-    ]));
+    cfg.set("alpha", vec![vec![1.0, 0.2], vec![0.0, 1.0]]);
     assert!(cfg
         .build::<2>(&limits)
         .unwrap_err()
         .to_string()
         .contains("symmetric"));
     let mut cfg = ControllerConfig::new(ControllerKind::PdGravity);
-    cfg.lambda = Some(vec![1.0, 1.0].into());
+    cfg.set("lambda", vec![1.0, 1.0]);
     assert!(cfg
         .build::<2>(&limits)
         .unwrap_err()

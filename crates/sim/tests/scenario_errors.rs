@@ -29,11 +29,8 @@ torque_limit_nm = []
 "#;
 
 fn err(text: &str) -> String {
-    match Scenario::from_toml_str(text) {
-        Ok(sc) => match Session::new(&sc) {
-            Ok(_) => panic!("expected an error for\n{text}"),
-            Err(e) => e.to_string(),
-        },
+    match brazo_sim::load(text) {
+        Ok(_) => panic!("expected an error for\n{text}"),
         Err(e) => e.to_string(),
     }
 }

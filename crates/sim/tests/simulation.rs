@@ -4,7 +4,7 @@
 
 mod common;
 
-use brazo_sim::control::{ControllerConfig, ControllerKind, PerJoint};
+use brazo_sim::control::{ControllerConfig, ControllerKind};
 use brazo_sim::trace::TraceStore;
 use brazo_sim::{presets, Sample, Scenario, Session};
 use common::{planar2, run_samples as rows, scenario, session};
@@ -122,9 +122,7 @@ fn live_retuning_takes_effect_at_the_next_control_sample() {
         b.step().unwrap();
     }
     let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
-    cfg.k = Some(PerJoint::Each(vec![10.0, 10.0]));
-    cfg.switch = Some(brazo_sim::control::SwitchKind::Sat);
-    cfg.phi = Some(0.5);
+    cfg.set("k", vec![10.0, 10.0]).set("switch", "sat").set("phi", 0.5);
     b.set_controller(&cfg).unwrap();
     // Steps 25..29 still run on the held old torque; the new law acts from step 30 (t = 3 ms).
     let mut ra = Vec::new();

@@ -1,5 +1,6 @@
-//! Run-time controller configuration (the `[controller]` table of a scenario, and what the
-//! app's sliders edit), validated and turned into a typed [`Controller`].
+//! The `[controller]` table of a scenario (and what the app's sliders edit): the law's kind and
+//! its written parameters, checked against the one declaration of each law's parameters
+//! ([`ControllerKind::params`]) and turned into a typed [`Controller`].
 
 use serde::{Deserialize, Serialize};
 
@@ -9,6 +10,9 @@ use super::{
 };
 use crate::error::ConfigError;
 use crate::linalg::{Matrix, Vector};
+use crate::params::{
+    DefaultContext, DefaultRule as D, ParamSet, ParamSpec, ParamValue, Range, Reader, Shape,
+};
 
 /// Which law.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -29,6 +33,173 @@ pub enum ControllerKind {
     /// Computed torque.
     ComputedTorque,
 }
+
+const ALPHA: ParamSpec = ParamSpec::new(
+    "alpha",
+    "N·m",
+    Shape::Matrix,
+    Range::open(0.0, 1.0e4),
+    D::Value(0.3),
+    "gain α of the potential term, symmetric positive definite; seed 000 eqs. (10), (20), (22), default 0.3 I (section 5.3)",
+)
+.log();
+
+const LYAPUNOV_PARAMS: &[ParamSpec] = &[ALPHA];
+
+const LOGCOSH_PARAMS: &[ParamSpec] = &[
+    ALPHA,
+    ParamSpec::new(
+        "variant",
+        "",
+        Shape::Choice(&["printed", "gradient"]),
+        Range::closed(0.0, 0.0),
+        D::Word("printed"),
+        "law (21) as printed, or with the factor 2 of the gradient of (20)",
+    ),
+];
+
+const SLIDING_PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "lambda",
+        "1/s",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e3),
+        D::Value(1.0),
+        "slope λ_i of the sliding surface S = Λe + ė; seed 000 eq. (33)",
+    )
+    .log(),
+    ParamSpec::new(
+        "k",
+        "rad/s²",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e4),
+        D::Value(1.0),
+        "reaching gain k_i of Ṡ = −K sign(S), t_r = |S(0)|/k; seed 000 eqs. (36), (45)",
+    )
+    .log(),
+    ParamSpec::new(
+        "switch",
+        "",
+        Shape::Choice(&["sign", "sat", "tanh"]),
+        Range::closed(0.0, 0.0),
+        D::Word("sign"),
+        "switching function of law (49): sign chatters; sat/tanh add a boundary layer φ (seed 000, conclusions)",
+    ),
+    ParamSpec::new(
+        "phi",
+        "rad/s",
+        Shape::Scalar,
+        Range::open(0.0, 10.0),
+        D::Value(0.05),
+        "boundary-layer width φ of sat(S/φ) and tanh(S/φ)",
+    )
+    .log(),
+];
+
+const BOUNDED_PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "shape",
+        "",
+        Shape::Choice(&["tanh", "atan", "algebraic"]),
+        Range::closed(0.0, 0.0),
+        D::Word("tanh"),
+        "shape s of the variable gains; seed 003 eqs. (17) tanh, (18) atan, (19) algebraic",
+    ),
+    ParamSpec::new(
+        "psi",
+        "1/rad",
+        Shape::PerJoint,
+        Range::open(0.0, 100.0),
+        D::Value(1.0),
+        "slope ψ_i of the bounded function f; seed 003 eq. (9)",
+    )
+    .log(),
+    ParamSpec::new(
+        "delta",
+        "",
+        Shape::PerJoint,
+        Range::open(0.0, 100.0),
+        D::Rule30Delta,
+        "δ_i of tuning rule (30), k̂_p = 2δ√τmax, in (0, √τmax/2); default 0.85 √τmax/2 (seed 003)",
+    )
+    .log(),
+    ParamSpec::new(
+        "gamma",
+        "",
+        Shape::PerJoint,
+        Range::open(0.0, 10.0),
+        D::Value(0.8),
+        "γ_i of tuning rule (30), k̂_v = γ(2δ√τmax + 1), in (0, 1); seed 003",
+    ),
+    ParamSpec::new(
+        "kp_hat",
+        "N·m",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e4),
+        D::Unset,
+        "k̂_pi of the variable gain (13), given directly instead of rule (30); seed 003",
+    )
+    .log(),
+    ParamSpec::new(
+        "kv_hat",
+        "N·m",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e4),
+        D::Unset,
+        "k̂_vi of the variable gain (15), given directly instead of rule (30); seed 003",
+    )
+    .log(),
+    ParamSpec::new(
+        "epsilon0",
+        "",
+        Shape::Scalar,
+        Range::closed(0.0, 10.0),
+        D::Value(0.0),
+        "ε0 of the strict Lyapunov function (23)–(24); 0 gives the energy-like function (seed 003)",
+    ),
+];
+
+const PD_PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "kp",
+        "N·m/rad",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e6),
+        D::Value(10.0),
+        "proportional gain of τ = Kp q̃ − Kv q̇ + g(q) (classical PD + gravity, seed 003's baseline)",
+    )
+    .log(),
+    ParamSpec::new(
+        "kv",
+        "N·m·s/rad",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e5),
+        D::Value(2.0),
+        "derivative gain of PD + gravity",
+    )
+    .log(),
+];
+
+const CT_PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "kp",
+        "1/s²",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e6),
+        D::Value(100.0),
+        "proportional gain of computed torque τ = M(q̈_d − Kv ė − Kp e) + C q̇ + g",
+    )
+    .log(),
+    ParamSpec::new(
+        "kv",
+        "1/s",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e5),
+        D::Value(20.0),
+        "derivative gain of computed torque",
+    )
+    .log(),
+];
 
 impl ControllerKind {
     /// Every kind, in display order.
@@ -68,122 +239,33 @@ impl ControllerKind {
         }
     }
 
+    /// The declaration of this law's parameters (the keys of `[controller]` besides `kind`).
+    pub fn params(self) -> &'static [ParamSpec] {
+        match self {
+            Self::LyapunovCosh | Self::LyapunovQuadratic => LYAPUNOV_PARAMS,
+            Self::LyapunovLogcosh => LOGCOSH_PARAMS,
+            Self::Sliding => SLIDING_PARAMS,
+            Self::BoundedFamily => BOUNDED_PARAMS,
+            Self::PdGravity => PD_PARAMS,
+            Self::ComputedTorque => CT_PARAMS,
+        }
+    }
+
     /// The keys of `[controller]` this kind accepts (besides `kind`).
-    pub fn keys(self) -> &'static [&'static str] {
-        match self {
-            Self::LyapunovCosh | Self::LyapunovQuadratic => &["alpha"],
-            Self::LyapunovLogcosh => &["alpha", "variant"],
-            Self::Sliding => &["lambda", "k", "switch", "phi"],
-            Self::BoundedFamily => &[
-                "shape", "psi", "delta", "gamma", "kp_hat", "kv_hat", "epsilon0",
-            ],
-            Self::PdGravity | Self::ComputedTorque => &["kp", "kv"],
-        }
+    pub fn keys(self) -> Vec<&'static str> {
+        self.params().iter().map(|p| p.key).collect()
     }
 }
 
-/// A gain given as a scalar (times identity), a diagonal, or a full matrix.
+/// The `[controller]` table: the law and the parameters written for it. Keys that the law
+/// does not declare are rejected by [`ControllerConfig::build`] (and by scenario validation).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum GainMatrix {
-    /// `a I`.
-    Scalar(f64),
-    /// `diag(a_1, …, a_n)`.
-    Diagonal(Vec<f64>),
-    /// Row-major rows.
-    Full(Vec<Vec<f64>>),
-}
-
-/// A per-joint value: one number for every joint, or one each.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum PerJoint {
-    /// The same for every joint.
-    Scalar(f64),
-    /// One per joint.
-    Each(Vec<f64>),
-}
-
-impl PerJoint {
-    /// Expands to `n` values.
-    pub fn values(&self, n: usize) -> Vec<f64> {
-        match self {
-            Self::Scalar(v) => vec![*v; n],
-            Self::Each(v) => v.clone(),
-        }
-    }
-}
-
-impl From<Vec<f64>> for PerJoint {
-    fn from(v: Vec<f64>) -> Self {
-        Self::Each(v)
-    }
-}
-
-/// Switching function names of the sliding law.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SwitchKind {
-    /// `sign(S)`.
-    #[default]
-    Sign,
-    /// `sat(S/φ)`.
-    Sat,
-    /// `tanh(S/φ)`.
-    Tanh,
-}
-
-/// The `[controller]` table. Keys that do not apply to `kind` are rejected.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
     /// Which law.
     pub kind: ControllerKind,
-    /// `α` of laws (19), (21), (23); default `0.3 I` (seed 000 section 5.3).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub alpha: Option<GainMatrix>,
-    /// Law (21): `printed` (default) or `gradient`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub variant: Option<LogCoshVariant>,
-    /// Sliding `λ_i` (1/s); default 1.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lambda: Option<PerJoint>,
-    /// Sliding `k_i` (rad/s²); default 1.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub k: Option<PerJoint>,
-    /// Sliding switching function; default `sign`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub switch: Option<SwitchKind>,
-    /// Boundary layer `φ` of `sat`/`tanh`; default 0.05.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub phi: Option<f64>,
-    /// Bounded family gain shape: `tanh` (17), `atan` (18), `algebraic` (19).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shape: Option<GainShape>,
-    /// Bounded family `ψ_i`; default 1.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub psi: Option<PerJoint>,
-    /// Rule (30) `δ_i`; default `0.85 ω_i` (the seed's recommendation).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub delta: Option<PerJoint>,
-    /// Rule (30) `γ_i`; default 0.8.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gamma: Option<PerJoint>,
-    /// `k̂_pi` given directly (instead of rule (30)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kp_hat: Option<PerJoint>,
-    /// `k̂_vi` given directly (instead of rule (30)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kv_hat: Option<PerJoint>,
-    /// `ε0` of the strict Lyapunov function (23); default 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub epsilon0: Option<f64>,
-    /// PD / computed-torque proportional gains.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kp: Option<PerJoint>,
-    /// PD / computed-torque derivative gains.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kv: Option<PerJoint>,
+    /// The written parameters; unset ones take their declared default.
+    #[serde(flatten)]
+    pub params: ParamSet,
 }
 
 /// A built controller and the non-fatal findings about its parameters.
@@ -195,107 +277,16 @@ pub struct BuiltController<const N: usize> {
     pub warnings: Vec<String>,
 }
 
-/// Documented ranges: (key, min, max, min inclusive).
-const RANGES: &[(&str, f64, f64, bool)] = &[
-    ("lambda", 0.0, 1.0e3, false),
-    ("k", 0.0, 1.0e4, false),
-    ("phi", 0.0, 10.0, false),
-    ("psi", 0.0, 100.0, false),
-    ("delta", 0.0, 100.0, false),
-    ("gamma", 0.0, 10.0, false),
-    ("kp_hat", 0.0, 1.0e4, false),
-    ("kv_hat", 0.0, 1.0e4, false),
-    ("epsilon0", 0.0, 10.0, true),
-    ("kp", 0.0, 1.0e6, true),
-    ("kv", 0.0, 1.0e5, true),
-];
-
-/// Largest magnitude accepted in `α`.
-pub const ALPHA_MAX: f64 = 1.0e4;
-
-/// The documented range of a per-joint or scalar key: `(min, max, min inclusive)`.
-pub fn key_range(key: &str) -> Option<(f64, f64, bool)> {
-    if key == "alpha" {
-        return Some((0.0, ALPHA_MAX, false));
-    }
-    RANGES.iter().find(|r| r.0 == key).map(|r| (r.1, r.2, r.3))
+fn matrix_of<const N: usize>(rows: &[Vec<f64>]) -> Matrix<N> {
+    Matrix::<N>::from_fn(|i, j| rows[i][j])
 }
 
-fn check_value(key: &str, v: f64) -> Result<f64, ConfigError> {
-    let Some((lo, hi, lo_inclusive)) = key_range(key) else {
-        return Ok(v);
-    };
-    let ok = v.is_finite() && v <= hi && (v > lo || (lo_inclusive && v == lo));
-    if ok {
-        Ok(v)
-    } else {
-        let open = if lo_inclusive { "[" } else { "(" };
-        Err(ConfigError::out_of_range(
-            &format!("controller.{key}"),
-            v,
-            &format!("a number in {open}{lo}, {hi}]"),
-        ))
-    }
+fn vector_of<const N: usize>(v: &[f64]) -> Vector<N> {
+    Vector::<N>::from_fn(|i, _| v[i])
 }
 
-fn per_joint<const N: usize>(
-    key: &str,
-    value: Option<&PerJoint>,
-    default: f64,
-) -> Result<Vector<N>, ConfigError> {
-    let values = value.map_or_else(|| vec![default; N], |p| p.values(N));
-    if values.len() != N {
-        return Err(ConfigError::wrong_length(
-            &format!("controller.{key}"),
-            values.len(),
-            N,
-        ));
-    }
-    let mut out = Vector::<N>::zeros();
-    for (o, v) in out.iter_mut().zip(values) {
-        *o = check_value(key, v)?;
-    }
-    Ok(out)
-}
-
-fn alpha_matrix<const N: usize>(value: Option<&GainMatrix>) -> Result<Matrix<N>, ConfigError> {
+fn check_alpha<const N: usize>(m: &Matrix<N>) -> Result<(), ConfigError> {
     let key = "controller.alpha";
-    let m = match value {
-        None => Matrix::<N>::identity() * 0.3,
-        Some(GainMatrix::Scalar(a)) => Matrix::<N>::identity() * *a,
-        Some(GainMatrix::Diagonal(d)) => {
-            if d.len() != N {
-                return Err(ConfigError::wrong_length(key, d.len(), N));
-            }
-            Matrix::<N>::from_diagonal(&Vector::<N>::from_column_slice(d))
-        }
-        Some(GainMatrix::Full(rows)) => {
-            if rows.len() != N {
-                return Err(ConfigError::wrong_length(key, rows.len(), N));
-            }
-            let mut m = Matrix::<N>::zeros();
-            for (i, row) in rows.iter().enumerate() {
-                if row.len() != N {
-                    return Err(ConfigError::wrong_length(
-                        &format!("{key}[{i}]"),
-                        row.len(),
-                        N,
-                    ));
-                }
-                for (j, v) in row.iter().enumerate() {
-                    m[(i, j)] = *v;
-                }
-            }
-            m
-        }
-    };
-    if let Some(bad) = m.iter().find(|v| !v.is_finite() || v.abs() > ALPHA_MAX) {
-        return Err(ConfigError::out_of_range(
-            key,
-            *bad,
-            &format!("finite entries with |a| <= {ALPHA_MAX}"),
-        ));
-    }
     let asym = (m - m.transpose()).abs().max();
     if asym > 1e-12 * m.abs().max().max(1.0) {
         return Err(ConfigError::Invalid {
@@ -314,7 +305,7 @@ fn alpha_matrix<const N: usize>(value: Option<&GainMatrix>) -> Result<Matrix<N>,
             "a positive definite matrix (smallest eigenvalue > 0)",
         ));
     }
-    Ok(m)
+    Ok(())
 }
 
 impl ControllerConfig {
@@ -322,111 +313,36 @@ impl ControllerConfig {
     pub fn new(kind: ControllerKind) -> Self {
         Self {
             kind,
-            alpha: None,
-            variant: None,
-            lambda: None,
-            k: None,
-            switch: None,
-            phi: None,
-            shape: None,
-            psi: None,
-            delta: None,
-            gamma: None,
-            kp_hat: None,
-            kv_hat: None,
-            epsilon0: None,
-            kp: None,
-            kv: None,
+            params: ParamSet::new(),
         }
     }
 
-    /// A copy with every key of `kind` set, the unset ones at their defaults (what a UI shows
-    /// as slider values). `torque_limits` are the robot's motor limits (for rule (30)'s
-    /// default `δ = 0.85 ω`).
-    pub fn filled(&self, torque_limits: &[f64]) -> Self {
-        let n = torque_limits.len();
-        let each = |v: &Option<PerJoint>, d: f64| {
-            Some(PerJoint::Each(
-                v.as_ref().map_or_else(|| vec![d; n], |p| p.values(n)),
-            ))
-        };
-        let mut c = Self::new(self.kind);
-        match self.kind {
-            ControllerKind::LyapunovCosh
-            | ControllerKind::LyapunovQuadratic
-            | ControllerKind::LyapunovLogcosh => {
-                c.alpha = Some(
-                    self.alpha
-                        .clone()
-                        .unwrap_or_else(|| GainMatrix::Diagonal(vec![0.3; n])),
-                );
-                if self.kind == ControllerKind::LyapunovLogcosh {
-                    c.variant = Some(self.variant.unwrap_or_default());
-                }
-            }
-            ControllerKind::Sliding => {
-                c.lambda = each(&self.lambda, 1.0);
-                c.k = each(&self.k, 1.0);
-                c.switch = Some(self.switch.unwrap_or_default());
-                c.phi = Some(self.phi.unwrap_or(0.05));
-            }
-            ControllerKind::BoundedFamily => {
-                c.shape = Some(self.shape.unwrap_or_default());
-                c.psi = each(&self.psi, 1.0);
-                c.epsilon0 = Some(self.epsilon0.unwrap_or(0.0));
-                if self.kp_hat.is_some() || self.kv_hat.is_some() {
-                    c.kp_hat = each(&self.kp_hat, 1.0);
-                    c.kv_hat = each(&self.kv_hat, 1.0);
-                } else {
-                    let delta = self.delta.as_ref().map_or_else(
-                        || {
-                            torque_limits
-                                .iter()
-                                .map(|t| 0.85 * t.sqrt() / 2.0)
-                                .collect()
-                        },
-                        |p| p.values(n),
-                    );
-                    c.delta = Some(PerJoint::Each(delta));
-                    c.gamma = each(&self.gamma, 0.8);
-                }
-            }
-            ControllerKind::PdGravity => {
-                c.kp = each(&self.kp, 10.0);
-                c.kv = each(&self.kv, 2.0);
-            }
-            ControllerKind::ComputedTorque => {
-                c.kp = each(&self.kp, 100.0);
-                c.kv = each(&self.kv, 20.0);
-            }
-        }
-        c
+    /// Sets a parameter (checked when the controller is built).
+    pub fn set(&mut self, key: &str, value: impl Into<ParamValue>) -> &mut Self {
+        self.params.insert(key.to_string(), value.into());
+        self
     }
 
-    /// Names of the keys that are set but do not belong to `kind`.
-    pub fn foreign_keys(&self) -> Vec<&'static str> {
-        let set: [(&'static str, bool); 15] = [
-            ("alpha", self.alpha.is_some()),
-            ("variant", self.variant.is_some()),
-            ("lambda", self.lambda.is_some()),
-            ("k", self.k.is_some()),
-            ("switch", self.switch.is_some()),
-            ("phi", self.phi.is_some()),
-            ("shape", self.shape.is_some()),
-            ("psi", self.psi.is_some()),
-            ("delta", self.delta.is_some()),
-            ("gamma", self.gamma.is_some()),
-            ("kp_hat", self.kp_hat.is_some()),
-            ("kv_hat", self.kv_hat.is_some()),
-            ("epsilon0", self.epsilon0.is_some()),
-            ("kp", self.kp.is_some()),
-            ("kv", self.kv.is_some()),
-        ];
-        let allowed = self.kind.keys();
-        set.iter()
-            .filter(|(k, on)| *on && !allowed.contains(k))
-            .map(|(k, _)| *k)
-            .collect()
+    /// The same configuration with `key` set.
+    pub fn with(mut self, key: &str, value: impl Into<ParamValue>) -> Self {
+        self.set(key, value);
+        self
+    }
+
+    /// A reader of the parameters against this law's declaration.
+    pub fn reader<'a>(&'a self, context: &'a DefaultContext) -> Reader<'a> {
+        Reader {
+            section: "controller",
+            specs: self.kind.params(),
+            set: &self.params,
+            context,
+        }
+    }
+
+    /// Whether the bounded family's gains are given directly (`kp_hat`, `kv_hat`) rather than
+    /// by rule (30).
+    pub fn explicit_gains(&self) -> bool {
+        self.params.contains_key("kp_hat") || self.params.contains_key("kv_hat")
     }
 
     /// Validates the parameters and builds the law for an `N`-joint robot whose motor torque
@@ -435,90 +351,55 @@ impl ControllerConfig {
         &self,
         torque_limits: &Vector<N>,
     ) -> Result<BuiltController<N>, ConfigError> {
-        if let Some(k) = self.foreign_keys().first() {
-            return Err(ConfigError::Invalid {
-                key: format!("controller.{k}"),
-                message: format!(
-                    "does not apply to kind = \"{}\" (its keys: {})",
-                    self.kind.key(),
-                    self.kind.keys().join(", ")
-                ),
-            });
-        }
+        let context = DefaultContext {
+            torque_limits_nm: torque_limits.iter().copied().collect(),
+            two_link: None,
+        };
+        let r = self.reader(&context);
+        r.check_keys(&format!("kind = \"{}\"", self.kind.key()))?;
         let mut warnings = Vec::new();
+        let alpha = || -> Result<Matrix<N>, ConfigError> {
+            let m = matrix_of::<N>(&r.matrix("alpha", N)?);
+            check_alpha(&m)?;
+            Ok(m)
+        };
+        let joints = |key: &str| r.per_joint(key, N).map(|v| vector_of::<N>(&v));
         let controller = match self.kind {
-            ControllerKind::LyapunovCosh => Controller::LyapunovCosh(LyapunovCosh {
-                alpha: alpha_matrix(self.alpha.as_ref())?,
-            }),
+            ControllerKind::LyapunovCosh => Controller::LyapunovCosh(LyapunovCosh { alpha: alpha()? }),
             ControllerKind::LyapunovLogcosh => Controller::LyapunovLogCosh(LyapunovLogCosh {
-                alpha: alpha_matrix(self.alpha.as_ref())?,
-                variant: self.variant.unwrap_or_default(),
+                alpha: alpha()?,
+                variant: match r.word("variant")? {
+                    "gradient" => LogCoshVariant::Gradient,
+                    _ => LogCoshVariant::Printed,
+                },
             }),
-            ControllerKind::LyapunovQuadratic => Controller::LyapunovQuadratic(LyapunovQuadratic {
-                alpha: alpha_matrix(self.alpha.as_ref())?,
-            }),
+            ControllerKind::LyapunovQuadratic => {
+                Controller::LyapunovQuadratic(LyapunovQuadratic { alpha: alpha()? })
+            }
             ControllerKind::Sliding => {
-                let phi = check_value("phi", self.phi.unwrap_or(0.05))?;
+                let phi = r.scalar("phi")?;
                 Controller::Sliding(Sliding {
-                    lambda: per_joint("lambda", self.lambda.as_ref(), 1.0)?,
-                    k: per_joint("k", self.k.as_ref(), 1.0)?,
-                    switch: match self.switch.unwrap_or_default() {
-                        SwitchKind::Sign => Switch::Sign,
-                        SwitchKind::Sat => Switch::Sat { phi },
-                        SwitchKind::Tanh => Switch::Tanh { phi },
+                    lambda: joints("lambda")?,
+                    k: joints("k")?,
+                    switch: match r.word("switch")? {
+                        "sat" => Switch::Sat { phi },
+                        "tanh" => Switch::Tanh { phi },
+                        _ => Switch::Sign,
                     },
                 })
             }
             ControllerKind::BoundedFamily => {
-                let psi = per_joint("psi", self.psi.as_ref(), 1.0)?;
-                let (kp_hat, kv_hat) = match (&self.kp_hat, &self.kv_hat) {
-                    (Some(kp), Some(kv)) => {
-                        if self.delta.is_some() || self.gamma.is_some() {
-                            return Err(ConfigError::Invalid {
-                                key: "controller.kp_hat".into(),
-                                message: "give either kp_hat and kv_hat, or delta and gamma (rule 30), not both".into(),
-                            });
-                        }
-                        (
-                            per_joint("kp_hat", Some(kp), 0.0)?,
-                            per_joint("kv_hat", Some(kv), 0.0)?,
-                        )
-                    }
-                    (None, None) => {
-                        let omega: Vec<f64> = torque_limits
-                            .iter()
-                            .map(|t| 0.85 * t.sqrt() / 2.0)
-                            .collect();
-                        let delta = match &self.delta {
-                            Some(d) => per_joint::<N>("delta", Some(d), 0.0)?,
-                            None => Vector::<N>::from_column_slice(&omega),
-                        };
-                        let gamma = per_joint::<N>("gamma", self.gamma.as_ref(), 0.8)?;
-                        let rule = TuningRule {
-                            delta: delta.iter().copied().collect(),
-                            gamma: gamma.iter().copied().collect(),
-                            torque_max_nm: torque_limits.iter().copied().collect(),
-                        };
-                        let (kp, kv, w) = rule.gains();
-                        warnings.extend(w);
-                        (
-                            Vector::<N>::from_column_slice(&kp),
-                            Vector::<N>::from_column_slice(&kv),
-                        )
-                    }
-                    _ => {
-                        return Err(ConfigError::Invalid {
-                            key: "controller.kp_hat".into(),
-                            message: "kp_hat and kv_hat must be given together".into(),
-                        })
-                    }
-                };
+                let (kp_hat, kv_hat) = self.bounded_gains::<N>(&r, torque_limits, &mut warnings)?;
                 let law = BoundedFamily {
-                    psi,
+                    psi: joints("psi")?,
                     kp_hat,
                     kv_hat,
-                    shape: self.shape.unwrap_or_default(),
-                    epsilon0: check_value("epsilon0", self.epsilon0.unwrap_or(0.0))?,
+                    shape: match r.word("shape")? {
+                        "atan" => GainShape::Atan,
+                        "algebraic" => GainShape::Algebraic,
+                        _ => GainShape::Tanh,
+                    },
+                    epsilon0: r.scalar("epsilon0")?,
                 };
                 for i in 0..N {
                     let bound = law.torque_bound(i);
@@ -534,12 +415,12 @@ impl ControllerConfig {
                 Controller::BoundedFamily(law)
             }
             ControllerKind::PdGravity => Controller::PdGravity(PdGravity {
-                kp: per_joint("kp", self.kp.as_ref(), 10.0)?,
-                kv: per_joint("kv", self.kv.as_ref(), 2.0)?,
+                kp: joints("kp")?,
+                kv: joints("kv")?,
             }),
             ControllerKind::ComputedTorque => Controller::ComputedTorque(ComputedTorque {
-                kp: per_joint("kp", self.kp.as_ref(), 100.0)?,
-                kv: per_joint("kv", self.kv.as_ref(), 20.0)?,
+                kp: joints("kp")?,
+                kv: joints("kv")?,
             }),
         };
         Ok(BuiltController {
@@ -547,4 +428,47 @@ impl ControllerConfig {
             warnings,
         })
     }
+
+    /// `(k̂_p, k̂_v)` of the bounded family: given directly, or by rule (30).
+    fn bounded_gains<const N: usize>(
+        &self,
+        r: &Reader<'_>,
+        torque_limits: &Vector<N>,
+        warnings: &mut Vec<String>,
+    ) -> Result<(Vector<N>, Vector<N>), ConfigError> {
+        let explicit = (r.is_set("kp_hat"), r.is_set("kv_hat"));
+        match explicit {
+            (true, true) => {
+                if r.is_set("delta") || r.is_set("gamma") {
+                    return Err(ConfigError::Invalid {
+                        key: "controller.kp_hat".into(),
+                        message: "give either kp_hat and kv_hat, or delta and gamma (rule 30), not both".into(),
+                    });
+                }
+                Ok((
+                    vector_of::<N>(&r.per_joint("kp_hat", N)?),
+                    vector_of::<N>(&r.per_joint("kv_hat", N)?),
+                ))
+            }
+            (false, false) => {
+                let rule = TuningRule {
+                    delta: r.per_joint("delta", N)?,
+                    gamma: r.per_joint("gamma", N)?,
+                    torque_max_nm: torque_limits.iter().copied().collect(),
+                };
+                let (kp, kv, w) = rule.gains();
+                warnings.extend(w);
+                Ok((vector_of::<N>(&kp), vector_of::<N>(&kv)))
+            }
+            _ => Err(ConfigError::Invalid {
+                key: "controller.kp_hat".into(),
+                message: "kp_hat and kv_hat must be given together".into(),
+            }),
+        }
+    }
+}
+
+/// The declared range of a key of any law (the first law that declares it).
+pub fn key_spec(kind: ControllerKind, key: &str) -> Option<&'static ParamSpec> {
+    crate::params::find(kind.params(), key)
 }

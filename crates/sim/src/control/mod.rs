@@ -21,7 +21,7 @@ mod sliding;
 pub use bounded_family::{bounded_f, bounded_f_derivative, BoundedFamily, GainShape, TuningRule};
 pub use computed_torque::ComputedTorque;
 pub use config::{
-    key_range, BuiltController, ControllerConfig, ControllerKind, GainMatrix, PerJoint, SwitchKind,
+    key_spec, BuiltController, ControllerConfig, ControllerKind,
 };
 pub use lyapunov_cosh::LyapunovCosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
