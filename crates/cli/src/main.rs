@@ -56,16 +56,25 @@ enum Command {
     },
 }
 
-/// Reads a scenario from a file, or from the embedded presets by name.
-pub(crate) fn load_scenario(path: &std::path::Path) -> anyhow::Result<brazo_sim::Scenario> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(err) => match path.to_str().and_then(brazo_sim::presets::preset) {
-            Some(t) => t.to_string(),
-            None => return Err(err).with_context(|| format!("cannot read {}", path.display())),
-        },
-    };
-    brazo_sim::Scenario::from_toml_str(&text).with_context(|| format!("{}", path.display()))
+/// Reads and builds a scenario (once) from a file, or from the embedded presets by name.
+///
+/// A path that exists is always read as a file (and its read errors reported: not UTF-8, a
+/// directory); only an argument that names no existing path and has no directory part means a
+/// preset.
+pub(crate) fn load_scenario(path: &std::path::Path) -> anyhow::Result<brazo_sim::Loaded> {
+    let text = brazo_sim::presets::read_scenario_source(path)?;
+    brazo_sim::load(&text).with_context(|| format!("{}", path.display()))
+}
+
+/// Whether an error chain ends in a closed output pipe (`brazo tables | head -1`).
+fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        e.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            || e.downcast_ref::<csv::Error>().is_some_and(|c| {
+                matches!(c.kind(), csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::BrokenPipe)
+            })
+    })
 }
 
 fn main() -> ExitCode {
@@ -82,6 +91,8 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // A reader that stopped early (`| head`) is not an error.
+        Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
             ExitCode::FAILURE

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::Context as _;
 use brazo_sim::metrics::MetricsReport;
-use brazo_sim::{Sample, Session};
+use brazo_sim::Sample;
 
 /// CSV header for `n` joints: `t,q1..qn,dq1..dqn,qref1..qrefn,tau_cmd1..n,tau1..n,V,Vdot`.
 pub fn csv_header(n: usize) -> Vec<String> {
@@ -33,17 +33,19 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 /// Prints the metrics table.
-pub fn print_metrics(name: &str, m: &MetricsReport) {
-    println!("{name}");
-    println!(
+pub fn print_metrics(name: &str, m: &MetricsReport) -> std::io::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{name}")?;
+    writeln!(out, 
         "simulated {:.3} s; L2[e] over {:.3} s = {:.6} rad ({:.4} deg); settling threshold {} rad",
         m.duration_s,
         m.l2_window_s,
         m.l2_rad,
         m.l2_deg(),
         m.settle_threshold_rad
-    );
-    println!(
+    )?;
+    writeln!(out, 
         "{:>5} {:>14} {:>10} {:>11} {:>12} {:>12} {:>9} {:>13} {:>14} {:>12}",
         "joint",
         "effort_Nm2s",
@@ -55,9 +57,9 @@ pub fn print_metrics(name: &str, m: &MetricsReport) {
         "S_flips_per_s",
         "tau_TV_Nm_per_s",
         "final_e_rad"
-    );
+    )?;
     for (i, j) in m.joints.iter().enumerate() {
-        println!(
+        writeln!(out, 
             "{:>5} {:>14.6} {:>10} {:>11} {:>12.6} {:>12.6} {:>9.3} {:>13} {:>14.4} {:>12.3e}",
             i + 1,
             j.effort_nm2_s,
@@ -69,13 +71,16 @@ pub fn print_metrics(name: &str, m: &MetricsReport) {
             opt(j.s_sign_changes_per_s, 1),
             j.tau_variation_nm_per_s,
             j.final_error_rad
-        );
+        )?;
     }
+    Ok(())
 }
 
 pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
-    let scenario = crate::load_scenario(file)?;
-    let mut session = Session::new(&scenario).with_context(|| format!("{}", file.display()))?;
+    let brazo_sim::Loaded {
+        scenario,
+        mut session,
+    } = crate::load_scenario(file)?;
     for w in session.warnings() {
         eprintln!("warning: {w}");
     }
@@ -116,7 +121,7 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
             } else {
                 scenario.name.clone()
             };
-            print_metrics(&name, &session.metrics());
+            print_metrics(&name, &session.metrics())?;
             Ok(())
         }
         Err(e) => Err(e.context(format!(

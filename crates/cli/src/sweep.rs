@@ -5,17 +5,15 @@ use std::path::Path;
 
 use anyhow::Context as _;
 use brazo_sim::sweep::{grid, run_point, SweepCell};
-use brazo_sim::Session;
 use rayon::prelude::*;
 
 /// Runs the sweep (in parallel on the current rayon pool).
-pub fn run_grid(base: &brazo_sim::Scenario, n: u32) -> anyhow::Result<Vec<SweepCell>> {
-    // Validate once so a bad file fails with its own message, not N² times.
-    Session::new(base)?;
-    Ok(grid(n)
+/// `base` has been validated and built once by the caller.
+pub fn run_grid(base: &brazo_sim::Scenario, n: u32) -> Vec<SweepCell> {
+    grid(n)
         .par_iter()
         .map(|&(a, b)| run_point(base, a, b))
-        .collect())
+        .collect()
 }
 
 pub fn sweep(
@@ -24,7 +22,7 @@ pub fn sweep(
     csv: Option<&Path>,
     threads: Option<usize>,
 ) -> anyhow::Result<()> {
-    let scenario = crate::load_scenario(file)?;
+    let scenario = crate::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
         anyhow::bail!("sweep needs at least two joints");
     }
@@ -33,7 +31,7 @@ pub fn sweep(
         .build()
         .context("starting worker threads")?;
     let started = std::time::Instant::now();
-    let cells = pool.install(|| run_grid(&scenario, grid))?;
+    let cells = pool.install(|| run_grid(&scenario, grid));
     let elapsed = started.elapsed().as_secs_f64();
     let out: Box<dyn std::io::Write> = match csv {
         Some(p) => Box::new(std::io::BufWriter::new(

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use anyhow::Context as _;
 use brazo_sim::metrics::MetricsReport;
-use brazo_sim::{presets, Scenario, Session};
+use brazo_sim::presets;
 use rayon::prelude::*;
 
 /// What one cell measures.
@@ -352,8 +352,9 @@ pub fn compute() -> anyhow::Result<Vec<CellResult>> {
             let out = (|| {
                 let text =
                     presets::preset(name).with_context(|| format!("preset {name} is missing"))?;
-                let sc = Scenario::from_toml_str(text).with_context(|| name.to_string())?;
-                let mut s = Session::new(&sc).with_context(|| name.to_string())?;
+                let mut s = brazo_sim::load(text)
+                    .with_context(|| name.to_string())?
+                    .session;
                 s.run_to_end().with_context(|| name.to_string())
             })();
             (name.clone(), out)
@@ -386,38 +387,40 @@ fn show(v: Option<f64>) -> String {
 }
 
 pub fn tables() -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
     let cells = compute()?;
     let mut current = "";
     for c in &cells {
         if c.spec.table != current {
             current = c.spec.table;
-            println!("\n== {current} ==");
-            println!(
+            writeln!(out, "\n== {current} ==")?;
+            writeln!(out, 
                 "{:<26} {:<15} {:>12} {:>12}  verdict",
                 "row", "column", "seed", "Brazo"
-            );
+            )?;
         }
-        println!(
+        writeln!(out, 
             "{:<26} {:<15} {:>12} {:>12}  {}",
             c.spec.row,
             c.spec.column,
             show(c.spec.seed),
             show(c.ours),
             c.verdict
-        );
+        )?;
     }
-    println!("\nReasons where cells differ:");
+    writeln!(out, "\nReasons where cells differ:")?;
     let mut seen = Vec::new();
     for c in &cells {
         if c.verdict != "agrees" && !seen.contains(&c.spec.table) {
             seen.push(c.spec.table);
-            println!("- {}: {}", c.spec.table, reason(c.spec.table, &cells));
+            writeln!(out, "- {}: {}", c.spec.table, reason(c.spec.table, &cells))?;
         }
     }
-    println!(
+    writeln!(out, 
         "\nNotes: reference theta_d = 0.2 t rad from [0, 0] (the seed gives no rate; 0.2 rad/s fits Tables 3 and 5); \
          settling in Table 3 uses 0.05 rad (not the 0.05 deg of its caption, which no run reaches within 20 s), \
          Table 5 uses 0.02 rad; sliding runs use sign() with a 1 ms zero-order hold."
-    );
+    )?;
     Ok(())
 }

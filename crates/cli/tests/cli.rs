@@ -157,7 +157,7 @@ fn errors_exit_nonzero_with_one_clear_line() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(
-        e.starts_with("error: cannot read /nonexistent/x.toml"),
+        e.starts_with("error: /nonexistent/x.toml: no such file, and no preset"),
         "{e}"
     );
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
@@ -165,7 +165,8 @@ fn errors_exit_nonzero_with_one_clear_line() {
     let bad = tmp("bad.toml");
     std::fs::write(
         &bad,
-        "duration_s = 1.0\n[robot]\nmodel = \"planar2\"\nmass = 3\n",
+        "duration_s = 1.0\n[robot]\nmodel = \"planar2\"\nmass = 3\n[reference]\nkind = \"setpoint\"\n\
+         [controller]\nkind = \"pd_gravity\"\n",
     )
     .unwrap();
     let o = brazo().arg("run").arg(&bad).output().unwrap();
@@ -204,4 +205,46 @@ fn presets_can_be_named_without_a_path() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// A file the user names is read as that file: a directory or a non-UTF-8 file is an error,
+/// never the embedded preset of the same name.
+#[test]
+fn named_files_are_never_replaced_by_presets() {
+    let dir = tmp("seed000_table45_ctrl23.toml");
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = brazo().arg("run").arg(&dir).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("cannot read"), "{e}");
+    let bin = tmp("feeding_circle.toml");
+    std::fs::write(&bin, [0xff_u8, 0xfe, 0x00]).unwrap();
+    let o = brazo().arg("run").arg(&bin).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("UTF-8"), "{e}");
+    // A relative path with a directory part that does not exist is not a preset either.
+    let o = brazo()
+        .args(["run", "no/seed000_table45_ctrl23"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+}
+
+/// `brazo tables | head -1`: the closed pipe ends the program quietly (exit 0, no panic).
+#[test]
+fn closed_pipe_ends_quietly() {
+    use std::io::BufRead as _;
+    let mut child = brazo()
+        .arg("tables")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let mut first = String::new();
+    std::io::BufReader::new(stdout).read_line(&mut first).unwrap();
+    // The reader is dropped here: the pipe closes after one line.
+    let o = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
 }

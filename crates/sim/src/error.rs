@@ -10,7 +10,7 @@ pub enum ConfigError {
     #[error("{0}")]
     Parse(String),
     /// A value outside its documented range.
-    #[error("{location}`{key}` = {value} is out of range: expected {expected}")]
+    #[error("{location}`{key}` = {shown} is out of range: expected {expected}", shown = show_number(*.value))]
     OutOfRange {
         /// Dotted key, e.g. `controller.alpha`.
         key: String,
@@ -41,6 +41,16 @@ pub enum ConfigError {
         /// What is wrong and what to do.
         message: String,
     },
+}
+
+/// A number as a user wrote it: plain for ordinary magnitudes, scientific otherwise.
+pub fn show_number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 impl ConfigError {

@@ -146,3 +146,51 @@ pub fn preset(name: &str) -> Option<&'static str> {
     };
     PRESETS.iter().find(|(n, _)| *n == file).map(|(_, t)| *t)
 }
+
+/// Errors of [`read_scenario_source`].
+#[derive(Debug, thiserror::Error)]
+pub enum SourceError {
+    /// The path exists but cannot be read as UTF-8 text.
+    #[error("cannot read {path}: {reason}")]
+    Unreadable {
+        /// The path as given.
+        path: String,
+        /// Why.
+        reason: std::io::Error,
+    },
+    /// Neither a file nor a preset.
+    #[error("{path}: no such file, and no preset of that name (presets: {presets})")]
+    NotFound {
+        /// The argument as given.
+        path: String,
+        /// The preset names.
+        presets: String,
+    },
+}
+
+/// The TOML text of a scenario named on a command line: a path that exists is always read as
+/// a file (its errors — not UTF-8, a directory, no permission — are reported, never replaced
+/// by a preset); only an argument that names no existing path and has no directory part is
+/// looked up among the presets (with or without `.toml`).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn read_scenario_source(path: &std::path::Path) -> Result<String, SourceError> {
+    let shown = path.display().to_string();
+    if path.exists() {
+        return std::fs::read_to_string(path).map_err(|reason| SourceError::Unreadable {
+            path: shown,
+            reason,
+        });
+    }
+    let bare = path.components().count() == 1 && path.parent().is_none_or(|p| p.as_os_str().is_empty());
+    match path.to_str().filter(|_| bare).and_then(preset) {
+        Some(text) => Ok(text.to_string()),
+        None => Err(SourceError::NotFound {
+            path: shown,
+            presets: PRESETS
+                .iter()
+                .map(|(n, _)| n.trim_end_matches(".toml"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        }),
+    }
+}
