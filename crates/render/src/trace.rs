@@ -7,6 +7,12 @@
 //! the block's vertical extent plus the connections between blocks. The CPU keeps only each
 //! level's current (partial) block, never the history: appending writes the new samples and the
 //! touched blocks at the buffers' tails, and a full buffer grows by a GPU copy.
+//!
+//! No buffer grows beyond the device's `max_buffer_size` (wgpu's only limit on a vertex buffer's
+//! size; 256 MiB under WebGL2's defaults, i.e. 32 Mi points): a trace holds at most
+//! [`TraceSet::max_len`] samples, and an append that would pass it stores the samples that fit
+//! and drops the rest, reporting them in [`AppendStats::points_dropped`]. It never panics and
+//! never makes wgpu raise a validation error. [`TraceSet::clear`] makes room again.
 
 use std::ops::Range;
 
@@ -35,6 +41,9 @@ pub struct AppendStats {
     pub gpu_bytes_copied: u64,
     /// Number of buffers that grew.
     pub buffers_grown: u32,
+    /// Samples not stored (neither uploaded nor drawn) because the trace reached
+    /// [`TraceSet::max_len`]: the tail of the append.
+    pub points_dropped: u64,
 }
 
 /// Running totals over all appends, see [`AppendStats`].
@@ -44,26 +53,31 @@ pub struct TraceStats {
     pub lod_bytes_written: u64,
     pub gpu_bytes_copied: u64,
     pub buffers_grown: u64,
+    pub points_dropped: u64,
 }
 
 /// An append-only vertex buffer of `[f32; 2]` points.
 pub(crate) struct PointBuffer {
     pub(crate) buffer: wgpu::Buffer,
     capacity: u64,
+    /// The device's `max_buffer_size` in points: the capacity never exceeds it.
+    max_capacity: u64,
     pub(crate) len: u64,
 }
 
 impl PointBuffer {
-    fn new(device: &wgpu::Device, capacity: u64) -> Self {
-        let capacity = capacity.max(MIN_CAPACITY);
+    fn new(device: &wgpu::Device, capacity: u64, max_capacity: u64) -> Self {
+        let capacity = capacity.max(MIN_CAPACITY).min(max_capacity);
         Self {
             buffer: create_point_buffer(device, capacity),
             capacity,
+            max_capacity,
             len: 0,
         }
     }
 
-    /// Makes room for `needed` points, copying the current contents on the GPU.
+    /// Makes room for `needed` points (at most `max_capacity`), copying the current contents on
+    /// the GPU.
     fn reserve(
         &mut self,
         device: &wgpu::Device,
@@ -73,7 +87,16 @@ impl PointBuffer {
         if needed <= self.capacity {
             return None;
         }
-        let capacity = needed.max(self.capacity * 2).next_power_of_two();
+        debug_assert!(
+            needed <= self.max_capacity,
+            "{needed} > {}",
+            self.max_capacity
+        );
+        let capacity = needed
+            .max(self.capacity * 2)
+            .next_power_of_two()
+            .min(self.max_capacity)
+            .max(needed);
         let buffer = create_point_buffer(device, capacity);
         let copied = self.len * POINT_BYTES;
         if copied > 0 {
@@ -132,6 +155,18 @@ pub(crate) struct Trace {
     last_x: f32,
     /// Trace-local x of samples 0, 256, 512, ...
     x_index: Vec<f32>,
+    /// Most samples the trace holds, see [`max_len_for`].
+    max_len: u64,
+}
+
+/// Most samples a trace can hold when no buffer may exceed `max_points` points: the raw level
+/// holds every sample, level 1 (the largest LOD level) `2 ⌈n / 4⌉` points.
+fn max_len_for(max_points: u64) -> u64 {
+    if max_points < 2 {
+        return 0;
+    }
+    // 2 ((n - 1) >> 2) + 2 <= max_points  <=>  n <= 4 ((max_points - 2) / 2 + 1).
+    max_points.min(4 * ((max_points - 2) / 2 + 1))
 }
 
 /// What to draw of one trace in one view: a point range of one level.
@@ -143,12 +178,16 @@ pub(crate) struct TraceSpan {
 
 impl Trace {
     fn new(device: &wgpu::Device, capacity_hint: u64) -> Self {
+        let max_points = device.limits().max_buffer_size / POINT_BYTES;
+        let max_len = max_len_for(max_points);
+        let capacity_hint = capacity_hint.min(max_len);
         let mut levels = Vec::with_capacity(LOD_LEVELS + 1);
-        levels.push(PointBuffer::new(device, capacity_hint));
+        levels.push(PointBuffer::new(device, capacity_hint, max_points));
         for k in 1..=LOD_LEVELS {
             levels.push(PointBuffer::new(
                 device,
                 2 * (capacity_hint >> (LOD_SHIFT * k as u32)) + 2,
+                max_points,
             ));
         }
         Self {
@@ -159,6 +198,7 @@ impl Trace {
             monotonic: true,
             last_x: f32::NEG_INFINITY,
             x_index: Vec::new(),
+            max_len,
         }
     }
 
@@ -180,6 +220,14 @@ impl Trace {
         samples: &[[f32; 2]],
     ) -> AppendStats {
         let mut stats = AppendStats::default();
+        // Whatever would make a buffer pass the device's `max_buffer_size` is dropped.
+        let room = usize::try_from(self.max_len.saturating_sub(self.len)).unwrap_or(usize::MAX);
+        let samples = if samples.len() > room {
+            stats.points_dropped = (samples.len() - room) as u64;
+            &samples[..room]
+        } else {
+            samples
+        };
         if samples.is_empty() {
             return stats;
         }
@@ -373,6 +421,9 @@ impl TraceSet {
 
     /// Appends samples (world coordinates) at the end of the trace; only these are uploaded.
     ///
+    /// Samples beyond [`Self::max_len`] are dropped, not stored: see
+    /// [`AppendStats::points_dropped`].
+    ///
     /// # Panics
     /// If `id` was not created by this set.
     pub fn append(
@@ -387,6 +438,7 @@ impl TraceSet {
         self.stats.lod_bytes_written += stats.lod_bytes_written;
         self.stats.gpu_bytes_copied += stats.gpu_bytes_copied;
         self.stats.buffers_grown += u64::from(stats.buffers_grown);
+        self.stats.points_dropped += stats.points_dropped;
         stats
     }
 
@@ -401,6 +453,14 @@ impl TraceSet {
     /// Number of samples in the trace (0 for an unknown id).
     pub fn len(&self, id: TraceId) -> usize {
         self.traces.get(id.0 as usize).map_or(0, |t| t.len as usize)
+    }
+
+    /// Most samples the trace can hold: its buffers stay within the device's `max_buffer_size`
+    /// (0 for an unknown id).
+    pub fn max_len(&self, id: TraceId) -> usize {
+        self.traces
+            .get(id.0 as usize)
+            .map_or(0, |t| usize::try_from(t.max_len).unwrap_or(usize::MAX))
     }
 
     /// True when the trace has no samples.
@@ -420,5 +480,24 @@ impl TraceSet {
 
     pub(crate) fn get(&self, id: TraceId) -> Option<&Trace> {
         self.traces.get(id.0 as usize)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn max_len_keeps_every_level_within_the_limit() {
+        for max_points in (0..200).chain([1 << 20, (256 << 20) / POINT_BYTES, u64::MAX / 8]) {
+            let n = max_len_for(max_points);
+            assert!(n <= max_points, "{max_points}");
+            if n > 0 {
+                assert!(2 * ((n - 1) >> LOD_SHIFT) + 2 <= max_points, "{max_points}");
+            }
+            if max_points >= 4 {
+                assert_eq!(n, max_points);
+            }
+        }
     }
 }
