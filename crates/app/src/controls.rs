@@ -1,83 +1,95 @@
 //! The side panel: scenario, robot, controller gains, initial conditions, reference,
 //! integration, run controls and diagnostics.
+//!
+//! Every slider is drawn from the parameter's one declaration ([`brazo_sim::params`]): its range,
+//! scale, unit and tooltip. Sliders never clamp what they show: a value is only written when the
+//! user moves it. The panel emits typed [`Edit`]s; the [`Runner`] owns the scenario.
 
-use brazo_sim::control::{
-    key_range, ControllerConfig, ControllerKind, GainMatrix, PerJoint, SwitchKind,
+use brazo_sim::control::{ControllerConfig, ControllerKind};
+use brazo_sim::params::{DefaultContext, ParamSet, ParamSpec, ParamValue, Reader, Shape};
+use brazo_sim::scenario::{
+    IntegratorKind, ReferenceKind, RobotConfig, RobotModel, TorqueLimit, DURATION, INITIAL_PARAMS,
+    STEP,
 };
-use brazo_sim::scenario::{IntegratorKind, ReferenceConfig, ReferenceKind, RobotModel};
-use brazo_sim::{presets::PRESETS, Scenario};
+use brazo_sim::{presets::PRESETS, Scenario, Session};
 use egui::{ComboBox, RichText, Slider, Ui};
 
-use crate::runner::{Runner, SPEED_RANGE};
+use crate::runner::{AtEnd, Edit, Runner, SPEED_RANGE};
 
-/// Unit of a controller key, as shown after its slider value.
-pub fn key_unit(key: &str) -> &'static str {
-    match key {
-        "lambda" => " 1/s",
-        "k" => " rad/s²",
-        "phi" => " rad/s",
-        "delta" => " N·m",
-        "kp" | "kp_hat" => " N·m/rad",
-        "kv" | "kv_hat" => " N·m·s/rad",
-        "alpha" => " 1/s",
-        _ => "",
+/// The slider's label for joint `joint` (0-based) of a per-joint parameter.
+fn joint_label(section: &str, spec: &ParamSpec, joint: usize) -> String {
+    if section == "initial" {
+        let base = if spec.key.starts_with("dq") {
+            "dq"
+        } else {
+            "q"
+        };
+        return format!("{base}{}(0)", joint + 1);
+    }
+    let base = base_name(spec.key);
+    if base.ends_with(|c: char| c.is_ascii_digit()) {
+        format!("{base}_{}", joint + 1)
+    } else {
+        format!("{base}{}", joint + 1)
     }
 }
 
-/// The controller's per-joint field named `key`.
-fn per_joint_field<'a>(c: &'a mut ControllerConfig, key: &str) -> Option<&'a mut Option<PerJoint>> {
-    Some(match key {
-        "lambda" => &mut c.lambda,
-        "k" => &mut c.k,
-        "psi" => &mut c.psi,
-        "delta" => &mut c.delta,
-        "gamma" => &mut c.gamma,
-        "kp_hat" => &mut c.kp_hat,
-        "kv_hat" => &mut c.kv_hat,
-        "kp" => &mut c.kp,
-        "kv" => &mut c.kv,
-        _ => return None,
-    })
-}
-
-/// The first numeric gain of a filled configuration and its first joint's value (the title
-/// shows it).
-pub fn first_gain(c: &ControllerConfig, n: usize) -> Option<(String, f64)> {
-    let mut c = c.clone();
-    for key in c.kind.keys() {
-        if *key == "alpha" {
-            let v = match &c.alpha {
-                Some(GainMatrix::Scalar(a)) => Some(*a),
-                Some(GainMatrix::Diagonal(d)) => d.first().copied(),
-                Some(GainMatrix::Full(m)) => m.first().and_then(|r| r.first()).copied(),
-                None => None,
-            };
-            return v.map(|v| ("alpha1".to_string(), v));
-        }
-        if let Some(Some(p)) = per_joint_field(&mut c, key) {
-            return p.values(n).first().map(|v| (format!("{key}1"), *v));
+/// A key without its unit suffix (`q0_rad` → `q0`, `frequency_hz` → `frequency`).
+fn base_name(key: &str) -> &str {
+    for suffix in ["_rad_s", "_deg_s", "_rad", "_deg", "_hz", "_m", "_s"] {
+        if let Some(b) = key.strip_suffix(suffix) {
+            return b;
         }
     }
-    None
+    key
 }
 
-/// A slider for one gain, its range and scale taken from the documented `key_range`.
-fn gain_slider(ui: &mut Ui, label: &str, key: &str, value: &mut f64) -> bool {
-    let (lo, hi, lo_inclusive) = key_range(key).unwrap_or((0.0, 1.0e3, true));
-    let lo_eff = if lo_inclusive { lo } else { lo.max(1e-3) };
-    let log = hi / lo_eff.max(1e-3) > 100.0;
-    if !value.is_finite() {
-        *value = lo_eff;
+/// A slider over a declared parameter, in the unit it is shown in (`scale` = shown per
+/// canonical unit). Returns whether the user moved it. A value outside the declared range is
+/// shown as it is (and marked), never clamped.
+fn param_slider(
+    ui: &mut Ui,
+    label: &str,
+    spec: &ParamSpec,
+    unit: &str,
+    scale: f64,
+    value: &mut f64,
+) -> bool {
+    let r = spec.range;
+    let mut lo = r.min * scale;
+    let hi = r.max * scale;
+    let log = spec.log_scale;
+    if log && lo <= 0.0 {
+        // A log slider needs a positive start: a few decades below the top, or the value.
+        lo = (hi * 1e-6).min(value.abs().max(f64::MIN_POSITIVE));
     }
-    let slider = Slider::new(value, lo_eff..=hi)
+    let outside = !(value.is_finite() && *value >= lo.min(r.min * scale) && *value <= hi);
+    let suffix = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    let slider = Slider::new(value, lo..=hi)
         .text(label)
-        .suffix(key_unit(key))
+        .suffix(suffix)
         .logarithmic(log)
-        .smallest_positive(1e-3)
-        .clamping(egui::SliderClamping::Always);
-    let response = ui.add(slider);
+        .smallest_positive(lo.max(1e-12))
+        .clamping(egui::SliderClamping::Never);
+    let response =
+        ui.add(slider)
+            .on_hover_text(format!("{} — range {}", spec.doc, spec.range.describe()));
     remember_rect(ui, label, response.rect);
-    response.changed()
+    if outside {
+        ui.label(
+            RichText::new(format!(
+                "{label} is outside the slider's range {}",
+                r.describe()
+            ))
+            .small()
+            .color(ui.visuals().warn_fg_color),
+        );
+    }
+    response.changed() && value.is_finite()
 }
 
 fn rect_id(label: &str) -> egui::Id {
@@ -94,13 +106,28 @@ pub fn widget_rect(ctx: &egui::Context, label: &str) -> Option<egui::Rect> {
     ctx.data(|d| d.get_temp::<egui::Rect>(rect_id(label)))
 }
 
-/// Outcome of the side panel for this frame.
-#[derive(Default)]
-pub struct ControlsOutput {
-    /// A new scenario to run from t = 0.
-    pub new_scenario: Option<Scenario>,
-    /// A retuned controller to apply live.
-    pub retune: Option<ControllerConfig>,
+/// The first numeric parameter of the controller and its first joint's value (the title shows
+/// it), e.g. `("lambda1", 2.0)`.
+pub fn first_gain(
+    c: &ControllerConfig,
+    context: &DefaultContext,
+    n: usize,
+) -> Option<(String, f64)> {
+    let r = c.reader(context);
+    c.kind.params().iter().find_map(|spec| match spec.shape {
+        Shape::PerJoint => r
+            .per_joint(spec.key, n)
+            .ok()
+            .and_then(|v| v.first().copied())
+            .map(|v| (format!("{}1", spec.key), v)),
+        Shape::Matrix => r
+            .matrix(spec.key, n)
+            .ok()
+            .and_then(|m| m.first().and_then(|row| row.first()).copied())
+            .map(|v| (format!("{}1", spec.key), v)),
+        Shape::Scalar => r.scalar(spec.key).ok().map(|v| (spec.key.to_string(), v)),
+        Shape::Pair | Shape::Choice(_) => None,
+    })
 }
 
 /// State of the side panel kept between frames.
@@ -111,31 +138,39 @@ pub struct ControlsState {
 
 /// The whole side panel.
 pub fn controls_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner) {
-    let mut out = ControlsOutput::default();
+    let mut edit: Option<Edit> = None;
     run_ui(ui, runner);
     ui.separator();
     diagnostics_ui(ui, runner);
     ui.separator();
+    let preset_before = state.preset;
+    let mut preset_chosen = false;
     egui::ScrollArea::vertical().show(ui, |ui| {
-        scenario_ui(ui, state, runner, &mut out);
+        scenario_ui(ui, state, runner, &mut edit);
+        preset_chosen = state.preset != preset_before;
         ui.separator();
-        controller_ui(ui, runner, &mut out);
+        controller_ui(ui, runner, &mut edit);
         ui.separator();
         egui::CollapsingHeader::new("Initial conditions")
             .default_open(true)
-            .show(ui, |ui| initial_ui(ui, runner, &mut out));
+            .show(ui, |ui| initial_ui(ui, runner, &mut edit));
         egui::CollapsingHeader::new("Reference")
             .default_open(true)
-            .show(ui, |ui| reference_ui(ui, runner, &mut out));
+            .show(ui, |ui| reference_ui(ui, runner, &mut edit));
         egui::CollapsingHeader::new("Integration and control")
             .default_open(true)
-            .show(ui, |ui| integration_ui(ui, runner, &mut out));
+            .show(ui, |ui| integration_ui(ui, runner, &mut edit));
     });
-    if let Some(c) = out.retune {
-        runner.retune(&c);
-    }
-    if let Some(s) = out.new_scenario {
-        runner.apply_scenario(s);
+    if let Some(e) = edit {
+        let replaces = matches!(e, Edit::Replace { .. });
+        let accepted = runner.apply(e);
+        if replaces && !preset_chosen && accepted {
+            // The scenario is no longer the preset as shipped.
+            state.preset = None;
+        }
+        if preset_chosen && !accepted {
+            state.preset = preset_before;
+        }
     }
 }
 
@@ -143,6 +178,9 @@ fn run_ui(ui: &mut Ui, runner: &mut Runner) {
     ui.horizontal(|ui| {
         let label = if runner.running { "Pause" } else { "Play" };
         if ui.button(label).clicked() {
+            if !runner.running && runner.at_duration() && runner.at_end != AtEnd::Continue {
+                runner.reset();
+            }
             runner.running = !runner.running;
         }
         if ui
@@ -156,22 +194,48 @@ fn run_ui(ui: &mut Ui, runner: &mut Runner) {
         if ui.button("Reset").clicked() {
             runner.reset();
         }
+        ComboBox::from_label("at the end")
+            .selected_text(at_end_label(runner.at_end))
+            .show_ui(ui, |ui| {
+                for a in [AtEnd::Pause, AtEnd::Continue, AtEnd::Loop] {
+                    ui.selectable_value(&mut runner.at_end, a, at_end_label(a));
+                }
+            });
     });
-    ui.add(
-        Slider::new(&mut runner.speed, SPEED_RANGE.0..=SPEED_RANGE.1)
-            .logarithmic(true)
-            .text("speed")
-            .prefix("×"),
-    );
+    let mut speed = runner.speed;
+    if ui
+        .add(
+            Slider::new(&mut speed, SPEED_RANGE.0..=SPEED_RANGE.1)
+                .logarithmic(true)
+                .text("speed")
+                .prefix("×"),
+        )
+        .changed()
+        && speed.is_finite()
+    {
+        runner.speed = speed.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
+    }
     let s = &runner.stats;
     ui.label(format!(
-        "t = {:.3} s   steps/s = {:.0}   real-time ×{:.2}",
+        "t = {:.3} s of {:.3} s   steps/s = {:.0}   real-time ×{:.2}",
         runner.session.time_s(),
+        runner.scenario().duration_s,
         s.steps_per_s,
         s.real_time_factor
     ));
     if runner.running && s.real_time_factor > 0.0 && s.real_time_factor < 0.9 * runner.speed {
-        ui.label(RichText::new("(the frame budget limits the speed)").small());
+        ui.label(RichText::new("(the simulation's share of each frame limits the speed)").small());
+    }
+    if !runner.running && runner.at_duration() && runner.error.is_none() {
+        ui.label(RichText::new("Run complete: Play starts it again.").small());
+    }
+}
+
+fn at_end_label(a: AtEnd) -> &'static str {
+    match a {
+        AtEnd::Pause => "pause",
+        AtEnd::Continue => "continue",
+        AtEnd::Loop => "loop",
     }
 }
 
@@ -186,7 +250,13 @@ fn diagnostics_ui(ui: &mut Ui, runner: &mut Runner) {
         ui.label("Change the parameters, then press Reset.");
     }
     if let Some(e) = &runner.config_error {
-        ui.label(RichText::new(format!("Rejected: {e}")).color(ui.visuals().warn_fg_color));
+        ui.label(
+            RichText::new(format!("Rejected (the run goes on unchanged): {e}"))
+                .color(ui.visuals().warn_fg_color),
+        );
+    }
+    if let Some(n) = &runner.notice {
+        ui.label(RichText::new(n).small());
     }
     for w in &runner.warnings {
         ui.label(RichText::new(format!("warning: {w}")).color(ui.visuals().warn_fg_color));
@@ -203,24 +273,128 @@ fn diagnostics_ui(ui: &mut Ui, runner: &mut Runner) {
     }
 }
 
-fn resize(v: &mut Option<Vec<f64>>, n: usize, fill: f64) {
-    if let Some(v) = v {
-        v.resize(n, fill);
+/// Edits the parameters of one section (`specs` against `set`) with one widget per
+/// declaration; returns whether anything was moved. `skip` names keys drawn elsewhere.
+fn params_ui(
+    ui: &mut Ui,
+    section: &str,
+    specs: &'static [ParamSpec],
+    set: &mut ParamSet,
+    n: usize,
+    context: &DefaultContext,
+    skip: &[&str],
+) -> bool {
+    let mut changed = false;
+    for spec in specs {
+        if skip.contains(&spec.key) {
+            continue;
+        }
+        let reader = Reader {
+            section,
+            specs,
+            set,
+            context,
+        };
+        // Angles are shown in degrees, written under the degree spelling.
+        let (key, unit, scale) = match spec.alt {
+            Some(a) if a.unit.starts_with('°') => (a.key, a.unit, 1.0 / a.scale),
+            _ => (spec.key, spec.unit, 1.0),
+        };
+        let written = match spec.shape {
+            Shape::Choice(choices) => {
+                let Ok(current) = reader.word(spec.key).map(str::to_string) else {
+                    continue;
+                };
+                let mut v = current.clone();
+                ComboBox::from_label(spec.key)
+                    .selected_text(&v)
+                    .show_ui(ui, |ui| {
+                        for c in choices {
+                            ui.selectable_value(&mut v, (*c).to_string(), *c);
+                        }
+                    })
+                    .response
+                    .on_hover_text(spec.doc);
+                (v != current).then_some(ParamValue::Word(v))
+            }
+            Shape::Scalar => match reader.scalar(spec.key) {
+                Ok(v) => {
+                    let mut shown = v * scale;
+                    param_slider(ui, base_name(spec.key), spec, unit, scale, &mut shown)
+                        .then_some(ParamValue::Number(shown))
+                }
+                Err(_) => None,
+            },
+            Shape::Pair => match reader.pair(spec.key) {
+                Ok(p) => {
+                    let mut p = p.map(|x| x * scale);
+                    let base = base_name(spec.key);
+                    let a = param_slider(ui, &format!("{base} x"), spec, unit, scale, &mut p[0]);
+                    let b = param_slider(ui, &format!("{base} y"), spec, unit, scale, &mut p[1]);
+                    (a || b).then(|| ParamValue::List(p.to_vec()))
+                }
+                Err(_) => None,
+            },
+            Shape::PerJoint => {
+                let Ok(values) = reader.per_joint(spec.key, n) else {
+                    continue;
+                };
+                if values.is_empty() {
+                    continue;
+                }
+                let mut shown: Vec<f64> = values.iter().map(|v| v * scale).collect();
+                let mut any = false;
+                for (j, v) in shown.iter_mut().enumerate() {
+                    any |= param_slider(ui, &joint_label(section, spec, j), spec, unit, scale, v);
+                }
+                any.then_some(ParamValue::List(shown))
+            }
+            Shape::Matrix => matrix_ui(ui, spec, &reader, n),
+        };
+        if let Some(v) = written {
+            set.remove(spec.key);
+            if let Some(a) = spec.alt {
+                set.remove(a.key);
+            }
+            set.insert(key.to_string(), v);
+            changed = true;
+        }
     }
+    changed
 }
 
-fn resize_per_joint(p: &mut Option<PerJoint>, n: usize) {
-    if let Some(PerJoint::Each(v)) = p {
-        let last = v.last().copied().unwrap_or(1.0);
-        v.resize(n, last);
+/// A gain matrix: one slider per diagonal entry; off-diagonal entries are kept as loaded.
+fn matrix_ui(ui: &mut Ui, spec: &ParamSpec, reader: &Reader<'_>, n: usize) -> Option<ParamValue> {
+    let mut m = reader.matrix(spec.key, n).ok()?;
+    let mut changed = false;
+    for i in 0..n {
+        changed |= param_slider(
+            ui,
+            &format!("{}{}", spec.key, i + 1),
+            spec,
+            spec.unit,
+            1.0,
+            &mut m[i][i],
+        );
     }
+    let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || m[i][j] == 0.0));
+    if !diagonal {
+        ui.label(RichText::new("α has off-diagonal entries (kept as loaded)").small());
+    }
+    changed.then(|| {
+        if diagonal {
+            ParamValue::List((0..n).map(|i| m[i][i]).collect())
+        } else {
+            ParamValue::Matrix(m)
+        }
+    })
 }
 
 fn scenario_ui(
     ui: &mut Ui,
     state: &mut ControlsState,
     runner: &mut Runner,
-    out: &mut ControlsOutput,
+    edit: &mut Option<Edit>,
 ) {
     let current = state
         .preset
@@ -235,18 +409,21 @@ fn scenario_ui(
                     .selectable_label(state.preset == Some(i), *name)
                     .clicked()
                 {
-                    match Scenario::from_toml_str(toml) {
-                        Ok(s) => {
+                    match brazo_sim::load(toml) {
+                        Ok(loaded) => {
                             state.preset = Some(i);
-                            out.new_scenario = Some(s);
+                            *edit = Some(Edit::Replace {
+                                scenario: Box::new(loaded.scenario),
+                                note: None,
+                            });
                         }
                         Err(e) => runner.config_error = Some(format!("{name}: {e}")),
                     }
                 }
             }
         });
-    ui.label(RichText::new(&runner.scenario.name).small());
-    let model = runner.scenario.robot.model;
+    ui.label(RichText::new(&runner.scenario().name).small());
+    let model = runner.scenario().robot.model;
     let mut new_model = model;
     ComboBox::from_label("robot")
         .selected_text(model.key())
@@ -256,64 +433,90 @@ fn scenario_ui(
             }
         });
     if new_model != model {
-        let mut s = runner.scenario.clone();
-        let n = new_model.dof();
-        s.robot.model = new_model;
-        s.robot.torque_limit_nm = None;
-        s.robot.friction_nm_s_rad = None;
-        resize(&mut s.initial.q_deg, n, 0.0);
-        resize(&mut s.initial.q_rad, n, 0.0);
-        resize(&mut s.initial.dq_deg_s, n, 0.0);
-        resize(&mut s.initial.dq_rad_s, n, 0.0);
-        let r = &mut s.reference;
-        for v in [
-            &mut r.q0_deg,
-            &mut r.q0_rad,
-            &mut r.rate_rad_s,
-            &mut r.rate_deg_s,
-            &mut r.amplitude_deg,
-            &mut r.amplitude_rad,
-            &mut r.frequency_hz,
-            &mut r.phase_rad,
-        ] {
-            resize(v, n, 0.0);
-        }
-        if n != 2 && r.kind == ReferenceKind::TipCircle {
-            *r = reference_of_kind(r, ReferenceKind::Sine);
-        }
-        let c = &mut s.controller;
-        for key in [
-            "lambda", "k", "psi", "delta", "gamma", "kp_hat", "kv_hat", "kp", "kv",
-        ] {
-            if let Some(p) = per_joint_field(c, key) {
-                resize_per_joint(p, n);
-            }
-        }
-        if let Some(GainMatrix::Diagonal(d)) = &mut c.alpha {
-            let last = d.last().copied().unwrap_or(0.3);
-            d.resize(n, last);
-        }
-        if let Some(GainMatrix::Full(m)) = &c.alpha {
-            let d: Vec<f64> = (0..n)
-                .map(|i| m.get(i).and_then(|r| r.get(i)).copied().unwrap_or(0.3))
-                .collect();
-            c.alpha = Some(GainMatrix::Diagonal(d));
-        }
-        if let brazo_sim::scenario::TorqueLimit::Values(v) = &mut s.control.torque_limit_nm {
-            if !v.is_empty() {
-                let last = v.last().copied().unwrap_or(1.0);
-                v.resize(n, last);
-            }
-        }
+        let (scenario, notes) = fit_to_robot(runner.scenario(), new_model);
         state.preset = None;
-        out.new_scenario = Some(s);
+        *edit = Some(Edit::Replace {
+            scenario: Box::new(scenario),
+            note: (!notes.is_empty()).then(|| notes.join(" ")),
+        });
     }
 }
 
-fn controller_ui(ui: &mut Ui, runner: &mut Runner, out: &mut ControlsOutput) {
-    let limits = runner.session.robot_torque_limits();
+/// Resizes every per-joint list of a parameter set from `from` to `to` joints (repeating the
+/// last value) and a gain matrix to its resized diagonal.
+fn resize_set(set: &mut ParamSet, from: usize, to: usize) {
+    for v in set.values_mut() {
+        match v {
+            ParamValue::List(l) if l.len() == from && from != to => {
+                let last = l.last().copied().unwrap_or(0.0);
+                l.resize(to, last);
+            }
+            ParamValue::Matrix(m) => {
+                let d: Vec<f64> = (0..to)
+                    .map(|i| m.get(i).and_then(|r| r.get(i)).copied().unwrap_or(0.3))
+                    .collect();
+                *v = ParamValue::List(d);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// `scenario` moved to robot `model`: the overrides of the old model are dropped, per-joint
+/// values resized, a reference the new arm cannot follow replaced, and what cannot be kept
+/// reset to defaults. The result always builds; the notes say what changed.
+pub fn fit_to_robot(scenario: &Scenario, model: RobotModel) -> (Scenario, Vec<String>) {
+    let mut s = scenario.clone();
+    let mut notes = Vec::new();
+    let (from, to) = (scenario.dof(), model.dof());
+    if !s.robot.params.is_empty() {
+        notes.push(format!(
+            "The overrides of {} were dropped ({}).",
+            scenario.robot.model.key(),
+            s.robot
+                .params
+                .keys()
+                .cloned()
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    s.robot = RobotConfig::new(model);
+    resize_set(&mut s.initial, from, to);
+    resize_set(&mut s.reference.params, from, to);
+    resize_set(&mut s.controller.params, from, to);
+    if let TorqueLimit::Values(v) = &mut s.control.torque_limit_nm {
+        if !v.is_empty() {
+            let last = v.last().copied().unwrap_or(1.0);
+            v.resize(to, last);
+        }
+    }
+    if Session::new(&s).is_err() && s.reference.kind == ReferenceKind::TipCircle {
+        let (r, _) = s.reference.converted(ReferenceKind::Setpoint);
+        s.reference = r;
+        notes.push(format!(
+            "{} cannot follow a tip circle: the reference is now a setpoint.",
+            model.key()
+        ));
+    }
+    if let Err(e) = Session::new(&s) {
+        s.controller = ControllerConfig::new(s.controller.kind);
+        notes.push(format!(
+            "The controller's gains were reset to their defaults ({e})."
+        ));
+    }
+    if let Err(e) = Session::new(&s) {
+        s.reference = brazo_sim::scenario::ReferenceConfig::new(ReferenceKind::Setpoint);
+        s.initial = ParamSet::new();
+        notes.push(format!("The reference and initial state were reset ({e})."));
+    }
+    (s, notes)
+}
+
+fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<Edit>) {
+    let context = runner.session.default_context();
     let n = runner.session.dof();
-    let current = runner.scenario.controller.clone();
+    let current = runner.scenario().controller.clone();
     let mut kind = current.kind;
     ui.label(RichText::new("Controller (live: no reset)").strong());
     ComboBox::from_label("controller")
@@ -325,421 +528,215 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, out: &mut ControlsOutput) {
             }
         });
     if kind != current.kind {
-        out.retune = Some(ControllerConfig::new(kind).filled(&limits));
-        return;
-    }
-    let mut c = current.filled(&limits);
-    let mut changed = false;
-    for key in kind.keys() {
-        match *key {
-            "alpha" => changed |= alpha_ui(ui, &mut c.alpha, n),
-            "variant" => {
-                let mut v = c.variant.unwrap_or_default();
-                let before = v;
-                ComboBox::from_label("variant")
-                    .selected_text(format!("{v:?}").to_lowercase())
-                    .show_ui(ui, |ui| {
-                        for o in [
-                            brazo_sim::control::LogCoshVariant::Printed,
-                            brazo_sim::control::LogCoshVariant::Gradient,
-                        ] {
-                            ui.selectable_value(&mut v, o, format!("{o:?}").to_lowercase());
-                        }
-                    });
-                if v != before {
-                    c.variant = Some(v);
-                    changed = true;
-                }
-            }
-            "switch" => {
-                let mut v = c.switch.unwrap_or_default();
-                let before = v;
-                ComboBox::from_label("switch")
-                    .selected_text(format!("{v:?}").to_lowercase())
-                    .show_ui(ui, |ui| {
-                        for o in [SwitchKind::Sign, SwitchKind::Sat, SwitchKind::Tanh] {
-                            ui.selectable_value(&mut v, o, format!("{o:?}").to_lowercase());
-                        }
-                    });
-                if v != before {
-                    c.switch = Some(v);
-                    changed = true;
-                }
-            }
-            "shape" => {
-                let mut v = c.shape.unwrap_or_default();
-                let before = v;
-                ComboBox::from_label("shape")
-                    .selected_text(format!("{v:?}").to_lowercase())
-                    .show_ui(ui, |ui| {
-                        for o in [
-                            brazo_sim::control::GainShape::Tanh,
-                            brazo_sim::control::GainShape::Atan,
-                            brazo_sim::control::GainShape::Algebraic,
-                        ] {
-                            ui.selectable_value(&mut v, o, format!("{o:?}").to_lowercase());
-                        }
-                    });
-                if v != before {
-                    c.shape = Some(v);
-                    changed = true;
-                }
-            }
-            "phi" | "epsilon0" => {
-                let slot = if *key == "phi" {
-                    &mut c.phi
-                } else {
-                    &mut c.epsilon0
-                };
-                let mut v = slot.unwrap_or(0.0);
-                if gain_slider(ui, key, key, &mut v) {
-                    *slot = Some(v);
-                    changed = true;
-                }
-            }
-            "delta" | "gamma" if c.kp_hat.is_some() => {}
-            "kp_hat" | "kv_hat" if c.kp_hat.is_none() => {}
-            _ => {
-                if let Some(field) = per_joint_field(&mut c, key) {
-                    let mut values = field.as_ref().map_or_else(|| vec![1.0; n], |p| p.values(n));
-                    let mut any = false;
-                    for (j, v) in values.iter_mut().enumerate() {
-                        any |= gain_slider(ui, &format!("{key}{}", j + 1), key, v);
-                    }
-                    if any {
-                        *field = Some(PerJoint::Each(values));
-                        changed = true;
-                    }
-                }
+        // Keep what the new law declares too (α between the Lyapunov laws).
+        let mut c = ControllerConfig::new(kind);
+        for (k, v) in &current.params {
+            if brazo_sim::params::find(kind.params(), k).is_some() {
+                c.params.insert(k.clone(), v.clone());
             }
         }
+        *edit = Some(Edit::Retune(c));
+        return;
     }
+    let mut c = current.clone();
+    let explicit = c.explicit_gains();
+    let skip: &[&str] = match (kind, explicit) {
+        (ControllerKind::BoundedFamily, true) => &["delta", "gamma"],
+        (ControllerKind::BoundedFamily, false) => &["kp_hat", "kv_hat"],
+        _ => &[],
+    };
+    let mut changed = params_ui(
+        ui,
+        "controller",
+        kind.params(),
+        &mut c.params,
+        n,
+        &context,
+        skip,
+    );
     if kind == ControllerKind::BoundedFamily {
-        let mut explicit = c.kp_hat.is_some();
+        let mut on = explicit;
         if ui
             .checkbox(
-                &mut explicit,
+                &mut on,
                 "explicit kp_hat, kv_hat (instead of rule (30) delta, gamma)",
             )
             .changed()
         {
-            let mut fresh = c.clone();
-            if explicit {
-                fresh.delta = None;
-                fresh.gamma = None;
-                fresh.kp_hat = Some(PerJoint::Each(vec![1.0; n]));
-                fresh.kv_hat = Some(PerJoint::Each(vec![1.0; n]));
-            } else {
-                fresh.kp_hat = None;
-                fresh.kv_hat = None;
+            c.params.remove("delta");
+            c.params.remove("gamma");
+            c.params.remove("kp_hat");
+            c.params.remove("kv_hat");
+            if on {
+                // Start from the gains rule (30) gives now, so the law does not jump.
+                if let Ok((kp, kv)) = current.rule30_gains(&context.torque_limits_nm) {
+                    c.set("kp_hat", kp).set("kv_hat", kv);
+                }
             }
-            c = fresh.filled(&limits);
             changed = true;
         }
     }
-    let mut limits_on = match &runner.scenario.control.torque_limit_nm {
-        brazo_sim::scenario::TorqueLimit::Values(v) => !v.is_empty(),
-        brazo_sim::scenario::TorqueLimit::Named(_) => true,
-    };
+    let limits = runner.session.robot_torque_limits();
+    let mut limits_on = runner.scenario().control.torque_limit_nm.is_limited();
     if ui
         .checkbox(&mut limits_on, format!("torque limits {limits:.2?} N·m"))
         .changed()
     {
-        runner.set_torque_limits(limits_on);
-    }
-    if changed {
-        out.retune = Some(c);
-    }
-}
-
-fn alpha_ui(ui: &mut Ui, alpha: &mut Option<GainMatrix>, n: usize) -> bool {
-    let mut full = match alpha.clone() {
-        Some(GainMatrix::Scalar(a)) => {
-            let mut m = vec![vec![0.0; n]; n];
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] = a;
-            }
-            m
-        }
-        Some(GainMatrix::Diagonal(d)) => (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| {
-                        if i == j {
-                            d.get(i).copied().unwrap_or(0.3)
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect()
-            })
-            .collect(),
-        Some(GainMatrix::Full(m)) => m,
-        None => (0..n)
-            .map(|i| (0..n).map(|j| if i == j { 0.3 } else { 0.0 }).collect())
-            .collect(),
-    };
-    let mut changed = false;
-    for i in 0..n.min(full.len()) {
-        if let Some(v) = full[i].get_mut(i) {
-            changed |= gain_slider(ui, &format!("alpha{}", i + 1), "alpha", v);
-        }
-    }
-    let diagonal = full
-        .iter()
-        .enumerate()
-        .all(|(i, r)| r.iter().enumerate().all(|(j, v)| i == j || *v == 0.0));
-    if !diagonal {
-        ui.label(RichText::new("α has off-diagonal entries (kept as loaded)").small());
-    }
-    if changed {
-        *alpha = Some(if diagonal {
-            GainMatrix::Diagonal((0..n).map(|i| full[i][i]).collect())
+        *edit = Some(Edit::TorqueLimit(if limits_on {
+            TorqueLimit::Named("robot".into())
         } else {
-            GainMatrix::Full(full)
-        });
-    }
-    changed
-}
-
-fn initial_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
-    let n = runner.scenario.dof();
-    let init = &runner.scenario.initial;
-    let mut q = init
-        .q_deg
-        .clone()
-        .or_else(|| {
-            init.q_rad
-                .as_ref()
-                .map(|v| v.iter().map(|r| r.to_degrees()).collect())
-        })
-        .unwrap_or_else(|| vec![0.0; n]);
-    q.resize(n, 0.0);
-    let mut changed = false;
-    for (j, v) in q.iter_mut().enumerate() {
-        changed |= ui
-            .add(
-                Slider::new(v, -180.0..=180.0)
-                    .text(format!("q{}(0)", j + 1))
-                    .suffix("°"),
-            )
-            .changed();
+            TorqueLimit::Values(Vec::new())
+        }));
     }
     if changed {
-        let mut s = runner.scenario.clone();
-        s.initial.q_deg = Some(q);
-        s.initial.q_rad = None;
-        out.new_scenario = Some(s);
+        *edit = Some(Edit::Retune(c));
     }
 }
 
-/// A copy of `r` changed to `kind`, keeping the keys that kind accepts.
-fn reference_of_kind(r: &ReferenceConfig, kind: ReferenceKind) -> ReferenceConfig {
-    let keys = kind.keys();
-    let keep = |k: &str| keys.contains(&k);
-    let mut o = r.clone();
-    o.kind = kind;
-    macro_rules! clear {
-        ($($f:ident),*) => { $( if !keep(stringify!($f)) { o.$f = None; } )* };
+fn initial_ui(ui: &mut Ui, runner: &Runner, edit: &mut Option<Edit>) {
+    let n = runner.scenario().dof();
+    let context = runner.session.default_context();
+    let mut s = runner.scenario().clone();
+    if params_ui(
+        ui,
+        "initial",
+        INITIAL_PARAMS,
+        &mut s.initial,
+        n,
+        &context,
+        &[],
+    ) {
+        *edit = Some(Edit::Replace {
+            scenario: Box::new(s),
+            note: None,
+        });
     }
-    clear!(
-        q0_deg,
-        q0_rad,
-        rate_rad_s,
-        rate_deg_s,
-        amplitude_deg,
-        amplitude_rad,
-        frequency_hz,
-        phase_rad,
-        centre_m,
-        radius_m,
-        period_s,
-        elbow
-    );
-    o
 }
 
-fn vec_sliders(
-    ui: &mut Ui,
-    name: &str,
-    values: &mut Vec<f64>,
-    n: usize,
-    range: std::ops::RangeInclusive<f64>,
-    suffix: &str,
-) -> bool {
-    values.resize(n, 0.0);
-    let mut changed = false;
-    for (j, v) in values.iter_mut().enumerate() {
-        changed |= ui
-            .add(
-                Slider::new(v, range.clone())
-                    .text(format!("{name}{}", j + 1))
-                    .suffix(suffix),
-            )
-            .changed();
-    }
-    changed
-}
-
-fn reference_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
-    let n = runner.scenario.dof();
-    let r0 = &runner.scenario.reference;
-    let mut kind = r0.kind;
+fn reference_ui(ui: &mut Ui, runner: &Runner, edit: &mut Option<Edit>) {
+    let n = runner.scenario().dof();
+    let context = runner.session.default_context();
+    let mut s = runner.scenario().clone();
+    let mut kind = s.reference.kind;
+    let two_link = context.two_link.is_some();
     ComboBox::from_label("reference")
-        .selected_text(format!("{kind:?}").to_lowercase())
+        .selected_text(kind.key())
         .show_ui(ui, |ui| {
-            for k in [
-                ReferenceKind::Ramp,
-                ReferenceKind::Setpoint,
-                ReferenceKind::Sine,
-                ReferenceKind::TipCircle,
-            ] {
-                ui.selectable_value(&mut kind, k, format!("{k:?}").to_lowercase());
+            for k in ReferenceKind::ALL {
+                // A tip circle is offered only to arms that can follow one.
+                if k != ReferenceKind::TipCircle || two_link {
+                    ui.selectable_value(&mut kind, k, k.key());
+                }
             }
         });
-    let mut r = if kind == r0.kind {
-        r0.clone()
-    } else {
-        reference_of_kind(r0, kind)
-    };
-    let mut changed = kind != r0.kind;
-    let deg = |v: &Option<Vec<f64>>, rad: &Option<Vec<f64>>| {
-        v.clone()
-            .or_else(|| {
-                rad.as_ref()
-                    .map(|x| x.iter().map(|r| r.to_degrees()).collect())
-            })
-            .unwrap_or_else(|| vec![0.0; n])
-    };
-    if matches!(
-        kind,
-        ReferenceKind::Ramp | ReferenceKind::Setpoint | ReferenceKind::Sine
-    ) {
-        let mut q0 = deg(&r.q0_deg, &r.q0_rad);
-        if vec_sliders(ui, "q0_", &mut q0, n, -180.0..=180.0, "°") {
-            r.q0_deg = Some(q0);
-            r.q0_rad = None;
-            changed = true;
-        }
-    }
-    if kind == ReferenceKind::Ramp {
-        let mut rate = r
-            .rate_rad_s
-            .clone()
-            .or_else(|| {
-                r.rate_deg_s
-                    .as_ref()
-                    .map(|x| x.iter().map(|d| d.to_radians()).collect())
-            })
-            .unwrap_or_else(|| vec![0.0; n]);
-        if vec_sliders(ui, "rate", &mut rate, n, -5.0..=5.0, " rad/s") {
-            r.rate_rad_s = Some(rate);
-            r.rate_deg_s = None;
-            changed = true;
-        }
-    }
-    if kind == ReferenceKind::Sine {
-        let mut amp = deg(&r.amplitude_deg, &r.amplitude_rad);
-        if vec_sliders(ui, "amplitude", &mut amp, n, 0.0..=180.0, "°") {
-            r.amplitude_deg = Some(amp);
-            r.amplitude_rad = None;
-            changed = true;
-        }
-        let mut f = r.frequency_hz.clone().unwrap_or_else(|| vec![0.2; n]);
-        if vec_sliders(ui, "frequency", &mut f, n, 0.0..=10.0, " Hz") {
-            r.frequency_hz = Some(f);
-            changed = true;
-        }
-    }
-    if kind == ReferenceKind::TipCircle {
-        let mut c = r.centre_m.unwrap_or([0.0, 0.15]);
-        let mut rad = r.radius_m.unwrap_or(0.05);
-        let mut period = r.period_s.unwrap_or(6.0);
-        let mut any = ui
-            .add(
-                Slider::new(&mut c[0], -0.5..=0.5)
-                    .text("centre x")
-                    .suffix(" m"),
-            )
-            .changed();
-        any |= ui
-            .add(
-                Slider::new(&mut c[1], -0.5..=0.5)
-                    .text("centre y")
-                    .suffix(" m"),
-            )
-            .changed();
-        any |= ui
-            .add(
-                Slider::new(&mut rad, 0.001..=0.3)
-                    .text("radius")
-                    .suffix(" m"),
-            )
-            .changed();
-        any |= ui
-            .add(
-                Slider::new(&mut period, 0.1..=60.0)
-                    .logarithmic(true)
-                    .text("period")
-                    .suffix(" s"),
-            )
-            .changed();
-        if any || changed {
-            r.centre_m = Some(c);
-            r.radius_m = Some(rad);
-            r.period_s = Some(period);
-            changed = true;
-        }
-    }
-    if changed {
-        let mut s = runner.scenario.clone();
+    if kind != s.reference.kind {
+        let (r, dropped) = s.reference.converted(kind);
         s.reference = r;
-        out.new_scenario = Some(s);
+        let mut note = (!dropped.is_empty())
+            .then(|| format!("Dropped for {}: {}.", kind.key(), dropped.join(", ")));
+        if let Err(e) = Session::new(&s) {
+            s.reference = brazo_sim::scenario::ReferenceConfig::new(kind);
+            note = Some(format!(
+                "The kept values did not fit {} ({e}); it starts from its defaults.",
+                kind.key()
+            ));
+        }
+        *edit = Some(Edit::Replace {
+            scenario: Box::new(s),
+            note,
+        });
+        return;
+    }
+    let specs = kind.params();
+    if params_ui(
+        ui,
+        "reference",
+        specs,
+        &mut s.reference.params,
+        n,
+        &context,
+        &[],
+    ) {
+        *edit = Some(Edit::Replace {
+            scenario: Box::new(s),
+            note: None,
+        });
     }
 }
 
-fn integration_ui(ui: &mut Ui, runner: &Runner, out: &mut ControlsOutput) {
-    let mut s = runner.scenario.clone();
+fn integration_ui(ui: &mut Ui, runner: &Runner, edit: &mut Option<Edit>) {
+    let mut s = runner.scenario().clone();
     let mut changed = false;
+    let mut note = None;
     let mut kind = s.integrator.kind;
     ComboBox::from_label("integrator")
-        .selected_text(format!("{kind:?}").to_lowercase())
+        .selected_text(match kind {
+            IntegratorKind::Rk4 => "rk4",
+            IntegratorKind::Dopri5 => "dopri5",
+        })
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut kind, IntegratorKind::Rk4, "rk4");
             ui.selectable_value(&mut kind, IntegratorKind::Dopri5, "dopri5");
         });
     if kind != s.integrator.kind {
         s.integrator.kind = kind;
+        if kind == IntegratorKind::Rk4 {
+            s.integrator.rtol = None;
+            s.integrator.atol = None;
+        }
         changed = true;
     }
-    changed |= ui
+    let period_steps = s.control_period_steps();
+    let mut h = s.integrator.step_s;
+    if param_slider(ui, "step h", &STEP, "s", 1.0, &mut h) {
+        s.integrator.step_s = h;
+        if period_steps > 0 {
+            // Keep Ts where it was, as the nearest whole multiple of the new step.
+            let ts = s.control.period_s;
+            let m = (ts / h).round().max(1.0);
+            s.control.period_s = m * h;
+            if (s.control.period_s - ts).abs() > 1e-12 * ts {
+                note = Some(format!(
+                    "Ts moved from {ts:.3e} s to {:.3e} s = {m} × h (it must be a whole multiple of h).",
+                    s.control.period_s
+                ));
+            }
+        }
+        changed = true;
+    }
+    // Ts is chosen as a multiple of h: every position of this slider is a valid scenario.
+    let mut m = period_steps as f64;
+    let h_now = s.integrator.step_s;
+    let max_m = (0.05 / h_now).floor().max(1.0).max(m);
+    let response = ui
         .add(
-            Slider::new(&mut s.integrator.step_s, 1e-6..=1e-2)
-                .logarithmic(true)
-                .text("step h")
-                .suffix(" s")
-                .custom_formatter(|v, _| format!("{v:.2e}")),
+            Slider::new(&mut m, 0.0..=max_m)
+                .logarithmic(max_m > 100.0)
+                .integer()
+                .text("Ts / h (0 = continuous)")
+                .custom_formatter(move |v, _| {
+                    if v < 0.5 {
+                        "continuous".to_string()
+                    } else {
+                        format!("{v:.0}, Ts = {:.2e} s", v.round() * h_now)
+                    }
+                }),
         )
-        .changed();
-    changed |= ui
-        .add(
-            Slider::new(&mut s.control.period_s, 0.0..=0.05)
-                .logarithmic(true)
-                .smallest_positive(1e-5)
-                .text("control period Ts (0 = continuous)")
-                .suffix(" s")
-                .custom_formatter(|v, _| format!("{v:.2e}")),
-        )
-        .changed();
-    changed |= ui
-        .add(
-            Slider::new(&mut s.duration_s, 0.1..=600.0)
-                .logarithmic(true)
-                .text("duration (metrics)")
-                .suffix(" s"),
-        )
-        .changed();
+        .on_hover_text(brazo_sim::scenario::PERIOD.doc);
+    remember_rect(ui, "Ts / h", response.rect);
+    if response.changed() && m.is_finite() {
+        s.control.period_s = m.round().max(0.0) * h_now;
+        changed = true;
+    }
+    let mut d = s.duration_s;
+    if param_slider(ui, "duration", &DURATION, "s", 1.0, &mut d) {
+        s.duration_s = d;
+        changed = true;
+    }
     if changed {
-        out.new_scenario = Some(s);
+        *edit = Some(Edit::Replace {
+            scenario: Box::new(s),
+            note,
+        });
     }
 }

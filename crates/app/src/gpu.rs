@@ -1,18 +1,56 @@
 //! The wgpu side: one [`brazo_render::Renderer`] in egui-wgpu's callback resources, and a
-//! paint callback per view that uploads only the new trace samples, then draws.
+//! paint callback per view that uploads only the new trace samples, then draws. A curve whose
+//! older points were compacted (see [`crate::series::Series`]) is uploaded again as a whole: at
+//! most [`crate::series::SERIES_CAPACITY`] points, about once every quarter-capacity of pushes.
 
 use std::collections::HashMap;
 
 use brazo_render::{Frame, Renderer, Rgba, TraceDraw, TraceId, ViewId};
 
-use crate::series::{SeriesKey, SharedSeries};
+use crate::series::{Series, SeriesKey, SharedSeries};
 
 /// Lives in `egui_wgpu::CallbackResources`.
 pub struct GpuState {
     renderer: Renderer,
-    /// Per curve: its GPU trace and how many of its samples are uploaded.
-    traces: HashMap<SeriesKey, (TraceId, usize)>,
+    /// Per curve: its GPU trace and what of the curve it holds.
+    traces: HashMap<SeriesKey, Upload>,
     generation: u64,
+}
+
+/// One curve's GPU trace and how much of the curve it holds.
+#[derive(Clone, Copy, Debug)]
+struct Upload {
+    id: TraceId,
+    /// Points of the curve uploaded (the curve's first `uploaded` points).
+    uploaded: usize,
+    /// The curve's [`Series::compactions`] when they were uploaded.
+    compactions: u64,
+}
+
+impl Upload {
+    /// Brings the trace up to date with `series` (`None`: no points yet): appends the new
+    /// points, or uploads all of them again after a compaction (or if the curve shrank).
+    fn sync(
+        &mut self,
+        renderer: &mut Renderer,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        series: Option<&Series>,
+    ) {
+        let (points, compactions) =
+            series.map_or((&[][..], 0), |s| (s.points.as_slice(), s.compactions));
+        if compactions != self.compactions || points.len() < self.uploaded {
+            renderer.clear_trace(self.id);
+            self.uploaded = 0;
+            self.compactions = compactions;
+        }
+        if points.len() > self.uploaded {
+            // Points past the trace's `max_len` are dropped by the renderer (never with the
+            // bounded series); they count as handled, so they are not offered again.
+            renderer.append_trace(device, queue, self.id, &points[self.uploaded..]);
+            self.uploaded = points.len();
+        }
+    }
 }
 
 impl GpuState {
@@ -61,30 +99,29 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         };
         let store = self.series.lock();
         if store.generation != gpu.generation {
-            for (id, uploaded) in gpu.traces.values_mut() {
-                gpu.renderer.clear_trace(*id);
-                *uploaded = 0;
+            for upload in gpu.traces.values_mut() {
+                gpu.renderer.clear_trace(upload.id);
+                upload.uploaded = 0;
+                upload.compactions = 0;
             }
             gpu.generation = store.generation;
         }
         let mut frame = self.frame.clone();
         for spec in &self.traces {
-            let (id, uploaded) = *gpu
-                .traces
-                .entry(spec.key)
-                .or_insert_with(|| (gpu.renderer.create_trace(device, 1 << 14), 0));
-            let points = store
-                .series
-                .get(&spec.key)
-                .map_or(&[][..], |s| s.points.as_slice());
-            if points.len() > uploaded {
-                gpu.renderer
-                    .append_trace(device, queue, id, &points[uploaded..]);
-                gpu.traces.insert(spec.key, (id, points.len()));
-            }
+            let upload = gpu.traces.entry(spec.key).or_insert_with(|| Upload {
+                id: gpu.renderer.create_trace(device, 1 << 14),
+                uploaded: 0,
+                compactions: 0,
+            });
+            upload.sync(
+                &mut gpu.renderer,
+                device,
+                queue,
+                store.series.get(&spec.key),
+            );
             frame
                 .traces
-                .push(TraceDraw::new(id, spec.color, spec.width_px));
+                .push(TraceDraw::new(upload.id, spec.color, spec.width_px));
         }
         drop(store);
         gpu.renderer.prepare(device, queue, self.view, &frame);

@@ -17,7 +17,6 @@ use std::sync::{Arc, Mutex};
 
 use brazo_sim::Scenario;
 use egui::Ui;
-use web_time::Duration;
 
 use crate::controls::{first_gain, ControlsState};
 use crate::plot::PlotState;
@@ -25,9 +24,6 @@ use crate::runner::Runner;
 
 /// The scenario opened by default (the feeding motion).
 pub const DEFAULT_PRESET: &str = "feeding_circle.toml";
-
-/// Simulation time budget per frame.
-pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
 
 /// The default scenario, from the embedded presets.
 pub fn default_scenario() -> Result<Scenario, brazo_sim::ConfigError> {
@@ -39,6 +35,13 @@ pub fn default_scenario() -> Result<Scenario, brazo_sim::ConfigError> {
     Scenario::from_toml_str(toml)
 }
 
+/// The index of the preset whose file is exactly `scenario`, if any (parsed once, at start).
+fn preset_index(scenario: &Scenario) -> Option<usize> {
+    brazo_sim::presets::PRESETS
+        .iter()
+        .position(|p| Scenario::from_toml_str(p.1).is_ok_and(|s| &s == scenario))
+}
+
 /// Zoom/pan state of every plot.
 #[derive(Default)]
 pub struct Plots {
@@ -48,10 +51,14 @@ pub struct Plots {
     pub joints: [PlotState; 3],
 }
 
-/// A request to save the window's image after some frames, then close.
+/// A request to act after some frames, then close: save the window's image and/or the
+/// current scenario (in the format `brazo run` reads).
 pub struct ScreenshotPlan {
     pub after_frames: u64,
-    pub path: std::path::PathBuf,
+    /// Where to write the window's PNG, if anywhere.
+    pub path: Option<std::path::PathBuf>,
+    /// Where to write the current scenario's TOML, if anywhere.
+    pub save_scenario: Option<std::path::PathBuf>,
     /// Filled by the screenshot callback.
     pub image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     pub requested: bool,
@@ -98,9 +105,7 @@ impl BrazoApp {
     /// # Errors
     /// When the scenario is invalid.
     pub fn without_gpu_setup(scenario: Scenario) -> Result<Self, String> {
-        let preset = brazo_sim::presets::PRESETS
-            .iter()
-            .position(|p| Scenario::from_toml_str(p.1).is_ok_and(|s| s == scenario));
+        let preset = preset_index(&scenario);
         let runner = Runner::new(scenario).map_err(|e| e.to_string())?;
         Ok(Self {
             runner,
@@ -119,10 +124,9 @@ impl BrazoApp {
 
     /// The window title: the controller kind and its first gain, e.g. "Brazo — sliding lambda1=2.00".
     pub fn window_title(&self) -> String {
-        let c = &self.runner.scenario.controller;
+        let c = &self.runner.scenario().controller;
         let n = self.runner.session.dof();
-        let filled = c.filled(&self.runner.session.robot_torque_limits());
-        match first_gain(&filled, n) {
+        match first_gain(c, &self.runner.session.default_context(), n) {
             Some((name, v)) => format!("Brazo — {} {name}={v:.2}", c.kind.key()),
             None => format!("Brazo — {}", c.kind.key()),
         }
@@ -144,6 +148,26 @@ impl BrazoApp {
         };
         if !plan.requested && self.frames >= plan.after_frames {
             plan.requested = true;
+            let saved = plan
+                .save_scenario
+                .as_ref()
+                .map(|p| save_scenario(p, self.runner.scenario()));
+            if let Some(Err(e)) = saved {
+                *plan
+                    .result
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(Err(e));
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                return;
+            }
+            if plan.path.is_none() {
+                *plan
+                    .result
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(Ok(()));
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                return;
+            }
             let slot = plan.image.clone();
             ctx.request_screenshot(move |img| {
                 *slot
@@ -156,8 +180,8 @@ impl BrazoApp {
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
             .take();
-        if let Some(img) = image {
-            let res = write_png(&plan.path, &img);
+        if let (Some(img), Some(path)) = (image, &plan.path) {
+            let res = write_png(path, &img);
             *plan
                 .result
                 .lock()
@@ -239,6 +263,18 @@ impl BrazoApp {
     }
 }
 
+/// Writes `scenario` as TOML (what `brazo run` and `--scenario` read back, the same run).
+#[cfg(not(target_arch = "wasm32"))]
+fn save_scenario(path: &std::path::Path, scenario: &Scenario) -> Result<(), String> {
+    let text = scenario.to_toml_string().map_err(|e| e.to_string())?;
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(target_arch = "wasm32")]
+fn save_scenario(_path: &std::path::Path, _scenario: &Scenario) -> Result<(), String> {
+    Err("scenarios are saved to files by the native app only".into())
+}
+
 /// Writes an egui image as an RGBA PNG.
 #[cfg(not(target_arch = "wasm32"))]
 fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<(), String> {
@@ -262,7 +298,7 @@ impl eframe::App for BrazoApp {
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         if self.realtime {
-            self.runner.frame(FRAME_BUDGET);
+            self.runner.frame();
         }
         egui::Panel::left("controls")
             .resizable(true)

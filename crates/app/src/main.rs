@@ -1,4 +1,5 @@
-//! Native entry: `brazo-app [--scenario FILE.toml] [--speed X] [--frames N --screenshot OUT.png]`.
+//! Native entry: `brazo-app [--scenario FILE.toml|PRESET] [--speed X] [--frames N
+//! [--screenshot OUT.png] [--save-scenario OUT.toml]]`.
 //!
 //! On wasm32 this binary is empty: the browser entry is `brazo_app::web::WebHandle`.
 
@@ -16,23 +17,24 @@ mod native {
     use std::process::ExitCode;
 
     use brazo_app::{BrazoApp, ScreenshotPlan};
-    use brazo_sim::Scenario;
 
     struct Args {
         scenario: Option<PathBuf>,
         frames: Option<u64>,
         screenshot: Option<PathBuf>,
+        save_scenario: Option<PathBuf>,
         speed: Option<f64>,
     }
 
-    const USAGE: &str =
-        "usage: brazo-app [--scenario FILE.toml] [--speed X] [--frames N --screenshot OUT.png]";
+    const USAGE: &str = "usage: brazo-app [--scenario FILE.toml|PRESET] [--speed X] \
+                         [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]";
 
     fn parse_args() -> Result<Args, String> {
         let mut args = Args {
             scenario: None,
             frames: None,
             screenshot: None,
+            save_scenario: None,
             speed: None,
         };
         let mut it = std::env::args().skip(1);
@@ -41,20 +43,31 @@ mod native {
             match a.as_str() {
                 "--scenario" => args.scenario = Some(value("--scenario")?.into()),
                 "--screenshot" => args.screenshot = Some(value("--screenshot")?.into()),
+                "--save-scenario" => {
+                    args.save_scenario = Some(value("--save-scenario")?.into());
+                }
                 "--frames" => {
                     let v = value("--frames")?;
                     args.frames = Some(v.parse().map_err(|e| format!("--frames {v}: {e}"))?);
                 }
                 "--speed" => {
                     let v = value("--speed")?;
-                    args.speed = Some(v.parse().map_err(|e| format!("--speed {v}: {e}"))?);
+                    let speed: f64 = v.parse().map_err(|e| format!("--speed {v}: {e}"))?;
+                    let (lo, hi) = brazo_app::runner::SPEED_RANGE;
+                    if !(speed.is_finite() && (lo..=hi).contains(&speed)) {
+                        return Err(format!("--speed {v}: expected a number in [{lo}, {hi}]"));
+                    }
+                    args.speed = Some(speed);
                 }
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
         }
-        if args.screenshot.is_some() != args.frames.is_some() {
-            return Err(format!("--frames and --screenshot go together\n{USAGE}"));
+        let wants_frames = args.screenshot.is_some() || args.save_scenario.is_some();
+        if wants_frames != args.frames.is_some() {
+            return Err(format!(
+                "--frames goes with --screenshot and/or --save-scenario\n{USAGE}"
+            ));
         }
         Ok(args)
     }
@@ -68,10 +81,13 @@ mod native {
             }
         };
         let scenario = match &args.scenario {
-            Some(path) => std::fs::read_to_string(path)
-                .map_err(|e| format!("{}: {e}", path.display()))
+            // A path that exists is read as a file; a bare name may be a preset.
+            Some(path) => brazo_sim::presets::read_scenario_source(path)
+                .map_err(|e| e.to_string())
                 .and_then(|s| {
-                    Scenario::from_toml_str(&s).map_err(|e| format!("{}: {e}", path.display()))
+                    brazo_sim::load(&s)
+                        .map(|l| l.scenario)
+                        .map_err(|e| format!("{}: {e}", path.display()))
                 }),
             None => brazo_app::default_scenario().map_err(|e| e.to_string()),
         };
@@ -83,16 +99,14 @@ mod native {
             }
         };
         let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
-        let plan = args
-            .screenshot
-            .zip(args.frames)
-            .map(|(path, n)| ScreenshotPlan {
-                after_frames: n,
-                path,
-                image: Default::default(),
-                requested: false,
-                result: result_slot.clone(),
-            });
+        let plan = args.frames.map(|n| ScreenshotPlan {
+            after_frames: n,
+            path: args.screenshot.clone(),
+            save_scenario: args.save_scenario.clone(),
+            image: Default::default(),
+            requested: false,
+            result: result_slot.clone(),
+        });
         let wants_shot = plan.is_some();
         let options = eframe::NativeOptions {
             viewport: egui::ViewportBuilder::default()
@@ -125,11 +139,11 @@ mod native {
             match res {
                 Some(Ok(())) => {}
                 Some(Err(e)) => {
-                    eprintln!("brazo-app: screenshot: {e}");
+                    eprintln!("brazo-app: {e}");
                     return ExitCode::FAILURE;
                 }
                 None => {
-                    eprintln!("brazo-app: the window closed before the screenshot was taken");
+                    eprintln!("brazo-app: the window closed before the frames were done");
                     return ExitCode::FAILURE;
                 }
             }

@@ -123,6 +123,37 @@ fn format_tick(v: f64, step: f64, log: bool) -> String {
     }
 }
 
+/// Most tick labels on one axis.
+pub const MAX_TICKS: usize = 64;
+
+/// The tick positions `k · step` inside `range`, for any input: none when the step is not
+/// positive and finite, when there would be more than [`MAX_TICKS`], or when the values are so
+/// large relative to the step that consecutive ticks are the same number (a range of 1e-6
+/// around 3e9).
+pub fn tick_values(range: [f64; 2], step: f64) -> Vec<f64> {
+    let (lo, hi) = (range[0].min(range[1]), range[0].max(range[1]));
+    if !(step.is_finite() && step > 0.0 && lo.is_finite() && hi.is_finite()) {
+        return Vec::new();
+    }
+    let first = (lo / step).ceil();
+    let last = (hi / step).floor();
+    let count = last - first + 1.0;
+    if !(count.is_finite() && count >= 1.0 && count <= MAX_TICKS as f64)
+        || first.abs() >= 2f64.powi(52)
+        || last.abs() >= 2f64.powi(52)
+    {
+        return Vec::new();
+    }
+    let out: Vec<f64> = (0..count as usize)
+        .map(|i| (first + i as f64) * step)
+        .filter(|v| *v >= lo && *v <= hi)
+        .collect();
+    // Distinct values only (at extreme offsets the products can coincide).
+    let mut dedup = out;
+    dedup.dedup();
+    dedup
+}
+
 /// Draws a plot in the whole of `rect`. `extra` adds immediate geometry to the frame (world
 /// units), given the visible x and y ranges.
 pub fn plot_ui(
@@ -272,9 +303,7 @@ pub fn plot_ui(
         Stroke::new(1.0, axis_color),
         egui::StrokeKind::Inside,
     );
-    let mut v = (x[0] / xstep).ceil() * xstep;
-    let mut guard = 0;
-    while v <= x[1] && guard < 100 {
+    for v in tick_values(x, xstep) {
         let px = to_px_x(v);
         painter.line_segment(
             [
@@ -290,13 +319,9 @@ pub fn plot_ui(
             font.clone(),
             text_color,
         );
-        v += xstep;
-        guard += 1;
     }
     let ystep_ticks = if spec.log_y { ystep.max(1.0) } else { ystep };
-    let mut v = (y[0] / ystep_ticks).ceil() * ystep_ticks;
-    let mut guard = 0;
-    while v <= y[1] && guard < 100 {
+    for v in tick_values(y, ystep_ticks) {
         let py = to_px_y(v);
         painter.line_segment(
             [
@@ -312,8 +337,6 @@ pub fn plot_ui(
             font.clone(),
             text_color,
         );
-        v += ystep_ticks;
-        guard += 1;
     }
     painter.text(
         Pos2::new(inner.center().x, rect.bottom() - 1.0),

@@ -1,20 +1,30 @@
-//! Steps the simulation within a per-frame time budget and records what the panels draw.
+//! Steps the simulation within a wall-clock budget and records what the panels draw.
+//!
+//! The runner owns the one scenario of the app — the session's — and changes it only through
+//! typed [`Edit`]s: a retune or new torque limits act live, anything else starts the run again
+//! from `t = 0`. A rejected edit leaves the running scenario as it was and says why.
 
-use brazo_sim::scenario::RobotModel;
+use brazo_sim::control::ControllerConfig;
+use brazo_sim::scenario::{RobotModel, TorqueLimit};
 use brazo_sim::{Sample, Scenario, Session};
 use web_time::{Duration, Instant};
 
 use crate::series::{SeriesKey, SeriesStore, SharedSeries};
-
-/// Recorded points per curve after which the recording stride grows (keeps memory bounded at
-/// high speeds; the stride stays a multiple of the control period).
-const RECORD_SOFT_CAP: usize = 400_000;
 
 /// Check the clock every this many steps.
 const CLOCK_CHECK_STEPS: u64 = 256;
 
 /// Speed range (simulated seconds per wall second).
 pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
+
+/// Share of the wall time between frames that the simulation may take, and its bounds: the
+/// simulation gets half of a slow frame (a CPU rasteriser) as well as of a fast one, so the
+/// real-time factor does not collapse when drawing is slow, and the UI keeps the other half.
+pub const SIM_SHARE: f64 = 0.5;
+/// Smallest simulation budget per frame.
+pub const MIN_BUDGET: Duration = Duration::from_millis(4);
+/// Largest simulation budget per frame (keeps the UI responsive whatever the frame rate).
+pub const MAX_BUDGET: Duration = Duration::from_millis(50);
 
 /// Steps/s and real-time factor, averaged over about half a second of wall time.
 #[derive(Clone, Copy, Debug, Default)]
@@ -45,6 +55,33 @@ impl RateStats {
     }
 }
 
+/// What happens when the run reaches `duration_s`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AtEnd {
+    /// Pause with the final state shown.
+    #[default]
+    Pause,
+    /// Keep simulating past the duration.
+    Continue,
+    /// Start again from `t = 0`.
+    Loop,
+}
+
+/// A typed change of the scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Edit {
+    /// New controller parameters (or law): live, at the next control sample.
+    Retune(ControllerConfig),
+    /// New saturation: live, at once.
+    TorqueLimit(TorqueLimit),
+    /// A new scenario, run from `t = 0`; `note` tells the user what the edit dropped or
+    /// adjusted to keep the scenario valid.
+    Replace {
+        scenario: Box<Scenario>,
+        note: Option<String>,
+    },
+}
+
 /// The planar projection of a 3-D point used by the arm view: planar arms as they are
 /// (x, y up); the 3-D `buap3` as a side view (radial distance, z up).
 pub fn project(model: RobotModel, p: [f64; 3]) -> [f64; 2] {
@@ -56,37 +93,46 @@ pub fn project(model: RobotModel, p: [f64; 3]) -> [f64; 2] {
 
 /// A session plus its recording and the run controls' state.
 pub struct Runner {
-    /// The scenario as edited in the UI (its controller is the live one).
-    pub scenario: Scenario,
+    /// The simulation; its scenario is the app's only copy.
     pub session: Session,
     pub running: bool,
     /// Simulated seconds per wall second.
     pub speed: f64,
+    /// What happens at `duration_s`.
+    pub at_end: AtEnd,
     /// The error that stopped the run (a `SimError`'s full explanation), if any.
     pub error: Option<String>,
     /// A rejected edit (configuration error); the run goes on with the previous values.
     pub config_error: Option<String>,
+    /// What the last edit dropped or adjusted to stay valid.
+    pub notice: Option<String>,
     /// Warnings of the current controller and scenario.
     pub warnings: Vec<String>,
     pub series: SharedSeries,
     pub stats: RateStats,
+    /// Record one sample every this many steps (1 ms of simulated time, or the control period).
     base_stride: u64,
     carry_steps: f64,
     last_frame: Option<Instant>,
 }
 
 impl Runner {
-    /// A runner for `scenario`, paused at t = 0 with the initial state recorded.
+    /// A runner for `scenario`, running from t = 0 with the initial state recorded.
     pub fn new(scenario: Scenario) -> Result<Self, brazo_sim::ConfigError> {
-        let session = Session::new(&scenario)?;
+        Ok(Self::from_session(Session::new(&scenario)?))
+    }
+
+    /// A runner for a built session.
+    pub fn from_session(session: Session) -> Self {
         let mut runner = Self {
             warnings: session.warnings().to_vec(),
-            scenario,
             session,
             running: true,
             speed: 1.0,
+            at_end: AtEnd::Pause,
             error: None,
             config_error: None,
+            notice: None,
             series: SharedSeries::default(),
             stats: RateStats::default(),
             base_stride: 1,
@@ -94,14 +140,20 @@ impl Runner {
             last_frame: None,
         };
         runner.after_new_session();
-        Ok(runner)
+        runner
+    }
+
+    /// The scenario being run (with every live edit applied).
+    pub fn scenario(&self) -> &Scenario {
+        self.session.scenario()
     }
 
     fn after_new_session(&mut self) {
-        let period = self.scenario.control_period_steps();
+        let sc = self.session.scenario();
+        let period = sc.control_period_steps();
         let h = self.session.step_s();
-        self.base_stride = if self.scenario.control.period_s > 0.0 {
-            period.max(1)
+        self.base_stride = if period > 0 {
+            period
         } else {
             ((1e-3 / h).round() as u64).max(1)
         };
@@ -122,67 +174,59 @@ impl Runner {
         self.running = false;
     }
 
-    /// Starts again from `t = 0` with the current scenario.
+    /// Starts again from `t = 0` with the current scenario (live edits included).
     pub fn reset(&mut self) {
-        match Session::new(&self.scenario) {
-            Ok(session) => {
-                self.warnings = session.warnings().to_vec();
-                self.session = session;
-                self.config_error = None;
-                self.after_new_session();
-            }
+        let scenario = self.scenario().clone();
+        match Session::new(&scenario) {
+            Ok(session) => self.install(session),
             Err(e) => self.config_error = Some(e.to_string()),
+        }
+    }
+
+    fn install(&mut self, session: Session) {
+        self.warnings = session.warnings().to_vec();
+        self.session = session;
+        self.config_error = None;
+        self.after_new_session();
+    }
+
+    /// Applies a typed edit. Returns whether it was accepted; a rejected edit keeps the
+    /// running scenario and sets [`Self::config_error`].
+    pub fn apply(&mut self, edit: Edit) -> bool {
+        let result = match edit {
+            Edit::Retune(config) => self.session.set_controller(&config).map(|w| {
+                self.warnings = w;
+                self.notice = None;
+            }),
+            Edit::TorqueLimit(limit) => self.session.set_torque_limit(limit),
+            Edit::Replace { scenario, note } => Session::new(&scenario).map(|session| {
+                self.install(session);
+                self.notice = note;
+            }),
+        };
+        match result {
+            Ok(()) => {
+                self.config_error = None;
+                true
+            }
+            Err(e) => {
+                self.config_error = Some(e.to_string());
+                false
+            }
         }
     }
 
     /// Replaces the scenario and resets; a rejected scenario keeps the current run.
     pub fn apply_scenario(&mut self, scenario: Scenario) -> bool {
-        match Session::new(&scenario) {
-            Ok(session) => {
-                self.warnings = session.warnings().to_vec();
-                self.scenario = scenario;
-                self.session = session;
-                self.config_error = None;
-                self.after_new_session();
-                true
-            }
-            Err(e) => {
-                self.config_error = Some(e.to_string());
-                false
-            }
-        }
+        self.apply(Edit::Replace {
+            scenario: Box::new(scenario),
+            note: None,
+        })
     }
 
     /// Live retune: the new law takes effect at the next control sample, without a reset.
-    pub fn retune(&mut self, config: &brazo_sim::control::ControllerConfig) -> bool {
-        match self.session.set_controller(config) {
-            Ok(w) => {
-                self.scenario.controller = config.clone();
-                self.warnings = w;
-                self.config_error = None;
-                true
-            }
-            Err(e) => {
-                self.config_error = Some(e.to_string());
-                false
-            }
-        }
-    }
-
-    /// Torque limits on (the robot's motor limits) or off, at once.
-    pub fn set_torque_limits(&mut self, enabled: bool) {
-        let limits = self.session.robot_torque_limits();
-        let res = self
-            .session
-            .set_torque_limit(enabled.then_some(limits.as_slice()));
-        match res {
-            Ok(()) => {
-                self.scenario.control.torque_limit_nm =
-                    self.session.scenario().control.torque_limit_nm.clone();
-                self.config_error = None;
-            }
-            Err(e) => self.config_error = Some(e.to_string()),
-        }
+    pub fn retune(&mut self, config: &ControllerConfig) -> bool {
+        self.apply(Edit::Retune(config.clone()))
     }
 
     /// Times (s) at which a retune took effect, one mark per gesture: a slider drag retunes
@@ -202,24 +246,41 @@ impl Runner {
         marks
     }
 
-    /// Called once a frame: advances the simulation by `speed × wall dt`, stopping early when
-    /// `budget` is spent (the remainder is dropped, so a slow machine runs slower, never lags).
-    pub fn frame(&mut self, budget: Duration) {
+    /// Whether the run has reached its duration.
+    pub fn at_duration(&self) -> bool {
+        self.session.finished()
+    }
+
+    /// The simulation budget of a frame that came `frame_dt_s` after the previous one.
+    pub fn budget_for(frame_dt_s: f64) -> Duration {
+        let share = Duration::from_secs_f64((SIM_SHARE * frame_dt_s).clamp(0.0, 1.0));
+        share.clamp(MIN_BUDGET, MAX_BUDGET)
+    }
+
+    /// Called once a frame: advances the simulation by `speed × wall dt`, within a budget of
+    /// [`SIM_SHARE`] of the frame interval (the remainder is dropped, so a slow machine runs
+    /// slower, never lags).
+    pub fn frame(&mut self) {
         let now = Instant::now();
         let dt = self
             .last_frame
             .map_or(0.0, |last| now.duration_since(last).as_secs_f64())
-            .min(0.1);
+            .min(0.25);
         self.last_frame = Some(now);
         if !self.running || self.error.is_some() {
             self.stats.add(dt, 0, 0.0);
             return;
         }
         let h = self.session.step_s();
-        let want = self.speed.clamp(SPEED_RANGE.0, SPEED_RANGE.1) * dt / h + self.carry_steps;
+        let speed = if self.speed.is_finite() {
+            self.speed.clamp(SPEED_RANGE.0, SPEED_RANGE.1)
+        } else {
+            1.0
+        };
+        let want = speed * dt.min(0.1) / h + self.carry_steps;
         let n = want.floor().max(0.0);
         self.carry_steps = want - n;
-        let done = self.run_steps(n as u64, Some(now + budget));
+        let done = self.run_steps(n as u64, Some(now + Self::budget_for(dt)));
         if done < n as u64 {
             self.carry_steps = 0.0;
         }
@@ -236,15 +297,31 @@ impl Runner {
         self.run_steps(n, None)
     }
 
-    fn stride(&self, recorded: usize) -> u64 {
-        self.base_stride * (1 + (recorded / RECORD_SOFT_CAP) as u64)
+    /// Steps left before the run's end, or `None` when it goes on past it.
+    fn steps_to_end(&self) -> Option<u64> {
+        match self.at_end {
+            AtEnd::Continue => None,
+            AtEnd::Pause | AtEnd::Loop => Some(
+                self.session
+                    .total_steps()
+                    .saturating_sub(self.session.steps()),
+            ),
+        }
     }
 
-    /// Runs up to `n` steps, recording every stride-th; stops at an error or the deadline.
+    /// Runs up to `n` steps, recording every stride-th; stops at an error, the deadline or
+    /// the run's end (where it pauses, loops or goes on, as [`Self::at_end`] says).
     fn run_steps(&mut self, n: u64, deadline: Option<Instant>) -> u64 {
+        let mut n = n;
+        if let Some(left) = self.steps_to_end() {
+            if left == 0 {
+                return self.at_the_end();
+            }
+            n = n.min(left);
+        }
         let series = self.series.clone();
         let mut store = series.lock();
-        let mut stride = self.stride(store.len(SeriesKey::Q(0)));
+        let stride = self.base_stride;
         let mut done = 0;
         while done < n {
             let k = self.session.steps();
@@ -261,14 +338,33 @@ impl Runner {
                 return done;
             }
             done += 1;
-            if done.is_multiple_of(CLOCK_CHECK_STEPS) {
-                stride = self.stride(store.len(SeriesKey::Q(0)));
-                if deadline.is_some_and(|d| Instant::now() >= d) {
-                    break;
-                }
+            if done.is_multiple_of(CLOCK_CHECK_STEPS)
+                && deadline.is_some_and(|d| Instant::now() >= d)
+            {
+                break;
             }
         }
+        if self.steps_to_end() == Some(0) {
+            // Show the final state exactly.
+            if let Ok(s) = self.session.sample() {
+                record(&mut store, &self.session, &s);
+            }
+            drop(store);
+            self.at_the_end();
+        }
         done
+    }
+
+    fn at_the_end(&mut self) -> u64 {
+        match self.at_end {
+            AtEnd::Pause => self.running = false,
+            AtEnd::Loop => {
+                self.reset();
+                self.running = true;
+            }
+            AtEnd::Continue => {}
+        }
+        0
     }
 }
 

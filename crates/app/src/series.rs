@@ -41,9 +41,15 @@ pub enum SeriesKey {
 pub const SERIES_CAPACITY: usize = 1 << 16;
 /// Most `V̇ > 0` intervals kept; see [`SeriesStore::vdot_positive`].
 pub const VDOT_INTERVALS_CAPACITY: usize = 4096;
-/// Consecutive points reduced to two when the oldest half of a curve is compacted.
-const GROUP: usize = 4;
-const _: () = assert!((SERIES_CAPACITY / 2).is_multiple_of(GROUP) && SERIES_CAPACITY >= 2 * GROUP);
+/// Samples a pair of compacted points stands for at first (the first compaction reduces every
+/// 4 consecutive samples to 2 points).
+const FIRST_GROUP: usize = 4;
+/// The compacted history holds at most this many points.
+const OLD_CAPACITY: usize = SERIES_CAPACITY / 4;
+/// Samples a compacted pair stands for stop doubling here, so that one compaction always ages at
+/// least one whole group (it ages `SERIES_CAPACITY / 2 - OLD_CAPACITY` samples or more).
+const MAX_GROUP: usize = SERIES_CAPACITY / 4;
+const _: () = assert!(SERIES_CAPACITY / 2 - OLD_CAPACITY >= MAX_GROUP && OLD_CAPACITY >= 4);
 
 impl SeriesKey {
     /// Whether the curve's x is the run's time (monotonic), as opposed to an XY curve (the phase
@@ -55,15 +61,20 @@ impl SeriesKey {
 
 /// A curve's samples and bounds, bounded by design: at most [`SERIES_CAPACITY`] points.
 ///
-/// When a push finds the curve full, its oldest half is compacted to a quarter of the capacity
-/// and the newest half stays at full resolution, so that the last [`SERIES_CAPACITY`]` / 2` points
-/// pushed are always kept exactly (chattering in the last seconds stays visible as recorded).
-/// A time series keeps, of every 4 consecutive old points, the lowest and the highest one in time
-/// order (the first and last when all 4 are level), so that the envelope survives any number of
-/// compactions; an XY curve keeps every other old point. Both keep 2 points of every 4, so curves
-/// pushed together keep equal lengths and an index still names the same group of samples in each
-/// of them, to within the group. Older history thus gets coarser by halves; `min` and `max` stay
-/// the bounds of everything pushed since the last reset.
+/// The points are the compacted history (at most a quarter of the capacity) followed by the
+/// newest samples exactly as pushed. When a push finds the curve full, the samples older than
+/// the newest [`SERIES_CAPACITY`]` / 2` are compacted into the history, so the last half-capacity
+/// of samples is always kept exactly (chattering in the last seconds stays as recorded), and
+/// the history keeps one resolution over the whole run: each pair of its points stands for a
+/// group of `g` samples (4 at first). A time series keeps the lowest and the highest sample of
+/// each group in time order (the first and the last when the group is level), so the envelope
+/// of a chattering torque survives; an XY curve keeps every `g / 2`-th sample. When the history
+/// outgrows its quarter it is halved the same way (2 points of every 4) and `g` doubles; past
+/// `g` = [`SERIES_CAPACITY`]` / 4` (some 10^8 samples) `g` stays, and each halving coarsens the
+/// older history by 2. Both kinds keep the same number of points, so curves pushed together keep
+/// equal lengths and an index still names the same group of samples in each of them.
+///
+/// `min` and `max` stay the bounds of everything pushed since the last reset.
 #[derive(Clone, Debug, Default)]
 pub struct Series {
     pub points: Vec<[f32; 2]>,
@@ -72,8 +83,12 @@ pub struct Series {
     /// Bumped at every compaction, i.e. whenever points already handed out (uploaded) change:
     /// a consumer that saw another value must read the curve again from the start.
     pub compactions: u64,
-    /// How the oldest half is compacted (see [`SeriesKey::is_time_series`]).
+    /// How groups are reduced (see [`SeriesKey::is_time_series`]).
     time_series: bool,
+    /// `points[..history_len]` is the compacted history.
+    history_len: usize,
+    /// Samples each pair of history points stands for (0 before the first compaction).
+    group: usize,
 }
 
 impl Series {
@@ -104,31 +119,51 @@ impl Series {
         self.points.push(p);
     }
 
-    /// Halves the oldest half of the points (see [`Series`]); O(capacity), once every
-    /// `SERIES_CAPACITY / 4` pushes.
+    /// Moves the exact samples older than the newest half into the history (see [`Series`]).
+    /// O(capacity), and it frees nearly an eighth of the capacity or more: O(1) a push, amortised.
     fn compact(&mut self) {
-        let half = self.points.len() / 2 / GROUP * GROUP;
-        let mut kept = 0;
-        for g in 0..half / GROUP {
-            let start = g * GROUP;
-            let mut group = [[0.0f32; 2]; GROUP];
-            group.copy_from_slice(&self.points[start..start + GROUP]);
-            let pair = if self.time_series {
-                min_max_in_order(&group)
-            } else {
-                [group[0], group[2]]
-            };
-            self.points[kept..kept + 2].copy_from_slice(&pair);
-            kept += 2;
+        let group = self.group.max(FIRST_GROUP);
+        let exact_start = self.history_len;
+        let exact_len = self.points.len() - exact_start;
+        let aged = exact_len.saturating_sub(SERIES_CAPACITY / 2) / group * group;
+        // In place: pair k is written at or before the group it comes from.
+        let mut end = exact_start;
+        for start in (exact_start..exact_start + aged).step_by(group) {
+            let pair = reduce(self.time_series, &self.points[start..start + group]);
+            self.points[end..end + 2].copy_from_slice(&pair);
+            end += 2;
         }
-        self.points.drain(kept..half);
+        self.points.drain(end..exact_start + aged);
+        self.history_len = end;
+        self.group = group;
+        while self.history_len > OLD_CAPACITY {
+            self.halve_history();
+        }
         self.compactions += 1;
+    }
+
+    /// Reduces every 4 history points (two groups) to 2; a remainder of 2 stays as it is.
+    fn halve_history(&mut self) {
+        let quads = self.history_len / 4;
+        for k in 0..quads {
+            let pair = reduce(self.time_series, &self.points[4 * k..4 * k + 4]);
+            self.points[2 * k..2 * k + 2].copy_from_slice(&pair);
+        }
+        self.points.drain(2 * quads..4 * quads);
+        self.history_len -= 2 * quads;
+        if self.group < MAX_GROUP {
+            self.group *= 2;
+        }
     }
 }
 
-/// The lowest and the highest point of a group in the order they occurred; the first and the
-/// last when the group is level.
-fn min_max_in_order(group: &[[f32; 2]; GROUP]) -> [[f32; 2]; 2] {
+/// Two points standing for a group of consecutive ones (at least 2): for a time series its
+/// lowest and highest in the order they occurred (the first and the last when it is level), for
+/// an XY curve its first and middle ones.
+fn reduce(time_series: bool, group: &[[f32; 2]]) -> [[f32; 2]; 2] {
+    if !time_series {
+        return [group[0], group[group.len() / 2]];
+    }
     let (mut lo, mut hi) = (0, 0);
     for (i, p) in group.iter().enumerate() {
         if p[1] < group[lo][1] {
@@ -139,7 +174,7 @@ fn min_max_in_order(group: &[[f32; 2]; GROUP]) -> [[f32; 2]; 2] {
         }
     }
     if lo == hi {
-        (lo, hi) = (0, GROUP - 1);
+        (lo, hi) = (0, group.len() - 1);
     }
     [group[lo.min(hi)], group[lo.max(hi)]]
 }
@@ -266,16 +301,21 @@ impl SharedSeries {
 mod tests {
     use super::*;
 
+    const DT_S: f32 = 1e-3;
+
     /// A deterministic chattering torque: a slow sine plus a ±1 switching term whose sign
     /// changes at irregular steps.
     fn chatter(i: usize) -> f32 {
-        let t = i as f32 * 1e-3;
         let switching = if (i * 7919 / 3).is_multiple_of(2) {
             1.0
         } else {
             -1.0
         };
-        0.5 * (0.1 * t).sin() + switching * (1.0 + (i % 13) as f32 * 0.01)
+        0.5 * (0.1 * i as f32 * DT_S).sin() + switching * (1.0 + (i % 13) as f32 * 0.01)
+    }
+
+    fn sample(i: usize) -> [f32; 2] {
+        [i as f32 * DT_S, chatter(i)]
     }
 
     #[test]
@@ -287,7 +327,7 @@ mod tests {
         let mut hi = [f32::NEG_INFINITY; 2];
         let mut max_len = 0;
         for i in 0..n {
-            let p = [i as f32 * 1e-3, chatter(i)];
+            let p = sample(i);
             for k in 0..2 {
                 lo[k] = lo[k].min(p[k]);
                 hi[k] = hi[k].max(p[k]);
@@ -301,36 +341,54 @@ mod tests {
         assert!(s.compactions > 100, "{}", s.compactions);
         // The newest half is exactly the last points pushed.
         let half = SERIES_CAPACITY / 2;
-        let tail: Vec<[f32; 2]> = (n - half..n)
-            .map(|i| [i as f32 * 1e-3, chatter(i)])
-            .collect();
+        let tail: Vec<[f32; 2]> = (n - half..n).map(sample).collect();
+        assert!(s.points.len() >= half + s.history_len);
         assert_eq!(&s.points[s.points.len() - half..], &tail[..]);
-        // Still in time order; the oldest point is still the first one pushed.
-        assert!(s.points.windows(2).all(|w| w[0][0] <= w[1][0]));
-        assert_eq!(s.points[0], [0.0, chatter(0)]);
         assert_eq!(store.last(key), tail.last().copied());
+        // In time order, and the history keeps one resolution over the whole run (no stretch
+        // of the early run collapses to a few points): from the first group to the exact tail,
+        // consecutive points are at most two groups apart.
+        assert!(s.points.windows(2).all(|w| w[0][0] <= w[1][0]));
+        let group_s = s.group as f32 * DT_S;
+        assert!(s.points[0][0] < group_s, "{:?} vs {group_s}", s.points[0]);
+        let widest = s.points[..s.history_len + 1]
+            .windows(2)
+            .map(|w| w[1][0] - w[0][0])
+            .fold(0.0, f32::max);
+        assert!(widest < 2.0 * group_s, "gap {widest} s, group {group_s} s");
+        assert!(s.history_len > OLD_CAPACITY / 4, "{}", s.history_len);
     }
 
     #[test]
     fn the_envelope_of_chattering_survives_compaction() {
         let mut series = Series::for_key(SeriesKey::TauCmd(1));
         let n = 20 * SERIES_CAPACITY;
-        let points: Vec<[f32; 2]> = (0..n).map(|i| [i as f32 * 1e-3, chatter(i)]).collect();
+        let points: Vec<[f32; 2]> = (0..n).map(sample).collect();
         for p in &points {
             series.push(*p);
         }
-        // Over every stretch of old history, the kept points reach the same extremes as the
-        // pushed ones: compare per block of 4096 pushed samples.
-        let block = 4096;
-        let oldest_raw = n - SERIES_CAPACITY / 2;
-        for b in 0..oldest_raw / block {
-            let (t0, t1) = (points[b * block][0], points[(b + 1) * block - 1][0]);
-            let extremes = |pts: &mut dyn Iterator<Item = f32>| {
-                pts.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), y| {
-                    (lo.min(y), hi.max(y))
-                })
-            };
-            let pushed = extremes(&mut points[b * block..(b + 1) * block].iter().map(|p| p[1]));
+        assert!(series.compactions > 50);
+        // Every kept point is a pushed one.
+        assert!(series
+            .points
+            .iter()
+            .all(|p| points[(p[0] / DT_S).round() as usize] == *p));
+        // Over any stretch of the history, the kept points reach the pushed extremes (to within
+        // one group at either end of the stretch).
+        let group = series.group;
+        let stretch = 4 * group;
+        let extremes = |pts: &mut dyn Iterator<Item = f32>| {
+            pts.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), y| {
+                (lo.min(y), hi.max(y))
+            })
+        };
+        let history_end = n - SERIES_CAPACITY / 2;
+        for b in 1..history_end / stretch - 1 {
+            let pushed = extremes(&mut points[b * stretch..(b + 1) * stretch].iter().map(|p| p[1]));
+            let (t0, t1) = (
+                points[b * stretch - group][0],
+                points[(b + 1) * stretch + group][0],
+            );
             let kept = extremes(
                 &mut series
                     .points
@@ -338,44 +396,57 @@ mod tests {
                     .filter(|p| p[0] >= t0 && p[0] <= t1)
                     .map(|p| p[1]),
             );
-            assert_eq!(kept, pushed, "block {b}");
+            assert!(
+                kept.0 <= pushed.0 && kept.1 >= pushed.1,
+                "stretch {b}: kept {kept:?}, pushed {pushed:?}"
+            );
         }
-        assert_eq!(
-            series.min[1],
-            points.iter().map(|p| p[1]).fold(f32::INFINITY, f32::min)
-        );
+        let lowest = points.iter().map(|p| p[1]).fold(f32::INFINITY, f32::min);
+        let kept_lowest = series
+            .points
+            .iter()
+            .map(|p| p[1])
+            .fold(f32::INFINITY, f32::min);
+        assert_eq!((series.min[1], kept_lowest), (lowest, lowest));
     }
 
     #[test]
     fn xy_curves_keep_every_other_old_point_and_stay_aligned_with_time_series() {
         let mut store = SeriesStore::default();
-        let n = SERIES_CAPACITY + 1;
+        let n = 10 * SERIES_CAPACITY;
         for i in 0..n {
             let t = i as f32;
             store.push(SeriesKey::Q(0), [t, chatter(i)]);
             store.push(SeriesKey::Phase(0), [chatter(i), t]);
+            assert_eq!(store.len(SeriesKey::Phase(0)), store.len(SeriesKey::Q(0)));
+            if i == SERIES_CAPACITY {
+                // The first compaction: samples 0, 2, 4, ... of the oldest half.
+                let phase = &store.series[&SeriesKey::Phase(0)];
+                assert_eq!(phase.compactions, 1);
+                let quarter = SERIES_CAPACITY / 4;
+                for (j, p) in phase.points[..quarter].iter().enumerate() {
+                    assert_eq!(p[1], (2 * j) as f32, "kept point {j}");
+                }
+                assert_eq!(phase.points[quarter][1], (SERIES_CAPACITY / 2) as f32);
+            }
         }
-        let phase = &store.series[&SeriesKey::Phase(0)];
-        assert_eq!(phase.compactions, 1);
-        assert_eq!(store.len(SeriesKey::Phase(0)), store.len(SeriesKey::Q(0)));
-        let quarter = SERIES_CAPACITY / 4;
-        for (j, p) in phase.points[..quarter].iter().enumerate() {
-            assert_eq!(p[1], (2 * j) as f32, "kept point {j}");
-        }
-        assert_eq!(phase.points[quarter][1], (SERIES_CAPACITY / 2) as f32);
-        // Index j of the time series lies in the same group of 4 samples.
+        // Index j of both curves lies in the same group of samples.
         let q = &store.series[&SeriesKey::Q(0)];
-        for j in 0..quarter {
-            assert_eq!(q.points[j][0] as usize / 4, j / 2, "index {j}");
+        let phase = &store.series[&SeriesKey::Phase(0)];
+        assert_eq!(q.history_len, phase.history_len);
+        for j in 0..q.history_len {
+            let (tq, tp) = (q.points[j][0] as usize, phase.points[j][1] as usize);
+            assert!(tq.abs_diff(tp) < q.group, "index {j}: {tq} vs {tp}");
         }
     }
 
     #[test]
-    fn level_groups_keep_their_first_and_last_point() {
-        let group = [[0.0, 5.0], [1.0, 5.0], [2.0, 5.0], [3.0, 5.0]];
-        assert_eq!(min_max_in_order(&group), [[0.0, 5.0], [3.0, 5.0]]);
+    fn groups_reduce_to_their_extremes_in_time_order() {
+        let level = [[0.0, 5.0], [1.0, 5.0], [2.0, 5.0], [3.0, 5.0]];
+        assert_eq!(reduce(true, &level), [[0.0, 5.0], [3.0, 5.0]]);
         let group = [[0.0, 1.0], [1.0, 9.0], [2.0, -3.0], [3.0, 2.0]];
-        assert_eq!(min_max_in_order(&group), [[1.0, 9.0], [2.0, -3.0]]);
+        assert_eq!(reduce(true, &group), [[1.0, 9.0], [2.0, -3.0]]);
+        assert_eq!(reduce(false, &group), [[0.0, 1.0], [2.0, -3.0]]);
     }
 
     #[test]
@@ -400,6 +471,7 @@ mod tests {
             store.push_vdot_sign(t_s, positive);
             max_len = max_len.max(store.vdot_positive.len());
         }
+        store.push_vdot_sign(f64::NAN, true);
         assert!(max_len <= VDOT_INTERVALS_CAPACITY, "{max_len}");
         let iv = &store.vdot_positive;
         assert!(iv.len() > 100);

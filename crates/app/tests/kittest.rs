@@ -3,7 +3,7 @@
 //! checks the live retune; keeps a snapshot of each view.
 
 use brazo_app::BrazoApp;
-use brazo_sim::control::{ControllerKind, PerJoint};
+use brazo_sim::control::ControllerKind;
 use brazo_sim::Scenario;
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable as _;
@@ -32,14 +32,12 @@ fn harness(scenario: Scenario) -> Harness<'static, BrazoApp> {
 }
 
 fn gain(app: &BrazoApp, key: &str) -> Vec<f64> {
-    let c = &app.runner.scenario.controller;
-    let p: Option<&PerJoint> = match key {
-        "k" => c.k.as_ref(),
-        "lambda" => c.lambda.as_ref(),
-        "kp" => c.kp.as_ref(),
-        _ => None,
-    };
-    p.map(|p| p.values(app.runner.session.dof()))
+    let context = app.runner.session.default_context();
+    app.runner
+        .scenario()
+        .controller
+        .reader(&context)
+        .per_joint(key, app.runner.session.dof())
         .unwrap_or_default()
 }
 
@@ -114,7 +112,7 @@ fn choosing_a_controller_in_the_combo_box_switches_the_law() {
     h.run();
     let app = h.state();
     assert_eq!(
-        app.runner.scenario.controller.kind,
+        app.runner.scenario().controller.kind,
         ControllerKind::PdGravity
     );
     assert!(
@@ -184,7 +182,8 @@ fn every_robot_can_be_chosen_and_runs() {
         h.run();
         let app = h.state();
         assert_eq!(
-            app.runner.scenario.robot.model, model,
+            app.runner.scenario().robot.model,
+            model,
             "{:?}",
             app.runner.config_error
         );

@@ -37,7 +37,8 @@ pub fn print_metrics(name: &str, m: &MetricsReport) -> std::io::Result<()> {
     use std::io::Write as _;
     let mut out = std::io::stdout().lock();
     writeln!(out, "{name}")?;
-    writeln!(out, 
+    writeln!(
+        out,
         "simulated {:.3} s; L2[e] over {:.3} s = {:.6} rad ({:.4} deg); settling threshold {} rad",
         m.duration_s,
         m.l2_window_s,
@@ -45,7 +46,8 @@ pub fn print_metrics(name: &str, m: &MetricsReport) -> std::io::Result<()> {
         m.l2_deg(),
         m.settle_threshold_rad
     )?;
-    writeln!(out, 
+    writeln!(
+        out,
         "{:>5} {:>14} {:>10} {:>11} {:>12} {:>12} {:>9} {:>13} {:>14} {:>12}",
         "joint",
         "effort_Nm2s",
@@ -59,7 +61,8 @@ pub fn print_metrics(name: &str, m: &MetricsReport) -> std::io::Result<()> {
         "final_e_rad"
     )?;
     for (i, j) in m.joints.iter().enumerate() {
-        writeln!(out, 
+        writeln!(
+            out,
             "{:>5} {:>14.6} {:>10} {:>11} {:>12.6} {:>12.6} {:>9.3} {:>13} {:>14.4} {:>12.3e}",
             i + 1,
             j.effort_nm2_s,

@@ -395,12 +395,14 @@ pub fn tables() -> anyhow::Result<()> {
         if c.spec.table != current {
             current = c.spec.table;
             writeln!(out, "\n== {current} ==")?;
-            writeln!(out, 
+            writeln!(
+                out,
                 "{:<26} {:<15} {:>12} {:>12}  verdict",
                 "row", "column", "seed", "Brazo"
             )?;
         }
-        writeln!(out, 
+        writeln!(
+            out,
             "{:<26} {:<15} {:>12} {:>12}  {}",
             c.spec.row,
             c.spec.column,

@@ -241,7 +241,9 @@ fn closed_pipe_ends_quietly() {
         .unwrap();
     let stdout = child.stdout.take().unwrap();
     let mut first = String::new();
-    std::io::BufReader::new(stdout).read_line(&mut first).unwrap();
+    std::io::BufReader::new(stdout)
+        .read_line(&mut first)
+        .unwrap();
     // The reader is dropped here: the pipe closes after one line.
     let o = child.wait_with_output().unwrap();
     let e = String::from_utf8_lossy(&o.stderr);

@@ -37,7 +37,7 @@ const KIND_RECT: f32 = 1.0;
 
 /// Bytes of one immediate polyline vertex, `[x_px, y_px, distance_px]`.
 const POLY_VERTEX_BYTES: u64 = 12;
-/// Each viewport side is clamped to `1..=MAX_VIEWPORT_PX` (wgpu's largest texture is 16384 px).
+/// Each viewport side is clamped to `1..=MAX_VIEWPORT_PX` (larger than any wgpu texture).
 const MAX_VIEWPORT_PX: f32 = 65536.0;
 /// Background strips reach this far (px) beyond the viewport's edges; what lies farther out is
 /// clipped off.

@@ -274,9 +274,13 @@ impl DefaultContext {
                 .torque_limits_nm
                 .get(joint)
                 .map(|t| 0.85 * t.sqrt() / 2.0),
-            DefaultRule::TipCentre => self
-                .two_link
-                .map(|(reach, y_sign)| if joint == 0 { 0.0 } else { y_sign * 0.6 * reach }),
+            DefaultRule::TipCentre => self.two_link.map(|(reach, y_sign)| {
+                if joint == 0 {
+                    0.0
+                } else {
+                    y_sign * 0.6 * reach
+                }
+            }),
             DefaultRule::TipRadius => self.two_link.map(|(reach, _)| 0.2 * reach),
             DefaultRule::Word(_) | DefaultRule::Model | DefaultRule::Unset => None,
         }
@@ -372,15 +376,14 @@ impl Reader<'_> {
     pub fn scalar(&self, key: &str) -> Result<f64, ConfigError> {
         let spec = self.spec(key);
         match self.written(key) {
-            None => self
-                .context
-                .value(spec, 0)
-                .ok_or_else(|| self.missing(key)),
+            None => self.context.value(spec, 0).ok_or_else(|| self.missing(key)),
             Some((path, value, scale)) => {
                 let v = match value {
                     ParamValue::Number(v) => *v,
                     ParamValue::List(l) if l.len() == 1 => l[0],
-                    ParamValue::List(l) => return Err(ConfigError::wrong_length(&path, l.len(), 1)),
+                    ParamValue::List(l) => {
+                        return Err(ConfigError::wrong_length(&path, l.len(), 1))
+                    }
                     _ => return Err(wrong_type(&path, "a number")),
                 };
                 spec.check(&path, v * scale).map_err(|e| restate(e, v))
@@ -462,14 +465,21 @@ impl Reader<'_> {
                 let mut out = vec![vec![0.0; n]; n];
                 for (i, row) in rows.iter().enumerate() {
                     if row.len() != n {
-                        return Err(ConfigError::wrong_length(&format!("{path}[{i}]"), row.len(), n));
+                        return Err(ConfigError::wrong_length(
+                            &format!("{path}[{i}]"),
+                            row.len(),
+                            n,
+                        ));
                     }
                     for (j, v) in row.iter().enumerate() {
                         if !(v.is_finite() && v.abs() <= spec.range.max) {
                             return Err(ConfigError::out_of_range(
                                 &format!("{path}[{i}][{j}]"),
                                 *v,
-                                &format!("finite entries with |a| <= {} ({})", spec.range.max, spec.doc),
+                                &format!(
+                                    "finite entries with |a| <= {} ({})",
+                                    spec.range.max, spec.doc
+                                ),
                             ));
                         }
                         out[i][j] = *v;
@@ -489,20 +499,19 @@ impl Reader<'_> {
                 DefaultRule::Word(w) => Ok(w),
                 _ => Err(self.missing(key)),
             },
-            Some((path, ParamValue::Word(w), _)) => {
-                spec.choices()
-                    .iter()
-                    .find(|c| **c == w.as_str())
-                    .copied()
-                    .ok_or_else(|| ConfigError::Invalid {
-                        key: path,
-                        message: format!(
-                            "\"{w}\" is not one of {} ({})",
-                            spec.choices().join(" | "),
-                            spec.doc
-                        ),
-                    })
-            }
+            Some((path, ParamValue::Word(w), _)) => spec
+                .choices()
+                .iter()
+                .find(|c| **c == w.as_str())
+                .copied()
+                .ok_or_else(|| ConfigError::Invalid {
+                    key: path,
+                    message: format!(
+                        "\"{w}\" is not one of {} ({})",
+                        spec.choices().join(" | "),
+                        spec.doc
+                    ),
+                }),
             Some((path, _, _)) => Err(wrong_type(
                 &path,
                 &format!("one of {}", spec.choices().join(" | ")),

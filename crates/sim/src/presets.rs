@@ -181,7 +181,8 @@ pub fn read_scenario_source(path: &std::path::Path) -> Result<String, SourceErro
             reason,
         });
     }
-    let bare = path.components().count() == 1 && path.parent().is_none_or(|p| p.as_os_str().is_empty());
+    let bare =
+        path.components().count() == 1 && path.parent().is_none_or(|p| p.as_os_str().is_empty());
     match path.to_str().filter(|_| bare).and_then(preset) {
         Some(text) => Ok(text.to_string()),
         None => Err(SourceError::NotFound {

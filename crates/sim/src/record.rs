@@ -24,4 +24,3 @@ pub struct Evaluation<const N: usize> {
     /// Model terms at the state.
     pub dynamics: Dynamics<N>,
 }
-

@@ -184,7 +184,7 @@ pub const INITIAL_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::closed(-1.0e3, 1.0e3),
         D::Value(0.0),
-        "initial joint speeds q̇(0)",
+        "initial joint speeds dq/dt(0)",
     )
     .degrees("dq_deg_s", "°/s"),
 ];
@@ -770,7 +770,10 @@ impl Scenario {
         init.per_joint("q_rad", n)?;
         init.per_joint("dq_rad_s", n)?;
         let refr = self.reference_reader(&none);
-        refr.check_keys(&format!("reference kind = \"{}\"", self.reference.kind.key()))?;
+        refr.check_keys(&format!(
+            "reference kind = \"{}\"",
+            self.reference.kind.key()
+        ))?;
         for spec in self.reference.kind.params() {
             if refr.is_set(spec.key) {
                 match spec.shape {
@@ -819,7 +822,10 @@ impl Scenario {
 
     /// The saturation in force: `None` = unlimited; `"robot"` takes `robot_limits` (`None`
     /// before the robot is built: then only the spelling is checked).
-    pub fn torque_limit(&self, robot_limits: Option<&[f64]>) -> Result<Option<Vec<f64>>, ConfigError> {
+    pub fn torque_limit(
+        &self,
+        robot_limits: Option<&[f64]>,
+    ) -> Result<Option<Vec<f64>>, ConfigError> {
         let key = "control.torque_limit_nm";
         match &self.control.torque_limit_nm {
             TorqueLimit::Values(v) if v.is_empty() => Ok(None),

@@ -14,9 +14,9 @@ use crate::integrate::{
 };
 use crate::linalg::{solve_spd, Vector};
 use crate::metrics::MetricsAccumulator;
+pub use crate::record::Evaluation;
 use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Dynamics, Robot};
-pub use crate::record::Evaluation;
 use crate::stiffness::{self, StiffnessEstimate};
 
 /// Bounds past which a run is declared diverged.

@@ -122,7 +122,9 @@ fn live_retuning_takes_effect_at_the_next_control_sample() {
         b.step().unwrap();
     }
     let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
-    cfg.set("k", vec![10.0, 10.0]).set("switch", "sat").set("phi", 0.5);
+    cfg.set("k", vec![10.0, 10.0])
+        .set("switch", "sat")
+        .set("phi", 0.5);
     b.set_controller(&cfg).unwrap();
     // Steps 25..29 still run on the held old torque; the new law acts from step 30 (t = 3 ms).
     let mut ra = Vec::new();

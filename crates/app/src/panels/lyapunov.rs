@@ -38,7 +38,7 @@ pub fn lyapunov_ui(
             egui::Align2::CENTER_CENTER,
             format!(
                 "{} defines no Lyapunov function V",
-                runner.scenario.controller.kind.label()
+                runner.scenario().controller.kind.label()
             ),
             egui::FontId::proportional(13.0),
             ui.visuals().weak_text_color(),

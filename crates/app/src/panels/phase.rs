@@ -20,13 +20,14 @@ pub fn phase_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner,
     let last = store.last(key);
     let marks = super::retune_points(&runner.retune_times_s(), &store, key);
     drop(store);
-    let controller = &runner.scenario.controller;
+    let controller = &runner.scenario().controller;
+    let context = runner.session.default_context();
     let lambda = (controller.kind == ControllerKind::Sliding)
         .then(|| {
             controller
-                .filled(&runner.session.robot_torque_limits())
-                .lambda
-                .map(|l| l.values(runner.session.dof()))
+                .reader(&context)
+                .per_joint("lambda", runner.session.dof())
+                .ok()
         })
         .flatten()
         .and_then(|l| l.get(joint).copied());

@@ -74,7 +74,7 @@ const SLIDING_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::open(0.0, 1.0e4),
         D::Value(1.0),
-        "reaching gain k_i of Ṡ = −K sign(S), t_r = |S(0)|/k; seed 000 eqs. (36), (45)",
+        "reaching gain k_i of dS/dt = −K sign(S), t_r = |S(0)|/k; seed 000 eqs. (36), (45)",
     )
     .log(),
     ParamSpec::new(
@@ -120,7 +120,7 @@ const BOUNDED_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::open(0.0, 100.0),
         D::Rule30Delta,
-        "δ_i of tuning rule (30), k̂_p = 2δ√τmax, in (0, √τmax/2); default 0.85 √τmax/2 (seed 003)",
+        "δ_i of tuning rule (30), kp_hat = 2δ√τmax, in (0, √τmax/2); default 0.85 √τmax/2 (seed 003)",
     )
     .log(),
     ParamSpec::new(
@@ -129,7 +129,7 @@ const BOUNDED_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::open(0.0, 10.0),
         D::Value(0.8),
-        "γ_i of tuning rule (30), k̂_v = γ(2δ√τmax + 1), in (0, 1); seed 003",
+        "γ_i of tuning rule (30), kv_hat = γ(2δ√τmax + 1), in (0, 1); seed 003",
     ),
     ParamSpec::new(
         "kp_hat",
@@ -137,7 +137,7 @@ const BOUNDED_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::open(0.0, 1.0e4),
         D::Unset,
-        "k̂_pi of the variable gain (13), given directly instead of rule (30); seed 003",
+        "kp_hat_i of the variable gain (13), given directly instead of rule (30); seed 003",
     )
     .log(),
     ParamSpec::new(
@@ -146,7 +146,7 @@ const BOUNDED_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::open(0.0, 1.0e4),
         D::Unset,
-        "k̂_vi of the variable gain (15), given directly instead of rule (30); seed 003",
+        "kv_hat_i of the variable gain (15), given directly instead of rule (30); seed 003",
     )
     .log(),
     ParamSpec::new(
@@ -166,7 +166,7 @@ const PD_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::closed(0.0, 1.0e6),
         D::Value(10.0),
-        "proportional gain of τ = Kp q̃ − Kv q̇ + g(q) (classical PD + gravity, seed 003's baseline)",
+        "proportional gain of τ = Kp (q_d − q) − Kv dq/dt + g(q) (classical PD + gravity, seed 003's baseline)",
     )
     .log(),
     ParamSpec::new(
@@ -187,7 +187,7 @@ const CT_PARAMS: &[ParamSpec] = &[
         Shape::PerJoint,
         Range::closed(0.0, 1.0e6),
         D::Value(100.0),
-        "proportional gain of computed torque τ = M(q̈_d − Kv ė − Kp e) + C q̇ + g",
+        "proportional gain of computed torque τ = M(d²q_d/dt² − Kv ė − Kp e) + C dq/dt + g",
     )
     .log(),
     ParamSpec::new(
@@ -365,7 +365,9 @@ impl ControllerConfig {
         };
         let joints = |key: &str| r.per_joint(key, N).map(|v| vector_of::<N>(&v));
         let controller = match self.kind {
-            ControllerKind::LyapunovCosh => Controller::LyapunovCosh(LyapunovCosh { alpha: alpha()? }),
+            ControllerKind::LyapunovCosh => {
+                Controller::LyapunovCosh(LyapunovCosh { alpha: alpha()? })
+            }
             ControllerKind::LyapunovLogcosh => Controller::LyapunovLogCosh(LyapunovLogCosh {
                 alpha: alpha()?,
                 variant: match r.word("variant")? {
@@ -429,6 +431,32 @@ impl ControllerConfig {
         })
     }
 
+    /// `(k̂_p, k̂_v)` that tuning rule (30) gives for this configuration's `δ`, `γ` and the motor
+    /// limits `torque_limits_nm` (one per joint).
+    pub fn rule30_gains(
+        &self,
+        torque_limits_nm: &[f64],
+    ) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
+        let n = torque_limits_nm.len();
+        let context = DefaultContext {
+            torque_limits_nm: torque_limits_nm.to_vec(),
+            two_link: None,
+        };
+        let r = Reader {
+            section: "controller",
+            specs: ControllerKind::BoundedFamily.params(),
+            set: &self.params,
+            context: &context,
+        };
+        let rule = TuningRule {
+            delta: r.per_joint("delta", n)?,
+            gamma: r.per_joint("gamma", n)?,
+            torque_max_nm: torque_limits_nm.to_vec(),
+        };
+        let (kp, kv, _) = rule.gains();
+        Ok((kp, kv))
+    }
+
     /// `(k̂_p, k̂_v)` of the bounded family: given directly, or by rule (30).
     fn bounded_gains<const N: usize>(
         &self,
@@ -442,7 +470,9 @@ impl ControllerConfig {
                 if r.is_set("delta") || r.is_set("gamma") {
                     return Err(ConfigError::Invalid {
                         key: "controller.kp_hat".into(),
-                        message: "give either kp_hat and kv_hat, or delta and gamma (rule 30), not both".into(),
+                        message:
+                            "give either kp_hat and kv_hat, or delta and gamma (rule 30), not both"
+                                .into(),
                     });
                 }
                 Ok((

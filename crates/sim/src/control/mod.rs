@@ -20,9 +20,7 @@ mod sliding;
 
 pub use bounded_family::{bounded_f, bounded_f_derivative, BoundedFamily, GainShape, TuningRule};
 pub use computed_torque::ComputedTorque;
-pub use config::{
-    key_spec, BuiltController, ControllerConfig, ControllerKind,
-};
+pub use config::{key_spec, BuiltController, ControllerConfig, ControllerKind};
 pub use lyapunov_cosh::LyapunovCosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;
