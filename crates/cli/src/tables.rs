@@ -419,7 +419,8 @@ pub fn tables() -> anyhow::Result<()> {
             writeln!(out, "- {}: {}", c.spec.table, reason(c.spec.table, &cells))?;
         }
     }
-    writeln!(out, 
+    writeln!(
+        out,
         "\nNotes: reference theta_d = 0.2 t rad from [0, 0] (the seed gives no rate; 0.2 rad/s fits Tables 3 and 5); \
          settling in Table 3 uses 0.05 rad (not the 0.05 deg of its caption, which no run reaches within 20 s), \
          Table 5 uses 0.02 rad; sliding runs use sign() with a 1 ms zero-order hold."
