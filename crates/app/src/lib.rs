@@ -66,6 +66,10 @@ pub struct ScreenshotPlan {
     pub result: Arc<Mutex<Option<Result<(), String>>>>,
 }
 
+/// Where the native entry collects `--stats`: frame intervals (s), simulated time (s) and
+/// the number of recorded points.
+pub type FrameStatsSlot = Arc<Mutex<Option<(Vec<f64>, f64, u64)>>>;
+
 /// The app.
 pub struct BrazoApp {
     pub runner: Runner,
@@ -76,6 +80,12 @@ pub struct BrazoApp {
     /// Run the simulation from the wall clock each frame (off in tests: they step explicitly).
     pub realtime: bool,
     pub frames: u64,
+    /// Wall time between consecutive frames (s), recorded when `Some` (the `--stats` flag);
+    /// bounded by the caller's capacity.
+    pub frame_intervals_s: Option<Vec<f64>>,
+    last_frame_at: Option<web_time::Instant>,
+    /// Filled at exit with (frame intervals, simulated time, recorded points) for `--stats`.
+    pub on_exit_stats: Option<FrameStatsSlot>,
     pub screenshot: Option<ScreenshotPlan>,
     /// The egui context (for test hooks such as [`controls::widget_rect`]).
     pub egui_ctx: Option<egui::Context>,
@@ -115,6 +125,9 @@ impl BrazoApp {
             log_v: false,
             realtime: true,
             frames: 0,
+            frame_intervals_s: None,
+            last_frame_at: None,
+            on_exit_stats: None,
             screenshot: None,
             egui_ctx: None,
             view_rects: [egui::Rect::NOTHING; 4],
@@ -310,9 +323,26 @@ impl eframe::App for BrazoApp {
         egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
         self.update_title(&ctx);
         self.frames += 1;
+        let now = web_time::Instant::now();
+        if let (Some(v), Some(last)) = (&mut self.frame_intervals_s, self.last_frame_at) {
+            if v.len() < v.capacity() {
+                v.push(now.duration_since(last).as_secs_f64());
+            }
+        }
+        self.last_frame_at = Some(now);
         self.screenshot_step(&ctx);
         if self.runner.running || self.screenshot.is_some() {
             ctx.request_repaint();
+        }
+    }
+
+    fn on_exit(&mut self) {
+        if let (Some(slot), Some(v)) = (&self.on_exit_stats, self.frame_intervals_s.take()) {
+            let points = self.runner.series.lock().total_points() as u64;
+            *slot
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) =
+                Some((v, self.runner.session.time_s(), points));
         }
     }
 

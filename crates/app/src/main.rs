@@ -16,6 +16,7 @@ mod native {
     use std::path::PathBuf;
     use std::process::ExitCode;
 
+    use brazo_app::runner::AtEnd;
     use brazo_app::{BrazoApp, ScreenshotPlan};
 
     struct Args {
@@ -24,9 +25,13 @@ mod native {
         screenshot: Option<PathBuf>,
         save_scenario: Option<PathBuf>,
         speed: Option<f64>,
+        at_end: Option<AtEnd>,
+        prerun_s: Option<f64>,
+        stats: bool,
     }
 
     const USAGE: &str = "usage: brazo-app [--scenario FILE.toml|PRESET] [--speed X] \
+                         [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]";
 
     fn parse_args() -> Result<Args, String> {
@@ -36,6 +41,9 @@ mod native {
             screenshot: None,
             save_scenario: None,
             speed: None,
+            at_end: None,
+            prerun_s: None,
+            stats: false,
         };
         let mut it = std::env::args().skip(1);
         while let Some(a) = it.next() {
@@ -59,6 +67,27 @@ mod native {
                     }
                     args.speed = Some(speed);
                 }
+                "--at-end" => {
+                    args.at_end = Some(match value("--at-end")?.as_str() {
+                        "pause" => AtEnd::Pause,
+                        "continue" => AtEnd::Continue,
+                        "loop" => AtEnd::Loop,
+                        other => {
+                            return Err(format!(
+                                "--at-end {other}: expected pause, continue or loop"
+                            ))
+                        }
+                    });
+                }
+                "--prerun-s" => {
+                    let v = value("--prerun-s")?;
+                    let t: f64 = v.parse().map_err(|e| format!("--prerun-s {v}: {e}"))?;
+                    if !(t.is_finite() && (0.0..=1.0e5).contains(&t)) {
+                        return Err(format!("--prerun-s {v}: expected seconds in [0, 1e5]"));
+                    }
+                    args.prerun_s = Some(t);
+                }
+                "--stats" => args.stats = true,
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
@@ -70,6 +99,31 @@ mod native {
             ));
         }
         Ok(args)
+    }
+
+    /// `frames N, frame interval p50/p95/max ms, simulated t s, recorded points` on stderr.
+    fn print_stats(slot: &std::sync::Mutex<Option<(Vec<f64>, f64, u64)>>) {
+        let Some((mut v, t_s, points)) = slot
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take()
+        else {
+            return;
+        };
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| {
+            v.get(((v.len() as f64 - 1.0) * p).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+                * 1e3
+        };
+        eprintln!(
+            "stats: frames {} frame_ms p50 {:.1} p95 {:.1} max {:.1} sim_t_s {t_s:.1} recorded_points {points}",
+            v.len() + 1,
+            q(0.5),
+            q(0.95),
+            q(1.0)
+        );
     }
 
     pub fn main() -> ExitCode {
@@ -115,6 +169,10 @@ mod native {
             ..Default::default()
         };
         let speed = args.speed;
+        let (at_end, prerun_s, stats) = (args.at_end, args.prerun_s, args.stats);
+        let intervals: std::sync::Arc<std::sync::Mutex<Option<(Vec<f64>, f64, u64)>>> =
+            Default::default();
+        let intervals_out = intervals.clone();
         let run = eframe::run_native(
             "Brazo",
             options,
@@ -123,10 +181,24 @@ mod native {
                 if let Some(s) = speed {
                     app.runner.speed = s;
                 }
+                if let Some(a) = at_end {
+                    app.runner.at_end = a;
+                }
+                if let Some(t) = prerun_s {
+                    // Simulate (and record) before the first frame: frame cost against run length.
+                    app.runner.step_for(t);
+                }
+                if stats {
+                    app.frame_intervals_s = Some(Vec::with_capacity(100_000));
+                }
                 app.screenshot = plan;
+                app.on_exit_stats = Some(intervals_out);
                 Ok(Box::new(app))
             }),
         );
+        if stats {
+            print_stats(&intervals);
+        }
         if let Err(e) = run {
             eprintln!("brazo-app: {e}");
             return ExitCode::FAILURE;

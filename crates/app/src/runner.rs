@@ -277,7 +277,7 @@ impl Runner {
         } else {
             1.0
         };
-        let want = speed * dt.min(0.1) / h + self.carry_steps;
+        let want = speed * dt / h + self.carry_steps;
         let n = want.floor().max(0.0);
         self.carry_steps = want - n;
         let done = self.run_steps(n as u64, Some(now + Self::budget_for(dt)));

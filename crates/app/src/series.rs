@@ -265,6 +265,11 @@ impl SeriesStore {
         }
     }
 
+    /// Samples held over all curves (what memory and the upload scale with).
+    pub fn total_points(&self) -> usize {
+        self.series.values().map(|s| s.points.len()).sum()
+    }
+
     /// Number of points a curve holds (at most [`SERIES_CAPACITY`]).
     pub fn len(&self, key: SeriesKey) -> usize {
         self.series.get(&key).map_or(0, |s| s.points.len())

@@ -630,7 +630,7 @@ impl Scenario {
 
     /// Serialises to TOML (the format [`Self::from_toml_str`] reads).
     pub fn to_toml_string(&self) -> Result<String, ConfigError> {
-        toml::to_string_pretty(self).map_err(|e| ConfigError::Parse(e.to_string()))
+        toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))
     }
 
     /// Number of joints of the chosen robot.
