@@ -29,5 +29,27 @@ fail=0
 [ "$colours" -gt 100 ] || { echo "FAIL: screenshot looks blank" >&2; fail=1; }
 [ "$arm" -gt 200 ] || { echo "FAIL: arm not drawn" >&2; fail=1; }
 [ "$trail" -gt 30 ] || { echo "FAIL: tip trail not drawn" >&2; fail=1; }
+
+# --save-scenario: a preset opened by name and saved without edits gives the same run as the
+# preset itself (byte-identical CSV from `brazo run`).
+BRAZO="$TARGET_DIR/debug/brazo"
+rm -f "$OUT/saved.toml"
+timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
+  "$BIN" --scenario seed000_table45_sliding --frames 5 --save-scenario "$OUT/saved.toml"
+test -s "$OUT/saved.toml" || { echo "FAIL: --save-scenario wrote nothing" >&2; fail=1; }
+"$BRAZO" run seed000_table45_sliding --csv "$OUT/preset.csv" --every 100 > /dev/null
+"$BRAZO" run "$OUT/saved.toml" --csv "$OUT/saved.csv" --every 100 > /dev/null
+if cmp -s "$OUT/preset.csv" "$OUT/saved.csv"; then
+  echo "saved scenario reproduces the preset's run ($(wc -l < "$OUT/saved.csv") CSV rows identical)"
+else
+  echo "FAIL: the saved scenario runs differently from the preset" >&2; fail=1
+fi
+# Non-finite or out-of-range flags are refused before any window opens.
+for bad in "--speed nan" "--speed inf" "--speed 0" "--prerun-s -1" "--at-end sometimes"; do
+  # shellcheck disable=SC2086
+  if "$BIN" $bad > /dev/null 2>&1; then
+    echo "FAIL: brazo-app $bad was accepted" >&2; fail=1
+  fi
+done
 [ "$fail" -eq 0 ] && echo "native smoke: ok ($OUT/shot.png)"
 exit "$fail"

@@ -3,7 +3,9 @@
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
 //! - `brazo tables`
 //! - `brazo sweep FILE.toml --grid N [--csv OUT.csv] [--threads T]`
+//! - `brazo params [--markdown]`
 
+mod params;
 mod run;
 mod sweep;
 mod tables;
@@ -40,6 +42,12 @@ enum Command {
     },
     /// Reprint every cell of seed 000's Tables 1-5 and seed 003's L2 comparison beside ours.
     Tables,
+    /// Every scenario key: unit, physical range, default and meaning, from the declarations.
+    Params {
+        /// As a Markdown table.
+        #[arg(long)]
+        markdown: bool,
+    },
     /// Region of attraction: settle or not from an N x N grid of initial (q1, q2).
     Sweep {
         /// Scenario file (TOML), or a preset name.
@@ -82,6 +90,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { file, csv, every } => run::run(&file, csv.as_deref(), every),
         Command::Tables => tables::tables(),
+        Command::Params { markdown } => params::params(markdown),
         Command::Sweep {
             file,
             grid,

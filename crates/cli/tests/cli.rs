@@ -250,3 +250,36 @@ fn closed_pipe_ends_quietly() {
     assert!(o.status.success(), "{e}");
     assert!(!e.contains("panicked"), "{e}");
 }
+
+/// `brazo params` lists every declared key with its unit, range and default; every key used by
+/// a preset is among them.
+#[test]
+fn params_lists_every_declared_key() {
+    let o = brazo().arg("params").output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for want in [
+        "controller (sliding)",
+        "lambda",
+        "rad/s²",
+        "reference (tip_circle)",
+        "period_s",
+        "[0.05, 10000] s",
+        "q_rad | q_deg",
+        "0.85·√τmax/2 (rule 30)",
+    ] {
+        assert!(text.contains(want), "{want:?} missing from\n{text}");
+    }
+    for (_, preset) in brazo_sim::presets::PRESETS {
+        for line in preset.lines() {
+            let Some((key, _)) = line.split_once('=') else {
+                continue;
+            };
+            let key = key.trim();
+            if ["name", "description", "kind", "model"].contains(&key) {
+                continue;
+            }
+            assert!(text.contains(key), "preset key {key} is not declared");
+        }
+    }
+}

@@ -87,7 +87,11 @@ impl Range {
     /// `"(0, 10]"`.
     pub fn describe(&self) -> String {
         let open = if self.min_inclusive { "[" } else { "(" };
-        format!("{open}{}, {}]", self.min, self.max)
+        format!(
+            "{open}{}, {}]",
+            crate::error::show_number(self.min),
+            crate::error::show_number(self.max)
+        )
     }
 }
 

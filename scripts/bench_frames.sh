@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Frame time and memory against run length, under Xvfb (CPU rasteriser: lavapipe/llvmpipe).
+#
+# For each simulated length T (1 min, 10 min, 1 h of the default preset, continued past its
+# duration) the app first simulates and records T seconds, then draws FRAMES frames at x1000;
+# it prints the frame interval p50/p95/max, the points it holds and the peak RSS.
+# Then the issue's own measurement: FRAMES_LIVE frames at x1000 from t = 0, wall time and RSS.
+#
+# BASELINE_BIN=path/to/older/brazo-app adds that binary's live run, measured the same way in the
+# same run (an older build has no --prerun-s/--stats: only wall time and RSS are compared).
+# Not part of the test command (it takes minutes); run by hand: bash scripts/bench_frames.sh
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$ROOT"
+FRAMES="${FRAMES:-60}"
+FRAMES_LIVE="${FRAMES_LIVE:-100 400}"
+LENGTHS="${LENGTHS:-60 600 3600}"
+cargo build --release -p brazo-app
+BIN="${BIN:-$ROOT/target/release/brazo-app}"
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+OUT="$(mktemp -d)"
+
+xrun() {
+  timeout 900 xvfb-run -a -s "-screen 0 1280x800x24" /usr/bin/time -f "rss_kb %M wall_s %e" "$@"
+}
+
+echo "== frame cost after T simulated seconds (feeding_circle, x1000, $FRAMES frames) =="
+for T in $LENGTHS; do
+  xrun "$BIN" --scenario feeding_circle --speed 1000 --at-end continue --prerun-s "$T" \
+    --stats --frames "$FRAMES" --save-scenario "$OUT/s.toml" 2> "$OUT/log" || { cat "$OUT/log"; exit 1; }
+  stats=$(grep '^stats:' "$OUT/log" | sed 's/^stats: //')
+  rss=$(grep -o 'rss_kb [0-9]*' "$OUT/log" | awk '{printf "%.0f", $2/1024}')
+  echo "T = ${T} s: $stats rss_MB $rss"
+done
+
+live() {
+  local label="$1"; shift
+  for N in $FRAMES_LIVE; do
+    xrun "$@" --speed 1000 --frames "$N" --screenshot "$OUT/shot.png" 2> "$OUT/log" || { cat "$OUT/log"; exit 1; }
+    local wall rss
+    wall=$(grep -o 'wall_s [0-9.]*' "$OUT/log" | awk '{print $2}')
+    rss=$(grep -o 'rss_kb [0-9]*' "$OUT/log" | awk '{printf "%.0f", $2/1024}')
+    echo "$label: $N frames at x1000 from t = 0: wall ${wall} s, rss ${rss} MB"
+  done
+}
+echo "== live at x1000 from t = 0 (the issue's measurement) =="
+live "this build" "$BIN" --at-end continue
+if [ -n "${BASELINE_BIN:-}" ]; then
+  live "baseline $(basename "$(dirname "$(dirname "$BASELINE_BIN")")")" "$BASELINE_BIN"
+fi
