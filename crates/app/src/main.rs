@@ -170,8 +170,7 @@ mod native {
         };
         let speed = args.speed;
         let (at_end, prerun_s, stats) = (args.at_end, args.prerun_s, args.stats);
-        let intervals: std::sync::Arc<std::sync::Mutex<Option<(Vec<f64>, f64, u64)>>> =
-            Default::default();
+        let intervals: brazo_app::FrameStatsSlot = Default::default();
         let intervals_out = intervals.clone();
         let run = eframe::run_native(
             "Brazo",
