@@ -2,34 +2,14 @@
 //! controller, drags a gain slider found by its accessible label, steps the simulation and
 //! checks the live retune; keeps a snapshot of each view.
 
+mod common;
+
 use brazo_app::BrazoApp;
 use brazo_sim::control::ControllerKind;
-use brazo_sim::Scenario;
+use common::{harness, preset};
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable as _;
-use egui_kittest::{Harness, SnapshotOptions};
-
-fn preset(name: &str) -> Scenario {
-    let toml = brazo_sim::presets::PRESETS
-        .iter()
-        .find(|p| p.0 == name)
-        .map(|p| p.1)
-        .expect("preset exists");
-    Scenario::from_toml_str(toml).expect("preset parses")
-}
-
-fn harness(scenario: Scenario) -> Harness<'static, BrazoApp> {
-    Harness::builder()
-        .with_size([1280.0, 800.0])
-        .wgpu()
-        .build_eframe(move |cc| {
-            let mut app = BrazoApp::new(cc, scenario).expect("app starts");
-            // Deterministic: no wall-clock stepping; the test steps explicitly.
-            app.realtime = false;
-            app.runner.running = false;
-            app
-        })
-}
+use egui_kittest::SnapshotOptions;
 
 fn gain(app: &BrazoApp, key: &str) -> Vec<f64> {
     let context = app.runner.session.default_context();

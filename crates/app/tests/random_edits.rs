@@ -3,6 +3,8 @@
 //! control period, stepping. After every edit the frame finishes, the scenario the app holds
 //! builds, survives a save/load round trip, and nothing was changed that the user did not edit.
 
+mod common;
+
 use std::time::{Duration, Instant};
 
 use brazo_app::runner::Edit;
@@ -10,6 +12,7 @@ use brazo_app::BrazoApp;
 use brazo_sim::control::ControllerKind;
 use brazo_sim::scenario::{ReferenceKind, RobotModel};
 use brazo_sim::{Scenario, Session};
+use common::harness;
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::Harness;
@@ -18,18 +21,6 @@ use proptest::prelude::*;
 /// No frame may take longer (a hang or a runaway loop, not a speed claim: frames here take
 /// milliseconds to a few hundred on a CPU rasteriser).
 const FRAME_BOUND: Duration = Duration::from_secs(20);
-
-fn harness(scenario: Scenario) -> Harness<'static, BrazoApp> {
-    Harness::builder()
-        .with_size([1280.0, 800.0])
-        .wgpu()
-        .build_eframe(move |cc| {
-            let mut app = BrazoApp::new(cc, scenario).expect("app starts");
-            app.realtime = false;
-            app.runner.running = false;
-            app
-        })
-}
 
 fn preset(i: usize) -> Scenario {
     let p = brazo_sim::presets::PRESETS;

@@ -11,6 +11,8 @@
 // Test helpers: a failed unwrap is a failed test (clippy.toml only exempts #[test] fns).
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::sync::{Mutex, OnceLock};
 
 use brazo_render::{
@@ -34,63 +36,28 @@ struct Gpu {
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
     GPU.get_or_init(|| {
-        pollster::block_on(async {
-            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-            if std::env::var_os("WGPU_BACKEND").is_none() {
-                desc.backends = wgpu::Backends::all();
-            }
-            let instance = wgpu::Instance::new(desc);
-            let adapter =
-                match wgpu::util::initialize_adapter_from_env_or_default(&instance, None).await {
-                    Ok(a) => a,
-                    Err(first) => instance
-                        .request_adapter(&wgpu::RequestAdapterOptions {
-                            power_preference: wgpu::PowerPreference::None,
-                            force_fallback_adapter: true,
-                            compatible_surface: None,
-                            apply_limit_buckets: false,
-                        })
-                        .await
-                        .unwrap_or_else(|second| {
-                            panic!(
-                                "\n\n*** NO WGPU ADAPTER: frame bound tests cannot run. ***\n\
-                             Install mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1.\n\
-                             default: {first}\nfallback: {second}\n"
-                            )
-                        }),
-                };
-            let limits =
-                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
-            let (device, queue) = adapter
-                .request_device(&wgpu::DeviceDescriptor {
-                    label: Some("brazo-render frame bounds"),
-                    required_limits: limits,
-                    ..wgpu::DeviceDescriptor::default()
-                })
-                .await
-                .expect("request_device");
-            let target = device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("frame bounds target"),
-                    size: wgpu::Extent3d {
-                        width: TARGET_PX,
-                        height: TARGET_PX,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: FORMAT,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&wgpu::TextureViewDescriptor::default());
-            Gpu {
-                device,
-                queue,
-                target,
-            }
-        })
+        let (device, queue) = common::device("brazo-render frame bounds", |l| l);
+        let target = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("frame bounds target"),
+                size: wgpu::Extent3d {
+                    width: TARGET_PX,
+                    height: TARGET_PX,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        Gpu {
+            device,
+            queue,
+            target,
+        }
     })
 }
 

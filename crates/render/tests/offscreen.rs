@@ -6,6 +6,8 @@
 // Test helpers: a failed unwrap is a failed test (clippy.toml only exempts #[test] fns).
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -27,45 +29,8 @@ struct Gpu {
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
     GPU.get_or_init(|| {
-        pollster::block_on(async {
-            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-            if std::env::var_os("WGPU_BACKEND").is_none() {
-                desc.backends = wgpu::Backends::all();
-            }
-            let instance = wgpu::Instance::new(desc);
-            let adapter =
-                match wgpu::util::initialize_adapter_from_env_or_default(&instance, None).await {
-                    Ok(a) => a,
-                    Err(first) => instance
-                        .request_adapter(&wgpu::RequestAdapterOptions {
-                            power_preference: wgpu::PowerPreference::None,
-                            force_fallback_adapter: true,
-                            compatible_surface: None,
-                            apply_limit_buckets: false,
-                        })
-                        .await
-                        .unwrap_or_else(|second| {
-                            panic!(
-                                "\n\n*** NO WGPU ADAPTER: offscreen render tests cannot run. ***\n\
-                             Install mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1.\n\
-                             default: {first}\nfallback: {second}\n"
-                            )
-                        }),
-                };
-            eprintln!("offscreen tests on {:?}", adapter.get_info());
-            // WebGL2's limits: what fits here fits in the browser.
-            let limits =
-                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
-            let (device, queue) = adapter
-                .request_device(&wgpu::DeviceDescriptor {
-                    label: Some("brazo-render tests"),
-                    required_limits: limits,
-                    ..wgpu::DeviceDescriptor::default()
-                })
-                .await
-                .expect("request_device");
-            Gpu { device, queue }
-        })
+        let (device, queue) = common::device("brazo-render tests", |l| l);
+        Gpu { device, queue }
     })
 }
 

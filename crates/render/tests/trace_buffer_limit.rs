@@ -6,6 +6,8 @@
 // Test helpers: a failed unwrap is a failed test (clippy.toml only exempts #[test] fns).
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use brazo_render::{Frame, Renderer, TraceDraw, ViewId};
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -13,39 +15,9 @@ const MAX_BUFFER_BYTES: u64 = 64 << 10;
 const MAX_POINTS: usize = (MAX_BUFFER_BYTES / 8) as usize;
 
 fn small_device() -> (wgpu::Device, wgpu::Queue) {
-    pollster::block_on(async {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        if std::env::var_os("WGPU_BACKEND").is_none() {
-            desc.backends = wgpu::Backends::all();
-        }
-        let instance = wgpu::Instance::new(desc);
-        let adapter =
-            match wgpu::util::initialize_adapter_from_env_or_default(&instance, None).await {
-                Ok(a) => a,
-                Err(first) => instance
-                    .request_adapter(&wgpu::RequestAdapterOptions {
-                        power_preference: wgpu::PowerPreference::None,
-                        force_fallback_adapter: true,
-                        compatible_surface: None,
-                        apply_limit_buckets: false,
-                    })
-                    .await
-                    .unwrap_or_else(|second| {
-                        panic!("no wgpu adapter (see offscreen.rs): {first}; {second}")
-                    }),
-            };
-        let limits = wgpu::Limits {
-            max_buffer_size: MAX_BUFFER_BYTES,
-            ..wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits())
-        };
-        adapter
-            .request_device(&wgpu::DeviceDescriptor {
-                label: Some("brazo-render small buffers"),
-                required_limits: limits,
-                ..wgpu::DeviceDescriptor::default()
-            })
-            .await
-            .expect("request_device")
+    common::device("brazo-render small buffers", |l| wgpu::Limits {
+        max_buffer_size: MAX_BUFFER_BYTES,
+        ..l
     })
 }
 
