@@ -74,7 +74,8 @@ fn param_slider(
         .suffix(suffix)
         .logarithmic(log)
         .smallest_positive(lo.max(1e-12))
-        .clamping(egui::SliderClamping::Never);
+        .clamping(egui::SliderClamping::Never)
+        .custom_formatter(|v, _| significant(v));
     let response =
         ui.add(slider)
             .on_hover_text(format!("{} — range {}", spec.doc, spec.range.describe()));
@@ -90,6 +91,25 @@ fn param_slider(
         );
     }
     response.changed() && value.is_finite()
+}
+
+/// A slider's number with up to 4 significant digits (no trailing zeros), scientific beyond
+/// 1e-3..1e6.
+pub fn significant(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if !(1e-3..1e6).contains(&a) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 fn rect_id(label: &str) -> egui::Id {

@@ -119,7 +119,14 @@ fn format_tick(v: f64, step: f64, log: bool) -> String {
         let decimals = (-step.log10().floor()) as usize;
         format!("{v:.decimals$}")
     } else {
-        format!("{v:.1e}")
+        // Enough significant digits that neighbouring ticks differ (a tiny range far from 0),
+        // up to what the recorded f32 data resolve; equal neighbours are drawn once.
+        let digits = if v.abs() > step {
+            ((v.abs() / step).log10().ceil() as usize).clamp(1, 6)
+        } else {
+            1
+        };
+        format!("{v:.digits$e}")
     }
 }
 
@@ -303,8 +310,13 @@ pub fn plot_ui(
         Stroke::new(1.0, axis_color),
         egui::StrokeKind::Inside,
     );
+    let mut previous = String::new();
     for v in tick_values(x, xstep) {
         let px = to_px_x(v);
+        let label = format_tick(v, xstep, false);
+        if label == previous {
+            continue;
+        }
         painter.line_segment(
             [
                 Pos2::new(px, inner.bottom()),
@@ -315,14 +327,20 @@ pub fn plot_ui(
         painter.text(
             Pos2::new(px, inner.bottom() + 5.0),
             Align2::CENTER_TOP,
-            format_tick(v, xstep, false),
+            &label,
             font.clone(),
             text_color,
         );
+        previous = label;
     }
     let ystep_ticks = if spec.log_y { ystep.max(1.0) } else { ystep };
+    let mut previous = String::new();
     for v in tick_values(y, ystep_ticks) {
         let py = to_px_y(v);
+        let label = format_tick(v, ystep_ticks, spec.log_y);
+        if label == previous {
+            continue;
+        }
         painter.line_segment(
             [
                 Pos2::new(inner.left() - 4.0, py),
@@ -333,10 +351,11 @@ pub fn plot_ui(
         painter.text(
             Pos2::new(inner.left() - 6.0, py),
             Align2::RIGHT_CENTER,
-            format_tick(v, ystep_ticks, spec.log_y),
+            &label,
             font.clone(),
             text_color,
         );
+        previous = label;
     }
     painter.text(
         Pos2::new(inner.center().x, rect.bottom() - 1.0),
