@@ -376,6 +376,32 @@ impl Reader<'_> {
         }
     }
 
+    /// Checks the keys and every written value of the section for `n` joints (shape, spelling,
+    /// length, range), without needing the robot; `what` names the section in errors.
+    pub fn check_all(&self, what: &str, n: usize) -> Result<(), ConfigError> {
+        self.check_keys(what)?;
+        for spec in self.specs.iter().filter(|s| self.is_set(s.key)) {
+            match spec.shape {
+                Shape::PerJoint => {
+                    self.per_joint(spec.key, n)?;
+                }
+                Shape::Matrix => {
+                    self.matrix(spec.key, n)?;
+                }
+                Shape::Pair => {
+                    self.pair(spec.key)?;
+                }
+                Shape::Choice(_) => {
+                    self.word(spec.key)?;
+                }
+                Shape::Scalar => {
+                    self.scalar(spec.key)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// A scalar parameter (canonical unit), checked.
     pub fn scalar(&self, key: &str) -> Result<f64, ConfigError> {
         let spec = self.spec(key);

@@ -751,72 +751,20 @@ impl Scenario {
             }
         }
         let none = DefaultContext::default();
-        let rob = self.robot_reader(&none);
-        rob.check_keys(&format!("model = \"{}\"", self.robot.model.key()))?;
-        for spec in self.robot.model.params() {
-            if rob.is_set(spec.key) {
-                match spec.shape {
-                    Shape::PerJoint => {
-                        rob.per_joint(spec.key, n)?;
-                    }
-                    _ => {
-                        rob.scalar(spec.key)?;
-                    }
-                }
-            }
-        }
-        let init = self.initial_reader(&none);
-        init.check_keys("[initial]")?;
-        init.per_joint("q_rad", n)?;
-        init.per_joint("dq_rad_s", n)?;
-        let refr = self.reference_reader(&none);
-        refr.check_keys(&format!(
-            "reference kind = \"{}\"",
-            self.reference.kind.key()
-        ))?;
-        for spec in self.reference.kind.params() {
-            if refr.is_set(spec.key) {
-                match spec.shape {
-                    Shape::PerJoint => {
-                        refr.per_joint(spec.key, n)?;
-                    }
-                    Shape::Pair => {
-                        refr.pair(spec.key)?;
-                    }
-                    Shape::Choice(_) => {
-                        refr.word(spec.key)?;
-                    }
-                    Shape::Scalar | Shape::Matrix => {
-                        refr.scalar(spec.key)?;
-                    }
-                }
-            }
-        }
-        let limits = vec![1.0; n];
+        self.robot_reader(&none)
+            .check_all(&format!("model = \"{}\"", self.robot.model.key()), n)?;
+        self.initial_reader(&none).check_all("[initial]", n)?;
+        self.reference_reader(&none).check_all(
+            &format!("reference kind = \"{}\"", self.reference.kind.key()),
+            n,
+        )?;
         let ctx = DefaultContext {
-            torque_limits_nm: limits,
+            torque_limits_nm: vec![1.0; n],
             two_link: None,
         };
-        let ctl = self.controller.reader(&ctx);
-        ctl.check_keys(&format!("kind = \"{}\"", self.controller.kind.key()))?;
-        for spec in self.controller.kind.params() {
-            if ctl.is_set(spec.key) {
-                match spec.shape {
-                    Shape::PerJoint => {
-                        ctl.per_joint(spec.key, n)?;
-                    }
-                    Shape::Matrix => {
-                        ctl.matrix(spec.key, n)?;
-                    }
-                    Shape::Choice(_) => {
-                        ctl.word(spec.key)?;
-                    }
-                    Shape::Scalar | Shape::Pair => {
-                        ctl.scalar(spec.key)?;
-                    }
-                }
-            }
-        }
+        self.controller
+            .reader(&ctx)
+            .check_all(&format!("kind = \"{}\"", self.controller.kind.key()), n)?;
         Ok(())
     }
 

@@ -229,28 +229,14 @@ fn overrides(sc: &Scenario) -> Result<Overrides, ConfigError> {
     let r = sc.robot_reader(&ctx);
     r.check_keys(&format!("model = \"{}\"", sc.robot.model.key()))?;
     let n = sc.dof();
-    let scalar = |k: &str| {
-        if r.is_set(k) {
-            r.scalar(k).map(Some)
-        } else {
-            Ok(None)
-        }
-    };
-    let joints = |k: &str| {
-        if r.is_set(k) {
-            r.per_joint(k, n).map(Some)
-        } else {
-            Ok(None)
-        }
-    };
     Ok(Overrides {
-        l1_m: scalar("l1_m")?,
-        l2_m: scalar("l2_m")?,
-        m1_kg: scalar("m1_kg")?,
-        m2_kg: scalar("m2_kg")?,
-        gravity_m_s2: scalar("gravity_m_s2")?,
-        friction: joints("friction_nm_s_rad")?,
-        torque_limit: joints("torque_limit_nm")?,
+        l1_m: r.scalar_opt("l1_m")?,
+        l2_m: r.scalar_opt("l2_m")?,
+        m1_kg: r.scalar_opt("m1_kg")?,
+        m2_kg: r.scalar_opt("m2_kg")?,
+        gravity_m_s2: r.scalar_opt("gravity_m_s2")?,
+        friction: r.per_joint_opt("friction_nm_s_rad", n)?,
+        torque_limit: r.per_joint_opt("torque_limit_nm", n)?,
     })
 }
 
