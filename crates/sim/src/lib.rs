@@ -12,12 +12,14 @@
 //! This crate depends on no rendering, windowing or web crate.
 #![forbid(unsafe_code)]
 
+pub mod compare;
 pub mod control;
 pub mod error;
 pub mod integrate;
 pub mod linalg;
 pub mod metrics;
 pub mod params;
+pub mod perturb;
 pub mod presets;
 pub mod record;
 pub mod reference;

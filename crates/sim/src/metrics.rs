@@ -1,8 +1,9 @@
 //! Performance metrics with the seeds' definitions, accumulated while the simulation runs
 //! (no trace needed, memory constant).
 //!
-//! - Effort `E_τi = ∫ τ_i² dt` of the applied torque (seed 000 Tables 1, 2, 4): composite
-//!   trapezoid for continuous control, exact rectangle sum for a zero-order hold.
+//! - Effort `E_τi = ∫ τ_i² dt` of the applied torque over `[0, T_E]` (seed 000 Tables 1, 2,
+//!   4; `T_E` = `effort_window_s`, the whole run when unset): composite trapezoid for
+//!   continuous control, exact rectangle sum for a zero-order hold.
 //! - Reaching time `t_r,i`: first instant with `|S_i| ≤ tol` or a sign change of `S_i`
 //!   (seed 000 eq. (36), Tables 2–3; sliding-mode law only).
 //! - Settling time: the first instant after which `|e_i|` stays below a threshold
@@ -10,6 +11,9 @@
 //! - `L2[q̃] = √(1/T_e ∫_0^{T_e} ‖q̃‖² dt)` (seed 003 eq. (31)), rectangle rule.
 //! - Peak `|τ|`, share of samples where the command exceeded the limit, and a chattering
 //!   index: sign changes of `S_i` per second and total variation of `τ_i` per second.
+//! - Time with `V̇ > 0` (laws with a Lyapunov function): the time the law's own certificate
+//!   is violated along the actual closed loop (saturation, sampling, a perturbed plant).
+//!   A sample counts when `V̇ > 1e-12·(1 + |V|)` (rounding of a vanishing `V̇` does not).
 
 use crate::linalg::Vector;
 use crate::record::Evaluation;
@@ -23,6 +27,8 @@ pub struct MetricsConfig {
     pub reach_tolerance: f64,
     /// `T_e` of the L2 norm (s); the whole run when `None`.
     pub l2_window_s: Option<f64>,
+    /// `T_E` of the effort integral (s); the whole run when `None`.
+    pub effort_window_s: Option<f64>,
     /// Simulation step (s).
     pub step_s: f64,
     /// Torques are held between samples (zero-order hold).
@@ -52,6 +58,44 @@ pub struct JointMetrics {
     pub final_error_rad: f64,
 }
 
+/// The CSV columns of one joint's metrics (units in the names), in the order of
+/// [`JointMetrics::values`]; `brazo compare` and `brazo scan` print them after their key
+/// columns, the app's comparison table shows the same.
+pub const METRIC_COLUMNS: &[&str] = &[
+    "effort_nm2_s",
+    "reach_s",
+    "settle_s",
+    "l2_rad",
+    "peak_tau_nm",
+    "saturated_pct",
+    "s_sign_changes_per_s",
+    "tau_variation_nm_per_s",
+    "vdot_positive_s",
+    "final_error_rad",
+];
+
+impl MetricsReport {
+    /// The values of [`METRIC_COLUMNS`] for joint `joint` (0-based); `None` = not defined
+    /// (no reaching for a law without `S`, not settled, no `V`).
+    pub fn values(&self, joint: usize) -> Vec<Option<f64>> {
+        let Some(j) = self.joints.get(joint) else {
+            return vec![None; METRIC_COLUMNS.len()];
+        };
+        vec![
+            Some(j.effort_nm2_s),
+            j.reaching_s,
+            j.settling_s,
+            Some(self.l2_rad),
+            Some(j.peak_tau_nm),
+            Some(100.0 * j.saturated_share),
+            j.s_sign_changes_per_s,
+            Some(j.tau_variation_nm_per_s),
+            self.vdot_positive_s,
+            Some(j.final_error_rad),
+        ]
+    }
+}
+
 /// All results of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricsReport {
@@ -65,6 +109,10 @@ pub struct MetricsReport {
     pub l2_window_s: f64,
     /// Settling threshold used (rad).
     pub settle_threshold_rad: f64,
+    /// `T_E` of the effort (s).
+    pub effort_window_s: f64,
+    /// Time with `V̇ > 0` (s); `None` for a law without a Lyapunov function.
+    pub vdot_positive_s: Option<f64>,
 }
 
 impl MetricsReport {
@@ -97,6 +145,9 @@ pub struct MetricsAccumulator<const N: usize> {
     tv: [f64; N],
     prev_tau: Option<[f64; N]>,
     final_err: [f64; N],
+    effort_samples: u64,
+    vdot_positive: u64,
+    has_lyapunov: bool,
 }
 
 impl<const N: usize> MetricsAccumulator<N> {
@@ -123,6 +174,9 @@ impl<const N: usize> MetricsAccumulator<N> {
             tv: [0.0; N],
             prev_tau: None,
             final_err: [0.0; N],
+            effort_samples: 0,
+            vdot_positive: 0,
+            has_lyapunov: false,
         }
     }
 
@@ -137,10 +191,22 @@ impl<const N: usize> MetricsAccumulator<N> {
         &mut self,
         e: &Evaluation<N>,
         surface: Option<&Vector<N>>,
+        lyapunov: Option<(f64, f64)>,
         limit: Option<&Vector<N>>,
     ) {
         let t = e.t_s;
         let first = self.samples == 0;
+        let eps = 1e-9 * self.cfg.step_s;
+        let in_effort = self.cfg.effort_window_s.is_none_or(|w| t <= w + eps);
+        if in_effort {
+            self.effort_samples += 1;
+        }
+        if let Some((v, vdot)) = lyapunov {
+            self.has_lyapunov = true;
+            if vdot > 1e-12 * (1.0 + v.abs()) {
+                self.vdot_positive += 1;
+            }
+        }
         let err = e.state.q - e.reference.q;
         let in_window = self
             .cfg
@@ -155,11 +221,13 @@ impl<const N: usize> MetricsAccumulator<N> {
             let tau = e.tau[i];
             tau_now[i] = tau;
             let t2 = tau * tau;
-            self.tau2_sum[i] += t2;
-            if first {
-                self.tau2_first[i] = t2;
+            if in_effort {
+                self.tau2_sum[i] += t2;
+                if first {
+                    self.tau2_first[i] = t2;
+                }
+                self.tau2_last[i] = t2;
             }
-            self.tau2_last[i] = t2;
             self.peak_tau[i] = self.peak_tau[i].max(tau.abs());
             self.peak_cmd[i] = self.peak_cmd[i].max(e.tau_cmd[i].abs());
             if let Some(l) = limit {
@@ -208,7 +276,7 @@ impl<const N: usize> MetricsAccumulator<N> {
         let per_s = |x: f64| if duration > 0.0 { x / duration } else { 0.0 };
         let joints = (0..N)
             .map(|i| {
-                let effort = if self.samples < 2 {
+                let effort = if self.effort_samples < 2 {
                     0.0
                 } else if self.cfg.zero_order_hold {
                     h * (self.tau2_sum[i] - self.tau2_last[i])
@@ -244,12 +312,18 @@ impl<const N: usize> MetricsAccumulator<N> {
         } else {
             0.0
         };
+        let effort_window = self.cfg.effort_window_s.unwrap_or(duration).min(duration);
         MetricsReport {
             duration_s: duration,
             joints,
             l2_rad: l2,
             l2_window_s: window,
             settle_threshold_rad: self.cfg.settle_threshold_rad,
+            effort_window_s: effort_window,
+            vdot_positive_s: self.has_lyapunov.then(|| {
+                // Each sample stands for one step of the run (the last one for none).
+                (self.vdot_positive.min(self.samples.saturating_sub(1))) as f64 * h
+            }),
         }
     }
 }

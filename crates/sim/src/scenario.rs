@@ -458,6 +458,16 @@ pub const L2_WINDOW: ParamSpec = ParamSpec::new(
     "window T_e of the L2 norm (31) of seed 003, at least one step; unset = the whole run",
 );
 
+/// `metrics.effort_window_s`.
+pub const EFFORT_WINDOW: ParamSpec = ParamSpec::new(
+    "effort_window_s",
+    "s",
+    Shape::Scalar,
+    Range::open(0.0, 1.0e5),
+    D::Unset,
+    "window T_E of the effort ∫τ² dt (seed 000 Tables 1, 2, 4 integrate over the simulated horizon); unset = the whole run",
+);
+
 /// Every run setting with its dotted section (`""` for top-level keys), for UIs and docs.
 pub const RUN_PARAMS: &[(&str, ParamSpec)] = &[
     ("", DURATION),
@@ -469,6 +479,7 @@ pub const RUN_PARAMS: &[(&str, ParamSpec)] = &[
     ("metrics", SETTLE),
     ("metrics", REACH),
     ("metrics", L2_WINDOW),
+    ("metrics", EFFORT_WINDOW),
 ];
 
 fn default_step() -> f64 {
@@ -555,6 +566,9 @@ pub struct MetricsSettings {
     /// `T_e` of the L2 norm (s); default: the whole run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l2_window_s: Option<f64>,
+    /// `T_E` of the effort integral (s); default: the whole run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effort_window_s: Option<f64>,
 }
 
 fn default_settle() -> f64 {
@@ -576,6 +590,7 @@ impl Default for MetricsSettings {
             settle_threshold_rad: default_settle(),
             reach_tolerance: default_reach(),
             l2_window_s: None,
+            effort_window_s: None,
         }
     }
 }
@@ -610,6 +625,16 @@ pub struct Scenario {
     /// `[metrics]`.
     #[serde(default)]
     pub metrics: MetricsSettings,
+    /// `[plant]`: the simulated arm against the controller's model
+    /// ([`crate::perturb::PLANT_PARAMS`]).
+    #[serde(default, skip_serializing_if = "ParamSet::is_empty")]
+    pub plant: ParamSet,
+    /// `[disturbance]`: external joint torque ([`crate::perturb::DISTURBANCE_PARAMS`]).
+    #[serde(default, skip_serializing_if = "ParamSet::is_empty")]
+    pub disturbance: ParamSet,
+    /// `[sensor_noise]`: what the controller sees ([`crate::perturb::SENSOR_NOISE_PARAMS`]).
+    #[serde(default, skip_serializing_if = "ParamSet::is_empty")]
+    pub sensor_noise: ParamSet,
 }
 
 /// Most steps one run may take (keeps every run bounded in time).
@@ -750,7 +775,16 @@ impl Scenario {
                 ));
             }
         }
+        if let Some(w) = m.effort_window_s {
+            EFFORT_WINDOW.check("metrics.effort_window_s", w)?;
+        }
         let none = DefaultContext::default();
+        crate::perturb::plant_change(&self.plant, n)?;
+        match n {
+            2 => self.check_perturbations::<2>()?,
+            3 => self.check_perturbations::<3>()?,
+            _ => {}
+        }
         self.robot_reader(&none)
             .check_all(&format!("model = \"{}\"", self.robot.model.key()), n)?;
         self.initial_reader(&none).check_all("[initial]", n)?;
@@ -765,6 +799,12 @@ impl Scenario {
         self.controller
             .reader(&ctx)
             .check_all(&format!("kind = \"{}\"", self.controller.kind.key()), n)?;
+        Ok(())
+    }
+
+    fn check_perturbations<const N: usize>(&self) -> Result<(), ConfigError> {
+        crate::perturb::disturbance::<N>(&self.disturbance)?;
+        crate::perturb::sensor_noise::<N>(&self.sensor_noise)?;
         Ok(())
     }
 

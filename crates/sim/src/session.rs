@@ -198,10 +198,20 @@ fn build_sim<R: Robot<N>, const N: usize>(
         settle_threshold_rad: sc.metrics.settle_threshold_rad,
         reach_tolerance: sc.metrics.reach_tolerance,
         l2_window_s: sc.metrics.l2_window_s,
+        effort_window_s: sc.metrics.effort_window_s,
         step_s: sc.integrator.step_s,
         zero_order_hold: settings.control_period_steps > 0,
     });
-    let sim = Simulation::new(
+    let plant = match crate::perturb::plant_change(&sc.plant, N)? {
+        Some(change) => Some(robot.perturbed(&change).map_err(|message| ConfigError::Invalid {
+            key: "plant.length_error_pct".into(),
+            message,
+        })?),
+        None => None,
+    };
+    let disturbance = crate::perturb::disturbance::<N>(&sc.disturbance)?;
+    let sensor = crate::perturb::sensor_noise::<N>(&sc.sensor_noise)?;
+    let mut sim = Simulation::new(
         robot,
         controller,
         reference,
@@ -210,6 +220,15 @@ fn build_sim<R: Robot<N>, const N: usize>(
         torque_limit,
         metrics,
     );
+    if let Some(p) = plant {
+        sim = sim.with_plant(p);
+    }
+    if let Some(d) = disturbance {
+        sim = sim.with_disturbance(d);
+    }
+    if let Some(n) = sensor {
+        sim = sim.with_sensor_noise(n);
+    }
     if let Some(est) = sim.stiffness() {
         if integrator == Integrator::Rk4 && !est.rk4_stable(settings.step_s) {
             warnings.push(format!(
@@ -413,10 +432,11 @@ impl Session {
         with_sim!(&self.sim, s => s.stiffness())
     }
 
-    /// Joint and tip positions (m) for joint angles `q` (rad): `dof + 1` points.
+    /// Joint and tip positions (m) of the simulated arm (with `[plant]`'s lengths) for joint
+    /// angles `q` (rad): `dof + 1` points.
     pub fn forward_kinematics(&self, q: &[f64]) -> Vec<[f64; 3]> {
         with_sim!(&self.sim, s => match crate::linalg::vector_from_slice(q) {
-            Some(v) => s.robot().forward_kinematics(&v),
+            Some(v) => s.plant().forward_kinematics(&v),
             None => Vec::new(),
         })
     }

@@ -14,6 +14,7 @@ use crate::integrate::{
 };
 use crate::linalg::{solve_spd, Vector};
 use crate::metrics::MetricsAccumulator;
+use crate::perturb::{Disturbance, SensorNoise};
 pub use crate::record::Evaluation;
 use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Dynamics, Robot};
@@ -67,6 +68,16 @@ pub struct Simulation<R: Robot<N>, const N: usize> {
     metrics: MetricsAccumulator<N>,
     /// Steps at which a new controller took effect.
     retunes: Vec<u64>,
+    /// The simulated arm when it differs from the controller's model (`[plant]`).
+    plant: Option<R>,
+    /// External joint torque (`[disturbance]`).
+    disturbance: Option<Disturbance<N>>,
+    /// The disturbance noise of the current step.
+    held_noise: Vector<N>,
+    /// Measurement noise (`[sensor_noise]`).
+    sensor: Option<SensorNoise<N>>,
+    /// The measurement offsets `(n_q, n_q̇)` of the current control update.
+    held_offsets: (Vector<N>, Vector<N>),
 }
 
 impl<R: Robot<N>, const N: usize> Simulation<R, N> {
@@ -95,7 +106,37 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             dopri: Dopri5State::new(settings.step_s),
             metrics,
             retunes: Vec::new(),
+            plant: None,
+            disturbance: None,
+            held_noise: Vector::<N>::zeros(),
+            sensor: None,
+            held_offsets: (Vector::<N>::zeros(), Vector::<N>::zeros()),
         }
+    }
+
+    /// The same simulation with a simulated arm that differs from the controller's model.
+    pub fn with_plant(mut self, plant: R) -> Self {
+        self.plant = Some(plant);
+        self
+    }
+
+    /// The same simulation with an external joint torque.
+    pub fn with_disturbance(mut self, disturbance: Disturbance<N>) -> Self {
+        self.held_noise = disturbance.noise(self.step);
+        self.disturbance = Some(disturbance);
+        self
+    }
+
+    /// The same simulation with noisy measurements.
+    pub fn with_sensor_noise(mut self, noise: SensorNoise<N>) -> Self {
+        self.held_offsets = noise.offsets(self.step);
+        self.sensor = Some(noise);
+        self
+    }
+
+    /// The simulated arm (the model itself unless `[plant]` changes it).
+    pub fn plant(&self) -> &R {
+        self.plant.as_ref().unwrap_or(&self.robot)
     }
 
     /// The robot model.
@@ -178,6 +219,52 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         })
     }
 
+    /// The controller's command at the true state `x`: it sees `x` plus the held measurement
+    /// offsets when sensor noise is on (and evaluates its model there).
+    #[inline(always)]
+    fn measured_command(
+        &self,
+        t_s: f64,
+        x: &State<N>,
+        reference: &ReferenceSample<N>,
+        dynamics: &Dynamics<N>,
+    ) -> Vector<N> {
+        if self.sensor.is_none() {
+            return self.command(t_s, x, reference, dynamics);
+        }
+        let seen = State {
+            q: x.q + self.held_offsets.0,
+            dq: x.dq + self.held_offsets.1,
+        };
+        let model = self.robot.dynamics(&seen.q, &seen.dq);
+        self.command(t_s, &seen, reference, &model)
+    }
+
+    /// The plant's acceleration under the applied torque (and the disturbance), with the
+    /// simulated arm's terms (`model` when the arm is the model).
+    #[inline(always)]
+    fn plant_acceleration(
+        &self,
+        t_s: f64,
+        x: &State<N>,
+        tau: &Vector<N>,
+        model: &Dynamics<N>,
+    ) -> Option<Vector<N>> {
+        let owned;
+        let d = match &self.plant {
+            None => model,
+            Some(p) => {
+                owned = p.dynamics(&x.q, &x.dq);
+                &owned
+            }
+        };
+        let mut rhs = tau - d.coriolis * x.dq - d.gravity - self.friction.component_mul(&x.dq);
+        if let Some(dist) = &self.disturbance {
+            rhs += dist.at(t_s, &self.held_noise);
+        }
+        solve_spd(&d.inertia, &rhs)
+    }
+
     /// The control input seen at an evaluation.
     #[inline]
     fn input_at<'a>(&'a self, e: &'a Evaluation<N>) -> ControlInput<'a, N> {
@@ -212,12 +299,12 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let tau_cmd = if self.is_sampled() {
             self.held_cmd
         } else {
-            self.command(t_s, x, &reference, &dynamics)
+            self.measured_command(t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
-        let rhs =
-            tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
-        let ddq = solve_spd(&dynamics.inertia, &rhs).ok_or(SimError::SingularInertia { t_s })?;
+        let ddq = self
+            .plant_acceleration(t_s, x, &tau, &dynamics)
+            .ok_or(SimError::SingularInertia { t_s })?;
         Ok(Evaluation {
             t_s,
             state: *x,
@@ -242,10 +329,16 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// falls on the current step.
     #[inline]
     fn control_update(&mut self) {
+        if let Some(d) = &self.disturbance {
+            self.held_noise = d.noise(self.step);
+        }
         let period = self.settings.control_period_steps;
         let at_sample = period == 0 || self.step.is_multiple_of(period);
         if !at_sample {
             return;
+        }
+        if let Some(n) = &self.sensor {
+            self.held_offsets = n.offsets(self.step);
         }
         if self.pending.is_some() {
             if let Some(c) = self.pending.take() {
@@ -258,7 +351,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             let x = self.state;
             let dynamics = self.robot.dynamics(&x.q, &x.dq);
             let reference = self.reference.sample(t_s);
-            self.held_cmd = self.command(t_s, &x, &reference, &dynamics);
+            self.held_cmd = self.measured_command(t_s, &x, &reference, &dynamics);
         }
     }
 
@@ -308,13 +401,22 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                 }
             }
         };
-        let sliding = self.controller_surface(&e0);
-        self.metrics
-            .record(&e0, sliding.as_ref(), self.torque_limit.as_ref());
+        self.record_metrics(&e0);
         self.check_state(&next, t + h)?;
         self.state = next;
         self.step += 1;
         Ok(e0)
+    }
+
+    #[inline]
+    fn record_metrics(&mut self, e: &Evaluation<N>) {
+        let sliding = self.controller_surface(e);
+        let vdot = self
+            .controller
+            .lyapunov(&self.input_at(e), &e.ddq)
+            .map(|l| (l.v, l.vdot));
+        self.metrics
+            .record(e, sliding.as_ref(), vdot, self.torque_limit.as_ref());
     }
 
     #[inline]
@@ -329,9 +431,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     pub fn finish(&mut self) -> Result<Evaluation<N>, SimError> {
         self.control_update();
         let e = self.evaluate()?;
-        let sliding = self.controller_surface(&e);
-        self.metrics
-            .record(&e, sliding.as_ref(), self.torque_limit.as_ref());
+        self.record_metrics(&e);
         Ok(e)
     }
 
@@ -391,8 +491,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let reference = self.reference.sample(t_s);
         let cmd = self.command(t_s, x, &reference, &dynamics);
         let tau = self.saturate(&cmd);
-        let rhs =
-            tau - dynamics.coriolis * x.dq - dynamics.gravity - self.friction.component_mul(&x.dq);
-        solve_spd(&dynamics.inertia, &rhs).map(|ddq| Derivative { dq: x.dq, ddq })
+        self.plant_acceleration(t_s, x, &tau, &dynamics)
+            .map(|ddq| Derivative { dq: x.dq, ddq })
     }
 }

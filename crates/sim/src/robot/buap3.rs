@@ -135,6 +135,38 @@ impl Robot<3> for Buap3 {
         Vector::<3>::from(self.torque_limit_nm)
     }
 
+    /// Link 1 is the base (inertia `I1 ← I1·s_m1`; it has no length, so its length error must
+    /// be 0); links 2 and 3: `m ← m·s_m`, `I ← I·s_m·s_l²`, `l, lc ← ·s_l`; then the payload
+    /// joins link 3 at its tip (parallel-axis theorem; a point on the link's axis adds nothing
+    /// about that axis, as the model assumes).
+    fn perturbed(&self, change: &crate::perturb::PlantChange) -> Result<Self, String> {
+        let (ms, ls) = (&change.mass_scale, &change.length_scale);
+        if ls[0] != 1.0 {
+            return Err(
+                "length_error_pct[0] must be 0 for buap3: link 1 is the base turning about its own axis, it has no length"
+                    .into(),
+            );
+        }
+        let m = [self.m_kg[0] * ms[1], self.m_kg[1] * ms[2]];
+        let i = [
+            self.inertia_kg_m2[0] * ms[1] * ls[1] * ls[1],
+            self.inertia_kg_m2[1] * ms[2] * ls[2] * ls[2],
+        ];
+        let (l3, lc3) = (self.l3_m * ls[2], self.lc3_m * ls[2]);
+        let (m3, lc3, i3) =
+            crate::perturb::link_with_payload(m[1], lc3, i[1], l3, change.payload_kg);
+        Ok(Self {
+            base_inertia_kg_m2: self.base_inertia_kg_m2 * ms[0],
+            l2_m: self.l2_m * ls[1],
+            l3_m: l3,
+            lc2_m: self.lc2_m * ls[1],
+            lc3_m: lc3,
+            m_kg: [m[0], m3],
+            inertia_kg_m2: [i[0], i3],
+            ..*self
+        })
+    }
+
     /// Base, shoulder (on the base axis, so the same point), elbow and tip, with z up.
     fn forward_kinematics(&self, q: &Vector<3>) -> Vec<[f64; 3]> {
         let (s1, c1) = q[0].sin_cos();

@@ -124,6 +124,29 @@ impl Robot<2> for Cicese2 {
         vec![[0.0; 3], elbow, tip]
     }
 
+    /// Link `i`: `m ← m·s_m`, `I ← I·s_m·s_l²`, `l, lc ← ·s_l`; then the payload joins link 2
+    /// at its tip (parallel-axis theorem).
+    fn perturbed(&self, change: &crate::perturb::PlantChange) -> Result<Self, String> {
+        let (ms, ls) = (&change.mass_scale, &change.length_scale);
+        let m = [self.m_kg[0] * ms[0], self.m_kg[1] * ms[1]];
+        let i = [
+            self.inertia_kg_m2[0] * ms[0] * ls[0] * ls[0],
+            self.inertia_kg_m2[1] * ms[1] * ls[1] * ls[1],
+        ];
+        let (l2, lc2) = (self.l2_m * ls[1], self.lc2_m * ls[1]);
+        let (m2, lc2, i2) =
+            crate::perturb::link_with_payload(m[1], lc2, i[1], l2, change.payload_kg);
+        Ok(Self {
+            l1_m: self.l1_m * ls[0],
+            l2_m: l2,
+            lc1_m: self.lc1_m * ls[0],
+            lc2_m: lc2,
+            m_kg: [m[0], m2],
+            inertia_kg_m2: [i[0], i2],
+            ..*self
+        })
+    }
+
     fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {
         Some(TwoLinkGeometry {
             l1_m: self.l1_m,

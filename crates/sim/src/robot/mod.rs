@@ -77,6 +77,12 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
     /// `N + 1` points. Planar arms lie in the z = 0 plane with y up; spatial arms use z up.
     fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]>;
 
+    /// The same arm with its links' masses and lengths scaled and a point mass at the tool tip
+    /// (the `[plant]` section: the simulated arm against the controller's model). Inertias
+    /// scale with mass and with length squared (uniformly scaled links); the payload joins the
+    /// last link by the parallel-axis theorem. `Err` says why a change cannot apply.
+    fn perturbed(&self, change: &crate::perturb::PlantChange) -> Result<Self, String>;
+
     /// Planar two-link geometry, when the arm is one.
     fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {
         None

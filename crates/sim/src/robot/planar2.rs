@@ -125,6 +125,19 @@ impl Robot<2> for Planar2 {
         vec![[0.0; 3], elbow, tip]
     }
 
+    /// Point masses: `M1 ← M1·s_m1`, `M2 ← M2·s_m2 + payload` (the spoon's mass sits at the
+    /// tip already), `L_i ← L_i·s_li`.
+    fn perturbed(&self, change: &crate::perturb::PlantChange) -> Result<Self, String> {
+        let (ms, ls) = (&change.mass_scale, &change.length_scale);
+        Ok(Self {
+            l1_m: self.l1_m * ls[0],
+            l2_m: self.l2_m * ls[1],
+            m1_kg: self.m1_kg * ms[0],
+            m2_kg: self.m2_kg * ms[1] + change.payload_kg,
+            ..*self
+        })
+    }
+
     fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {
         Some(TwoLinkGeometry {
             l1_m: self.l1_m,

@@ -1,0 +1,355 @@
+//! Comparisons and scans: several runs side by side, and one parameter varied.
+//!
+//! A **comparison file** is a TOML file with a `[compare]` table; the rest of the file, when
+//! present, is the base scenario (any scenario keys). Its runs are either listed, each from
+//! the base, a preset or another file, with dotted-key overrides:
+//! ```toml
+//! [compare]
+//! title = "Seed 000, Tables 4-5: laws (19), (23) and sliding mode from the same start"
+//! [[compare.run]]
+//! label = "(19)"
+//! scenario = "seed000_table45_ctrl19"       # a preset name or a file (relative to this one)
+//! [[compare.run]]
+//! label = "(19), alpha = 2.9"
+//! scenario = "seed000_table45_ctrl19"
+//! set = { "controller.alpha" = 2.9 }        # dotted scenario keys
+//! ```
+//! or generated from the base by one key and its values:
+//! ```toml
+//! [compare]
+//! base = "seed000_ic_sweep_ctrl19"          # or: the scenario keys in this file
+//! vary = "initial.q_deg"
+//! values = [[60.0, -60.0], [30.0, 30.0], [-45.0, 90.0]]
+//! labels = ["A", "B", "C"]                  # optional
+//! ```
+//! A **scan** sets one dotted key to each of a list of numbers ([`set_key`]); both feed the
+//! same per-joint metrics ([`crate::metrics::METRIC_COLUMNS`]).
+
+use serde::Deserialize;
+
+use crate::error::{ConfigError, SimError};
+use crate::metrics::MetricsReport;
+use crate::params::{self, ParamSpec};
+use crate::scenario::{Scenario, INITIAL_PARAMS, RUN_PARAMS};
+use crate::session::Session;
+
+/// Most runs one comparison holds (eight colours tell apart on every view).
+pub const MAX_RUNS: usize = 8;
+
+/// One run of a comparison.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareRun {
+    /// Legend text.
+    pub label: String,
+    /// The scenario, validated.
+    pub scenario: Scenario,
+}
+
+/// A set of runs to show side by side.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// Title.
+    pub title: String,
+    /// What it reproduces, what to look at.
+    pub description: Option<String>,
+    /// The runs (1 to [`MAX_RUNS`]).
+    pub runs: Vec<CompareRun>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CompareTable {
+    #[serde(default)]
+    title: Option<String>,
+    #[serde(default)]
+    description: Option<String>,
+    #[serde(default)]
+    base: Option<String>,
+    #[serde(default)]
+    vary: Option<String>,
+    #[serde(default)]
+    values: Vec<toml::Value>,
+    #[serde(default)]
+    labels: Vec<String>,
+    #[serde(default)]
+    run: Vec<RunTable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RunTable {
+    #[serde(default)]
+    label: Option<String>,
+    #[serde(default)]
+    scenario: Option<String>,
+    #[serde(default)]
+    set: toml::Table,
+}
+
+/// Whether a TOML text is a comparison file (has a top-level `[compare]` table).
+pub fn is_comparison(src: &str) -> bool {
+    src.parse::<toml::Table>()
+        .is_ok_and(|t| t.get("compare").is_some_and(toml::Value::is_table))
+}
+
+fn invalid(key: &str, message: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid {
+        key: key.into(),
+        message: message.into(),
+    }
+}
+
+/// Prefixes an error with the run it belongs to.
+fn in_run(label: &str, e: ConfigError) -> ConfigError {
+    match e {
+        ConfigError::Parse(m) => ConfigError::Parse(format!("run \"{label}\": {m}")),
+        other => invalid(
+            &format!("run \"{label}\""),
+            other.to_string(),
+        ),
+    }
+}
+
+/// Parses a comparison file. `resolve` turns a `scenario`/`base` entry (preset name or path)
+/// into TOML text. Every run is validated (and its errors name the run and the key).
+pub fn parse_comparison(
+    src: &str,
+    resolve: &dyn Fn(&str) -> Result<String, ConfigError>,
+) -> Result<Comparison, ConfigError> {
+    let spans = crate::spans::SpanIndex::parse(src)?;
+    let mut table: toml::Table = src.parse().map_err(|e| crate::spans::toml_error(src, &e))?;
+    let compare = table
+        .remove("compare")
+        .ok_or_else(|| invalid("compare", "a comparison file needs a [compare] table"))?;
+    let compare: CompareTable = compare
+        .try_into()
+        .map_err(|e: toml::de::Error| ConfigError::Parse(format!("[compare]: {}", e.message())))?;
+    let own_base = if table.is_empty() {
+        None
+    } else {
+        let sc: Scenario = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError::Parse(e.message().to_string()))?;
+        sc.validate().map_err(|e| spans.locate(e))?;
+        Some(sc)
+    };
+    let load = |name: &str| -> Result<Scenario, ConfigError> {
+        let text = resolve(name)?;
+        if is_comparison(&text) {
+            return Err(invalid(
+                "compare",
+                format!("{name} is a comparison; a run needs a scenario"),
+            ));
+        }
+        Scenario::from_toml_str(&text)
+            .map_err(|e| invalid(&format!("scenario \"{name}\""), e.to_string()))
+    };
+    let base = match (&compare.base, own_base) {
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                "compare.base",
+                "give either compare.base or the scenario keys in this file, not both",
+            ))
+        }
+        (Some(name), None) => Some(load(name)?),
+        (None, own) => own,
+    };
+    let mut runs = Vec::new();
+    if let Some(key) = &compare.vary {
+        if !compare.run.is_empty() {
+            return Err(invalid(
+                "compare.vary",
+                "give either compare.vary with values or [[compare.run]] entries, not both",
+            ));
+        }
+        let base = base.as_ref().ok_or_else(|| {
+            invalid(
+                "compare.vary",
+                "needs a base scenario (compare.base or scenario keys in this file)",
+            )
+        })?;
+        if compare.values.is_empty() {
+            return Err(invalid("compare.values", "list the values of compare.vary"));
+        }
+        if !compare.labels.is_empty() && compare.labels.len() != compare.values.len() {
+            return Err(invalid(
+                "compare.labels",
+                format!(
+                    "{} labels for {} values",
+                    compare.labels.len(),
+                    compare.values.len()
+                ),
+            ));
+        }
+        for (i, v) in compare.values.iter().enumerate() {
+            let label = compare
+                .labels
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| format!("{key} = {v}"));
+            let sc = set_key(base, key, v.clone()).map_err(|e| in_run(&label, e))?;
+            runs.push(CompareRun {
+                label,
+                scenario: sc,
+            });
+        }
+    } else {
+        for (i, r) in compare.run.iter().enumerate() {
+            let from = match &r.scenario {
+                Some(name) => load(name)?,
+                None => base.clone().ok_or_else(|| {
+                    invalid(
+                        &format!("compare.run[{i}].scenario"),
+                        "names no scenario and the file has no base",
+                    )
+                })?,
+            };
+            let label = r.label.clone().unwrap_or_else(|| {
+                if from.name.is_empty() {
+                    format!("run {}", i + 1)
+                } else {
+                    from.name.clone()
+                }
+            });
+            let mut sc = from;
+            for (key, value) in &r.set {
+                sc = set_key(&sc, key, value.clone()).map_err(|e| in_run(&label, e))?;
+            }
+            runs.push(CompareRun {
+                label,
+                scenario: sc,
+            });
+        }
+    }
+    if runs.is_empty() {
+        return Err(invalid(
+            "compare",
+            "no runs: add [[compare.run]] entries or compare.vary with values",
+        ));
+    }
+    if runs.len() > MAX_RUNS {
+        return Err(invalid(
+            "compare",
+            format!("{} runs; a comparison holds at most {MAX_RUNS}", runs.len()),
+        ));
+    }
+    let title = compare
+        .title
+        .or_else(|| base.as_ref().map(|b| b.name.clone()))
+        .unwrap_or_else(|| "comparison".into());
+    Ok(Comparison {
+        title,
+        description: compare.description,
+        runs,
+    })
+}
+
+/// The declaration of a dotted key in `scenario` (its section's declarations as they apply
+/// to the scenario's robot, reference and law), when it is a declared parameter.
+pub fn declaration(scenario: &Scenario, key: &str) -> Option<ParamSpec> {
+    let (section, name) = key.rsplit_once('.').unwrap_or(("", key));
+    let specs: &[ParamSpec] = match section {
+        "initial" => INITIAL_PARAMS,
+        "robot" => scenario.robot.model.params(),
+        "reference" => scenario.reference.kind.params(),
+        "controller" => scenario.controller.kind.params(),
+        "plant" => crate::perturb::PLANT_PARAMS,
+        "disturbance" => crate::perturb::DISTURBANCE_PARAMS,
+        "sensor_noise" => crate::perturb::SENSOR_NOISE_PARAMS,
+        _ => {
+            return RUN_PARAMS
+                .iter()
+                .find(|(s, spec)| *s == section && spec.names(name))
+                .map(|(_, spec)| *spec)
+        }
+    };
+    params::find(specs, name).copied()
+}
+
+/// The scenario with the dotted `key` (`controller.k`, `control.period_s`, `plant.payload_kg`,
+/// `duration_s`, `controller.kind`…) set to `value`, validated. Setting one spelling of a
+/// parameter drops its other spelling (`initial.q_deg` replaces `initial.q_rad`). A number
+/// for a per-joint parameter applies to every joint.
+pub fn set_key(scenario: &Scenario, key: &str, value: toml::Value) -> Result<Scenario, ConfigError> {
+    let (section, name) = match key.split_once('.') {
+        Some((s, n)) if !n.contains('.') => (Some(s), n),
+        None => (None, key),
+        Some(_) => return Err(invalid(key, "a key is `section.name` or a top-level name")),
+    };
+    let mut table = toml::Table::try_from(scenario)
+        .map_err(|e| ConfigError::Parse(format!("cannot serialise the scenario: {e}")))?;
+    let target = match section {
+        None => &mut table,
+        Some(s) => {
+            let entry = table
+                .entry(s.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            entry
+                .as_table_mut()
+                .ok_or_else(|| invalid(key, format!("`{s}` is not a section")))?
+        }
+    };
+    if let Some(spec) = declaration(scenario, key) {
+        target.remove(spec.key);
+        if let Some(alt) = spec.alt {
+            target.remove(alt.key);
+        }
+    }
+    target.insert(name.to_string(), value);
+    let sc: Scenario = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| invalid(key, e.message().to_string()))?;
+    sc.validate()?;
+    Ok(sc)
+}
+
+/// What one run gave: its metrics up to the end (or up to where it diverged), and the error.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// Metrics over what was simulated.
+    pub report: MetricsReport,
+    /// Why it stopped early, if it did.
+    pub error: Option<SimError>,
+}
+
+impl RunOutcome {
+    /// `"ok"`, or the error in one line.
+    pub fn status(&self) -> String {
+        match &self.error {
+            None => "ok".into(),
+            Some(e) => e.to_string().lines().next().unwrap_or("diverged").to_string(),
+        }
+    }
+}
+
+/// Builds and runs a scenario to its end (or to a failure); the metrics cover what ran.
+pub fn run_outcome(scenario: &Scenario) -> Result<RunOutcome, ConfigError> {
+    let mut session = Session::new(scenario)?;
+    let error = session.run_to_end().err();
+    Ok(RunOutcome {
+        report: session.metrics(),
+        error,
+    })
+}
+
+/// `n` evenly spaced values from `lo` to `hi` inclusive (`n ≥ 1`; one value is `lo`).
+pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![lo],
+        _ => (0..n)
+            .map(|i| {
+                if i == n - 1 {
+                    hi
+                } else {
+                    lo + (hi - lo) * i as f64 / (n - 1) as f64
+                }
+            })
+            .collect(),
+    }
+}
+
+/// Formats an optional metric for a table or CSV cell (empty when undefined).
+pub fn cell(v: Option<f64>) -> String {
+    v.map(|x| format!("{x}")).unwrap_or_default()
+}
