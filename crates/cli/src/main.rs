@@ -4,7 +4,10 @@
 //! - `brazo tables`
 //! - `brazo sweep FILE.toml --grid N [--csv OUT.csv] [--threads T]`
 //! - `brazo params [--markdown]`
+//! - `brazo compare FILE... [--csv OUT]`
+//! - `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`
 
+mod compare;
 mod params;
 mod run;
 mod sweep;
@@ -47,6 +50,32 @@ enum Command {
         /// As a Markdown table.
         #[arg(long)]
         markdown: bool,
+    },
+    /// Several runs side by side: per-joint metrics of each scenario or comparison file.
+    Compare {
+        /// Scenario files, comparison files (with a [compare] table) or preset names.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Write the table as CSV: scenario,joint, then the metrics, then status.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+    /// One parameter varied: per-joint metrics for each value, runs in parallel.
+    Scan {
+        /// Scenario file (TOML), or a preset name.
+        file: PathBuf,
+        /// Dotted scenario key: controller.k, controller.phi, control.period_s, plant.payload_kg...
+        #[arg(long)]
+        param: String,
+        /// The values, comma separated.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, conflicts_with = "range")]
+        values: Option<Vec<f64>>,
+        /// LO:HI:N, N evenly spaced values from LO to HI inclusive.
+        #[arg(long, allow_hyphen_values = true)]
+        range: Option<String>,
+        /// Write the table as CSV: value,joint, then the metrics, then status.
+        #[arg(long)]
+        csv: Option<PathBuf>,
     },
     /// Region of attraction: settle or not from an N x N grid of initial (q1, q2).
     Sweep {
@@ -97,6 +126,15 @@ fn main() -> ExitCode {
             csv,
             threads,
         } => sweep::sweep(&file, grid, csv.as_deref(), threads),
+        Command::Compare { files, csv } => compare::compare(&files, csv.as_deref()),
+        Command::Scan {
+            file,
+            param,
+            values,
+            range,
+            csv,
+        } => compare::scan_values(values.as_deref(), range.as_deref())
+            .and_then(|v| compare::scan(&file, &param, &v, csv.as_deref())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

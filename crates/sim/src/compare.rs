@@ -303,6 +303,11 @@ pub fn set_key(scenario: &Scenario, key: &str, value: toml::Value) -> Result<Sce
     Ok(sc)
 }
 
+/// [`set_key`] with a number (what `brazo scan` and the app's scan set).
+pub fn set_number(scenario: &Scenario, key: &str, value: f64) -> Result<Scenario, ConfigError> {
+    set_key(scenario, key, toml::Value::Float(value))
+}
+
 /// What one run gave: its metrics up to the end (or up to where it diverged), and the error.
 #[derive(Clone, Debug)]
 pub struct RunOutcome {

@@ -28,6 +28,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../assets/scenarios/seed000_ic_sweep_sliding.toml"),
     ),
     (
+        "seed000_sliding_sat.toml",
+        include_str!("../../../assets/scenarios/seed000_sliding_sat.toml"),
+    ),
+    (
         "seed000_table1_ctrl19_alpha0_29.toml",
         include_str!("../../../assets/scenarios/seed000_table1_ctrl19_alpha0_29.toml"),
     ),
@@ -137,14 +141,71 @@ pub const PRESETS: &[(&str, &str)] = &[
     ),
 ];
 
-/// The text of the preset `name` (with or without `.toml`).
+/// `(file name, TOML text)` of every comparison preset (`assets/compare/`, names containing
+/// `compare`): the seeds' families of runs, each a [`crate::compare`] file.
+pub const COMPARE_PRESETS: &[(&str, &str)] = &[
+    (
+        "compare_seed000_fig05_ctrl19_initial.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig05_ctrl19_initial.toml"),
+    ),
+    (
+        "compare_seed000_fig06_ctrl21_initial.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig06_ctrl21_initial.toml"),
+    ),
+    (
+        "compare_seed000_fig07_ctrl23_initial.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig07_ctrl23_initial.toml"),
+    ),
+    (
+        "compare_seed000_fig14_ctrl19_alpha.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig14_ctrl19_alpha.toml"),
+    ),
+    (
+        "compare_seed000_fig15_ctrl21_alpha.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig15_ctrl21_alpha.toml"),
+    ),
+    (
+        "compare_seed000_fig16_ctrl23_alpha.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig16_ctrl23_alpha.toml"),
+    ),
+    (
+        "compare_seed000_fig26_sliding_initial.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig26_sliding_initial.toml"),
+    ),
+    (
+        "compare_seed000_fig29_sliding_k.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig29_sliding_k.toml"),
+    ),
+    (
+        "compare_seed000_fig30_sliding_lambda.toml",
+        include_str!("../../../assets/compare/compare_seed000_fig30_sliding_lambda.toml"),
+    ),
+    (
+        "compare_seed000_sliding_switch.toml",
+        include_str!("../../../assets/compare/compare_seed000_sliding_switch.toml"),
+    ),
+    (
+        "compare_seed000_tables45_laws.toml",
+        include_str!("../../../assets/compare/compare_seed000_tables45_laws.toml"),
+    ),
+    (
+        "compare_seed003_table2_vs_pd.toml",
+        include_str!("../../../assets/compare/compare_seed003_table2_vs_pd.toml"),
+    ),
+];
+
+/// The text of the preset or comparison preset `name` (with or without `.toml`).
 pub fn preset(name: &str) -> Option<&'static str> {
     let file = if name.ends_with(".toml") {
         name.to_string()
     } else {
         format!("{name}.toml")
     };
-    PRESETS.iter().find(|(n, _)| *n == file).map(|(_, t)| *t)
+    PRESETS
+        .iter()
+        .chain(COMPARE_PRESETS)
+        .find(|(n, _)| *n == file)
+        .map(|(_, t)| *t)
 }
 
 /// Errors of [`read_scenario_source`].
@@ -189,6 +250,7 @@ pub fn read_scenario_source(path: &std::path::Path) -> Result<String, SourceErro
             path: shown,
             presets: PRESETS
                 .iter()
+                .chain(COMPARE_PRESETS)
                 .map(|(n, _)| n.trim_end_matches(".toml"))
                 .collect::<Vec<_>>()
                 .join(", "),

@@ -62,6 +62,16 @@ fn every_asset_file_is_an_embedded_preset() {
     files.sort();
     let embedded: Vec<&str> = presets::PRESETS.iter().map(|(n, _)| *n).collect();
     assert_eq!(files, embedded, "regenerate crates/sim/src/presets.rs");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/compare");
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    files.sort();
+    let embedded: Vec<&str> = presets::COMPARE_PRESETS.iter().map(|(n, _)| *n).collect();
+    assert_eq!(files, embedded, "regenerate crates/sim/src/presets.rs");
+    assert!(files.iter().all(|f| f.contains("compare")));
 }
 
 #[test]

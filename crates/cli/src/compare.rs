@@ -1,0 +1,257 @@
+//! `brazo compare` and `brazo scan`: the per-joint metrics of several runs side by side, or of
+//! one parameter varied, in parallel; the same columns as the app's comparison table.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use brazo_sim::compare::{self, CompareRun, RunOutcome};
+use brazo_sim::error::ConfigError;
+use brazo_sim::metrics::METRIC_COLUMNS;
+use rayon::prelude::*;
+
+/// Reads a `scenario`/`base` entry of a comparison file: a path relative to the comparison
+/// file's folder (or absolute) when it exists, else a preset name.
+fn resolver(dir: PathBuf) -> impl Fn(&str) -> Result<String, ConfigError> {
+    move |name: &str| {
+        let p = Path::new(name);
+        let near = if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            dir.join(p)
+        };
+        let target = if near.exists() { near.as_path() } else { p };
+        brazo_sim::presets::read_scenario_source(target).map_err(|e| ConfigError::Invalid {
+            key: "scenario".into(),
+            message: e.to_string(),
+        })
+    }
+}
+
+/// The runs named on the command line: each file is a comparison (all its runs) or one
+/// scenario (labelled by its name, else its file name).
+pub fn runs_of(files: &[PathBuf]) -> anyhow::Result<(String, Vec<CompareRun>)> {
+    let mut runs = Vec::new();
+    let mut titles = Vec::new();
+    for file in files {
+        let text = brazo_sim::presets::read_scenario_source(file)?;
+        if compare::is_comparison(&text) {
+            let dir = file
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_else(|| PathBuf::from("."));
+            let c = compare::parse_comparison(&text, &resolver(dir))
+                .with_context(|| format!("{}", file.display()))?;
+            titles.push(c.title);
+            runs.extend(c.runs);
+        } else {
+            let loaded = brazo_sim::load(&text).with_context(|| format!("{}", file.display()))?;
+            let label = if loaded.scenario.name.is_empty() {
+                file.display().to_string()
+            } else {
+                loaded.scenario.name.clone()
+            };
+            runs.push(CompareRun {
+                label,
+                scenario: loaded.scenario,
+            });
+        }
+    }
+    Ok((titles.join("; "), runs))
+}
+
+/// Runs every scenario (in parallel); a configuration error stops, a diverging run keeps its
+/// metrics up to the failure and reports it in `status`.
+fn outcomes(runs: &[brazo_sim::Scenario]) -> anyhow::Result<Vec<RunOutcome>> {
+    runs.par_iter()
+        .map(compare::run_outcome)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(anyhow::Error::from)
+}
+
+/// Formats a metric for the text table: 4 significant digits, `-` when undefined.
+fn short(v: Option<f64>) -> String {
+    match v {
+        None => "-".into(),
+        Some(x) if x == 0.0 => "0".into(),
+        Some(x) if (1e-3..1e5).contains(&x.abs()) => {
+            let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+            format!("{x:.digits$}")
+        }
+        Some(x) => format!("{x:.3e}"),
+    }
+}
+
+/// One table: `key` column (`scenario` or `value`), `joint`, the metrics, `status`.
+struct Table {
+    key: &'static str,
+    rows: Vec<(String, usize, Vec<Option<f64>>, String)>,
+}
+
+impl Table {
+    fn new(key: &'static str, keys: &[String], outcomes: &[RunOutcome]) -> Self {
+        let mut rows = Vec::new();
+        for (k, o) in keys.iter().zip(outcomes) {
+            for j in 0..o.report.joints.len() {
+                rows.push((k.clone(), j + 1, o.report.values(j), o.status()));
+            }
+        }
+        Self { key, rows }
+    }
+
+    fn header(&self) -> Vec<String> {
+        let mut h = vec![self.key.to_string(), "joint".to_string()];
+        h.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
+        h.push("status".into());
+        h
+    }
+
+    fn write_csv(&self, path: &Path) -> anyhow::Result<()> {
+        let f = std::fs::File::create(path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
+        w.write_record(self.header())?;
+        for (k, j, values, status) in &self.rows {
+            let mut r = vec![k.clone(), j.to_string()];
+            r.extend(values.iter().map(|v| compare::cell(*v)));
+            r.push(status.clone());
+            w.write_record(r)?;
+        }
+        w.flush()?;
+        Ok(())
+    }
+
+    fn print(&self, title: &str) -> std::io::Result<()> {
+        let mut out = std::io::stdout().lock();
+        if !title.is_empty() {
+            writeln!(out, "{title}")?;
+        }
+        let header = self.header();
+        let cells: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|(k, j, values, status)| {
+                let mut r = vec![k.clone(), j.to_string()];
+                r.extend(values.iter().map(|v| short(*v)));
+                r.push(status.clone());
+                r
+            })
+            .collect();
+        let widths: Vec<usize> = (0..header.len())
+            .map(|c| {
+                cells
+                    .iter()
+                    .map(|r| r[c].chars().count())
+                    .chain(std::iter::once(header[c].len()))
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |r: &[String]| -> String {
+            r.iter()
+                .enumerate()
+                .map(|(c, s)| {
+                    if c == 0 || c + 1 == r.len() {
+                        format!("{s:<w$}", w = widths[c])
+                    } else {
+                        format!("{s:>w$}", w = widths[c])
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("  ")
+                .trim_end()
+                .to_string()
+        };
+        writeln!(out, "{}", line(&header))?;
+        for r in &cells {
+            writeln!(out, "{}", line(r))?;
+        }
+        Ok(())
+    }
+}
+
+/// `brazo compare FILE... [--csv OUT]`.
+pub fn compare(files: &[PathBuf], csv: Option<&Path>) -> anyhow::Result<()> {
+    let (title, runs) = runs_of(files)?;
+    let scenarios: Vec<_> = runs.iter().map(|r| r.scenario.clone()).collect();
+    let results = outcomes(&scenarios)?;
+    let labels: Vec<String> = runs.iter().map(|r| r.label.clone()).collect();
+    let table = Table::new("scenario", &labels, &results);
+    if let Some(p) = csv {
+        table.write_csv(p)?;
+    }
+    table.print(&title)?;
+    Ok(())
+}
+
+/// The values of `--values` or `--range LO:HI:N`.
+pub fn scan_values(values: Option<&[f64]>, range: Option<&str>) -> anyhow::Result<Vec<f64>> {
+    match (values, range) {
+        (Some(v), None) => {
+            if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+                anyhow::bail!("--values: {bad} is not a finite number");
+            }
+            Ok(v.to_vec())
+        }
+        (None, Some(r)) => {
+            let parts: Vec<&str> = r.split(':').collect();
+            let [lo, hi, n] = parts.as_slice() else {
+                anyhow::bail!("--range {r}: expected LO:HI:N, e.g. 0.001:0.1:12");
+            };
+            let lo: f64 = lo.trim().parse().with_context(|| format!("--range {r}: LO"))?;
+            let hi: f64 = hi.trim().parse().with_context(|| format!("--range {r}: HI"))?;
+            let n: usize = n
+                .trim()
+                .parse()
+                .with_context(|| format!("--range {r}: N is a whole number of values"))?;
+            if !(lo.is_finite() && hi.is_finite()) {
+                anyhow::bail!("--range {r}: LO and HI must be finite");
+            }
+            if !(1..=10_000).contains(&n) {
+                anyhow::bail!("--range {r}: N must be 1 to 10000");
+            }
+            Ok(compare::linspace(lo, hi, n))
+        }
+        _ => anyhow::bail!("give exactly one of --values a,b,c or --range LO:HI:N"),
+    }
+}
+
+/// `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`.
+pub fn scan(file: &Path, key: &str, values: &[f64], csv: Option<&Path>) -> anyhow::Result<()> {
+    let base = crate::load_scenario(file)?.scenario;
+    if compare::declaration(&base, key).is_none() {
+        anyhow::bail!(
+            "--param {key}: not a numeric parameter of this scenario (law {}, robot {}, reference {}); `brazo params` lists every key",
+            base.controller.kind.key(),
+            base.robot.model.key(),
+            base.reference.kind.key()
+        );
+    }
+    let scenarios = values
+        .iter()
+        .map(|v| {
+            compare::set_number(&base, key, *v)
+                .with_context(|| format!("--param {key} = {v}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let started = std::time::Instant::now();
+    let results = outcomes(&scenarios)?;
+    let keys: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+    let table = Table::new("value", &keys, &results);
+    if let Some(p) = csv {
+        table.write_csv(p)?;
+    }
+    let name = if base.name.is_empty() {
+        file.display().to_string()
+    } else {
+        base.name.clone()
+    };
+    table.print(&format!("{name}: scan of {key}"))?;
+    eprintln!(
+        "{} runs in {:.2} s on {} threads",
+        values.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    Ok(())
+}

@@ -1,0 +1,247 @@
+//! `brazo compare` and `brazo scan`: the CSV contract, agreement with `brazo run`, the
+//! physics of the trade-offs they measure, and the error paths.
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn brazo() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_brazo"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compare_scan");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// A preset with a shorter duration, written next to the comparison files of a test.
+fn short(preset: &str, duration_s: f64) -> PathBuf {
+    let text = brazo_sim::presets::preset(preset).unwrap();
+    let text: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("duration_s") {
+                format!("duration_s = {duration_s}\n")
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let p = tmp(&format!("{preset}.toml"));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn csv_rows(path: &PathBuf) -> Vec<Vec<String>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let mut out = vec![header];
+    for rec in r.records() {
+        out.push(rec.unwrap().iter().map(String::from).collect());
+    }
+    out
+}
+
+fn col(rows: &[Vec<String>], name: &str) -> usize {
+    rows[0].iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))
+}
+
+const METRICS: &str = "effort_nm2_s,reach_s,settle_s,l2_rad,peak_tau_nm,saturated_pct,\
+                       s_sign_changes_per_s,tau_variation_nm_per_s,vdot_positive_s,final_error_rad,status";
+
+#[test]
+fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
+    short("seed000_table45_ctrl19", 2.0);
+    short("seed000_table45_sliding", 2.0);
+    let file = tmp("laws.toml");
+    std::fs::write(
+        &file,
+        "[compare]\ntitle = \"two laws\"\n\
+         [[compare.run]]\nlabel = \"(19)\"\nscenario = \"seed000_table45_ctrl19.toml\"\n\
+         [[compare.run]]\nlabel = \"sliding\"\nscenario = \"seed000_table45_sliding.toml\"\n\
+         [[compare.run]]\nlabel = \"sliding, k = 3\"\nscenario = \"seed000_table45_sliding.toml\"\nset = { \"controller.k\" = 3.0 }\n",
+    )
+    .unwrap();
+    let out = tmp("laws.csv");
+    let o = brazo().arg("compare").arg(&file).arg("--csv").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().next().unwrap(), format!("scenario,joint,{METRICS}"));
+    let rows = csv_rows(&out);
+    assert_eq!(rows.len(), 1 + 3 * 2);
+    let labels: Vec<&str> = rows[1..].iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(labels, ["(19)", "(19)", "sliding", "sliding", "sliding, k = 3", "sliding, k = 3"]);
+    let reach = col(&rows, "reach_s");
+    assert!(rows[1][reach].is_empty(), "law (19) has no sliding surface");
+    let r1: f64 = rows[3][reach].parse().unwrap();
+    let r3: f64 = rows[5][reach].parse().unwrap();
+    // eq. (36): t_r = |S(0)| / k.
+    assert!((r1 / r3 - 3.0).abs() < 0.05, "reaching times {r1} and {r3} for k = 1, 3");
+    assert!(rows[1..].iter().all(|r| r[col(&rows, "status")] == "ok"));
+    // The same scenario given as a file gives the same numbers.
+    let alone = tmp("alone.csv");
+    let o = brazo()
+        .arg("compare")
+        .arg(tmp("seed000_table45_sliding.toml"))
+        .arg("--csv")
+        .arg(&alone)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let a = csv_rows(&alone);
+    assert_eq!(a[1][1..], rows[3][1..]);
+    assert!(a[1][0].starts_with("Seed 000"), "labelled by its name: {}", a[1][0]);
+}
+
+#[test]
+fn compare_keeps_a_diverging_run_and_says_why() {
+    short("seed000_table45_ctrl19", 1.0);
+    let file = tmp("diverge.toml");
+    std::fs::write(
+        &file,
+        "[compare]\nbase = \"seed000_table45_ctrl19.toml\"\nvary = \"integrator.step_s\"\nvalues = [1e-4, 1e-3]\n",
+    )
+    .unwrap();
+    let out = tmp("diverge.csv");
+    let o = brazo().arg("compare").arg(&file).arg("--csv").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = csv_rows(&out);
+    let status = col(&rows, "status");
+    assert_eq!(rows[1][status], "ok");
+    assert!(rows[3][status].contains("diverged"), "{}", rows[3][status]);
+    assert!(rows[3][0].contains("integrator.step_s = 0.001"), "{}", rows[3][0]);
+}
+
+#[test]
+fn every_compare_preset_loads() {
+    for (name, text) in brazo_sim::presets::COMPARE_PRESETS {
+        let c = brazo_sim::compare::parse_comparison(text, &|n| {
+            brazo_sim::presets::preset(n)
+                .map(str::to_string)
+                .ok_or_else(|| brazo_sim::ConfigError::Invalid {
+                    key: "scenario".into(),
+                    message: format!("no preset {n}"),
+                })
+        })
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!((2..=8).contains(&c.runs.len()), "{name}: {} runs", c.runs.len());
+        for r in &c.runs {
+            brazo_sim::Session::new(&r.scenario).unwrap_or_else(|e| panic!("{name}/{}: {e}", r.label));
+        }
+    }
+}
+
+/// Seed 000's conclusion, measured: a boundary layer `φ` removes chattering and costs a
+/// steady error that grows with `φ`.
+#[test]
+fn scan_of_phi_measures_the_boundary_layer_trade_off() {
+    let base = short("seed000_sliding_sat", 6.0);
+    let out = tmp("phi.csv");
+    let o = brazo()
+        .arg("scan")
+        .arg(&base)
+        .args(["--param", "controller.phi", "--values", "0.01,0.1,0.5", "--csv"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().next().unwrap(), format!("value,joint,{METRICS}"));
+    let rows = csv_rows(&out);
+    assert_eq!(rows.len(), 1 + 3 * 2);
+    assert_eq!(rows[1][0], "0.01");
+    assert_eq!(rows[5][0], "0.5");
+    let e = col(&rows, "final_error_rad");
+    let err = |r: usize| rows[r][e].parse::<f64>().unwrap();
+    assert!(err(1) < err(3) && err(3) < err(5), "steady error grows with phi");
+    // Against sign(S) with the same 1 ms hold: the boundary layer removes the chattering.
+    let sign = short("seed000_table45_sliding", 6.0);
+    let sign_out = tmp("sign.csv");
+    let o = brazo()
+        .arg("scan")
+        .arg(&sign)
+        .args(["--param", "control.period_s", "--range", "1e-3:1e-3:1", "--csv"])
+        .arg(&sign_out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = csv_rows(&sign_out);
+    let tv = |rows: &[Vec<String>], r: usize| -> f64 {
+        rows[r][col(rows, "tau_variation_nm_per_s")].parse().unwrap()
+    };
+    assert!(
+        tv(&s, 1) > 20.0 * tv(&rows, 1),
+        "sign: {} N m/s, sat phi = 0.01: {} N m/s",
+        tv(&s, 1),
+        tv(&rows, 1)
+    );
+}
+
+#[test]
+fn scan_of_the_sample_period_shows_chattering_slowing_with_it() {
+    let base = short("seed000_table45_sliding", 3.0);
+    let out = tmp("ts.csv");
+    let o = brazo()
+        .arg("scan")
+        .arg(&base)
+        .args(["--param", "control.period_s", "--range", "0.0005:0.002:4", "--csv"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = csv_rows(&out);
+    let values: Vec<&str> = rows[1..].iter().step_by(2).map(|r| r[0].as_str()).collect();
+    assert_eq!(values, ["0.0005", "0.001", "0.0015", "0.002"]);
+    let flips = col(&rows, "s_sign_changes_per_s");
+    let f: Vec<f64> = rows[1..].iter().step_by(2).map(|r| r[flips].parse().unwrap()).collect();
+    // Under a zero-order hold, sign(S) flips about once per sample after reaching.
+    for w in f.windows(2) {
+        assert!(w[1] < w[0], "S flips per second must fall as Ts grows: {f:?}");
+    }
+    let err = col(&rows, "final_error_rad");
+    let e_fast: f64 = rows[1][err].parse().unwrap();
+    let e_slow: f64 = rows[7][err].parse().unwrap();
+    assert!(e_slow > e_fast, "a slower sample period leaves a larger error");
+}
+
+#[test]
+fn scan_and_compare_errors_are_clear() {
+    let base = short("seed000_table45_sliding", 0.1);
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.kk".into(), "--values".into(), "1".into()],
+            "controller.kk",
+        ),
+        (
+            vec!["scan".into(), base.display().to_string(), "--param".into(), "control.period_s".into(), "--values".into(), "1.5e-4".into()],
+            "whole multiple",
+        ),
+        (
+            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.k".into(), "--range".into(), "0:1".into()],
+            "LO:HI:N",
+        ),
+        (
+            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.k".into()],
+            "--values",
+        ),
+        (
+            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.k".into(), "--values".into(), "-1".into()],
+            "controller.k",
+        ),
+        (vec!["compare".into(), "no_such_comparison".into()], "no such file"),
+    ];
+    for (args, needle) in cases {
+        let o = brazo().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let bad = tmp("bad_compare.toml");
+    std::fs::write(&bad, "[compare]\nbase = \"seed000_table45_sliding\"\nvary = \"controller.lambda\"\nvalues = [1.0, -2.0]\n").unwrap();
+    let o = brazo().arg("compare").arg(&bad).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("controller.lambda") && err.contains("-2"), "{err}");
+}
