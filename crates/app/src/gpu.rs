@@ -12,10 +12,23 @@ use crate::series::{Series, SeriesKey, SharedSeries};
 /// Lives in `egui_wgpu::CallbackResources`.
 pub struct GpuState {
     renderer: Renderer,
-    /// Per curve: its GPU trace and what of the curve it holds.
-    traces: HashMap<SeriesKey, Upload>,
-    generation: u64,
+    /// Per (store, curve): its GPU trace and what of the curve it holds.
+    traces: HashMap<(u64, SeriesKey), Upload>,
+    /// Per store: the generation its traces hold, and the prepare call that last drew it.
+    stores: HashMap<u64, StoreUse>,
+    /// GPU traces of stores no longer drawn, ready for reuse.
+    free: Vec<TraceId>,
+    prepares: u64,
 }
+
+#[derive(Clone, Copy, Debug)]
+struct StoreUse {
+    generation: u64,
+    last_prepare: u64,
+}
+
+/// A store not drawn for this many prepare calls (a removed run) gives its traces back.
+const STALE_PREPARES: u64 = 600;
 
 /// One curve's GPU trace and how much of the curve it holds.
 #[derive(Clone, Copy, Debug)]
@@ -64,17 +77,82 @@ impl GpuState {
             .insert(Self {
                 renderer,
                 traces: HashMap::new(),
-                generation: u64::MAX,
+                stores: HashMap::new(),
+                free: Vec::new(),
+                prepares: 0,
             });
     }
 }
 
 /// A trace to draw in a view.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct TraceSpec {
     pub key: SeriesKey,
     pub color: Rgba,
     pub width_px: f32,
+    /// Another run's store (compare mode); `None`: the view's own.
+    pub source: Option<SharedSeries>,
+}
+
+impl TraceSpec {
+    /// A curve of the view's own run.
+    pub fn own(key: SeriesKey, color: Rgba, width_px: f32) -> Self {
+        Self {
+            key,
+            color,
+            width_px,
+            source: None,
+        }
+    }
+}
+
+impl GpuState {
+    /// Brings the traces of `series` in line with its generation (a reset clears them).
+    fn sync_store(&mut self, series: &SharedSeries, generation: u64) {
+        let id = series.id();
+        let prepares = self.prepares;
+        let entry = self.stores.entry(id).or_insert(StoreUse {
+            generation,
+            last_prepare: prepares,
+        });
+        entry.last_prepare = prepares;
+        if entry.generation != generation {
+            entry.generation = generation;
+            for ((sid, _), upload) in self.traces.iter_mut() {
+                if *sid == id {
+                    self.renderer.clear_trace(upload.id);
+                    upload.uploaded = 0;
+                    upload.compactions = 0;
+                }
+            }
+        }
+    }
+
+    /// Frees the traces of stores not drawn for [`STALE_PREPARES`] calls (removed runs).
+    fn collect_stale(&mut self) {
+        let now = self.prepares;
+        let stale: Vec<u64> = self
+            .stores
+            .iter()
+            .filter(|(_, u)| now.saturating_sub(u.last_prepare) > STALE_PREPARES)
+            .map(|(id, _)| *id)
+            .collect();
+        for id in stale {
+            self.stores.remove(&id);
+            let keys: Vec<(u64, SeriesKey)> = self
+                .traces
+                .keys()
+                .filter(|(s, _)| *s == id)
+                .copied()
+                .collect();
+            for k in keys {
+                if let Some(u) = self.traces.remove(&k) {
+                    self.renderer.clear_trace(u.id);
+                    self.free.push(u.id);
+                }
+            }
+        }
+    }
 }
 
 /// One view's frame: uploads the new samples of its traces in `prepare`, draws in `paint`.
@@ -97,22 +175,27 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         let Some(gpu) = resources.get_mut::<GpuState>() else {
             return Vec::new();
         };
-        let store = self.series.lock();
-        if store.generation != gpu.generation {
-            for upload in gpu.traces.values_mut() {
-                gpu.renderer.clear_trace(upload.id);
-                upload.uploaded = 0;
-                upload.compactions = 0;
-            }
-            gpu.generation = store.generation;
-        }
+        gpu.prepares += 1;
         let mut frame = self.frame.clone();
         for spec in &self.traces {
-            let upload = gpu.traces.entry(spec.key).or_insert_with(|| Upload {
-                id: gpu.renderer.create_trace(device, 1 << 14),
-                uploaded: 0,
-                compactions: 0,
-            });
+            let series = spec.source.as_ref().unwrap_or(&self.series);
+            let store = series.lock();
+            gpu.sync_store(series, store.generation);
+            let key = (series.id(), spec.key);
+            let upload = match gpu.traces.get_mut(&key) {
+                Some(u) => u,
+                None => {
+                    let id = match gpu.free.pop() {
+                        Some(id) => id,
+                        None => gpu.renderer.create_trace(device, 1 << 14),
+                    };
+                    gpu.traces.entry(key).or_insert(Upload {
+                        id,
+                        uploaded: 0,
+                        compactions: 0,
+                    })
+                }
+            };
             upload.sync(
                 &mut gpu.renderer,
                 device,
@@ -123,7 +206,9 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
                 .traces
                 .push(TraceDraw::new(upload.id, spec.color, spec.width_px));
         }
-        drop(store);
+        if gpu.prepares.is_multiple_of(STALE_PREPARES) {
+            gpu.collect_stale();
+        }
         gpu.renderer.prepare(device, queue, self.view, &frame);
         Vec::new()
     }

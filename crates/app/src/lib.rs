@@ -4,6 +4,7 @@
 //!
 //! The native entry is `main.rs`; the browser entry is [`web::WebHandle`] (wasm32 only).
 
+pub mod compare;
 pub mod controls;
 pub mod gpu;
 pub mod panels;
@@ -91,6 +92,8 @@ pub struct BrazoApp {
     pub egui_ctx: Option<egui::Context>,
     /// Where each view was drawn last frame: arm, phase, lyapunov, joints (points).
     pub view_rects: [egui::Rect; 4],
+    /// Compare mode: the other runs around `runner` (the selected one).
+    pub compare: Option<compare::CompareState>,
     title: String,
 }
 
@@ -131,8 +134,128 @@ impl BrazoApp {
             screenshot: None,
             egui_ctx: None,
             view_rects: [egui::Rect::NOTHING; 4],
+            compare: None,
             title: String::new(),
         })
+    }
+
+    /// Opens compare mode on `comparison` (its first run selected).
+    ///
+    /// # Errors
+    /// A run that does not build; the current run is kept.
+    pub fn open_comparison(
+        &mut self,
+        comparison: brazo_sim::compare::Comparison,
+    ) -> Result<(), String> {
+        let (main, state) = compare::CompareState::open(comparison)?;
+        let (speed, at_end) = (self.runner.speed, self.runner.at_end);
+        self.runner = main;
+        self.runner.speed = speed;
+        self.runner.at_end = at_end;
+        for s in &mut self.compare.insert(state).others {
+            s.runner.speed = speed;
+            s.runner.at_end = at_end;
+        }
+        self.controls.preset = preset_index(self.runner.scenario());
+        self.plots = Plots::default();
+        Ok(())
+    }
+
+    /// Compare mode with the current run and a copy of it.
+    pub fn start_comparing(&mut self) {
+        if self.compare.is_some() {
+            return;
+        }
+        let sc = self.runner.scenario().clone();
+        let label = if sc.name.is_empty() {
+            "run 1".to_string()
+        } else {
+            sc.name.clone()
+        };
+        let c = brazo_sim::compare::Comparison {
+            title: "comparison".into(),
+            description: None,
+            runs: vec![
+                brazo_sim::compare::CompareRun {
+                    label: label.clone(),
+                    scenario: sc.clone(),
+                },
+                brazo_sim::compare::CompareRun {
+                    label: format!("{label} (copy)"),
+                    scenario: sc,
+                },
+            ],
+        };
+        if let Err(e) = self.open_comparison(c) {
+            self.runner.config_error = Some(e);
+        }
+    }
+
+    fn compare_section(&mut self, ui: &mut Ui) {
+        match &self.compare {
+            None => {
+                ui.horizontal(|ui| {
+                    if ui
+                        .button("Compare")
+                        .on_hover_text("run this scenario beside a copy of it, to retune one")
+                        .clicked()
+                    {
+                        self.start_comparing();
+                    }
+                    let mut open = None;
+                    egui::ComboBox::from_id_salt("compare_presets")
+                        .selected_text("Compare preset…")
+                        .width(200.0)
+                        .show_ui(ui, |ui| {
+                            for (i, (name, _)) in
+                                brazo_sim::presets::COMPARE_PRESETS.iter().enumerate()
+                            {
+                                if ui
+                                    .selectable_label(false, name.trim_end_matches(".toml"))
+                                    .clicked()
+                                {
+                                    open = Some(i);
+                                }
+                            }
+                        });
+                    if let Some((_, text)) =
+                        open.and_then(|i| brazo_sim::presets::COMPARE_PRESETS.get(i))
+                    {
+                        let result = compare::comparison_from_presets(text)
+                            .and_then(|c| self.open_comparison(c));
+                        if let Err(e) = result {
+                            self.runner.config_error = Some(e);
+                        }
+                    }
+                });
+            }
+            Some(c) => {
+                let action = compare::runs_ui(ui, c, &self.runner);
+                let Some(c) = &mut self.compare else { return };
+                match action {
+                    Some(compare::CompareAction::Select(i)) => c.select(&mut self.runner, i),
+                    Some(compare::CompareAction::Duplicate) => {
+                        let label = format!("{} (copy)", c.main_label);
+                        c.add(label, self.runner.scenario().clone(), &self.runner);
+                    }
+                    Some(compare::CompareAction::Remove) => c.remove_selected(&mut self.runner),
+                    Some(compare::CompareAction::ResetAll) => c.reset_all(&mut self.runner),
+                    Some(compare::CompareAction::Leave) => self.compare = None,
+                    Some(compare::CompareAction::AddPreset(i)) => {
+                        if let Some((name, text)) = brazo_sim::presets::PRESETS.get(i) {
+                            match Scenario::from_toml_str(text) {
+                                Ok(sc) => {
+                                    let label = name.trim_end_matches(".toml").to_string();
+                                    c.add(label, sc, &self.runner);
+                                }
+                                Err(e) => c.message = Some(e.to_string()),
+                            }
+                        }
+                    }
+                    None => {}
+                }
+            }
+        }
     }
 
     /// The window title: the controller kind and its first gain, e.g. "Brazo — sliding lambda1=2.00".
@@ -230,7 +353,8 @@ impl BrazoApp {
                 ui.weak("scroll: zoom · drag: pan · double-click: fit");
             });
         });
-        panels::arm::arm_ui(ui, arm_body, &mut self.plots.arm, &self.runner);
+        let runs = compare::runs(&self.runner, self.compare.as_ref());
+        panels::arm::arm_ui(ui, arm_body, &mut self.plots.arm, &runs);
 
         let (ph_head, ph_body) = split(cell(1, 0));
         let dof = self.runner.session.dof();
@@ -243,13 +367,7 @@ impl BrazoApp {
                 }
             });
         });
-        panels::phase::phase_ui(
-            ui,
-            ph_body,
-            &mut self.plots.phase,
-            &self.runner,
-            self.phase_joint,
-        );
+        panels::phase::phase_ui(ui, ph_body, &mut self.plots.phase, &runs, self.phase_joint);
 
         let (ly_head, ly_body) = split(cell(0, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(ly_head), |ui| {
@@ -260,19 +378,13 @@ impl BrazoApp {
                 }
             });
         });
-        panels::lyapunov::lyapunov_ui(
-            ui,
-            ly_body,
-            &mut self.plots.lyapunov,
-            &self.runner,
-            self.log_v,
-        );
+        panels::lyapunov::lyapunov_ui(ui, ly_body, &mut self.plots.lyapunov, &runs, self.log_v);
 
         let (jo_head, jo_body) = split(cell(1, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(jo_head), |ui| {
             ui.strong("Joints");
         });
-        panels::joints::joints_ui(ui, jo_body, &mut self.plots.joints, &self.runner);
+        panels::joints::joints_ui(ui, jo_body, &mut self.plots.joints, &runs);
     }
 }
 
@@ -311,15 +423,27 @@ impl eframe::App for BrazoApp {
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         if self.realtime {
-            self.runner.frame();
+            match &mut self.compare {
+                Some(c) => c.frame(&mut self.runner),
+                None => self.runner.frame(),
+            }
         }
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(330.0)
             .show(ui, |ui| {
                 ui.heading("Brazo");
+                egui::CollapsingHeader::new("Compare runs")
+                    .default_open(self.compare.is_some())
+                    .show(ui, |ui| self.compare_section(ui));
                 controls::controls_ui(ui, &mut self.controls, &mut self.runner);
             });
+        if let Some(c) = &self.compare {
+            egui::Panel::bottom("compare_table")
+                .resizable(true)
+                .default_size(150.0)
+                .show(ui, |ui| compare::table_ui(ui, c, &self.runner));
+        }
         egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
         self.update_title(&ctx);
         self.frames += 1;

@@ -1,5 +1,5 @@
-//! Native entry: `brazo-app [--scenario FILE.toml|PRESET] [--speed X] [--frames N
-//! [--screenshot OUT.png] [--save-scenario OUT.toml]]`.
+//! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
+//! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]`.
 //!
 //! On wasm32 this binary is empty: the browser entry is `brazo_app::web::WebHandle`.
 
@@ -21,6 +21,7 @@ mod native {
 
     struct Args {
         scenario: Option<PathBuf>,
+        compare: Vec<PathBuf>,
         frames: Option<u64>,
         screenshot: Option<PathBuf>,
         save_scenario: Option<PathBuf>,
@@ -30,13 +31,15 @@ mod native {
         stats: bool,
     }
 
-    const USAGE: &str = "usage: brazo-app [--scenario FILE.toml|PRESET] [--speed X] \
+    const USAGE: &str =
+        "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]";
 
     fn parse_args() -> Result<Args, String> {
         let mut args = Args {
             scenario: None,
+            compare: Vec::new(),
             frames: None,
             screenshot: None,
             save_scenario: None,
@@ -45,8 +48,19 @@ mod native {
             prerun_s: None,
             stats: false,
         };
-        let mut it = std::env::args().skip(1);
+        let mut it = std::env::args().skip(1).peekable();
         while let Some(a) = it.next() {
+            if a == "--compare" {
+                while let Some(f) = it.next_if(|v| !v.starts_with("--")) {
+                    args.compare.push(f.into());
+                }
+                if args.compare.is_empty() {
+                    return Err(format!(
+                        "--compare needs at least one file or preset\n{USAGE}"
+                    ));
+                }
+                continue;
+            }
             let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
             match a.as_str() {
                 "--scenario" => args.scenario = Some(value("--scenario")?.into()),
@@ -91,6 +105,9 @@ mod native {
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
+        }
+        if args.scenario.is_some() && !args.compare.is_empty() {
+            return Err(format!("give --scenario or --compare, not both\n{USAGE}"));
         }
         let wants_frames = args.screenshot.is_some() || args.save_scenario.is_some();
         if wants_frames != args.frames.is_some() {
@@ -152,6 +169,17 @@ mod native {
                 return ExitCode::from(2);
             }
         };
+        let comparison = if args.compare.is_empty() {
+            None
+        } else {
+            match brazo_app::compare::comparison_from_files(&args.compare) {
+                Ok(c) => Some(c),
+                Err(e) => {
+                    eprintln!("{e}");
+                    return ExitCode::from(2);
+                }
+            }
+        };
         let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
         let plan = args.frames.map(|n| ScreenshotPlan {
             after_frames: n,
@@ -177,6 +205,9 @@ mod native {
             options,
             Box::new(move |cc| {
                 let mut app = BrazoApp::new(cc, scenario)?;
+                if let Some(c) = comparison {
+                    app.open_comparison(c)?;
+                }
                 if let Some(s) = speed {
                     app.runner.speed = s;
                 }

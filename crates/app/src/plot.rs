@@ -371,21 +371,78 @@ pub fn plot_ui(
         FontId::proportional(12.0),
         text_color,
     );
-    // Legend, right-aligned on the title line.
-    let mut lx = rect.right() - RIGHT_PX;
-    for (label, color) in spec.legend.iter().rev() {
-        let galley = painter.layout_no_wrap(label.clone(), font.clone(), text_color);
-        lx -= galley.size().x;
-        painter.galley(Pos2::new(lx, rect.top() + 3.0), galley, text_color);
-        lx -= 16.0;
-        painter.line_segment(
-            [
-                Pos2::new(lx, rect.top() + 9.0),
-                Pos2::new(lx + 12.0, rect.top() + 9.0),
-            ],
-            Stroke::new(3.0, to_color32(*color)),
+    // Legend, right-aligned on the title line; where it would run into the title, inside the
+    // plot's top-right corner on a backing (long legends of compare mode, narrow windows).
+    let title_galley = painter.layout_no_wrap(
+        format!("{}  [{}]", spec.title, spec.y_label),
+        FontId::proportional(12.0),
+        text_color,
+    );
+    let title_right = rect.left() + 2.0 + title_galley.size().x + 8.0;
+    let galleys: Vec<_> = spec
+        .legend
+        .iter()
+        .map(|(label, color)| {
+            (
+                painter.layout_no_wrap(label.clone(), font.clone(), text_color),
+                *color,
+            )
+        })
+        .collect();
+    let entry_w = |g: &std::sync::Arc<egui::Galley>| g.size().x + 26.0;
+    let total: f32 = galleys.iter().map(|(g, _)| entry_w(g)).sum();
+    let on_title_line = rect.right() - RIGHT_PX - total >= title_right;
+    let row_h = 14.0;
+    // Entries laid out right to left in rows no wider than the plot.
+    let max_w = if on_title_line {
+        f32::INFINITY
+    } else {
+        (inner.width() - 8.0).max(40.0)
+    };
+    let mut rows: Vec<Vec<usize>> = vec![Vec::new()];
+    let mut width = 0.0;
+    for (i, (g, _)) in galleys.iter().enumerate().rev() {
+        let w = entry_w(g);
+        if width + w > max_w && !rows.last().is_some_and(Vec::is_empty) {
+            rows.push(Vec::new());
+            width = 0.0;
+        }
+        width += w;
+        if let Some(r) = rows.last_mut() {
+            r.push(i);
+        }
+    }
+    let (right, top) = if on_title_line {
+        (rect.right() - RIGHT_PX, rect.top() + 3.0)
+    } else {
+        let widest = rows
+            .iter()
+            .map(|r| r.iter().map(|i| entry_w(&galleys[*i].0)).sum::<f32>())
+            .fold(0.0, f32::max);
+        let back = Rect::from_min_max(
+            Pos2::new(inner.right() - widest - 6.0, inner.top() + 2.0),
+            Pos2::new(
+                inner.right() - 2.0,
+                inner.top() + 4.0 + row_h * rows.len() as f32,
+            ),
         );
-        lx -= 10.0;
+        painter.rect_filled(back, 3.0, bg.gamma_multiply(0.85));
+        (inner.right() - 4.0, inner.top() + 3.0)
+    };
+    for (r, row) in rows.iter().enumerate() {
+        let y = top + r as f32 * row_h;
+        let mut lx = right;
+        for i in row {
+            let (galley, color) = &galleys[*i];
+            lx -= galley.size().x;
+            painter.galley(Pos2::new(lx, y), galley.clone(), text_color);
+            lx -= 16.0;
+            painter.line_segment(
+                [Pos2::new(lx, y + 6.0), Pos2::new(lx + 12.0, y + 6.0)],
+                Stroke::new(3.0, to_color32(*color)),
+            );
+            lx -= 10.0;
+        }
     }
     response
 }

@@ -261,6 +261,11 @@ impl Runner {
     /// [`SIM_SHARE`] of the frame interval (the remainder is dropped, so a slow machine runs
     /// slower, never lags).
     pub fn frame(&mut self) {
+        self.frame_in(1.0);
+    }
+
+    /// [`Self::frame`] with `share` (0–1] of the budget (compare mode splits it between runs).
+    pub fn frame_in(&mut self, share: f64) {
         let now = Instant::now();
         let dt = self
             .last_frame
@@ -280,11 +285,49 @@ impl Runner {
         let want = speed * dt / h + self.carry_steps;
         let n = want.floor().max(0.0);
         self.carry_steps = want - n;
-        let done = self.run_steps(n as u64, Some(now + Self::budget_for(dt)));
+        let share = if share.is_finite() {
+            share.clamp(0.01, 1.0)
+        } else {
+            1.0
+        };
+        let budget = Self::budget_for(dt).mul_f64(share);
+        let done = self.run_steps(n as u64, Some(now + budget));
         if done < n as u64 {
             self.carry_steps = 0.0;
         }
         self.stats.add(dt, done, done as f64 * h);
+    }
+
+    /// Wall time since the last frame (s), at most 0.25.
+    pub fn last_frame_interval_s(&self) -> f64 {
+        self.last_frame
+            .map_or(0.0, |l| l.elapsed().as_secs_f64())
+            .min(0.25)
+    }
+
+    /// Advances until the simulated time reaches `t_s` (or the run's end, an error, or
+    /// `budget` of wall time), regardless of speed: how compare mode keeps every run at the
+    /// selected run's time. Returns the steps taken.
+    pub fn advance_to(&mut self, t_s: f64, budget: Duration) -> u64 {
+        let started = Instant::now();
+        self.last_frame = Some(started);
+        if self.error.is_some() || !self.running {
+            return 0;
+        }
+        let h = self.session.step_s();
+        let behind = (t_s - self.session.time_s()) / h;
+        if behind.is_nan() || behind < 1.0 {
+            return 0;
+        }
+        let n = if behind.is_finite() {
+            behind.floor() as u64
+        } else {
+            u64::MAX
+        };
+        let done = self.run_steps(n, Some(started + budget));
+        let wall = started.elapsed().as_secs_f64();
+        self.stats.add(wall, done, done as f64 * h);
+        done
     }
 
     /// Advances by about `sim_s` simulated seconds regardless of the clock (the Step button,

@@ -289,16 +289,35 @@ impl SeriesStore {
     }
 }
 
-/// The store shared by the app and the paint callbacks.
-#[derive(Clone, Debug, Default)]
-pub struct SharedSeries(Arc<Mutex<SeriesStore>>);
+/// The store shared by the app and the paint callbacks, with an identity (one per run) that
+/// the GPU side keys its traces by.
+#[derive(Clone, Debug)]
+pub struct SharedSeries {
+    store: Arc<Mutex<SeriesStore>>,
+    id: u64,
+}
+
+impl Default for SharedSeries {
+    fn default() -> Self {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        Self {
+            store: Arc::default(),
+            id: NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        }
+    }
+}
 
 impl SharedSeries {
     /// Locks the store (a poisoned lock still holds valid data: every write is one push).
     pub fn lock(&self) -> MutexGuard<'_, SeriesStore> {
-        self.0
+        self.store
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// This store's identity (distinct for every store created).
+    pub fn id(&self) -> u64 {
+        self.id
     }
 }
 

@@ -69,19 +69,6 @@ fn outcomes(runs: &[brazo_sim::Scenario]) -> anyhow::Result<Vec<RunOutcome>> {
         .map_err(anyhow::Error::from)
 }
 
-/// Formats a metric for the text table: 4 significant digits, `-` when undefined.
-fn short(v: Option<f64>) -> String {
-    match v {
-        None => "-".into(),
-        Some(x) if x == 0.0 => "0".into(),
-        Some(x) if (1e-3..1e5).contains(&x.abs()) => {
-            let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
-            format!("{x:.digits$}")
-        }
-        Some(x) => format!("{x:.3e}"),
-    }
-}
-
 /// One table: `key` column (`scenario` or `value`), `joint`, the metrics, `status`.
 struct Table {
     key: &'static str,
@@ -132,7 +119,7 @@ impl Table {
             .iter()
             .map(|(k, j, values, status)| {
                 let mut r = vec![k.clone(), j.to_string()];
-                r.extend(values.iter().map(|v| short(*v)));
+                r.extend(values.iter().map(|v| compare::short_number(*v)));
                 r.push(status.clone());
                 r
             })
@@ -198,8 +185,14 @@ pub fn scan_values(values: Option<&[f64]>, range: Option<&str>) -> anyhow::Resul
             let [lo, hi, n] = parts.as_slice() else {
                 anyhow::bail!("--range {r}: expected LO:HI:N, e.g. 0.001:0.1:12");
             };
-            let lo: f64 = lo.trim().parse().with_context(|| format!("--range {r}: LO"))?;
-            let hi: f64 = hi.trim().parse().with_context(|| format!("--range {r}: HI"))?;
+            let lo: f64 = lo
+                .trim()
+                .parse()
+                .with_context(|| format!("--range {r}: LO"))?;
+            let hi: f64 = hi
+                .trim()
+                .parse()
+                .with_context(|| format!("--range {r}: HI"))?;
             let n: usize = n
                 .trim()
                 .parse()
@@ -230,8 +223,7 @@ pub fn scan(file: &Path, key: &str, values: &[f64], csv: Option<&Path>) -> anyho
     let scenarios = values
         .iter()
         .map(|v| {
-            compare::set_number(&base, key, *v)
-                .with_context(|| format!("--param {key} = {v}"))
+            compare::set_number(&base, key, *v).with_context(|| format!("--param {key} = {v}"))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let started = std::time::Instant::now();

@@ -64,11 +64,16 @@ enum Command {
     Scan {
         /// Scenario file (TOML), or a preset name.
         file: PathBuf,
-        /// Dotted scenario key: controller.k, controller.phi, control.period_s, plant.payload_kg...
+        /// Dotted scenario key: `controller.k`, `controller.phi`, `control.period_s`, `plant.payload_kg`...
         #[arg(long)]
         param: String,
         /// The values, comma separated.
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, conflicts_with = "range")]
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_negative_numbers = true,
+            conflicts_with = "range"
+        )]
         values: Option<Vec<f64>>,
         /// LO:HI:N, N evenly spaced values from LO to HI inclusive.
         #[arg(long, allow_hyphen_values = true)]

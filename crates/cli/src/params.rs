@@ -60,8 +60,16 @@ pub fn table() -> Vec<[String; 6]> {
     }
     rows("initial", INITIAL_PARAMS, &mut out);
     rows("plant", brazo_sim::perturb::PLANT_PARAMS, &mut out);
-    rows("disturbance", brazo_sim::perturb::DISTURBANCE_PARAMS, &mut out);
-    rows("sensor_noise", brazo_sim::perturb::SENSOR_NOISE_PARAMS, &mut out);
+    rows(
+        "disturbance",
+        brazo_sim::perturb::DISTURBANCE_PARAMS,
+        &mut out,
+    );
+    rows(
+        "sensor_noise",
+        brazo_sim::perturb::SENSOR_NOISE_PARAMS,
+        &mut out,
+    );
     for m in RobotModel::ALL {
         rows(&format!("robot ({})", m.key()), m.params(), &mut out);
     }

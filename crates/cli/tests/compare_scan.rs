@@ -44,7 +44,10 @@ fn csv_rows(path: &PathBuf) -> Vec<Vec<String>> {
 }
 
 fn col(rows: &[Vec<String>], name: &str) -> usize {
-    rows[0].iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))
+    rows[0]
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
 }
 
 const METRICS: &str = "effort_nm2_s,reach_s,settle_s,l2_rad,peak_tau_nm,saturated_pct,\
@@ -64,20 +67,42 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
     )
     .unwrap();
     let out = tmp("laws.csv");
-    let o = brazo().arg("compare").arg(&file).arg("--csv").arg(&out).output().unwrap();
+    let o = brazo()
+        .arg("compare")
+        .arg(&file)
+        .arg("--csv")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
-    assert_eq!(text.lines().next().unwrap(), format!("scenario,joint,{METRICS}"));
+    assert_eq!(
+        text.lines().next().unwrap(),
+        format!("scenario,joint,{METRICS}")
+    );
     let rows = csv_rows(&out);
     assert_eq!(rows.len(), 1 + 3 * 2);
     let labels: Vec<&str> = rows[1..].iter().map(|r| r[0].as_str()).collect();
-    assert_eq!(labels, ["(19)", "(19)", "sliding", "sliding", "sliding, k = 3", "sliding, k = 3"]);
+    assert_eq!(
+        labels,
+        [
+            "(19)",
+            "(19)",
+            "sliding",
+            "sliding",
+            "sliding, k = 3",
+            "sliding, k = 3"
+        ]
+    );
     let reach = col(&rows, "reach_s");
     assert!(rows[1][reach].is_empty(), "law (19) has no sliding surface");
     let r1: f64 = rows[3][reach].parse().unwrap();
     let r3: f64 = rows[5][reach].parse().unwrap();
     // eq. (36): t_r = |S(0)| / k.
-    assert!((r1 / r3 - 3.0).abs() < 0.05, "reaching times {r1} and {r3} for k = 1, 3");
+    assert!(
+        (r1 / r3 - 3.0).abs() < 0.05,
+        "reaching times {r1} and {r3} for k = 1, 3"
+    );
     assert!(rows[1..].iter().all(|r| r[col(&rows, "status")] == "ok"));
     // The same scenario given as a file gives the same numbers.
     let alone = tmp("alone.csv");
@@ -91,7 +116,11 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
     assert!(o.status.success());
     let a = csv_rows(&alone);
     assert_eq!(a[1][1..], rows[3][1..]);
-    assert!(a[1][0].starts_with("Seed 000"), "labelled by its name: {}", a[1][0]);
+    assert!(
+        a[1][0].starts_with("Seed 000"),
+        "labelled by its name: {}",
+        a[1][0]
+    );
 }
 
 #[test]
@@ -104,13 +133,23 @@ fn compare_keeps_a_diverging_run_and_says_why() {
     )
     .unwrap();
     let out = tmp("diverge.csv");
-    let o = brazo().arg("compare").arg(&file).arg("--csv").arg(&out).output().unwrap();
+    let o = brazo()
+        .arg("compare")
+        .arg(&file)
+        .arg("--csv")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let rows = csv_rows(&out);
     let status = col(&rows, "status");
     assert_eq!(rows[1][status], "ok");
     assert!(rows[3][status].contains("diverged"), "{}", rows[3][status]);
-    assert!(rows[3][0].contains("integrator.step_s = 0.001"), "{}", rows[3][0]);
+    assert!(
+        rows[3][0].contains("integrator.step_s = 0.001"),
+        "{}",
+        rows[3][0]
+    );
 }
 
 #[test]
@@ -125,9 +164,14 @@ fn every_compare_preset_loads() {
                 })
         })
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!((2..=8).contains(&c.runs.len()), "{name}: {} runs", c.runs.len());
+        assert!(
+            (2..=8).contains(&c.runs.len()),
+            "{name}: {} runs",
+            c.runs.len()
+        );
         for r in &c.runs {
-            brazo_sim::Session::new(&r.scenario).unwrap_or_else(|e| panic!("{name}/{}: {e}", r.label));
+            brazo_sim::Session::new(&r.scenario)
+                .unwrap_or_else(|e| panic!("{name}/{}: {e}", r.label));
         }
     }
 }
@@ -141,34 +185,54 @@ fn scan_of_phi_measures_the_boundary_layer_trade_off() {
     let o = brazo()
         .arg("scan")
         .arg(&base)
-        .args(["--param", "controller.phi", "--values", "0.01,0.1,0.5", "--csv"])
+        .args([
+            "--param",
+            "controller.phi",
+            "--values",
+            "0.01,0.1,0.5",
+            "--csv",
+        ])
         .arg(&out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
-    assert_eq!(text.lines().next().unwrap(), format!("value,joint,{METRICS}"));
+    assert_eq!(
+        text.lines().next().unwrap(),
+        format!("value,joint,{METRICS}")
+    );
     let rows = csv_rows(&out);
     assert_eq!(rows.len(), 1 + 3 * 2);
     assert_eq!(rows[1][0], "0.01");
     assert_eq!(rows[5][0], "0.5");
     let e = col(&rows, "final_error_rad");
     let err = |r: usize| rows[r][e].parse::<f64>().unwrap();
-    assert!(err(1) < err(3) && err(3) < err(5), "steady error grows with phi");
+    assert!(
+        err(1) < err(3) && err(3) < err(5),
+        "steady error grows with phi"
+    );
     // Against sign(S) with the same 1 ms hold: the boundary layer removes the chattering.
     let sign = short("seed000_table45_sliding", 6.0);
     let sign_out = tmp("sign.csv");
     let o = brazo()
         .arg("scan")
         .arg(&sign)
-        .args(["--param", "control.period_s", "--range", "1e-3:1e-3:1", "--csv"])
+        .args([
+            "--param",
+            "control.period_s",
+            "--range",
+            "1e-3:1e-3:1",
+            "--csv",
+        ])
         .arg(&sign_out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = csv_rows(&sign_out);
     let tv = |rows: &[Vec<String>], r: usize| -> f64 {
-        rows[r][col(rows, "tau_variation_nm_per_s")].parse().unwrap()
+        rows[r][col(rows, "tau_variation_nm_per_s")]
+            .parse()
+            .unwrap()
     };
     assert!(
         tv(&s, 1) > 20.0 * tv(&rows, 1),
@@ -185,7 +249,13 @@ fn scan_of_the_sample_period_shows_chattering_slowing_with_it() {
     let o = brazo()
         .arg("scan")
         .arg(&base)
-        .args(["--param", "control.period_s", "--range", "0.0005:0.002:4", "--csv"])
+        .args([
+            "--param",
+            "control.period_s",
+            "--range",
+            "0.0005:0.002:4",
+            "--csv",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -194,15 +264,25 @@ fn scan_of_the_sample_period_shows_chattering_slowing_with_it() {
     let values: Vec<&str> = rows[1..].iter().step_by(2).map(|r| r[0].as_str()).collect();
     assert_eq!(values, ["0.0005", "0.001", "0.0015", "0.002"]);
     let flips = col(&rows, "s_sign_changes_per_s");
-    let f: Vec<f64> = rows[1..].iter().step_by(2).map(|r| r[flips].parse().unwrap()).collect();
+    let f: Vec<f64> = rows[1..]
+        .iter()
+        .step_by(2)
+        .map(|r| r[flips].parse().unwrap())
+        .collect();
     // Under a zero-order hold, sign(S) flips about once per sample after reaching.
     for w in f.windows(2) {
-        assert!(w[1] < w[0], "S flips per second must fall as Ts grows: {f:?}");
+        assert!(
+            w[1] < w[0],
+            "S flips per second must fall as Ts grows: {f:?}"
+        );
     }
     let err = col(&rows, "final_error_rad");
     let e_fast: f64 = rows[1][err].parse().unwrap();
     let e_slow: f64 = rows[7][err].parse().unwrap();
-    assert!(e_slow > e_fast, "a slower sample period leaves a larger error");
+    assert!(
+        e_slow > e_fast,
+        "a slower sample period leaves a larger error"
+    );
 }
 
 #[test]
@@ -210,26 +290,62 @@ fn scan_and_compare_errors_are_clear() {
     let base = short("seed000_table45_sliding", 0.1);
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
-            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.kk".into(), "--values".into(), "1".into()],
+            vec![
+                "scan".into(),
+                base.display().to_string(),
+                "--param".into(),
+                "controller.kk".into(),
+                "--values".into(),
+                "1".into(),
+            ],
             "controller.kk",
         ),
         (
-            vec!["scan".into(), base.display().to_string(), "--param".into(), "control.period_s".into(), "--values".into(), "1.5e-4".into()],
+            vec![
+                "scan".into(),
+                base.display().to_string(),
+                "--param".into(),
+                "control.period_s".into(),
+                "--values".into(),
+                "1.5e-4".into(),
+            ],
             "whole multiple",
         ),
         (
-            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.k".into(), "--range".into(), "0:1".into()],
+            vec![
+                "scan".into(),
+                base.display().to_string(),
+                "--param".into(),
+                "controller.k".into(),
+                "--range".into(),
+                "0:1".into(),
+            ],
             "LO:HI:N",
         ),
         (
-            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.k".into()],
+            vec![
+                "scan".into(),
+                base.display().to_string(),
+                "--param".into(),
+                "controller.k".into(),
+            ],
             "--values",
         ),
         (
-            vec!["scan".into(), base.display().to_string(), "--param".into(), "controller.k".into(), "--values".into(), "-1".into()],
+            vec![
+                "scan".into(),
+                base.display().to_string(),
+                "--param".into(),
+                "controller.k".into(),
+                "--values".into(),
+                "-1".into(),
+            ],
             "controller.k",
         ),
-        (vec!["compare".into(), "no_such_comparison".into()], "no such file"),
+        (
+            vec!["compare".into(), "no_such_comparison".into()],
+            "no such file",
+        ),
     ];
     for (args, needle) in cases {
         let o = brazo().args(&args).output().unwrap();
@@ -243,5 +359,8 @@ fn scan_and_compare_errors_are_clear() {
     let o = brazo().arg("compare").arg(&bad).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
-    assert!(err.contains("controller.lambda") && err.contains("-2"), "{err}");
+    assert!(
+        err.contains("controller.lambda") && err.contains("-2"),
+        "{err}"
+    );
 }

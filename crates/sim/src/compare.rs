@@ -103,10 +103,7 @@ fn invalid(key: &str, message: impl Into<String>) -> ConfigError {
 fn in_run(label: &str, e: ConfigError) -> ConfigError {
     match e {
         ConfigError::Parse(m) => ConfigError::Parse(format!("run \"{label}\": {m}")),
-        other => invalid(
-            &format!("run \"{label}\""),
-            other.to_string(),
-        ),
+        other => invalid(&format!("run \"{label}\""), other.to_string()),
     }
 }
 
@@ -270,7 +267,11 @@ pub fn declaration(scenario: &Scenario, key: &str) -> Option<ParamSpec> {
 /// `duration_s`, `controller.kind`…) set to `value`, validated. Setting one spelling of a
 /// parameter drops its other spelling (`initial.q_deg` replaces `initial.q_rad`). A number
 /// for a per-joint parameter applies to every joint.
-pub fn set_key(scenario: &Scenario, key: &str, value: toml::Value) -> Result<Scenario, ConfigError> {
+pub fn set_key(
+    scenario: &Scenario,
+    key: &str,
+    value: toml::Value,
+) -> Result<Scenario, ConfigError> {
     let (section, name) = match key.split_once('.') {
         Some((s, n)) if !n.contains('.') => (Some(s), n),
         None => (None, key),
@@ -322,7 +323,12 @@ impl RunOutcome {
     pub fn status(&self) -> String {
         match &self.error {
             None => "ok".into(),
-            Some(e) => e.to_string().lines().next().unwrap_or("diverged").to_string(),
+            Some(e) => e
+                .to_string()
+                .lines()
+                .next()
+                .unwrap_or("diverged")
+                .to_string(),
         }
     }
 }
@@ -354,7 +360,21 @@ pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     }
 }
 
-/// Formats an optional metric for a table or CSV cell (empty when undefined).
+/// Formats an optional metric for a table shown to a person: 4 significant digits, `-` when
+/// undefined (the CLI's and the app's comparison tables).
+pub fn short_number(v: Option<f64>) -> String {
+    match v {
+        None => "-".into(),
+        Some(0.0) => "0".into(),
+        Some(x) if (1e-3..1e5).contains(&x.abs()) => {
+            let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+            format!("{x:.digits$}")
+        }
+        Some(x) => format!("{x:.3e}"),
+    }
+}
+
+/// Formats an optional metric for a CSV cell (shortest round trip; empty when undefined).
 pub fn cell(v: Option<f64>) -> String {
     v.map(|x| format!("{x}")).unwrap_or_default()
 }

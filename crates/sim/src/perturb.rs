@@ -26,7 +26,7 @@
 //! they show what the mismatch does to the law's own certificate.
 //!
 //! Noise is Gaussian and reproducible from its seed: value `k` of joint `j` is a pure
-//! function of `(seed, stream, k, j)` (a counter-based generator: SplitMix64 finaliser and
+//! function of `(seed, stream, k, j)` (a counter-based generator: `SplitMix64` finaliser and
 //! Box–Muller), so it does not depend on how many integrator stages ran, on threads or on
 //! the platform. The disturbance noise takes a new value every step `h` and holds it
 //! through the step's stages; the sensor noise takes a new value at every control update
@@ -217,8 +217,7 @@ impl<const N: usize> Disturbance<N> {
                 frequency_hz,
             } => {
                 if t_s >= *start_s {
-                    amplitude
-                        * (2.0 * std::f64::consts::PI * frequency_hz * (t_s - start_s)).sin()
+                    amplitude * (2.0 * std::f64::consts::PI * frequency_hz * (t_s - start_s)).sin()
                 } else {
                     Vector::<N>::zeros()
                 }
@@ -271,7 +270,7 @@ const STREAM_TORQUE: u64 = 1;
 const STREAM_Q: u64 = 2;
 const STREAM_DQ: u64 = 3;
 
-/// SplitMix64's finaliser: a bijective mix of 64 bits.
+/// `SplitMix64`'s finaliser: a bijective mix of 64 bits.
 #[inline]
 fn mix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -408,7 +407,11 @@ pub fn sensor_noise<const N: usize>(set: &ParamSet) -> Result<Option<SensorNoise
         dq_std: vector::<N>(&r.per_joint("dq_std_rad_s", N)?),
         seed: whole_seed(&r)?,
     };
-    let silent = noise.q_std.iter().chain(noise.dq_std.iter()).all(|s| *s == 0.0);
+    let silent = noise
+        .q_std
+        .iter()
+        .chain(noise.dq_std.iter())
+        .all(|s| *s == 0.0);
     Ok((!silent).then_some(noise))
 }
 

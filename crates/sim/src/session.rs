@@ -203,10 +203,14 @@ fn build_sim<R: Robot<N>, const N: usize>(
         zero_order_hold: settings.control_period_steps > 0,
     });
     let plant = match crate::perturb::plant_change(&sc.plant, N)? {
-        Some(change) => Some(robot.perturbed(&change).map_err(|message| ConfigError::Invalid {
-            key: "plant.length_error_pct".into(),
-            message,
-        })?),
+        Some(change) => Some(
+            robot
+                .perturbed(&change)
+                .map_err(|message| ConfigError::Invalid {
+                    key: "plant.length_error_pct".into(),
+                    message,
+                })?,
+        ),
         None => None,
     };
     let disturbance = crate::perturb::disturbance::<N>(&sc.disturbance)?;

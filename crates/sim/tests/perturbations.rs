@@ -2,6 +2,8 @@
 //! is reproducible from its seed, and the physics the seeds' laws promise holds (or fails)
 //! as it should under a mismatched plant.
 
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
+
 mod common;
 
 use brazo_sim::linalg::Vector;
@@ -23,7 +25,11 @@ fn setpoint(controller: &str, extra: &str) -> String {
 
 #[test]
 fn all_zero_sections_give_exactly_the_unperturbed_run() {
-    for name in ["seed000_table45_sliding", "seed000_table45_ctrl23", "seed003_table2_tau_a"] {
+    for name in [
+        "seed000_table45_sliding",
+        "seed000_table45_ctrl23",
+        "seed003_table2_tau_a",
+    ] {
         let base = preset(name);
         let n = if name.starts_with("seed003") { 3 } else { 2 };
         let zeros = format!("[{}]", vec!["0.0"; n].join(", "));
@@ -52,7 +58,11 @@ fn noise_is_reproducible_from_its_seed() {
     let b = run_samples(&noisy(1));
     let c = run_samples(&noisy(2));
     assert_eq!(a, b, "the same seed must give the same run");
-    assert_ne!(a.last().unwrap().q, c.last().unwrap().q, "another seed, another run");
+    assert_ne!(
+        a.last().unwrap().q,
+        c.last().unwrap().q,
+        "another seed, another run"
+    );
     let clean = run_samples(&base);
     assert_ne!(a.last().unwrap().q, clean.last().unwrap().q);
 }
@@ -63,7 +73,8 @@ fn noise_is_reproducible_from_its_seed() {
 #[test]
 fn sliding_law_rejects_a_matched_disturbance_smaller_than_its_gain() {
     let k = 10.0;
-    let controller = format!("kind = \"sliding\"\nlambda = [2.0, 2.0]\nk = [{k}, {k}]\nswitch = \"sign\"");
+    let controller =
+        format!("kind = \"sliding\"\nlambda = [2.0, 2.0]\nk = [{k}, {k}]\nswitch = \"sign\"");
     let run = |d: f64| {
         let text = setpoint(
             &controller,
@@ -83,7 +94,10 @@ fn sliding_law_rejects_a_matched_disturbance_smaller_than_its_gain() {
             a.abs().max()
         })
         .fold(0.0, f64::max);
-    assert!(worst < 0.8 * k, "premise: |M⁻¹d| = {worst} must stay below k = {k}");
+    assert!(
+        worst < 0.8 * k,
+        "premise: |M⁻¹d| = {worst} must stay below k = {k}"
+    );
     let reach = rows
         .iter()
         .position(|r| r.surface.as_ref().unwrap().iter().all(|s| s.abs() < 1e-2))
@@ -93,16 +107,27 @@ fn sliding_law_rejects_a_matched_disturbance_smaller_than_its_gain() {
         .iter()
         .flat_map(|r| r.surface.clone().unwrap())
         .fold(0.0f64, |m, s| m.max(s.abs()));
-    assert!(max_s < 1e-2, "S left the surface under a small disturbance: {max_s}");
+    assert!(
+        max_s < 1e-2,
+        "S left the surface under a small disturbance: {max_s}"
+    );
     let last = rows.last().unwrap();
     let err = last.error().iter().fold(0.0f64, |m, e| m.max(e.abs()));
-    assert!(err < 1e-4, "final error {err} rad under a rejected disturbance");
+    assert!(
+        err < 1e-4,
+        "final error {err} rad under a rejected disturbance"
+    );
 
     // Ten times the gain: S is pushed off the surface and the error does not vanish.
     let big = 30.0 * small;
     let rows = run(big);
     let last = rows.last().unwrap();
-    let s_end = last.surface.clone().unwrap().iter().fold(0.0f64, |m, s| m.max(s.abs()));
+    let s_end = last
+        .surface
+        .clone()
+        .unwrap()
+        .iter()
+        .fold(0.0f64, |m, s| m.max(s.abs()));
     let err = last.error().iter().fold(0.0f64, |m, e| m.max(e.abs()));
     assert!(
         s_end > 0.1 || err > 1e-2,
@@ -135,10 +160,16 @@ fn payload_leaves_a_steady_error_that_grows_with_it() {
         }
         last.iter().map(|e| e * e).sum::<f64>().sqrt()
     };
-    let errs: Vec<f64> = [0.0, 0.005, 0.01, 0.02].iter().map(|p| steady(*p)).collect();
+    let errs: Vec<f64> = [0.0, 0.005, 0.01, 0.02]
+        .iter()
+        .map(|p| steady(*p))
+        .collect();
     assert!(errs[0] < 1e-9, "no payload, no steady error: {}", errs[0]);
     for w in errs.windows(2) {
-        assert!(w[1] > w[0] * 1.5, "the steady error must grow with the payload: {errs:?}");
+        assert!(
+            w[1] > w[0] * 1.5,
+            "the steady error must grow with the payload: {errs:?}"
+        );
     }
 }
 
@@ -148,7 +179,11 @@ fn a_longer_simulated_arm_is_drawn_longer_and_moves_differently() {
     let long = format!("{base}\n[plant]\nlength_error_pct = [0.0, 20.0]\n");
     let s = session(&long);
     let fk = s.forward_kinematics(&[0.0, 0.0]);
-    assert!((fk[2][1] - (0.1 + 0.15 * 1.2)).abs() < 1e-12, "tip at {:?}", fk[2]);
+    assert!(
+        (fk[2][1] - (0.1 + 0.15 * 1.2)).abs() < 1e-12,
+        "tip at {:?}",
+        fk[2]
+    );
     let a = run_samples(&base);
     let b = run_samples(&long);
     assert_ne!(a.last().unwrap().q, b.last().unwrap().q);
@@ -162,11 +197,13 @@ fn perturbation_errors_name_the_key() {
             "length_error_pct",
         ),
         (
-            preset("seed000_table45_sliding") + "\n[disturbance]\nkind = \"noise\"\namplitude_nm = [-1.0, 0.0]\n",
+            preset("seed000_table45_sliding")
+                + "\n[disturbance]\nkind = \"noise\"\namplitude_nm = [-1.0, 0.0]\n",
             "disturbance.amplitude_nm[0]",
         ),
         (
-            preset("seed000_table45_sliding") + "\n[sensor_noise]\nq_std_rad = [0.1, 0.1]\nseed = 1.5\n",
+            preset("seed000_table45_sliding")
+                + "\n[sensor_noise]\nq_std_rad = [0.1, 0.1]\nseed = 1.5\n",
             "sensor_noise.seed",
         ),
         (

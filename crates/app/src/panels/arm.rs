@@ -5,7 +5,7 @@ use egui::{Rect, Ui};
 
 use crate::gpu::TraceSpec;
 use crate::plot::{plot_ui, PlotSpec, PlotState, MARKER_COLOR};
-use crate::runner::{project, Runner};
+use crate::runner::project;
 use crate::series::SeriesKey;
 
 /// Link colour (linear); distinctive, so tests can count its pixels (sRGB ≈ 36, 180, 243).
@@ -73,7 +73,8 @@ fn pose_shapes(
 }
 
 /// Draws the arm view into `rect`.
-pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner) {
+pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_>) {
+    let runner = runs.main;
     let session = &runner.session;
     let model = session.model();
     let (q, q_ref) = match session.sample() {
@@ -108,32 +109,56 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner) {
         title,
         x_label,
         y_label: "m",
-        legend: vec![
-            ("tip".into(), TIP_TRAIL_COLOR),
-            ("desired tip".into(), TIP_REF_TRAIL_COLOR),
-            ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
-        ],
-        traces: vec![
-            TraceSpec {
-                key: SeriesKey::TipRef,
-                color: TIP_REF_TRAIL_COLOR,
-                width_px: 1.5,
-            },
-            TraceSpec {
-                key: SeriesKey::Tip,
-                color: TIP_TRAIL_COLOR,
-                width_px: 2.0,
-            },
-        ],
+        legend: if runs.comparing() {
+            runs.run_legend()
+        } else {
+            vec![
+                ("tip".into(), TIP_TRAIL_COLOR),
+                ("desired tip".into(), TIP_REF_TRAIL_COLOR),
+                ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
+            ]
+        },
+        traces: [
+            vec![TraceSpec::own(SeriesKey::TipRef, TIP_REF_TRAIL_COLOR, 1.5)],
+            runs.other_traces(&[SeriesKey::Tip], 1.5),
+            vec![TraceSpec::own(
+                SeriesKey::Tip,
+                runs.main_color(TIP_TRAIL_COLOR),
+                2.0,
+            )],
+        ]
+        .concat(),
         data_bounds: ([-reach * 1.1, reach * 1.1], [-reach * 1.1, reach * 1.1]),
         equal_aspect: true,
         markers_x: Vec::new(),
         bands: Vec::new(),
         log_y: false,
     };
+    // The other runs' arms, translucent in their colours (same robot model only).
+    let others: Vec<(Vec<[f64; 2]>, Rgba)> = runs
+        .others
+        .iter()
+        .filter(|o| o.runner.session.model() == model)
+        .filter_map(|o| {
+            let s = o.runner.session.sample().ok()?;
+            let p = o
+                .runner
+                .session
+                .forward_kinematics(&s.q)
+                .into_iter()
+                .map(|p| project(model, p))
+                .collect();
+            Some((p, [o.color[0], o.color[1], o.color[2], 0.55]))
+        })
+        .collect();
     plot_ui(ui, rect, state, spec, &runner.series, |frame, _, _| {
+        for (p, c) in &others {
+            let (oc, od) = pose_shapes(p, *c, [0.9, 0.9, 0.9, 0.55], radius_m * 0.8);
+            frame.capsules.extend(oc);
+            frame.discs.extend(od);
+        }
         let (gc, gd) = pose_shapes(&ghost, GHOST_COLOR, GHOST_COLOR, radius_m);
-        let (c, d) = pose_shapes(&pts, LINK_COLOR, JOINT_COLOR, radius_m);
+        let (c, d) = pose_shapes(&pts, runs.main_color(LINK_COLOR), JOINT_COLOR, radius_m);
         // The base.
         frame.discs.push(Disc {
             centre: [0.0, 0.0],

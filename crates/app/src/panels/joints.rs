@@ -4,24 +4,22 @@ use brazo_render::ViewId;
 use egui::{Rect, Ui};
 
 use crate::gpu::TraceSpec;
-use crate::plot::{plot_ui, union_bounds, PlotSpec, PlotState};
-use crate::runner::Runner;
+use crate::plot::{plot_ui, PlotSpec, PlotState};
 use crate::series::SeriesKey;
 
 use super::{joint_color, joint_ref_color};
 
 /// Draws the three joint plots stacked in `rect`.
-pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runner: &Runner) {
+pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runs: &super::Runs<'_>) {
+    let runner = runs.main;
     let n = runner.session.dof();
-    let store = runner.series.lock();
-    let t = super::time_bounds(&store);
+    let t = runs.time_bounds();
     let keys = |f: &dyn Fn(usize) -> SeriesKey| (0..n).map(f).collect::<Vec<_>>();
     let q_keys = [keys(&SeriesKey::Q), keys(&SeriesKey::QRef)].concat();
     let e_keys = keys(&SeriesKey::Error);
     let tau_keys = [keys(&SeriesKey::TauCmd), keys(&SeriesKey::Tau)].concat();
-    let b = |k: &[SeriesKey]| union_bounds(&store, k).map_or((t, [-1.0, 1.0]), |b| (t, b.1));
+    let b = |k: &[SeriesKey]| runs.bounds(k).map_or((t, [-1.0, 1.0]), |b| (t, b.1));
     let bounds = [b(&q_keys), b(&e_keys), b(&tau_keys)];
-    drop(store);
     let markers = runner.retune_times_s();
     let h = rect.height() / 3.0;
     let rects: [Rect; 3] = std::array::from_fn(|i| {
@@ -32,23 +30,29 @@ pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runner: &
     });
     let pairs = |a: &dyn Fn(usize) -> SeriesKey, b: Option<&dyn Fn(usize) -> SeriesKey>, w: f32| {
         let mut v = Vec::new();
+        if runs.comparing() {
+            // Each run's curves in its colour (the reference once, from the selected run).
+            let keys: Vec<SeriesKey> = (0..n).map(a).collect();
+            v.extend(runs.other_traces(&keys, 1.2));
+            if let Some(b) = b.filter(|_| a(0) == SeriesKey::Q(0)) {
+                v.extend((0..n).map(|j| TraceSpec::own(b(j), [0.6, 0.6, 0.6, 0.8], w + 1.0)));
+            }
+            let c = runs.main_color(joint_color(0));
+            v.extend(keys.iter().map(|k| TraceSpec::own(*k, c, w + 0.3)));
+            return v;
+        }
         for j in 0..n {
             if let Some(b) = b {
-                v.push(TraceSpec {
-                    key: b(j),
-                    color: joint_ref_color(j),
-                    width_px: w + 1.0,
-                });
+                v.push(TraceSpec::own(b(j), joint_ref_color(j), w + 1.0));
             }
-            v.push(TraceSpec {
-                key: a(j),
-                color: joint_color(j),
-                width_px: w,
-            });
+            v.push(TraceSpec::own(a(j), joint_color(j), w));
         }
         v
     };
     let legend = |a: &str, b: Option<&str>| {
+        if runs.comparing() {
+            return runs.run_legend();
+        }
         let mut v = Vec::new();
         for j in 0..n {
             v.push((format!("{a}{}", j + 1), joint_color(j)));

@@ -4,8 +4,7 @@ use brazo_render::ViewId;
 use egui::{Rect, Ui};
 
 use crate::gpu::TraceSpec;
-use crate::plot::{plot_ui, union_bounds, PlotSpec, PlotState};
-use crate::runner::Runner;
+use crate::plot::{plot_ui, PlotSpec, PlotState};
 use crate::series::SeriesKey;
 
 /// `V` colour (linear).
@@ -18,20 +17,32 @@ pub fn lyapunov_ui(
     ui: &mut Ui,
     rect: Rect,
     states: &mut [PlotState; 2],
-    runner: &Runner,
+    runs: &super::Runs<'_>,
     log_v: bool,
 ) {
-    let store = runner.series.lock();
+    let runner = runs.main;
     let v_key = if log_v {
         SeriesKey::VLog10
     } else {
         SeriesKey::V
     };
-    let t = super::time_bounds(&store);
-    let v_bounds = union_bounds(&store, &[v_key]).map(|b| (t, b.1));
-    let vdot_bounds = union_bounds(&store, &[SeriesKey::Vdot]).map(|b| (t, b.1));
-    let bands = store.vdot_positive.clone();
-    drop(store);
+    let t = runs.time_bounds();
+    let v_bounds = runs.bounds(&[v_key]).map(|b| (t, b.1));
+    let vdot_bounds = runs.bounds(&[SeriesKey::Vdot]).map(|b| (t, b.1));
+    let bands = runner.series.lock().vdot_positive.clone();
+    let v_color = runs.main_color(V_COLOR);
+    let vdot_color = runs.main_color(VDOT_COLOR);
+    let (v_legend, vdot_legend) = if runs.comparing() {
+        (runs.run_legend(), runs.run_legend())
+    } else {
+        (
+            vec![
+                ("V".into(), V_COLOR),
+                ("dV/dt > 0".into(), crate::plot::BAND_COLOR),
+            ],
+            vec![("dV/dt".into(), VDOT_COLOR)],
+        )
+    };
     let Some(v_bounds) = v_bounds else {
         ui.painter().text(
             rect.center(),
@@ -61,15 +72,12 @@ pub fn lyapunov_ui(
             },
             x_label: "t (s)",
             y_label: "V",
-            legend: vec![
-                ("V".into(), V_COLOR),
-                ("dV/dt > 0".into(), crate::plot::BAND_COLOR),
-            ],
-            traces: vec![TraceSpec {
-                key: v_key,
-                color: V_COLOR,
-                width_px: 1.5,
-            }],
+            legend: v_legend,
+            traces: [
+                runs.other_traces(&[v_key], 1.2),
+                vec![TraceSpec::own(v_key, v_color, 1.8)],
+            ]
+            .concat(),
             data_bounds: v_bounds,
             equal_aspect: false,
             markers_x: markers.clone(),
@@ -88,12 +96,12 @@ pub fn lyapunov_ui(
             title: "dV/dt",
             x_label: "t (s)",
             y_label: "dV/dt",
-            legend: vec![("dV/dt".into(), VDOT_COLOR)],
-            traces: vec![TraceSpec {
-                key: SeriesKey::Vdot,
-                color: VDOT_COLOR,
-                width_px: 1.5,
-            }],
+            legend: vdot_legend,
+            traces: [
+                runs.other_traces(&[SeriesKey::Vdot], 1.2),
+                vec![TraceSpec::own(SeriesKey::Vdot, vdot_color, 1.8)],
+            ]
+            .concat(),
             data_bounds: vdot_bounds.unwrap_or((t, [-1.0, 1.0])),
             equal_aspect: false,
             markers_x: markers,

@@ -5,18 +5,24 @@ use brazo_sim::control::ControllerKind;
 use egui::{Rect, Ui};
 
 use crate::gpu::TraceSpec;
-use crate::plot::{plot_ui, union_bounds, PlotSpec, PlotState, MARKER_COLOR};
-use crate::runner::Runner;
+use crate::plot::{plot_ui, PlotSpec, PlotState, MARKER_COLOR};
 use crate::series::SeriesKey;
 
 /// Colour of the sliding surface line.
 pub const SURFACE_COLOR: [f32; 4] = [0.85, 0.85, 0.2, 0.9];
 
 /// Draws joint `joint`'s phase plane into `rect`.
-pub fn phase_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner, joint: usize) {
+pub fn phase_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    state: &mut PlotState,
+    runs: &super::Runs<'_>,
+    joint: usize,
+) {
+    let runner = runs.main;
     let key = SeriesKey::Phase(joint);
+    let bounds = runs.bounds(&[key]).unwrap_or(([-1.0, 1.0], [-1.0, 1.0]));
     let store = runner.series.lock();
-    let bounds = union_bounds(&store, &[key]).unwrap_or(([-1.0, 1.0], [-1.0, 1.0]));
     let last = store.last(key);
     let marks = super::retune_points(&runner.retune_times_s(), &store, key);
     drop(store);
@@ -31,8 +37,12 @@ pub fn phase_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner,
         })
         .flatten()
         .and_then(|l| l.get(joint).copied());
-    let color = super::joint_color(joint);
-    let mut legend = vec![(format!("(e{0}, ė{0})", joint + 1), color)];
+    let color = runs.main_color(super::joint_color(joint));
+    let mut legend = if runs.comparing() {
+        runs.run_legend()
+    } else {
+        vec![(format!("(e{0}, ė{0})", joint + 1), color)]
+    };
     if let Some(l) = lambda {
         legend.push((format!("S{} = {l:.2}·e + ė = 0", joint + 1), SURFACE_COLOR));
     }
@@ -42,11 +52,11 @@ pub fn phase_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runner: &Runner,
         x_label: "e (deg)",
         y_label: "ė (deg/s)",
         legend,
-        traces: vec![TraceSpec {
-            key,
-            color,
-            width_px: 1.5,
-        }],
+        traces: [
+            runs.other_traces(&[key], 1.2),
+            vec![TraceSpec::own(key, color, 1.8)],
+        ]
+        .concat(),
         data_bounds: bounds,
         equal_aspect: false,
         markers_x: Vec::new(),
