@@ -111,6 +111,7 @@ impl CompareState {
             Ok(mut runner) => {
                 runner.speed = like.speed;
                 runner.at_end = like.at_end;
+                runner.running = like.running;
                 let color = self.free_color();
                 self.others.push(Slot {
                     label,
@@ -128,7 +129,9 @@ impl CompareState {
         let Some(slot) = self.others.get_mut(i) else {
             return;
         };
+        let running = main.running;
         std::mem::swap(main, &mut slot.runner);
+        main.running = running;
         std::mem::swap(&mut self.main_label, &mut slot.label);
         std::mem::swap(&mut self.main_color, &mut slot.color);
         self.last_main_steps = main.session.steps();
@@ -141,7 +144,9 @@ impl CompareState {
             return;
         }
         let next = self.others.remove(0);
+        let running = main.running;
         *main = next.runner;
+        main.running = running;
         self.main_label = next.label;
         self.main_color = next.color;
         self.last_main_steps = main.session.steps();
@@ -167,8 +172,23 @@ impl CompareState {
             }
             s.runner.speed = main.speed;
             s.runner.at_end = main.at_end;
-            s.runner.running = (main.running || finished) && s.runner.error.is_none();
+            // The others follow the selected run's time (a Step while paused included).
+            s.runner.running = s.runner.error.is_none();
             s.runner.advance_to(target, budget);
+        }
+        self.last_main_steps = main.session.steps();
+    }
+
+    /// Advances the selected run by `sim_s` simulated seconds and every other run to the same
+    /// time, regardless of the clock (the Step button, tests).
+    pub fn step_all(&mut self, main: &mut Runner, sim_s: f64) {
+        main.step_for(sim_s);
+        let t = main.session.time_s();
+        for s in &mut self.others {
+            let was = s.runner.running;
+            s.runner.running = true;
+            s.runner.advance_to(t, web_time::Duration::from_secs(3600));
+            s.runner.running = was && s.runner.error.is_none();
         }
         self.last_main_steps = main.session.steps();
     }
@@ -345,9 +365,10 @@ pub fn runs_ui(ui: &mut Ui, compare: &CompareState, main: &Runner) -> Option<Com
             action = Some(CompareAction::Leave);
         }
     });
-    egui::ComboBox::from_id_salt("compare_add_preset")
-        .selected_text("Add a preset run…")
-        .width(240.0)
+    egui::ComboBox::from_label("add a run")
+        .selected_text("preset…")
+        .width(180.0)
+        .height(600.0)
         .show_ui(ui, |ui| {
             for (i, (name, _)) in brazo_sim::presets::PRESETS.iter().enumerate() {
                 if ui

@@ -16,6 +16,26 @@ use egui::{ComboBox, RichText, Slider, Ui};
 
 use crate::runner::{AtEnd, Edit, Runner, SPEED_RANGE};
 
+/// The label prefix of a section whose key names repeat another section's (the
+/// disturbance's `amplitude` beside the sine reference's, the two noise seeds).
+fn section_prefix(section: &str) -> &'static str {
+    match section {
+        "disturbance" => "d_",
+        "sensor_noise" => "noise_",
+        _ => "",
+    }
+}
+
+/// The label of a scalar or choice parameter.
+fn scalar_label(section: &str, spec: &ParamSpec) -> String {
+    let base = base_name(spec.key);
+    match (section, base) {
+        // The noise's standard deviations already say what they are.
+        ("sensor_noise", b) if b != "seed" => b.to_string(),
+        _ => format!("{}{base}", section_prefix(section)),
+    }
+}
+
 /// The slider's label for joint `joint` (0-based) of a per-joint parameter.
 fn joint_label(section: &str, spec: &ParamSpec, joint: usize) -> String {
     if section == "initial" {
@@ -27,16 +47,23 @@ fn joint_label(section: &str, spec: &ParamSpec, joint: usize) -> String {
         return format!("{base}{}(0)", joint + 1);
     }
     let base = base_name(spec.key);
-    if base.ends_with(|c: char| c.is_ascii_digit()) {
-        format!("{base}_{}", joint + 1)
+    let prefix = if section == "sensor_noise" {
+        ""
     } else {
-        format!("{base}{}", joint + 1)
+        section_prefix(section)
+    };
+    if base.ends_with(|c: char| c.is_ascii_digit()) {
+        format!("{prefix}{base}_{}", joint + 1)
+    } else {
+        format!("{prefix}{base}{}", joint + 1)
     }
 }
 
 /// A key without its unit suffix (`q0_rad` → `q0`, `frequency_hz` → `frequency`).
 fn base_name(key: &str) -> &str {
-    for suffix in ["_rad_s", "_deg_s", "_rad", "_deg", "_hz", "_m", "_s"] {
+    for suffix in [
+        "_rad_s", "_deg_s", "_rad", "_deg", "_hz", "_m", "_s", "_kg", "_pct", "_nm",
+    ] {
         if let Some(b) = key.strip_suffix(suffix) {
             return b;
         }
@@ -56,26 +83,37 @@ fn param_slider(
     value: &mut f64,
 ) -> bool {
     let r = spec.range;
-    let mut lo = r.min * scale;
-    let hi = r.max * scale;
     let log = spec.log_scale;
-    if log && lo <= 0.0 {
-        // A log slider needs a positive start: a few decades below the top, or the value.
-        lo = (hi * 1e-6).min(value.abs().max(f64::MIN_POSITIVE));
-    }
-    let outside = !(value.is_finite() && *value >= lo.min(r.min * scale) && *value <= hi);
+    let (lo, hi, smallest) = match spec.slider {
+        Some((a, b, smallest)) => (a * scale, b * scale, (smallest * scale).max(1e-300)),
+        None => {
+            let mut lo = r.min * scale;
+            let hi = r.max * scale;
+            if log && lo <= 0.0 {
+                // A log slider needs a positive start: a few decades below the top, or the value.
+                lo = (hi * 1e-6).min(value.abs().max(f64::MIN_POSITIVE));
+            }
+            (lo, hi, lo.max(1e-12))
+        }
+    };
+    let outside = !(value.is_finite()
+        && *value >= (r.min * scale).min(lo)
+        && *value <= (r.max * scale).max(hi));
     let suffix = if unit.is_empty() {
         String::new()
     } else {
         format!(" {unit}")
     };
-    let slider = Slider::new(value, lo..=hi)
+    let mut slider = Slider::new(value, lo..=hi)
         .text(label)
         .suffix(suffix)
         .logarithmic(log)
-        .smallest_positive(lo.max(1e-12))
+        .smallest_positive(smallest)
         .clamping(egui::SliderClamping::Never)
         .custom_formatter(|v, _| significant(v));
+    if spec.whole {
+        slider = slider.integer();
+    }
     let response =
         ui.add(slider)
             .on_hover_text(format!("{} — range {}", spec.doc, spec.range.describe()));
@@ -180,6 +218,19 @@ pub fn controls_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner) 
         egui::CollapsingHeader::new("Integration and control")
             .default_open(true)
             .show(ui, |ui| integration_ui(ui, runner, &mut edit));
+        let sc = runner.scenario();
+        let active = |set: &ParamSet| if set.is_empty() { "" } else { " (set)" };
+        let heads = [
+            format!("Plant: simulated arm vs model{}", active(&sc.plant)),
+            format!("Disturbance torque{}", active(&sc.disturbance)),
+            format!("Sensor noise{}", active(&sc.sensor_noise)),
+        ];
+        for (i, head) in heads.into_iter().enumerate() {
+            egui::CollapsingHeader::new(head)
+                .id_salt(("perturbation", i))
+                .default_open(false)
+                .show(ui, |ui| perturbation_ui(ui, runner, i, &mut edit));
+        }
     });
     if let Some(e) = edit {
         let replaces = matches!(e, Edit::Replace { .. });
@@ -326,7 +377,7 @@ fn params_ui(
                     continue;
                 };
                 let mut v = current.clone();
-                ComboBox::from_label(spec.key)
+                ComboBox::from_label(scalar_label(section, spec))
                     .selected_text(&v)
                     .show_ui(ui, |ui| {
                         for c in choices {
@@ -340,8 +391,15 @@ fn params_ui(
             Shape::Scalar => match reader.scalar(spec.key) {
                 Ok(v) => {
                     let mut shown = v * scale;
-                    param_slider(ui, base_name(spec.key), spec, unit, scale, &mut shown)
-                        .then_some(ParamValue::Number(shown))
+                    param_slider(
+                        ui,
+                        &scalar_label(section, spec),
+                        spec,
+                        unit,
+                        scale,
+                        &mut shown,
+                    )
+                    .then_some(ParamValue::Number(shown))
                 }
                 Err(_) => None,
             },
@@ -610,6 +668,47 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<Edit>) {
     }
     if changed {
         *edit = Some(Edit::Retune(c));
+    }
+}
+
+/// `[plant]` (0), `[disturbance]` (1) or `[sensor_noise]` (2): one slider per declaration;
+/// a change restarts the run (a different plant is a different experiment).
+fn perturbation_ui(ui: &mut Ui, runner: &Runner, which: usize, edit: &mut Option<Edit>) {
+    use brazo_sim::perturb::{DISTURBANCE_PARAMS, PLANT_PARAMS, SENSOR_NOISE_PARAMS};
+    let n = runner.scenario().dof();
+    let context = runner.session.default_context();
+    let mut s = runner.scenario().clone();
+    let (section, specs, set, note) = match which {
+        0 => (
+            "plant",
+            PLANT_PARAMS,
+            &mut s.plant,
+            "The controller keeps its model; the simulated arm carries the payload and errors.",
+        ),
+        1 => (
+            "disturbance",
+            DISTURBANCE_PARAMS,
+            &mut s.disturbance,
+            "External torque d(t) on the joints: a step, a sine, or Gaussian noise (σ = amplitude).",
+        ),
+        _ => (
+            "sensor_noise",
+            SENSOR_NOISE_PARAMS,
+            &mut s.sensor_noise,
+            "The controller sees q and q̇ with Gaussian noise; the same seed, the same noise.",
+        ),
+    };
+    ui.label(RichText::new(note).small().weak());
+    let changed = params_ui(ui, section, specs, set, n, &context, &[]);
+    let clear = !set.is_empty() && ui.button("Clear").clicked();
+    if clear {
+        set.clear();
+    }
+    if changed || clear {
+        *edit = Some(Edit::Replace {
+            scenario: Box::new(s),
+            note: None,
+        });
     }
 }
 

@@ -148,10 +148,11 @@ impl BrazoApp {
         comparison: brazo_sim::compare::Comparison,
     ) -> Result<(), String> {
         let (main, state) = compare::CompareState::open(comparison)?;
-        let (speed, at_end) = (self.runner.speed, self.runner.at_end);
+        let (speed, at_end, running) = (self.runner.speed, self.runner.at_end, self.runner.running);
         self.runner = main;
         self.runner.speed = speed;
         self.runner.at_end = at_end;
+        self.runner.running = running;
         for s in &mut self.compare.insert(state).others {
             s.runner.speed = speed;
             s.runner.at_end = at_end;
@@ -203,9 +204,10 @@ impl BrazoApp {
                         self.start_comparing();
                     }
                     let mut open = None;
-                    egui::ComboBox::from_id_salt("compare_presets")
-                        .selected_text("Compare preset…")
-                        .width(200.0)
+                    egui::ComboBox::from_label("compare preset")
+                        .selected_text("open…")
+                        .width(120.0)
+                        .height(600.0)
                         .show_ui(ui, |ui| {
                             for (i, (name, _)) in
                                 brazo_sim::presets::COMPARE_PRESETS.iter().enumerate()
@@ -434,7 +436,7 @@ impl eframe::App for BrazoApp {
             .show(ui, |ui| {
                 ui.heading("Brazo");
                 egui::CollapsingHeader::new("Compare runs")
-                    .default_open(self.compare.is_some())
+                    .default_open(true)
                     .show(ui, |ui| self.compare_section(ui));
                 controls::controls_ui(ui, &mut self.controls, &mut self.runner);
             });

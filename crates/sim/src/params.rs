@@ -125,6 +125,12 @@ pub struct ParamSpec {
     pub log_scale: bool,
     /// Another spelling in another unit.
     pub alt: Option<AltUnit>,
+    /// The span a slider offers (canonical unit) when the physical range is far wider than
+    /// any useful setting: `(low, high, smallest positive of a log slider)`. Values outside
+    /// it can still be typed (and are validated against [`Self::range`]).
+    pub slider: Option<(f64, f64, f64)>,
+    /// The value is a whole number (a seed).
+    pub whole: bool,
 }
 
 impl ParamSpec {
@@ -146,12 +152,27 @@ impl ParamSpec {
             doc,
             log_scale: false,
             alt: None,
+            slider: None,
+            whole: false,
         }
     }
 
     /// The same with a logarithmic slider.
     pub const fn log(mut self) -> Self {
         self.log_scale = true;
+        self
+    }
+
+    /// The same with a slider over `low..=high` (canonical unit); `smallest` is the first
+    /// non-zero value of a logarithmic slider that starts at 0 or spans it.
+    pub const fn slider(mut self, low: f64, high: f64, smallest: f64) -> Self {
+        self.slider = Some((low, high, smallest));
+        self
+    }
+
+    /// The same for a whole number.
+    pub const fn whole(mut self) -> Self {
+        self.whole = true;
         self
     }
 
@@ -173,6 +194,13 @@ impl ParamSpec {
     /// Checks one number (canonical unit) against the range; `path` is the dotted key.
     pub fn check(&self, path: &str, v: f64) -> Result<f64, ConfigError> {
         if self.range.contains(v) {
+            if self.whole && v.fract() != 0.0 {
+                return Err(ConfigError::out_of_range(
+                    path,
+                    v,
+                    &format!("a whole number ({})", self.doc),
+                ));
+            }
             return Ok(v);
         }
         let unit = if self.unit.is_empty() {

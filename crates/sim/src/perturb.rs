@@ -43,7 +43,9 @@ const SEED: ParamSpec = ParamSpec::new(
     Range::closed(0.0, 9.007_199_254_740_992e15),
     D::Value(1.0),
     "seed of the Gaussian noise (a whole number); the same seed gives the same noise everywhere",
-);
+)
+.whole()
+.slider(0.0, 100.0, 1.0);
 
 /// The keys of `[plant]`.
 pub const PLANT_PARAMS: &[ParamSpec] = &[
@@ -54,7 +56,9 @@ pub const PLANT_PARAMS: &[ParamSpec] = &[
         Range::closed(0.0, 1.0e4),
         D::Value(0.0),
         "point mass in the spoon (at the tool tip) of the simulated arm; the controller's model does not know it",
-    ),
+    )
+    .log()
+    .slider(0.0, 10.0, 1.0e-4),
     ParamSpec::new(
         "mass_error_pct",
         "%",
@@ -62,7 +66,8 @@ pub const PLANT_PARAMS: &[ParamSpec] = &[
         Range::closed(-90.0, 1000.0),
         D::Value(0.0),
         "error of each link's mass and inertia in the simulated arm against the controller's model",
-    ),
+    )
+    .slider(-50.0, 100.0, 0.0),
     ParamSpec::new(
         "length_error_pct",
         "%",
@@ -70,7 +75,8 @@ pub const PLANT_PARAMS: &[ParamSpec] = &[
         Range::closed(-90.0, 1000.0),
         D::Value(0.0),
         "error of each link's length (and centre of mass) in the simulated arm against the model",
-    ),
+    )
+    .slider(-50.0, 100.0, 0.0),
 ];
 
 /// Disturbance kinds.
@@ -93,7 +99,9 @@ pub const DISTURBANCE_PARAMS: &[ParamSpec] = &[
         Range::closed(-1.0e6, 1.0e6),
         D::Value(0.0),
         "height of the step, amplitude of the sine, or standard deviation of the noise (≥ 0) per joint",
-    ),
+    )
+    .log()
+    .slider(-100.0, 100.0, 1.0e-6),
     ParamSpec::new(
         "start_s",
         "s",
@@ -101,7 +109,8 @@ pub const DISTURBANCE_PARAMS: &[ParamSpec] = &[
         Range::closed(0.0, 1.0e5),
         D::Value(0.0),
         "the disturbance acts from this time on",
-    ),
+    )
+    .slider(0.0, 60.0, 0.0),
     ParamSpec::new(
         "frequency_hz",
         "Hz",
@@ -109,7 +118,9 @@ pub const DISTURBANCE_PARAMS: &[ParamSpec] = &[
         Range::closed(0.0, 1.0e4),
         D::Value(1.0),
         "frequency of the sine disturbance d = A sin(2π f (t − start))",
-    ),
+    )
+    .log()
+    .slider(0.0, 100.0, 0.01),
     SEED,
 ];
 
@@ -123,6 +134,8 @@ pub const SENSOR_NOISE_PARAMS: &[ParamSpec] = &[
         D::Value(0.0),
         "standard deviation of the noise on the measured joint angles the controller sees",
     )
+    .log()
+    .slider(0.0, 0.2, 1.0e-6)
     .degrees("q_std_deg", "°"),
     ParamSpec::new(
         "dq_std_rad_s",
@@ -132,6 +145,8 @@ pub const SENSOR_NOISE_PARAMS: &[ParamSpec] = &[
         D::Value(0.0),
         "standard deviation of the noise on the measured joint speeds the controller sees",
     )
+    .log()
+    .slider(0.0, 5.0, 1.0e-6)
     .degrees("dq_std_deg_s", "°/s"),
     SEED,
 ];
@@ -296,14 +311,8 @@ pub fn gaussian(seed: u64, stream: u64, index: u64, joint: usize) -> f64 {
 }
 
 fn whole_seed(r: &Reader<'_>) -> Result<u64, ConfigError> {
-    let s = r.scalar("seed")?;
-    if s.fract() != 0.0 {
-        return Err(ConfigError::Invalid {
-            key: format!("{}.seed", r.section),
-            message: format!("{s} is not a whole number (the noise seed is an integer)"),
-        });
-    }
-    Ok(s as u64)
+    // The declaration checks that it is whole and in range.
+    Ok(r.scalar("seed")? as u64)
 }
 
 /// A reader of `[plant]`.

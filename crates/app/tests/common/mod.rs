@@ -18,8 +18,13 @@ pub fn preset(name: &str) -> Scenario {
 
 /// The app on `scenario`, paused, with no wall-clock stepping (deterministic).
 pub fn harness(scenario: Scenario) -> Harness<'static, BrazoApp> {
+    harness_sized(scenario, [1280.0, 800.0])
+}
+
+/// [`harness`] in a window of `size` points (a tall one shows the whole side panel).
+pub fn harness_sized(scenario: Scenario, size: [f32; 2]) -> Harness<'static, BrazoApp> {
     Harness::builder()
-        .with_size([1280.0, 800.0])
+        .with_size(size)
         .wgpu()
         .build_eframe(move |cc| {
             let mut app = BrazoApp::new(cc, scenario).expect("app starts");
