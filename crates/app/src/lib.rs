@@ -5,12 +5,15 @@
 //! The native entry is `main.rs`; the browser entry is [`web::WebHandle`] (wasm32 only).
 
 pub mod compare;
+pub mod contour;
 pub mod controls;
 pub mod gpu;
+pub mod mini_plot;
 pub mod panels;
 pub mod plot;
 pub mod runner;
 pub mod series;
+pub mod spectrum;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -78,6 +81,10 @@ pub struct BrazoApp {
     pub plots: Plots,
     pub phase_joint: usize,
     pub log_v: bool,
+    /// The joints view shows the spectrum of τ instead of its trace.
+    pub spectrum: bool,
+    /// The phase plane shows level curves of the law's V.
+    pub phase_levels: bool,
     /// Run the simulation from the wall clock each frame (off in tests: they step explicitly).
     pub realtime: bool,
     pub frames: u64,
@@ -126,6 +133,8 @@ impl BrazoApp {
             plots: Plots::default(),
             phase_joint: 0,
             log_v: false,
+            spectrum: false,
+            phase_levels: true,
             realtime: true,
             frames: 0,
             frame_intervals_s: None,
@@ -367,9 +376,28 @@ impl BrazoApp {
                 for j in 0..dof {
                     ui.selectable_value(&mut self.phase_joint, j, format!("joint {}", j + 1));
                 }
+                ui.checkbox(&mut self.phase_levels, "V levels")
+                    .on_hover_text("level curves of the law's Lyapunov function V through the current state (other joints held)");
+                let sliding = self.runner.scenario().controller.kind
+                    == brazo_sim::control::ControllerKind::Sliding;
+                if sliding
+                    && ui
+                        .button("zoom on S = 0")
+                        .on_hover_text("zoom onto the sliding surface at the newest point (double-click the plot: fit again)")
+                        .clicked()
+                {
+                    zoom_on_surface(&mut self.plots.phase, &self.runner, self.phase_joint);
+                }
             });
         });
-        panels::phase::phase_ui(ui, ph_body, &mut self.plots.phase, &runs, self.phase_joint);
+        panels::phase::phase_ui(
+            ui,
+            ph_body,
+            &mut self.plots.phase,
+            &runs,
+            self.phase_joint,
+            self.phase_levels,
+        );
 
         let (ly_head, ly_body) = split(cell(0, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(ly_head), |ui| {
@@ -384,10 +412,44 @@ impl BrazoApp {
 
         let (jo_head, jo_body) = split(cell(1, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(jo_head), |ui| {
-            ui.strong("Joints");
+            ui.horizontal(|ui| {
+                ui.strong("Joints");
+                ui.checkbox(&mut self.spectrum, "τ spectrum")
+                    .on_hover_text("amplitude spectrum of the applied torque over the newest samples: chattering is a peak at high frequency");
+            });
         });
-        panels::joints::joints_ui(ui, jo_body, &mut self.plots.joints, &runs);
+        panels::joints::joints_ui(ui, jo_body, &mut self.plots.joints, &runs, self.spectrum);
     }
+}
+
+/// Zooms the phase plane of `joint` onto the newest point, wide enough for the spread of the
+/// newest 200 samples (the chattering band across `S = 0`).
+pub fn zoom_on_surface(state: &mut plot::PlotState, runner: &runner::Runner, joint: usize) {
+    let store = runner.series.lock();
+    let Some(s) = store.series.get(&series::SeriesKey::Phase(joint)) else {
+        return;
+    };
+    let tail = &s.points[s.points.len().saturating_sub(200)..];
+    let Some(last) = tail.last() else {
+        return;
+    };
+    let spread = |i: usize| {
+        let (lo, hi) = tail
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| {
+                (a.min(p[i]), b.max(p[i]))
+            });
+        f64::from(hi - lo)
+    };
+    let (c, w) = (
+        [f64::from(last[0]), f64::from(last[1])],
+        [spread(0), spread(1)],
+    );
+    let half = |w: f64, c: f64| (2.0 * w).max(1e-6 * c.abs()).max(1e-9);
+    let (hx, hy) = (half(w[0], c[0]), half(w[1], c[1]));
+    state.auto = false;
+    state.x = [c[0] - hx, c[0] + hx];
+    state.y = [c[1] - hy, c[1] + hy];
 }
 
 /// Writes `scenario` as TOML (what `brazo run` and `--scenario` read back, the same run).

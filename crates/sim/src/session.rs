@@ -445,6 +445,18 @@ impl Session {
         })
     }
 
+    /// The law's `V` at joint angles `q` and speeds `dq` (rad, rad/s) and the current time;
+    /// `None` for a law without one or a wrong length.
+    pub fn lyapunov_value(&self, q: &[f64], dq: &[f64]) -> Option<f64> {
+        with_sim!(&self.sim, s => {
+            let x = State {
+                q: crate::linalg::vector_from_slice(q)?,
+                dq: crate::linalg::vector_from_slice(dq)?,
+            };
+            s.lyapunov_value_at(&x)
+        })
+    }
+
     /// Motor torque limits of the model (N m).
     pub fn robot_torque_limits(&self) -> Vec<f64> {
         with_sim!(&self.sim, s => vec_of(&s.robot().torque_limits()))

@@ -369,6 +369,26 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         )
     }
 
+    /// The law's `V` at the true state `x` and the current time (its level sets on the phase
+    /// plane); `None` when the law defines none.
+    pub fn lyapunov_value_at(&self, x: &State<N>) -> Option<f64> {
+        let t_s = self.time_s();
+        let dynamics = self.robot.dynamics(&x.q, &x.dq);
+        let reference = self.reference.sample(t_s);
+        let input = ControlInput {
+            t_s,
+            q: &x.q,
+            dq: &x.dq,
+            reference: &reference,
+            dynamics: &dynamics,
+            friction: &self.friction,
+        };
+        // V does not depend on the acceleration (only V̇ does).
+        self.controller
+            .lyapunov(&input, &Vector::<N>::zeros())
+            .map(|l| l.v)
+    }
+
     /// Takes one step of size `h`; returns the evaluation at the state the step started from.
     pub fn step(&mut self) -> Result<Evaluation<N>, SimError> {
         self.control_update();

@@ -9,8 +9,15 @@ use crate::series::SeriesKey;
 
 use super::{joint_color, joint_ref_color};
 
-/// Draws the three joint plots stacked in `rect`.
-pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runs: &super::Runs<'_>) {
+/// Draws the three joint plots stacked in `rect`; with `spectrum`, the third shows the
+/// amplitude spectrum of the applied torque over the newest samples instead of its trace.
+pub fn joints_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    states: &mut [PlotState; 3],
+    runs: &super::Runs<'_>,
+    spectrum: bool,
+) {
     let runner = runs.main;
     let n = runner.session.dof();
     let t = runs.time_bounds();
@@ -85,6 +92,10 @@ pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runs: &su
     for (i, ((title, unit, traces, legend), state)) in
         specs.into_iter().zip(states.iter_mut()).enumerate()
     {
+        if spectrum && i == 2 {
+            spectrum_ui(ui, rects[2], runs);
+            continue;
+        }
         plot_ui(
             ui,
             rects[i],
@@ -106,4 +117,40 @@ pub fn joints_ui(ui: &mut Ui, rect: Rect, states: &mut [PlotState; 3], runs: &su
             |_, _, _| {},
         );
     }
+}
+
+/// The amplitude spectrum of each joint's applied torque (the selected run), log scale.
+fn spectrum_ui(ui: &mut Ui, rect: Rect, runs: &super::Runs<'_>) {
+    let runner = runs.main;
+    let n = runner.session.dof();
+    let store = runner.series.lock();
+    let curves: Vec<crate::mini_plot::Curve> = (0..n)
+        .filter_map(|j| {
+            let s = store.series.get(&SeriesKey::Tau(j))?;
+            let spec = crate::spectrum::amplitude_spectrum(&s.points);
+            Some(crate::mini_plot::Curve {
+                points: spec,
+                color: joint_color(j),
+                label: format!("|τ{}(f)|", j + 1),
+                dots: false,
+            })
+        })
+        .collect();
+    drop(store);
+    let title = format!(
+        "Spectrum of τ, newest {} samples",
+        crate::spectrum::MAX_SAMPLES
+    );
+    crate::mini_plot::mini_plot_ui(
+        ui,
+        rect,
+        &crate::mini_plot::MiniPlot {
+            title: &title,
+            x_label: "f (Hz)",
+            y_label: "N·m",
+            log_x: false,
+            log_y: true,
+            curves,
+        },
+    );
 }
