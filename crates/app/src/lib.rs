@@ -12,6 +12,7 @@ pub mod mini_plot;
 pub mod panels;
 pub mod plot;
 pub mod runner;
+pub mod scan;
 pub mod series;
 pub mod spectrum;
 #[cfg(target_arch = "wasm32")]
@@ -101,6 +102,8 @@ pub struct BrazoApp {
     pub view_rects: [egui::Rect; 4],
     /// Compare mode: the other runs around `runner` (the selected one).
     pub compare: Option<compare::CompareState>,
+    /// The scan window and its background job.
+    pub scan: scan::ScanUi,
     title: String,
 }
 
@@ -144,6 +147,7 @@ impl BrazoApp {
             egui_ctx: None,
             view_rects: [egui::Rect::NOTHING; 4],
             compare: None,
+            scan: scan::ScanUi::default(),
             title: String::new(),
         })
     }
@@ -497,6 +501,13 @@ impl eframe::App for BrazoApp {
             .default_size(330.0)
             .show(ui, |ui| {
                 ui.heading("Brazo");
+                if ui
+                    .button("Scan a parameter…")
+                    .on_hover_text("run this scenario for N values of one key, in the background, and plot a metric against it")
+                    .clicked()
+                {
+                    self.scan.open = true;
+                }
                 egui::CollapsingHeader::new("Compare runs")
                     .default_open(true)
                     .show(ui, |ui| self.compare_section(ui));
@@ -509,6 +520,21 @@ impl eframe::App for BrazoApp {
                 .show(ui, |ui| compare::table_ui(ui, c, &self.runner));
         }
         egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
+        if self.scan.open {
+            let scenario = self.runner.scenario().clone();
+            scan::scan_window(&ctx, &mut self.scan, &scenario);
+        }
+        if let Some(job) = &mut self.scan.job {
+            // Time slices (wasm): half of what the simulation may take of this frame interval.
+            let dt = self
+                .last_frame_at
+                .map_or(0.0, |l| l.elapsed().as_secs_f64())
+                .min(0.25);
+            job.poll(runner::Runner::budget_for(dt).mul_f64(0.5));
+            if !job.finished() {
+                ctx.request_repaint();
+            }
+        }
         self.update_title(&ctx);
         self.frames += 1;
         let now = web_time::Instant::now();

@@ -67,7 +67,11 @@ pub fn mini_plot_ui(ui: &mut Ui, rect: Rect, plot: &MiniPlot<'_>) {
     painter.text(
         rect.min + egui::vec2(2.0, 1.0),
         Align2::LEFT_TOP,
-        format!("{}  [{}]", plot.title, plot.y_label),
+        if plot.y_label.is_empty() {
+            plot.title.to_string()
+        } else {
+            format!("{}  [{}]", plot.title, plot.y_label)
+        },
         FontId::proportional(12.0),
         text,
     );

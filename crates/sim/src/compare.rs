@@ -304,6 +304,42 @@ pub fn set_key(
     Ok(sc)
 }
 
+/// The number a dotted key has in `scenario` (canonical unit; the first joint's of a
+/// per-joint parameter; its default when unset), if it is a numeric parameter.
+pub fn current_number(scenario: &Scenario, key: &str) -> Option<f64> {
+    let spec = declaration(scenario, key)?;
+    let section = key.rsplit_once('.').map_or("", |(s, _)| s);
+    let table = toml::Table::try_from(scenario).ok()?;
+    let t = if section.is_empty() {
+        Some(&table)
+    } else {
+        table.get(section).and_then(toml::Value::as_table)
+    };
+    let first = |v: &toml::Value| -> Option<f64> {
+        match v {
+            toml::Value::Float(x) => Some(*x),
+            toml::Value::Integer(i) => Some(*i as f64),
+            toml::Value::Array(a) => a.first().and_then(|x| match x {
+                toml::Value::Float(x) => Some(*x),
+                toml::Value::Integer(i) => Some(*i as f64),
+                toml::Value::Array(row) => row.first().and_then(toml::Value::as_float),
+                _ => None,
+            }),
+            _ => None,
+        }
+    };
+    let written = t.and_then(|t| {
+        t.get(spec.key).and_then(first).or_else(|| {
+            spec.alt
+                .and_then(|a| t.get(a.key).and_then(first).map(|v| v * a.scale))
+        })
+    });
+    written.or(match spec.default {
+        params::DefaultRule::Value(v) => Some(v),
+        _ => None,
+    })
+}
+
 /// [`set_key`] with a number (what `brazo scan` and the app's scan set).
 pub fn set_number(scenario: &Scenario, key: &str, value: f64) -> Result<Scenario, ConfigError> {
     set_key(scenario, key, toml::Value::Float(value))

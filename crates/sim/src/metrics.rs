@@ -74,6 +74,20 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "final_error_rad",
 ];
 
+/// One line per [`METRIC_COLUMNS`] entry: what it measures.
+pub const METRIC_DOCS: &[&str] = &[
+    "effort ∫τ² dt of the applied torque over the effort window (seed 000 Tables 1, 2, 4)",
+    "reaching time: first |S| ≤ tolerance or sign change of S (sliding law; seed 000 eq. (36))",
+    "settling time: |e| stays below the threshold from then on (seed 000 Tables 3, 5)",
+    "L2 norm of the error over its window (seed 003 eq. (31)), the same for every joint",
+    "peak applied |τ|",
+    "share of samples whose command exceeded the torque limit, %",
+    "sign changes of S per second (chattering; sliding law)",
+    "total variation of τ per second (chattering)",
+    "time with dV/dt > 0 along the actual closed loop (laws with a V)",
+    "|e| at the end of what ran",
+];
+
 impl MetricsReport {
     /// The values of [`METRIC_COLUMNS`] for joint `joint` (0-based); `None` = not defined
     /// (no reaching for a law without `S`, not settled, no `V`).
