@@ -44,8 +44,20 @@ if cmp -s "$OUT/preset.csv" "$OUT/saved.csv"; then
 else
   echo "FAIL: the saved scenario runs differently from the preset" >&2; fail=1
 fi
+# --compare: the runs of a compare preset overlaid, each in its colour (panels/mod.rs RUN_COLORS).
+rm -f "$OUT/compare.png"
+timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
+  "$BIN" --compare compare_seed000_tables45_laws --speed 3 --frames 40 --screenshot "$OUT/compare.png"
+test -s "$OUT/compare.png" || { echo "FAIL: --compare wrote no screenshot" >&2; fail=1; }
+read -r size colours c1 c2 c3 c4 < <(python3 "$ROOT/scripts/png_stats.py" "$OUT/compare.png" \
+  255,221,0 35,180,243 243,80,80 63,203,80)
+echo "compare screenshot $size: run-colour pixels $c1, $c2, $c3, $c4"
+for c in "$c1" "$c2" "$c3" "$c4"; do
+  [ "$c" -gt 30 ] || { echo "FAIL: a compared run is not drawn" >&2; fail=1; }
+done
 # Non-finite or out-of-range flags are refused before any window opens.
-for bad in "--speed nan" "--speed inf" "--speed 0" "--prerun-s -1" "--at-end sometimes"; do
+for bad in "--speed nan" "--speed inf" "--speed 0" "--prerun-s -1" "--at-end sometimes" \
+  "--compare" "--compare no_such_comparison" "--scenario feeding_circle --compare feeding_circle"; do
   # shellcheck disable=SC2086
   if "$BIN" $bad > /dev/null 2>&1; then
     echo "FAIL: brazo-app $bad was accepted" >&2; fail=1

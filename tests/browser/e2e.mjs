@@ -17,6 +17,8 @@ mkdirSync(outDir, { recursive: true });
 // Colours drawn by the app (sRGB): arm links and the spoon-tip trail (see panels/arm.rs).
 const ARM_RGB = [35, 180, 243];
 const TRAIL_RGB = [255, 221, 0];
+// Compare mode's first four run colours (panels/mod.rs RUN_COLORS, in sRGB).
+const RUN_RGB = [[255, 221, 0], [35, 180, 243], [244, 80, 80], [63, 203, 80]];
 
 const failures = [];
 function check(ok, what) {
@@ -47,7 +49,7 @@ async function waitForServer(url, ms) {
   throw new Error(`server at ${url} did not start`);
 }
 
-async function countColours(page, png) {
+async function countColours(page, png, targets = [ARM_RGB, TRAIL_RGB]) {
   return page.evaluate(async ({ b64, targets }) => {
     const img = new Image();
     img.src = "data:image/png;base64," + b64;
@@ -67,7 +69,7 @@ async function countColours(page, png) {
       });
     }
     return { counts, distinct: colours.size };
-  }, { b64: png.toString("base64"), targets: [ARM_RGB, TRAIL_RGB] });
+  }, { b64: png.toString("base64"), targets });
 }
 
 async function main() {
@@ -136,6 +138,32 @@ async function main() {
     check(title0.startsWith("Brazo"), "title names the app and controller");
     check(title1 !== title0, "dragging the gain slider changed document.title");
     await page.screenshot({ path: path.join(outDir, "e2e-after-drag.png") });
+
+    // A scan in the browser: time slices within the frame budget (no threads).
+    const scanErr = await page.evaluate(() => window.brazo_handle.start_scan("controller.lambda", 1.0, 3.0, 3));
+    check(scanErr === undefined || scanErr === null, `scan starts (${scanErr})`);
+    const scanEnd = Date.now() + 90000;
+    let progress = 0;
+    while (Date.now() < scanEnd) {
+      progress = await page.evaluate(() => window.brazo_handle.scan_progress());
+      if (progress >= 1) break;
+      await page.waitForTimeout(500);
+    }
+    console.log(`scan progress: ${progress}`);
+    check(progress >= 1, "the scan finishes in the browser");
+    await page.waitForTimeout(500);
+    await page.screenshot({ path: path.join(outDir, "e2e-scan.png") });
+
+    // Compare mode in the browser: four runs overlaid in their colours.
+    const openErr = await page.evaluate(() => window.brazo_handle.open_compare_preset("compare_seed000_tables45_laws"));
+    check(openErr === undefined || openErr === null, `compare preset opens (${openErr})`);
+    const runs = await page.evaluate(() => window.brazo_handle.run_count());
+    check(runs === 4, `four runs in compare mode (${runs})`);
+    await page.waitForTimeout(3000);
+    const cmpPng = await page.screenshot({ path: path.join(outDir, "e2e-compare.png") });
+    const cmp = await countColours(page, cmpPng, RUN_RGB);
+    console.log(`compare run-colour pixels: ${cmp.counts.join(", ")}`);
+    check(cmp.counts.every((c) => c > 30), "every run's colour is drawn");
 
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));

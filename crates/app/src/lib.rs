@@ -525,12 +525,12 @@ impl eframe::App for BrazoApp {
             scan::scan_window(&ctx, &mut self.scan, &scenario);
         }
         if let Some(job) = &mut self.scan.job {
-            // Time slices (wasm): half of what the simulation may take of this frame interval.
+            // Time slices (wasm): 30 % of the frame interval, 2–100 ms (with the simulation's
+            // half, a frame stays under twice what drawing alone costs).
             let dt = self
                 .last_frame_at
-                .map_or(0.0, |l| l.elapsed().as_secs_f64())
-                .min(0.25);
-            job.poll(runner::Runner::budget_for(dt).mul_f64(0.5));
+                .map_or(0.0, |l| l.elapsed().as_secs_f64());
+            job.poll(scan::slice_budget(dt));
             if !job.finished() {
                 ctx.request_repaint();
             }

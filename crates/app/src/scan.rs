@@ -19,6 +19,17 @@ use crate::mini_plot::{mini_plot_ui, Curve, MiniPlot};
 /// Most values of one scan.
 pub const MAX_VALUES: usize = 64;
 
+/// The wasm time slice of a frame that came `frame_dt_s` after the previous one: 30 % of it,
+/// 2–100 ms.
+pub fn slice_budget(frame_dt_s: f64) -> Duration {
+    let s = if frame_dt_s.is_finite() {
+        0.3 * frame_dt_s
+    } else {
+        0.0
+    };
+    Duration::from_secs_f64(s.clamp(0.002, 0.1))
+}
+
 /// What a finished run gave: its metrics (up to a failure) and the failure.
 #[derive(Clone, Debug)]
 pub struct Outcome {

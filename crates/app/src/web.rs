@@ -74,6 +74,59 @@ impl WebHandle {
         ])
     }
 
+    /// Test hook: opens the compare preset `name` (what the "compare preset" combo box does);
+    /// the error, if it cannot.
+    #[wasm_bindgen]
+    pub fn open_compare_preset(&self, name: &str) -> Option<String> {
+        let Some(mut app) = self.runner.app_mut::<BrazoApp>() else {
+            return Some("the app is not running".into());
+        };
+        let file = format!("{}.toml", name.trim_end_matches(".toml"));
+        let Some((_, text)) = brazo_sim::presets::COMPARE_PRESETS
+            .iter()
+            .find(|p| p.0 == file)
+        else {
+            return Some(format!("no compare preset {name}"));
+        };
+        crate::compare::comparison_from_presets(text)
+            .and_then(|c| app.open_comparison(c))
+            .err()
+    }
+
+    /// Test hook: the number of runs shown (1 outside compare mode).
+    #[wasm_bindgen]
+    pub fn run_count(&self) -> usize {
+        self.runner.app_mut::<BrazoApp>().map_or(0, |app| {
+            app.compare
+                .as_ref()
+                .map_or(1, crate::compare::CompareState::len)
+        })
+    }
+
+    /// Test hook: starts a scan of `key` over `n` values from `lo` to `hi` (what the scan
+    /// window's "Run scan" does); the error, if it cannot.
+    #[wasm_bindgen]
+    pub fn start_scan(&self, key: &str, lo: f64, hi: f64, n: usize) -> Option<String> {
+        let mut app = self.runner.app_mut::<BrazoApp>()?;
+        let base = app.runner.scenario().clone();
+        app.scan.open = true;
+        app.scan.key = key.to_string();
+        app.scan.lo = lo;
+        app.scan.hi = hi;
+        app.scan.n = n;
+        app.scan.start(&base);
+        app.scan.error.clone()
+    }
+
+    /// Test hook: the running scan's progress (0–1), or -1 without one.
+    #[wasm_bindgen]
+    pub fn scan_progress(&self) -> f64 {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| app.scan.job.as_ref().map(crate::scan::Job::progress))
+            .unwrap_or(-1.0)
+    }
+
     /// Whether the app has panicked.
     #[wasm_bindgen]
     pub fn has_panicked(&self) -> bool {
