@@ -266,7 +266,7 @@ const SHORT: [&str; 10] = [
     "sat %",
     "S flips/s",
     "TV τ N·m/s",
-    "V̇>0 s",
+    "dV/dt>0 s",
     "|e| end rad",
 ];
 

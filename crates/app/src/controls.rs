@@ -695,7 +695,7 @@ fn perturbation_ui(ui: &mut Ui, runner: &Runner, which: usize, edit: &mut Option
             "sensor_noise",
             SENSOR_NOISE_PARAMS,
             &mut s.sensor_noise,
-            "The controller sees q and q̇ with Gaussian noise; the same seed, the same noise.",
+            "The controller sees q and dq/dt with Gaussian noise; the same seed, the same noise.",
         ),
     };
     ui.label(RichText::new(note).small().weak());

@@ -193,11 +193,19 @@ fn every_declared_text_has_glyphs() {
         add(m.params());
     }
     add(brazo_sim::scenario::INITIAL_PARAMS);
+    add(brazo_sim::perturb::PLANT_PARAMS);
+    add(brazo_sim::perturb::DISTURBANCE_PARAMS);
+    add(brazo_sim::perturb::SENSOR_NOISE_PARAMS);
     let run: Vec<_> = brazo_sim::scenario::RUN_PARAMS
         .iter()
         .map(|p| p.1)
         .collect();
     add(&run);
+    texts.extend(
+        brazo_sim::metrics::METRIC_DOCS
+            .iter()
+            .map(|d| d.to_string()),
+    );
     let font = egui::FontId::proportional(12.0);
     let ctx = h.ctx.clone();
     for t in texts {
@@ -211,7 +219,8 @@ fn every_declared_text_has_glyphs() {
 /// (or the speed) for nearly all of them, and the result still builds.
 #[test]
 fn dragging_every_slider_to_its_extreme_edits_and_stays_valid() {
-    let mut h = harness(preset(1));
+    // Tall enough that the whole side panel is on screen (drags land on every slider).
+    let mut h = common::harness_sized(preset(1), [1280.0, 1800.0]);
     h.run_steps(3);
     let count = h.query_all_by_role(Role::Slider).count();
     assert!(count > 10, "{count} sliders");

@@ -9,14 +9,17 @@ fn brazo() -> Command {
     Command::new(env!("CARGO_BIN_EXE_brazo"))
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compare_scan");
+/// A file in this test's own folder (tests run in parallel: no two share a file).
+fn tmp(test: &str, name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("compare_scan")
+        .join(test);
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
 
 /// A preset with a shorter duration, written next to the comparison files of a test.
-fn short(preset: &str, duration_s: f64) -> PathBuf {
+fn short(test: &str, preset: &str, duration_s: f64) -> PathBuf {
     let text = brazo_sim::presets::preset(preset).unwrap();
     let text: String = text
         .lines()
@@ -28,7 +31,7 @@ fn short(preset: &str, duration_s: f64) -> PathBuf {
             }
         })
         .collect();
-    let p = tmp(&format!("{preset}.toml"));
+    let p = tmp(test, &format!("{preset}.toml"));
     std::fs::write(&p, text).unwrap();
     p
 }
@@ -55,9 +58,10 @@ const METRICS: &str = "effort_nm2_s,reach_s,settle_s,l2_rad,peak_tau_nm,saturate
 
 #[test]
 fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
-    short("seed000_table45_ctrl19", 2.0);
-    short("seed000_table45_sliding", 2.0);
-    let file = tmp("laws.toml");
+    let t = "compare_writes_one_row_per_run_and_joint_with_the_documented_columns";
+    short(t, "seed000_table45_ctrl19", 2.0);
+    short(t, "seed000_table45_sliding", 2.0);
+    let file = tmp(t, "laws.toml");
     std::fs::write(
         &file,
         "[compare]\ntitle = \"two laws\"\n\
@@ -66,7 +70,7 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
          [[compare.run]]\nlabel = \"sliding, k = 3\"\nscenario = \"seed000_table45_sliding.toml\"\nset = { \"controller.k\" = 3.0 }\n",
     )
     .unwrap();
-    let out = tmp("laws.csv");
+    let out = tmp(t, "laws.csv");
     let o = brazo()
         .arg("compare")
         .arg(&file)
@@ -105,10 +109,10 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
     );
     assert!(rows[1..].iter().all(|r| r[col(&rows, "status")] == "ok"));
     // The same scenario given as a file gives the same numbers.
-    let alone = tmp("alone.csv");
+    let alone = tmp(t, "alone.csv");
     let o = brazo()
         .arg("compare")
-        .arg(tmp("seed000_table45_sliding.toml"))
+        .arg(tmp(t, "seed000_table45_sliding.toml"))
         .arg("--csv")
         .arg(&alone)
         .output()
@@ -125,14 +129,15 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
 
 #[test]
 fn compare_keeps_a_diverging_run_and_says_why() {
-    short("seed000_table45_ctrl19", 1.0);
-    let file = tmp("diverge.toml");
+    let t = "compare_keeps_a_diverging_run_and_says_why";
+    short(t, "seed000_table45_ctrl19", 1.0);
+    let file = tmp(t, "diverge.toml");
     std::fs::write(
         &file,
         "[compare]\nbase = \"seed000_table45_ctrl19.toml\"\nvary = \"integrator.step_s\"\nvalues = [1e-4, 1e-3]\n",
     )
     .unwrap();
-    let out = tmp("diverge.csv");
+    let out = tmp(t, "diverge.csv");
     let o = brazo()
         .arg("compare")
         .arg(&file)
@@ -180,8 +185,9 @@ fn every_compare_preset_loads() {
 /// steady error that grows with `φ`.
 #[test]
 fn scan_of_phi_measures_the_boundary_layer_trade_off() {
-    let base = short("seed000_sliding_sat", 6.0);
-    let out = tmp("phi.csv");
+    let t = "scan_of_phi_measures_the_boundary_layer_trade_off";
+    let base = short(t, "seed000_sliding_sat", 6.0);
+    let out = tmp(t, "phi.csv");
     let o = brazo()
         .arg("scan")
         .arg(&base)
@@ -212,8 +218,8 @@ fn scan_of_phi_measures_the_boundary_layer_trade_off() {
         "steady error grows with phi"
     );
     // Against sign(S) with the same 1 ms hold: the boundary layer removes the chattering.
-    let sign = short("seed000_table45_sliding", 6.0);
-    let sign_out = tmp("sign.csv");
+    let sign = short(t, "seed000_table45_sliding", 6.0);
+    let sign_out = tmp(t, "sign.csv");
     let o = brazo()
         .arg("scan")
         .arg(&sign)
@@ -244,8 +250,9 @@ fn scan_of_phi_measures_the_boundary_layer_trade_off() {
 
 #[test]
 fn scan_of_the_sample_period_shows_chattering_slowing_with_it() {
-    let base = short("seed000_table45_sliding", 3.0);
-    let out = tmp("ts.csv");
+    let t = "scan_of_the_sample_period_shows_chattering_slowing_with_it";
+    let base = short(t, "seed000_table45_sliding", 3.0);
+    let out = tmp(t, "ts.csv");
     let o = brazo()
         .arg("scan")
         .arg(&base)
@@ -287,7 +294,8 @@ fn scan_of_the_sample_period_shows_chattering_slowing_with_it() {
 
 #[test]
 fn scan_and_compare_errors_are_clear() {
-    let base = short("seed000_table45_sliding", 0.1);
+    let t = "scan_and_compare_errors_are_clear";
+    let base = short(t, "seed000_table45_sliding", 0.1);
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
             vec![
@@ -354,7 +362,7 @@ fn scan_and_compare_errors_are_clear() {
         assert!(err.contains(needle), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
-    let bad = tmp("bad_compare.toml");
+    let bad = tmp(t, "bad_compare.toml");
     std::fs::write(&bad, "[compare]\nbase = \"seed000_table45_sliding\"\nvary = \"controller.lambda\"\nvalues = [1.0, -2.0]\n").unwrap();
     let o = brazo().arg("compare").arg(&bad).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
