@@ -401,63 +401,19 @@ pub fn comparison_from_presets(text: &str) -> Result<Comparison, String> {
     .map_err(|e| e.to_string())
 }
 
-/// The comparison of the files named on the command line: each a comparison file (all its
-/// runs, relative paths from its folder or presets) or a scenario (one run).
+/// The comparison of the files named on the command line (see
+/// [`brazo_sim::compare::comparison_from_files`]), at most [`MAX_RUNS`] runs.
 ///
 /// # Errors
 /// A file that cannot be read or parsed, or more than [`MAX_RUNS`] runs in all.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn comparison_from_files(files: &[std::path::PathBuf]) -> Result<Comparison, String> {
-    let mut runs: Vec<brazo_sim::compare::CompareRun> = Vec::new();
-    let mut titles = Vec::new();
-    let mut description = None;
-    for file in files {
-        let text = brazo_sim::presets::read_scenario_source(file).map_err(|e| e.to_string())?;
-        if brazo_sim::compare::is_comparison(&text) {
-            let dir = file
-                .parent()
-                .map(std::path::Path::to_path_buf)
-                .unwrap_or_default();
-            let c = brazo_sim::compare::parse_comparison(&text, &|name| {
-                let p = std::path::Path::new(name);
-                let near = dir.join(p);
-                let target = if near.exists() { near.as_path() } else { p };
-                brazo_sim::presets::read_scenario_source(target).map_err(|e| {
-                    brazo_sim::ConfigError::Invalid {
-                        key: "scenario".into(),
-                        message: e.to_string(),
-                    }
-                })
-            })
-            .map_err(|e| format!("{}: {e}", file.display()))?;
-            titles.push(c.title);
-            description = description.or(c.description);
-            runs.extend(c.runs);
-        } else {
-            let l = brazo_sim::load(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-            let label = if l.scenario.name.is_empty() {
-                file.display().to_string()
-            } else {
-                l.scenario.name.clone()
-            };
-            runs.push(brazo_sim::compare::CompareRun {
-                label,
-                scenario: l.scenario,
-            });
-        }
-    }
-    if runs.len() > MAX_RUNS {
+    let c = brazo_sim::compare::comparison_from_files(files)?;
+    if c.runs.len() > MAX_RUNS {
         return Err(format!(
             "{} runs; the app compares at most {MAX_RUNS} at once",
-            runs.len()
+            c.runs.len()
         ));
     }
-    if runs.is_empty() {
-        return Err("--compare needs at least one file".into());
-    }
-    Ok(Comparison {
-        title: titles.join("; "),
-        description,
-        runs,
-    })
+    Ok(c)
 }

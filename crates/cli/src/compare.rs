@@ -5,60 +5,9 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use brazo_sim::compare::{self, CompareRun, RunOutcome};
-use brazo_sim::error::ConfigError;
+use brazo_sim::compare::{self, RunOutcome};
 use brazo_sim::metrics::METRIC_COLUMNS;
 use rayon::prelude::*;
-
-/// Reads a `scenario`/`base` entry of a comparison file: a path relative to the comparison
-/// file's folder (or absolute) when it exists, else a preset name.
-fn resolver(dir: PathBuf) -> impl Fn(&str) -> Result<String, ConfigError> {
-    move |name: &str| {
-        let p = Path::new(name);
-        let near = if p.is_absolute() {
-            p.to_path_buf()
-        } else {
-            dir.join(p)
-        };
-        let target = if near.exists() { near.as_path() } else { p };
-        brazo_sim::presets::read_scenario_source(target).map_err(|e| ConfigError::Invalid {
-            key: "scenario".into(),
-            message: e.to_string(),
-        })
-    }
-}
-
-/// The runs named on the command line: each file is a comparison (all its runs) or one
-/// scenario (labelled by its name, else its file name).
-pub fn runs_of(files: &[PathBuf]) -> anyhow::Result<(String, Vec<CompareRun>)> {
-    let mut runs = Vec::new();
-    let mut titles = Vec::new();
-    for file in files {
-        let text = brazo_sim::presets::read_scenario_source(file)?;
-        if compare::is_comparison(&text) {
-            let dir = file
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_else(|| PathBuf::from("."));
-            let c = compare::parse_comparison(&text, &resolver(dir))
-                .with_context(|| format!("{}", file.display()))?;
-            titles.push(c.title);
-            runs.extend(c.runs);
-        } else {
-            let loaded = brazo_sim::load(&text).with_context(|| format!("{}", file.display()))?;
-            let label = if loaded.scenario.name.is_empty() {
-                file.display().to_string()
-            } else {
-                loaded.scenario.name.clone()
-            };
-            runs.push(CompareRun {
-                label,
-                scenario: loaded.scenario,
-            });
-        }
-    }
-    Ok((titles.join("; "), runs))
-}
 
 /// Runs every scenario (in parallel); a configuration error stops, a diverging run keeps its
 /// metrics up to the failure and reports it in `status`.
@@ -159,7 +108,8 @@ impl Table {
 
 /// `brazo compare FILE... [--csv OUT]`.
 pub fn compare(files: &[PathBuf], csv: Option<&Path>) -> anyhow::Result<()> {
-    let (title, runs) = runs_of(files)?;
+    let c = compare::comparison_from_files(files).map_err(anyhow::Error::msg)?;
+    let (title, runs) = (c.title, c.runs);
     let scenarios: Vec<_> = runs.iter().map(|r| r.scenario.clone()).collect();
     let results = outcomes(&scenarios)?;
     let labels: Vec<String> = runs.iter().map(|r| r.label.clone()).collect();

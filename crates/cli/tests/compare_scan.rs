@@ -53,6 +53,33 @@ fn col(rows: &[Vec<String>], name: &str) -> usize {
         .unwrap_or_else(|| panic!("no column {name}"))
 }
 
+/// `brazo compare FILE --csv OUT` must succeed; returns the CSV's rows (header first).
+fn compare_csv(file: &PathBuf, out: &PathBuf) -> Vec<Vec<String>> {
+    let o = brazo()
+        .arg("compare")
+        .arg(file)
+        .arg("--csv")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    csv_rows(out)
+}
+
+/// `brazo scan BASE ARGS... --csv OUT` must succeed; returns the CSV's rows (header first).
+fn scan_csv(base: &PathBuf, args: &[&str], out: &PathBuf) -> Vec<Vec<String>> {
+    let o = brazo()
+        .arg("scan")
+        .arg(base)
+        .args(args)
+        .arg("--csv")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    csv_rows(out)
+}
+
 const METRICS: &str = "effort_nm2_s,reach_s,settle_s,l2_rad,peak_tau_nm,saturated_pct,\
                        s_sign_changes_per_s,tau_variation_nm_per_s,vdot_positive_s,final_error_rad,status";
 
@@ -71,20 +98,12 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
     )
     .unwrap();
     let out = tmp(t, "laws.csv");
-    let o = brazo()
-        .arg("compare")
-        .arg(&file)
-        .arg("--csv")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = compare_csv(&file, &out);
     let text = std::fs::read_to_string(&out).unwrap();
     assert_eq!(
         text.lines().next().unwrap(),
         format!("scenario,joint,{METRICS}")
     );
-    let rows = csv_rows(&out);
     assert_eq!(rows.len(), 1 + 3 * 2);
     let labels: Vec<&str> = rows[1..].iter().map(|r| r[0].as_str()).collect();
     assert_eq!(
@@ -110,15 +129,7 @@ fn compare_writes_one_row_per_run_and_joint_with_the_documented_columns() {
     assert!(rows[1..].iter().all(|r| r[col(&rows, "status")] == "ok"));
     // The same scenario given as a file gives the same numbers.
     let alone = tmp(t, "alone.csv");
-    let o = brazo()
-        .arg("compare")
-        .arg(tmp(t, "seed000_table45_sliding.toml"))
-        .arg("--csv")
-        .arg(&alone)
-        .output()
-        .unwrap();
-    assert!(o.status.success());
-    let a = csv_rows(&alone);
+    let a = compare_csv(&tmp(t, "seed000_table45_sliding.toml"), &alone);
     assert_eq!(a[1][1..], rows[3][1..]);
     assert!(
         a[1][0].starts_with("Seed 000"),
@@ -138,15 +149,7 @@ fn compare_keeps_a_diverging_run_and_says_why() {
     )
     .unwrap();
     let out = tmp(t, "diverge.csv");
-    let o = brazo()
-        .arg("compare")
-        .arg(&file)
-        .arg("--csv")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows = csv_rows(&out);
+    let rows = compare_csv(&file, &out);
     let status = col(&rows, "status");
     assert_eq!(rows[1][status], "ok");
     assert!(rows[3][status].contains("diverged"), "{}", rows[3][status]);
@@ -188,26 +191,16 @@ fn scan_of_phi_measures_the_boundary_layer_trade_off() {
     let t = "scan_of_phi_measures_the_boundary_layer_trade_off";
     let base = short(t, "seed000_sliding_sat", 6.0);
     let out = tmp(t, "phi.csv");
-    let o = brazo()
-        .arg("scan")
-        .arg(&base)
-        .args([
-            "--param",
-            "controller.phi",
-            "--values",
-            "0.01,0.1,0.5",
-            "--csv",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = scan_csv(
+        &base,
+        &["--param", "controller.phi", "--values", "0.01,0.1,0.5"],
+        &out,
+    );
     let text = std::fs::read_to_string(&out).unwrap();
     assert_eq!(
         text.lines().next().unwrap(),
         format!("value,joint,{METRICS}")
     );
-    let rows = csv_rows(&out);
     assert_eq!(rows.len(), 1 + 3 * 2);
     assert_eq!(rows[1][0], "0.01");
     assert_eq!(rows[5][0], "0.5");
@@ -220,21 +213,11 @@ fn scan_of_phi_measures_the_boundary_layer_trade_off() {
     // Against sign(S) with the same 1 ms hold: the boundary layer removes the chattering.
     let sign = short(t, "seed000_table45_sliding", 6.0);
     let sign_out = tmp(t, "sign.csv");
-    let o = brazo()
-        .arg("scan")
-        .arg(&sign)
-        .args([
-            "--param",
-            "control.period_s",
-            "--range",
-            "1e-3:1e-3:1",
-            "--csv",
-        ])
-        .arg(&sign_out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s = csv_rows(&sign_out);
+    let s = scan_csv(
+        &sign,
+        &["--param", "control.period_s", "--range", "1e-3:1e-3:1"],
+        &sign_out,
+    );
     let tv = |rows: &[Vec<String>], r: usize| -> f64 {
         rows[r][col(rows, "tau_variation_nm_per_s")]
             .parse()
@@ -253,21 +236,11 @@ fn scan_of_the_sample_period_shows_chattering_slowing_with_it() {
     let t = "scan_of_the_sample_period_shows_chattering_slowing_with_it";
     let base = short(t, "seed000_table45_sliding", 3.0);
     let out = tmp(t, "ts.csv");
-    let o = brazo()
-        .arg("scan")
-        .arg(&base)
-        .args([
-            "--param",
-            "control.period_s",
-            "--range",
-            "0.0005:0.002:4",
-            "--csv",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows = csv_rows(&out);
+    let rows = scan_csv(
+        &base,
+        &["--param", "control.period_s", "--range", "0.0005:0.002:4"],
+        &out,
+    );
     let values: Vec<&str> = rows[1..].iter().step_by(2).map(|r| r[0].as_str()).collect();
     assert_eq!(values, ["0.0005", "0.001", "0.0015", "0.002"]);
     let flips = col(&rows, "s_sign_changes_per_s");

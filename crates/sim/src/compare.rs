@@ -241,6 +241,60 @@ pub fn parse_comparison(
     })
 }
 
+/// The runs of the files named on a command line: each a comparison file (all its runs;
+/// its `scenario`/`base` entries are files relative to its folder when they exist, else preset
+/// names) or a scenario (one run, labelled by its name, else its path). The title joins the
+/// comparisons' titles. No limit on the number of runs (a viewer applies [`MAX_RUNS`]).
+///
+/// # Errors
+/// A file that cannot be read, parsed or validated, named in the message.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn comparison_from_files(files: &[std::path::PathBuf]) -> Result<Comparison, String> {
+    use crate::presets::read_scenario_source;
+    let mut runs = Vec::new();
+    let mut titles = Vec::new();
+    let mut description = None;
+    for file in files {
+        let text = read_scenario_source(file).map_err(|e| e.to_string())?;
+        if is_comparison(&text) {
+            let dir = file
+                .parent()
+                .map(std::path::Path::to_path_buf)
+                .unwrap_or_default();
+            let resolve = |name: &str| -> Result<String, ConfigError> {
+                let p = std::path::Path::new(name);
+                let near = dir.join(p);
+                let target = if near.exists() { near.as_path() } else { p };
+                read_scenario_source(target).map_err(|e| invalid("scenario", e.to_string()))
+            };
+            let c = parse_comparison(&text, &resolve)
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            titles.push(c.title);
+            description = description.or(c.description);
+            runs.extend(c.runs);
+        } else {
+            let l = crate::load(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+            let label = if l.scenario.name.is_empty() {
+                file.display().to_string()
+            } else {
+                l.scenario.name.clone()
+            };
+            runs.push(CompareRun {
+                label,
+                scenario: l.scenario,
+            });
+        }
+    }
+    if runs.is_empty() {
+        return Err("no runs: name at least one scenario or comparison".into());
+    }
+    Ok(Comparison {
+        title: titles.join("; "),
+        description,
+        runs,
+    })
+}
+
 /// The declaration of a dotted key in `scenario` (its section's declarations as they apply
 /// to the scenario's robot, reference and law), when it is a declared parameter.
 pub fn declaration(scenario: &Scenario, key: &str) -> Option<ParamSpec> {

@@ -184,6 +184,14 @@ pub fn link_with_payload(m: f64, lc: f64, i: f64, l: f64, payload: f64) -> (f64,
     (mt, lct, it)
 }
 
+/// A link `(m, i, l, lc)` (mass, inertia about its centre of mass, length, centre-of-mass
+/// distance) scaled: mass by `s_m`, lengths by `s_l`, inertia by `s_m·s_l²` (a uniformly
+/// scaled body).
+pub fn scaled_link(link: [f64; 4], s_m: f64, s_l: f64) -> [f64; 4] {
+    let [m, i, l, lc] = link;
+    [m * s_m, i * s_m * s_l * s_l, l * s_l, lc * s_l]
+}
+
 /// The external joint torque.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Disturbance<const N: usize> {

@@ -200,6 +200,25 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.torque_limit = limit;
     }
 
+    /// What the law reads at `(t_s, x)`.
+    #[inline(always)]
+    fn input<'a>(
+        &'a self,
+        t_s: f64,
+        x: &'a State<N>,
+        reference: &'a ReferenceSample<N>,
+        dynamics: &'a Dynamics<N>,
+    ) -> ControlInput<'a, N> {
+        ControlInput {
+            t_s,
+            q: &x.q,
+            dq: &x.dq,
+            reference,
+            dynamics,
+            friction: &self.friction,
+        }
+    }
+
     /// The controller's command at `(t_s, x)`.
     #[inline]
     fn command(
@@ -209,14 +228,8 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         reference: &ReferenceSample<N>,
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
-        self.controller.torque(&ControlInput {
-            t_s,
-            q: &x.q,
-            dq: &x.dq,
-            reference,
-            dynamics,
-            friction: &self.friction,
-        })
+        self.controller
+            .torque(&self.input(t_s, x, reference, dynamics))
     }
 
     /// The controller's command at the true state `x`: it sees `x` plus the held measurement
@@ -268,14 +281,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// The control input seen at an evaluation.
     #[inline]
     fn input_at<'a>(&'a self, e: &'a Evaluation<N>) -> ControlInput<'a, N> {
-        ControlInput {
-            t_s: e.t_s,
-            q: &e.state.q,
-            dq: &e.state.dq,
-            reference: &e.reference,
-            dynamics: &e.dynamics,
-            friction: &self.friction,
-        }
+        self.input(e.t_s, &e.state, &e.reference, &e.dynamics)
     }
 
     #[inline]
@@ -375,17 +381,12 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let t_s = self.time_s();
         let dynamics = self.robot.dynamics(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
-        let input = ControlInput {
-            t_s,
-            q: &x.q,
-            dq: &x.dq,
-            reference: &reference,
-            dynamics: &dynamics,
-            friction: &self.friction,
-        };
         // V does not depend on the acceleration (only V̇ does).
         self.controller
-            .lyapunov(&input, &Vector::<N>::zeros())
+            .lyapunov(
+                &self.input(t_s, x, &reference, &dynamics),
+                &Vector::<N>::zeros(),
+            )
             .map(|l| l.v)
     }
 

@@ -51,24 +51,27 @@ fn every_preset_runs_to_the_end_at_its_default_step() {
     }
 }
 
+/// The `.toml` file names of an asset folder, sorted.
+fn toml_files(folder: &str) -> Vec<String> {
+    let dir = format!("{}/../../assets/{folder}", env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    files.sort();
+    files
+}
+
 #[test]
 fn every_asset_file_is_an_embedded_preset() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenarios");
-    let mut files: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".toml"))
-        .collect();
-    files.sort();
     let embedded: Vec<&str> = presets::PRESETS.iter().map(|(n, _)| *n).collect();
-    assert_eq!(files, embedded, "regenerate crates/sim/src/presets.rs");
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/compare");
-    let mut files: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".toml"))
-        .collect();
-    files.sort();
+    assert_eq!(
+        toml_files("scenarios"),
+        embedded,
+        "regenerate crates/sim/src/presets.rs"
+    );
+    let files = toml_files("compare");
     let embedded: Vec<&str> = presets::COMPARE_PRESETS.iter().map(|(n, _)| *n).collect();
     assert_eq!(files, embedded, "regenerate crates/sim/src/presets.rs");
     assert!(files.iter().all(|f| f.contains("compare")));

@@ -22,6 +22,7 @@
 
 use super::{Robot, STANDARD_GRAVITY_M_S2};
 use crate::linalg::{Matrix, Vector};
+use crate::perturb::{link_with_payload, scaled_link};
 
 /// Parameters of the 3-DOF surrogate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,22 +148,25 @@ impl Robot<3> for Buap3 {
                     .into(),
             );
         }
-        let m = [self.m_kg[0] * ms[1], self.m_kg[1] * ms[2]];
-        let i = [
-            self.inertia_kg_m2[0] * ms[1] * ls[1] * ls[1],
-            self.inertia_kg_m2[1] * ms[2] * ls[2] * ls[2],
-        ];
-        let (l3, lc3) = (self.l3_m * ls[2], self.lc3_m * ls[2]);
-        let (m3, lc3, i3) =
-            crate::perturb::link_with_payload(m[1], lc3, i[1], l3, change.payload_kg);
+        let [m2, i2, l2, lc2] = scaled_link(
+            [self.m_kg[0], self.inertia_kg_m2[0], self.l2_m, self.lc2_m],
+            ms[1],
+            ls[1],
+        );
+        let [m3, i3, l3, lc3] = scaled_link(
+            [self.m_kg[1], self.inertia_kg_m2[1], self.l3_m, self.lc3_m],
+            ms[2],
+            ls[2],
+        );
+        let (m3, lc3, i3) = link_with_payload(m3, lc3, i3, l3, change.payload_kg);
         Ok(Self {
             base_inertia_kg_m2: self.base_inertia_kg_m2 * ms[0],
-            l2_m: self.l2_m * ls[1],
+            l2_m: l2,
             l3_m: l3,
-            lc2_m: self.lc2_m * ls[1],
+            lc2_m: lc2,
             lc3_m: lc3,
-            m_kg: [m[0], m3],
-            inertia_kg_m2: [i[0], i3],
+            m_kg: [m2, m3],
+            inertia_kg_m2: [i2, i3],
             ..*self
         })
     }

@@ -14,6 +14,7 @@ use super::{
     STANDARD_GRAVITY_M_S2,
 };
 use crate::linalg::{Matrix, Vector};
+use crate::perturb::{link_with_payload, scaled_link};
 
 /// Parameters of the CICESE arm (defaults from the book's Table 5.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -128,21 +129,24 @@ impl Robot<2> for Cicese2 {
     /// at its tip (parallel-axis theorem).
     fn perturbed(&self, change: &crate::perturb::PlantChange) -> Result<Self, String> {
         let (ms, ls) = (&change.mass_scale, &change.length_scale);
-        let m = [self.m_kg[0] * ms[0], self.m_kg[1] * ms[1]];
-        let i = [
-            self.inertia_kg_m2[0] * ms[0] * ls[0] * ls[0],
-            self.inertia_kg_m2[1] * ms[1] * ls[1] * ls[1],
-        ];
-        let (l2, lc2) = (self.l2_m * ls[1], self.lc2_m * ls[1]);
-        let (m2, lc2, i2) =
-            crate::perturb::link_with_payload(m[1], lc2, i[1], l2, change.payload_kg);
+        let [m1, i1, l1, lc1] = scaled_link(
+            [self.m_kg[0], self.inertia_kg_m2[0], self.l1_m, self.lc1_m],
+            ms[0],
+            ls[0],
+        );
+        let [m2, i2, l2, lc2] = scaled_link(
+            [self.m_kg[1], self.inertia_kg_m2[1], self.l2_m, self.lc2_m],
+            ms[1],
+            ls[1],
+        );
+        let (m2, lc2, i2) = link_with_payload(m2, lc2, i2, l2, change.payload_kg);
         Ok(Self {
-            l1_m: self.l1_m * ls[0],
+            l1_m: l1,
             l2_m: l2,
-            lc1_m: self.lc1_m * ls[0],
+            lc1_m: lc1,
             lc2_m: lc2,
-            m_kg: [m[0], m2],
-            inertia_kg_m2: [i[0], i2],
+            m_kg: [m1, m2],
+            inertia_kg_m2: [i1, i2],
             ..*self
         })
     }
