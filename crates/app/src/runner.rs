@@ -119,7 +119,7 @@ pub struct Runner {
 impl Runner {
     /// A runner for `scenario`, running from t = 0 with the initial state recorded.
     pub fn new(scenario: Scenario) -> Result<Self, brazo_sim::ConfigError> {
-        Ok(Self::from_session(Session::new(&scenario)?))
+        Ok(Self::from_session(build(&scenario)?))
     }
 
     /// A runner for a built session.
@@ -177,7 +177,7 @@ impl Runner {
     /// Starts again from `t = 0` with the current scenario (live edits included).
     pub fn reset(&mut self) {
         let scenario = self.scenario().clone();
-        match Session::new(&scenario) {
+        match build(&scenario) {
             Ok(session) => self.install(session),
             Err(e) => self.config_error = Some(e.to_string()),
         }
@@ -199,7 +199,7 @@ impl Runner {
                 self.notice = None;
             }),
             Edit::TorqueLimit(limit) => self.session.set_torque_limit(limit),
-            Edit::Replace { scenario, note } => Session::new(&scenario).map(|session| {
+            Edit::Replace { scenario, note } => build(&scenario).map(|session| {
                 self.install(session);
                 self.notice = note;
             }),
@@ -409,6 +409,11 @@ impl Runner {
         }
         0
     }
+}
+
+/// The app's session of `scenario`: its metrics count the time with `V̇ > 0` (the table shows it).
+fn build(scenario: &Scenario) -> Result<Session, brazo_sim::ConfigError> {
+    Session::new(scenario).map(Session::with_lyapunov_metric)
 }
 
 /// Appends one sample to every curve (degrees for angles, seconds from the run's start).

@@ -148,7 +148,8 @@ impl Job {
                     if cancel.load(Ordering::Relaxed) {
                         break;
                     }
-                    let Ok(mut session) = Session::new(sc) else {
+                    let Ok(mut session) = Session::new(sc).map(Session::with_lyapunov_metric)
+                    else {
                         continue;
                     };
                     match advance(&mut session, None, &cancel, &steps) {
@@ -184,7 +185,7 @@ impl Job {
                 };
                 let i = self.next;
                 self.next += 1;
-                match Session::new(sc) {
+                match Session::new(sc).map(Session::with_lyapunov_metric) {
                     Ok(s) => self.current = Some((i, s)),
                     Err(_) => continue,
                 }

@@ -425,7 +425,7 @@ impl RunOutcome {
 
 /// Builds and runs a scenario to its end (or to a failure); the metrics cover what ran.
 pub fn run_outcome(scenario: &Scenario) -> Result<RunOutcome, ConfigError> {
-    let mut session = Session::new(scenario)?;
+    let mut session = Session::new(scenario)?.with_lyapunov_metric();
     let error = session.run_to_end().err();
     Ok(RunOutcome {
         report: session.metrics(),

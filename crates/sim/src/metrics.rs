@@ -125,7 +125,8 @@ pub struct MetricsReport {
     pub settle_threshold_rad: f64,
     /// `T_E` of the effort (s).
     pub effort_window_s: f64,
-    /// Time with `V̇ > 0` (s); `None` for a law without a Lyapunov function.
+    /// Time with `V̇ > 0` (s); `None` for a law without a Lyapunov function, or when the
+    /// session does not count it ([`crate::Session::with_lyapunov_metric`]).
     pub vdot_positive_s: Option<f64>,
 }
 

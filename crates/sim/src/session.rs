@@ -462,6 +462,14 @@ impl Session {
         with_sim!(&self.sim, s => vec_of(&s.robot().torque_limits()))
     }
 
+    /// The same session with the metrics' time with `V̇ > 0` counted (a Lyapunov evaluation
+    /// every step; what comparisons, scans and the app show). Off by default, so `brazo run`,
+    /// sweeps and tables pay nothing for it.
+    pub fn with_lyapunov_metric(mut self) -> Self {
+        with_sim!(&mut self.sim, s => s.track_lyapunov(true));
+        self
+    }
+
     /// Retunes the controller (any kind); it takes effect at the next control sample, without
     /// a reset. Returns the new parameters' warnings.
     pub fn set_controller(

@@ -78,6 +78,10 @@ pub struct Simulation<R: Robot<N>, const N: usize> {
     sensor: Option<SensorNoise<N>>,
     /// The measurement offsets `(n_q, n_q̇)` of the current control update.
     held_offsets: (Vector<N>, Vector<N>),
+    /// Evaluate `V̇` at every step for the metrics' time with `V̇ > 0` (off by default: it
+    /// costs a Lyapunov evaluation a step, 10–20 % for seed 000's laws and about 10× for
+    /// seed 003's, whose `V` holds an integral).
+    lyapunov_metric: bool,
 }
 
 impl<R: Robot<N>, const N: usize> Simulation<R, N> {
@@ -111,7 +115,13 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             held_noise: Vector::<N>::zeros(),
             sensor: None,
             held_offsets: (Vector::<N>::zeros(), Vector::<N>::zeros()),
+            lyapunov_metric: false,
         }
+    }
+
+    /// Counts the time with `V̇ > 0` in the metrics (a Lyapunov evaluation every step).
+    pub fn track_lyapunov(&mut self, on: bool) {
+        self.lyapunov_metric = on;
     }
 
     /// The same simulation with a simulated arm that differs from the controller's model.
@@ -432,10 +442,13 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     #[inline]
     fn record_metrics(&mut self, e: &Evaluation<N>) {
         let sliding = self.controller_surface(e);
-        let vdot = self
-            .controller
-            .lyapunov(&self.input_at(e), &e.ddq)
-            .map(|l| (l.v, l.vdot));
+        let vdot = if self.lyapunov_metric {
+            self.controller
+                .lyapunov(&self.input_at(e), &e.ddq)
+                .map(|l| (l.v, l.vdot))
+        } else {
+            None
+        };
         self.metrics
             .record(e, sliding.as_ref(), vdot, self.torque_limit.as_ref());
     }
