@@ -7,12 +7,14 @@
 pub mod compare;
 pub mod contour;
 pub mod controls;
+pub mod functions_panel;
 pub mod gpu;
 pub mod mini_plot;
 pub mod panels;
 pub mod plot;
 pub mod runner;
 pub mod scan;
+pub mod seeds_panel;
 pub mod series;
 pub mod spectrum;
 #[cfg(target_arch = "wasm32")]
@@ -104,6 +106,10 @@ pub struct BrazoApp {
     pub compare: Option<compare::CompareState>,
     /// The scan window and its background job.
     pub scan: scan::ScanUi,
+    /// The Seeds window: every table and figure of both seeds.
+    pub seeds: seeds_panel::SeedsUi,
+    /// Seed 003's Figures 1-2 with the current parameters.
+    pub functions: functions_panel::FunctionsUi,
     title: String,
 }
 
@@ -148,6 +154,8 @@ impl BrazoApp {
             view_rects: [egui::Rect::NOTHING; 4],
             compare: None,
             scan: scan::ScanUi::default(),
+            seeds: seeds_panel::SeedsUi::default(),
+            functions: functions_panel::FunctionsUi::default(),
             title: String::new(),
         })
     }
@@ -173,6 +181,45 @@ impl BrazoApp {
         self.controls.preset = preset_index(self.runner.scenario());
         self.plots = Plots::default();
         Ok(())
+    }
+
+    /// Loads what a Seeds item names: a preset, a comparison preset or the functions panel.
+    pub fn load_seed_item(&mut self, load: brazo_sim::seeds::Load) {
+        use brazo_sim::seeds::Load;
+        let result = match load {
+            Load::Scenario(name) => match brazo_sim::presets::preset(name)
+                .ok_or_else(|| format!("preset {name} is missing"))
+                .and_then(|t| Scenario::from_toml_str(t).map_err(|e| e.to_string()))
+            {
+                Ok(sc) => {
+                    self.compare = None;
+                    let ok = self.runner.apply(runner::Edit::Replace {
+                        scenario: Box::new(sc),
+                        note: None,
+                    });
+                    self.controls.preset = preset_index(self.runner.scenario());
+                    self.plots = Plots::default();
+                    if ok {
+                        Ok(())
+                    } else {
+                        Err(self.runner.config_error.clone().unwrap_or_default())
+                    }
+                }
+                Err(e) => Err(e),
+            },
+            Load::Compare(name) => brazo_sim::presets::preset(name)
+                .ok_or_else(|| format!("comparison {name} is missing"))
+                .and_then(compare::comparison_from_presets)
+                .and_then(|c| self.open_comparison(c)),
+            Load::Functions => {
+                self.functions.open = true;
+                Ok(())
+            }
+            Load::Nothing => Ok(()),
+        };
+        if let Err(e) = result {
+            self.runner.config_error = Some(e);
+        }
     }
 
     /// Compare mode with the current run and a copy of it.
@@ -501,13 +548,29 @@ impl eframe::App for BrazoApp {
             .default_size(330.0)
             .show(ui, |ui| {
                 ui.heading("Brazo");
-                if ui
-                    .button("Scan a parameter…")
-                    .on_hover_text("run this scenario for N values of one key, in the background, and plot a metric against it")
-                    .clicked()
-                {
-                    self.scan.open = true;
-                }
+                ui.horizontal_wrapped(|ui| {
+                    if ui
+                        .button("Seeds…")
+                        .on_hover_text("every table and figure of both seeds: load one, see the seed's numbers beside Brazo's")
+                        .clicked()
+                    {
+                        self.seeds.open = true;
+                    }
+                    if ui
+                        .button("Scan a parameter…")
+                        .on_hover_text("run this scenario for N values of one key, in the background, and plot a metric against it")
+                        .clicked()
+                    {
+                        self.scan.open = true;
+                    }
+                    if ui
+                        .button("Figures 1-2…")
+                        .on_hover_text("seed 003: the bounded function f, the gain shapes (17)-(19) and the P/D terms with the current parameters; peak torques against the motor limits")
+                        .clicked()
+                    {
+                        self.functions.open = true;
+                    }
+                });
                 egui::CollapsingHeader::new("Compare runs")
                     .default_open(true)
                     .show(ui, |ui| self.compare_section(ui));
@@ -523,6 +586,24 @@ impl eframe::App for BrazoApp {
         if self.scan.open {
             let scenario = self.runner.scenario().clone();
             scan::scan_window(&ctx, &mut self.scan, &scenario);
+        }
+        if self.seeds.open {
+            if let Some(seeds_panel::SeedsAction::Load(load)) =
+                seeds_panel::seeds_window(&ctx, &mut self.seeds)
+            {
+                self.load_seed_item(load);
+            }
+        }
+        {
+            let dt = self
+                .last_frame_at
+                .map_or(0.0, |l| l.elapsed().as_secs_f64());
+            if self.seeds.poll(scan::slice_budget(dt)) {
+                ctx.request_repaint();
+            }
+        }
+        if self.functions.open {
+            functions_panel::functions_window(&ctx, &mut self.functions, &self.runner);
         }
         if let Some(job) = &mut self.scan.job {
             // Time slices (wasm): 30 % of the frame interval, 2–100 ms (with the simulation's

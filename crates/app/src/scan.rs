@@ -37,6 +37,24 @@ pub struct Outcome {
     pub error: Option<String>,
 }
 
+impl Outcome {
+    /// A run that could not start.
+    fn failed(error: String) -> Self {
+        Self {
+            report: MetricsReport {
+                duration_s: 0.0,
+                joints: Vec::new(),
+                l2_rad: 0.0,
+                l2_window_s: 0.0,
+                settle_threshold_rad: 0.0,
+                effort_window_s: 0.0,
+                vdot_positive_s: None,
+            },
+            error: Some(error),
+        }
+    }
+}
+
 /// Steps between checks of the cancel flag and the deadline.
 const CHUNK_STEPS: u64 = 1024;
 
@@ -53,6 +71,8 @@ pub struct Job {
     next: usize,
     current: Option<(usize, Session)>,
     threaded: bool,
+    /// Count the time with `V̇ > 0` in each run.
+    lyapunov: bool,
     pub started: Instant,
 }
 
@@ -90,6 +110,14 @@ fn advance(
     }
 }
 
+fn lyapunov_metric(s: Session, on: bool) -> Session {
+    if on {
+        s.with_lyapunov_metric()
+    } else {
+        s
+    }
+}
+
 impl Job {
     /// The runs of `base` with `key` set to each of `values`; every value is validated first.
     ///
@@ -106,6 +134,23 @@ impl Job {
         for (sc, v) in scenarios.iter().zip(&values) {
             Session::new(sc).map_err(|e| format!("{key} = {v}: {e}"))?;
         }
+        Ok(Self::from_scenarios(key, values, scenarios, true))
+    }
+
+    /// Runs of any scenarios (the Seeds panel's table cells), each to its end; `values` are
+    /// the indices. Scenarios that do not build end as failed outcomes.
+    pub fn runs(scenarios: Vec<Scenario>) -> Self {
+        let values = (0..scenarios.len()).map(|i| i as f64).collect();
+        Self::from_scenarios("", values, scenarios, false)
+    }
+
+    /// `lyapunov`: count the time with `V̇ > 0` (a scan's metric; it costs up to 11× a step).
+    fn from_scenarios(
+        key: &str,
+        values: Vec<f64>,
+        scenarios: Vec<Scenario>,
+        lyapunov: bool,
+    ) -> Self {
         let total_steps = scenarios.iter().map(Scenario::step_count).sum();
         let n = scenarios.len();
         let mut job = Self {
@@ -119,10 +164,11 @@ impl Job {
             next: 0,
             current: None,
             threaded: false,
+            lyapunov,
             started: Instant::now(),
         };
         job.spawn_workers();
-        Ok(job)
+        job
     }
 
     /// Native: one worker per core but one (the UI keeps it), each taking the next run.
@@ -140,6 +186,7 @@ impl Job {
                 self.steps_done.clone(),
                 next.clone(),
             );
+            let lyapunov = self.lyapunov;
             let spawned = std::thread::Builder::new()
                 .name("brazo-scan".into())
                 .spawn(move || loop {
@@ -148,9 +195,15 @@ impl Job {
                     if cancel.load(Ordering::Relaxed) {
                         break;
                     }
-                    let Ok(mut session) = Session::new(sc).map(Session::with_lyapunov_metric)
-                    else {
-                        continue;
+                    let mut session = match Session::new(sc).map(|s| lyapunov_metric(s, lyapunov)) {
+                        Ok(s) => s,
+                        Err(e) => {
+                            results
+                                .lock()
+                                .unwrap_or_else(std::sync::PoisonError::into_inner)[i] =
+                                Some(Outcome::failed(e.to_string()));
+                            continue;
+                        }
                     };
                     match advance(&mut session, None, &cancel, &steps) {
                         Some(o) => {
@@ -185,9 +238,15 @@ impl Job {
                 };
                 let i = self.next;
                 self.next += 1;
-                match Session::new(sc).map(Session::with_lyapunov_metric) {
+                match Session::new(sc).map(|s| lyapunov_metric(s, self.lyapunov)) {
                     Ok(s) => self.current = Some((i, s)),
-                    Err(_) => continue,
+                    Err(e) => {
+                        self.results
+                            .lock()
+                            .unwrap_or_else(std::sync::PoisonError::into_inner)[i] =
+                            Some(Outcome::failed(e.to_string()));
+                        continue;
+                    }
                 }
             }
             let Some((i, session)) = self.current.as_mut() else {

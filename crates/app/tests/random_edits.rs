@@ -206,6 +206,13 @@ fn every_declared_text_has_glyphs() {
             .iter()
             .map(|d| d.to_string()),
     );
+    // The Seeds window's list and errata.
+    for i in brazo_sim::seeds::ITEMS {
+        texts.push(format!("{}: {}", i.name, i.title));
+    }
+    for e in brazo_sim::seeds::ERRATA {
+        texts.push(format!("{} {}", e.place, e.text));
+    }
     let font = egui::FontId::proportional(12.0);
     let ctx = h.ctx.clone();
     for t in texts {

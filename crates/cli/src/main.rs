@@ -1,7 +1,7 @@
 //! `brazo`: Brazo's headless command line.
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
-//! - `brazo tables`
+//! - `brazo tables [--findings]`
 //! - `brazo sweep FILE.toml --grid N [--csv OUT.csv] [--threads T]`
 //! - `brazo params [--markdown]`
 //! - `brazo compare FILE... [--csv OUT]`
@@ -43,8 +43,13 @@ enum Command {
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         every: u64,
     },
-    /// Reprint every cell of seed 000's Tables 1-5 and seed 003's L2 comparison beside ours.
-    Tables,
+    /// Reprint every cell of seed 000's Tables 1-5 and seed 003's L2 comparison beside ours,
+    /// with verdicts, findings and checks.
+    Tables {
+        /// Print only the findings, as the README's Markdown list.
+        #[arg(long)]
+        findings: bool,
+    },
     /// Every scenario key: unit, physical range, default and meaning, from the declarations.
     Params {
         /// As a Markdown table.
@@ -123,7 +128,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run { file, csv, every } => run::run(&file, csv.as_deref(), every),
-        Command::Tables => tables::tables(),
+        Command::Tables { findings } => tables::tables(findings),
         Command::Params { markdown } => params::params(markdown),
         Command::Sweep {
             file,

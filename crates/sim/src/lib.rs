@@ -25,6 +25,7 @@ pub mod record;
 pub mod reference;
 pub mod robot;
 pub mod scenario;
+pub mod seeds;
 pub mod session;
 pub mod simulation;
 pub mod spans;

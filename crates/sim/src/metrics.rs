@@ -4,8 +4,12 @@
 //! - Effort `E_τi = ∫ τ_i² dt` of the applied torque over `[0, T_E]` (seed 000 Tables 1, 2,
 //!   4; `T_E` = `effort_window_s`, the whole run when unset): composite trapezoid for
 //!   continuous control, exact rectangle sum for a zero-order hold.
-//! - Reaching time `t_r,i`: first instant with `|S_i| ≤ tol` or a sign change of `S_i`
-//!   (seed 000 eq. (36), Tables 2–3; sliding-mode law only).
+//! - Reaching time `t_r,i`: first instant with `|S_i| ≤ tol_i` or a sign change of `S_i`
+//!   (seed 000 eq. (36), Tables 2–3; sliding-mode law only). Under continuous sign control
+//!   the RK4 stages' signs cancel and `S_i` comes to rest within about `±k_i h` of the surface
+//!   without changing sign, so a fixed `tol` misses the reaching for large `k·h` (k = 50,
+//!   h = 0.1 ms: `S` rests near 5e-3). Unless `reach_tolerance` is set, `tol_i =
+//!   max(1e-3, 2 k_i h)` there ([`MetricsAccumulator::with_reach_tolerance`]).
 //! - Settling time: the first instant after which `|e_i|` stays below a threshold
 //!   (seed 000 Tables 3, 5).
 //! - `L2[q̃] = √(1/T_e ∫_0^{T_e} ‖q̃‖² dt)` (seed 003 eq. (31)), rectangle rule.
@@ -23,7 +27,8 @@ use crate::record::Evaluation;
 pub struct MetricsConfig {
     /// Settling threshold on `|e_i|` (rad).
     pub settle_threshold_rad: f64,
-    /// Reaching tolerance on `|S_i|`.
+    /// Reaching tolerance on `|S_i|` (all joints; see
+    /// [`MetricsAccumulator::with_reach_tolerance`] for one per joint).
     pub reach_tolerance: f64,
     /// `T_e` of the L2 norm (s); the whole run when `None`.
     pub l2_window_s: Option<f64>,
@@ -163,6 +168,7 @@ pub struct MetricsAccumulator<const N: usize> {
     effort_samples: u64,
     vdot_positive: u64,
     has_lyapunov: bool,
+    reach_tol: [f64; N],
 }
 
 impl<const N: usize> MetricsAccumulator<N> {
@@ -192,7 +198,21 @@ impl<const N: usize> MetricsAccumulator<N> {
             effort_samples: 0,
             vdot_positive: 0,
             has_lyapunov: false,
+            reach_tol: [cfg.reach_tolerance; N],
         }
+    }
+
+    /// One reaching tolerance per joint (the sliding law under continuous control:
+    /// `max(1e-3, 2 k_i h)`, see the module documentation).
+    #[must_use]
+    pub fn with_reach_tolerance(mut self, tol: [f64; N]) -> Self {
+        self.reach_tol = tol;
+        self
+    }
+
+    /// The reaching tolerance of each joint.
+    pub fn reach_tolerance(&self) -> [f64; N] {
+        self.reach_tol
     }
 
     /// The configuration.
@@ -270,8 +290,7 @@ impl<const N: usize> MetricsAccumulator<N> {
             for i in 0..N {
                 now[i] = s[i];
                 let crossed = self.prev_s.is_some_and(|p| p[i] * s[i] < 0.0);
-                if self.reach_s[i].is_none() && (s[i].abs() <= self.cfg.reach_tolerance || crossed)
-                {
+                if self.reach_s[i].is_none() && (s[i].abs() <= self.reach_tol[i] || crossed) {
                     self.reach_s[i] = Some(t);
                 }
                 if crossed {

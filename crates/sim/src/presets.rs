@@ -28,6 +28,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../assets/scenarios/seed000_ic_sweep_sliding.toml"),
     ),
     (
+        "seed000_printed_coriolis_free.toml",
+        include_str!("../../../assets/scenarios/seed000_printed_coriolis_free.toml"),
+    ),
+    (
         "seed000_sliding_sat.toml",
         include_str!("../../../assets/scenarios/seed000_sliding_sat.toml"),
     ),
@@ -120,6 +124,26 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../assets/scenarios/seed003_pd.toml"),
     ),
     (
+        "seed003_pd_linearised_so.toml",
+        include_str!("../../../assets/scenarios/seed003_pd_linearised_so.toml"),
+    ),
+    (
+        "seed003_rule30_delta085_a.toml",
+        include_str!("../../../assets/scenarios/seed003_rule30_delta085_a.toml"),
+    ),
+    (
+        "seed003_rule30_delta085_b.toml",
+        include_str!("../../../assets/scenarios/seed003_rule30_delta085_b.toml"),
+    ),
+    (
+        "seed003_rule30_delta085_c.toml",
+        include_str!("../../../assets/scenarios/seed003_rule30_delta085_c.toml"),
+    ),
+    (
+        "seed003_rule30_delta085_so_sub.toml",
+        include_str!("../../../assets/scenarios/seed003_rule30_delta085_so_sub.toml"),
+    ),
+    (
         "seed003_table2_tau_a.toml",
         include_str!("../../../assets/scenarios/seed003_table2_tau_a.toml"),
     ),
@@ -144,6 +168,10 @@ pub const PRESETS: &[(&str, &str)] = &[
 /// `(file name, TOML text)` of every comparison preset (`assets/compare/`, names containing
 /// `compare`): the seeds' families of runs, each a [`crate::compare`] file.
 pub const COMPARE_PRESETS: &[(&str, &str)] = &[
+    (
+        "compare_seed000_coriolis_printed.toml",
+        include_str!("../../../assets/compare/compare_seed000_coriolis_printed.toml"),
+    ),
     (
         "compare_seed000_fig05_ctrl19_initial.toml",
         include_str!("../../../assets/compare/compare_seed000_fig05_ctrl19_initial.toml"),
@@ -187,6 +215,10 @@ pub const COMPARE_PRESETS: &[(&str, &str)] = &[
     (
         "compare_seed000_tables45_laws.toml",
         include_str!("../../../assets/compare/compare_seed000_tables45_laws.toml"),
+    ),
+    (
+        "compare_seed003_rule30_delta085.toml",
+        include_str!("../../../assets/compare/compare_seed003_rule30_delta085.toml"),
     ),
     (
         "compare_seed003_table2_vs_pd.toml",

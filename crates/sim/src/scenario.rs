@@ -149,6 +149,15 @@ const PLANAR2_PARAMS: &[ParamSpec] = &[
     GRAVITY,
     FRICTION,
     MOTOR_LIMIT,
+    ParamSpec::new(
+        "coriolis",
+        "",
+        Shape::Choice(&["derived", "printed"]),
+        Range::closed(0.0, 0.0),
+        D::Word("derived"),
+        "Coriolis matrix C: derived from M (Christoffel symbols) or as printed in seed 000 \
+         section 2 (wrong: Mdot - 2C is not skew and the free arm's energy drifts)",
+    ),
 ];
 const CICESE2_PARAMS: &[ParamSpec] = &[LINK1, LINK2, GRAVITY, FRICTION, MOTOR_LIMIT];
 const BUAP3_PARAMS: &[ParamSpec] = &[GRAVITY, FRICTION, MOTOR_LIMIT];
@@ -444,8 +453,9 @@ pub const REACH: ParamSpec = ParamSpec::new(
     "rad/s",
     Shape::Scalar,
     Range::open(0.0, 10.0),
-    D::Value(1.0e-3),
-    "reaching tolerance on |S_i| (seed 000 eq. (36))",
+    D::Unset,
+    "reaching tolerance on |S_i| (seed 000 eq. (36)); unset = 1e-3, or max(1e-3, 2 k_i h) for \
+     the sliding law under continuous control, where S rests within about k h of the surface",
 )
 .log();
 /// `metrics.l2_window_s`.
@@ -560,9 +570,10 @@ pub struct MetricsSettings {
     /// Settling threshold on `|e_i|` (rad); default 0.05.
     #[serde(default = "default_settle")]
     pub settle_threshold_rad: f64,
-    /// Reaching tolerance on `|S_i|`; default 1e-3.
-    #[serde(default = "default_reach")]
-    pub reach_tolerance: f64,
+    /// Reaching tolerance on `|S_i|`; unset: 1e-3, or `max(1e-3, 2 k_i h)` for the sliding
+    /// law under continuous control (see `metrics`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach_tolerance: Option<f64>,
     /// `T_e` of the L2 norm (s); default: the whole run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l2_window_s: Option<f64>,
@@ -577,18 +588,14 @@ fn default_settle() -> f64 {
         _ => 0.05,
     }
 }
-fn default_reach() -> f64 {
-    match REACH.default {
-        D::Value(v) => v,
-        _ => 1e-3,
-    }
-}
+/// The reaching tolerance when `metrics.reach_tolerance` is unset and S does chatter.
+pub const DEFAULT_REACH_TOLERANCE: f64 = 1.0e-3;
 
 impl Default for MetricsSettings {
     fn default() -> Self {
         Self {
             settle_threshold_rad: default_settle(),
-            reach_tolerance: default_reach(),
+            reach_tolerance: None,
             l2_window_s: None,
             effort_window_s: None,
         }
@@ -764,7 +771,9 @@ impl Scenario {
         self.torque_limit(None)?;
         let m = &self.metrics;
         SETTLE.check("metrics.settle_threshold_rad", m.settle_threshold_rad)?;
-        REACH.check("metrics.reach_tolerance", m.reach_tolerance)?;
+        if let Some(r) = m.reach_tolerance {
+            REACH.check("metrics.reach_tolerance", r)?;
+        }
         if let Some(w) = m.l2_window_s {
             L2_WINDOW.check("metrics.l2_window_s", w)?;
             if w < h {

@@ -196,12 +196,26 @@ fn build_sim<R: Robot<N>, const N: usize>(
     };
     let metrics = MetricsAccumulator::new(MetricsConfig {
         settle_threshold_rad: sc.metrics.settle_threshold_rad,
-        reach_tolerance: sc.metrics.reach_tolerance,
+        reach_tolerance: sc
+            .metrics
+            .reach_tolerance
+            .unwrap_or(crate::scenario::DEFAULT_REACH_TOLERANCE),
         l2_window_s: sc.metrics.l2_window_s,
         effort_window_s: sc.metrics.effort_window_s,
         step_s: sc.integrator.step_s,
         zero_order_hold: settings.control_period_steps > 0,
     });
+    // Continuous sign control: S rests within about k·h of the surface (see `metrics`).
+    let metrics = match (&controller, sc.metrics.reach_tolerance) {
+        (crate::control::Controller::Sliding(law), None) if settings.control_period_steps == 0 => {
+            let mut tol = [crate::scenario::DEFAULT_REACH_TOLERANCE; N];
+            for (t, k) in tol.iter_mut().zip(law.k.iter()) {
+                *t = t.max(2.0 * k * sc.integrator.step_s);
+            }
+            metrics.with_reach_tolerance(tol)
+        }
+        _ => metrics,
+    };
     let plant = match crate::perturb::plant_change(&sc.plant, N)? {
         Some(change) => Some(
             robot
@@ -260,6 +274,7 @@ fn overrides(sc: &Scenario) -> Result<Overrides, ConfigError> {
         gravity_m_s2: r.scalar_opt("gravity_m_s2")?,
         friction: r.per_joint_opt("friction_nm_s_rad", n)?,
         torque_limit: r.per_joint_opt("torque_limit_nm", n)?,
+        printed_coriolis: sc.robot.model == RobotModel::Planar2 && r.word("coriolis")? == "printed",
     })
 }
 
@@ -272,6 +287,8 @@ struct Overrides {
     gravity_m_s2: Option<f64>,
     friction: Option<Vec<f64>>,
     torque_limit: Option<Vec<f64>>,
+    /// `coriolis = "printed"` (planar2 only).
+    printed_coriolis: bool,
 }
 
 impl Overrides {
@@ -316,6 +333,7 @@ impl Session {
                 arm.m1_kg = o.m1_kg.unwrap_or(arm.m1_kg);
                 arm.m2_kg = o.m2_kg.unwrap_or(arm.m2_kg);
                 arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
+                arm.printed_coriolis = o.printed_coriolis;
                 o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
             }

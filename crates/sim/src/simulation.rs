@@ -64,6 +64,8 @@ pub struct Simulation<R: Robot<N>, const N: usize> {
     state: State<N>,
     step: u64,
     held_cmd: Vector<N>,
+    /// The step whose control update (held command, noise) has run.
+    updated_step: Option<u64>,
     dopri: Dopri5State,
     metrics: MetricsAccumulator<N>,
     /// Steps at which a new controller took effect.
@@ -107,6 +109,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             state: initial,
             step: 0,
             held_cmd: Vector::<N>::zeros(),
+            updated_step: None,
             dopri: Dopri5State::new(settings.step_s),
             metrics,
             retunes: Vec::new(),
@@ -226,6 +229,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             reference,
             dynamics,
             friction: &self.friction,
+            mdot: None,
         }
     }
 
@@ -294,6 +298,19 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.input(e.t_s, &e.state, &e.reference, &e.dynamics)
     }
 
+    /// [`Self::input_at`] for `V` and `V̇`: with the model's own `Ṁ` when its `C` is not
+    /// Christoffel's (there `Ṁ = C + Cᵀ` fails and `V̇` must show the energy drift).
+    fn lyapunov_input_at<'a>(&'a self, e: &'a Evaluation<N>) -> ControlInput<'a, N> {
+        let mut input = self.input_at(e);
+        if !self.robot.coriolis_is_christoffel() {
+            input.mdot = Some(crate::robot::inertia_rate(
+                &self.robot.inertia_partials(&e.state.q),
+                &e.state.dq,
+            ));
+        }
+        input
+    }
+
     #[inline]
     fn saturate(&self, cmd: &Vector<N>) -> Vector<N> {
         match &self.torque_limit {
@@ -345,6 +362,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// falls on the current step.
     #[inline]
     fn control_update(&mut self) {
+        self.updated_step = Some(self.step);
         if let Some(d) = &self.disturbance {
             self.held_noise = d.noise(self.step);
         }
@@ -371,14 +389,20 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         }
     }
 
-    /// The closed loop at the current state (the output row for now).
+    /// The closed loop at the current state (the output row for now): the row the next step
+    /// will start from, its control update (a new zero-order-hold sample, noise) included.
     pub fn evaluate(&self) -> Result<Evaluation<N>, SimError> {
-        self.evaluate_at(self.time_s(), &self.state)
+        if self.updated_step == Some(self.step) {
+            return self.evaluate_at(self.time_s(), &self.state);
+        }
+        let mut next = self.clone();
+        next.control_update();
+        next.evaluate_at(next.time_s(), &next.state)
     }
 
     /// `V`, `V̇` (if the law defines them) and the sliding variable at an evaluation.
     pub fn lyapunov(&self, e: &Evaluation<N>) -> (Option<Lyapunov>, Option<Vector<N>>) {
-        let input = self.input_at(e);
+        let input = self.lyapunov_input_at(e);
         (
             self.controller.lyapunov(&input, &e.ddq),
             self.controller.sliding_surface(&input),
@@ -444,7 +468,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let sliding = self.controller_surface(e);
         let vdot = if self.lyapunov_metric {
             self.controller
-                .lyapunov(&self.input_at(e), &e.ddq)
+                .lyapunov(&self.lyapunov_input_at(e), &e.ddq)
                 .map(|l| (l.v, l.vdot))
         } else {
             None

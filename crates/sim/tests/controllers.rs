@@ -191,7 +191,8 @@ fn seed000_convergence_claims() {
     .run_to_end()
     .unwrap();
     assert!(m.joints.iter().all(|j| j.final_error_rad < 0.05));
-    // The printed law (21) stalls: "no converge a error nulo" (seed section 5.1, fig. 6, 9).
+    // The printed law (21) is slow, not stalled: still far from zero at 20 s (it is the
+    // gradient law at alpha/2 with a cubic feedback near 0; tests/seed_findings.rs).
     let printed = session(&planar2(
         "kind = \"lyapunov_logcosh\"\nalpha = [0.3, 0.3]\nvariant = \"printed\"",
         [30.0, -60.0],
@@ -203,7 +204,7 @@ fn seed000_convergence_claims() {
     .unwrap();
     assert!(
         printed.joints.iter().any(|j| j.final_error_rad > 0.1),
-        "printed (21) should not converge: {printed:?}"
+        "printed (21) should still be far from zero at 20 s: {printed:?}"
     );
 }
 

@@ -265,3 +265,123 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
         })
     }
 }
+
+/// The constants of seed 003's bound (27) and ε0 interval (29) for one arm and one law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrictBound {
+    /// `n`, the number of joints.
+    pub n: f64,
+    /// `ρ_l` of Property 7 (10): the largest `ρ` with `ρ |x| / (1 + |x|) ≤ |f(x)|` for every
+    /// joint's `ψ` (scalar form), found numerically. The same `f` serves `q̃` and `q̇`, so
+    /// `ρ_pl = ρ_vl`.
+    pub rho_l: f64,
+    /// `κ_ψ = sup |f|` (10) = 0.6487 (at `ψ x ≈ 1.735`; `f` is not monotone).
+    pub kappa: f64,
+    /// `μ_ψ = sup |f'|` (11) = `max ψ_i` (at `x = 0`).
+    pub mu: f64,
+    /// `k_c` with `‖C(q, v)‖ ≤ k_c ‖v‖` (spectral norm, sampled over `q` and unit `v`).
+    pub k_c: f64,
+    /// `β = λ_max M(q)` (sampled over `q`).
+    pub beta: f64,
+    /// `λ_min B`, `λ_max B` (viscous friction).
+    pub b_min: f64,
+    pub b_max: f64,
+}
+
+/// The largest eigenvalue of a symmetric positive semidefinite matrix, by power iteration.
+fn largest_eigenvalue_psd<const N: usize>(m: &crate::linalg::Matrix<N>) -> f64 {
+    let mut v = Vector::<N>::from_element(1.0);
+    let mut lambda = 0.0;
+    for _ in 0..200 {
+        let w = m * v;
+        let norm = w.norm();
+        if norm == 0.0 {
+            return 0.0;
+        }
+        lambda = v.dot(&w) / v.dot(&v);
+        v = w / norm;
+    }
+    lambda.max(0.0)
+}
+
+/// `sup_x |f(x)|` of (9) (independent of `ψ`), and the `u = ψ x` where it is reached.
+pub fn bounded_f_peak() -> (f64, f64) {
+    let mut best = (0.0, 0.0);
+    let mut u = 0.0;
+    while u < 10.0 {
+        let f = bounded_f(1.0, u);
+        if f > best.0 {
+            best = (f, u);
+        }
+        u += 1e-4;
+    }
+    best
+}
+
+impl<const N: usize> BoundedFamily<N> {
+    /// The constants of (27)–(29) for this law on `robot` (friction from the robot, `k_c` and
+    /// `β` sampled over 4096 pseudo-random configurations).
+    pub fn strict_bound<R: crate::robot::Robot<N>>(&self, robot: &R) -> StrictBound {
+        // ρ_l: inf over x > 0 of f(ψ x)(1 + x)/x, every joint's ψ, on a log grid.
+        let mut rho_l = f64::INFINITY;
+        for i in 0..N {
+            for k in 0..=1600 {
+                let x = 10f64.powf(-4.0 + f64::from(k) * 0.005);
+                rho_l = rho_l.min(bounded_f(self.psi[i], x) * (1.0 + x) / x);
+            }
+        }
+        let mu = self.psi.iter().copied().fold(0.0_f64, f64::max);
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut uniform = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut k_c, mut beta) = (0.0_f64, 0.0_f64);
+        for _ in 0..4096 {
+            let q = Vector::<N>::from_fn(|_, _| std::f64::consts::PI * (2.0 * uniform() - 1.0));
+            let mut v = Vector::<N>::from_fn(|_, _| 2.0 * uniform() - 1.0);
+            let norm = v.norm();
+            if norm < 1e-6 {
+                continue;
+            }
+            v /= norm;
+            let m = robot.inertia(&q);
+            beta = beta.max(largest_eigenvalue_psd(&m));
+            let c = robot.coriolis(&q, &v);
+            k_c = k_c.max(largest_eigenvalue_psd(&(c.transpose() * c)).sqrt());
+        }
+        let b = robot.friction();
+        StrictBound {
+            n: N as f64,
+            rho_l,
+            kappa: bounded_f_peak().0,
+            mu,
+            k_c,
+            beta,
+            b_min: b.min(),
+            b_max: b.max(),
+        }
+    }
+
+    /// The upper end of seed 003's ε0 interval (29) at `(q̃, q̇)`, as printed:
+    /// `ε0 < [n ρ²/(1+‖q̃‖) λ_min(K_p) n1] / [n ρ²/(1+‖q̃‖)² λ_min(K_p) d1 + d2²/4]` with
+    /// `n1 = λ_min B + √n ρ/(1+‖q̃‖) λ_min(K_v)`, `d1 = k_c + μ β`,
+    /// `d2 = κ √n λ_max B + μ κ λ_max(K_v)`.
+    pub fn epsilon0_upper(&self, c: &StrictBound, qt: &Vector<N>, dq: &Vector<N>) -> f64 {
+        let (mut kp_min, mut kv_min, mut kv_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
+        for i in 0..N {
+            kp_min = kp_min.min(self.kp(i, qt[i], dq[i]));
+            let kv = self.kv(i, qt[i], dq[i]);
+            kv_min = kv_min.min(kv);
+            kv_max = kv_max.max(kv);
+        }
+        let r = 1.0 + qt.norm();
+        let a = c.n * c.rho_l * c.rho_l * kp_min;
+        let n1 = c.b_min + c.n.sqrt() * c.rho_l / r * kv_min;
+        let d1 = c.k_c + c.mu * c.beta;
+        let d2 = c.kappa * c.n.sqrt() * c.b_max + c.mu * c.kappa * kv_max;
+        (a / r * n1) / (a / (r * r) * d1 + 0.25 * d2 * d2)
+    }
+}

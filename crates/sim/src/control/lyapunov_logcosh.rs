@@ -3,12 +3,15 @@
 //!
 //! ## Erratum (both readings offered)
 //! `∇_e` of the potential part of (20) is `2 diag(tanh e) α ln cosh e`, but the printed law
-//! (21) uses `diag(tanh e) α ln cosh e` — half of it. With the printed law,
+//! (21) uses `diag(tanh e) α ln cosh e` — half of it. With the printed law and the full (20),
 //! `V̇ = −ėᵀė + ėᵀ diag(tanh e) α ln cosh e`, which is **not** negative semidefinite, so
-//! "the analogous reasoning" of the seed does not hold; the printed law is also what makes
-//! controller 2 stall far from `e = 0` in the seed's figures 6 and 9 (`tanh e · ln cosh e`
-//! is cubic near 0, so the restoring torque is weak). [`LogCoshVariant::Gradient`] uses the
-//! factor 2 and recovers `V̇ = −ėᵀė` in the nominal case.
+//! "the analogous reasoning" of the seed does not hold as written. The printed law is,
+//! however, exactly the gradient law for the potential `½ ln(cosh e)ᵀ α ln(cosh e)`, i.e. the
+//! gradient reading at `α/2` (the runs are bit-identical, test
+//! `printed_21_is_the_gradient_law_at_half_alpha`): it does not stall, it converges at half
+//! the rate. Both readings converge slowly because the feedback `tanh e · ln cosh e ≈ e³/2`
+//! is cubic near `e = 0` (the seed's figures 6 and 9 end before the error is small).
+//! [`LogCoshVariant::Gradient`] uses the factor 2 and recovers `V̇ = −ėᵀė` for (20).
 
 use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::linalg::{Matrix, Vector};

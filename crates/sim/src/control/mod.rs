@@ -18,7 +18,10 @@ mod lyapunov_quadratic;
 mod pd_gravity;
 mod sliding;
 
-pub use bounded_family::{bounded_f, bounded_f_derivative, BoundedFamily, GainShape, TuningRule};
+pub use bounded_family::{
+    bounded_f, bounded_f_derivative, bounded_f_peak, BoundedFamily, GainShape, StrictBound,
+    TuningRule,
+};
 pub use computed_torque::ComputedTorque;
 pub use config::{key_spec, BuiltController, ControllerConfig, ControllerKind};
 pub use lyapunov_cosh::LyapunovCosh;
@@ -46,6 +49,9 @@ pub struct ControlInput<'a, const N: usize> {
     pub dynamics: &'a Dynamics<N>,
     /// Diagonal of the model's viscous friction `B`.
     pub friction: &'a Vector<N>,
+    /// `Ṁ` when `C` is not built from the Christoffel symbols of `M` (the printed seed-000
+    /// matrix), so that `Ṁ = C + Cᵀ` does not hold; `None` otherwise.
+    pub mdot: Option<Matrix<N>>,
 }
 
 impl<const N: usize> ControlInput<'_, N> {
@@ -61,10 +67,14 @@ impl<const N: usize> ControlInput<'_, N> {
         self.dq - self.reference.dq
     }
 
-    /// `Ṁ = C + Cᵀ` (seed 000 eq. (8), seed 003 eq. (3)), exact for Christoffel `C`.
+    /// `Ṁ = C + Cᵀ` (seed 000 eq. (8), seed 003 eq. (3)), exact for Christoffel `C`; the
+    /// model's own `Ṁ` where `C` is not one ([`ControlInput::mdot`]).
     #[inline]
     pub fn inertia_rate(&self) -> Matrix<N> {
-        self.dynamics.coriolis + self.dynamics.coriolis.transpose()
+        match self.mdot {
+            Some(m) => m,
+            None => self.dynamics.coriolis + self.dynamics.coriolis.transpose(),
+        }
     }
 
     /// Model feedforward of seed 000's Lyapunov laws: `M q̈_d + C q̇_d + g + B q̇_d`

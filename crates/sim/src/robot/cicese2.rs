@@ -1,5 +1,11 @@
-//! The CICESE 2-DOF direct-drive arm (Kelly, Santibáñez & Loría, *Control of Robot
-//! Manipulators in Joint Space*, ch. 5), angles from the **downward** vertical.
+//! The CICESE 2-DOF direct-drive arm, angles from the **downward** vertical.
+//!
+//! Source of the parameter set: F. Reyes and R. Kelly, "Experimental evaluation of model-based
+//! controllers on a direct-drive robot arm", *Mechatronics* 11 (2001) 267–282 (`l1 = 0.45 m`,
+//! `lc1 = 0.091 m`, `lc2 = 0.048 m`, `m = 23.902, 3.880 kg`, `I = 1.266, 0.093 kg m²`,
+//! `b = 2.288, 0.175 N m s/rad`, motors of 150 and 15 N m). It is not the "Pelican" prototype
+//! of Kelly, Santibáñez & Loría's textbook *Control of Robot Manipulators in Joint Space*
+//! (ch. 5), a smaller CICESE arm with other parameters, which earlier versions cited.
 //!
 //! ```text
 //! M11 = m1 lc1² + m2 (l1² + lc2² + 2 l1 lc2 cos q2) + I1 + I2
@@ -16,7 +22,7 @@ use super::{
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::{link_with_payload, scaled_link};
 
-/// Parameters of the CICESE arm (defaults from the book's Table 5.1).
+/// Parameters of the CICESE arm (defaults: Reyes & Kelly 2001, see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cicese2 {
     /// Link 1 length (m).

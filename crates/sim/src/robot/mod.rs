@@ -61,6 +61,12 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
         christoffel_coriolis(&self.inertia_partials(q), dq)
     }
 
+    /// Whether [`Robot::coriolis`] is built from the Christoffel symbols of `M` (so that
+    /// `Ṁ = C + Cᵀ`); only a deliberately wrong matrix (the printed seed-000 one) is not.
+    fn coriolis_is_christoffel(&self) -> bool {
+        true
+    }
+
     /// Gravity vector `g(q) = ∂U/∂q`.
     fn gravity(&self, q: &Vector<N>) -> Vector<N>;
 

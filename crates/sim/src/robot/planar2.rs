@@ -17,8 +17,10 @@
 //! drops `L1` in the first row, has `θ̇1²` where `θ̇2²` belongs, and has the wrong second
 //! row (it should be the centrifugal `+h θ̇1²`). With the printed terms `Ṁ − 2C` is not
 //! skew-symmetric and the free arm's energy drifts (see `tests/robots.rs`). Brazo uses the
-//! derived terms; [`printed_coriolis_matrix`] and [`printed_coriolis_vector`] keep the
-//! printed ones for that demonstration only.
+//! derived terms by default; `[robot] coriolis = "printed"` ([`Planar2::printed_coriolis`])
+//! simulates the arm, and the model-based laws, with the printed matrix so the drift can be
+//! seen (`seed000_printed_coriolis_free`). [`printed_coriolis_vector`] keeps the printed
+//! vector, which is the printed matrix times `θ̇` with `L1` dropped from its first row.
 
 use super::{
     two_link_coriolis, two_link_inertia_partials, Dynamics, Robot, TwoLinkGeometry,
@@ -43,6 +45,9 @@ pub struct Planar2 {
     pub friction_nm_s_rad: [f64; 2],
     /// Torque limits (N m). The seed states none; these are hobby-servo sized.
     pub torque_limit_nm: [f64; 2],
+    /// Use the Coriolis matrix as printed in seed 000 section 2 instead of the derived one
+    /// (`[robot] coriolis = "printed"`). Wrong on purpose: it shows the erratum.
+    pub printed_coriolis: bool,
 }
 
 impl Default for Planar2 {
@@ -55,6 +60,7 @@ impl Default for Planar2 {
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
             friction_nm_s_rad: [0.0, 0.0],
             torque_limit_nm: [1.0, 1.0],
+            printed_coriolis: false,
         }
     }
 }
@@ -71,7 +77,12 @@ impl Planar2 {
 
     #[inline]
     fn coriolis_from_sin(&self, s2: f64, dq: &Vector<2>) -> Matrix<2> {
-        two_link_coriolis(self.m2_kg * self.l1_m * self.l2_m * s2, dq)
+        let h = self.m2_kg * self.l1_m * self.l2_m * s2;
+        if self.printed_coriolis {
+            printed_matrix(h, dq)
+        } else {
+            two_link_coriolis(h, dq)
+        }
     }
 
     #[inline]
@@ -97,6 +108,10 @@ impl Robot<2> for Planar2 {
 
     fn coriolis(&self, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
         self.coriolis_from_sin(q[1].sin(), dq)
+    }
+
+    fn coriolis_is_christoffel(&self) -> bool {
+        !self.printed_coriolis
     }
 
     fn gravity(&self, q: &Vector<2>) -> Vector<2> {
@@ -157,10 +172,15 @@ impl Robot<2> for Planar2 {
     }
 }
 
-/// The Coriolis matrix **as printed** in seed 000 section 2. Wrong; kept only to show the
-/// erratum in tests (see the module documentation).
+/// The Coriolis matrix **as printed** in seed 000 section 2. Wrong; used only with
+/// `coriolis = "printed"` and to show the erratum (see the module documentation).
 pub fn printed_coriolis_matrix(arm: &Planar2, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
-    let h = arm.m2_kg * arm.l1_m * arm.l2_m * q[1].sin();
+    printed_matrix(arm.m2_kg * arm.l1_m * arm.l2_m * q[1].sin(), dq)
+}
+
+/// `[[−h(θ̇1+θ̇2), −h θ̇1], [0, −h θ̇1]]`, `h = M2 L1 L2 sin θ2` (seed 000 section 2, as printed).
+#[inline]
+fn printed_matrix(h: f64, dq: &Vector<2>) -> Matrix<2> {
     Matrix::<2>::new(-h * (dq[0] + dq[1]), -h * dq[0], 0.0, -h * dq[0])
 }
 
