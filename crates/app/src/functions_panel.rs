@@ -14,19 +14,11 @@ use crate::panels::RUN_COLORS;
 use crate::runner::Runner;
 
 /// State of the functions window.
+#[derive(Default)]
 pub struct FunctionsUi {
     pub open: bool,
     /// The joint whose P/D terms (21) are drawn (0-based).
     pub joint: usize,
-}
-
-impl Default for FunctionsUi {
-    fn default() -> Self {
-        Self {
-            open: false,
-            joint: 0,
-        }
-    }
 }
 
 fn color(i: usize) -> Rgba {

@@ -18,6 +18,9 @@ struct TableJob {
     job: Job,
 }
 
+/// A computed table: its cells and findings, or why it could not be computed.
+type TableResult = Result<(Vec<CellResult>, Vec<Finding>), String>;
+
 /// State of the Seeds window.
 #[derive(Default)]
 pub struct SeedsUi {
@@ -26,7 +29,7 @@ pub struct SeedsUi {
     pub selected: Option<usize>,
     job: Option<TableJob>,
     /// Computed cells and findings, per table.
-    tables: BTreeMap<&'static str, Result<(Vec<CellResult>, Vec<Finding>), String>>,
+    tables: BTreeMap<&'static str, TableResult>,
     /// Computed checks, per topic.
     checks: BTreeMap<&'static str, Result<Finding, String>>,
     #[cfg(not(target_arch = "wasm32"))]

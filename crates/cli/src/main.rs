@@ -1,7 +1,7 @@
 //! `brazo`: Brazo's headless command line.
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
-//! - `brazo tables [--findings]`
+//! - `brazo tables [--findings | --errata]`
 //! - `brazo sweep FILE.toml --grid N [--csv OUT.csv] [--threads T]`
 //! - `brazo params [--markdown]`
 //! - `brazo compare FILE... [--csv OUT]`
@@ -47,8 +47,11 @@ enum Command {
     /// with verdicts, findings and checks.
     Tables {
         /// Print only the findings, as the README's Markdown list.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "errata")]
         findings: bool,
+        /// Print only the errata checked against the seed texts (docs/seeds.md's list).
+        #[arg(long)]
+        errata: bool,
     },
     /// Every scenario key: unit, physical range, default and meaning, from the declarations.
     Params {
@@ -128,7 +131,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run { file, csv, every } => run::run(&file, csv.as_deref(), every),
-        Command::Tables { findings } => tables::tables(findings),
+        Command::Tables { findings, errata } => tables::tables(findings, errata),
         Command::Params { markdown } => params::params(markdown),
         Command::Sweep {
             file,

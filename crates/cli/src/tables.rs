@@ -41,8 +41,27 @@ fn show(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), seeds::num)
 }
 
-pub fn tables(findings_only: bool) -> anyhow::Result<()> {
+/// The errata checked against the seed texts, as `docs/seeds.md`'s Markdown list.
+pub fn errata_markdown() -> String {
+    let mut s = String::new();
+    for e in seeds::ERRATA {
+        s.push_str(&format!(
+            "- **Seed {}, {}** ({}). {}\n",
+            e.seed,
+            e.place,
+            if e.holds { "holds" } else { "does not hold" },
+            e.text
+        ));
+    }
+    s
+}
+
+pub fn tables(findings_only: bool, errata_only: bool) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
+    if errata_only {
+        write!(out, "{}", errata_markdown())?;
+        return Ok(());
+    }
     let cells = compute()?;
     let findings = all_findings(&cells)?;
     if findings_only {

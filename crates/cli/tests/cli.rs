@@ -115,13 +115,49 @@ fn tables_prints_every_table_with_verdicts() {
     ] {
         assert!(s.contains(&format!("== {t} ==")), "missing {t}");
     }
-    // 18 + 16 + 16 + 6 + 6 + 6 cells.
+    // Table 1: 9 runs x 2 joints x (integral, held-torque model); Table 2: 4 x 4; Table 3:
+    // 4 x 6 (reaching, settling to 0.05 rad and to 0.05 deg); Table 4: 12 (with the model);
+    // Table 5: 6; L2: 7;
+    // rule (30): 4 x 3.
     let cells = s
         .lines()
-        .filter(|l| l.ends_with("agrees") || l.ends_with("close") || l.ends_with("differs"))
+        .filter(|l| {
+            ["agrees", "close", "differs", "Brazo only"]
+                .iter()
+                .any(|v| l.ends_with(v))
+        })
         .count();
-    assert_eq!(cells, 68, "{s}");
-    assert!(s.contains("Reasons where cells differ"));
+    assert_eq!(cells, 36 + 16 + 24 + 12 + 6 + 7 + 12, "{s}");
+    assert!(s.contains("Findings:"));
+    assert!(s.contains("Seed 003 rule (30), delta = 0.85 omega"));
+}
+
+/// The README's findings and docs/seeds.md's errata are what `brazo tables` computes now.
+#[test]
+fn readme_findings_and_errata_match_brazo_tables() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for (file, flag) in [("README.md", "--findings"), ("docs/seeds.md", "--errata")] {
+        let o = brazo().args(["tables", flag]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let want = String::from_utf8(o.stdout).unwrap();
+        let text = std::fs::read_to_string(root.join(file)).unwrap();
+        let begin = format!("<!-- brazo tables {flag}: begin -->\n");
+        let end = format!("<!-- brazo tables {flag}: end -->");
+        let start = text
+            .find(&begin)
+            .unwrap_or_else(|| panic!("{file}: no {begin}"))
+            + begin.len();
+        let stop = text[start..]
+            .find(&end)
+            .unwrap_or_else(|| panic!("{file}: no {end}"))
+            + start;
+        assert!(
+            text[start..stop] == want,
+            "{file} is out of date: regenerate the block with `brazo tables {flag}` \
+             (scripts/update_findings.sh)\n--- {file} ---\n{}\n--- brazo tables {flag} ---\n{want}",
+            &text[start..stop]
+        );
+    }
 }
 
 #[test]

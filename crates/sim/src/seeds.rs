@@ -260,6 +260,8 @@ pub const REACHING: &str = "Reaching time, continuous sign control";
 
 /// The seed's horizon for Table 1 (its figures 14–16 run 10 s).
 pub const TABLE1_HORIZON_S: f64 = 10.0;
+/// The horizon of Tables 4–5's runs (the seed gives none; its `t_2 = 12.7 s` exceeds 10 s).
+pub const TABLE45_HORIZON_S: f64 = 20.0;
 /// The caption's threshold of Table 3, 0.05°, in radians.
 pub const CAPTION_005_DEG_RAD: f64 = 0.05 * std::f64::consts::PI / 180.0;
 
@@ -520,22 +522,27 @@ pub fn specs() -> Vec<CellSpec> {
     ];
     for (preset, label, e1, e2, _, _) in t45 {
         let run = Run::plain(preset);
-        v.push(spec(
-            T4,
-            label,
-            EFFORT_COLUMNS[0],
-            run.clone(),
-            Quantity::Effort(0),
-            Some(e1),
-        ));
-        v.push(spec(
-            T4,
-            label,
-            EFFORT_COLUMNS[1],
-            run,
-            Quantity::Effort(1),
-            Some(e2),
-        ));
+        for (j, e) in [e1, e2].into_iter().enumerate() {
+            v.push(spec(
+                T4,
+                label,
+                EFFORT_COLUMNS[j],
+                run.clone(),
+                Quantity::Effort(j),
+                Some(e),
+            ));
+            v.push(spec(
+                T4,
+                label,
+                format!("{} as T tau{}(0)^2", EFFORT_COLUMNS[j], j + 1),
+                run.clone(),
+                Quantity::HeldStartEffort {
+                    joint: j,
+                    horizon_s: TABLE45_HORIZON_S,
+                },
+                Some(e),
+            ));
+        }
     }
     for (preset, label, _, _, t1, t2) in t45 {
         let run = Run::plain(preset);
@@ -844,16 +851,33 @@ pub fn findings(cells: &[CellResult]) -> Vec<Finding> {
     });
 
     // Table 4.
-    let t4 = ratios(of(T4));
+    let t4 = ratios(of(T4).filter(|c| matches!(c.spec.quantity, Quantity::Effort(_))));
+    let t4_held =
+        ratios(of(T4).filter(|c| matches!(c.spec.quantity, Quantity::HeldStartEffort { .. })));
+    // The rms torque the printed efforts imply over the run, and the least acceleration it
+    // would give the seed-000 arm (|q''| >= (|tau| - |g|max) / lambda_max(M)).
+    let implied: Vec<f64> = of(T4)
+        .filter(|c| matches!(c.spec.quantity, Quantity::Effort(_)))
+        .filter_map(|c| Some((c.seed_value()? / TABLE45_HORIZON_S).sqrt()))
+        .collect();
+    let lambda_max = planar2_lambda_max();
+    let g_max = planar2_gravity_max();
+    let accel: Vec<f64> = implied.iter().map(|t| (t - g_max) / lambda_max).collect();
     out.push(Finding {
         topic: T4,
         text: format!(
-            "The efforts differ by seed/Brazo = {}; the held-torque model of Table 1 does not explain them \
-             either (the initial torques from (30, -60) deg are small). Like Table 1's, they cannot be \
-             reproduced from the stated model: a torque of the size they imply would accelerate this \
-             1e-4 kg m^2 arm at ~1e5 rad/s^2. The caption names controllers 1, 2 and sliding; the columns \
-             are 1, 3 and sliding.",
-            range_of(&t4)
+            "The efforts differ by seed/Brazo = {}, and the held-torque model of Table 1 does not explain them \
+             either: seed/(T·τ(0)²) = {} with T = {} s. They imply rms torques of {} N m over the run, which \
+             beyond the largest gravity torque ({} N m) would accelerate this arm (λ_max(M) = {} kg m^2) at \
+             {} rad/s^2 or more: they cannot come from the stated model. The caption names controllers 1, 2 and \
+             sliding; the columns are 1, 3 and sliding.",
+            range_of(&t4),
+            range_of(&t4_held),
+            num(TABLE45_HORIZON_S),
+            range_of(&implied),
+            num(g_max),
+            num(lambda_max),
+            range_of(&accel),
         ),
     });
 
@@ -958,6 +982,26 @@ pub fn findings(cells: &[CellResult]) -> Vec<Finding> {
         ),
     });
     out
+}
+
+/// The largest gravity torque of the seed-000 arm (joint 1, arm horizontal).
+fn planar2_gravity_max() -> f64 {
+    let arm = crate::robot::Planar2::default();
+    ((arm.m1_kg + arm.m2_kg) * arm.l1_m + arm.m2_kg * arm.l2_m) * arm.gravity_m_s2
+}
+
+/// The largest eigenvalue of the seed-000 arm's `M(θ)` over `θ2`.
+fn planar2_lambda_max() -> f64 {
+    use crate::robot::Robot as _;
+    let arm = crate::robot::Planar2::default();
+    (0..=360)
+        .map(|k| {
+            let q = crate::linalg::Vector::<2>::new(0.0, f64::from(k).to_radians());
+            let m = arm.inertia(&q);
+            let (a, b, d) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+            0.5 * (a + d) + (0.25 * (a - d) * (a - d) + b * b).sqrt()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The `kp`, `kv` of a PD preset, printed.
@@ -1271,8 +1315,11 @@ pub fn continuous_reaching() -> Result<Finding, String> {
     })
 }
 
+/// A check: computes its finding (with its own runs).
+pub type Check = fn() -> Result<Finding, String>;
+
 /// Every check, by the topic of its finding (the app computes them one at a time).
-pub const CHECKS: &[(&str, fn() -> Result<Finding, String>)] = &[
+pub const CHECKS: &[(&str, Check)] = &[
     (STRICT, strict_lyapunov_at_rest),
     (LAW21, printed_21_is_half_rate),
     (CORIOLIS, printed_coriolis_drift),

@@ -1,5 +1,6 @@
 //! The seeds' findings that Brazo states (`brazo tables`, the Seeds panel, the README), each
 //! checked against the runs: a claim that is a number is computed here, not typed.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 use brazo_sim::control::{bounded_f, bounded_f_peak, Controller};
 use brazo_sim::linalg::Vector;
