@@ -55,9 +55,19 @@ echo "compare screenshot $size: run-colour pixels $c1, $c2, $c3, $c4"
 for c in "$c1" "$c2" "$c3" "$c4"; do
   [ "$c" -gt 30 ] || { echo "FAIL: a compared run is not drawn" >&2; fail=1; }
 done
+# --seeds ITEM: the Seeds window on Table 5 (its cells computed before the shot), and seed
+# 003's Figures 1-2 panel.
+rm -f "$OUT/seeds.png" "$OUT/figures.png"
+timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
+  "$BIN" --seeds "Table 5" --frames 60 --screenshot "$OUT/seeds.png"
+test -s "$OUT/seeds.png" || { echo "FAIL: --seeds wrote no screenshot" >&2; fail=1; }
+timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
+  "$BIN" --scenario seed003_table2_tau_a --figures --frames 30 --screenshot "$OUT/figures.png"
+test -s "$OUT/figures.png" || { echo "FAIL: --figures wrote no screenshot" >&2; fail=1; }
 # Non-finite or out-of-range flags are refused before any window opens.
 for bad in "--speed nan" "--speed inf" "--speed 0" "--prerun-s -1" "--at-end sometimes" \
-  "--compare" "--compare no_such_comparison" "--scenario feeding_circle --compare feeding_circle"; do
+  "--compare" "--compare no_such_comparison" "--scenario feeding_circle --compare feeding_circle" \
+  "--seeds Table99"; do
   # shellcheck disable=SC2086
   if "$BIN" $bad > /dev/null 2>&1; then
     echo "FAIL: brazo-app $bad was accepted" >&2; fail=1

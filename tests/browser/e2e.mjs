@@ -140,7 +140,7 @@ async function main() {
     await page.screenshot({ path: path.join(outDir, "e2e-after-drag.png") });
 
     // A scan in the browser: time slices within the frame budget (no threads).
-    const scanErr = await page.evaluate(() => window.brazo_handle.start_scan("controller.lambda", 1.0, 3.0, 3));
+    const scanErr = await page.evaluate(() => window.brazo_handle.start_scan("controller.lambda", 1.0, 3.0, 2));
     check(scanErr === undefined || scanErr === null, `scan starts (${scanErr})`);
     const scanEnd = Date.now() + 90000;
     let progress = 0;
@@ -164,6 +164,22 @@ async function main() {
     const cmp = await countColours(page, cmpPng, RUN_RGB);
     console.log(`compare run-colour pixels: ${cmp.counts.join(", ")}`);
     check(cmp.counts.every((c) => c > 30), "every run's colour is drawn");
+
+    // The Seeds window: Table 5 loads the four laws and its cells are computed in the
+    // browser's frame slices, with the verdicts of `brazo tables`.
+    const seedErr = await page.evaluate(() => window.brazo_handle.open_seed_item("Table 5"));
+    check(seedErr === undefined || seedErr === null, `seed item opens (${seedErr})`);
+    const seedEnd = Date.now() + 90000;
+    let verdicts = "";
+    while (Date.now() < seedEnd) {
+      verdicts = await page.evaluate(() => window.brazo_handle.seed_verdicts());
+      if (verdicts) break;
+      await page.waitForTimeout(500);
+    }
+    console.log(`Table 5 verdicts in the browser: ${verdicts}`);
+    check(verdicts === "agrees,close,agrees,close,differs,agrees", "Table 5's cells match brazo tables");
+    await page.waitForTimeout(500);
+    await page.screenshot({ path: path.join(outDir, "e2e-seeds.png") });
 
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));

@@ -510,6 +510,20 @@ fn scenario_ui(
                 ui.selectable_value(&mut new_model, m, m.key());
             }
         });
+    // Seed 000's printed Coriolis matrix as a choice (planar2 only; a change restarts the run).
+    const CORIOLIS: &[ParamSpec] = &[brazo_sim::scenario::CORIOLIS_CHOICE];
+    if model == RobotModel::Planar2 && new_model == model {
+        let mut s = runner.scenario().clone();
+        let context = runner.session.default_context();
+        let n = s.dof();
+        if params_ui(ui, "robot", CORIOLIS, &mut s.robot.params, n, &context, &[]) {
+            state.preset = None;
+            *edit = Some(Edit::Replace {
+                scenario: Box::new(s),
+                note: None,
+            });
+        }
+    }
     if new_model != model {
         let (scenario, notes) = fit_to_robot(runner.scenario(), new_model);
         state.preset = None;

@@ -69,6 +69,10 @@ fn plot(ui: &mut Ui, height: f32, p: &MiniPlot<'_>) {
 
 fn functions_ui(ui: &mut Ui, st: &mut FunctionsUi, runner: &Runner) {
     let law = current_law(runner);
+    if let Some(law) = &law {
+        per_joint_ui(ui, law, runner);
+        ui.separator();
+    }
     let (peak, at) = bounded_f_peak();
     let limit = 1.0 / (1.0 + std::f64::consts::FRAC_PI_2.powi(2)).sqrt();
     // (a) f(x) for several ψ (and the current law's).
@@ -185,6 +189,9 @@ fn functions_ui(ui: &mut Ui, st: &mut FunctionsUi, runner: &Runner) {
             curves,
         },
     );
+}
+
+fn per_joint_ui(ui: &mut Ui, law: &BoundedFamily<3>, runner: &Runner) {
     // Per joint: the tuning rule and the peak commanded torque against the motor limit.
     let limits = runner.session.robot_torque_limits();
     let metrics = runner.session.metrics();

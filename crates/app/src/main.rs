@@ -1,5 +1,5 @@
 //! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
-//! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]`.
+//! [--seeds [ITEM]] [--figures] [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]`.
 //!
 //! On wasm32 this binary is empty: the browser entry is `brazo_app::web::WebHandle`.
 
@@ -29,11 +29,15 @@ mod native {
         at_end: Option<AtEnd>,
         prerun_s: Option<f64>,
         stats: bool,
+        /// Open the Seeds window, with this item (its name, e.g. "Table 5") selected.
+        seeds: Option<Option<String>>,
+        figures: bool,
     }
 
     const USAGE: &str =
         "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
+                         [--seeds [ITEM]] [--figures] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]";
 
     fn parse_args() -> Result<Args, String> {
@@ -47,6 +51,8 @@ mod native {
             at_end: None,
             prerun_s: None,
             stats: false,
+            seeds: None,
+            figures: false,
         };
         let mut it = std::env::args().skip(1).peekable();
         while let Some(a) = it.next() {
@@ -59,6 +65,24 @@ mod native {
                         "--compare needs at least one file or preset\n{USAGE}"
                     ));
                 }
+                continue;
+            }
+            if a == "--seeds" {
+                let item = it.next_if(|v| !v.starts_with("--"));
+                if let Some(name) = &item {
+                    if !brazo_sim::seeds::ITEMS
+                        .iter()
+                        .any(|i| i.name == name.as_str())
+                    {
+                        let names: Vec<&str> =
+                            brazo_sim::seeds::ITEMS.iter().map(|i| i.name).collect();
+                        return Err(format!(
+                            "--seeds {name}: no such table or figure; one of: {}",
+                            names.join(", ")
+                        ));
+                    }
+                }
+                args.seeds = Some(item);
                 continue;
             }
             let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value\n{USAGE}"));
@@ -102,6 +126,7 @@ mod native {
                     args.prerun_s = Some(t);
                 }
                 "--stats" => args.stats = true,
+                "--figures" => args.figures = true,
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
@@ -198,6 +223,7 @@ mod native {
         };
         let speed = args.speed;
         let (at_end, prerun_s, stats) = (args.at_end, args.prerun_s, args.stats);
+        let (seeds, figures) = (args.seeds.clone(), args.figures);
         let intervals: brazo_app::FrameStatsSlot = Default::default();
         let intervals_out = intervals.clone();
         let run = eframe::run_native(
@@ -220,6 +246,20 @@ mod native {
                 }
                 if stats {
                     app.frame_intervals_s = Some(Vec::with_capacity(100_000));
+                }
+                if let Some(item) = seeds {
+                    app.seeds.open = true;
+                    let index = item.and_then(|name| {
+                        brazo_sim::seeds::ITEMS.iter().position(|i| i.name == name)
+                    });
+                    if let Some(brazo_app::seeds_panel::SeedsAction::Load(load)) =
+                        index.and_then(|i| app.seeds.select(i))
+                    {
+                        app.load_seed_item(load);
+                    }
+                }
+                if figures {
+                    app.functions.open = true;
                 }
                 app.screenshot = plan;
                 app.on_exit_stats = Some(intervals_out);

@@ -93,6 +93,44 @@ impl WebHandle {
             .err()
     }
 
+    /// Test hook: selects the Seeds item named `name` (what a click in the Seeds window does)
+    /// and loads it; the error, if it cannot.
+    #[wasm_bindgen]
+    pub fn open_seed_item(&self, name: &str) -> Option<String> {
+        let Some(mut app) = self.runner.app_mut::<BrazoApp>() else {
+            return Some("the app is not running".into());
+        };
+        let Some(i) = brazo_sim::seeds::ITEMS
+            .iter()
+            .position(|it| it.name == name)
+        else {
+            return Some(format!("no seed item {name}"));
+        };
+        app.seeds.open = true;
+        if let Some(crate::seeds_panel::SeedsAction::Load(load)) = app.seeds.select(i) {
+            app.load_seed_item(load);
+        }
+        app.runner.config_error.clone()
+    }
+
+    /// Test hook: the selected Seeds item's verdicts, comma separated, once computed (empty
+    /// before).
+    #[wasm_bindgen]
+    pub fn seed_verdicts(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| {
+                app.seeds.selected_cells().map(|cells| {
+                    cells
+                        .iter()
+                        .map(|c| c.verdict.as_str())
+                        .collect::<Vec<_>>()
+                        .join(",")
+                })
+            })
+            .unwrap_or_default()
+    }
+
     /// Test hook: the number of runs shown (1 outside compare mode).
     #[wasm_bindgen]
     pub fn run_count(&self) -> usize {

@@ -127,6 +127,17 @@ const MOTOR_LIMIT: ParamSpec = ParamSpec::new(
     "motor torque limits τ^max, used by torque_limit_nm = \"robot\" and rule (30) (seed 003 Table I)",
 );
 
+/// `[robot] coriolis` of `planar2`: the derived matrix or seed 000's printed one.
+pub const CORIOLIS_CHOICE: ParamSpec = ParamSpec::new(
+    "coriolis",
+    "",
+    Shape::Choice(&["derived", "printed"]),
+    Range::closed(0.0, 0.0),
+    D::Word("derived"),
+    "Coriolis matrix C: derived from M (Christoffel symbols) or as printed in seed 000 \
+     section 2 (wrong: Mdot - 2C is not skew and the free arm's energy drifts)",
+);
+
 const PLANAR2_PARAMS: &[ParamSpec] = &[
     LINK1,
     LINK2,
@@ -149,15 +160,7 @@ const PLANAR2_PARAMS: &[ParamSpec] = &[
     GRAVITY,
     FRICTION,
     MOTOR_LIMIT,
-    ParamSpec::new(
-        "coriolis",
-        "",
-        Shape::Choice(&["derived", "printed"]),
-        Range::closed(0.0, 0.0),
-        D::Word("derived"),
-        "Coriolis matrix C: derived from M (Christoffel symbols) or as printed in seed 000 \
-         section 2 (wrong: Mdot - 2C is not skew and the free arm's energy drifts)",
-    ),
+    CORIOLIS_CHOICE,
 ];
 const CICESE2_PARAMS: &[ParamSpec] = &[LINK1, LINK2, GRAVITY, FRICTION, MOTOR_LIMIT];
 const BUAP3_PARAMS: &[ParamSpec] = &[GRAVITY, FRICTION, MOTOR_LIMIT];
