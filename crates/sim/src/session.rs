@@ -205,16 +205,9 @@ fn build_sim<R: Robot<N>, const N: usize>(
         step_s: sc.integrator.step_s,
         zero_order_hold: settings.control_period_steps > 0,
     });
-    // Continuous sign control: S rests within about k·h of the surface (see `metrics`).
-    let metrics = match (&controller, sc.metrics.reach_tolerance) {
-        (crate::control::Controller::Sliding(law), None) if settings.control_period_steps == 0 => {
-            let mut tol = [crate::scenario::DEFAULT_REACH_TOLERANCE; N];
-            for (t, k) in tol.iter_mut().zip(law.k.iter()) {
-                *t = t.max(2.0 * k * sc.integrator.step_s);
-            }
-            metrics.with_reach_tolerance(tol)
-        }
-        _ => metrics,
+    let metrics = match scaled_reach_tolerance(&controller, sc) {
+        Some(tol) => metrics.with_reach_tolerance(tol),
+        None => metrics,
     };
     let plant = match crate::perturb::plant_change(&sc.plant, N)? {
         Some(change) => Some(
@@ -257,6 +250,24 @@ fn build_sim<R: Robot<N>, const N: usize>(
         }
     }
     Ok(sim)
+}
+
+/// Continuous sign control: `S` rests within about `k·h` of the surface, so the reaching
+/// tolerance is `max(1e-3, 2 k_i h)` unless `metrics.reach_tolerance` is set (see `metrics`).
+fn scaled_reach_tolerance<const N: usize>(
+    controller: &crate::control::Controller<N>,
+    sc: &Scenario,
+) -> Option<[f64; N]> {
+    match (controller, sc.metrics.reach_tolerance) {
+        (crate::control::Controller::Sliding(law), None) if sc.control_period_steps() == 0 => {
+            let mut tol = [crate::scenario::DEFAULT_REACH_TOLERANCE; N];
+            for (t, k) in tol.iter_mut().zip(law.k.iter()) {
+                *t = t.max(2.0 * k * sc.integrator.step_s);
+            }
+            Some(tol)
+        }
+        _ => None,
+    }
 }
 
 /// Applies the scenario's overrides of the model's parameters (declared by
@@ -494,8 +505,13 @@ impl Session {
         &mut self,
         config: &ControllerConfig,
     ) -> Result<Vec<String>, ConfigError> {
+        let mut scenario = self.scenario.clone();
+        scenario.controller = config.clone();
         let warnings = with_sim!(&mut self.sim, s => {
             let built = config.build(&s.robot().torque_limits())?;
+            if let Some(tol) = scaled_reach_tolerance(&built.controller, &scenario) {
+                s.set_reach_tolerance(tol);
+            }
             s.set_controller(built.controller);
             built.warnings
         });

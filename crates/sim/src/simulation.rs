@@ -208,6 +208,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.pending = Some(controller);
     }
 
+    /// Sets the per-joint reaching tolerance of the metrics (a retuned sliding law's `k`).
+    pub fn set_reach_tolerance(&mut self, tol: [f64; N]) {
+        self.metrics = self.metrics.clone().with_reach_tolerance(tol);
+    }
+
     /// Changes the torque limits at once.
     pub fn set_torque_limit(&mut self, limit: Option<Vector<N>>) {
         self.torque_limit = limit;

@@ -141,6 +141,25 @@ fn continuous_sign_reaching_uses_a_tolerance_that_scales_with_k_h() {
         m.joints.iter().all(|j| j.reaching_s.is_none()),
         "S rests near k h = 5e-3 without changing sign: a 1e-3 tolerance misses it"
     );
+    // Retuning k live rescales the tolerance: k = 1 retuned to 50 at t = 0 reaches like k = 50.
+    let k1 = set(&base, "controller.k", toml::Value::Float(1.0));
+    let mut s = Session::new(&k1).unwrap();
+    let mut config = k1.controller.clone();
+    config.params.insert(
+        "k".into(),
+        brazo_sim::params::ParamValue::List(vec![50.0, 50.0]),
+    );
+    s.set_controller(&config).unwrap();
+    let retuned = s.run_to_end().unwrap();
+    for (j, m) in retuned.joints.iter().enumerate() {
+        let law = s0[j] / 50.0;
+        let t = m.reaching_s.expect("reached after the retune");
+        assert!(
+            (t - law).abs() < 0.02 * law,
+            "joint {}: {t} vs {law}",
+            j + 1
+        );
+    }
     // Sampled control keeps the fixed tolerance (S changes sign).
     let sampled = Session::new(&preset("seed000_table2_sliding_k50"))
         .unwrap()
