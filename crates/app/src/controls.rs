@@ -248,21 +248,18 @@ pub fn controls_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner) 
 fn run_ui(ui: &mut Ui, runner: &mut Runner) {
     ui.horizontal(|ui| {
         let label = if runner.running { "Pause" } else { "Play" };
-        if ui.button(label).clicked() {
-            if !runner.running && runner.at_duration() && runner.at_end != AtEnd::Continue {
-                runner.reset();
-            }
-            runner.running = !runner.running;
+        if ui.button(label).on_hover_text("Space").clicked() {
+            play_pause(runner);
         }
         if ui
             .button("Step")
-            .on_hover_text("Advance 10 ms of simulated time")
+            .on_hover_text("Advance 10 ms of simulated time (S)")
             .clicked()
         {
             runner.running = false;
             runner.step_for(0.01);
         }
-        if ui.button("Reset").clicked() {
+        if ui.button("Reset").on_hover_text("R").clicked() {
             runner.reset();
         }
         ComboBox::from_label("at the end")
@@ -300,6 +297,55 @@ fn run_ui(ui: &mut Ui, runner: &mut Runner) {
     if !runner.running && runner.at_duration() && runner.error.is_none() {
         ui.label(RichText::new("Run complete: Play starts it again.").small());
     }
+}
+
+/// The keyboard shortcuts, as the help lists them.
+pub const SHORTCUTS: [(&str, &str); 4] = [
+    ("Space", "play / pause"),
+    ("R", "reset to t = 0 (every run in compare mode)"),
+    ("S", "step 10 ms of simulated time (paused)"),
+    ("F1 or ?", "show / hide this help"),
+];
+
+/// What a key asked for this frame (none while a text field has the keyboard).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shortcut {
+    PlayPause,
+    Reset,
+    Step,
+    Help,
+}
+
+/// The shortcut pressed this frame, if any.
+pub fn shortcut(ctx: &egui::Context) -> Option<Shortcut> {
+    if ctx.egui_wants_keyboard_input() {
+        return None;
+    }
+    ctx.input(|i| {
+        let plain = !i.modifiers.ctrl && !i.modifiers.command && !i.modifiers.alt;
+        if !plain {
+            return None;
+        }
+        if i.key_pressed(egui::Key::Space) {
+            Some(Shortcut::PlayPause)
+        } else if i.key_pressed(egui::Key::R) {
+            Some(Shortcut::Reset)
+        } else if i.key_pressed(egui::Key::S) {
+            Some(Shortcut::Step)
+        } else if i.key_pressed(egui::Key::F1) || i.key_pressed(egui::Key::Questionmark) {
+            Some(Shortcut::Help)
+        } else {
+            None
+        }
+    })
+}
+
+/// Play or pause, as the Play/Pause button does (a finished run starts again).
+pub fn play_pause(runner: &mut Runner) {
+    if !runner.running && runner.at_duration() && runner.at_end != AtEnd::Continue {
+        runner.reset();
+    }
+    runner.running = !runner.running;
 }
 
 fn at_end_label(a: AtEnd) -> &'static str {

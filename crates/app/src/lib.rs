@@ -110,6 +110,8 @@ pub struct BrazoApp {
     pub seeds: seeds_panel::SeedsUi,
     /// Seed 003's Figures 1-2 with the current parameters.
     pub functions: functions_panel::FunctionsUi,
+    /// The keyboard shortcuts' help window.
+    pub help_open: bool,
     title: String,
 }
 
@@ -156,6 +158,7 @@ impl BrazoApp {
             scan: scan::ScanUi::default(),
             seeds: seeds_panel::SeedsUi::default(),
             functions: functions_panel::FunctionsUi::default(),
+            help_open: false,
             title: String::new(),
         })
     }
@@ -181,6 +184,32 @@ impl BrazoApp {
         self.controls.preset = preset_index(self.runner.scenario());
         self.plots = Plots::default();
         Ok(())
+    }
+
+    /// Acts on a keyboard shortcut (the same as the buttons it names).
+    pub fn apply_shortcut(&mut self, key: controls::Shortcut) {
+        use controls::Shortcut;
+        match key {
+            Shortcut::PlayPause => controls::play_pause(&mut self.runner),
+            Shortcut::Reset => match &mut self.compare {
+                Some(c) => {
+                    let running = self.runner.running;
+                    c.reset_all(&mut self.runner);
+                    self.runner.running = running;
+                }
+                None => self.runner.reset(),
+            },
+            Shortcut::Step => {
+                self.runner.running = false;
+                match &mut self.compare {
+                    Some(c) => c.step_all(&mut self.runner, 0.01),
+                    None => {
+                        self.runner.step_for(0.01);
+                    }
+                }
+            }
+            Shortcut::Help => self.help_open = !self.help_open,
+        }
     }
 
     /// Loads what a Seeds item names: a preset, a comparison preset or the functions panel.
@@ -537,6 +566,9 @@ fn write_png(_path: &std::path::Path, _img: &egui::ColorImage) -> Result<(), Str
 impl eframe::App for BrazoApp {
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        if let Some(key) = controls::shortcut(&ctx) {
+            self.apply_shortcut(key);
+        }
         if self.realtime {
             match &mut self.compare {
                 Some(c) => c.frame(&mut self.runner),
@@ -562,6 +594,13 @@ impl eframe::App for BrazoApp {
                         .clicked()
                     {
                         self.scan.open = true;
+                    }
+                    if ui
+                        .button("Shortcuts")
+                        .on_hover_text("the keyboard shortcuts (F1 or ?)")
+                        .clicked()
+                    {
+                        self.help_open = !self.help_open;
                     }
                     if ui
                         .button("Figures 1-2…")
@@ -601,6 +640,23 @@ impl eframe::App for BrazoApp {
             if self.seeds.poll(scan::slice_budget(dt)) {
                 ctx.request_repaint();
             }
+        }
+        if self.help_open {
+            let mut open = self.help_open;
+            egui::Window::new("Keyboard shortcuts")
+                .open(&mut open)
+                .resizable(false)
+                .show(&ctx, |ui| {
+                    egui::Grid::new("shortcuts").num_columns(2).show(ui, |ui| {
+                        for (key, what) in controls::SHORTCUTS {
+                            ui.label(egui::RichText::new(key).strong());
+                            ui.label(what);
+                            ui.end_row();
+                        }
+                    });
+                    ui.weak("Keys act when no text field has the keyboard.");
+                });
+            self.help_open = open;
         }
         if self.functions.open {
             functions_panel::functions_window(&ctx, &mut self.functions, &self.runner);

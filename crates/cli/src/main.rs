@@ -2,7 +2,8 @@
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
 //! - `brazo tables [--findings | --errata]`
-//! - `brazo sweep FILE.toml --grid N [--csv OUT.csv] [--threads T]`
+//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T]`
+//! - `brazo merge A.csv B.csv... [--csv OUT.csv]`
 //! - `brazo params [--markdown]`
 //! - `brazo compare FILE... [--csv OUT]`
 //! - `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`
@@ -103,7 +104,25 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Compute only shard I of S (I from 0): a contiguous block of the row-major cells.
+        /// The shards' CSVs concatenated in order (header once) are the whole map; `brazo
+        /// merge` checks and joins them.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<sweep::Shard>,
     },
+    /// Join the CSVs of `brazo sweep --shard` into the whole map, checking gaps and overlaps.
+    Merge {
+        /// Shard CSVs, in any order.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Write the merged map here (stdout without it).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+}
+
+fn parse_shard(s: &str) -> Result<sweep::Shard, String> {
+    sweep::Shard::parse(s).map_err(|e| e.to_string())
 }
 
 /// Reads and builds a scenario (once) from a file, or from the embedded presets by name.
@@ -138,7 +157,9 @@ fn main() -> ExitCode {
             grid,
             csv,
             threads,
-        } => sweep::sweep(&file, grid, csv.as_deref(), threads),
+            shard,
+        } => sweep::sweep(&file, grid, csv.as_deref(), threads, shard),
+        Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),
         Command::Compare { files, csv } => compare::compare(&files, csv.as_deref()),
         Command::Scan {
             file,

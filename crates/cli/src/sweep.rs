@@ -1,26 +1,106 @@
-//! `brazo sweep`: region-of-attraction map over initial `(q1, q2)`.
+//! `brazo sweep`: region-of-attraction map over initial `(q1, q2)`, whole or one shard of it;
+//! `brazo merge`: the shards' CSVs back into the whole map, checked for gaps and overlaps.
+//!
+//! The map's cells are numbered row-major in `q1` (`cell = i·N + j` for `q1 = axis[i]`,
+//! `q2 = axis[j]`). Shard `I/S` (`I` from 0) computes the contiguous cells
+//! `[⌊I·N²/S⌋, ⌊(I+1)·N²/S⌋)`, so the shards' CSVs, concatenated in shard order with the header
+//! once, are byte for byte the unsharded CSV; `brazo merge` accepts them in any order.
 
-use std::io::Write as _;
+use std::io::{IsTerminal as _, Write as _};
 use std::path::Path;
 
 use anyhow::Context as _;
 use brazo_sim::sweep::{grid, run_point, SweepCell};
 use rayon::prelude::*;
 
-/// Runs the sweep (in parallel on the current rayon pool).
-/// `base` has been validated and built once by the caller.
-pub fn run_grid(base: &brazo_sim::Scenario, n: u32) -> Vec<SweepCell> {
-    grid(n)
+/// The sweep CSV's header: the map, then each row's cell index and the grid size (what
+/// `brazo merge` checks).
+pub const HEADER: [&str; 6] = ["q1_0", "q2_0", "settled", "settling_s", "cell", "grid"];
+
+/// `I/S`: shard `I` (from 0) of `S`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+impl Shard {
+    /// Reads `I/S`.
+    ///
+    /// # Errors
+    /// Anything but two whole numbers with `S ≥ 1` and `0 ≤ I < S`.
+    pub fn parse(text: &str) -> anyhow::Result<Self> {
+        let bad = || {
+            anyhow::anyhow!(
+                "--shard {text}: expected I/S with whole numbers 0 <= I < S (shard I of S, from 0)"
+            )
+        };
+        let (i, s) = text.split_once('/').ok_or_else(bad)?;
+        let index: u64 = i.trim().parse().map_err(|_| bad())?;
+        let count: u64 = s.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The cells `[start, end)` of this shard out of `total`.
+    pub fn cells(self, total: u64) -> std::ops::Range<u64> {
+        let at = |k: u64| (u128::from(k) * u128::from(total) / u128::from(self.count)) as u64;
+        at(self.index)..at(self.index + 1)
+    }
+}
+
+/// Runs the cells `range` of the `n × n` sweep (in parallel on the current rayon pool),
+/// ticking `progress` once a cell. `base` has been validated and built once by the caller.
+pub fn run_cells(
+    base: &brazo_sim::Scenario,
+    n: u32,
+    range: std::ops::Range<u64>,
+    progress: &indicatif::ProgressBar,
+) -> Vec<SweepCell> {
+    let points = grid(n);
+    let start = range.start as usize;
+    let end = (range.end as usize).min(points.len());
+    points[start.min(end)..end]
         .par_iter()
-        .map(|&(a, b)| run_point(base, a, b))
+        .map(|&(a, b)| {
+            let c = run_point(base, a, b);
+            progress.inc(1);
+            c
+        })
         .collect()
+}
+
+/// A progress bar on stderr when it is a terminal (hidden otherwise: logs stay clean).
+fn progress_bar(len: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {per_sec}, eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn writer(csv: Option<&Path>) -> anyhow::Result<Box<dyn std::io::Write>> {
+    Ok(match csv {
+        Some(p) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        )),
+        None => Box::new(std::io::stdout().lock()),
+    })
 }
 
 pub fn sweep(
     file: &Path,
-    grid: u32,
+    n: u32,
     csv: Option<&Path>,
     threads: Option<usize>,
+    shard: Option<Shard>,
 ) -> anyhow::Result<()> {
     let scenario = crate::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
@@ -30,35 +110,169 @@ pub fn sweep(
         .num_threads(threads.unwrap_or(0))
         .build()
         .context("starting worker threads")?;
+    let total = u64::from(n) * u64::from(n);
+    let range = shard.map_or(0..total, |s| s.cells(total));
+    let bar = progress_bar(range.end - range.start);
     let started = std::time::Instant::now();
-    let cells = pool.install(|| run_grid(&scenario, grid));
+    let cells = pool.install(|| run_cells(&scenario, n, range.clone(), &bar));
+    bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
-    let out: Box<dyn std::io::Write> = match csv {
-        Some(p) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        )),
-        None => Box::new(std::io::stdout().lock()),
-    };
-    let mut w = csv::Writer::from_writer(out);
-    w.write_record(["q1_0", "q2_0", "settled", "settling_s"])?;
-    for c in &cells {
+    let mut w = csv::Writer::from_writer(writer(csv)?);
+    w.write_record(HEADER)?;
+    for (k, c) in (range.start..).zip(&cells) {
         w.write_record([
             c.q1_0_deg.to_string(),
             c.q2_0_deg.to_string(),
             c.settled.to_string(),
             c.settling_s.map(|t| t.to_string()).unwrap_or_default(),
+            k.to_string(),
+            n.to_string(),
         ])?;
     }
     w.flush()?;
     let settled = cells.iter().filter(|c| c.settled).count();
-    let mut err = std::io::stderr().lock();
+    let of = match shard {
+        Some(s) => format!(
+            " (shard {}/{}: cells {}..{} of {total})",
+            s.index, s.count, range.start, range.end
+        ),
+        None => String::new(),
+    };
     writeln!(
-        err,
-        "{settled} of {} initial conditions settled (|e| < {} rad at the end); {:.1} runs/s on {} threads",
+        std::io::stderr().lock(),
+        "{settled} of {} initial conditions settled (|e| < {} rad at the end){of}; {:.1} runs/s on {} threads",
         cells.len(),
         scenario.metrics.settle_threshold_rad,
         cells.len() as f64 / elapsed.max(1e-9),
         pool.current_num_threads()
     )?;
     Ok(())
+}
+
+/// One row of a shard: its fields as written, its cell and grid.
+struct Row {
+    fields: csv::StringRecord,
+    file: usize,
+}
+
+/// `brazo merge A.csv B.csv … [--csv OUT]`: the whole map in cell order, header once.
+///
+/// # Errors
+/// A file that cannot be read or is not a sweep CSV, shards of different grids, a cell in two
+/// files (overlap) or in none (gap) — each named with its files and cells.
+pub fn merge(files: &[std::path::PathBuf], csv: Option<&Path>) -> anyhow::Result<()> {
+    let mut grid_size: Option<(u64, usize)> = None;
+    let mut rows: Vec<Option<Row>> = Vec::new();
+    let mut overlaps = Vec::new();
+    for (fi, path) in files.iter().enumerate() {
+        let name = path.display();
+        let mut r = csv::Reader::from_path(path).with_context(|| format!("cannot read {name}"))?;
+        let header = r.headers().with_context(|| format!("{name}: no header"))?;
+        if header.iter().collect::<Vec<_>>() != HEADER {
+            anyhow::bail!(
+                "{name}: not a `brazo sweep` CSV (header {:?}, expected {})",
+                header.iter().collect::<Vec<_>>(),
+                HEADER.join(",")
+            );
+        }
+        for (line, rec) in r.records().enumerate() {
+            let rec = rec.with_context(|| format!("{name}: row {}", line + 2))?;
+            let num = |i: usize, what: &str| -> anyhow::Result<u64> {
+                rec.get(i).and_then(|v| v.parse().ok()).with_context(|| {
+                    format!("{name}: row {}: `{what}` is not a whole number", line + 2)
+                })
+            };
+            let (cell, n) = (num(4, "cell")?, num(5, "grid")?);
+            match grid_size {
+                None => {
+                    let total = n
+                        .checked_mul(n)
+                        .filter(|t| *t <= 1_000_000)
+                        .with_context(|| format!("{name}: grid {n} is too large"))?;
+                    grid_size = Some((n, fi));
+                    rows = (0..total).map(|_| None).collect();
+                }
+                Some((g, first)) if g != n => anyhow::bail!(
+                    "{name}: grid {n}, but {} has grid {g}: shards of different sweeps",
+                    files[first].display()
+                ),
+                Some(_) => {}
+            }
+            let slot = rows.get_mut(cell as usize).with_context(|| {
+                format!(
+                    "{name}: row {}: cell {cell} is outside the {n} x {n} grid",
+                    line + 2
+                )
+            })?;
+            match slot {
+                Some(prev) => overlaps.push((cell, prev.file, fi)),
+                None => {
+                    *slot = Some(Row {
+                        fields: rec,
+                        file: fi,
+                    })
+                }
+            }
+        }
+    }
+    let Some((n, _)) = grid_size else {
+        anyhow::bail!("no rows in {} file(s): nothing to merge", files.len());
+    };
+    if let Some(&(cell, a, b)) = overlaps.first() {
+        anyhow::bail!(
+            "{} cell(s) appear twice, the first, cell {cell}, in {} and {}: overlapping shards",
+            overlaps.len(),
+            files[a].display(),
+            files[b].display()
+        );
+    }
+    let gaps = ranges(
+        rows.iter()
+            .enumerate()
+            .filter(|(_, r)| r.is_none())
+            .map(|(k, _)| k as u64),
+    );
+    if !gaps.is_empty() {
+        let shown: Vec<String> = gaps
+            .iter()
+            .take(8)
+            .map(|(a, b)| {
+                if a == b {
+                    format!("{a}")
+                } else {
+                    format!("{a}-{b}")
+                }
+            })
+            .collect();
+        anyhow::bail!(
+            "cells missing from the {n} x {n} map: {}{} (a shard was not run or not given)",
+            shown.join(", "),
+            if gaps.len() > 8 { ", …" } else { "" }
+        );
+    }
+    let mut w = csv::Writer::from_writer(writer(csv)?);
+    w.write_record(HEADER)?;
+    for r in rows.iter().flatten() {
+        w.write_record(&r.fields)?;
+    }
+    w.flush()?;
+    writeln!(
+        std::io::stderr().lock(),
+        "merged {} cells of the {n} x {n} map from {} file(s)",
+        rows.len(),
+        files.len()
+    )?;
+    Ok(())
+}
+
+/// Consecutive runs `(first, last)` of an increasing sequence.
+fn ranges(ks: impl Iterator<Item = u64>) -> Vec<(u64, u64)> {
+    let mut out: Vec<(u64, u64)> = Vec::new();
+    for k in ks {
+        match out.last_mut() {
+            Some((_, last)) if *last + 1 == k => *last = k,
+            _ => out.push((k, k)),
+        }
+    }
+    out
 }

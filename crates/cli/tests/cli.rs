@@ -174,7 +174,7 @@ fn sweep_maps_the_grid() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], "q1_0,q2_0,settled,settling_s");
+    assert_eq!(lines[0], "q1_0,q2_0,settled,settling_s,cell,grid");
     assert_eq!(lines.len(), 10);
     assert_eq!(
         lines[1].split(',').take(2).collect::<Vec<_>>(),
@@ -182,6 +182,109 @@ fn sweep_maps_the_grid() {
     );
     // The centre (0, 0) starts on the reference: it settles at once.
     assert!(lines[5].starts_with("0,0,true,"), "{}", lines[5]);
+    assert!(lines[5].ends_with(",4,3"), "{}", lines[5]);
+}
+
+/// `--shard I/S`: the shards' CSVs concatenated (header once) are the unsharded map byte for
+/// byte; `brazo merge` joins them in any order and refuses gaps, overlaps and mixed grids.
+#[test]
+fn sharded_sweeps_concatenate_to_the_whole_map_and_merge_checks_them() {
+    let dir = tmp("shards");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scen = short_scenario("seed000_ic_sweep_ctrl23.toml", 0.2);
+    let sweep = |extra: &[&str], out: &std::path::Path| {
+        let o = brazo()
+            .arg("sweep")
+            .arg(&scen)
+            .args(["--grid", "4", "--threads", "1"])
+            .args(extra)
+            .arg("--csv")
+            .arg(out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let whole = dir.join("whole.csv");
+    sweep(&[], &whole);
+    let whole_text = std::fs::read_to_string(&whole).unwrap();
+    // 16 cells in 3 shards (5, 5, 6) and in 20 shards (some empty).
+    for count in [3, 20] {
+        let mut joined = String::new();
+        let mut files = Vec::new();
+        for i in 0..count {
+            let f = dir.join(format!("s{count}_{i}.csv"));
+            sweep(&["--shard", &format!("{i}/{count}")], &f);
+            let text = std::fs::read_to_string(&f).unwrap();
+            let mut lines = text.lines();
+            let header = lines.next().unwrap();
+            if joined.is_empty() {
+                joined.push_str(header);
+                joined.push('\n');
+            }
+            for l in lines {
+                joined.push_str(l);
+                joined.push('\n');
+            }
+            files.push(f);
+        }
+        assert_eq!(joined, whole_text, "{count} shards concatenated");
+        // Merged in reverse order: the same bytes.
+        files.reverse();
+        let merged = dir.join(format!("merged{count}.csv"));
+        let o = brazo()
+            .arg("merge")
+            .args(&files)
+            .arg("--csv")
+            .arg(&merged)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(std::fs::read_to_string(&merged).unwrap(), whole_text);
+    }
+    let merge_err = |files: &[std::path::PathBuf]| {
+        let o = brazo().arg("merge").args(files).output().unwrap();
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    // A missing shard: the gap is named by its cells.
+    let e = merge_err(&[dir.join("s3_0.csv"), dir.join("s3_2.csv")]);
+    assert!(e.contains("cells missing") && e.contains("5-9"), "{e}");
+    // The same shard twice: an overlap, with both files.
+    let e = merge_err(&[
+        dir.join("s3_0.csv"),
+        dir.join("s3_1.csv"),
+        dir.join("s3_1.csv"),
+        dir.join("s3_2.csv"),
+    ]);
+    assert!(e.contains("appear twice") && e.contains("s3_1.csv"), "{e}");
+    // Another grid, and a file that is not a sweep.
+    let other = dir.join("grid3.csv");
+    let o = brazo()
+        .arg("sweep")
+        .arg(&scen)
+        .args(["--grid", "3", "--threads", "1", "--csv"])
+        .arg(&other)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let e = merge_err(&[dir.join("s3_0.csv"), other]);
+    assert!(e.contains("different sweeps"), "{e}");
+    let not_sweep = dir.join("not_sweep.csv");
+    std::fs::write(&not_sweep, "a,b\n1,2\n").unwrap();
+    let e = merge_err(&[not_sweep]);
+    assert!(e.contains("not a `brazo sweep` CSV"), "{e}");
+    // Bad shards are refused before anything runs.
+    for bad in ["3/3", "0/0", "a/b", "1", "2/1"] {
+        let o = brazo()
+            .arg("sweep")
+            .arg(&scen)
+            .args(["--grid", "4", "--shard", bad])
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "--shard {bad} was accepted");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains("--shard"), "{e}");
+    }
 }
 
 #[test]

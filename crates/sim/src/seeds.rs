@@ -1137,8 +1137,9 @@ pub fn strict_lyapunov_at_rest() -> Result<Finding, String> {
     let mut s = session_of(&sc)?;
     let mut along = Vec::new();
     while !s.finished() {
-        let x = s.step_sample().map_err(|e| e.to_string())?;
+        s.step().map_err(|e| e.to_string())?;
         if s.steps() % 40 == 0 {
+            let x = s.sample().map_err(|e| e.to_string())?;
             let qt = crate::linalg::Vector::<3>::from_fn(|i, _| x.q_ref[i] - x.q[i]);
             let dq = crate::linalg::Vector::<3>::from_fn(|i, _| x.dq[i]);
             along.push(law.epsilon0_upper(&bound, &qt, &dq));
@@ -1192,15 +1193,14 @@ pub fn printed_21_is_half_rate() -> Result<Finding, String> {
         // Every 10 s of simulated time.
         let every = (10.0 / s.step_s()).round() as u64;
         let mut at = Vec::new();
-        let mut last = Vec::new();
         while !s.finished() {
-            let x = s.step_sample().map_err(|e| e.to_string())?;
+            s.step().map_err(|e| e.to_string())?;
             if s.steps() % every == 0 {
+                let x = s.sample().map_err(|e| e.to_string())?;
                 at.push(x.error().iter().fold(0.0_f64, |m, e| m.max(e.abs())));
             }
-            last = x.q.clone();
         }
-        Ok((at, last))
+        Ok((at, s.sample().map_err(|e| e.to_string())?.q))
     };
     let (p_err, p_end) = trace(long(&printed)?)?;
     let (g_err, g_end) = trace(long(&gradient)?)?;
@@ -1253,12 +1253,11 @@ pub fn printed_coriolis_drift() -> Result<Finding, String> {
         let v0 = s.sample().map_err(|e| e.to_string())?.v.ok_or("no V")?;
         let mut worst = 0.0_f64;
         while !s.finished() {
-            let v = s
-                .step_sample()
-                .map_err(|e| e.to_string())?
-                .v
-                .ok_or("no V")?;
-            worst = worst.max((v - v0).abs() / v0.abs());
+            s.step().map_err(|e| e.to_string())?;
+            if s.steps() % 10 == 0 {
+                let v = s.sample().map_err(|e| e.to_string())?.v.ok_or("no V")?;
+                worst = worst.max((v - v0).abs() / v0.abs());
+            }
         }
         Ok(worst)
     };

@@ -397,7 +397,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// The closed loop at the current state (the output row for now): the row the next step
     /// will start from, its control update (a new zero-order-hold sample, noise) included.
     pub fn evaluate(&self) -> Result<Evaluation<N>, SimError> {
-        if self.updated_step == Some(self.step) {
+        let nothing_pending = self.settings.control_period_steps == 0
+            && self.disturbance.is_none()
+            && self.sensor.is_none()
+            && self.pending.is_none();
+        if nothing_pending || self.updated_step == Some(self.step) {
             return self.evaluate_at(self.time_s(), &self.state);
         }
         let mut next = self.clone();
