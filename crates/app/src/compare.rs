@@ -270,8 +270,10 @@ const SHORT: [&str; 10] = [
     "|e| end rad",
 ];
 
-/// The live metrics table (in a bottom panel), with "Copy CSV".
-pub fn table_ui(ui: &mut Ui, compare: &CompareState, main: &Runner) {
+/// The live metrics table (in a bottom panel), with "Copy CSV" and "Save CSV…"; returns
+/// whether "Save CSV…" was clicked.
+pub fn table_ui(ui: &mut Ui, compare: &CompareState, main: &Runner) -> bool {
+    let mut save = false;
     ui.horizontal(|ui| {
         ui.strong(format!("Metrics ({} runs, live)", compare.len()));
         if ui
@@ -281,6 +283,10 @@ pub fn table_ui(ui: &mut Ui, compare: &CompareState, main: &Runner) {
         {
             ui.ctx().copy_text(compare.table_csv(main));
         }
+        save = ui
+            .button("Save CSV…")
+            .on_hover_text("the same table as a file (a download in the browser)")
+            .clicked();
         ui.weak(&compare.title);
     });
     egui::ScrollArea::both().show(ui, |ui| {
@@ -311,6 +317,7 @@ pub fn table_ui(ui: &mut Ui, compare: &CompareState, main: &Runner) {
                 }
             });
     });
+    save
 }
 
 /// What the compare section of the side panel asked for.

@@ -16,6 +16,7 @@ pub mod runner;
 pub mod scan;
 pub mod seeds_panel;
 pub mod series;
+pub mod share;
 pub mod spectrum;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -66,6 +67,8 @@ pub struct ScreenshotPlan {
     pub path: Option<std::path::PathBuf>,
     /// Where to write the current scenario's TOML, if anywhere.
     pub save_scenario: Option<std::path::PathBuf>,
+    /// Where to write the recorded traces as CSV (`brazo run`'s header), if anywhere.
+    pub export_csv: Option<std::path::PathBuf>,
     /// Filled by the screenshot callback.
     pub image: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     pub requested: bool,
@@ -112,8 +115,23 @@ pub struct BrazoApp {
     pub functions: functions_panel::FunctionsUi,
     /// The keyboard shortcuts' help window.
     pub help_open: bool,
+    /// Save, open, links and exports.
+    pub share: share::ShareUi,
+    /// The preset the current setup came from ("Reset to preset" loads it again).
+    pub origin_preset: Option<usize>,
+    /// Keep the setup for the next start (off for scripted runs and tests).
+    pub persist: bool,
+    /// A message over the views until dismissed (a broken link, an unreadable saved setup).
+    pub banner: Option<String>,
+    /// The fragment last read from or written to the address bar (browser).
+    pub last_hash: String,
     title: String,
 }
+
+/// Storage key of the setup kept between starts (the scenario TOML).
+pub const STORAGE_SCENARIO: &str = "brazo.scenario";
+/// Storage key of the preset that setup came from.
+pub const STORAGE_ORIGIN: &str = "brazo.origin_preset";
 
 impl BrazoApp {
     /// Creates the app for `scenario`, installing the renderer into eframe's wgpu state.
@@ -159,8 +177,257 @@ impl BrazoApp {
             seeds: seeds_panel::SeedsUi::default(),
             functions: functions_panel::FunctionsUi::default(),
             help_open: false,
+            share: share::ShareUi::default(),
+            origin_preset: preset,
+            persist: false,
+            banner: None,
+            last_hash: String::new(),
             title: String::new(),
         })
+    }
+
+    /// Replaces the run with `scenario` (leaving compare mode); false, with the reason in
+    /// `runner.config_error`, when it does not build.
+    pub fn load_scenario(&mut self, scenario: Scenario) -> bool {
+        self.compare = None;
+        let ok = self.runner.apply(runner::Edit::Replace {
+            scenario: Box::new(scenario),
+            note: None,
+        });
+        if ok {
+            self.controls.preset = preset_index(self.runner.scenario());
+            self.origin_preset = self.controls.preset.or(self.origin_preset);
+            self.plots = Plots::default();
+        }
+        ok
+    }
+
+    /// Loads the setup kept by the last session, if any. A setup that no longer reads (an
+    /// older Brazo's keys) is reported in the banner and the current scenario stays.
+    pub fn restore(&mut self, storage: &dyn eframe::Storage) {
+        if let Some(i) = storage
+            .get_string(STORAGE_ORIGIN)
+            .and_then(|name| brazo_sim::presets::PRESETS.iter().position(|p| p.0 == name))
+        {
+            self.origin_preset = Some(i);
+        }
+        let Some(text) = storage.get_string(STORAGE_SCENARIO) else {
+            return;
+        };
+        match brazo_sim::load(&text) {
+            Ok(l) => {
+                let origin = self.origin_preset;
+                if self.load_scenario(l.scenario) {
+                    self.origin_preset = self.controls.preset.or(origin);
+                }
+            }
+            Err(e) => {
+                self.banner = Some(format!(
+                    "The setup kept from the last session could not be read ({e}); the default preset is loaded."
+                ));
+            }
+        }
+    }
+
+    /// Opens the scenario a link (or bare fragment) carries; a broken link or one of an unknown
+    /// version shows why in the banner and loads the default preset. Returns whether the link
+    /// was opened.
+    pub fn open_link(&mut self, link: &str) -> bool {
+        let opened = brazo_sim::link::decode(link).map_err(|e| e.to_string());
+        let result = opened.and_then(|sc| {
+            if self.load_scenario(sc) {
+                Ok(())
+            } else {
+                Err(self.runner.config_error.take().unwrap_or_default())
+            }
+        });
+        match result {
+            Ok(()) => {
+                self.banner = None;
+                true
+            }
+            Err(e) => {
+                self.banner = Some(format!(
+                    "This link could not be opened: {e}. The default preset is loaded instead."
+                ));
+                if let Ok(sc) = default_scenario() {
+                    self.load_scenario(sc);
+                }
+                false
+            }
+        }
+    }
+
+    /// The link that reproduces the current run, under `base`.
+    ///
+    /// # Errors
+    /// When the scenario does not serialise.
+    pub fn link(&self, base: &str) -> Result<String, String> {
+        brazo_sim::link::encode_link(base, self.runner.scenario()).map_err(|e| e.to_string())
+    }
+
+    /// The file name stem of the current scenario.
+    fn stem(&self) -> String {
+        share::file_stem(&self.runner.scenario().name)
+    }
+
+    /// The text of an opened file: a scenario (or a comparison of presets) replaces the run.
+    fn open_text(&mut self, name: &str, text: &str) {
+        if brazo_sim::compare::is_comparison(text) {
+            match compare::comparison_from_presets(text).and_then(|c| self.open_comparison(c)) {
+                Ok(()) => self.share.message = Some((format!("opened {name}"), false)),
+                Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+            }
+            return;
+        }
+        match brazo_sim::load(text) {
+            Ok(l) => {
+                if self.load_scenario(l.scenario) {
+                    self.share.message = Some((format!("opened {name}"), false));
+                } else {
+                    let e = self.runner.config_error.take().unwrap_or_default();
+                    self.share.message = Some((format!("{name}: {e}"), true));
+                }
+            }
+            Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+        }
+    }
+
+    /// The preset the setup came from, loaded again (the default preset when none).
+    pub fn reset_to_preset(&mut self) {
+        let text = self
+            .origin_preset
+            .and_then(|i| brazo_sim::presets::PRESETS.get(i))
+            .map(|p| p.1);
+        let sc = match text {
+            Some(t) => Scenario::from_toml_str(t),
+            None => default_scenario(),
+        };
+        match sc {
+            Ok(sc) => {
+                self.load_scenario(sc);
+                self.banner = None;
+            }
+            Err(e) => self.share.message = Some((e.to_string(), true)),
+        }
+    }
+
+    /// The "File" section: open, save, link, export, reset.
+    fn file_section(&mut self, ui: &mut Ui) {
+        for (name, text) in self.share.poll() {
+            self.open_text(&name, &text);
+        }
+        let busy = self.share.busy;
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .add_enabled(!busy, egui::Button::new("Open…"))
+                .on_hover_text("open a scenario TOML (what brazo run reads); a comparison of presets opens compare mode")
+                .clicked()
+            {
+                self.share.open();
+            }
+            if ui
+                .add_enabled(!busy, egui::Button::new("Save…"))
+                .on_hover_text("save the whole setup, live edits included, as the scenario TOML")
+                .clicked()
+            {
+                match self.runner.scenario().to_toml_string() {
+                    Ok(t) => self.share.save(&format!("{}.toml", self.stem()), t.into_bytes()),
+                    Err(e) => self.share.message = Some((e.to_string(), true)),
+                }
+            }
+            if ui
+                .button("Copy link")
+                .on_hover_text("a link that opens this exact run in the browser (brazo link FILE prints the same)")
+                .clicked()
+            {
+                self.copy_link(ui.ctx());
+            }
+            if ui
+                .button("Reset to preset")
+                .on_hover_text("drop every edit: the preset chosen last, as shipped (the default preset when none)")
+                .clicked()
+            {
+                self.reset_to_preset();
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Export:");
+            if ui
+                .add_enabled(!busy, egui::Button::new("traces CSV"))
+                .on_hover_text(format!(
+                    "the recorded rows at full precision, with brazo run's header ({} rows, one every {} steps)",
+                    self.runner.trace.len(),
+                    self.runner.trace.stride
+                ))
+                .clicked()
+            {
+                let csv = self.runner.trace.to_csv();
+                self.share.save(&format!("{}.csv", self.stem()), csv.into_bytes());
+            }
+            let mut part = None;
+            egui::ComboBox::from_label("PNG")
+                .selected_text("image of…")
+                .width(80.0)
+                .show_ui(ui, |ui| {
+                    if ui.selectable_label(false, "whole window").clicked() {
+                        part = Some(share::PngPart::Window);
+                    }
+                    for (i, name) in share::VIEW_NAMES.iter().enumerate() {
+                        if ui.selectable_label(false, format!("{name} view")).clicked() {
+                            part = Some(share::PngPart::View(i));
+                        }
+                    }
+                });
+            if let Some(part) = part.filter(|_| !busy) {
+                self.request_png(ui.ctx(), part);
+            }
+        });
+        if let Some((text, is_error)) = &self.share.message {
+            let color = if *is_error {
+                ui.visuals().error_fg_color
+            } else {
+                ui.visuals().weak_text_color()
+            };
+            ui.label(egui::RichText::new(text).color(color).small());
+        }
+    }
+
+    /// Asks for a PNG of the window or of one view.
+    pub fn request_png(&mut self, ctx: &egui::Context, part: share::PngPart) {
+        let (rect, suffix) = match part {
+            share::PngPart::Window => (ctx.content_rect(), "window".to_string()),
+            share::PngPart::View(i) => (
+                self.view_rects.get(i).copied().unwrap_or(egui::Rect::NOTHING),
+                share::VIEW_NAMES.get(i).copied().unwrap_or("view").to_string(),
+            ),
+        };
+        let name = format!("{}_{suffix}.png", self.stem());
+        self.share.request_png(part, rect, name);
+        ctx.request_repaint();
+    }
+
+    /// Copies the run's link to the clipboard (and, in the browser, puts it in the address bar).
+    pub fn copy_link(&mut self, ctx: &egui::Context) {
+        #[cfg(target_arch = "wasm32")]
+        let base = web::page_base();
+        #[cfg(not(target_arch = "wasm32"))]
+        let base = brazo_sim::link::DEFAULT_BASE.to_string();
+        match self.link(&base) {
+            Ok(link) => {
+                self.share.message = Some((
+                    format!("link copied ({} characters)", link.len()),
+                    false,
+                ));
+                #[cfg(target_arch = "wasm32")]
+                if let Some((_, fragment)) = link.split_once('#') {
+                    web::replace_hash(fragment);
+                    self.last_hash = fragment.to_string();
+                }
+                ctx.copy_text(link);
+            }
+            Err(e) => self.share.message = Some((e, true)),
+        }
     }
 
     /// Opens compare mode on `comparison` (its first run selected).
@@ -221,14 +488,7 @@ impl BrazoApp {
                 .and_then(|t| Scenario::from_toml_str(t).map_err(|e| e.to_string()))
             {
                 Ok(sc) => {
-                    self.compare = None;
-                    let ok = self.runner.apply(runner::Edit::Replace {
-                        scenario: Box::new(sc),
-                        note: None,
-                    });
-                    self.controls.preset = preset_index(self.runner.scenario());
-                    self.plots = Plots::default();
-                    if ok {
+                    if self.load_scenario(sc) {
                         Ok(())
                     } else {
                         Err(self.runner.config_error.clone().unwrap_or_default())
@@ -349,13 +609,21 @@ impl BrazoApp {
         }
     }
 
-    /// The window title: the controller kind and its first gain, e.g. "Brazo — sliding lambda1=2.00".
+    /// The window (and page) title: the scenario's name, the controller kind and its first
+    /// gain, e.g. "Brazo — Feeding motion — sliding lambda1=2.00".
     pub fn window_title(&self) -> String {
-        let c = &self.runner.scenario().controller;
+        let sc = self.runner.scenario();
+        let c = &sc.controller;
         let n = self.runner.session.dof();
-        match first_gain(c, &self.runner.session.default_context(), n) {
-            Some((name, v)) => format!("Brazo — {} {name}={v:.2}", c.kind.key()),
-            None => format!("Brazo — {}", c.kind.key()),
+        let law = match first_gain(c, &self.runner.session.default_context(), n) {
+            Some((name, v)) => format!("{} {name}={v:.2}", c.kind.key()),
+            None => c.kind.key().to_string(),
+        };
+        let name = sc.name.trim();
+        if name.is_empty() {
+            format!("Brazo — {law}")
+        } else {
+            format!("Brazo — {name} — {law}")
         }
     }
 
@@ -378,8 +646,13 @@ impl BrazoApp {
             let saved = plan
                 .save_scenario
                 .as_ref()
-                .map(|p| save_scenario(p, self.runner.scenario()));
-            if let Some(Err(e)) = saved {
+                .map(|p| save_scenario(p, self.runner.scenario()))
+                .unwrap_or(Ok(()))
+                .and_then(|()| match &plan.export_csv {
+                    Some(p) => save_text(p, &self.runner.trace.to_csv()),
+                    None => Ok(()),
+                });
+            if let Err(e) = saved {
                 *plan
                     .result
                     .lock()
@@ -544,6 +817,17 @@ fn save_scenario(_path: &std::path::Path, _scenario: &Scenario) -> Result<(), St
     Err("scenarios are saved to files by the native app only".into())
 }
 
+/// Writes `text` to `path`.
+#[cfg(not(target_arch = "wasm32"))]
+fn save_text(path: &std::path::Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(target_arch = "wasm32")]
+fn save_text(_path: &std::path::Path, _text: &str) -> Result<(), String> {
+    Err("files are written by the native app only".into())
+}
+
 /// Writes an egui image as an RGBA PNG.
 #[cfg(not(target_arch = "wasm32"))]
 fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<(), String> {
@@ -580,6 +864,9 @@ impl eframe::App for BrazoApp {
             .default_size(330.0)
             .show(ui, |ui| {
                 ui.heading("Brazo");
+                egui::CollapsingHeader::new("File")
+                    .default_open(true)
+                    .show(ui, |ui| self.file_section(ui));
                 ui.horizontal_wrapped(|ui| {
                     if ui
                         .button("Seeds…")
@@ -616,12 +903,37 @@ impl eframe::App for BrazoApp {
                 controls::controls_ui(ui, &mut self.controls, &mut self.runner);
             });
         if let Some(c) = &self.compare {
+            let mut save = false;
             egui::Panel::bottom("compare_table")
                 .resizable(true)
                 .default_size(150.0)
-                .show(ui, |ui| compare::table_ui(ui, c, &self.runner));
+                .show(ui, |ui| save = compare::table_ui(ui, c, &self.runner));
+            if save {
+                let csv = c.table_csv(&self.runner);
+                self.share.save(
+                    &format!("{}_table.csv", share::file_stem(&c.title)),
+                    csv.into_bytes(),
+                );
+            }
         }
-        egui::CentralPanel::default().show(ui, |ui| self.views_ui(ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            if let Some(text) = &self.banner {
+                let mut close = false;
+                egui::Frame::new()
+                    .fill(ui.visuals().warn_fg_color.gamma_multiply(0.25))
+                    .inner_margin(6.0)
+                    .show(ui, |ui| {
+                        ui.horizontal_wrapped(|ui| {
+                            ui.label(text);
+                            close = ui.button("OK").clicked();
+                        });
+                    });
+                if close {
+                    self.banner = None;
+                }
+            }
+            self.views_ui(ui);
+        });
         if self.scan.open {
             let scenario = self.runner.scenario().clone();
             scan::scan_window(&ctx, &mut self.scan, &scenario);
@@ -672,6 +984,22 @@ impl eframe::App for BrazoApp {
                 ctx.request_repaint();
             }
         }
+        if self.share.busy {
+            // A dialog's answer arrives on another thread (or future): look again soon.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
+        self.share.png_step(&ctx);
+        #[cfg(target_arch = "wasm32")]
+        {
+            // A link pasted into the same tab changes only the fragment (no reload).
+            let hash = web::location_hash();
+            if hash != self.last_hash {
+                self.last_hash = hash.clone();
+                if !hash.is_empty() {
+                    self.open_link(&hash);
+                }
+            }
+        }
         self.update_title(&ctx);
         self.frames += 1;
         let now = web_time::Instant::now();
@@ -685,6 +1013,25 @@ impl eframe::App for BrazoApp {
         if self.runner.running || self.screenshot.is_some() {
             ctx.request_repaint();
         }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if !self.persist {
+            return;
+        }
+        match self.runner.scenario().to_toml_string() {
+            Ok(t) => storage.set_string(STORAGE_SCENARIO, t),
+            Err(e) => log::warn!("brazo: the setup is not kept: {e}"),
+        }
+        let origin = self
+            .origin_preset
+            .and_then(|i| brazo_sim::presets::PRESETS.get(i))
+            .map_or("", |p| p.0);
+        storage.set_string(STORAGE_ORIGIN, origin.to_string());
+    }
+
+    fn persist_egui_memory(&self) -> bool {
+        self.persist
     }
 
     fn on_exit(&mut self) {

@@ -1,5 +1,10 @@
 //! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
-//! [--seeds [ITEM]] [--figures] [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]`.
+//! [--seeds [ITEM]] [--figures] [--link URL] [--no-restore]
+//! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] [--export-csv OUT.csv]]`.
+//!
+//! Without `--scenario`, `--compare`, `--link` or `--frames`, the setup of the last session is
+//! restored (`--no-restore`: the default preset); scripted runs (`--frames`) neither restore nor
+//! keep anything.
 //!
 //! On wasm32 this binary is empty: the browser entry is `brazo_app::web::WebHandle`.
 
@@ -25,6 +30,9 @@ mod native {
         frames: Option<u64>,
         screenshot: Option<PathBuf>,
         save_scenario: Option<PathBuf>,
+        export_csv: Option<PathBuf>,
+        link: Option<String>,
+        no_restore: bool,
         speed: Option<f64>,
         at_end: Option<AtEnd>,
         prerun_s: Option<f64>,
@@ -37,8 +45,9 @@ mod native {
     const USAGE: &str =
         "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
-                         [--seeds [ITEM]] [--figures] \
-                         [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml]]";
+                         [--seeds [ITEM]] [--figures] [--link URL] [--no-restore] \
+                         [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] \
+                         [--export-csv OUT.csv]]";
 
     fn parse_args() -> Result<Args, String> {
         let mut args = Args {
@@ -47,6 +56,9 @@ mod native {
             frames: None,
             screenshot: None,
             save_scenario: None,
+            export_csv: None,
+            link: None,
+            no_restore: false,
             speed: None,
             at_end: None,
             prerun_s: None,
@@ -92,6 +104,9 @@ mod native {
                 "--save-scenario" => {
                     args.save_scenario = Some(value("--save-scenario")?.into());
                 }
+                "--export-csv" => args.export_csv = Some(value("--export-csv")?.into()),
+                "--link" => args.link = Some(value("--link")?),
+                "--no-restore" => args.no_restore = true,
                 "--frames" => {
                     let v = value("--frames")?;
                     args.frames = Some(v.parse().map_err(|e| format!("--frames {v}: {e}"))?);
@@ -131,13 +146,20 @@ mod native {
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
         }
-        if args.scenario.is_some() && !args.compare.is_empty() {
-            return Err(format!("give --scenario or --compare, not both\n{USAGE}"));
+        let sources = usize::from(args.scenario.is_some())
+            + usize::from(!args.compare.is_empty())
+            + usize::from(args.link.is_some());
+        if sources > 1 {
+            return Err(format!(
+                "give one of --scenario, --compare and --link\n{USAGE}"
+            ));
         }
-        let wants_frames = args.screenshot.is_some() || args.save_scenario.is_some();
+        let wants_frames = args.screenshot.is_some()
+            || args.save_scenario.is_some()
+            || args.export_csv.is_some();
         if wants_frames != args.frames.is_some() {
             return Err(format!(
-                "--frames goes with --screenshot and/or --save-scenario\n{USAGE}"
+                "--frames goes with --screenshot, --save-scenario and/or --export-csv\n{USAGE}"
             ));
         }
         Ok(args)
@@ -210,6 +232,7 @@ mod native {
             after_frames: n,
             path: args.screenshot.clone(),
             save_scenario: args.save_scenario.clone(),
+            export_csv: args.export_csv.clone(),
             image: Default::default(),
             requested: false,
             result: result_slot.clone(),
@@ -219,8 +242,13 @@ mod native {
             viewport: egui::ViewportBuilder::default()
                 .with_inner_size([1280.0, 800.0])
                 .with_title("Brazo"),
+            // Scripted runs draw at the size asked for, whatever a session left.
+            persist_window: !wants_shot,
             ..Default::default()
         };
+        let explicit = args.scenario.is_some() || !args.compare.is_empty() || args.link.is_some();
+        let restore = !explicit && !wants_shot && !args.no_restore;
+        let link = args.link.clone();
         let speed = args.speed;
         let (at_end, prerun_s, stats) = (args.at_end, args.prerun_s, args.stats);
         let (seeds, figures) = (args.seeds.clone(), args.figures);
@@ -231,6 +259,13 @@ mod native {
             options,
             Box::new(move |cc| {
                 let mut app = BrazoApp::new(cc, scenario)?;
+                app.persist = !wants_shot;
+                if let (true, Some(storage)) = (restore, cc.storage) {
+                    app.restore(storage);
+                }
+                if let Some(l) = &link {
+                    app.open_link(l);
+                }
                 if let Some(c) = comparison {
                     app.open_comparison(c)?;
                 }

@@ -91,6 +91,91 @@ pub fn project(model: RobotModel, p: [f64; 3]) -> [f64; 2] {
     }
 }
 
+/// Most rows [`TraceRecord`] keeps; past it, every other row is dropped and the stride doubles
+/// (a run of any length costs at most this much memory: 29 MB for three joints).
+pub const MAX_TRACE_ROWS: usize = 200_000;
+
+/// Every recorded row at full precision, as `brazo run --csv --every stride` writes them (the
+/// panels' series are decimated `f32`; exports read this).
+#[derive(Clone, Debug)]
+pub struct TraceRecord {
+    /// Joints.
+    pub dof: usize,
+    /// Steps between rows (the runner's recording stride times a power of two).
+    pub stride: u64,
+    /// Row-major values under [`brazo_sim::csv_header`]; `NaN` stands for an empty `V`/`Vdot`.
+    values: Vec<f64>,
+}
+
+impl TraceRecord {
+    fn new(dof: usize, stride: u64) -> Self {
+        Self {
+            dof,
+            stride,
+            values: Vec::new(),
+        }
+    }
+
+    fn width(&self) -> usize {
+        1 + 5 * self.dof + 2
+    }
+
+    /// Rows recorded.
+    pub fn len(&self) -> usize {
+        self.values.len() / self.width()
+    }
+
+    /// Whether no row is recorded.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// Appends a row (not twice for the same instant: the final row of a paused run is the
+    /// first of its continuation).
+    fn push(&mut self, s: &Sample) {
+        let w = self.width();
+        if self.values.len() >= w && self.values[self.values.len() - w] == s.t_s {
+            return;
+        }
+        if self.len() >= MAX_TRACE_ROWS {
+            let kept: Vec<f64> = self
+                .values
+                .chunks_exact(w)
+                .step_by(2)
+                .flatten()
+                .copied()
+                .collect();
+            self.values = kept;
+            self.stride *= 2;
+        }
+        self.values.push(s.t_s);
+        for v in [&s.q, &s.dq, &s.q_ref, &s.tau_cmd, &s.tau] {
+            self.values.extend(v.iter().copied());
+        }
+        self.values.push(s.v.unwrap_or(f64::NAN));
+        self.values.push(s.vdot.unwrap_or(f64::NAN));
+    }
+
+    /// The CSV text: `brazo run`'s header, then one line per row with the same numbers
+    /// (shortest round-trip decimals).
+    pub fn to_csv(&self) -> String {
+        let mut out = brazo_sim::csv_header(self.dof).join(",");
+        out.push('\n');
+        for row in self.values.chunks_exact(self.width()) {
+            for (i, v) in row.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                if !v.is_nan() {
+                    out.push_str(&v.to_string());
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
 /// A session plus its recording and the run controls' state.
 pub struct Runner {
     /// The simulation; its scenario is the app's only copy.
@@ -109,6 +194,8 @@ pub struct Runner {
     /// Warnings of the current controller and scenario.
     pub warnings: Vec<String>,
     pub series: SharedSeries,
+    /// The recorded rows at full precision (exports).
+    pub trace: TraceRecord,
     pub stats: RateStats,
     /// Record one sample every this many steps (1 ms of simulated time, or the control period).
     base_stride: u64,
@@ -134,6 +221,7 @@ impl Runner {
             config_error: None,
             notice: None,
             series: SharedSeries::default(),
+            trace: TraceRecord::new(0, 1),
             stats: RateStats::default(),
             base_stride: 1,
             carry_steps: 0.0,
@@ -159,6 +247,7 @@ impl Runner {
         };
         self.carry_steps = 0.0;
         self.error = None;
+        self.trace = TraceRecord::new(self.session.dof(), self.base_stride);
         self.series.lock().clear();
         match self.session.sample() {
             Ok(s) => {
@@ -371,6 +460,9 @@ impl Runner {
             let result = if k.is_multiple_of(stride) {
                 self.session.step_sample().map(|s| {
                     record(&mut store, &self.session, &s);
+                    if k.is_multiple_of(self.trace.stride) {
+                        self.trace.push(&s);
+                    }
                 })
             } else {
                 self.session.step()
@@ -391,6 +483,11 @@ impl Runner {
             // Show the final state exactly.
             if let Ok(s) = self.session.sample() {
                 record(&mut store, &self.session, &s);
+                // The last row of `brazo run --every stride`, when the end falls on the stride.
+                let end = self.session.steps();
+                if end.is_multiple_of(self.trace.stride) {
+                    self.trace.push(&s);
+                }
             }
             drop(store);
             self.at_the_end();

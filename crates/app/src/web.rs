@@ -11,6 +11,60 @@ pub fn set_document_title(title: &str) {
     }
 }
 
+/// The page's fragment without `#` (empty when none).
+pub fn location_hash() -> String {
+    web_sys::window()
+        .and_then(|w| w.location().hash().ok())
+        .map(|h| h.trim_start_matches('#').to_string())
+        .unwrap_or_default()
+}
+
+/// The page's address without its fragment (the base of the links it gives).
+pub fn page_base() -> String {
+    web_sys::window()
+        .and_then(|w| w.location().href().ok())
+        .map(|h| h.split('#').next().unwrap_or_default().to_string())
+        .unwrap_or_else(|| brazo_sim::link::DEFAULT_BASE.to_string())
+}
+
+/// Puts `fragment` in the address bar without a new history entry or a reload.
+pub fn replace_hash(fragment: &str) {
+    let Some(w) = web_sys::window() else { return };
+    if let Ok(history) = w.history() {
+        let url = format!("{}#{fragment}", page_base());
+        if let Err(e) = history.replace_state_with_url(&JsValue::NULL, "", Some(&url)) {
+            log::warn!("brazo: cannot set the address: {e:?}");
+        }
+    }
+}
+
+/// Offers `bytes` as a download named `name`.
+///
+/// # Errors
+/// When the page has no document or the browser refuses the blob.
+pub fn download(name: &str, bytes: &[u8]) -> Result<(), String> {
+    let err = |e: JsValue| format!("download of {name} failed: {e:?}");
+    let doc = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let array = js_sys::Uint8Array::from(bytes);
+    let parts = js_sys::Array::of1(&array);
+    let props = web_sys::BlobPropertyBag::new();
+    props.set_type("application/octet-stream");
+    let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &props).map_err(err)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
+    let a: web_sys::HtmlAnchorElement = doc
+        .create_element("a")
+        .map_err(err)?
+        .dyn_into()
+        .map_err(|_| "not an anchor".to_string())?;
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url).map_err(err)?;
+    Ok(())
+}
+
 impl Default for WebHandle {
     fn default() -> Self {
         Self::new()
@@ -47,7 +101,17 @@ impl WebHandle {
                 options,
                 Box::new(|cc| {
                     let scenario = crate::default_scenario().map_err(|e| e.to_string())?;
-                    Ok(Box::new(BrazoApp::new(cc, scenario)?))
+                    let mut app = BrazoApp::new(cc, scenario)?;
+                    app.persist = true;
+                    // A link wins over the setup kept in localStorage.
+                    let hash = location_hash();
+                    app.last_hash = hash.clone();
+                    if !hash.is_empty() {
+                        app.open_link(&hash);
+                    } else if let Some(storage) = cc.storage {
+                        app.restore(storage);
+                    }
+                    Ok(Box::new(app))
                 }),
             )
             .await
@@ -163,6 +227,41 @@ impl WebHandle {
             .app_mut::<BrazoApp>()
             .and_then(|app| app.scan.job.as_ref().map(crate::scan::Job::progress))
             .unwrap_or(-1.0)
+    }
+
+    /// Test hook: the recorded traces as CSV (`brazo run`'s header and numbers).
+    #[wasm_bindgen]
+    pub fn export_csv(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .map(|app| app.runner.trace.to_csv())
+            .unwrap_or_default()
+    }
+
+    /// Test hook: the message over the views (a broken link), empty when none.
+    #[wasm_bindgen]
+    pub fn banner(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| app.banner.clone())
+            .unwrap_or_default()
+    }
+
+    /// Test hook: the current scenario's name.
+    #[wasm_bindgen]
+    pub fn scenario_name(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .map(|app| app.runner.scenario().name.clone())
+            .unwrap_or_default()
+    }
+
+    /// Test hook: the run's simulated time (s).
+    #[wasm_bindgen]
+    pub fn sim_time(&self) -> f64 {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .map_or(0.0, |app| app.runner.session.time_s())
     }
 
     /// Whether the app has panicked.

@@ -4,6 +4,7 @@
 //! - `brazo tables [--findings | --errata]`
 //! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T]`
 //! - `brazo merge A.csv B.csv... [--csv OUT.csv]`
+//! - `brazo link FILE [--base URL]`, `brazo link --decode LINK`
 //! - `brazo params [--markdown]`
 //! - `brazo compare FILE... [--csv OUT]`
 //! - `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`
@@ -110,6 +111,18 @@ enum Command {
         #[arg(long, value_parser = parse_shard)]
         shard: Option<sweep::Shard>,
     },
+    /// Print the link (URL with `#v1=…`) that opens a scenario in the web app, exactly.
+    Link {
+        /// Scenario file (TOML), or a preset name.
+        #[arg(required_unless_present = "decode")]
+        file: Option<PathBuf>,
+        /// The web app's address (the link's part before `#`).
+        #[arg(long, default_value = brazo_sim::link::DEFAULT_BASE)]
+        base: String,
+        /// Instead: print the scenario TOML that LINK carries (after checking it).
+        #[arg(long, value_name = "LINK", conflicts_with_all = ["file", "base"])]
+        decode: Option<String>,
+    },
     /// Join the CSVs of `brazo sweep --shard` into the whole map, checking gaps and overlaps.
     Merge {
         /// Shard CSVs, in any order.
@@ -133,6 +146,20 @@ fn parse_shard(s: &str) -> Result<sweep::Shard, String> {
 pub(crate) fn load_scenario(path: &std::path::Path) -> anyhow::Result<brazo_sim::Loaded> {
     let text = brazo_sim::presets::read_scenario_source(path)?;
     brazo_sim::load(&text).with_context(|| format!("{}", path.display()))
+}
+
+/// `brazo link`: the link of a scenario, or (`--decode`) the scenario of a link.
+fn link(file: Option<&std::path::Path>, base: &str, decode: Option<&str>) -> anyhow::Result<()> {
+    if let Some(l) = decode {
+        let toml = brazo_sim::link::decode_toml(l)?;
+        brazo_sim::load(&toml).context("the link's scenario")?;
+        print!("{toml}");
+        return Ok(());
+    }
+    let path = file.context("give a scenario file or preset name")?;
+    let brazo_sim::Loaded { scenario, .. } = load_scenario(path)?;
+    println!("{}", brazo_sim::link::encode_link(base, &scenario)?);
+    Ok(())
 }
 
 /// Whether an error chain ends in a closed output pipe (`brazo tables | head -1`).
@@ -159,6 +186,7 @@ fn main() -> ExitCode {
             threads,
             shard,
         } => sweep::sweep(&file, grid, csv.as_deref(), threads, shard),
+        Command::Link { file, base, decode } => link(file.as_deref(), &base, decode.as_deref()),
         Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),
         Command::Compare { files, csv } => compare::compare(&files, csv.as_deref()),
         Command::Scan {

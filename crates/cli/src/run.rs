@@ -4,29 +4,6 @@ use std::path::Path;
 
 use anyhow::Context as _;
 use brazo_sim::metrics::MetricsReport;
-use brazo_sim::Sample;
-
-/// CSV header for `n` joints: `t,q1..qn,dq1..dqn,qref1..qrefn,tau_cmd1..n,tau1..n,V,Vdot`.
-pub fn csv_header(n: usize) -> Vec<String> {
-    let mut h = vec!["t".to_string()];
-    for prefix in ["q", "dq", "qref", "tau_cmd", "tau"] {
-        h.extend((1..=n).map(|i| format!("{prefix}{i}")));
-    }
-    h.push("V".into());
-    h.push("Vdot".into());
-    h
-}
-
-/// One CSV row (shortest round-trip decimal of every value; V, Vdot empty where undefined).
-pub fn csv_row(s: &Sample) -> Vec<String> {
-    let mut r = vec![s.t_s.to_string()];
-    for v in [&s.q, &s.dq, &s.q_ref, &s.tau_cmd, &s.tau] {
-        r.extend(v.iter().map(f64::to_string));
-    }
-    r.push(s.v.map(|v| v.to_string()).unwrap_or_default());
-    r.push(s.vdot.map(|v| v.to_string()).unwrap_or_default());
-    r
-}
 
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$}"))
@@ -92,7 +69,7 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
             let f = std::fs::File::create(p)
                 .with_context(|| format!("cannot create {}", p.display()))?;
             let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
-            w.write_record(csv_header(session.dof()))?;
+            w.write_record(brazo_sim::csv_header(session.dof()))?;
             Some(w)
         }
         None => None,
@@ -101,14 +78,14 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
     let outcome: anyhow::Result<()> = (|| {
         for k in 0..total {
             match writer.as_mut() {
-                Some(w) if k % every == 0 => w.write_record(csv_row(&session.step_sample()?))?,
+                Some(w) if k % every == 0 => w.write_record(session.step_sample()?.csv_row())?,
                 _ => session.step()?,
             }
         }
         let last = session.finish()?;
         if let Some(w) = writer.as_mut() {
             if total % every == 0 {
-                w.write_record(csv_row(&last))?;
+                w.write_record(last.csv_row())?;
             }
         }
         Ok(())

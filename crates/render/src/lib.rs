@@ -10,9 +10,14 @@
 //!   (anti-aliased, round caps and joins).
 //! - Discs, capsules, grid lines, markers and bands: the same signed-distance approach.
 //! - Traces: GPU-resident, append-only, with a min/max LOD pyramid (see [`trace`]).
+//! - The 3-D view ([`Scene3d`], [`Scene3dRenderer`]): an orbit camera, instanced lit cylinders
+//!   and spheres, depth-tested screen-width lines, drawn with a depth buffer of its own into any
+//!   target, or into a texture that is then copied into a pass with no depth attachment.
 
 mod frame;
 mod renderer;
+pub mod scene3d;
+mod scene3d_renderer;
 pub mod trace;
 
 pub use frame::{
@@ -20,4 +25,8 @@ pub use frame::{
     Transform2, ViewId,
 };
 pub use renderer::Renderer;
+pub use scene3d::{
+    ArmPose3d, Cylinder3d, Grid3d, OrbitCamera, Path3d, Scene3d, Scene3dStats, Sphere3d,
+};
+pub use scene3d_renderer::Scene3dRenderer;
 pub use trace::{AppendStats, TraceId, TraceSet, TraceStats, LOD_LEVELS};

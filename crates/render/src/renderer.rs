@@ -69,8 +69,8 @@ enum DrawCmd {
 }
 
 /// A buffer that is rewritten every frame and reallocated when too small.
-struct FrameBuffer {
-    buffer: wgpu::Buffer,
+pub(crate) struct FrameBuffer {
+    pub(crate) buffer: wgpu::Buffer,
     size: u64,
     /// The device's `max_buffer_size`: growth stops there (callers never write more).
     max_size: u64,
@@ -79,7 +79,7 @@ struct FrameBuffer {
 }
 
 impl FrameBuffer {
-    fn new(
+    pub(crate) fn new(
         device: &wgpu::Device,
         label: &'static str,
         usage: wgpu::BufferUsages,
@@ -104,7 +104,7 @@ impl FrameBuffer {
     }
 
     /// Uploads `data`; returns true when the buffer was reallocated.
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> bool {
+    pub(crate) fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> bool {
         let needed = (data.len() as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
         let grew = needed > self.size;
         if grew {
@@ -1070,7 +1070,7 @@ fn push_polyline(
     runs
 }
 
-fn srgb_from_linear(c: f32) -> f32 {
+pub(crate) fn srgb_from_linear(c: f32) -> f32 {
     if c <= 0.003_130_8 {
         c * 12.92
     } else {

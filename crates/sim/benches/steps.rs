@@ -3,6 +3,10 @@
 //! the same run; and the sweep's throughput on one thread and on all threads.
 //!
 //! `cargo bench -p brazo-sim --bench steps` — criterion timings, then a summary of ratios.
+//!
+//! The hand-written loop calls the platform's `sin`, `tanh`, … (glibc natively), not
+//! `brazo_sim::fmath` (libm): its ratio to Brazo includes what the portable functions cost.
+#![allow(clippy::disallowed_methods)]
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -28,6 +28,7 @@
 use serde::Deserialize;
 
 use crate::error::{ConfigError, SimError};
+use crate::fmath;
 use crate::metrics::MetricsReport;
 use crate::params::{self, ParamSpec};
 use crate::scenario::{Scenario, INITIAL_PARAMS, RUN_PARAMS};
@@ -457,7 +458,7 @@ pub fn short_number(v: Option<f64>) -> String {
         None => "-".into(),
         Some(0.0) => "0".into(),
         Some(x) if (1e-3..1e5).contains(&x.abs()) => {
-            let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+            let digits = (3 - fmath::log10(x.abs()).floor() as i32).max(0) as usize;
             format!("{x:.digits$}")
         }
         Some(x) => format!("{x:.3e}"),

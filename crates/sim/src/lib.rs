@@ -15,8 +15,10 @@
 pub mod compare;
 pub mod control;
 pub mod error;
+pub mod fmath;
 pub mod integrate;
 pub mod linalg;
+pub mod link;
 pub mod metrics;
 pub mod params;
 pub mod perturb;
@@ -35,4 +37,4 @@ pub mod trace;
 
 pub use error::{ConfigError, SimError};
 pub use scenario::Scenario;
-pub use session::{load, Loaded, Sample, Session};
+pub use session::{csv_header, load, Loaded, Sample, Session};

@@ -33,6 +33,7 @@
 //! (every step for continuous control, every `Ts` for sampled control).
 
 use crate::error::ConfigError;
+use crate::fmath;
 use crate::linalg::Vector;
 use crate::params::{DefaultContext, DefaultRule as D, ParamSet, ParamSpec, Range, Reader, Shape};
 
@@ -180,7 +181,8 @@ pub fn link_with_payload(m: f64, lc: f64, i: f64, l: f64, payload: f64) -> (f64,
     }
     let mt = m + payload;
     let lct = (m * lc + payload * l) / mt;
-    let it = i + m * (lc - lct).powi(2) + payload * (l - lct).powi(2);
+    let (d, dl) = (lc - lct, l - lct);
+    let it = i + m * (d * d) + payload * (dl * dl);
     (mt, lct, it)
 }
 
@@ -240,7 +242,8 @@ impl<const N: usize> Disturbance<N> {
                 frequency_hz,
             } => {
                 if t_s >= *start_s {
-                    amplitude * (2.0 * std::f64::consts::PI * frequency_hz * (t_s - start_s)).sin()
+                    amplitude
+                        * fmath::sin(2.0 * std::f64::consts::PI * frequency_hz * (t_s - start_s))
                 } else {
                     Vector::<N>::zeros()
                 }
@@ -315,7 +318,7 @@ pub fn gaussian(seed: u64, stream: u64, index: u64, joint: usize) -> f64 {
     let a = mix(key ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
     let b = mix(a ^ 0xd1b5_4a32_d192_ed03);
     let (u1, u2) = (unit(a), unit(b));
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    (-2.0 * fmath::ln(u1)).sqrt() * fmath::cos(2.0 * std::f64::consts::PI * u2)
 }
 
 fn whole_seed(r: &Reader<'_>) -> Result<u64, ConfigError> {
@@ -441,7 +444,7 @@ mod tests {
         let n = 200_000u64;
         let xs: Vec<f64> = (0..n).map(|k| gaussian(7, STREAM_Q, k, 0)).collect();
         let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
         assert!(mean.abs() < 0.01, "mean {mean}");
         assert!((var - 1.0).abs() < 0.01, "variance {var}");
         assert_eq!(gaussian(7, STREAM_Q, 12345, 0), xs[12345]);

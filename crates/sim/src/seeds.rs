@@ -17,6 +17,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use crate::compare::set_key;
+use crate::fmath;
 use crate::metrics::MetricsReport;
 use crate::{presets, Scenario, Session};
 
@@ -142,7 +143,7 @@ impl Printed {
         let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
         Some(Self::Value {
             value,
-            half_unit: 0.5 * 10f64.powi(exp - decimals),
+            half_unit: 0.5 * fmath::powi(10.0, exp - decimals),
         })
     }
 }
@@ -687,7 +688,7 @@ pub fn num(x: f64) -> String {
     if !(1e-3..1e5).contains(&a) {
         return format!("{x:.3e}");
     }
-    let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+    let digits = (3 - fmath::log10(a).floor() as i32).max(0) as usize;
     let s = format!("{x:.digits$}");
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()

@@ -39,7 +39,31 @@ pub struct Sample {
     pub surface: Option<Vec<f64>>,
 }
 
+/// The header of `brazo run --csv` (and of the app's trace export):
+/// `t,q1..qn,dq1..dqn,qref1..qrefn,tau_cmd1..n,tau1..n,V,Vdot`.
+pub fn csv_header(n: usize) -> Vec<String> {
+    let mut h = vec!["t".to_string()];
+    for prefix in ["q", "dq", "qref", "tau_cmd", "tau"] {
+        h.extend((1..=n).map(|i| format!("{prefix}{i}")));
+    }
+    h.push("V".into());
+    h.push("Vdot".into());
+    h
+}
+
 impl Sample {
+    /// One row under [`csv_header`]: the shortest decimal that reads back to the same bits, for
+    /// every value; `V`, `Vdot` empty where the law defines none. No value needs quoting.
+    pub fn csv_row(&self) -> Vec<String> {
+        let mut r = vec![self.t_s.to_string()];
+        for v in [&self.q, &self.dq, &self.q_ref, &self.tau_cmd, &self.tau] {
+            r.extend(v.iter().map(f64::to_string));
+        }
+        r.push(self.v.map(|v| v.to_string()).unwrap_or_default());
+        r.push(self.vdot.map(|v| v.to_string()).unwrap_or_default());
+        r
+    }
+
     /// Tracking error `e = q − q_ref` (rad).
     pub fn error(&self) -> Vec<f64> {
         self.q.iter().zip(&self.q_ref).map(|(a, b)| a - b).collect()

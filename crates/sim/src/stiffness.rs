@@ -5,6 +5,7 @@
 //! the fastest pole `|λ|`. Classical RK4 is stable for `h |λ| ≲ 2.78`; a zero-order-hold
 //! controller needs `Ts |λ|` well below 2.
 
+use crate::fmath;
 use crate::integrate::{Derivative, Integrator, State};
 
 /// RK4's stability limit on the negative real axis.
@@ -87,9 +88,13 @@ pub fn estimate<const N: usize>(
         return None;
     }
     let eig = jac.complex_eigenvalues();
-    let fastest = eig.iter().max_by(|a, b| a.norm().total_cmp(&b.norm()))?;
+    // |λ| through fmath (`Complex::norm` is the platform's `hypot`).
+    let modulus = |z: &nalgebra::Complex<f64>| fmath::hypot(z.re, z.im);
+    let fastest = eig
+        .iter()
+        .max_by(|a, b| modulus(a).total_cmp(&modulus(b)))?;
     Some(StiffnessEstimate {
-        fastest_pole_per_s: fastest.norm(),
+        fastest_pole_per_s: modulus(fastest),
         real_part_per_s: fastest.re,
     })
 }

@@ -7,6 +7,7 @@ mod common;
 use brazo_sim::control::{
     bounded_f, bounded_f_derivative, ControllerConfig, ControllerKind, TuningRule,
 };
+use brazo_sim::fmath;
 use brazo_sim::linalg::Vector;
 use brazo_sim::Sample;
 use common::{planar2, run_samples, session};
@@ -127,7 +128,7 @@ fn sliding_mode_reaches_at_s0_over_k_then_decays_at_lambda() {
     let at = |t: f64| samples.iter().find(|s| s.t_s >= t).unwrap().error();
     let (e2, e4) = (at(2.0), at(4.0));
     for i in 0..2 {
-        let rate = (e2[i] / e4[i]).ln() / 2.0;
+        let rate = fmath::ln(e2[i] / e4[i]) / 2.0;
         assert!(
             (rate - lam).abs() < 0.02 * lam,
             "joint {i}: decay rate {rate} vs lambda {lam}"

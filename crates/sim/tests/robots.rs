@@ -4,6 +4,7 @@
 
 mod common;
 
+use brazo_sim::fmath;
 use brazo_sim::integrate::{rk4_step, Derivative, State};
 use brazo_sim::linalg::{solve_spd, Matrix, Vector};
 use brazo_sim::robot::{
@@ -340,8 +341,8 @@ fn forward_kinematics_matches_seed_eq_50() {
     let (t1, t2) = (0.4_f64, -1.1_f64);
     let p = a.forward_kinematics(&Vector::<2>::new(t1, t2));
     assert_eq!(p.len(), 3);
-    let x = a.l1_m * t1.sin() + a.l2_m * (t1 + t2).sin();
-    let y = a.l1_m * t1.cos() + a.l2_m * (t1 + t2).cos();
+    let x = a.l1_m * fmath::sin(t1) + a.l2_m * fmath::sin(t1 + t2);
+    let y = a.l1_m * fmath::cos(t1) + a.l2_m * fmath::cos(t1 + t2);
     assert!((p[2][0] - x).abs() < 1e-15 && (p[2][1] - y).abs() < 1e-15);
     let b = Buap3::default();
     let p = b.forward_kinematics(&Vector::<3>::zeros());

@@ -4,6 +4,7 @@
 
 mod common;
 
+use brazo_sim::fmath;
 use brazo_sim::{ConfigError, Scenario, Session};
 use proptest::prelude::*;
 
@@ -178,7 +179,7 @@ fn scenario_text(
             v(gain * 10.0)
         ),
     };
-    let step = 10f64.powf(step_exp);
+    let step = fmath::powf(10.0, step_exp);
     format!(
         "duration_s = 0.05\n[robot]\nmodel = \"{model}\"\n[initial]\nq_deg = {qs}\n[reference]\nkind = \"setpoint\"\nq0_deg = {}\n\
          [controller]\n{controller}\n[integrator]\nstep_s = {step:e}\n[control]\nperiod_s = {:e}\ntorque_limit_nm = {}\n",

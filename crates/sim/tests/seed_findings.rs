@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
 
 use brazo_sim::control::{bounded_f, bounded_f_peak, Controller};
+use brazo_sim::fmath;
 use brazo_sim::linalg::Vector;
 use brazo_sim::params::ParamValue;
 use brazo_sim::robot::{Buap3, Robot};
@@ -209,8 +210,8 @@ fn vdot_at_rest_is_the_kp_form_not_the_printed_kv() {
         let h = qt[i] / f64::from(n);
         let g = |s: f64| {
             let dz = 1e-6;
-            let dk = (law.kp_hat[i] * shape.value(s + dz).cosh()
-                - law.kp_hat[i] * shape.value(s - dz).cosh())
+            let dk = (law.kp_hat[i] * fmath::cosh(shape.value(s + dz))
+                - law.kp_hat[i] * fmath::cosh(shape.value(s - dz)))
                 / (2.0 * dz);
             bounded_f(law.psi[i], s) * dk
         };
@@ -261,7 +262,8 @@ fn bounded_f_is_not_monotone() {
     let (peak, at) = bounded_f_peak();
     assert!((peak - 0.6487).abs() < 5e-5, "{peak}");
     assert!((at - 1.735).abs() < 5e-3, "{at}");
-    let limit = 1.0 / (1.0 + std::f64::consts::FRAC_PI_2.powi(2)).sqrt();
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let limit = 1.0 / (1.0 + half_pi * half_pi).sqrt();
     assert!((bounded_f(1.0, 1e6) - limit).abs() < 1e-6);
     assert!((limit - 0.5370).abs() < 1e-4);
     assert!(bounded_f(1.0, 5.0) < peak - 0.05);

@@ -23,6 +23,7 @@
 //!   `d q̃/dt = q̇_d − q̇`.
 
 use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::fmath;
 use crate::linalg::Vector;
 
 /// Shape of the variable gains' argument function, seed 003 eq. (17)–(19).
@@ -43,8 +44,8 @@ impl GainShape {
     #[inline]
     pub fn value(self, z: f64) -> f64 {
         match self {
-            Self::Tanh => z.tanh(),
-            Self::Atan => z.atan(),
+            Self::Tanh => fmath::tanh(z),
+            Self::Atan => fmath::atan(z),
             Self::Algebraic => z / (1.0 + z * z).sqrt(),
         }
     }
@@ -54,11 +55,11 @@ impl GainShape {
     pub fn derivative(self, z: f64) -> f64 {
         match self {
             Self::Tanh => {
-                let c = z.cosh();
+                let c = fmath::cosh(z);
                 1.0 / (c * c)
             }
             Self::Atan => 1.0 / (1.0 + z * z),
-            Self::Algebraic => (1.0 + z * z).powf(-1.5),
+            Self::Algebraic => fmath::powf(1.0 + z * z, -1.5),
         }
     }
 }
@@ -67,18 +68,18 @@ impl GainShape {
 #[inline]
 pub fn bounded_f(psi: f64, x: f64) -> f64 {
     let u = psi * x;
-    let a = u.atan();
-    u.tanh() / (1.0 + a * a).sqrt()
+    let a = fmath::atan(u);
+    fmath::tanh(u) / (1.0 + a * a).sqrt()
 }
 
 /// `df/dx` of [`bounded_f`] (derived; seed 003 eq. (11) is misprinted).
 #[inline]
 pub fn bounded_f_derivative(psi: f64, x: f64) -> f64 {
     let u = psi * x;
-    let a = u.atan();
+    let a = fmath::atan(u);
     let w = 1.0 + a * a;
-    let c = u.cosh();
-    psi * (1.0 / (c * c * w.sqrt()) - u.tanh() * a / ((1.0 + u * u) * w * w.sqrt()))
+    let c = fmath::cosh(u);
+    psi * (1.0 / (c * c * w.sqrt()) - fmath::tanh(u) * a / ((1.0 + u * u) * w * w.sqrt()))
 }
 
 /// How `k̂_p`, `k̂_v` were obtained.
@@ -189,13 +190,13 @@ impl<const N: usize> BoundedFamily<N> {
     /// `k_p,i(q̃_i, q̇_i)` of eq. (13).
     #[inline]
     pub fn kp(&self, i: usize, qt: f64, dq: f64) -> f64 {
-        self.kp_hat[i] * self.shape.value(qt + dq).cosh()
+        self.kp_hat[i] * fmath::cosh(self.shape.value(qt + dq))
     }
 
     /// `k_v,i(q̃_i, q̇_i)` of eq. (15).
     #[inline]
     pub fn kv(&self, i: usize, qt: f64, dq: f64) -> f64 {
-        self.kv_hat[i] * self.shape.value(qt + dq).cosh()
+        self.kv_hat[i] * fmath::cosh(self.shape.value(qt + dq))
     }
 
     /// Largest `|τ_i − g_i|` the law can command (N m): `(k̂_p + k̂_v) cosh(s_max) f_max`.
@@ -208,7 +209,7 @@ impl<const N: usize> BoundedFamily<N> {
         let f_max = (1..4000)
             .map(|k| bounded_f(1.0, f64::from(k) * 0.002))
             .fold(0.0_f64, f64::max);
-        (self.kp_hat[i] + self.kv_hat[i]) * s_max.cosh() * f_max
+        (self.kp_hat[i] + self.kv_hat[i]) * fmath::cosh(s_max) * f_max
     }
 }
 
@@ -219,7 +220,7 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
         for i in 0..N {
             let qt = x.reference.q[i] - x.q[i];
             let dq = x.dq[i];
-            let gain = self.shape.value(qt + dq).cosh();
+            let gain = fmath::cosh(self.shape.value(qt + dq));
             tau[i] += gain
                 * (self.kp_hat[i] * bounded_f(self.psi[i], qt)
                     - self.kv_hat[i] * bounded_f(self.psi[i], dq));
@@ -245,7 +246,7 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
                 let z = s + dqi;
                 bounded_f(psi, s)
                     * self.kp_hat[i]
-                    * self.shape.value(z).sinh()
+                    * fmath::sinh(self.shape.value(z))
                     * self.shape.derivative(z)
             });
             integral_rate += f[i] * self.kp(i, qt[i], dqi) * dqt[i] + rho * ddq[i];
@@ -326,7 +327,7 @@ impl<const N: usize> BoundedFamily<N> {
         let mut rho_l = f64::INFINITY;
         for i in 0..N {
             for k in 0..=1600 {
-                let x = 10f64.powf(-4.0 + f64::from(k) * 0.005);
+                let x = fmath::powf(10.0, -4.0 + f64::from(k) * 0.005);
                 rho_l = rho_l.min(bounded_f(self.psi[i], x) * (1.0 + x) / x);
             }
         }

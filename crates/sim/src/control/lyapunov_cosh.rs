@@ -6,6 +6,7 @@
 //! (`cosh 0 = 1`): its minimum is `½ 1ᵀα1`, as printed.
 
 use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 
 /// Law (19) with a symmetric positive definite gain `α`.
@@ -18,8 +19,8 @@ pub struct LyapunovCosh<const N: usize> {
 impl<const N: usize> LyapunovCosh<N> {
     #[inline]
     fn gradient(&self, e: &Vector<N>) -> (Vector<N>, Vector<N>) {
-        let ch = e.map(f64::cosh);
-        let grad = e.map(f64::sinh).component_mul(&(self.alpha * ch));
+        let ch = e.map(fmath::cosh);
+        let grad = e.map(fmath::sinh).component_mul(&(self.alpha * ch));
         (grad, ch)
     }
 }

@@ -14,6 +14,7 @@
 //! [`LogCoshVariant::Gradient`] uses the factor 2 and recovers `V̇ = −ėᵀė` for (20).
 
 use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 
 /// Which feedback term law (21) uses.
@@ -41,7 +42,7 @@ impl<const N: usize> LyapunovLogCosh<N> {
     #[inline]
     fn half_gradient(&self, e: &Vector<N>) -> (Vector<N>, Vector<N>) {
         let lc = e.map(log_cosh);
-        (e.map(f64::tanh).component_mul(&(self.alpha * lc)), lc)
+        (e.map(fmath::tanh).component_mul(&(self.alpha * lc)), lc)
     }
 }
 
@@ -49,7 +50,7 @@ impl<const N: usize> LyapunovLogCosh<N> {
 #[inline]
 pub(crate) fn log_cosh(x: f64) -> f64 {
     let a = x.abs();
-    a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
+    a + fmath::ln_1p(fmath::exp(-2.0 * a)) - std::f64::consts::LN_2
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {

@@ -10,6 +10,7 @@
 //! recommendation in its conclusions).
 
 use super::{ControlInput, ControlLaw, Lyapunov};
+use crate::fmath;
 use crate::linalg::Vector;
 
 /// Switching function of the discontinuous term.
@@ -44,7 +45,7 @@ impl Switch {
                 }
             }
             Self::Sat { phi } => (s / phi).clamp(-1.0, 1.0),
-            Self::Tanh { phi } => (s / phi).tanh(),
+            Self::Tanh { phi } => fmath::tanh(s / phi),
         }
     }
 }

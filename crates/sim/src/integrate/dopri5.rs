@@ -2,6 +2,7 @@
 //! step `h` in as many accepted sub-steps as the tolerance needs.
 
 use super::{Derivative, State};
+use crate::fmath;
 
 /// Carried between simulation steps: the last accepted sub-step size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -186,7 +187,7 @@ pub fn dopri5_step<const N: usize, E>(
             let factor = if err == 0.0 {
                 5.0
             } else {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                (0.9 * fmath::powf(err, -0.2)).clamp(0.2, 5.0)
             };
             if err <= 1.0 {
                 st.accepted += 1;

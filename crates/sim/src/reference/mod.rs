@@ -9,6 +9,7 @@
 
 pub mod tip_circle;
 
+use crate::fmath;
 use crate::linalg::Vector;
 pub use tip_circle::TipCircle;
 
@@ -81,7 +82,7 @@ impl<const N: usize> Reference<N> {
                 };
                 for i in 0..N {
                     let w = std::f64::consts::TAU * frequency_hz[i];
-                    let (sn, cs) = (w * t_s + phase[i]).sin_cos();
+                    let (sn, cs) = fmath::sin_cos(w * t_s + phase[i]);
                     s.q[i] += amplitude[i] * sn;
                     s.dq[i] = amplitude[i] * w * cs;
                     s.ddq[i] = -amplitude[i] * w * w * sn;

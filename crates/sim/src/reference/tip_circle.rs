@@ -9,6 +9,7 @@
 //! `q̈ = J⁻¹ (p̈ − J̇ q̇)`.
 
 use crate::error::ConfigError;
+use crate::fmath;
 use crate::robot::TwoLinkGeometry;
 
 /// A circular tip trajectory for a planar two-link arm.
@@ -75,8 +76,8 @@ impl TipCircle {
     pub fn tip(&self, t_s: f64) -> [f64; 2] {
         let phi = self.phase_rad + std::f64::consts::TAU * t_s / self.period_s;
         [
-            self.centre_m[0] + self.radius_m * phi.cos(),
-            self.centre_m[1] + self.radius_m * phi.sin(),
+            self.centre_m[0] + self.radius_m * fmath::cos(phi),
+            self.centre_m[1] + self.radius_m * fmath::sin(phi),
         ]
     }
 
@@ -84,7 +85,7 @@ impl TipCircle {
     pub fn joint_sample(&self, t_s: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let w = std::f64::consts::TAU / self.period_s;
         let phi = self.phase_rad + w * t_s;
-        let (sp, cp) = phi.sin_cos();
+        let (sp, cp) = fmath::sin_cos(phi);
         let sigma = self.geometry.y_sign;
         let (l1, l2) = (self.geometry.l1_m, self.geometry.l2_m);
         // Work in the seed-000 frame (y' = σ y).
@@ -96,13 +97,13 @@ impl TipCircle {
         let ay = sigma * -self.radius_m * w * w * sp;
 
         let c2 = ((x * x + y * y - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-        let q2 = self.elbow_sign * c2.acos();
-        let s2 = q2.sin();
-        let q1 = x.atan2(y) - (l2 * s2).atan2(l1 + l2 * c2);
+        let q2 = self.elbow_sign * fmath::acos(c2);
+        let s2 = fmath::sin(q2);
+        let q1 = fmath::atan2(x, y) - fmath::atan2(l2 * s2, l1 + l2 * c2);
 
         // J for x = l1 s1 + l2 s12, y = l1 c1 + l2 c12.
-        let (s1, c1) = q1.sin_cos();
-        let (s12, c12) = (q1 + q2).sin_cos();
+        let (s1, c1) = fmath::sin_cos(q1);
+        let (s12, c12) = fmath::sin_cos(q1 + q2);
         let j = [
             [l1 * c1 + l2 * c12, l2 * c12],
             [-l1 * s1 - l2 * s12, -l2 * s12],

@@ -21,6 +21,7 @@
 //! `C` follows from the Christoffel symbols of `M` (default [`Robot::coriolis`]).
 
 use super::{Robot, STANDARD_GRAVITY_M_S2};
+use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::{link_with_payload, scaled_link};
 
@@ -75,9 +76,9 @@ impl Robot<3> for Buap3 {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
         let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);
-        let s2 = q[1].sin();
-        let s23 = (q[1] + q[2]).sin();
-        let c3 = q[2].cos();
+        let s2 = fmath::sin(q[1]);
+        let s23 = fmath::sin(q[1] + q[2]);
+        let c3 = fmath::cos(q[2]);
         let rho3 = l2 * s2 + lc3 * s23;
         let m11 = self.base_inertia_kg_m2
             + (i2 + m2 * lc2 * lc2) * s2 * s2
@@ -93,9 +94,9 @@ impl Robot<3> for Buap3 {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
         let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);
-        let (s2, c2) = q[1].sin_cos();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
-        let s3 = q[2].sin();
+        let (s2, c2) = fmath::sin_cos(q[1]);
+        let (s23, c23) = fmath::sin_cos(q[1] + q[2]);
+        let s3 = fmath::sin(q[2]);
         let rho3 = l2 * s2 + lc3 * s23;
         let d11_d2 = 2.0 * (i2 + m2 * lc2 * lc2) * s2 * c2
             + 2.0 * i3 * s23 * c23
@@ -115,8 +116,8 @@ impl Robot<3> for Buap3 {
     fn gravity(&self, q: &Vector<3>) -> Vector<3> {
         let [m2, m3] = self.m_kg;
         let g = self.gravity_m_s2;
-        let s2 = q[1].sin();
-        let s23 = (q[1] + q[2]).sin();
+        let s2 = fmath::sin(q[1]);
+        let s23 = fmath::sin(q[1] + q[2]);
         let g3 = g * m3 * self.lc3_m * s23;
         Vector::<3>::new(0.0, g * (m2 * self.lc2_m + m3 * self.l2_m) * s2 + g3, g3)
     }
@@ -124,8 +125,8 @@ impl Robot<3> for Buap3 {
     fn potential_energy(&self, q: &Vector<3>) -> f64 {
         let [m2, m3] = self.m_kg;
         -self.gravity_m_s2
-            * (m2 * self.lc2_m * q[1].cos()
-                + m3 * (self.l2_m * q[1].cos() + self.lc3_m * (q[1] + q[2]).cos()))
+            * (m2 * self.lc2_m * fmath::cos(q[1])
+                + m3 * (self.l2_m * fmath::cos(q[1]) + self.lc3_m * fmath::cos(q[1] + q[2])))
     }
 
     fn friction(&self) -> Vector<3> {
@@ -173,9 +174,9 @@ impl Robot<3> for Buap3 {
 
     /// Base, shoulder (on the base axis, so the same point), elbow and tip, with z up.
     fn forward_kinematics(&self, q: &Vector<3>) -> Vec<[f64; 3]> {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s23, c23) = (q[1] + q[2]).sin_cos();
+        let (s1, c1) = fmath::sin_cos(q[0]);
+        let (s2, c2) = fmath::sin_cos(q[1]);
+        let (s23, c23) = fmath::sin_cos(q[1] + q[2]);
         let elbow_r = self.l2_m * s2;
         let elbow_z = -self.l2_m * c2;
         let tip_r = elbow_r + self.l3_m * s23;

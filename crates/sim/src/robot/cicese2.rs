@@ -19,6 +19,7 @@ use super::{
     two_link_coriolis, two_link_inertia_partials, Dynamics, Robot, TwoLinkGeometry,
     STANDARD_GRAVITY_M_S2,
 };
+use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::{link_with_payload, scaled_link};
 
@@ -93,26 +94,26 @@ impl Robot<2> for Cicese2 {
     }
 
     fn inertia(&self, q: &Vector<2>) -> Matrix<2> {
-        self.inertia_from_cos(q[1].cos())
+        self.inertia_from_cos(fmath::cos(q[1]))
     }
 
     fn inertia_partials(&self, q: &Vector<2>) -> [Matrix<2>; 2] {
-        two_link_inertia_partials(-self.m_kg[1] * self.l1_m * self.lc2_m * q[1].sin())
+        two_link_inertia_partials(-self.m_kg[1] * self.l1_m * self.lc2_m * fmath::sin(q[1]))
     }
 
     fn coriolis(&self, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
-        self.coriolis_from_sin(q[1].sin(), dq)
+        self.coriolis_from_sin(fmath::sin(q[1]), dq)
     }
 
     fn gravity(&self, q: &Vector<2>) -> Vector<2> {
-        self.gravity_from_sin(q[0].sin(), (q[0] + q[1]).sin())
+        self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1]))
     }
 
     fn potential_energy(&self, q: &Vector<2>) -> f64 {
         let [m1, m2] = self.m_kg;
         -self.gravity_m_s2
-            * ((m1 * self.lc1_m + m2 * self.l1_m) * q[0].cos()
-                + m2 * self.lc2_m * (q[0] + q[1]).cos())
+            * ((m1 * self.lc1_m + m2 * self.l1_m) * fmath::cos(q[0])
+                + m2 * self.lc2_m * fmath::cos(q[0] + q[1]))
     }
 
     fn friction(&self) -> Vector<2> {
@@ -124,8 +125,8 @@ impl Robot<2> for Cicese2 {
     }
 
     fn forward_kinematics(&self, q: &Vector<2>) -> Vec<[f64; 3]> {
-        let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = fmath::sin_cos(q[0]);
+        let (s12, c12) = fmath::sin_cos(q[0] + q[1]);
         let elbow = [self.l1_m * s1, -self.l1_m * c1, 0.0];
         let tip = [elbow[0] + self.l2_m * s12, elbow[1] - self.l2_m * c12, 0.0];
         vec![[0.0; 3], elbow, tip]
@@ -167,11 +168,11 @@ impl Robot<2> for Cicese2 {
 
     #[inline]
     fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
-        let (s2, c2) = q[1].sin_cos();
+        let (s2, c2) = fmath::sin_cos(q[1]);
         Dynamics {
             inertia: self.inertia_from_cos(c2),
             coriolis: self.coriolis_from_sin(s2, dq),
-            gravity: self.gravity_from_sin(q[0].sin(), (q[0] + q[1]).sin()),
+            gravity: self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1])),
         }
     }
 }

@@ -26,6 +26,7 @@ use super::{
     two_link_coriolis, two_link_inertia_partials, Dynamics, Robot, TwoLinkGeometry,
     STANDARD_GRAVITY_M_S2,
 };
+use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 
 /// The seed-000 arm's parameters (defaults: seed 000 section 5).
@@ -99,15 +100,15 @@ impl Robot<2> for Planar2 {
     }
 
     fn inertia(&self, q: &Vector<2>) -> Matrix<2> {
-        self.inertia_from_cos(q[1].cos())
+        self.inertia_from_cos(fmath::cos(q[1]))
     }
 
     fn inertia_partials(&self, q: &Vector<2>) -> [Matrix<2>; 2] {
-        two_link_inertia_partials(-self.m2_kg * self.l1_m * self.l2_m * q[1].sin())
+        two_link_inertia_partials(-self.m2_kg * self.l1_m * self.l2_m * fmath::sin(q[1]))
     }
 
     fn coriolis(&self, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
-        self.coriolis_from_sin(q[1].sin(), dq)
+        self.coriolis_from_sin(fmath::sin(q[1]), dq)
     }
 
     fn coriolis_is_christoffel(&self) -> bool {
@@ -115,13 +116,13 @@ impl Robot<2> for Planar2 {
     }
 
     fn gravity(&self, q: &Vector<2>) -> Vector<2> {
-        self.gravity_from_sin(q[0].sin(), (q[0] + q[1]).sin())
+        self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1]))
     }
 
     fn potential_energy(&self, q: &Vector<2>) -> f64 {
         self.gravity_m_s2
-            * ((self.m1_kg + self.m2_kg) * self.l1_m * q[0].cos()
-                + self.m2_kg * self.l2_m * (q[0] + q[1]).cos())
+            * ((self.m1_kg + self.m2_kg) * self.l1_m * fmath::cos(q[0])
+                + self.m2_kg * self.l2_m * fmath::cos(q[0] + q[1]))
     }
 
     fn friction(&self) -> Vector<2> {
@@ -133,8 +134,8 @@ impl Robot<2> for Planar2 {
     }
 
     fn forward_kinematics(&self, q: &Vector<2>) -> Vec<[f64; 3]> {
-        let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = fmath::sin_cos(q[0]);
+        let (s12, c12) = fmath::sin_cos(q[0] + q[1]);
         let elbow = [self.l1_m * s1, self.l1_m * c1, 0.0];
         let tip = [elbow[0] + self.l2_m * s12, elbow[1] + self.l2_m * c12, 0.0];
         vec![[0.0; 3], elbow, tip]
@@ -163,11 +164,11 @@ impl Robot<2> for Planar2 {
 
     #[inline(always)]
     fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
-        let (s2, c2) = q[1].sin_cos();
+        let (s2, c2) = fmath::sin_cos(q[1]);
         Dynamics {
             inertia: self.inertia_from_cos(c2),
             coriolis: self.coriolis_from_sin(s2, dq),
-            gravity: self.gravity_from_sin(q[0].sin(), (q[0] + q[1]).sin()),
+            gravity: self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1])),
         }
     }
 }
@@ -175,7 +176,7 @@ impl Robot<2> for Planar2 {
 /// The Coriolis matrix **as printed** in seed 000 section 2. Wrong; used only with
 /// `coriolis = "printed"` and to show the erratum (see the module documentation).
 pub fn printed_coriolis_matrix(arm: &Planar2, q: &Vector<2>, dq: &Vector<2>) -> Matrix<2> {
-    printed_matrix(arm.m2_kg * arm.l1_m * arm.l2_m * q[1].sin(), dq)
+    printed_matrix(arm.m2_kg * arm.l1_m * arm.l2_m * fmath::sin(q[1]), dq)
 }
 
 /// `[[−h(θ̇1+θ̇2), −h θ̇1], [0, −h θ̇1]]`, `h = M2 L1 L2 sin θ2` (seed 000 section 2, as printed).
@@ -187,7 +188,7 @@ fn printed_matrix(h: f64, dq: &Vector<2>) -> Matrix<2> {
 /// The Coriolis vector `C(θ, θ̇) θ̇` **as printed** in seed 000 section 2. Wrong; kept only
 /// to show the erratum in tests.
 pub fn printed_coriolis_vector(arm: &Planar2, q: &Vector<2>, dq: &Vector<2>) -> Vector<2> {
-    let s2 = q[1].sin();
+    let s2 = fmath::sin(q[1]);
     Vector::<2>::new(
         -arm.m2_kg * arm.l2_m * (2.0 * dq[0] * dq[1] + dq[0] * dq[0]) * s2,
         -arm.m2_kg * arm.l1_m * arm.l2_m * dq[0] * dq[1] * s2,

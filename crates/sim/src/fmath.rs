@@ -1,0 +1,187 @@
+//! The transcendental functions of the simulation, one portable implementation for every
+//! platform (the `libm` crate, a Rust port of musl's libm).
+//!
+//! IEEE 754 requires `+`, `−`, `×`, `÷` and `sqrt` to be correctly rounded, so they give the
+//! same bits everywhere (Rust does not contract `a * b + c` into a fused multiply-add).
+//! `sin`, `tanh`, `exp`, `powf`, … are not: `f64::sin` calls the platform's C library
+//! (glibc natively, with FMA code paths chosen at run time; wasi-libc on wasm32; the
+//! browser has no libm of its own), and their results differ in the last bits. Through a
+//! stiff closed loop those ULPs grew to differences in the final states of most presets
+//! between the native and the wasm build. Everything here is plain IEEE arithmetic compiled
+//! from the same source, so a scenario gives identical bits on every platform
+//! (`scripts/check_determinism.sh` checks native against wasm32-wasip1).
+//!
+//! The crate's `clippy.toml` disallows the `f64` methods these functions replace; `f64`'s
+//! exact operations (`sqrt`, `abs`, `floor`, `round`, `min`, `max`, `clamp`, `to_degrees`,
+//! `to_radians`) stay as they are. `mul_add` is not used (it would need hardware FMA or a
+//! correctly rounded software fallback on every platform).
+
+/// Sine (rad).
+#[inline]
+pub fn sin(x: f64) -> f64 {
+    libm::sin(x)
+}
+
+/// Cosine (rad).
+#[inline]
+pub fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+/// `(sin x, cos x)`, the same bits as [`sin`] and [`cos`] separately.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
+/// Arc tangent (rad).
+#[inline]
+pub fn atan(x: f64) -> f64 {
+    libm::atan(x)
+}
+
+/// Four-quadrant arc tangent of `y / x` (rad), as `y.atan2(x)`.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
+/// Arc cosine (rad).
+#[inline]
+pub fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
+/// Hyperbolic sine.
+#[inline]
+pub fn sinh(x: f64) -> f64 {
+    libm::sinh(x)
+}
+
+/// Hyperbolic cosine.
+#[inline]
+pub fn cosh(x: f64) -> f64 {
+    libm::cosh(x)
+}
+
+/// Hyperbolic tangent.
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    libm::tanh(x)
+}
+
+/// `e^x`.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    libm::exp(x)
+}
+
+/// Natural logarithm.
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
+/// `ln(1 + x)`, accurate near `x = 0`.
+#[inline]
+pub fn ln_1p(x: f64) -> f64 {
+    libm::log1p(x)
+}
+
+/// Base-10 logarithm.
+#[inline]
+pub fn log10(x: f64) -> f64 {
+    libm::log10(x)
+}
+
+/// `x^y`.
+#[inline]
+pub fn powf(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
+/// `x^n` by repeated squaring, the operations of compiler-builtins' `__powidf2` (what
+/// `f64::powi` lowers to, when LLVM does not rewrite it) in plain IEEE arithmetic.
+#[inline]
+pub fn powi(x: f64, n: i32) -> f64 {
+    let mut base = x;
+    let mut e = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if e & 1 == 1 {
+            r *= base;
+        }
+        e >>= 1;
+        if e == 0 {
+            break;
+        }
+        base *= base;
+    }
+    if n < 0 {
+        1.0 / r
+    } else {
+        r
+    }
+}
+
+/// `√(x² + y²)` without undue overflow or underflow.
+#[inline]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    libm::hypot(x, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_is_sin_and_cos() {
+        for k in -2000..=2000 {
+            let x = f64::from(k) * 0.0137;
+            let (s, c) = sin_cos(x);
+            assert_eq!(s.to_bits(), sin(x).to_bits(), "sin {x}");
+            assert_eq!(c.to_bits(), cos(x).to_bits(), "cos {x}");
+        }
+    }
+
+    #[test]
+    fn powi_is_exact_for_powers_of_ten() {
+        for n in 0..=22 {
+            let exact: f64 = format!("1e{n}").parse().unwrap();
+            assert_eq!(powi(10.0, n), exact, "10^{n}");
+            let inverse: f64 = format!("1e-{n}").parse().unwrap();
+            assert_eq!(powi(10.0, -n), inverse, "10^-{n}");
+        }
+        assert_eq!(powi(-1.5, 3), -3.375);
+        assert_eq!(powi(2.0, 0), 1.0);
+    }
+
+    #[test]
+    fn matches_the_platform_to_a_few_ulp() {
+        // Not bit-equality (the point of this module is that the platforms differ), only
+        // that every wrapper calls the function its name says.
+        let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * b.abs().max(1e-300);
+        for k in 1..200 {
+            let x = f64::from(k) * 0.031 - 3.0;
+            let p = x.abs() + 0.1;
+            #[allow(clippy::disallowed_methods)] // the platform's functions, for reference
+            let pairs = [
+                (sinh(x), x.sinh()),
+                (cosh(x), x.cosh()),
+                (tanh(x), x.tanh()),
+                (exp(x), x.exp()),
+                (ln(p), p.ln()),
+                (ln_1p(p), p.ln_1p()),
+                (log10(p), p.log10()),
+                (powf(p, x), p.powf(x)),
+                (atan(x), x.atan()),
+                (atan2(x, p), x.atan2(p)),
+                (acos(x / 3.1), (x / 3.1).acos()),
+                (hypot(x, p), x.hypot(p)),
+            ];
+            for (i, (a, b)) in pairs.into_iter().enumerate() {
+                assert!(close(a, b), "function {i} at {x}: {a} vs {b}");
+            }
+        }
+    }
+}

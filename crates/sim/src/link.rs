@@ -1,0 +1,148 @@
+//! Links: a whole scenario in a URL fragment, `#v1=…`, so that a run can be sent to a colleague
+//! and reproduced exactly (bit for bit, native and browser alike: see [`crate::fmath`]).
+//!
+//! Version 1 is the scenario's TOML ([`Scenario::to_toml_string`], whose floats are written as
+//! the shortest decimal that reads back to the same bits), compressed with raw DEFLATE
+//! (level 9) and written in unpadded URL-safe base64 (RFC 4648 §5). A preset's link is
+//! typically 400–900 characters. The version prefix leaves room for another encoding later: a
+//! link of a version this build does not know is refused with a message, never guessed at.
+
+use base64::Engine as _;
+
+use crate::{ConfigError, Scenario};
+
+/// The version this build writes (and the only one it reads).
+pub const VERSION: u32 = 1;
+
+/// The base URL of links printed without `--base` (the local web build of `web/serve.sh`).
+pub const DEFAULT_BASE: &str = "http://127.0.0.1:8080/";
+
+/// Largest decompressed scenario a link may carry (a scenario is a few kB; this refuses
+/// decompression bombs).
+pub const MAX_SCENARIO_BYTES: usize = 256 * 1024;
+
+/// Why a link cannot be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum LinkError {
+    #[error("the link has no scenario (expected a fragment starting with #v{VERSION}=)")]
+    Missing,
+    #[error("the link is of version {0}, which this Brazo does not read (it reads v{VERSION}); open it with a newer Brazo")]
+    UnknownVersion(String),
+    #[error("the link is damaged: it is not URL-safe base64 ({0}); was it cut short when copied?")]
+    Base64(String),
+    #[error(
+        "the link is damaged: its data does not decompress ({0}); was it cut short when copied?"
+    )]
+    Inflate(String),
+    #[error("the link's scenario is not UTF-8 text")]
+    NotText,
+    #[error("the link's scenario is invalid: {0}")]
+    Scenario(#[from] ConfigError),
+}
+
+const B64: base64::engine::GeneralPurpose = base64::engine::general_purpose::URL_SAFE_NO_PAD;
+
+/// The fragment (without `#`) that encodes `scenario`: `v1=…`.
+///
+/// # Errors
+/// When the scenario does not serialise (it always does for a validated scenario).
+pub fn encode_fragment(scenario: &Scenario) -> Result<String, ConfigError> {
+    let toml = scenario.to_toml_string()?;
+    let packed = miniz_oxide::deflate::compress_to_vec(toml.as_bytes(), 9);
+    Ok(format!("v{VERSION}={}", B64.encode(packed)))
+}
+
+/// The whole link: `base` (its own fragment, if any, replaced) + `#v1=…`.
+///
+/// # Errors
+/// As [`encode_fragment`].
+pub fn encode_link(base: &str, scenario: &Scenario) -> Result<String, ConfigError> {
+    let base = base.split('#').next().unwrap_or(base);
+    Ok(format!("{base}#{}", encode_fragment(scenario)?))
+}
+
+/// The TOML text a link or fragment carries (`…#v1=…`, `#v1=…` or `v1=…`), not yet validated.
+///
+/// # Errors
+/// A missing fragment, an unknown version, damaged data.
+pub fn decode_toml(link: &str) -> Result<String, LinkError> {
+    let fragment = match link.split_once('#') {
+        Some((_, f)) => f,
+        None => link,
+    }
+    .trim();
+    let Some((version, data)) = fragment.split_once('=') else {
+        return Err(LinkError::Missing);
+    };
+    let Some(number) = version.strip_prefix('v') else {
+        return Err(LinkError::Missing);
+    };
+    if number != VERSION.to_string() {
+        return Err(LinkError::UnknownVersion(number.to_string()));
+    }
+    let packed = B64
+        .decode(data.trim_end_matches('='))
+        .map_err(|e| LinkError::Base64(e.to_string()))?;
+    let bytes = miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_SCENARIO_BYTES)
+        .map_err(|e| LinkError::Inflate(format!("{:?}", e.status)))?;
+    String::from_utf8(bytes).map_err(|_| LinkError::NotText)
+}
+
+/// The scenario a link or fragment carries, validated as a scenario file is.
+///
+/// # Errors
+/// As [`decode_toml`], and any scenario error (with its line and column in the carried TOML).
+pub fn decode(link: &str) -> Result<Scenario, LinkError> {
+    Ok(Scenario::from_toml_str(&decode_toml(link)?)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn preset(name: &str) -> Scenario {
+        let text = crate::presets::preset(name).expect("preset");
+        Scenario::from_toml_str(text).expect("valid")
+    }
+
+    #[test]
+    fn every_preset_round_trips_exactly() {
+        for (name, text) in crate::presets::PRESETS {
+            let sc = Scenario::from_toml_str(text).expect("valid");
+            let link = encode_link("https://x.invalid/brazo/#old", &sc).expect("encodes");
+            assert!(link.starts_with("https://x.invalid/brazo/#v1="), "{link}");
+            assert!(link.len() < 2000, "{name}: {} chars", link.len());
+            let back = decode(&link).expect("decodes");
+            assert_eq!(back, sc, "{name}");
+            // Floats carry their bits.
+            assert_eq!(back.duration_s.to_bits(), sc.duration_s.to_bits());
+        }
+    }
+
+    #[test]
+    fn damaged_links_say_what_is_wrong() {
+        let sc = preset("feeding_circle.toml");
+        let frag = encode_fragment(&sc).expect("encodes");
+        assert!(matches!(decode("https://x/"), Err(LinkError::Missing)));
+        assert!(matches!(decode("#hello"), Err(LinkError::Missing)));
+        assert!(matches!(
+            decode(&frag.replacen("v1=", "v2=", 1)),
+            Err(LinkError::UnknownVersion(v)) if v == "2"
+        ));
+        assert!(matches!(decode("#v1=@@@"), Err(LinkError::Base64(_))));
+        let cut = &frag[..frag.len() / 2];
+        assert!(matches!(decode(cut), Err(LinkError::Inflate(_))), "{cut}");
+        let not_toml = format!(
+            "v1={}",
+            B64.encode(miniz_oxide::deflate::compress_to_vec(b"duration_s = -1", 9))
+        );
+        let e = decode(&not_toml).expect_err("invalid scenario");
+        assert!(e.to_string().contains("invalid"), "{e}");
+        let bomb = vec![b' '; MAX_SCENARIO_BYTES + 10];
+        let bomb = format!(
+            "v1={}",
+            B64.encode(miniz_oxide::deflate::compress_to_vec(&bomb, 9))
+        );
+        assert!(matches!(decode(&bomb), Err(LinkError::Inflate(_))));
+    }
+}

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Bit-for-bit determinism, native against wasm: runs every scenario preset to its end with the
+# `preset_digest` example of brazo-sim, built natively and for wasm32-wasip1 (run under Node's
+# WASI), and requires the two outputs — the final state's and every metric's f64 bits — to be
+# identical. Fails on the first differing preset, saying how many of the N differ and by how
+# many ULP the first differing value is off. Needs the wasm32-wasip1 target (scripts/setup.sh)
+# and Node >= 20. Outputs are kept in target/determinism/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! rustup target list --installed | grep -qx wasm32-wasip1; then
+  echo "check_determinism: the wasm32-wasip1 target is missing (bash scripts/setup.sh installs it)" >&2
+  exit 1
+fi
+if ! command -v node >/dev/null; then
+  echo "check_determinism: node (>= 20, for node:wasi) is missing" >&2
+  exit 1
+fi
+
+target_dir="${CARGO_TARGET_DIR:-target}"
+out="$target_dir/determinism"
+mkdir -p "$out"
+start=$SECONDS
+cargo build --quiet --release -p brazo-sim --example preset_digest
+cargo build --quiet --release -p brazo-sim --example preset_digest --target wasm32-wasip1
+built=$SECONDS
+
+"$target_dir/release/examples/preset_digest" >"$out/native.txt" 2>"$out/native.log" || {
+  echo "check_determinism: the native run failed:" >&2
+  tail -5 "$out/native.log" >&2
+  exit 1
+}
+native_s=$((SECONDS - built))
+
+# Node's WASI (preview1): the example needs no files, only its environment
+# (BRAZO_DIGEST_MAX_STEPS, when set).
+wasi_run='
+import { readFile } from "node:fs/promises";
+import { WASI } from "node:wasi";
+const wasm = process.argv[1];
+const wasi = new WASI({ version: "preview1", args: [wasm], env: process.env, preopens: {}, returnOnExit: true });
+const module = await WebAssembly.compile(await readFile(wasm));
+const instance = await WebAssembly.instantiate(module, wasi.getImportObject());
+process.exitCode = wasi.start(instance);
+'
+wasm_start=$SECONDS
+node --no-warnings --input-type=module -e "$wasi_run" \
+  "$target_dir/wasm32-wasip1/release/examples/preset_digest.wasm" >"$out/wasm32-wasip1.txt" 2>"$out/wasm32-wasip1.log" || {
+  echo "check_determinism: the wasm32-wasip1 run failed:" >&2
+  tail -5 "$out/wasm32-wasip1.log" >&2
+  exit 1
+}
+wasm_s=$((SECONDS - wasm_start))
+
+# Compare line by line: `<preset> key=hex,hex,... ...`, last line `digest ...`.
+compare='
+const fs = require("node:fs");
+const [nativeFile, wasmFile] = process.argv.slice(1);
+const read = (f) => fs.readFileSync(f, "utf8").trimEnd().split("\n").filter((l) => !l.startsWith("digest "));
+const a = read(nativeFile), b = read(wasmFile);
+if (a.length !== b.length) {
+  console.error(`check_determinism: native ran ${a.length} presets, wasm32-wasip1 ${b.length}`);
+  process.exit(1);
+}
+const key = (bits) => (bits >> 63n ? -(bits & ((1n << 63n) - 1n)) : bits);
+const value = (bits) => new DataView(new BigUint64Array([bits]).buffer).getFloat64(0, true);
+let differ = 0, first = null;
+for (let i = 0; i < a.length; i++) {
+  if (a[i] === b[i]) continue;
+  differ++;
+  if (first) continue;
+  const ta = a[i].split(" "), tb = b[i].split(" ");
+  first = `${ta[0]}: the lines differ`;
+  for (let t = 1; t < Math.max(ta.length, tb.length); t++) {
+    if (ta[t] === tb[t]) continue;
+    const [ka, va = ""] = (ta[t] ?? "").split("="), [, vb = ""] = (tb[t] ?? "").split("=");
+    const xa = va.split(","), xb = vb.split(",");
+    const j = xa.findIndex((x, n) => x !== xb[n]);
+    if (/^[0-9a-f]{16}$/.test(xa[j]) && /^[0-9a-f]{16}$/.test(xb[j] ?? "")) {
+      const ba = BigInt("0x" + xa[j]), bb = BigInt("0x" + xb[j]);
+      let ulp = key(ba) - key(bb);
+      if (ulp < 0n) ulp = -ulp;
+      first = `${ta[0]}: ${ka}[joint ${j + 1}] native ${xa[j]} (${value(ba)}) vs wasm32-wasip1 ${xb[j]} (${value(bb)}): ${ulp} ULP`;
+    } else {
+      first = `${ta[0]}: "${ta[t] ?? ""}" native vs "${tb[t] ?? ""}" wasm32-wasip1`;
+    }
+    break;
+  }
+}
+if (differ > 0) {
+  console.error(`check_determinism: ${differ} of ${a.length} presets differ between native and wasm32-wasip1`);
+  console.error(`first: ${first}`);
+  process.exit(1);
+}
+console.log(`check_determinism: all ${a.length} presets bit-identical native and wasm32-wasip1`);
+'
+node -e "$compare" "$out/native.txt" "$out/wasm32-wasip1.txt" || {
+  echo "check_determinism: outputs in $out/ (native.txt, wasm32-wasip1.txt)" >&2
+  exit 1
+}
+echo "check_determinism: build $((built - start)) s, native run ${native_s} s, wasm32-wasip1 run ${wasm_s} s"
