@@ -2,10 +2,13 @@
 //! paint callback per view that uploads only the new trace samples, then draws. A curve whose
 //! older points were compacted (see [`crate::series::Series`]) is uploaded again as a whole: at
 //! most [`crate::series::SERIES_CAPACITY`] points, about once every quarter-capacity of pushes.
+//!
+//! The 3-D arm view ([`Scene3dCallback`]) is drawn by a [`Scene3dRenderer`] into a texture of its
+//! own in `prepare` (egui's pass has no depth buffer) and copied into egui's pass in `paint`.
 
 use std::collections::HashMap;
 
-use brazo_render::{Frame, Renderer, Rgba, TraceDraw, TraceId, ViewId};
+use brazo_render::{Frame, Renderer, Rgba, Scene3d, Scene3dRenderer, TraceDraw, TraceId, ViewId};
 
 use crate::series::{Series, SeriesKey, SharedSeries};
 
@@ -19,6 +22,11 @@ pub struct GpuState {
     /// GPU traces of stores no longer drawn, ready for reuse.
     free: Vec<TraceId>,
     prepares: u64,
+    /// The 3-D view's renderer, made when first needed (planar arms never need it).
+    scene3d: Option<Scene3dRenderer>,
+    target_format: wgpu::TextureFormat,
+    /// Samples of the 3-D view: 4 where the target and depth formats allow it.
+    scene3d_samples: u32,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -69,7 +77,20 @@ impl Upload {
 impl GpuState {
     /// Installs the renderer into the render state's callback resources.
     pub fn install(render_state: &egui_wgpu::RenderState) {
-        let renderer = Renderer::new(&render_state.device, render_state.target_format, 1);
+        let format = render_state.target_format;
+        let renderer = Renderer::new(&render_state.device, format, 1);
+        let msaa4 = |f: wgpu::TextureFormat| {
+            render_state
+                .adapter
+                .get_texture_format_features(f)
+                .flags
+                .sample_count_supported(4)
+        };
+        let scene3d_samples = if msaa4(format) && msaa4(wgpu::TextureFormat::Depth24Plus) {
+            4
+        } else {
+            1
+        };
         render_state
             .renderer
             .write()
@@ -80,6 +101,9 @@ impl GpuState {
                 stores: HashMap::new(),
                 free: Vec::new(),
                 prepares: 0,
+                scene3d: None,
+                target_format: format,
+                scene3d_samples,
             });
     }
 }
@@ -222,6 +246,54 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         // egui-wgpu has set the viewport to this callback's rect (in physical pixels).
         if let Some(gpu) = resources.get::<GpuState>() {
             gpu.renderer.paint(render_pass, self.view);
+        }
+    }
+}
+
+/// The 3-D arm view: drawn offscreen with depth in `prepare`, copied into egui's pass in `paint`.
+pub struct Scene3dCallback {
+    pub view: ViewId,
+    /// The callback's rectangle (points), to size the offscreen texture exactly as egui-wgpu
+    /// sizes the viewport.
+    pub rect: egui::Rect,
+    pub scene: Scene3d,
+}
+
+impl egui_wgpu::CallbackTrait for Scene3dCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        screen_descriptor: &egui_wgpu::ScreenDescriptor,
+        egui_encoder: &mut wgpu::CommandEncoder,
+        resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(gpu) = resources.get_mut::<GpuState>() else {
+            return Vec::new();
+        };
+        let viewport = egui::epaint::ViewportInPixels::from_points(
+            &self.rect,
+            screen_descriptor.pixels_per_point,
+            screen_descriptor.size_in_pixels,
+        );
+        let size = [viewport.width_px, viewport.height_px].map(|v| v.max(1) as u32);
+        let (format, samples) = (gpu.target_format, gpu.scene3d_samples);
+        let renderer = gpu
+            .scene3d
+            .get_or_insert_with(|| Scene3dRenderer::new(device, format, samples));
+        renderer.prepare(device, queue, egui_encoder, size, self.view, &self.scene);
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        // egui-wgpu has set the viewport to this callback's rect, the texture's size.
+        if let Some(renderer) = resources.get::<GpuState>().and_then(|g| g.scene3d.as_ref()) {
+            renderer.paint(render_pass, self.view);
         }
     }
 }

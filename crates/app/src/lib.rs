@@ -125,8 +125,14 @@ pub struct BrazoApp {
     pub banner: Option<String>,
     /// The fragment last read from or written to the address bar (browser).
     pub last_hash: String,
+    /// In a narrow window: the controls are shown (over the views).
+    pub controls_open: bool,
     title: String,
 }
+
+/// Below this width (points) the window is "narrow": the views fill it in one column and the
+/// controls open over them from a bar at the top.
+pub const NARROW_WIDTH: f32 = 760.0;
 
 /// Storage key of the setup kept between starts (the scenario TOML).
 pub const STORAGE_SCENARIO: &str = "brazo.scenario";
@@ -182,6 +188,7 @@ impl BrazoApp {
             persist: false,
             banner: None,
             last_hash: String::new(),
+            controls_open: false,
             title: String::new(),
         })
     }
@@ -310,6 +317,78 @@ impl BrazoApp {
             }
             Err(e) => self.share.message = Some((e.to_string(), true)),
         }
+    }
+
+    /// The side panel: file, tools, compare and every control.
+    fn side_panel_ui(&mut self, ui: &mut Ui) {
+        ui.heading("Brazo");
+        egui::CollapsingHeader::new("File")
+            .default_open(true)
+            .show(ui, |ui| self.file_section(ui));
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .button("Seeds…")
+                .on_hover_text("every table and figure of both seeds: load one, see the seed's numbers beside Brazo's")
+                .clicked()
+            {
+                self.seeds.open = true;
+            }
+            if ui
+                .button("Scan a parameter…")
+                .on_hover_text("run this scenario for N values of one key, in the background, and plot a metric against it")
+                .clicked()
+            {
+                self.scan.open = true;
+            }
+            if ui
+                .button("Shortcuts")
+                .on_hover_text("the keyboard shortcuts (F1 or ?)")
+                .clicked()
+            {
+                self.help_open = !self.help_open;
+            }
+            if ui
+                .button("Figures 1-2…")
+                .on_hover_text("seed 003: the bounded function f, the gain shapes (17)-(19) and the P/D terms with the current parameters; peak torques against the motor limits")
+                .clicked()
+            {
+                self.functions.open = true;
+            }
+        });
+        egui::CollapsingHeader::new("Compare runs")
+            .default_open(true)
+            .show(ui, |ui| self.compare_section(ui));
+        controls::controls_ui(ui, &mut self.controls, &mut self.runner);
+    
+    }
+
+    /// The bar of a narrow window (a phone): the controls' toggle and the run's buttons,
+    /// sized for touch.
+    fn narrow_bar(&mut self, ui: &mut Ui) {
+        ui.spacing_mut().interact_size.y = 34.0;
+        ui.spacing_mut().button_padding = egui::vec2(10.0, 6.0);
+        ui.horizontal_wrapped(|ui| {
+            let label = if self.controls_open {
+                "Views"
+            } else {
+                "Controls"
+            };
+            if ui
+                .button(label)
+                .on_hover_text("the controls over the whole window, or the views")
+                .clicked()
+            {
+                self.controls_open = !self.controls_open;
+            }
+            let play = if self.runner.running { "Pause" } else { "Play" };
+            if ui.button(play).clicked() {
+                self.apply_shortcut(controls::Shortcut::PlayPause);
+            }
+            if ui.button("Reset").clicked() {
+                self.apply_shortcut(controls::Shortcut::Reset);
+            }
+            ui.label(format!("t = {:.2} s", self.runner.session.time_s()));
+        });
     }
 
     /// The "File" section: open, save, link, export, reset.
@@ -690,20 +769,31 @@ impl BrazoApp {
         }
     }
 
-    /// The central area: four views in a 2 × 2 grid.
+    /// The central area: four views in a 2 × 2 grid, or in one column when the area is narrow
+    /// (a phone held upright).
     fn views_ui(&mut self, ui: &mut Ui) {
         let full = ui.available_rect_before_wrap();
+        if full.width() < 120.0 || full.height() < 120.0 {
+            self.view_rects = [egui::Rect::NOTHING; 4];
+            return;
+        }
         let gap = 6.0;
-        let half_w = (full.width() - gap) / 2.0;
-        let half_h = (full.height() - gap) / 2.0;
-        let cell = |i: usize, j: usize| {
+        let columns = if full.width() < 560.0 { 1 } else { 2 };
+        let rows = 4 / columns;
+        let cell_w = (full.width() - gap * (columns - 1) as f32) / columns as f32;
+        let cell_h = (full.height() - gap * (rows - 1) as f32) / rows as f32;
+        let at = |k: usize| {
+            let (i, j) = (k % columns, k / columns);
             egui::Rect::from_min_size(
-                full.min + egui::vec2(i as f32 * (half_w + gap), j as f32 * (half_h + gap)),
-                egui::vec2(half_w, half_h),
+                full.min + egui::vec2(i as f32 * (cell_w + gap), j as f32 * (cell_h + gap)),
+                egui::vec2(cell_w, cell_h),
             )
         };
+        let cell = |i: usize, j: usize| at(j * 2 + i);
         self.view_rects = [cell(0, 0), cell(1, 0), cell(0, 1), cell(1, 1)];
-        let header = 20.0;
+        // Headers wrap onto a second line in narrow cells.
+        let compact = cell_w < 480.0;
+        let header = if compact { 40.0 } else { 20.0 };
         let split = |r: egui::Rect| {
             (
                 egui::Rect::from_min_size(r.min, egui::vec2(r.width(), header)),
@@ -712,9 +802,12 @@ impl BrazoApp {
         };
         let (arm_head, arm_body) = split(cell(0, 0));
         ui.scope_builder(egui::UiBuilder::new().max_rect(arm_head), |ui| {
-            ui.horizontal(|ui| {
-                ui.strong("Arm");
-                ui.weak("scroll: zoom · drag: pan · double-click: fit");
+            ui.horizontal_wrapped(|ui| {
+                let hint = "scroll: zoom · drag: pan · double-click: fit";
+                ui.strong("Arm").on_hover_text(hint);
+                if !compact {
+                    ui.weak(hint);
+                }
             });
         });
         let runs = compare::runs(&self.runner, self.compare.as_ref());
@@ -724,7 +817,7 @@ impl BrazoApp {
         let dof = self.runner.session.dof();
         self.phase_joint = self.phase_joint.min(dof.saturating_sub(1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(ph_head), |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong("Phase plane");
                 for j in 0..dof {
                     ui.selectable_value(&mut self.phase_joint, j, format!("joint {}", j + 1));
@@ -754,7 +847,7 @@ impl BrazoApp {
 
         let (ly_head, ly_body) = split(cell(0, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(ly_head), |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong("Lyapunov");
                 if ui.checkbox(&mut self.log_v, "log V").changed() {
                     self.plots.lyapunov[0].auto = true;
@@ -765,7 +858,7 @@ impl BrazoApp {
 
         let (jo_head, jo_body) = split(cell(1, 1));
         ui.scope_builder(egui::UiBuilder::new().max_rect(jo_head), |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong("Joints");
                 ui.checkbox(&mut self.spectrum, "τ spectrum")
                     .on_hover_text("amplitude spectrum of the applied torque over the newest samples: chattering is a peak at high frequency");
@@ -859,49 +952,23 @@ impl eframe::App for BrazoApp {
                 None => self.runner.frame(),
             }
         }
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(330.0)
-            .show(ui, |ui| {
-                ui.heading("Brazo");
-                egui::CollapsingHeader::new("File")
-                    .default_open(true)
-                    .show(ui, |ui| self.file_section(ui));
-                ui.horizontal_wrapped(|ui| {
-                    if ui
-                        .button("Seeds…")
-                        .on_hover_text("every table and figure of both seeds: load one, see the seed's numbers beside Brazo's")
-                        .clicked()
-                    {
-                        self.seeds.open = true;
-                    }
-                    if ui
-                        .button("Scan a parameter…")
-                        .on_hover_text("run this scenario for N values of one key, in the background, and plot a metric against it")
-                        .clicked()
-                    {
-                        self.scan.open = true;
-                    }
-                    if ui
-                        .button("Shortcuts")
-                        .on_hover_text("the keyboard shortcuts (F1 or ?)")
-                        .clicked()
-                    {
-                        self.help_open = !self.help_open;
-                    }
-                    if ui
-                        .button("Figures 1-2…")
-                        .on_hover_text("seed 003: the bounded function f, the gain shapes (17)-(19) and the P/D terms with the current parameters; peak torques against the motor limits")
-                        .clicked()
-                    {
-                        self.functions.open = true;
-                    }
-                });
-                egui::CollapsingHeader::new("Compare runs")
-                    .default_open(true)
-                    .show(ui, |ui| self.compare_section(ui));
-                controls::controls_ui(ui, &mut self.controls, &mut self.runner);
-            });
+        let screen = ctx.content_rect();
+        let narrow = screen.width() < NARROW_WIDTH;
+        if narrow {
+            egui::Panel::top("narrow_bar").show(ui, |ui| self.narrow_bar(ui));
+        }
+        if !narrow || self.controls_open {
+            let panel = egui::Panel::left("controls");
+            let panel = if narrow {
+                panel.resizable(false).exact_size(screen.width())
+            } else {
+                panel
+                    .resizable(true)
+                    .default_size(330.0)
+                    .size_range(240.0..=(0.5 * screen.width()).max(240.0))
+            };
+            panel.show(ui, |ui| self.side_panel_ui(ui));
+        }
         if let Some(c) = &self.compare {
             let mut save = false;
             egui::Panel::bottom("compare_table")

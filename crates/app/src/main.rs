@@ -1,5 +1,5 @@
 //! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
-//! [--seeds [ITEM]] [--figures] [--link URL] [--no-restore]
+//! [--seeds [ITEM]] [--figures] [--link URL] [--no-restore] [--size WxH]
 //! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] [--export-csv OUT.csv]]`.
 //!
 //! Without `--scenario`, `--compare`, `--link` or `--frames`, the setup of the last session is
@@ -33,6 +33,8 @@ mod native {
         export_csv: Option<PathBuf>,
         link: Option<String>,
         no_restore: bool,
+        /// Inner window size (points).
+        size: [f32; 2],
         speed: Option<f64>,
         at_end: Option<AtEnd>,
         prerun_s: Option<f64>,
@@ -45,7 +47,7 @@ mod native {
     const USAGE: &str =
         "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
-                         [--seeds [ITEM]] [--figures] [--link URL] [--no-restore] \
+                         [--seeds [ITEM]] [--figures] [--link URL] [--no-restore] [--size WxH] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] \
                          [--export-csv OUT.csv]]";
 
@@ -59,6 +61,7 @@ mod native {
             export_csv: None,
             link: None,
             no_restore: false,
+            size: [1280.0, 800.0],
             speed: None,
             at_end: None,
             prerun_s: None,
@@ -107,6 +110,18 @@ mod native {
                 "--export-csv" => args.export_csv = Some(value("--export-csv")?.into()),
                 "--link" => args.link = Some(value("--link")?),
                 "--no-restore" => args.no_restore = true,
+                "--size" => {
+                    let v = value("--size")?;
+                    let parsed = v
+                        .split_once('x')
+                        .and_then(|(w, h)| Some([w.parse::<f32>().ok()?, h.parse::<f32>().ok()?]));
+                    match parsed {
+                        Some([w, h]) if (200.0..=8000.0).contains(&w) && (200.0..=8000.0).contains(&h) => {
+                            args.size = [w, h];
+                        }
+                        _ => return Err(format!("--size {v}: expected WxH in points, 200 to 8000 each (e.g. 390x844)")),
+                    }
+                }
                 "--frames" => {
                     let v = value("--frames")?;
                     args.frames = Some(v.parse().map_err(|e| format!("--frames {v}: {e}"))?);
@@ -240,7 +255,7 @@ mod native {
         let wants_shot = plan.is_some();
         let options = eframe::NativeOptions {
             viewport: egui::ViewportBuilder::default()
-                .with_inner_size([1280.0, 800.0])
+                .with_inner_size(args.size)
                 .with_title("Brazo"),
             // Scripted runs draw at the size asked for, whatever a session left.
             persist_window: !wants_shot,

@@ -171,8 +171,9 @@ pub fn plot_ui(
     series: &SharedSeries,
     extra: impl FnOnce(&mut Frame, [f64; 2], [f64; 2]),
 ) -> egui::Response {
+    let legend = LegendLayout::new(ui.painter(), rect, &spec);
     let inner = Rect::from_min_max(
-        rect.min + Vec2::new(LEFT_PX, TOP_PX),
+        rect.min + Vec2::new(LEFT_PX, TOP_PX + legend.extra_top()),
         rect.max - Vec2::new(RIGHT_PX, BOTTOM_PX),
     );
     let id = ui.scope_id().with(("plot", spec.view.0));
@@ -371,80 +372,107 @@ pub fn plot_ui(
         FontId::proportional(12.0),
         text_color,
     );
-    // Legend, right-aligned on the title line; where it would run into the title, inside the
-    // plot's top-right corner on a backing (long legends of compare mode, narrow windows).
-    let title_galley = painter.layout_no_wrap(
-        format!("{}  [{}]", spec.title, spec.y_label),
-        FontId::proportional(12.0),
-        text_color,
-    );
-    let title_right = rect.left() + 2.0 + title_galley.size().x + 8.0;
-    let galleys: Vec<_> = spec
-        .legend
-        .iter()
-        .map(|(label, color)| {
-            (
-                painter.layout_no_wrap(label.clone(), font.clone(), text_color),
-                *color,
-            )
-        })
-        .collect();
-    let entry_w = |g: &std::sync::Arc<egui::Galley>| g.size().x + 26.0;
-    let total: f32 = galleys.iter().map(|(g, _)| entry_w(g)).sum();
-    let on_title_line = rect.right() - RIGHT_PX - total >= title_right;
-    let row_h = 14.0;
-    // Entries laid out right to left in rows no wider than the plot.
-    let max_w = if on_title_line {
-        f32::INFINITY
-    } else {
-        (inner.width() - 8.0).max(40.0)
-    };
-    let mut rows: Vec<Vec<usize>> = vec![Vec::new()];
-    let mut width = 0.0;
-    for (i, (g, _)) in galleys.iter().enumerate().rev() {
-        let w = entry_w(g);
-        if width + w > max_w && !rows.last().is_some_and(Vec::is_empty) {
-            rows.push(Vec::new());
-            width = 0.0;
-        }
-        width += w;
-        if let Some(r) = rows.last_mut() {
-            r.push(i);
-        }
-    }
-    let (right, top) = if on_title_line {
-        (rect.right() - RIGHT_PX, rect.top() + 3.0)
-    } else {
-        let widest = rows
-            .iter()
-            .map(|r| r.iter().map(|i| entry_w(&galleys[*i].0)).sum::<f32>())
-            .fold(0.0, f32::max);
-        let back = Rect::from_min_max(
-            Pos2::new(inner.right() - widest - 6.0, inner.top() + 2.0),
-            Pos2::new(
-                inner.right() - 2.0,
-                inner.top() + 4.0 + row_h * rows.len() as f32,
-            ),
-        );
-        painter.rect_filled(back, 3.0, bg.gamma_multiply(0.85));
-        (inner.right() - 4.0, inner.top() + 3.0)
-    };
-    for (r, row) in rows.iter().enumerate() {
-        let y = top + r as f32 * row_h;
-        let mut lx = right;
-        for i in row {
-            let (galley, color) = &galleys[*i];
-            lx -= galley.size().x;
-            painter.galley(Pos2::new(lx, y), galley.clone(), text_color);
-            lx -= 16.0;
-            painter.line_segment(
-                [Pos2::new(lx, y + 6.0), Pos2::new(lx + 12.0, y + 6.0)],
-                Stroke::new(3.0, to_color32(*color)),
-            );
-            lx -= 10.0;
-        }
-    }
+    legend.paint(&painter, text_color);
     response
+}
+
+/// The legend's entries in rows: right-aligned on the title line where they fit beside the
+/// title, otherwise in rows of their own under it (the plot starts below them), so that a
+/// legend never covers the title or the curves.
+struct LegendLayout {
+    galleys: Vec<(std::sync::Arc<egui::Galley>, Rgba)>,
+    rows: Vec<Vec<usize>>,
+    on_title_line: bool,
+    right: f32,
+    top: f32,
+}
+
+const LEGEND_ROW_PX: f32 = 14.0;
+
+impl LegendLayout {
+    fn new(painter: &egui::Painter, rect: Rect, spec: &PlotSpec<'_>) -> Self {
+        let font = FontId::proportional(11.0);
+        let text_color = painter.ctx().global_style().visuals.text_color();
+        let title_galley = painter.layout_no_wrap(
+            format!("{}  [{}]", spec.title, spec.y_label),
+            FontId::proportional(12.0),
+            text_color,
+        );
+        let title_right = rect.left() + 2.0 + title_galley.size().x + 8.0;
+        let galleys: Vec<_> = spec
+            .legend
+            .iter()
+            .map(|(label, color)| {
+                (
+                    painter.layout_no_wrap(label.clone(), font.clone(), text_color),
+                    *color,
+                )
+            })
+            .collect();
+        let total: f32 = galleys.iter().map(|(g, _)| Self::entry_w(g)).sum();
+        let on_title_line = rect.right() - RIGHT_PX - total >= title_right;
+        let max_w = if on_title_line {
+            f32::INFINITY
+        } else {
+            (rect.width() - RIGHT_PX - 4.0).max(40.0)
+        };
+        let mut rows: Vec<Vec<usize>> = vec![Vec::new()];
+        let mut width = 0.0;
+        for (i, (g, _)) in galleys.iter().enumerate().rev() {
+            let w = Self::entry_w(g);
+            if width + w > max_w && !rows.last().is_some_and(Vec::is_empty) {
+                rows.push(Vec::new());
+                width = 0.0;
+            }
+            width += w;
+            if let Some(r) = rows.last_mut() {
+                r.push(i);
+            }
+        }
+        let top = if on_title_line {
+            rect.top() + 3.0
+        } else {
+            rect.top() + TOP_PX
+        };
+        Self {
+            galleys,
+            rows,
+            on_title_line,
+            right: rect.right() - RIGHT_PX,
+            top,
+        }
+    }
+
+    fn entry_w(g: &std::sync::Arc<egui::Galley>) -> f32 {
+        g.size().x + 26.0
+    }
+
+    /// Height taken from the plot for rows under the title.
+    fn extra_top(&self) -> f32 {
+        if self.on_title_line || self.galleys.is_empty() {
+            0.0
+        } else {
+            LEGEND_ROW_PX * self.rows.len() as f32 + 2.0
+        }
+    }
+
+    fn paint(&self, painter: &egui::Painter, text_color: Color32) {
+        for (r, row) in self.rows.iter().enumerate() {
+            let y = self.top + r as f32 * LEGEND_ROW_PX;
+            let mut lx = self.right;
+            for i in row {
+                let (galley, color) = &self.galleys[*i];
+                lx -= galley.size().x;
+                painter.galley(Pos2::new(lx, y), galley.clone(), text_color);
+                lx -= 16.0;
+                painter.line_segment(
+                    [Pos2::new(lx, y + 6.0), Pos2::new(lx + 12.0, y + 6.0)],
+                    Stroke::new(3.0, to_color32(*color)),
+                );
+                lx -= 10.0;
+            }
+        }
+    }
 }
 
 /// Bounds of several curves together (`None` when none has samples).

@@ -14,6 +14,9 @@
 //!   and spheres, depth-tested screen-width lines, drawn with a depth buffer of its own into any
 //!   target, or into a texture that is then copied into a pass with no depth attachment.
 
+/// The maths types of [`OrbitCamera::view_proj`] and friends.
+pub use glam;
+
 mod frame;
 mod renderer;
 pub mod scene3d;

@@ -104,7 +104,12 @@ impl FrameBuffer {
     }
 
     /// Uploads `data`; returns true when the buffer was reallocated.
-    pub(crate) fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> bool {
+    pub(crate) fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        data: &[u8],
+    ) -> bool {
         let needed = (data.len() as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
         let grew = needed > self.size;
         if grew {

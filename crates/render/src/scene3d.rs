@@ -143,7 +143,9 @@ impl OrbitCamera {
         } else {
             2.0 * (half.tan() / aspect).atan()
         };
-        let d = self.distance_m.clamp(Self::MIN_DISTANCE_M, Self::MAX_DISTANCE_M);
+        let d = self
+            .distance_m
+            .clamp(Self::MIN_DISTANCE_M, Self::MAX_DISTANCE_M);
         let target = Vec3::from(self.target);
         let view = glam::camera::rh::view::look_at_mat4(target + self.back() * d, target, Vec3::Z);
         // wgpu's clip space: depth 0..1, y up (Direct3D's convention).
@@ -175,8 +177,8 @@ pub struct ArmPose3d {
 impl ArmPose3d {
     /// The desired pose drawn as a ghost: lighter than `color` and translucent.
     pub fn ghost(joints_m: Vec<[f32; 3]>, color: Rgba, link_radius_m: f32) -> Self {
-        let light = |c: f32| c + (1.0 - c) * 0.45;
-        let c = [light(color[0]), light(color[1]), light(color[2]), 0.35];
+        let light = |c: f32| c + (1.0 - c) * 0.6;
+        let c = [light(color[0]), light(color[1]), light(color[2]), 0.45];
         Self {
             joints_m,
             link_radius_m,
@@ -365,7 +367,9 @@ impl Geometry {
         }
         // Every `stride`-th point, and the last one: at most MAX_PATH_POINTS.
         let stride = (n - 1).div_ceil(Scene3d::MAX_PATH_POINTS - 1).max(1);
-        let kept = (0..n).step_by(stride).chain(((n - 1) % stride != 0).then_some(n - 1));
+        let kept = (0..n)
+            .step_by(stride)
+            .chain((!(n - 1).is_multiple_of(stride)).then_some(n - 1));
         let mut prev: Option<Vec3> = None;
         for i in kept {
             let p = Vec3::from(path.points_m[i]);
@@ -385,7 +389,9 @@ impl Geometry {
             return;
         };
         let (cx, cy, z, extent) = (g.centre_m[0], g.centre_m[1], g.z_m, g.half_extent_m);
-        if !([cx, cy, z, extent, g.spacing_m].iter().all(|v| v.is_finite())
+        if !([cx, cy, z, extent, g.spacing_m]
+            .iter()
+            .all(|v| v.is_finite())
             && extent > 0.0
             && g.spacing_m > 0.0)
         {
@@ -515,7 +521,13 @@ mod tests {
     fn paths_break_at_nan_and_huge_ones_are_decimated() {
         let mut scene = Scene3d::default();
         scene.paths.push(Path3d {
-            points_m: vec![[0.0; 3], [1.0, 0.0, 0.0], [f32::NAN; 3], [1.0, 1.0, 0.0], [0.0; 3]],
+            points_m: vec![
+                [0.0; 3],
+                [1.0, 0.0, 0.0],
+                [f32::NAN; 3],
+                [1.0, 1.0, 0.0],
+                [0.0; 3],
+            ],
             color: WHITE,
             width_px: 2.0,
         });

@@ -278,8 +278,7 @@ impl Scene3dRenderer {
                 attributes: &mesh_instance_attrs,
             }),
         ];
-        let line_attrs =
-            wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
+        let line_attrs = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
         let line_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: size_of::<LineInstance>() as u64,
             step_mode: wgpu::VertexStepMode::Instance,
@@ -454,7 +453,9 @@ impl Scene3dRenderer {
         let Some(att) = v.attachments.as_ref() else {
             return stats;
         };
-        let bg = scene.background.map(|c| if c.is_finite() { c } else { 0.0 });
+        let bg = scene
+            .background
+            .map(|c| if c.is_finite() { c } else { 0.0 });
         let rgb = |c: f32| {
             f64::from(if self.encode_srgb {
                 srgb_from_linear(c)
@@ -699,7 +700,8 @@ fn attachments(
     Attachments {
         size,
         depth: texture("brazo-render scene3d depth", DEPTH_FORMAT, sample_count),
-        msaa: (sample_count > 1).then(|| texture("brazo-render scene3d msaa", format, sample_count)),
+        msaa: (sample_count > 1)
+            .then(|| texture("brazo-render scene3d msaa", format, sample_count)),
     }
 }
 
@@ -769,7 +771,9 @@ mod tests {
     #[test]
     fn meshes_wind_counter_clockwise_from_outside() {
         let (v, i) = cylinder_mesh();
-        outward(&v, &i, |p| glam::Vec3::new(0.0, 0.0, p[2].clamp(0.25, 0.75)));
+        outward(&v, &i, |p| {
+            glam::Vec3::new(0.0, 0.0, p[2].clamp(0.25, 0.75))
+        });
         let (v, i) = sphere_mesh();
         outward(&v, &i, |_| glam::Vec3::ZERO);
     }

@@ -94,7 +94,11 @@ fn arm_scene() -> Scene3d {
                 link_color: LINK,
                 joint_color: JOINT,
             },
-            ArmPose3d::ghost(buap3_joints([-20.0, 80.0, 30.0]), [0.7, 0.7, 0.7, 1.0], 0.03),
+            ArmPose3d::ghost(
+                buap3_joints([-25.0, 35.0, 75.0]),
+                [0.7, 0.7, 0.7, 1.0],
+                0.03,
+            ),
         ],
         cylinders: vec![Cylinder3d {
             a_m: [0.0, 0.0, 0.0],
@@ -200,7 +204,10 @@ fn fit_shows_the_whole_box_at_any_aspect() {
             for i in 0..8 {
                 let corner = [0, 1, 2].map(|k| if i >> k & 1 == 1 { hi[k] } else { lo[k] });
                 let p = ndc(&camera, aspect, corner);
-                assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0, "{corner:?} {aspect}: {p}");
+                assert!(
+                    p.x.abs() <= 1.0 && p.y.abs() <= 1.0,
+                    "{corner:?} {aspect}: {p}"
+                );
                 assert!(p.z > 0.0 && p.z < 1.0, "{corner:?}: {p}");
             }
         }
@@ -228,9 +235,9 @@ fn buap3_arm_in_3d_snapshot() {
         .filter(|p| p[2] > 120 && p[2] > p[0].saturating_add(60) && p[1] > p[0])
         .collect();
     assert!(blue.len() > 300, "{} link pixels", blue.len());
-    let (dim, bright) = blue.iter().fold((255u8, 0u8), |(lo, hi), p| {
-        (lo.min(p[2]), hi.max(p[2]))
-    });
+    let (dim, bright) = blue
+        .iter()
+        .fold((255u8, 0u8), |(lo, hi), p| (lo.min(p[2]), hi.max(p[2])));
     assert!(bright - dim > 40, "shading from {dim} to {bright}");
     // The tip path, and the grid receding (in perspective: its lines converge).
     let orange = pixels
@@ -241,7 +248,10 @@ fn buap3_arm_in_3d_snapshot() {
     let corners = [(0, 0), (SIZE[0] - 1, 0)];
     for (x, y) in corners {
         let p = at(&pixels, SIZE, x, y);
-        assert!(p[0] < 30 && p[1] < 30 && p[2] < 30, "background at ({x}, {y}): {p:?}");
+        assert!(
+            p[0] < 30 && p[1] < 30 && p[2] < 30,
+            "background at ({x}, {y}): {p:?}"
+        );
     }
 }
 
@@ -288,7 +298,10 @@ fn a_nearer_sphere_occludes_a_farther_one_whatever_the_order() {
     };
     let pixels = render(&scene, FORMAT, size);
     let c = at(&pixels, size, 64, 64);
-    assert!(c[0] > 120 && c[2] > 80, "red through translucent blue: {c:?}");
+    assert!(
+        c[0] > 120 && c[2] > 80,
+        "red through translucent blue: {c:?}"
+    );
 }
 
 #[test]
@@ -345,7 +358,10 @@ fn a_non_srgb_target_gets_the_same_colours() {
     let unorm = render(&scene, wgpu::TextureFormat::Rgba8Unorm, SIZE);
     let centre = |p: &[u8]| at(p, SIZE, SIZE[0] / 2, SIZE[1] / 2);
     let (a, b) = (centre(&srgb), centre(&unorm));
-    assert!(a.iter().zip(b).all(|(x, y)| x.abs_diff(y) <= 2), "{a:?} {b:?}");
+    assert!(
+        a.iter().zip(b).all(|(x, y)| x.abs_diff(y) <= 2),
+        "{a:?} {b:?}"
+    );
     let differing = srgb
         .chunks(4)
         .zip(unorm.chunks(4))

@@ -3,18 +3,19 @@
 //!
 //! IEEE 754 requires `+`, `−`, `×`, `÷` and `sqrt` to be correctly rounded, so they give the
 //! same bits everywhere (Rust does not contract `a * b + c` into a fused multiply-add).
-//! `sin`, `tanh`, `exp`, `powf`, … are not: `f64::sin` calls the platform's C library
-//! (glibc natively, with FMA code paths chosen at run time; wasi-libc on wasm32; the
-//! browser has no libm of its own), and their results differ in the last bits. Through a
-//! stiff closed loop those ULPs grew to differences in the final states of most presets
-//! between the native and the wasm build. Everything here is plain IEEE arithmetic compiled
-//! from the same source, so a scenario gives identical bits on every platform
+//! `sin`, `tanh`, `exp`, `powf`, … are not: `f64::sin` calls whatever the target links
+//! (glibc natively, with FMA code paths chosen at run time; wasi-libc on wasm32-wasip1;
+//! compiler-builtins' math in the browser), and the results differ in the last bits.
+//! Through the closed loop those ULPs became different final states or metrics of every
+//! preset between the native and the wasm build. Everything here is plain IEEE arithmetic
+//! compiled from the same source, so a scenario gives identical bits on every platform
 //! (`scripts/check_determinism.sh` checks native against wasm32-wasip1).
 //!
-//! The crate's `clippy.toml` disallows the `f64` methods these functions replace; `f64`'s
-//! exact operations (`sqrt`, `abs`, `floor`, `round`, `min`, `max`, `clamp`, `to_degrees`,
-//! `to_radians`) stay as they are. `mul_add` is not used (it would need hardware FMA or a
-//! correctly rounded software fallback on every platform).
+//! The crate's `clippy.toml` disallows the `f64` methods these functions replace. `f64`'s
+//! exact or correctly rounded operations (`sqrt`, `abs`, `floor`, `round`, `min`, `max`,
+//! `clamp`, and `to_degrees`/`to_radians`, one multiplication each) stay as they are.
+//! `mul_add` is not used: it is fused only with hardware FMA or a correctly rounded
+//! software fallback, which not every platform has.
 
 /// Sine (rad).
 #[inline]
@@ -166,6 +167,8 @@ mod tests {
             let p = x.abs() + 0.1;
             #[allow(clippy::disallowed_methods)] // the platform's functions, for reference
             let pairs = [
+                (sin(p), p.sin()),
+                (cos(p), p.cos()),
                 (sinh(x), x.sinh()),
                 (cosh(x), x.cosh()),
                 (tanh(x), x.tanh()),
@@ -176,7 +179,7 @@ mod tests {
                 (powf(p, x), p.powf(x)),
                 (atan(x), x.atan()),
                 (atan2(x, p), x.atan2(p)),
-                (acos(x / 3.1), (x / 3.1).acos()),
+                (acos(x / 3.2), (x / 3.2).acos()),
                 (hypot(x, p), x.hypot(p)),
             ];
             for (i, (a, b)) in pairs.into_iter().enumerate() {

@@ -1,12 +1,24 @@
 //! The arm's workspace: links, joints, spoon, the desired pose as a ghost, and tip trails.
+//!
+//! An arm whose base turns about the vertical (buap3) is drawn in 3-D by default (see
+//! [`arm3d_ui`]: orbit, pan, zoom, fit), with a "3-D / side" toggle in the view's corner back to
+//! the side projection; planar arms are drawn in their plane.
 
-use brazo_render::{Capsule, Disc, Length, Outline, Rgba, ViewId};
-use egui::{Rect, Ui};
+use std::collections::HashMap;
 
-use crate::gpu::TraceSpec;
-use crate::plot::{plot_ui, PlotSpec, PlotState, MARKER_COLOR};
+use brazo_render::glam::Vec3;
+use brazo_render::{
+    ArmPose3d, Capsule, Cylinder3d, Disc, Grid3d, Length, OrbitCamera, Outline, Path3d, Rgba,
+    Scene3d, Sphere3d, ViewId,
+};
+use brazo_sim::scenario::RobotModel;
+use brazo_sim::session::Session;
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui, Vec2};
+
+use crate::gpu::{Scene3dCallback, TraceSpec};
+use crate::plot::{plot_ui, to_color32, PlotSpec, PlotState, MARKER_COLOR};
 use crate::runner::project;
-use crate::series::SeriesKey;
+use crate::series::{Series, SeriesKey, SeriesStore};
 
 /// Link colour (linear); distinctive, so tests can count its pixels (sRGB ≈ 36, 180, 243).
 pub const LINK_COLOR: Rgba = [0.017, 0.456, 0.896, 1.0];
@@ -72,8 +84,35 @@ fn pose_shapes(
     (capsules, discs)
 }
 
-/// Draws the arm view into `rect`.
+/// Draws the arm view into `rect`: in 3-D for an arm whose base turns (unless its toggle shows
+/// the side projection), in the plane otherwise.
 pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_>) {
+    if !base_rotates(runs.main.session.model()) {
+        side_ui(ui, rect, state, runs);
+        return;
+    }
+    let id = ui.make_persistent_id("arm 3-D view");
+    let mut view: Arm3dView = ui.data_mut(|d| d.remove_temp(id)).unwrap_or_default();
+    if view.show_3d {
+        arm3d_ui(ui, rect, &mut view, runs);
+    } else {
+        side_ui(ui, rect, state, runs);
+    }
+    view_toggle_ui(ui, rect, &mut view.show_3d);
+    ui.data_mut(|d| d.insert_temp(id, view));
+}
+
+/// Whether a model's base turns about the vertical, taking the arm out of one plane (drawn in
+/// 3-D).
+pub fn base_rotates(model: RobotModel) -> bool {
+    match model {
+        RobotModel::Buap3 => true,
+        RobotModel::Planar2 | RobotModel::Cicese2 => false,
+    }
+}
+
+/// The arm in its plane (planar arms) or projected on its vertical plane (buap3's side view).
+fn side_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_>) {
     let runner = runs.main;
     let session = &runner.session;
     let model = session.model();
@@ -101,7 +140,7 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs
     let marks = super::retune_points(&runner.retune_times_s(), &store, SeriesKey::Tip);
     drop(store);
     let (title, x_label) = match model {
-        brazo_sim::scenario::RobotModel::Buap3 => ("Arm (side view)", "radial distance (m)"),
+        RobotModel::Buap3 => ("Arm (side view)", "radial distance (m)"),
         _ => ("Arm", "x (m)"),
     };
     let spec = PlotSpec {
@@ -177,4 +216,405 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs
             outline: None,
         }));
     });
+}
+
+/// The 3-D view's own state, kept in egui's memory between frames.
+#[derive(Clone, Debug)]
+struct Arm3dView {
+    /// 3-D (true) or the side projection.
+    show_3d: bool,
+    camera: OrbitCamera,
+    /// Fit the camera to the workspace every frame (until the user pans or zooms).
+    auto_fit: bool,
+    /// Per recording (store id): its tip paths in 3-D.
+    paths: HashMap<u64, TipPaths3d>,
+}
+
+impl Default for Arm3dView {
+    fn default() -> Self {
+        Self {
+            show_3d: true,
+            camera: OrbitCamera::default(),
+            auto_fit: true,
+            paths: HashMap::new(),
+        }
+    }
+}
+
+/// A run's actual and desired tip paths in 3-D, computed from the recorded joint angles with the
+/// run's forward kinematics, appended as samples are recorded and recomputed after a reset or a
+/// compaction. The recording keeps the tip only in the view's projection, so this is the one
+/// place the 3-D path exists; its older, compacted part pairs each joint's group extremes (an
+/// approximation), the newest half is exact.
+#[derive(Clone, Debug, Default)]
+struct TipPaths3d {
+    generation: u64,
+    compactions: u64,
+    tip: Vec<[f32; 3]>,
+    tip_ref: Vec<[f32; 3]>,
+}
+
+impl TipPaths3d {
+    fn sync(&mut self, session: &Session, store: &SeriesStore) {
+        let curves = |key: fn(usize) -> SeriesKey| -> Option<Vec<&Series>> {
+            (0..session.dof())
+                .map(|j| store.series.get(&key(j)))
+                .collect()
+        };
+        let q = curves(SeriesKey::Q);
+        let q_ref = curves(SeriesKey::QRef);
+        let compactions = q
+            .as_ref()
+            .and_then(|c| c.first())
+            .map_or(0, |s| s.compactions);
+        let len = |c: &Option<Vec<&Series>>| {
+            c.as_ref()
+                .and_then(|c| c.iter().map(|s| s.points.len()).min())
+                .unwrap_or(0)
+        };
+        let (n, n_ref) = (len(&q), len(&q_ref));
+        if store.generation != self.generation
+            || compactions != self.compactions
+            || n < self.tip.len()
+            || n_ref < self.tip_ref.len()
+        {
+            *self = Self {
+                generation: store.generation,
+                compactions,
+                ..Self::default()
+            };
+        }
+        for (path, curves, n) in [(&mut self.tip, &q, n), (&mut self.tip_ref, &q_ref, n_ref)] {
+            if let Some(curves) = curves {
+                let from = path.len();
+                path.extend((from..n).map(|i| tip_at(session, curves, i)));
+            }
+        }
+    }
+}
+
+/// The tip at recorded sample `i` of the joint-angle curves (degrees); NaN where there is none.
+fn tip_at(session: &Session, curves: &[&Series], i: usize) -> [f32; 3] {
+    let q: Vec<f64> = curves
+        .iter()
+        .map(|s| f64::from(s.points[i][1]).to_radians())
+        .collect();
+    session
+        .forward_kinematics(&q)
+        .last()
+        .map_or([f32::NAN; 3], |p| p.map(|v| v as f32))
+}
+
+fn joints_f32(session: &Session, q: &[f64]) -> Vec<[f32; 3]> {
+    session
+        .forward_kinematics(q)
+        .into_iter()
+        .map(|p| p.map(|v| v as f32))
+        .collect()
+}
+
+/// Linear RGBA of an egui colour.
+fn linear(c: Color32) -> Rgba {
+    egui::Rgba::from(c).to_array()
+}
+
+const TITLE_PX: f32 = 18.0;
+
+/// The arm in 3-D: drag orbits, right/middle-drag or Shift-drag pans, scroll zooms, a
+/// double-click fits the workspace again.
+fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_>) {
+    let inner = Rect::from_min_max(
+        rect.min + Vec2::new(2.0, TITLE_PX),
+        rect.max - Vec2::new(2.0, 2.0),
+    );
+    let response = ui.interact(
+        inner,
+        ui.make_persistent_id("arm 3-D drag"),
+        Sense::click_and_drag(),
+    );
+    camera_input(ui, &response, inner, view);
+
+    let scene = scene(ui, runs, view, inner);
+    let painter = ui.painter_at(rect);
+    painter.add(egui_wgpu::Callback::new_paint_callback(
+        inner,
+        Scene3dCallback {
+            view: ViewId(1),
+            rect: inner,
+            scene,
+        },
+    ));
+
+    let visuals = ui.visuals();
+    let text_color = visuals.text_color();
+    painter.text(
+        Pos2::new(rect.left() + 2.0, rect.top() + 1.0),
+        Align2::LEFT_TOP,
+        "Arm (3-D)  [m, grid 0.1 m]",
+        FontId::proportional(12.0),
+        text_color,
+    );
+    painter.text(
+        inner.left_bottom() + Vec2::new(4.0, -4.0),
+        Align2::LEFT_BOTTOM,
+        "drag: orbit · right-drag: pan · scroll: zoom · double-click: fit",
+        FontId::proportional(10.0),
+        visuals.weak_text_color(),
+    );
+    let legend = if runs.comparing() {
+        runs.run_legend()
+    } else {
+        vec![
+            ("tip".into(), TIP_TRAIL_COLOR),
+            ("desired tip".into(), TIP_REF_TRAIL_COLOR),
+            ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
+        ]
+    };
+    legend_ui(&painter, rect, &legend, text_color);
+}
+
+fn camera_input(ui: &Ui, response: &egui::Response, inner: Rect, view: &mut Arm3dView) {
+    let camera = &mut view.camera;
+    if response.double_clicked() {
+        view.auto_fit = true;
+    }
+    let d = response.drag_delta();
+    if d != Vec2::ZERO {
+        let shift = ui.input(|i| i.modifiers.shift);
+        let pan = response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || (shift && response.dragged_by(egui::PointerButton::Primary));
+        if pan {
+            view.auto_fit = false;
+            let m = camera.metres_per_px([inner.width(), inner.height()]);
+            camera.pan(-d.x * m, d.y * m);
+        } else if response.dragged_by(egui::PointerButton::Primary) {
+            camera.orbit(-d.x * 0.01, d.y * 0.01);
+        }
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y + i.smooth_scroll_delta.x);
+        let factor = ui.input(egui::InputState::zoom_delta) * (scroll * 0.002).exp();
+        if (factor - 1.0).abs() > 1e-6 {
+            view.auto_fit = false;
+            camera.zoom(factor);
+        }
+    }
+}
+
+/// Everything the 3-D view shows, in metres, z up, the base at the origin.
+fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> Scene3d {
+    let runner = runs.main;
+    let session = &runner.session;
+    let model = session.model();
+    let (q, q_ref) = match session.sample() {
+        Ok(s) => (s.q, s.q_ref),
+        Err(_) => (vec![0.0; session.dof()], vec![0.0; session.dof()]),
+    };
+    let joints = joints_f32(session, &q);
+    let reach = joints
+        .windows(2)
+        .map(|w| Vec3::from(w[0]).distance(Vec3::from(w[1])))
+        .sum::<f32>()
+        .max(0.05);
+    let radius_m = reach * 0.03;
+    // The floor lies under everything the arm can reach (buap3 hangs from its base).
+    let floor_z = -reach * 1.05;
+    let base_top = reach * 0.09;
+    if view.auto_fit {
+        view.camera
+            .fit([-reach, -reach, floor_z], [reach, reach, base_top]);
+        view.camera.zoom(1.3);
+    }
+    let visuals = ui.visuals();
+    let (background, grid, axis) = if visuals.dark_mode {
+        (
+            Color32::from_gray(18),
+            [0.05, 0.05, 0.055, 1.0],
+            [0.13, 0.13, 0.14, 1.0],
+        )
+    } else {
+        (
+            Color32::from_gray(250),
+            [0.7, 0.7, 0.7, 1.0],
+            [0.45, 0.45, 0.45, 1.0],
+        )
+    };
+    let mut scene = Scene3d {
+        camera: view.camera,
+        background: linear(background),
+        grid: Some(Grid3d {
+            centre_m: [0.0, 0.0],
+            z_m: floor_z,
+            half_extent_m: (reach * 1.2 * 10.0).ceil() / 10.0,
+            spacing_m: 0.1,
+            color: grid,
+            axis_color: axis,
+            width_px: 1.0,
+        }),
+        ..Scene3d::default()
+    };
+    // The base: a motor housing above the shoulder.
+    scene.cylinders.push(Cylinder3d {
+        a_m: [0.0, 0.0, 0.0],
+        b_m: [0.0, 0.0, base_top],
+        radius_m: radius_m * 2.2,
+        color: [0.25, 0.25, 0.25, 1.0],
+    });
+
+    // The arm's shadow on the floor and a drop line from the tip, under the paths (lines are
+    // drawn in order, not depth sorted among themselves).
+    let link_px = 2.0 * radius_m / view.camera.metres_per_px([inner.width(), inner.height()]);
+    let shadow_z = floor_z + 0.002 * reach;
+    scene.paths.push(Path3d {
+        points_m: joints.iter().map(|p| [p[0], p[1], shadow_z]).collect(),
+        color: [0.0, 0.0, 0.0, if visuals.dark_mode { 0.7 } else { 0.25 }],
+        width_px: link_px.clamp(1.0, 40.0),
+    });
+    if let Some(tip) = joints.last() {
+        scene.paths.push(Path3d {
+            points_m: vec![*tip, [tip[0], tip[1], shadow_z]],
+            color: [0.5, 0.5, 0.5, 0.5],
+            width_px: 1.0,
+        });
+    }
+
+    // Tip paths: the desired one, the other runs', the selected run's on top.
+    let mut seen = Vec::new();
+    let mut paths = |r: &crate::runner::Runner| -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+        let store = r.series.lock();
+        let id = r.series.id();
+        seen.push(id);
+        let p = view.paths.entry(id).or_default();
+        p.sync(&r.session, &store);
+        (p.tip.clone(), p.tip_ref.clone())
+    };
+    let (tip, tip_ref) = paths(runner);
+    let others: Vec<_> = runs
+        .others
+        .iter()
+        .filter(|o| o.runner.session.model() == model)
+        .map(|o| (o, paths(o.runner).0))
+        .collect();
+    view.paths.retain(|id, _| seen.contains(id));
+    scene.paths.push(Path3d {
+        points_m: tip_ref,
+        color: TIP_REF_TRAIL_COLOR,
+        width_px: 1.5,
+    });
+    for (o, tip) in &others {
+        scene.paths.push(Path3d {
+            points_m: tip.clone(),
+            color: o.color,
+            width_px: 1.5,
+        });
+        if let Ok(s) = o.runner.session.sample() {
+            let (c, j) = (o.color, [0.9, 0.9, 0.9, 0.55]);
+            scene.arms.push(ArmPose3d {
+                joints_m: joints_f32(&o.runner.session, &s.q),
+                link_radius_m: radius_m * 0.8,
+                joint_radius_m: radius_m,
+                link_color: [c[0], c[1], c[2], 0.55],
+                joint_color: j,
+            });
+        }
+    }
+    // Retune marks on the tip path.
+    let store = runner.series.lock();
+    for t in runner.retune_times_s() {
+        if let Some(p) = super::sample_index_at(&store, t).and_then(|i| tip.get(i)) {
+            scene.spheres.push(Sphere3d {
+                centre_m: *p,
+                radius_m: radius_m * 0.5,
+                color: MARKER_COLOR,
+            });
+        }
+    }
+    drop(store);
+    scene.paths.push(Path3d {
+        points_m: tip,
+        color: runs.main_color(TIP_TRAIL_COLOR),
+        width_px: 2.0,
+    });
+
+    // The arm, the spoon, the ghost.
+    spoon(&mut scene, &joints, radius_m);
+    scene.arms.push(ArmPose3d {
+        joints_m: joints,
+        link_radius_m: radius_m,
+        joint_radius_m: radius_m * 1.3,
+        link_color: runs.main_color(LINK_COLOR),
+        joint_color: JOINT_COLOR,
+    });
+    scene.arms.push(ArmPose3d::ghost(
+        joints_f32(session, &q_ref),
+        [0.7, 0.7, 0.7, 1.0],
+        radius_m,
+    ));
+    scene
+}
+
+/// The spoon: a handle along the last link beyond the tip and a bowl at its end.
+fn spoon(scene: &mut Scene3d, joints: &[[f32; 3]], radius_m: f32) {
+    let [.., a, b] = joints else {
+        return;
+    };
+    let (a, b) = (Vec3::from(*a), Vec3::from(*b));
+    let u = (b - a).normalize_or_zero();
+    let l = radius_m * 3.0;
+    let bowl = b + u * l;
+    scene.cylinders.push(Cylinder3d {
+        a_m: b.into(),
+        b_m: bowl.into(),
+        radius_m: radius_m * 0.3,
+        color: SPOON_COLOR,
+    });
+    scene.spheres.push(Sphere3d {
+        centre_m: (bowl + u * l * 0.3).into(),
+        radius_m: radius_m * 0.9,
+        color: SPOON_COLOR,
+    });
+}
+
+/// Legend entries right-aligned on the title line.
+fn legend_ui(painter: &egui::Painter, rect: Rect, legend: &[(String, Rgba)], text: Color32) {
+    let font = FontId::proportional(11.0);
+    let mut x = rect.right() - 8.0;
+    let y = rect.top() + 3.0;
+    for (label, color) in legend.iter().rev() {
+        let galley = painter.layout_no_wrap(label.clone(), font.clone(), text);
+        x -= galley.size().x;
+        painter.galley(Pos2::new(x, y), galley, text);
+        x -= 16.0;
+        painter.line_segment(
+            [Pos2::new(x, y + 6.0), Pos2::new(x + 12.0, y + 6.0)],
+            Stroke::new(3.0, to_color32(*color)),
+        );
+        x -= 10.0;
+    }
+}
+
+/// The "3-D / side" toggle in the view's bottom-right corner (above the side view's x axis).
+fn view_toggle_ui(ui: &mut Ui, rect: Rect, show_3d: &mut bool) {
+    let size = Vec2::new(84.0, 20.0);
+    let corner = Rect::from_min_size(rect.right_bottom() - Vec2::new(12.0, 34.0) - size, size);
+    let backing = if ui.visuals().dark_mode {
+        Color32::from_black_alpha(160)
+    } else {
+        Color32::from_white_alpha(200)
+    };
+    ui.painter().rect_filled(corner, 3.0, backing);
+    ui.scope_builder(
+        egui::UiBuilder::new()
+            .max_rect(corner.shrink(1.0))
+            .layout(egui::Layout::left_to_right(egui::Align::Center)),
+        |ui| {
+            ui.spacing_mut().item_spacing.x = 2.0;
+            ui.selectable_value(show_3d, true, "3-D").on_hover_text(
+                "Perspective view: drag to orbit, right-drag to pan, scroll to zoom",
+            );
+            ui.selectable_value(show_3d, false, "side")
+                .on_hover_text("Side view: the arm projected on its vertical plane");
+        },
+    );
 }

@@ -72,7 +72,11 @@ pub fn target_texture(
 }
 
 /// The RGBA8 pixels of `texture` (4 bytes a pixel, row-major, top row first).
-pub fn read_texture(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Vec<u8> {
+pub fn read_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Vec<u8> {
     let (w, h) = (texture.width(), texture.height());
     let row = (w * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
     let readback = device.create_buffer(&wgpu::BufferDescriptor {
@@ -179,7 +183,12 @@ pub fn check_snapshot(name: &str, size: [u32; 2], pixels: &[u8]) {
     }
     for p in [actual_path, diff_path] {
         if let Err(e) = std::fs::remove_file(&p) {
-            assert_eq!(e.kind(), std::io::ErrorKind::NotFound, "{}: {e}", p.display());
+            assert_eq!(
+                e.kind(),
+                std::io::ErrorKind::NotFound,
+                "{}: {e}",
+                p.display()
+            );
         }
     }
 }

@@ -1,0 +1,95 @@
+//! The arm view of an arm whose base turns (buap3) in 3-D, through the real app: drawn with
+//! shaded links, orbited by a drag, switched to the side view and back by its "3-D / side"
+//! toggle (keeping the camera); planar arms have no toggle.
+
+mod common;
+
+use common::{harness, preset};
+use egui_kittest::kittest::Queryable as _;
+use egui_kittest::Harness;
+
+/// The arm view's pixels (RGBA8, the harness renders at 1 point per pixel).
+fn arm_pixels(h: &mut Harness<'static, brazo_app::BrazoApp>) -> image::RgbaImage {
+    let image = h.render().expect("render");
+    let rect = h.state().view_rects[0];
+    let (x, y) = (rect.left() as u32, rect.top() as u32);
+    let w = (rect.width() as u32).min(image.width() - x);
+    let hgt = (rect.height() as u32).min(image.height() - y);
+    image::imageops::crop_imm(&image, x, y, w, hgt).to_image()
+}
+
+/// Pixels in the links' blue, whatever their shading.
+fn link_pixels(img: &image::RgbaImage) -> Vec<[u8; 3]> {
+    img.pixels()
+        .map(|p| [p[0], p[1], p[2]])
+        .filter(|p| p[2] > 100 && p[2] > p[0].saturating_add(70) && p[1] > p[0].saturating_add(30))
+        .collect()
+}
+
+fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 24))
+        .count()
+}
+
+#[test]
+fn buap3_is_drawn_in_3d_orbits_and_toggles_to_the_side_view() {
+    let mut h = harness(preset("seed003_pd.toml"));
+    h.run();
+    h.state_mut().runner.step_for(0.5);
+    h.run();
+    let first = arm_pixels(&mut h);
+    let blue = link_pixels(&first);
+    assert!(blue.len() > 150, "{} link pixels", blue.len());
+    // Lit: the links' blue comes in many shades (the flat 2-D view has one and its edges).
+    let (lo, hi) = blue
+        .iter()
+        .fold((255u8, 0u8), |(lo, hi), p| (lo.min(p[2]), hi.max(p[2])));
+    assert!(hi - lo > 40, "blue from {lo} to {hi}");
+
+    // A drag across the view orbits the camera: the picture changes.
+    let rect = h.state().view_rects[0];
+    let start = rect.center();
+    h.drag_at(start);
+    h.run();
+    h.hover_at(start + egui::vec2(120.0, 30.0));
+    h.run();
+    h.drop_at(start + egui::vec2(120.0, 30.0));
+    h.run();
+    // The pointer stays there (drawn), also when the view comes back below.
+    let rest = start + egui::vec2(120.0, 30.0);
+    h.hover_at(rest);
+    h.run();
+    let orbited = arm_pixels(&mut h);
+    assert!(
+        differing(&first, &orbited) > 500,
+        "{} pixels changed",
+        differing(&first, &orbited)
+    );
+
+    // The side view, then back to the same 3-D view.
+    h.get_by_label("side").click();
+    h.run();
+    let side = arm_pixels(&mut h);
+    assert!(differing(&orbited, &side) > 500);
+    h.get_by_label("3-D").click();
+    h.run();
+    // The pointer where it was when `orbited` was taken (off the toggle's hover highlight).
+    h.hover_at(rest);
+    h.run();
+    let back = arm_pixels(&mut h);
+    assert!(
+        differing(&orbited, &back) < 50,
+        "{} pixels differ after the round trip",
+        differing(&orbited, &back)
+    );
+}
+
+#[test]
+fn planar_arms_have_no_3d_toggle() {
+    let mut h = harness(preset("feeding_circle.toml"));
+    h.run();
+    assert!(h.query_by_label("3-D").is_none());
+    assert!(h.query_by_label("side").is_none());
+}
