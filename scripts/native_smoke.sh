@@ -64,10 +64,28 @@ test -s "$OUT/seeds.png" || { echo "FAIL: --seeds wrote no screenshot" >&2; fail
 timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
   "$BIN" --scenario seed003_table2_tau_a --figures --frames 30 --screenshot "$OUT/figures.png"
 test -s "$OUT/figures.png" || { echo "FAIL: --figures wrote no screenshot" >&2; fail=1; }
+# --export-csv: the rows recorded after the frames are the first rows of `brazo run` of the
+# same preset, at the recording stride (1 ms = 10 steps of 0.1 ms here), byte for byte.
+rm -f "$OUT/export.csv"
+timeout 180 xvfb-run -a -s "-screen 0 1280x800x24" \
+  "$BIN" --scenario seed000_table45_ctrl23 --frames 20 --export-csv "$OUT/export.csv"
+"$BRAZO" run seed000_table45_ctrl23 --csv "$OUT/export_ref.csv" --every 10 > /dev/null
+rows=$(wc -l < "$OUT/export.csv")
+if [ "$rows" -gt 2 ] && head -n "$rows" "$OUT/export_ref.csv" | cmp -s - "$OUT/export.csv"; then
+  echo "--export-csv: $((rows - 1)) rows identical to brazo run --every 10"
+else
+  echo "FAIL: --export-csv ($rows lines) differs from brazo run's rows" >&2; fail=1
+fi
+# A narrow window (a phone): the views first, the controls behind the bar.
+rm -f "$OUT/phone.png"
+timeout 180 xvfb-run -a -s "-screen 0 1280x900x24" \
+  "$BIN" --size 390x844 --frames 20 --screenshot "$OUT/phone.png"
+test -s "$OUT/phone.png" || { echo "FAIL: --size 390x844 wrote no screenshot" >&2; fail=1; }
 # Non-finite or out-of-range flags are refused before any window opens.
 for bad in "--speed nan" "--speed inf" "--speed 0" "--prerun-s -1" "--at-end sometimes" \
   "--compare" "--compare no_such_comparison" "--scenario feeding_circle --compare feeding_circle" \
-  "--seeds Table99"; do
+  "--seeds Table99" "--size 10x10" "--size wide" "--export-csv out.csv" \
+  "--link x --scenario feeding_circle"; do
   # shellcheck disable=SC2086
   if "$BIN" $bad > /dev/null 2>&1; then
     echo "FAIL: brazo-app $bad was accepted" >&2; fail=1

@@ -1,8 +1,8 @@
 // End-to-end test of web/dist in headless Chromium (WebGL2 via SwiftShader).
 // Usage: node e2e.mjs [DIST_DIR] ; exits non-zero on failure.
 import { chromium } from "playwright-core";
-import { spawn } from "node:child_process";
-import { mkdtempSync, mkdirSync, writeFileSync, existsSync } from "node:fs";
+import { spawn, execFileSync } from "node:child_process";
+import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, existsSync } from "node:fs";
 import { createServer } from "node:net";
 import { tmpdir } from "node:os";
 import path from "node:path";
@@ -180,6 +180,79 @@ async function main() {
     check(verdicts === "agrees,close,agrees,close,differs,agrees", "Table 5's cells match brazo tables");
     await page.waitForTimeout(500);
     await page.screenshot({ path: path.join(outDir, "e2e-seeds.png") });
+
+    // Links: a fresh page on `brazo link`'s link shows the scenario's name in the title and
+    // runs exactly what `brazo run` of the same file writes, row for row, bit for bit.
+    const brazo = process.env.BRAZO || path.join(root, "target/debug/brazo");
+    const linkPreset = "seed003_table2_tau_so";
+    const link = execFileSync(brazo, ["link", linkPreset, "--base", url]).toString().trim();
+    const scenarioName = execFileSync(brazo, ["link", "--decode", link]).toString()
+      .match(/^name = "(.*)"$/m)[1];
+    check(link.startsWith(url + "#v1="), `brazo link prints a v1 link (${link.length} chars)`);
+    await page.goto("about:blank");
+    await page.goto(link);
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 60000 });
+    await page.waitForFunction(() => window.brazo_handle.sim_time() > 0.3, null, { timeout: 60000 })
+      .catch(() => {});
+    const linkTitle = await page.title();
+    console.log(`title on the link: "${linkTitle}"`);
+    check(linkTitle.includes(scenarioName), `the title shows the scenario's name ("${scenarioName}")`);
+    const webCsv = await page.evaluate(() => window.brazo_handle.export_csv());
+    const stride = await page.evaluate(() => window.brazo_handle.trace_stride());
+    const cliCsvPath = path.join(outDir, "link-run.csv");
+    execFileSync(brazo, ["run", linkPreset, "--csv", cliCsvPath, "--every", String(stride)], { stdio: "ignore" });
+    const cliRows = readFileSync(cliCsvPath, "utf8").trim().split("\n");
+    const webRows = webCsv.trim().split("\n");
+    let firstDiff = -1;
+    for (let i = 0; i < webRows.length; i++) {
+      if (webRows[i] !== cliRows[i]) { firstDiff = i; break; }
+    }
+    console.log(`browser rows: ${webRows.length - 1} (every ${stride} steps); first difference: ${firstDiff}`);
+    if (firstDiff >= 0) console.log(`  browser: ${webRows[firstDiff]}\n  brazo run: ${cliRows[firstDiff]}`);
+    check(webRows.length > 20 && firstDiff === -1, "the linked run matches brazo run of the same file, bit for bit");
+    await page.screenshot({ path: path.join(outDir, "e2e-link.png") });
+
+    // The setup is kept: the plain address (no link) opens it again from localStorage.
+    await page.goto(url);
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 60000 });
+    await page.waitForTimeout(500);
+    const restored = await page.evaluate(() => window.brazo_handle.scenario_name());
+    check(restored === scenarioName, `the last setup is restored on the next start ("${restored}")`);
+
+    // A broken link (pasted into the same tab: only the fragment changes) says so and loads the
+    // default preset; so does a link of an unknown version on a fresh load.
+    const defaultName = execFileSync(brazo, ["link", "--decode",
+      execFileSync(brazo, ["link", "feeding_circle"]).toString().trim()]).toString()
+      .match(/^name = "(.*)"$/m)[1];
+    await page.evaluate(() => { window.location.hash = "#v1=" + "Zm9v".repeat(5); });
+    await page.waitForFunction(() => window.brazo_handle.banner() !== "", null, { timeout: 10000 }).catch(() => {});
+    const banner = await page.evaluate(() => window.brazo_handle.banner());
+    console.log(`broken link: "${banner}"`);
+    check(banner.includes("could not be opened"), "a broken link shows a message");
+    check(await page.evaluate(() => window.brazo_handle.scenario_name()) === defaultName,
+      "a broken link loads the default preset");
+    await page.screenshot({ path: path.join(outDir, "e2e-broken-link.png") });
+    await page.goto("about:blank");
+    await page.goto(url + "#v7=abc");
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 60000 });
+    const banner7 = await page.evaluate(() => window.brazo_handle.banner());
+    check(banner7.includes("version 7"), `an unknown version is named ("${banner7.slice(0, 80)}")`);
+    check(!(await page.evaluate(() => window.brazo_handle.has_panicked())), "no panic on broken links");
+
+    // Any screen: the views fit without overlapping from a phone to 2560 x 1440.
+    for (const [w, h] of [[390, 844], [1024, 640], [1920, 1080], [2560, 1440]]) {
+      await page.setViewportSize({ width: w, height: h });
+      await page.waitForTimeout(1500);
+      const r = await page.evaluate(() => Array.from(window.brazo_handle.view_rects()));
+      const views = [0, 1, 2, 3].map((k) => r.slice(4 * k, 4 * k + 4));
+      const inside = views.every(([x0, y0, x1, y1]) => x0 >= 0 && y0 >= 0 && x1 <= w + 0.5 && y1 <= h + 0.5
+        && x1 - x0 >= 150 && y1 - y0 >= 120);
+      const apart = views.every((a, i) => views.every((b, j) => j <= i
+        || a[2] <= b[0] + 0.5 || b[2] <= a[0] + 0.5 || a[3] <= b[1] + 0.5 || b[3] <= a[1] + 0.5));
+      check(inside && apart, `at ${w}x${h} the four views are on screen, apart (${views.map((v) => v.map(Math.round).join(",")).join(" | ")})`);
+      await page.screenshot({ path: path.join(outDir, `e2e-${w}x${h}.png`) });
+    }
+    await page.setViewportSize({ width: 1280, height: 800 });
 
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));

@@ -359,7 +359,6 @@ impl BrazoApp {
             .default_open(true)
             .show(ui, |ui| self.compare_section(ui));
         controls::controls_ui(ui, &mut self.controls, &mut self.runner);
-    
     }
 
     /// The bar of a narrow window (a phone): the controls' toggle and the run's buttons,
@@ -477,8 +476,15 @@ impl BrazoApp {
         let (rect, suffix) = match part {
             share::PngPart::Window => (ctx.content_rect(), "window".to_string()),
             share::PngPart::View(i) => (
-                self.view_rects.get(i).copied().unwrap_or(egui::Rect::NOTHING),
-                share::VIEW_NAMES.get(i).copied().unwrap_or("view").to_string(),
+                self.view_rects
+                    .get(i)
+                    .copied()
+                    .unwrap_or(egui::Rect::NOTHING),
+                share::VIEW_NAMES
+                    .get(i)
+                    .copied()
+                    .unwrap_or("view")
+                    .to_string(),
             ),
         };
         let name = format!("{}_{suffix}.png", self.stem());
@@ -494,10 +500,8 @@ impl BrazoApp {
         let base = brazo_sim::link::DEFAULT_BASE.to_string();
         match self.link(&base) {
             Ok(link) => {
-                self.share.message = Some((
-                    format!("link copied ({} characters)", link.len()),
-                    false,
-                ));
+                self.share.message =
+                    Some((format!("link copied ({} characters)", link.len()), false));
                 #[cfg(target_arch = "wasm32")]
                 if let Some((_, fragment)) = link.split_once('#') {
                     web::replace_hash(fragment);

@@ -116,10 +116,14 @@ mod native {
                         .split_once('x')
                         .and_then(|(w, h)| Some([w.parse::<f32>().ok()?, h.parse::<f32>().ok()?]));
                     match parsed {
-                        Some([w, h]) if (200.0..=8000.0).contains(&w) && (200.0..=8000.0).contains(&h) => {
+                        Some([w, h])
+                            if (200.0..=8000.0).contains(&w) && (200.0..=8000.0).contains(&h) =>
+                        {
                             args.size = [w, h];
                         }
-                        _ => return Err(format!("--size {v}: expected WxH in points, 200 to 8000 each (e.g. 390x844)")),
+                        _ => return Err(format!(
+                            "--size {v}: expected WxH in points, 200 to 8000 each (e.g. 390x844)"
+                        )),
                     }
                 }
                 "--frames" => {
@@ -169,9 +173,8 @@ mod native {
                 "give one of --scenario, --compare and --link\n{USAGE}"
             ));
         }
-        let wants_frames = args.screenshot.is_some()
-            || args.save_scenario.is_some()
-            || args.export_csv.is_some();
+        let wants_frames =
+            args.screenshot.is_some() || args.save_scenario.is_some() || args.export_csv.is_some();
         if wants_frames != args.frames.is_some() {
             return Err(format!(
                 "--frames goes with --screenshot, --save-scenario and/or --export-csv\n{USAGE}"

@@ -102,7 +102,9 @@ impl Dialogs for SystemDialogs {
                             name: file.file_name(),
                             text,
                         },
-                        Err(_) => Outcome::Failed(format!("{} is not UTF-8 text", file.file_name())),
+                        Err(_) => {
+                            Outcome::Failed(format!("{} is not UTF-8 text", file.file_name()))
+                        }
                     }
                 }
             };

@@ -51,7 +51,8 @@ pub fn download(name: &str, bytes: &[u8]) -> Result<(), String> {
     let parts = js_sys::Array::of1(&array);
     let props = web_sys::BlobPropertyBag::new();
     props.set_type("application/octet-stream");
-    let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &props).map_err(err)?;
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &props).map_err(err)?;
     let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(err)?;
     let a: web_sys::HtmlAnchorElement = doc
         .create_element("a")
@@ -236,6 +237,31 @@ impl WebHandle {
             .app_mut::<BrazoApp>()
             .map(|app| app.runner.trace.to_csv())
             .unwrap_or_default()
+    }
+
+    /// Test hook: steps between the rows of [`Self::export_csv`].
+    #[wasm_bindgen]
+    pub fn trace_stride(&self) -> u64 {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .map_or(0, |app| app.runner.trace.stride)
+    }
+
+    /// Test hook: the four views' rects (CSS pixels), `[x0, y0, x1, y1]` each, flattened.
+    #[wasm_bindgen]
+    pub fn view_rects(&self) -> Vec<f32> {
+        let Some(app) = self.runner.app_mut::<BrazoApp>() else {
+            return Vec::new();
+        };
+        let zoom = app
+            .egui_ctx
+            .as_ref()
+            .map_or(1.0, egui::Context::zoom_factor);
+        app.view_rects
+            .iter()
+            .flat_map(|r| [r.min.x, r.min.y, r.max.x, r.max.y])
+            .map(|v| v * zoom)
+            .collect()
     }
 
     /// Test hook: the message over the views (a broken link), empty when none.

@@ -58,7 +58,10 @@ fn a_phone_shows_the_views_first_and_the_controls_on_demand() {
     let size = [390.0, 844.0];
     let mut h = harness_sized(preset("feeding_circle.toml"), size);
     h.run();
-    assert!(h.query_by_label("Save…").is_none(), "the controls start hidden");
+    assert!(
+        h.query_by_label("Save…").is_none(),
+        "the controls start hidden"
+    );
     let arm = h.state().view_rects[0];
     assert!(arm.width() > 350.0, "the views take the width: {arm:?}");
     h.get_by_label("Controls").click();

@@ -54,7 +54,11 @@ fn save_then_open_restores_the_setup_exactly_and_bad_files_change_nothing() {
     let c = brazo_sim::compare::set_number(h.state().runner.scenario(), "controller.k", 7.25)
         .expect("k is a key")
         .controller;
-    assert!(h.state_mut().runner.retune(&c), "{:?}", h.state().runner.config_error);
+    assert!(
+        h.state_mut().runner.retune(&c),
+        "{:?}",
+        h.state().runner.config_error
+    );
     let edited = h.state().runner.scenario().clone();
     let file = temp("saved.toml");
     h.state_mut().share.dialogs = Box::new(FixedPath(file.clone()));
@@ -72,8 +76,7 @@ fn save_then_open_restores_the_setup_exactly_and_bad_files_change_nothing() {
         .is_some_and(|(m, err)| !err && m.contains("saved")));
 
     // Something else, then open the file: the same scenario, from t = 0.
-    h.state_mut()
-        .load_scenario(preset("feeding_circle.toml"));
+    h.state_mut().load_scenario(preset("feeding_circle.toml"));
     h.run();
     click(&mut h, "Open…");
     assert_eq!(h.state().runner.scenario(), &edited);
@@ -170,7 +173,10 @@ fn the_setup_is_kept_for_the_next_start_and_a_broken_one_is_said() {
     let mut broken = BrazoApp::without_gpu_setup(brazo_app::default_scenario().expect("default"))
         .expect("starts");
     broken.restore(&storage);
-    assert!(broken.banner.as_ref().is_some_and(|b| b.contains("could not be read")));
+    assert!(broken
+        .banner
+        .as_ref()
+        .is_some_and(|b| b.contains("could not be read")));
     assert_eq!(
         broken.runner.scenario(),
         &brazo_app::default_scenario().expect("default")
@@ -185,8 +191,15 @@ fn links_open_the_same_run_and_broken_ones_load_the_default() {
         .expect("starts");
     assert!(app.open_link(&link));
     assert_eq!(app.runner.scenario(), &sc);
-    assert!(app.window_title().contains(&sc.name), "{}", app.window_title());
-    assert_eq!(app.link("https://example.invalid/brazo/").expect("link"), link);
+    assert!(
+        app.window_title().contains(&sc.name),
+        "{}",
+        app.window_title()
+    );
+    assert_eq!(
+        app.link("https://example.invalid/brazo/").expect("link"),
+        link
+    );
 
     let default = brazo_app::default_scenario().expect("default");
     for bad in [

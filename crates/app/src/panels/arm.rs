@@ -406,7 +406,6 @@ fn camera_input(ui: &Ui, response: &egui::Response, inner: Rect, view: &mut Arm3
 fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> Scene3d {
     let runner = runs.main;
     let session = &runner.session;
-    let model = session.model();
     let (q, q_ref) = match session.sample() {
         Ok(s) => (s.q, s.q_ref),
         Err(_) => (vec![0.0; session.dof()], vec![0.0; session.dof()]),
@@ -462,13 +461,40 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         color: [0.25, 0.25, 0.25, 1.0],
     });
 
-    // The arm's shadow on the floor and a drop line from the tip, under the paths (lines are
-    // drawn in order, not depth sorted among themselves).
     let link_px = 2.0 * radius_m / view.camera.metres_per_px([inner.width(), inner.height()]);
-    let shadow_z = floor_z + 0.002 * reach;
+    shadow(
+        &mut scene,
+        &joints,
+        floor_z + 0.002 * reach,
+        link_px,
+        visuals.dark_mode,
+    );
+    run_paths(&mut scene, view, runs, radius_m);
+
+    // The arm, the spoon, the ghost.
+    spoon(&mut scene, &joints, radius_m);
+    scene.arms.push(ArmPose3d {
+        joints_m: joints,
+        link_radius_m: radius_m,
+        joint_radius_m: radius_m * 1.3,
+        link_color: runs.main_color(LINK_COLOR),
+        joint_color: JOINT_COLOR,
+    });
+    scene.arms.push(ArmPose3d::ghost(
+        joints_f32(session, &q_ref),
+        [0.7, 0.7, 0.7, 1.0],
+        radius_m,
+    ));
+    scene
+}
+
+/// The arm's shadow on the floor (at `shadow_z`) and a drop line from the tip; pushed before the
+/// tip paths, over which it must not be drawn (lines are drawn in order, not depth sorted among
+/// themselves).
+fn shadow(scene: &mut Scene3d, joints: &[[f32; 3]], shadow_z: f32, link_px: f32, dark_mode: bool) {
     scene.paths.push(Path3d {
         points_m: joints.iter().map(|p| [p[0], p[1], shadow_z]).collect(),
-        color: [0.0, 0.0, 0.0, if visuals.dark_mode { 0.7 } else { 0.25 }],
+        color: [0.0, 0.0, 0.0, if dark_mode { 0.7 } else { 0.25 }],
         width_px: link_px.clamp(1.0, 40.0),
     });
     if let Some(tip) = joints.last() {
@@ -478,8 +504,13 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
             width_px: 1.0,
         });
     }
+}
 
-    // Tip paths: the desired one, the other runs', the selected run's on top.
+/// Tip paths (the desired one, the other runs', the selected run's on top), the other runs'
+/// arms and the retune marks.
+fn run_paths(scene: &mut Scene3d, view: &mut Arm3dView, runs: &super::Runs<'_>, radius_m: f32) {
+    let runner = runs.main;
+    let model = runner.session.model();
     let mut seen = Vec::new();
     let mut paths = |r: &crate::runner::Runner| -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
         let store = r.series.lock();
@@ -536,22 +567,6 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         color: runs.main_color(TIP_TRAIL_COLOR),
         width_px: 2.0,
     });
-
-    // The arm, the spoon, the ghost.
-    spoon(&mut scene, &joints, radius_m);
-    scene.arms.push(ArmPose3d {
-        joints_m: joints,
-        link_radius_m: radius_m,
-        joint_radius_m: radius_m * 1.3,
-        link_color: runs.main_color(LINK_COLOR),
-        joint_color: JOINT_COLOR,
-    });
-    scene.arms.push(ArmPose3d::ghost(
-        joints_f32(session, &q_ref),
-        [0.7, 0.7, 0.7, 1.0],
-        radius_m,
-    ));
-    scene
 }
 
 /// The spoon: a handle along the last link beyond the tip and a bowl at its end.

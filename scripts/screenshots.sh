@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Regenerates the screenshots of README.md and docs/guide.md: every image is drawn by the app
+# itself (`brazo-app --frames N --screenshot`) in a virtual X server, none by hand.
+# Usage: bash scripts/screenshots.sh [OUT_DIR]   (default docs/img). Takes a few minutes.
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$ROOT"
+OUT="${1:-$ROOT/docs/img}"
+mkdir -p "$OUT"
+cargo build -p brazo-app --release
+BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release/brazo-app"
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+
+# name, window size, then the app's arguments.
+shot() {
+  local name="$1" size="$2"
+  shift 2
+  echo "docs/img/$name.png: brazo-app $* --size $size"
+  timeout 300 xvfb-run -a -s "-screen 0 2600x1500x24" \
+    "$BIN" --size "$size" "$@" --screenshot "$OUT/$name.png"
+}
+
+# The default preset: the spoon tip on its circle, sliding mode with tanh.
+shot main 1280x800 --scenario feeding_circle --prerun-s 6 --frames 30
+# Sliding mode (49) with sign(): chattering on the phase plane and in the torque spectrum.
+shot chattering 1280x800 --scenario seed000_table45_sliding --prerun-s 8 --frames 30
+# Compare mode: the four laws of Tables 4-5 from the same start.
+shot compare 1280x800 --compare compare_seed000_tables45_laws --speed 3 --frames 80
+# The Seeds window on Table 5: the seed's cells beside Brazo's, with verdicts.
+shot seeds 1280x800 --seeds "Table 5" --frames 80
+# Seed 003's 3-DOF arm in 3-D, and its Figures 1-2 panel with the same parameters.
+shot arm3d 1280x800 --scenario seed003_table2_tau_so --prerun-s 2 --frames 30
+shot figures 1280x800 --scenario seed003_table2_tau_a --figures --frames 30
+# A phone held upright: the views first, the controls behind the bar.
+shot phone 390x844 --scenario feeding_circle --prerun-s 6 --frames 30
+echo "screenshots written to $OUT"
