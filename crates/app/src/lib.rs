@@ -127,12 +127,17 @@ pub struct BrazoApp {
     pub last_hash: String,
     /// In a narrow window: the controls are shown (over the views).
     pub controls_open: bool,
+    /// Which of the joints view's plots a short view shows (q, e, τ).
+    pub joints_shown: usize,
     title: String,
 }
 
 /// Below this width (points) the window is "narrow": the views fill it in one column and the
 /// controls open over them from a bar at the top.
 pub const NARROW_WIDTH: f32 = 760.0;
+
+/// Below this height (points) the joints view shows one of its three plots at a time.
+pub const JOINT_PLOTS_MIN_HEIGHT: f32 = 300.0;
 
 /// Storage key of the setup kept between starts (the scenario TOML).
 pub const STORAGE_SCENARIO: &str = "brazo.scenario";
@@ -189,6 +194,7 @@ impl BrazoApp {
             banner: None,
             last_hash: String::new(),
             controls_open: false,
+            joints_shown: 0,
             title: String::new(),
         })
     }
@@ -255,7 +261,7 @@ impl BrazoApp {
             }
             Err(e) => {
                 self.banner = Some(format!(
-                    "This link could not be opened: {e}. The default preset is loaded instead."
+                    "This link could not be opened: {e}\nThe default preset is loaded instead."
                 ));
                 if let Ok(sc) = default_scenario() {
                     self.load_scenario(sc);
@@ -796,7 +802,7 @@ impl BrazoApp {
         let cell = |i: usize, j: usize| at(j * 2 + i);
         self.view_rects = [cell(0, 0), cell(1, 0), cell(0, 1), cell(1, 1)];
         // Headers wrap onto a second line in narrow cells.
-        let compact = cell_w < 480.0;
+        let compact = cell_w < 400.0;
         let header = if compact { 40.0 } else { 20.0 };
         let split = |r: egui::Rect| {
             (
@@ -861,14 +867,29 @@ impl BrazoApp {
         panels::lyapunov::lyapunov_ui(ui, ly_body, &mut self.plots.lyapunov, &runs, self.log_v);
 
         let (jo_head, jo_body) = split(cell(1, 1));
+        // Too short for three plots (a phone): one at a time.
+        let one_plot = jo_body.height() < JOINT_PLOTS_MIN_HEIGHT;
         ui.scope_builder(egui::UiBuilder::new().max_rect(jo_head), |ui| {
             ui.horizontal_wrapped(|ui| {
                 ui.strong("Joints");
+                if one_plot {
+                    for (k, name) in ["q", "e", "τ"].into_iter().enumerate() {
+                        ui.selectable_value(&mut self.joints_shown, k, name);
+                    }
+                }
                 ui.checkbox(&mut self.spectrum, "τ spectrum")
                     .on_hover_text("amplitude spectrum of the applied torque over the newest samples: chattering is a peak at high frequency");
             });
         });
-        panels::joints::joints_ui(ui, jo_body, &mut self.plots.joints, &runs, self.spectrum);
+        let only = one_plot.then_some(self.joints_shown.min(2));
+        panels::joints::joints_ui(
+            ui,
+            jo_body,
+            &mut self.plots.joints,
+            &runs,
+            self.spectrum,
+            only,
+        );
     }
 }
 

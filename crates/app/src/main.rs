@@ -121,9 +121,11 @@ mod native {
                         {
                             args.size = [w, h];
                         }
-                        _ => return Err(format!(
+                        _ => {
+                            return Err(format!(
                             "--size {v}: expected WxH in points, 200 to 8000 each (e.g. 390x844)"
-                        )),
+                        ))
+                        }
                     }
                 }
                 "--frames" => {

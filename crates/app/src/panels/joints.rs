@@ -17,6 +17,7 @@ pub fn joints_ui(
     states: &mut [PlotState; 3],
     runs: &super::Runs<'_>,
     spectrum: bool,
+    only: Option<usize>,
 ) {
     let runner = runs.main;
     let n = runner.session.dof();
@@ -28,12 +29,15 @@ pub fn joints_ui(
     let b = |k: &[SeriesKey]| runs.bounds(k).map_or((t, [-1.0, 1.0]), |b| (t, b.1));
     let bounds = [b(&q_keys), b(&e_keys), b(&tau_keys)];
     let markers = runner.retune_times_s();
+    // One plot over the whole view when `only` picks it (short views), else three stacked.
     let h = rect.height() / 3.0;
-    let rects: [Rect; 3] = std::array::from_fn(|i| {
-        Rect::from_min_size(
+    let rects: [Rect; 3] = std::array::from_fn(|i| match only {
+        Some(k) if k == i => rect,
+        Some(_) => Rect::NOTHING,
+        None => Rect::from_min_size(
             rect.min + egui::vec2(0.0, h * i as f32),
             egui::vec2(rect.width(), h),
-        )
+        ),
     });
     let pairs = |a: &dyn Fn(usize) -> SeriesKey, b: Option<&dyn Fn(usize) -> SeriesKey>, w: f32| {
         let mut v = Vec::new();
@@ -92,6 +96,9 @@ pub fn joints_ui(
     for (i, ((title, unit, traces, legend), state)) in
         specs.into_iter().zip(states.iter_mut()).enumerate()
     {
+        if only.is_some_and(|k| k != i) {
+            continue;
+        }
         if spectrum && i == 2 {
             spectrum_ui(ui, rects[2], runs);
             continue;
