@@ -7,8 +7,9 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 OUT="${1:-$ROOT/docs/img}"
 mkdir -p "$OUT"
-cargo build -p brazo-app --release
-BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release/brazo-app"
+# The debug build (dependencies optimised, see Cargo.toml) shares the test build.
+cargo build -p brazo-app
+BIN="${CARGO_TARGET_DIR:-$ROOT/target}/debug/brazo-app"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 

@@ -219,6 +219,42 @@ async function main() {
     const restored = await page.evaluate(() => window.brazo_handle.scenario_name());
     check(restored === scenarioName, `the last setup is restored on the next start ("${restored}")`);
 
+    // Downloads: the scenario (Save…), the traces CSV and a view's PNG.
+    const waitDownload = async (kind) => {
+      const [dl] = await Promise.all([
+        page.waitForEvent("download", { timeout: 20000 }),
+        page.evaluate((k) => window.brazo_handle.export(k), kind),
+      ]);
+      const file = path.join(outDir, "download-" + dl.suggestedFilename());
+      await dl.saveAs(file);
+      return { name: dl.suggestedFilename(), bytes: readFileSync(file) };
+    };
+    const savedToml = await waitDownload("scenario");
+    const savedText = savedToml.bytes.toString("utf8");
+    check(savedToml.name.endsWith(".toml") && savedText.includes(`name = "${scenarioName}"`),
+      `Save… downloads the scenario (${savedToml.name}, ${savedToml.bytes.length} bytes)`);
+    const tracesDl = await waitDownload("traces");
+    const tracesRows = tracesDl.bytes.toString("utf8").trim().split("\n");
+    check(tracesDl.name.endsWith(".csv") && tracesRows.length > 20
+      && tracesRows.every((r, i) => i >= cliRows.length || r === cliRows[i]),
+      `traces CSV downloads brazo run's rows (${tracesRows.length - 1} rows)`);
+    const pngDl = await waitDownload("phase");
+    check(pngDl.name.endsWith("_phase.png") && pngDl.bytes.subarray(1, 4).toString() === "PNG",
+      `a view downloads as PNG (${pngDl.name}, ${pngDl.bytes.length} bytes)`);
+
+    // Upload: Open… reads a scenario file through the browser's file input.
+    const uploadPath = path.join(outDir, "upload.toml");
+    writeFileSync(uploadPath, savedText.replace(`name = "${scenarioName}"`, 'name = "Uploaded in the browser"'));
+    await page.evaluate(() => window.brazo_handle.open_file());
+    await page.waitForSelector("input[type=file]", { state: "attached", timeout: 10000 });
+    await page.setInputFiles("input[type=file]", uploadPath);
+    // rfd's overlay (no user activation in a scripted page) also has an OK button.
+    await page.locator("button", { hasText: /^ok$/i }).first().click({ timeout: 2000 }).catch(() => {});
+    await page.waitForFunction(() => window.brazo_handle.scenario_name() === "Uploaded in the browser", null,
+      { timeout: 10000 }).catch(() => {});
+    check(await page.evaluate(() => window.brazo_handle.scenario_name()) === "Uploaded in the browser",
+      `Open… loads an uploaded scenario (${await page.evaluate(() => window.brazo_handle.file_message())})`);
+
     // A broken link (pasted into the same tab: only the fragment changes) says so and loads the
     // default preset; so does a link of an unknown version on a fresh load.
     const defaultName = execFileSync(brazo, ["link", "--decode",

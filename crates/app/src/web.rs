@@ -264,6 +264,52 @@ impl WebHandle {
             .collect()
     }
 
+    /// Test hook: what "Open…" does (the browser's file input; rfd shows its own overlay when
+    /// the page has no user activation).
+    #[wasm_bindgen]
+    pub fn open_file(&self) {
+        if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            app.share.open();
+        }
+    }
+
+    /// Test hook: what the File section's buttons do — `"scenario"` (Save…), `"traces"`
+    /// (traces CSV), `"window"` or a view's name (PNG): a download, or the error.
+    #[wasm_bindgen]
+    pub fn export(&self, kind: &str) -> Option<String> {
+        let mut app = self.runner.app_mut::<BrazoApp>()?;
+        let stem = crate::share::file_stem(&app.runner.scenario().name);
+        match kind {
+            "scenario" => match app.runner.scenario().to_toml_string() {
+                Ok(t) => app.share.save(&format!("{stem}.toml"), t.into_bytes()),
+                Err(e) => return Some(e.to_string()),
+            },
+            "traces" => {
+                let csv = app.runner.trace.to_csv();
+                app.share.save(&format!("{stem}.csv"), csv.into_bytes());
+            }
+            "window" => {
+                let ctx = app.egui_ctx.clone()?;
+                app.request_png(&ctx, crate::share::PngPart::Window);
+            }
+            view => {
+                let i = crate::share::VIEW_NAMES.iter().position(|v| *v == view)?;
+                let ctx = app.egui_ctx.clone()?;
+                app.request_png(&ctx, crate::share::PngPart::View(i));
+            }
+        }
+        None
+    }
+
+    /// Test hook: the File section's last message (e.g. "saved …"), empty when none.
+    #[wasm_bindgen]
+    pub fn file_message(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| app.share.message.clone().map(|m| m.0))
+            .unwrap_or_default()
+    }
+
     /// Test hook: the message over the views (a broken link), empty when none.
     #[wasm_bindgen]
     pub fn banner(&self) -> String {

@@ -1,0 +1,135 @@
+//! Steps per second of the seed-000 arm under every controller, with the setup of
+//! `benches/steps.rs` (planar2, RK4 with the law in every stage, h = 0.1 ms, ramp reference
+//! from q = (30°, −60°)), as a plain program that also builds for `wasm32-wasip1`:
+//! `scripts/bench_wasm.sh` runs it natively and under Node's WASI and prints both.
+//!
+//! `cargo run --release -p brazo-sim --example steps_per_law [-- --steps N] [--law KEY]`.
+//! One line a law on stdout: `law steps_per_s steps q1_bits`, where `q1_bits` is the final
+//! `q[0]`'s `f64` bits (hex; the same on every platform, so the two builds can be checked to
+//! have done the same work). Each law runs a warm-up of a tenth of its steps on a fresh session
+//! first, then its steps on another fresh session, timed with `std::time::Instant`. Without
+//! `--steps`, each law's count is sized to take about 0.5–1 s natively on an idle machine.
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use brazo_sim::control::{ControllerConfig, ControllerKind};
+use brazo_sim::{Scenario, Session};
+
+/// The controller settings of `benches/steps.rs`.
+fn config(kind: ControllerKind) -> ControllerConfig {
+    let mut c = ControllerConfig::new(kind);
+    match kind {
+        ControllerKind::LyapunovCosh
+        | ControllerKind::LyapunovLogcosh
+        | ControllerKind::LyapunovQuadratic => {
+            c.set("alpha", vec![0.3, 0.3]);
+        }
+        ControllerKind::Sliding => {
+            c.set("lambda", vec![1.0, 1.0]);
+            c.set("k", vec![1.0, 1.0]);
+            c.set("switch", "sign");
+        }
+        ControllerKind::BoundedFamily => {
+            c.set("kp_hat", vec![0.05, 0.05]);
+            c.set("kv_hat", vec![0.01, 0.01]);
+            c.set("psi", vec![1.0, 1.0]);
+        }
+        ControllerKind::PdGravity => {
+            c.set("kp", vec![0.5, 0.5]);
+            c.set("kv", vec![0.05, 0.05]);
+        }
+        ControllerKind::ComputedTorque => {
+            c.set("kp", vec![100.0, 100.0]);
+            c.set("kv", vec![20.0, 20.0]);
+        }
+    }
+    c
+}
+
+/// The scenario of `benches/steps.rs` (long enough for any step count used here).
+fn session(kind: ControllerKind) -> Result<Session, String> {
+    let text = "duration_s = 1e4\n[robot]\nmodel = \"planar2\"\n[initial]\nq_deg = [30.0, -60.0]\n[reference]\n\
+                kind = \"ramp\"\nq0_deg = [0.0, 0.0]\nrate_rad_s = [0.2, 0.2]\n[controller]\nkind = \"pd_gravity\"\n\
+                [integrator]\nstep_s = 1e-4\n";
+    let mut sc = Scenario::from_toml_str(text).map_err(|e| format!("scenario: {e}"))?;
+    sc.controller = config(kind);
+    Session::new(&sc).map_err(|e| format!("{}: session: {e}", kind.key()))
+}
+
+/// Steps of each law without `--steps`: about 0.5–1 s natively at the rates of
+/// `benches/steps.rs` on an idle machine (TOOLCHAIN.md, 2026-12-15).
+fn default_steps(kind: ControllerKind) -> u64 {
+    match kind {
+        ControllerKind::LyapunovCosh => 2_000_000,
+        ControllerKind::LyapunovLogcosh => 1_500_000,
+        ControllerKind::BoundedFamily => 1_000_000,
+        ControllerKind::LyapunovQuadratic
+        | ControllerKind::Sliding
+        | ControllerKind::PdGravity
+        | ControllerKind::ComputedTorque => 3_000_000,
+    }
+}
+
+/// Runs `steps` steps; the final `q[0]`.
+fn run(s: &mut Session, kind: ControllerKind, steps: u64) -> Result<f64, String> {
+    for _ in 0..steps {
+        s.step()
+            .map_err(|e| format!("{}: step {}: {e}", kind.key(), s.steps()))?;
+    }
+    Ok(s.sample().map_err(|e| format!("{}: {e}", kind.key()))?.q[0])
+}
+
+fn main() -> ExitCode {
+    let mut steps: Option<u64> = None;
+    let mut only: Option<String> = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--steps" => match args.next().map(|v| v.parse::<u64>()) {
+                Some(Ok(n)) if n > 0 => steps = Some(n),
+                _ => {
+                    eprintln!("--steps needs a positive integer");
+                    return ExitCode::FAILURE;
+                }
+            },
+            "--law" => only = args.next(),
+            other => {
+                eprintln!("unknown argument {other:?} (use --steps N, --law KEY)");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    let mut ran = 0;
+    for kind in ControllerKind::ALL {
+        if only.as_deref().is_some_and(|k| k != kind.key()) {
+            continue;
+        }
+        ran += 1;
+        let n = steps.unwrap_or_else(|| default_steps(kind));
+        let measured = session(kind).and_then(|mut warm| {
+            run(&mut warm, kind, (n / 10).max(1))?;
+            let mut s = session(kind)?;
+            let t = Instant::now();
+            let q = run(&mut s, kind, n)?;
+            Ok((t.elapsed().as_secs_f64(), q))
+        });
+        match measured {
+            Ok((secs, q)) => println!(
+                "{} {:.0} {n} {:016x}",
+                kind.key(),
+                n as f64 / secs,
+                q.to_bits()
+            ),
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    if ran == 0 {
+        eprintln!("no law named {:?}", only.unwrap_or_default());
+        return ExitCode::FAILURE;
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# The simulation natively against the web build: builds brazo-sim's `steps_per_law` example
+# natively (release) and for wasm32-wasip1 with the web build's profile (`wasm-release`: "z"
+# for everything but the per-package overrides of Cargo.toml; the target features of
+# web/build.sh's WEB_RUSTFLAGS), runs both (the wasm under Node's WASI) and prints, per law,
+# native steps/s, wasm steps/s and their ratio. Each measurement is repeated (native and wasm
+# alternating) and the best kept, against noise from other work on the machine. The final
+# `q[0]` bits of every run must agree across builds (the same work was done).
+#
+#   bash scripts/bench_wasm.sh [--all] [--reps R] [--steps N]
+#
+# --all also builds and measures the variants: "z" everywhere (the web profile without its
+# overrides) and the overrides, each with and without simd128. --steps N runs N steps for
+# every law (default: the example's per-law counts, ~0.5–1 s natively). Needs Node >= 20.
+# Outputs are kept in <target dir>/bench_wasm/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+reps=3
+steps=()
+all=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --all) all=1 ;;
+    --reps) reps="$2"; shift ;;
+    --steps) steps=(--steps "$2"); shift ;;
+    *) echo "bench_wasm: unknown argument $1 (use --all, --reps R, --steps N)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+if ! rustup target list --installed | grep -qx wasm32-wasip1; then
+  rustup target add wasm32-wasip1
+fi
+if ! command -v node >/dev/null; then
+  echo "bench_wasm: node (>= 20, for node:wasi) is missing" >&2
+  exit 1
+fi
+
+# The web build's target features, as web/build.sh sets them (one line `WEB_RUSTFLAGS="..."`).
+web_line=$(grep -m1 '^WEB_RUSTFLAGS=' web/build.sh || true)
+WEB_RUSTFLAGS=""
+if [ -n "$web_line" ]; then eval "$web_line"; fi
+simd="-C target-feature=+simd128"
+
+target_dir="${CARGO_TARGET_DIR:-target}"
+out="$target_dir/bench_wasm"
+mkdir -p "$out"
+
+# Variants: name|cargo profile|RUSTFLAGS|extra --config. Profiles other than wasm-release are
+# defined here (inheriting it), so every variant keeps its own build directory.
+z_cfg=()
+for p in brazo-sim nalgebra libm; do z_cfg+=("profile.PROFILE.package.$p.opt-level=\"z\""); done
+variants=("web|wasm-release|$WEB_RUSTFLAGS|")
+if [ "$all" = 1 ]; then
+  variants+=("z|bench-wasm-z||z" "z+simd128|bench-wasm-z-simd|$simd|z")
+  if [ -n "$WEB_RUSTFLAGS" ]; then
+    variants+=("overrides-nosimd|bench-wasm-ovr||")
+  else
+    variants+=("overrides+simd128|bench-wasm-ovr-simd|$simd|")
+  fi
+fi
+
+start=$SECONDS
+echo "bench_wasm: building native (release)"
+cargo build --quiet --release -p brazo-sim --example steps_per_law
+cp "$target_dir/release/examples/steps_per_law" "$out/native"
+names=()
+for v in "${variants[@]}"; do
+  IFS='|' read -r name profile flags zflag <<<"$v"
+  args=(--profile "$profile")
+  if [ "$profile" != wasm-release ]; then
+    args+=(--config "profile.$profile.inherits=\"wasm-release\"")
+  fi
+  if [ "$zflag" = z ]; then
+    for c in "${z_cfg[@]}"; do args+=(--config "${c/PROFILE/$profile}"); done
+  fi
+  echo "bench_wasm: building wasm32-wasip1 '$name' (profile $profile, RUSTFLAGS='$flags'${zflag:+, opt-level z for every package})"
+  RUSTFLAGS="$flags" cargo build --quiet "${args[@]}" -p brazo-sim --example steps_per_law --target wasm32-wasip1
+  cp "$target_dir/wasm32-wasip1/$profile/examples/steps_per_law.wasm" "$out/$name.wasm"
+  names+=("$name")
+done
+built=$((SECONDS - start))
+
+wasi_run='
+import { readFile } from "node:fs/promises";
+import { WASI } from "node:wasi";
+const [wasm, ...args] = process.argv.slice(1);
+const wasi = new WASI({ version: "preview1", args: [wasm, ...args], env: {}, preopens: {}, returnOnExit: true });
+const module = await WebAssembly.compile(await readFile(wasm));
+const instance = await WebAssembly.instantiate(module, wasi.getImportObject());
+process.exitCode = wasi.start(instance);
+'
+rm -f "$out"/*.rep*.txt
+for r in $(seq 1 "$reps"); do
+  echo "bench_wasm: rep $r/$reps"
+  "$out/native" "${steps[@]}" >"$out/native.rep$r.txt"
+  for name in "${names[@]}"; do
+    node --no-warnings --input-type=module -e "$wasi_run" "$out/$name.wasm" "${steps[@]}" >"$out/$name.rep$r.txt"
+  done
+done
+
+# Table: best steps/s of the reps per law and build; ratio to native. Lines: law steps_per_s steps bits.
+node -e '
+const fs = require("node:fs");
+const [out, reps, ...names] = process.argv.slice(1);
+const builds = ["native", ...names];
+const best = {}, bits = {}, laws = [];
+let bad = 0;
+for (const b of builds) {
+  best[b] = {};
+  for (let r = 1; r <= Number(reps); r++) {
+    for (const line of fs.readFileSync(`${out}/${b}.rep${r}.txt`, "utf8").trim().split("\n")) {
+      const [law, sps, n, q] = line.split(" ");
+      if (!laws.includes(law)) laws.push(law);
+      best[b][law] = Math.max(best[b][law] ?? 0, Number(sps));
+      const key = `${law} ${n}`;
+      if (bits[key] === undefined) bits[key] = q;
+      else if (bits[key] !== q) { bad++; console.error(`bench_wasm: ${b} ${law}: final q bits ${q} != ${bits[key]}`); }
+    }
+  }
+}
+const pad = (s, w) => String(s).padStart(w);
+let head = "law".padEnd(20) + pad("native M/s", 12);
+for (const b of names) head += pad(`${b} M/s`, Math.max(12, b.length + 5)) + pad("ratio", 7);
+console.log(head);
+for (const law of laws) {
+  let row = law.padEnd(20) + pad((best.native[law] / 1e6).toFixed(3), 12);
+  for (const b of names) {
+    row += pad((best[b][law] / 1e6).toFixed(3), Math.max(12, b.length + 5));
+    row += pad((best[b][law] / best.native[law]).toFixed(2), 7);
+  }
+  console.log(row);
+}
+if (bad) process.exit(1);
+' "$out" "$reps" "${names[@]}"
+
+echo
+echo "build settings: $(rustc --version); node $(node --version); $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "  native: --release (opt-level 3, thin-local LTO defaults), x86_64"
+echo "  web:    --profile wasm-release --target wasm32-wasip1 (opt-level \"z\", lto, codegen-units 1, panic abort;"
+echo "          per-package opt-level 3: $(grep -o 'profile\.wasm-release\.package\.[a-z_-]*' Cargo.toml | sed 's/.*\.//' | paste -sd, -)); RUSTFLAGS='$WEB_RUSTFLAGS'"
+[ "$all" = 1 ] && echo "  z: opt-level \"z\" for every package; overrides: as web; +simd128: RUSTFLAGS='$simd'"
+echo "  best of $reps runs each, native and wasm alternating; build ${built} s, total $((SECONDS - start)) s"
