@@ -5,6 +5,12 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
 DIST="$ROOT/web/dist"
+# Target features of the web build; scripts/bench_wasm.sh builds the simulation with the same.
+# simd128 was measured not to speed up the simulation under V8 (TOOLCHAIN.md, 2026-12-15): off.
+WEB_RUSTFLAGS=""
+if [ -n "$WEB_RUSTFLAGS" ]; then
+  export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WEB_RUSTFLAGS"
+fi
 
 if ! rustup target list --installed | grep -q '^wasm32-unknown-unknown$'; then
   rustup target add wasm32-unknown-unknown

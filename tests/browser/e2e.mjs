@@ -245,11 +245,17 @@ async function main() {
     // Upload: Open… reads a scenario file through the browser's file input.
     const uploadPath = path.join(outDir, "upload.toml");
     writeFileSync(uploadPath, savedText.replace(`name = "${scenarioName}"`, 'name = "Uploaded in the browser"'));
+    // The page still has the user activation of the earlier drag, so the file input opens the
+    // browser's chooser at once (without it, rfd would show its own overlay first).
+    const chooserP = page.waitForEvent("filechooser", { timeout: 10000 }).catch(() => null);
     await page.evaluate(() => window.brazo_handle.open_file());
-    await page.waitForSelector("input[type=file]", { state: "attached", timeout: 10000 });
-    await page.setInputFiles("input[type=file]", uploadPath);
-    // rfd's overlay (no user activation in a scripted page) also has an OK button.
-    await page.locator("button", { hasText: /^ok$/i }).first().click({ timeout: 2000 }).catch(() => {});
+    const chooser = await chooserP;
+    if (chooser) {
+      await chooser.setFiles(uploadPath);
+    } else {
+      await page.setInputFiles("#rfd-overlay input[type=file]", uploadPath);
+      await page.locator("#rfd-overlay button").first().click({ timeout: 2000 }).catch(() => {});
+    }
     await page.waitForFunction(() => window.brazo_handle.scenario_name() === "Uploaded in the browser", null,
       { timeout: 10000 }).catch(() => {});
     check(await page.evaluate(() => window.brazo_handle.scenario_name()) === "Uploaded in the browser",
@@ -278,11 +284,18 @@ async function main() {
     // Any screen: the views fit without overlapping from a phone to 2560 x 1440.
     for (const [w, h] of [[390, 844], [1024, 640], [1920, 1080], [2560, 1440]]) {
       await page.setViewportSize({ width: w, height: h });
-      await page.waitForTimeout(1500);
+      // Wait for the app to lay out at the new size (the views reach the right and bottom edges).
+      await page.waitForFunction(([w, h]) => {
+        const r = Array.from(window.brazo_handle.view_rects());
+        return r.length === 16 && Math.max(...r.filter((_, i) => i % 4 === 2)) > w - 20
+          && Math.max(...r.filter((_, i) => i % 4 === 3)) > h - 20;
+      }, [w, h], { timeout: 15000 }).catch(() => {});
+      await page.waitForTimeout(500);
       const r = await page.evaluate(() => Array.from(window.brazo_handle.view_rects()));
       const views = [0, 1, 2, 3].map((k) => r.slice(4 * k, 4 * k + 4));
       const inside = views.every(([x0, y0, x1, y1]) => x0 >= 0 && y0 >= 0 && x1 <= w + 0.5 && y1 <= h + 0.5
-        && x1 - x0 >= 150 && y1 - y0 >= 120);
+        && x1 - x0 >= 150 && y1 - y0 >= 120)
+        && Math.max(...views.map((v) => v[2])) > w - 20 && Math.max(...views.map((v) => v[3])) > h - 20;
       const apart = views.every((a, i) => views.every((b, j) => j <= i
         || a[2] <= b[0] + 0.5 || b[2] <= a[0] + 0.5 || a[3] <= b[1] + 0.5 || b[3] <= a[1] + 0.5));
       check(inside && apart, `at ${w}x${h} the four views are on screen, apart (${views.map((v) => v.map(Math.round).join(",")).join(" | ")})`);
