@@ -55,6 +55,15 @@ impl RobotModel {
         }
     }
 
+    /// Whether the first joint turns the arm about the vertical axis, so that the arm moves in
+    /// 3-D (drawn in perspective) rather than in one plane.
+    pub fn base_rotates(self) -> bool {
+        match self {
+            Self::Planar2 | Self::Cicese2 => false,
+            Self::Buap3 => true,
+        }
+    }
+
     /// Scenario spelling.
     pub fn key(self) -> &'static str {
         match self {

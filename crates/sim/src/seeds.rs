@@ -1048,12 +1048,13 @@ fn set(sc: &Scenario, key: &str, v: toml::Value) -> Result<Scenario, String> {
     set_key(sc, key, v).map_err(|e| format!("{key}: {e}"))
 }
 
-/// The bounded-family law and the surrogate arm of a seed 003 preset.
+/// The bounded-family law of a seed 003 scenario and the controller's model of its arm, with the
+/// scenario's `[robot]` overrides (motor limits, friction, gravity) as a run builds them.
 pub fn bounded_law(
     sc: &Scenario,
 ) -> Result<(crate::control::BoundedFamily<3>, crate::robot::Buap3), String> {
     use crate::robot::Robot as _;
-    let robot = crate::robot::Buap3::default();
+    let robot = crate::session::buap3_model(sc).map_err(|e| e.to_string())?;
     let built = sc
         .controller
         .build::<3>(&robot.torque_limits())

@@ -354,6 +354,30 @@ pub fn load(src: &str) -> Result<Loaded, ConfigError> {
     Ok(Loaded { scenario, session })
 }
 
+/// The buap3 model with the scenario's `[robot]` overrides (gravity, friction, motor limits).
+fn buap3_arm(o: &Overrides) -> Buap3 {
+    let mut arm = Buap3::default();
+    arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
+    o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
+    arm
+}
+
+/// The controller's model of a buap3 scenario, `[robot]` overrides applied, as a run builds it
+/// (what rule (30) and the bounds of (29) read).
+///
+/// # Errors
+/// An invalid scenario or one of another robot.
+pub fn buap3_model(scenario: &Scenario) -> Result<Buap3, ConfigError> {
+    if scenario.robot.model != RobotModel::Buap3 {
+        return Err(ConfigError::Invalid {
+            key: "robot.model".into(),
+            message: format!("expected buap3, got {}", scenario.robot.model.key()),
+        });
+    }
+    scenario.validate()?;
+    Ok(buap3_arm(&overrides(scenario)?))
+}
+
 impl Session {
     /// Validates a scenario and builds its simulation at t = 0.
     pub fn new(scenario: &Scenario) -> Result<Self, ConfigError> {
@@ -380,12 +404,7 @@ impl Session {
                 o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
             }
-            RobotModel::Buap3 => {
-                let mut arm = Buap3::default();
-                arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
-                o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
-                AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
-            }
+            RobotModel::Buap3 => AnySim::Buap3(build_sim(buap3_arm(&o), scenario, &mut warnings)?),
         };
         Ok(Self {
             sim,

@@ -469,14 +469,15 @@ fn verdicts_follow_the_printed_precision() {
 fn every_item_loads_what_it_names() {
     for item in seeds::ITEMS {
         match item.load {
+            // A scenario item names a scenario that loads; a comparison item a comparison.
             seeds::Load::Scenario(p) => assert!(
-                brazo_sim::presets::preset(p).is_some(),
+                brazo_sim::presets::preset(p).is_some_and(|t| brazo_sim::load(t).is_ok()),
                 "{} {}: {p}",
                 item.seed,
                 item.name
             ),
             seeds::Load::Compare(p) => assert!(
-                brazo_sim::presets::preset(p).is_some(),
+                brazo_sim::presets::preset(p).is_some_and(brazo_sim::compare::is_comparison),
                 "{} {}: {p}",
                 item.seed,
                 item.name
@@ -535,4 +536,22 @@ fn figure_numbers(name: &str) -> Vec<u32> {
         }
     }
     out
+}
+
+/// The Figures 1-2 panel and the (29) constants read the scenario's own arm: overridden motor
+/// limits change rule (30)'s ω (the default arm would ignore them).
+#[test]
+fn bounded_law_reads_the_scenarios_robot_overrides() {
+    let base = preset("seed003_table2_tau_so");
+    let (_, robot) = seeds::bounded_law(&base).unwrap();
+    assert_eq!(robot.torque_limits(), Buap3::default().torque_limits());
+    let limits = toml::Value::Array(vec![
+        toml::Value::Float(30.0),
+        toml::Value::Float(60.0),
+        toml::Value::Float(9.0),
+    ]);
+    let sc = set(&base, "robot.torque_limit_nm", limits);
+    let (_, robot) = seeds::bounded_law(&sc).unwrap();
+    assert_eq!(robot.torque_limits().as_slice(), &[30.0, 60.0, 9.0]);
+    assert!(seeds::bounded_law(&preset("seed000_table45_ctrl19")).is_err());
 }

@@ -87,7 +87,7 @@ fn pose_shapes(
 /// Draws the arm view into `rect`: in 3-D for an arm whose base turns (unless its toggle shows
 /// the side projection), in the plane otherwise.
 pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_>) {
-    if !base_rotates(runs.main.session.model()) {
+    if !runs.main.session.model().base_rotates() {
         side_ui(ui, rect, state, runs);
         return;
     }
@@ -100,15 +100,6 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs
     }
     view_toggle_ui(ui, rect, &mut view.show_3d);
     ui.data_mut(|d| d.insert_temp(id, view));
-}
-
-/// Whether a model's base turns about the vertical, taking the arm out of one plane (drawn in
-/// 3-D).
-pub fn base_rotates(model: RobotModel) -> bool {
-    match model {
-        RobotModel::Buap3 => true,
-        RobotModel::Planar2 | RobotModel::Cicese2 => false,
-    }
 }
 
 /// The arm in its plane (planar arms) or projected on its vertical plane (buap3's side view).
