@@ -35,17 +35,37 @@ pub trait Dialogs {
 #[derive(Default)]
 pub struct SystemDialogs;
 
+/// What an empty answer from the native dialog means: a dialog that answered within this time
+/// never showed (rfd found neither xdg-desktop-portal nor zenity); slower, the user cancelled.
+#[cfg(not(target_arch = "wasm32"))]
+const NO_DIALOG_WITHIN: std::time::Duration = std::time::Duration::from_millis(300);
+
+/// The outcome of a native dialog that gave no file after `elapsed`.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn no_file(elapsed: std::time::Duration) -> Outcome {
+    if elapsed < NO_DIALOG_WITHIN {
+        Outcome::Failed(
+            "no file dialog could be shown (it needs xdg-desktop-portal or zenity): open a file \
+             with brazo-app --scenario FILE, keep a setup with Copy link or --save-scenario"
+                .into(),
+        )
+    } else {
+        Outcome::Cancelled
+    }
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 impl Dialogs for SystemDialogs {
     fn open(&self, tx: Sender<Outcome>) {
         std::thread::spawn(move || {
+            let asked = std::time::Instant::now();
             let picked = rfd::FileDialog::new()
                 .set_title("Open a Brazo scenario")
                 .add_filter("Brazo scenario (TOML)", &["toml"])
                 .add_filter("all files", &["*"])
                 .pick_file();
             let outcome = match picked {
-                None => Outcome::Cancelled,
+                None => no_file(asked.elapsed()),
                 Some(path) => match std::fs::read_to_string(&path) {
                     Ok(text) => Outcome::Opened {
                         name: path.display().to_string(),
@@ -62,6 +82,7 @@ impl Dialogs for SystemDialogs {
     fn save(&self, suggested: &str, bytes: Vec<u8>, tx: Sender<Outcome>) {
         let suggested = suggested.to_string();
         std::thread::spawn(move || {
+            let asked = std::time::Instant::now();
             let ext = suggested.rsplit('.').next().unwrap_or("").to_string();
             let picked = rfd::FileDialog::new()
                 .set_title("Save")
@@ -69,7 +90,7 @@ impl Dialogs for SystemDialogs {
                 .add_filter(ext.to_uppercase(), &[ext.as_str()])
                 .save_file();
             let outcome = match picked {
-                None => Outcome::Cancelled,
+                None => no_file(asked.elapsed()),
                 Some(path) => write_file(&path, &bytes),
             };
             tx.send(outcome).ok();
@@ -319,6 +340,19 @@ mod tests {
         assert_eq!(file_stem("  (19) α = 2.9"), "19_2_9");
         assert_eq!(file_stem(""), "brazo");
         assert_eq!(file_stem("ééé"), "brazo");
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn a_dialog_that_never_showed_says_so() {
+        use std::time::Duration;
+        assert!(
+            matches!(no_file(Duration::from_millis(5)), Outcome::Failed(m) if m.contains("zenity"))
+        );
+        assert!(matches!(
+            no_file(Duration::from_secs(4)),
+            Outcome::Cancelled
+        ));
     }
 
     #[test]
