@@ -274,6 +274,14 @@ async function main() {
     check(await page.evaluate(() => window.brazo_handle.scenario_name()) === defaultName,
       "a broken link loads the default preset");
     await page.screenshot({ path: path.join(outDir, "e2e-broken-link.png") });
+    // The address follows what the page shows: now a link to the default preset.
+    await page.waitForFunction(() => window.location.hash.length > 100, null, { timeout: 5000 }).catch(() => {});
+    const address = await page.evaluate(() => window.location.href);
+    let addressName = "";
+    try {
+      addressName = execFileSync(brazo, ["link", "--decode", address]).toString().match(/^name = "(.*)"$/m)[1];
+    } catch (e) { addressName = String(e).slice(0, 120); }
+    check(addressName === defaultName, `the address bar becomes the shown run's link ("${addressName}")`);
     await page.goto("about:blank");
     await page.goto(url + "#v7=abc");
     await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 60000 });

@@ -125,6 +125,8 @@ pub struct BrazoApp {
     pub banner: Option<String>,
     /// The fragment last read from or written to the address bar (browser).
     pub last_hash: String,
+    /// The scenario the address bar's link was last made for (browser).
+    pub linked_scenario: Option<Scenario>,
     /// In a narrow window: the controls are shown (over the views).
     pub controls_open: bool,
     /// Which of the joints view's plots a short view shows (q, e, τ).
@@ -193,6 +195,7 @@ impl BrazoApp {
             persist: false,
             banner: None,
             last_hash: String::new(),
+            linked_scenario: None,
             controls_open: false,
             joints_shown: 0,
             title: String::new(),
@@ -1089,6 +1092,20 @@ impl eframe::App for BrazoApp {
                 self.last_hash = hash.clone();
                 if !hash.is_empty() {
                     self.open_link(&hash);
+                }
+            }
+            // A page opened from a link keeps its address a link to what it shows: after an
+            // edit (or a broken link's default) the fragment follows, so a reload or a copy of
+            // the address bar reproduces the current setup.
+            if !self.last_hash.is_empty()
+                && self.linked_scenario.as_ref() != Some(self.runner.scenario())
+            {
+                self.linked_scenario = Some(self.runner.scenario().clone());
+                if let Ok(fragment) = brazo_sim::link::encode_fragment(self.runner.scenario()) {
+                    if fragment != self.last_hash {
+                        web::replace_hash(&fragment);
+                        self.last_hash = fragment;
+                    }
                 }
             }
         }
