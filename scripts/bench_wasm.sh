@@ -7,8 +7,11 @@
 # alternating) and the best kept, against noise from other work on the machine. The final
 # `q[0]` bits of every run must agree across builds (the same work was done).
 #
-#   bash scripts/bench_wasm.sh [--all] [--reps R] [--steps N]
+#   bash scripts/bench_wasm.sh [--all] [--chromium] [--reps R] [--steps N]
 #
+# --chromium also runs every wasm build in headless Chromium (a newer V8 than Node 20's; a
+# minimal WASI shim, scripts/wasi_chromium.mjs; needs /usr/bin/chromium and playwright-core in
+# tests/browser/node_modules, as for the browser tests).
 # --all also builds and measures the variants: "z" everywhere (the web profile without its
 # overrides) and the overrides, each with and without simd128. --steps N runs N steps for
 # every law (default: the example's per-law counts, ~0.5–1 s natively). Needs Node >= 20.
@@ -19,12 +22,14 @@ cd "$(dirname "$0")/.."
 reps=3
 steps=()
 all=0
+chromium=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --all) all=1 ;;
+    --chromium) chromium=1 ;;
     --reps) reps="$2"; shift ;;
     --steps) steps=(--steps "$2"); shift ;;
-    *) echo "bench_wasm: unknown argument $1 (use --all, --reps R, --steps N)" >&2; exit 2 ;;
+    *) echo "bench_wasm: unknown argument $1 (use --all, --chromium, --reps R, --steps N)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -34,6 +39,10 @@ if ! rustup target list --installed | grep -qx wasm32-wasip1; then
 fi
 if ! command -v node >/dev/null; then
   echo "bench_wasm: node (>= 20, for node:wasi) is missing" >&2
+  exit 1
+fi
+if [ "$chromium" = 1 ] && [ ! -d tests/browser/node_modules/playwright-core ]; then
+  echo "bench_wasm: --chromium needs playwright-core: (cd tests/browser && npm install)" >&2
   exit 1
 fi
 
@@ -97,7 +106,15 @@ for r in $(seq 1 "$reps"); do
   "$out/native" "${steps[@]}" >"$out/native.rep$r.txt"
   for name in "${names[@]}"; do
     node --no-warnings --input-type=module -e "$wasi_run" "$out/$name.wasm" "${steps[@]}" >"$out/$name.rep$r.txt"
+    if [ "$chromium" = 1 ]; then
+      node scripts/wasi_chromium.mjs "$PWD/tests/browser/package.json" "$out/$name.wasm" "${steps[@]}" >"$out/$name@chromium.rep$r.txt"
+    fi
   done
+done
+results=()
+for name in "${names[@]}"; do
+  results+=("$name")
+  if [ "$chromium" = 1 ]; then results+=("$name@chromium"); fi
 done
 
 # Table: best steps/s of the reps per law and build; ratio to native. Lines: law steps_per_s steps bits.
@@ -133,10 +150,10 @@ for (const law of laws) {
   console.log(row);
 }
 if (bad) process.exit(1);
-' "$out" "$reps" "${names[@]}"
+ ' "$out" "$reps" "${results[@]}"
 
 echo
-echo "build settings: $(rustc --version); node $(node --version); $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "build settings: $(rustc --version); node $(node --version) (name@chromium: $( [ "$chromium" = 1 ] && chromium --version 2>/dev/null | head -1 || echo not run)); $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "  native: --release (opt-level 3, thin-local LTO defaults), x86_64"
 echo "  web:    --profile wasm-release --target wasm32-wasip1 (opt-level \"z\", lto, codegen-units 1, panic abort;"
 echo "          per-package opt-level 3: $(grep -o 'profile\.wasm-release\.package\.[a-z_-]*' Cargo.toml | sed 's/.*\.//' | paste -sd, -)); RUSTFLAGS='$WEB_RUSTFLAGS'"
