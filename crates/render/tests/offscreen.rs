@@ -8,7 +8,6 @@
 
 mod common;
 
-use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use brazo_render::{
@@ -48,152 +47,17 @@ impl Image {
 
 fn render(renderer: &mut Renderer, frame: &Frame) -> Image {
     let Gpu { device, queue } = gpu();
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("target"),
-        size: wgpu::Extent3d {
-            width: SIZE,
-            height: SIZE,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let texture = common::target_texture(device, [SIZE, SIZE], FORMAT);
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     renderer.render_to_view(device, queue, &view, CLEAR, VIEW, frame);
-
-    let bytes_per_row = SIZE * 4;
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: u64::from(bytes_per_row * SIZE),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture: &texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(bytes_per_row),
-                rows_per_image: Some(SIZE),
-            },
-        },
-        wgpu::Extent3d {
-            width: SIZE,
-            height: SIZE,
-            depth_or_array_layers: 1,
-        },
-    );
-    queue.submit(Some(encoder.finish()));
-    readback.map_async(wgpu::MapMode::Read, .., |r| r.expect("map readback"));
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .expect("poll");
-    let pixels = readback
-        .get_mapped_range(..)
-        .expect("mapped range")
-        .to_vec();
-    Image { pixels }
+    Image {
+        pixels: common::read_texture(device, queue, &texture),
+    }
 }
 
-fn snapshot_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
-}
-
-fn write_png(path: &PathBuf, pixels: &[u8]) {
-    let file = std::fs::File::create(path).unwrap();
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE, SIZE);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder
-        .write_header()
-        .unwrap()
-        .write_image_data(pixels)
-        .unwrap();
-}
-
-fn read_png(path: &PathBuf) -> Vec<u8> {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(
-        (info.width, info.height),
-        (SIZE, SIZE),
-        "{}",
-        path.display()
-    );
-    assert_eq!(info.color_type, png::ColorType::Rgba, "{}", path.display());
-    buf.truncate(info.buffer_size());
-    buf
-}
-
-/// A pixel differs when a channel differs by more than this (of 255) ...
-const CHANNEL_TOLERANCE: u8 = 24;
-/// ... and the snapshot matches while at most this share of pixels differ.
-const MAX_DIFFERING_SHARE: f64 = 0.005;
-
+/// Compares with `tests/snapshots/{name}.png` ([`common::check_snapshot`]).
 fn check_snapshot(name: &str, image: &Image) {
-    let dir = snapshot_dir();
-    let expected_path = dir.join(format!("{name}.png"));
-    let actual_path = dir.join(format!("{name}-actual.png"));
-    let diff_path = dir.join(format!("{name}-diff.png"));
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") || !expected_path.exists() {
-        std::fs::create_dir_all(&dir).unwrap();
-        write_png(&expected_path, &image.pixels);
-        eprintln!("wrote snapshot {}", expected_path.display());
-        return;
-    }
-    let expected = read_png(&expected_path);
-    let mut diff = vec![0u8; expected.len()];
-    let mut differing = 0usize;
-    for (i, (e, a)) in expected.chunks(4).zip(image.pixels.chunks(4)).enumerate() {
-        let bad = e
-            .iter()
-            .zip(a)
-            .any(|(x, y)| x.abs_diff(*y) > CHANNEL_TOLERANCE);
-        let out = &mut diff[i * 4..i * 4 + 4];
-        if bad {
-            differing += 1;
-            out.copy_from_slice(&[255, 0, 255, 255]);
-        } else {
-            let grey = (u16::from(e[0]) + u16::from(e[1]) + u16::from(e[2])) / 9;
-            out.copy_from_slice(&[grey as u8, grey as u8, grey as u8, 255]);
-        }
-    }
-    let share = differing as f64 / f64::from(SIZE * SIZE);
-    if share > MAX_DIFFERING_SHARE {
-        write_png(&actual_path, &image.pixels);
-        write_png(&diff_path, &diff);
-        panic!(
-            "{name}: {differing} pixels ({:.2} %) differ by more than {CHANNEL_TOLERANCE}; wrote {} and {}",
-            share * 100.0,
-            actual_path.display(),
-            diff_path.display()
-        );
-    } else {
-        // Remove stale failure artefacts, ignoring only "not found".
-        for p in [actual_path, diff_path] {
-            if let Err(e) = std::fs::remove_file(&p) {
-                assert_eq!(
-                    e.kind(),
-                    std::io::ErrorKind::NotFound,
-                    "{}: {e}",
-                    p.display()
-                );
-            }
-        }
-    }
+    common::check_snapshot(name, [SIZE, SIZE], &image.pixels);
 }
 
 /// sRGB-encoded 8-bit value of a linear channel, as the `Rgba8UnormSrgb` target stores it.
