@@ -927,45 +927,33 @@ pub fn zoom_on_surface(state: &mut plot::PlotState, runner: &runner::Runner, joi
 }
 
 /// Writes `scenario` as TOML (what `brazo run` and `--scenario` read back, the same run).
-#[cfg(not(target_arch = "wasm32"))]
 fn save_scenario(path: &std::path::Path, scenario: &Scenario) -> Result<(), String> {
     let text = scenario.to_toml_string().map_err(|e| e.to_string())?;
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-#[cfg(target_arch = "wasm32")]
-fn save_scenario(_path: &std::path::Path, _scenario: &Scenario) -> Result<(), String> {
-    Err("scenarios are saved to files by the native app only".into())
+    save_bytes(path, text.as_bytes())
 }
 
 /// Writes `text` to `path`.
-#[cfg(not(target_arch = "wasm32"))]
 fn save_text(path: &std::path::Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+    save_bytes(path, text.as_bytes())
 }
 
-#[cfg(target_arch = "wasm32")]
-fn save_text(_path: &std::path::Path, _text: &str) -> Result<(), String> {
-    Err("files are written by the native app only".into())
-}
-
-/// Writes an egui image as an RGBA PNG.
-#[cfg(not(target_arch = "wasm32"))]
+/// Writes an egui image as an RGBA PNG ([`share::encode_png`]).
 fn write_png(path: &std::path::Path, img: &egui::ColorImage) -> Result<(), String> {
-    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let [w, h] = img.size;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
-    let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
-    writer.write_image_data(&bytes).map_err(|e| e.to_string())?;
-    writer.finish().map_err(|e| e.to_string())
+    save_bytes(path, &share::encode_png(img)?)
+}
+
+/// Writes `bytes` to `path` (the native app's `--frames` outputs).
+#[cfg(not(target_arch = "wasm32"))]
+fn save_bytes(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
+    match share::write_file(path, bytes) {
+        share::Outcome::Failed(e) => Err(e),
+        _ => Ok(()),
+    }
 }
 
 #[cfg(target_arch = "wasm32")]
-fn write_png(_path: &std::path::Path, _img: &egui::ColorImage) -> Result<(), String> {
-    Err("screenshots are saved by the native app only".into())
+fn save_bytes(_path: &std::path::Path, _bytes: &[u8]) -> Result<(), String> {
+    Err("files are written by the native app only".into())
 }
 
 impl eframe::App for BrazoApp {
