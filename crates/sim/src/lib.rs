@@ -10,8 +10,11 @@
 //! regulators with variable gains (8)–(19) and tuning rule (30).
 //!
 //! This crate depends on no rendering, windowing or web crate.
-#![forbid(unsafe_code)]
+// `deny`, not `forbid`: the one `unsafe` block calls the batch engine's AVX copies after the
+// CPU was checked for them (`batch::run_chunk`).
+#![deny(unsafe_code)]
 
+pub mod batch;
 pub mod compare;
 pub mod control;
 pub mod error;

@@ -711,6 +711,13 @@ impl Scenario {
             .insert("q_deg".into(), crate::params::ParamValue::List(q_deg));
     }
 
+    /// Sets the initial speeds (`dq_rad_s`; `dq_deg_s` is dropped).
+    pub fn set_initial_dq(&mut self, dq_rad_s: Vec<f64>) {
+        self.initial.remove("dq_deg_s");
+        self.initial
+            .insert("dq_rad_s".into(), crate::params::ParamValue::List(dq_rad_s));
+    }
+
     /// A reader of `[initial]`.
     pub fn initial_reader<'a>(&'a self, context: &'a DefaultContext) -> Reader<'a> {
         Reader {

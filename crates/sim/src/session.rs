@@ -413,6 +413,20 @@ impl Session {
         })
     }
 
+    /// Calls the function for this session's robot with its simulation.
+    pub(crate) fn with_any_sim<T>(
+        &self,
+        planar2: impl FnOnce(&Simulation<Planar2, 2>) -> T,
+        cicese2: impl FnOnce(&Simulation<Cicese2, 2>) -> T,
+        buap3: impl FnOnce(&Simulation<Buap3, 3>) -> T,
+    ) -> T {
+        match &self.sim {
+            AnySim::Planar2(s) => planar2(s),
+            AnySim::Cicese2(s) => cicese2(s),
+            AnySim::Buap3(s) => buap3(s),
+        }
+    }
+
     /// What derived defaults depend on for this session's robot (for UIs showing the value an
     /// unset parameter takes).
     pub fn default_context(&self) -> DefaultContext {

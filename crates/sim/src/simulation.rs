@@ -122,6 +122,21 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         }
     }
 
+    /// What of this simulation the batch engine cannot run (`None`: all of it).
+    pub(crate) fn batch_unsupported(&self) -> Option<&'static str> {
+        if self.plant.is_some() {
+            Some("a [plant] that differs from the model")
+        } else if self.disturbance.is_some() {
+            Some("a [disturbance]")
+        } else if self.sensor.is_some() {
+            Some("[sensor_noise]")
+        } else if self.pending.is_some() || !self.retunes.is_empty() {
+            Some("a retuned controller")
+        } else {
+            None
+        }
+    }
+
     /// Counts the time with `V̇ > 0` in the metrics (a Lyapunov evaluation every step).
     pub fn track_lyapunov(&mut self, on: bool) {
         self.lyapunov_metric = on;

@@ -1,6 +1,7 @@
 //! Region-of-attraction sweeps: the outcome of a scenario from a grid of initial `(q1, q2)`.
 //! Each point is independent, so callers run them in parallel (the CLI with rayon).
 
+use crate::batch::Batch;
 use crate::scenario::Scenario;
 use crate::session::Session;
 
@@ -35,8 +36,8 @@ pub fn grid(n: u32) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
-pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
+/// `base` started from `q = (q1_0, q2_0, rest as in base)` (degrees).
+pub fn point_scenario(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> Scenario {
     let mut sc = base.clone();
     let mut q: Vec<f64> = sc.initial_q_rad().iter().map(|v| v.to_degrees()).collect();
     if q.len() >= 2 {
@@ -44,6 +45,12 @@ pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
         q[1] = q2_0_deg;
     }
     sc.set_initial_q_deg(q);
+    sc
+}
+
+/// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
+pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
+    let sc = point_scenario(base, q1_0_deg, q2_0_deg);
     let outcome = Session::new(&sc).ok().and_then(|mut s| s.run_to_end().ok());
     let (settled, settling_s) = match outcome {
         Some(m) => {
@@ -63,4 +70,45 @@ pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
         settled,
         settling_s,
     }
+}
+
+/// The batch engine for a sweep of `base` (`Err`: run the points with [`run_point`]).
+///
+/// # Errors
+/// The scenario does not build, or the batch engine does not run it.
+pub fn batch_for(base: &Scenario) -> Result<Batch, String> {
+    let session = Session::new(base).map_err(|e| e.to_string())?;
+    Batch::new(&session).map_err(|e| e.to_string())
+}
+
+/// [`run_point`] for many points with the batch engine, the same cells bit for bit.
+pub fn run_points(batch: &Batch, base: &Scenario, points: &[(f64, f64)]) -> Vec<SweepCell> {
+    // Each start is read through the scenario, as the scalar run reads it; a start that does
+    // not build is a cell that did not settle.
+    let starts: Vec<Option<(Vec<f64>, Vec<f64>)>> = points
+        .iter()
+        .map(|&(a, b)| {
+            let s = Session::new(&point_scenario(base, a, b)).ok()?;
+            let row = s.sample().ok()?;
+            Some((row.q, row.dq))
+        })
+        .collect();
+    let runnable: Vec<(Vec<f64>, Vec<f64>)> = starts.iter().flatten().cloned().collect();
+    let mut outcomes = batch.run(&runnable).into_iter();
+    points
+        .iter()
+        .zip(&starts)
+        .map(|(&(a, b), start)| {
+            let settling_s = start
+                .as_ref()
+                .and_then(|_| outcomes.next())
+                .and_then(|o| o.settled_s());
+            SweepCell {
+                q1_0_deg: a,
+                q2_0_deg: b,
+                settled: settling_s.is_some(),
+                settling_s,
+            }
+        })
+        .collect()
 }

@@ -25,6 +25,7 @@ pub use bounded_family::{
 pub use computed_torque::ComputedTorque;
 pub use config::{key_spec, BuiltController, ControllerConfig, ControllerKind};
 pub use lyapunov_cosh::LyapunovCosh;
+pub(crate) use lyapunov_logcosh::log_cosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;
 pub use pd_gravity::PdGravity;

@@ -1,0 +1,421 @@
+//! The robots' dynamics and the control laws on lane groups.
+//!
+//! Each function here performs **the same IEEE operations in the same order** as its scalar
+//! counterpart in [`crate::robot`] and [`crate::control`] (nalgebra's products included:
+//! `(A x)_i = (A_i0 x_0 + A_i1 x_1) + A_i2 x_2`), so a lane's numbers are the scalar engine's
+//! bit for bit; `tests::*_equal_scalar` check every robot and law on random states. A change
+//! to a scalar formula must be made here too, and those tests fail until it is.
+
+use super::lanes::{sin, sin_cos, Mask, F, LANES};
+use crate::control::{
+    bounded_f, log_cosh, BoundedFamily, ComputedTorque, LogCoshVariant, LyapunovCosh,
+    LyapunovLogCosh, LyapunovQuadratic, PdGravity, Sliding, Switch,
+};
+use crate::fmath;
+use crate::linalg::{Matrix, Vector};
+use crate::robot::{Buap3, Cicese2, Planar2, Robot};
+
+/// `N` joint quantities, one lane group each.
+pub type V<const N: usize> = [F; N];
+/// Row-major `N × N`.
+pub type Mx<const N: usize> = [[F; N]; N];
+
+/// `M`, `C`, `g` of every lane.
+#[derive(Clone, Copy)]
+pub struct LaneDynamics<const N: usize> {
+    pub inertia: Mx<N>,
+    pub coriolis: Mx<N>,
+    pub gravity: V<N>,
+}
+
+/// Every lane of a scalar vector.
+#[inline(always)]
+pub fn splat_v<const N: usize>(v: &Vector<N>) -> V<N> {
+    core::array::from_fn(|i| F::splat(v[i]))
+}
+
+/// Every lane of a scalar matrix.
+#[inline(always)]
+pub fn splat_m<const N: usize>(m: &Matrix<N>) -> Mx<N> {
+    core::array::from_fn(|r| core::array::from_fn(|c| F::splat(m[(r, c)])))
+}
+
+/// `A x`, nalgebra's order.
+#[inline(always)]
+pub fn mat_vec<const N: usize>(a: &Mx<N>, x: &V<N>) -> V<N> {
+    core::array::from_fn(|r| {
+        let mut y = a[r][0] * x[0];
+        for c in 1..N {
+            y = y + a[r][c] * x[c];
+        }
+        y
+    })
+}
+
+#[inline(always)]
+fn zip<const N: usize>(a: &V<N>, b: &V<N>, f: impl Fn(F, F) -> F) -> V<N> {
+    core::array::from_fn(|i| f(a[i], b[i]))
+}
+
+#[inline(always)]
+pub fn add<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
+    zip(a, b, |x, y| x + y)
+}
+
+#[inline(always)]
+pub fn sub<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
+    zip(a, b, |x, y| x - y)
+}
+
+#[inline(always)]
+pub fn mul<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
+    zip(a, b, |x, y| x * y)
+}
+
+#[inline(always)]
+fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
+    core::array::from_fn(|i| F::splat(k) * a[i])
+}
+
+/// Dynamics of one robot model on lane groups.
+pub trait LaneRobot<const N: usize>: Robot<N> {
+    /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`].
+    fn lane_dynamics(&self, q: &V<N>, dq: &V<N>) -> LaneDynamics<N>;
+}
+
+/// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]`, as [`crate::robot::two_link_coriolis`].
+#[inline(always)]
+fn two_link_coriolis(h: F, dq: &V<2>) -> Mx<2> {
+    [[-h * dq[1], -h * (dq[0] + dq[1])], [h * dq[0], F::zero()]]
+}
+
+impl LaneRobot<2> for Planar2 {
+    #[inline(always)]
+    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>) -> LaneDynamics<2> {
+        let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
+        let (s2, c2) = sin_cos(q[1]);
+        let s1 = sin(q[0]);
+        let s12 = sin(q[0] + q[1]);
+        // The scalar code's products associate left to right, so their constant prefixes
+        // are computed once in f64 with the same bits.
+        let d4 = m2 * l2 * l2;
+        let d2 = F::splat(d4) + F::splat(m2 * l1 * l2) * c2;
+        let d1 = F::splat((m1 + m2) * l1 * l1 + d4) + F::splat(2.0 * m2 * l1 * l2) * c2;
+        let h = F::splat(m2 * l1 * l2) * s2;
+        let coriolis = if self.printed_coriolis {
+            [[-h * (dq[0] + dq[1]), -h * dq[0]], [F::zero(), -h * dq[0]]]
+        } else {
+            two_link_coriolis(h, dq)
+        };
+        let g = self.gravity_m_s2;
+        let g2 = F::splat(-m2 * g * l2) * s12;
+        let g1 = F::splat(-(m1 + m2) * g * l1) * s1 + g2;
+        LaneDynamics {
+            inertia: [[d1, d2], [d2, F::splat(d4)]],
+            coriolis,
+            gravity: [g1, g2],
+        }
+    }
+}
+
+impl LaneRobot<2> for Cicese2 {
+    #[inline(always)]
+    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>) -> LaneDynamics<2> {
+        let [m1, m2] = self.m_kg;
+        let [i1, i2] = self.inertia_kg_m2;
+        let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
+        let (s2, c2) = sin_cos(q[1]);
+        let s1 = sin(q[0]);
+        let s12 = sin(q[0] + q[1]);
+        let m22 = m2 * lc2 * lc2 + i2;
+        let m12 = F::splat(m22) + F::splat(m2 * l1 * lc2) * c2;
+        let inner = F::splat(l1 * l1 + lc2 * lc2) + F::splat(2.0 * l1 * lc2) * c2;
+        let m11 = F::splat(m1 * lc1 * lc1) + F::splat(m2) * inner + F::splat(i1) + F::splat(i2);
+        let h = F::splat(m2 * l1 * lc2) * s2;
+        let g = self.gravity_m_s2;
+        let g2 = F::splat(m2 * lc2 * g) * s12;
+        let g1 = F::splat((m1 * lc1 + m2 * l1) * g) * s1 + g2;
+        LaneDynamics {
+            inertia: [[m11, m12], [m12, F::splat(m22)]],
+            coriolis: two_link_coriolis(h, dq),
+            gravity: [g1, g2],
+        }
+    }
+}
+
+impl LaneRobot<3> for Buap3 {
+    #[inline(always)]
+    fn lane_dynamics(&self, q: &V<3>, dq: &V<3>) -> LaneDynamics<3> {
+        let [m2, m3] = self.m_kg;
+        let [i2, i3] = self.inertia_kg_m2;
+        let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);
+        let (s2, c2) = sin_cos(q[1]);
+        let (s23, c23) = sin_cos(q[1] + q[2]);
+        let (s3, c3) = sin_cos(q[2]);
+        let sp = |v: f64| F::splat(v);
+        // Inertia (Buap3::inertia).
+        let rho3 = sp(l2) * s2 + sp(lc3) * s23;
+        let m11 = sp(self.base_inertia_kg_m2)
+            + sp(i2 + m2 * lc2 * lc2) * s2 * s2
+            + sp(i3) * s23 * s23
+            + sp(m3) * rho3 * rho3;
+        let m33 = m3 * lc3 * lc3 + i3;
+        let m23 = sp(m33) + sp(m3 * l2 * lc3) * c3;
+        let m22 = sp(m2 * lc2 * lc2)
+            + sp(m3) * (sp(l2 * l2 + lc3 * lc3) + sp(2.0 * l2 * lc3) * c3)
+            + sp(i2)
+            + sp(i3);
+        let z = F::zero();
+        let inertia = [[m11, z, z], [z, m22, m23], [z, m23, sp(m33)]];
+        // ∂M/∂q (Buap3::inertia_partials), then Christoffel's C.
+        let d11_d2 = sp(2.0 * (i2 + m2 * lc2 * lc2)) * s2 * c2
+            + sp(2.0 * i3) * s23 * c23
+            + sp(2.0 * m3) * rho3 * (sp(l2) * c2 + sp(lc3) * c23);
+        let d11_d3 = sp(2.0 * i3) * s23 * c23 + sp(2.0 * m3) * rho3 * sp(lc3) * c23;
+        let k = sp(-m3 * l2 * lc3) * s3;
+        let zero = [[z; 3]; 3];
+        let mut p2 = zero;
+        p2[0][0] = d11_d2;
+        let mut p3 = zero;
+        p3[0][0] = d11_d3;
+        p3[1][1] = sp(2.0) * k;
+        p3[1][2] = k;
+        p3[2][1] = k;
+        let partials = [zero, p2, p3];
+        let coriolis = christoffel(&partials, dq);
+        // Gravity (Buap3::gravity).
+        let g = self.gravity_m_s2;
+        let g3 = sp(g * m3 * lc3) * s23;
+        let g2 = sp(g * (m2 * lc2 + m3 * l2)) * s2 + g3;
+        LaneDynamics {
+            inertia,
+            coriolis,
+            gravity: [z, g2, g3],
+        }
+    }
+}
+
+/// [`crate::robot::christoffel_coriolis`] on lanes.
+#[inline(always)]
+fn christoffel<const N: usize>(partials: &[Mx<N>; N], dq: &V<N>) -> Mx<N> {
+    let mut c = [[F::zero(); N]; N];
+    for k in 0..N {
+        for j in 0..N {
+            let mut s = F::zero();
+            for i in 0..N {
+                s = s + F::splat(0.5)
+                    * (partials[i][k][j] + partials[j][k][i] - partials[k][i][j])
+                    * dq[i];
+            }
+            c[k][j] = s;
+        }
+    }
+    c
+}
+
+/// [`crate::linalg::solve_spd`] on lanes: the solution, and the lanes where `M` was singular
+/// (where the scalar function returns `None`).
+#[inline(always)]
+pub fn solve_spd<const N: usize>(m: &Mx<N>, b: &V<N>) -> (V<N>, Mask) {
+    let mut x = [F::zero(); N];
+    if N == 2 {
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        let ok = det.is_finite().and(det.gt(F::zero()));
+        x[0] = (m[1][1] * b[0] - m[0][1] * b[1]) / det;
+        x[1] = (m[0][0] * b[1] - m[1][0] * b[0]) / det;
+        (x, ok.not())
+    } else if N == 3 {
+        // nalgebra's 3 × 3 `try_inverse`, then `inverse · b`.
+        let (m11, m12, m13) = (m[0][0], m[0][1], m[0][2]);
+        let (m21, m22, m23) = (m[1][0], m[1][1], m[1][2]);
+        let (m31, m32, m33) = (m[2][0], m[2][1], m[2][2]);
+        let minor_m12_m23 = m22 * m33 - m32 * m23;
+        let minor_m11_m23 = m21 * m33 - m31 * m23;
+        let minor_m11_m22 = m21 * m32 - m31 * m22;
+        let det = m11 * minor_m12_m23 - m12 * minor_m11_m23 + m13 * minor_m11_m22;
+        // `det.is_zero()`: ±0 only (a NaN determinant goes on, as in nalgebra).
+        let singular = det.le(F::zero()).and(F::zero().le(det));
+        let inv = [
+            [
+                minor_m12_m23 / det,
+                (m13 * m32 - m33 * m12) / det,
+                (m12 * m23 - m22 * m13) / det,
+            ],
+            [
+                -minor_m11_m23 / det,
+                (m11 * m33 - m31 * m13) / det,
+                (m13 * m21 - m23 * m11) / det,
+            ],
+            [
+                minor_m11_m22 / det,
+                (m12 * m31 - m32 * m11) / det,
+                (m11 * m22 - m21 * m12) / det,
+            ],
+        ];
+        let y: V<3> = mat_vec(&inv, &[b[0], b[1], b[2]]);
+        x[..3].copy_from_slice(&y);
+        (x, singular)
+    } else {
+        unreachable!("the batch engine supports 2 and 3 joints")
+    }
+}
+
+/// What a law reads, on lanes (the reference is the same for every lane).
+pub struct LaneInput<'a, const N: usize> {
+    pub q: &'a V<N>,
+    pub dq: &'a V<N>,
+    pub rq: V<N>,
+    pub rdq: V<N>,
+    pub rddq: V<N>,
+    pub dynamics: &'a LaneDynamics<N>,
+    pub friction: &'a V<N>,
+}
+
+impl<const N: usize> LaneInput<'_, N> {
+    #[inline(always)]
+    fn error(&self) -> V<N> {
+        sub(self.q, &self.rq)
+    }
+
+    #[inline(always)]
+    fn error_rate(&self) -> V<N> {
+        sub(self.dq, &self.rdq)
+    }
+
+    /// `((M q̈_d + C q̇_d) + g) + B q̇_d`.
+    #[inline(always)]
+    fn tracking_feedforward(&self) -> V<N> {
+        let d = self.dynamics;
+        let a = add(
+            &mat_vec(&d.inertia, &self.rddq),
+            &mat_vec(&d.coriolis, &self.rdq),
+        );
+        add(&add(&a, &d.gravity), &mul(self.friction, &self.rdq))
+    }
+
+    /// `((M a + C q̇) + g) + B q̇` (computed torque).
+    #[inline(always)]
+    fn inverse_dynamics(&self, accel: &V<N>) -> V<N> {
+        let d = self.dynamics;
+        let a = add(&mat_vec(&d.inertia, accel), &mat_vec(&d.coriolis, self.dq));
+        add(&add(&a, &d.gravity), &mul(self.friction, self.dq))
+    }
+}
+
+/// A control law's torque on lanes, as [`crate::control::ControlLaw::torque`].
+pub trait LaneLaw<const N: usize> {
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N>;
+}
+
+impl<const N: usize> LaneLaw<N> for PdGravity<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let qt = sub(&x.rq, x.q);
+        let dqt = sub(&x.rdq, x.dq);
+        let p = add(
+            &mul(&splat_v(&self.kp), &qt),
+            &mul(&splat_v(&self.kv), &dqt),
+        );
+        add(&p, &x.dynamics.gravity)
+    }
+}
+
+impl<const N: usize> LaneLaw<N> for LyapunovQuadratic<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let ae = scale(2.0, &mat_vec(&splat_m(&self.alpha), &x.error()));
+        sub(&sub(&x.tracking_feedforward(), &ae), &x.error_rate())
+    }
+}
+
+impl<const N: usize> LaneLaw<N> for LyapunovCosh<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let e = x.error();
+        let ch: V<N> = core::array::from_fn(|i| e[i].map(fmath::cosh));
+        let sh: V<N> = core::array::from_fn(|i| e[i].map(fmath::sinh));
+        let grad = mul(&sh, &mat_vec(&splat_m(&self.alpha), &ch));
+        sub(&sub(&x.tracking_feedforward(), &grad), &x.error_rate())
+    }
+}
+
+impl<const N: usize> LaneLaw<N> for LyapunovLogCosh<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let e = x.error();
+        let lc: V<N> = core::array::from_fn(|i| e[i].map(log_cosh));
+        let th: V<N> = core::array::from_fn(|i| e[i].map(fmath::tanh));
+        let half = mul(&th, &mat_vec(&splat_m(&self.alpha), &lc));
+        let feedback = match self.variant {
+            LogCoshVariant::Printed => half,
+            LogCoshVariant::Gradient => scale(2.0, &half),
+        };
+        sub(&sub(&x.tracking_feedforward(), &feedback), &x.error_rate())
+    }
+}
+
+/// [`Switch::apply`] on lanes.
+#[inline(always)]
+fn switch(sw: Switch, s: F) -> F {
+    match sw {
+        Switch::Sign => {
+            let pos = s.gt(F::zero());
+            let neg = s.lt(F::zero());
+            pos.select(F::splat(1.0), neg.select(F::splat(-1.0), F::zero()))
+        }
+        Switch::Sat { phi } => (s / F::splat(phi)).clamp(F::splat(-1.0), F::splat(1.0)),
+        Switch::Tanh { phi } => (s / F::splat(phi)).map(fmath::tanh),
+    }
+}
+
+impl<const N: usize> LaneLaw<N> for Sliding<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let de = x.error_rate();
+        let lambda = splat_v(&self.lambda);
+        let s = add(&mul(&lambda, &x.error()), &de);
+        let sw: V<N> = core::array::from_fn(|i| switch(self.switch, s[i]));
+        let accel = sub(
+            &sub(&x.rddq, &mul(&lambda, &de)),
+            &mul(&splat_v(&self.k), &sw),
+        );
+        // (M a + g) + C q̇, then + B q̇: the scalar law's order.
+        let d = x.dynamics;
+        let a = add(&mat_vec(&d.inertia, &accel), &d.gravity);
+        add(
+            &add(&a, &mat_vec(&d.coriolis, x.dq)),
+            &mul(x.friction, x.dq),
+        )
+    }
+}
+
+impl<const N: usize> LaneLaw<N> for ComputedTorque<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let a = sub(
+            &sub(&x.rddq, &mul(&splat_v(&self.kv), &x.error_rate())),
+            &mul(&splat_v(&self.kp), &x.error()),
+        );
+        x.inverse_dynamics(&a)
+    }
+}
+
+impl<const N: usize> LaneLaw<N> for BoundedFamily<N> {
+    #[inline(always)]
+    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
+        let mut tau = x.dynamics.gravity;
+        for i in 0..N {
+            let mut add_i = [0.0; LANES];
+            for l in 0..LANES {
+                let qt = x.rq[i].0[l] - x.q[i].0[l];
+                let dq = x.dq[i].0[l];
+                let gain = fmath::cosh(self.shape.value(qt + dq));
+                add_i[l] = gain
+                    * (self.kp_hat[i] * bounded_f(self.psi[i], qt)
+                        - self.kv_hat[i] * bounded_f(self.psi[i], dq));
+            }
+            tau[i] = tau[i] + F(add_i);
+        }
+        tau
+    }
+}

@@ -1,0 +1,524 @@
+//! `F`: [`LANES`] `f64` values operated on together (one trajectory per lane), and the
+//! sine and cosine of all lanes at once **bit for bit equal to [`crate::fmath`]** (the `libm`
+//! crate's musl algorithm, written without branches).
+//!
+//! Every operation is a plain loop over a fixed-size array marked `#[inline(always)]`:
+//! inside the engine's `#[target_feature]` functions LLVM turns each into one or two
+//! AVX-512 (or AVX2) instructions, and elsewhere into SSE2 or wasm code. Rust never fuses
+//! `a * b + c`, so every lane performs exactly the IEEE operations the scalar code performs,
+//! in the same order, and gets the same bits. The transcendental functions other than
+//! `sin`/`cos` (`cosh`, `tanh`, `atan`, `exp`, `ln_1p`) are evaluated per lane by
+//! [`crate::fmath`] ([`F::map`]): exact, not vectorised.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// Trajectories per lane group: 8 `f64`, one AVX-512 register (two AVX2 ones).
+pub const LANES: usize = 8;
+
+/// One `f64` per lane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
+pub struct F(pub [f64; LANES]);
+
+/// A per-lane condition: all bits set (true) or clear (false).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(64))]
+pub struct Mask(pub [u64; LANES]);
+
+macro_rules! binary {
+    ($trait:ident, $fn:ident, $op:tt) => {
+        impl $trait for F {
+            type Output = F;
+            #[inline(always)]
+            fn $fn(self, rhs: F) -> F {
+                let mut out = [0.0; LANES];
+                for i in 0..LANES {
+                    out[i] = self.0[i] $op rhs.0[i];
+                }
+                F(out)
+            }
+        }
+    };
+}
+binary!(Add, add, +);
+binary!(Sub, sub, -);
+binary!(Mul, mul, *);
+binary!(Div, div, /);
+
+impl Neg for F {
+    type Output = F;
+    #[inline(always)]
+    fn neg(self) -> F {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = -self.0[i];
+        }
+        F(out)
+    }
+}
+
+macro_rules! compare {
+    ($fn:ident, $op:tt) => {
+        #[doc = concat!("Per-lane `self ", stringify!($op), " rhs`.")]
+        #[inline(always)]
+        pub fn $fn(self, rhs: F) -> Mask {
+            let mut out = [0_u64; LANES];
+            for i in 0..LANES {
+                out[i] = if self.0[i] $op rhs.0[i] { u64::MAX } else { 0 };
+            }
+            Mask(out)
+        }
+    };
+}
+
+impl F {
+    /// Every lane `v`.
+    #[inline(always)]
+    pub fn splat(v: f64) -> F {
+        F([v; LANES])
+    }
+
+    /// Every lane zero.
+    #[inline(always)]
+    pub fn zero() -> F {
+        F([0.0; LANES])
+    }
+
+    /// `f` of every lane, one call per lane (for functions not vectorised here).
+    #[inline(always)]
+    pub fn map(self, f: impl Fn(f64) -> f64) -> F {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = f(self.0[i]);
+        }
+        F(out)
+    }
+
+    /// `|x|` (clears the sign bit, as `f64::abs`).
+    #[inline(always)]
+    pub fn abs(self) -> F {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = self.0[i].abs();
+        }
+        F(out)
+    }
+
+    /// Correctly rounded square root, as `f64::sqrt`.
+    #[inline(always)]
+    pub fn sqrt(self) -> F {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = self.0[i].sqrt();
+        }
+        F(out)
+    }
+
+    /// `f64::clamp` per lane (NaN stays NaN).
+    #[inline(always)]
+    pub fn clamp(self, lo: F, hi: F) -> F {
+        let x = Mask::select(self.lt(lo), lo, self);
+        Mask::select(x.gt(hi), hi, x)
+    }
+
+    compare!(lt, <);
+    compare!(gt, >);
+    compare!(le, <=);
+
+    /// Per-lane "finite" (not NaN, not ±∞).
+    #[inline(always)]
+    pub fn is_finite(self) -> Mask {
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = if self.0[i].is_finite() { u64::MAX } else { 0 };
+        }
+        Mask(out)
+    }
+
+    /// The bits of every lane.
+    #[inline(always)]
+    pub fn to_bits(self) -> [u64; LANES] {
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = self.0[i].to_bits();
+        }
+        out
+    }
+
+    /// Lanes from their bits.
+    #[inline(always)]
+    pub fn from_bits(bits: [u64; LANES]) -> F {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = f64::from_bits(bits[i]);
+        }
+        F(out)
+    }
+}
+
+impl Mask {
+    /// Every lane `on`.
+    #[inline(always)]
+    pub fn splat(on: bool) -> Mask {
+        Mask([if on { u64::MAX } else { 0 }; LANES])
+    }
+
+    /// `a` where the mask is set, `b` elsewhere.
+    #[inline(always)]
+    pub fn select(self, a: F, b: F) -> F {
+        let (a, b) = (a.to_bits(), b.to_bits());
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = (a[i] & self.0[i]) | (b[i] & !self.0[i]);
+        }
+        F::from_bits(out)
+    }
+
+    /// Per-lane and.
+    #[inline(always)]
+    pub fn and(self, o: Mask) -> Mask {
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = self.0[i] & o.0[i];
+        }
+        Mask(out)
+    }
+
+    /// Per-lane or.
+    #[inline(always)]
+    pub fn or(self, o: Mask) -> Mask {
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = self.0[i] | o.0[i];
+        }
+        Mask(out)
+    }
+
+    /// Per-lane not.
+    #[inline(always)]
+    pub fn not(self) -> Mask {
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = !self.0[i];
+        }
+        Mask(out)
+    }
+
+    /// Whether any lane is set.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        let mut acc = 0_u64;
+        for i in 0..LANES {
+            acc |= self.0[i];
+        }
+        acc != 0
+    }
+
+    /// Whether lane `i` is set.
+    #[inline(always)]
+    pub fn get(self, i: usize) -> bool {
+        self.0[i] != 0
+    }
+}
+
+// musl's constants (libm 0.2: k_sin.rs, k_cos.rs, rem_pio2.rs).
+const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+const TO_INT: f64 = 1.5 / f64::EPSILON;
+const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
+
+/// musl's `__sin(x, y, iy = 1)`.
+#[inline(always)]
+fn k_sin1(x: F, y: F) -> F {
+    let z = x * x;
+    let w = z * z;
+    let r = F::splat(S2)
+        + z * (F::splat(S3) + z * F::splat(S4))
+        + z * w * (F::splat(S5) + z * F::splat(S6));
+    let v = z * x;
+    x - ((z * (F::splat(0.5) * y - v * r) - y) - v * F::splat(S1))
+}
+
+/// musl's `__sin(x, 0, iy = 0)`.
+#[inline(always)]
+fn k_sin0(x: F) -> F {
+    let z = x * x;
+    let w = z * z;
+    let r = F::splat(S2)
+        + z * (F::splat(S3) + z * F::splat(S4))
+        + z * w * (F::splat(S5) + z * F::splat(S6));
+    let v = z * x;
+    x + v * (F::splat(S1) + z * r)
+}
+
+/// musl's `__cos(x, y)`.
+#[inline(always)]
+fn k_cos(x: F, y: F) -> F {
+    let z = x * x;
+    let w = z * z;
+    let r = z * (F::splat(C1) + z * (F::splat(C2) + z * F::splat(C3)))
+        + w * w * (F::splat(C4) + z * (F::splat(C5) + z * F::splat(C6)));
+    let hz = F::splat(0.5) * z;
+    let w = F::splat(1.0) - hz;
+    w + (((F::splat(1.0) - w) - hz) + (z * r - x * y))
+}
+
+/// The high word of `|x|` and the biased exponent, per lane.
+#[inline(always)]
+fn high_words(x: F) -> [u64; LANES] {
+    let bits = x.to_bits();
+    let mut out = [0_u64; LANES];
+    for i in 0..LANES {
+        out[i] = (bits[i] >> 32) & 0x7fff_ffff;
+    }
+    out
+}
+
+/// One refinement round of musl's `rem_pio2` "medium" case, applied where `m` is set.
+#[inline(always)]
+fn refine(m: Mask, f_n: F, r: F, w: F, y0: F, p: f64, pt: f64) -> (F, F, F) {
+    let t = r;
+    let w2 = f_n * F::splat(p);
+    let r2 = t - w2;
+    let w2 = f_n * F::splat(pt) - ((t - r2) - w2);
+    let y2 = r2 - w2;
+    (m.select(r2, r), m.select(w2, w), m.select(y2, y0))
+}
+
+/// Exponent distance `ex − ey > limit` per lane.
+#[inline(always)]
+fn cancelled(ix: &[u64; LANES], y0: F, limit: i64) -> Mask {
+    let yb = y0.to_bits();
+    let mut out = [0_u64; LANES];
+    for i in 0..LANES {
+        let ex = (ix[i] >> 20) as i64;
+        let ey = ((yb[i] >> 52) & 0x7ff) as i64;
+        out[i] = if ex - ey > limit { u64::MAX } else { 0 };
+    }
+    Mask(out)
+}
+
+/// `(sin x, cos x)` of every lane, bit for bit [`crate::fmath::sin_cos`].
+///
+/// musl reduces `|x| ≤ 9π/4` by fixed multiples of `π/2` (one round) and larger arguments
+/// below `2^20 π/2` by `rint(2x/π)` with up to three rounds; both are reproduced per lane
+/// with selects. Lanes beyond `2^20 π/2` (≈ 1.6e6 rad, reached only by a diverging run),
+/// infinities and NaN take the scalar function.
+#[inline(always)]
+pub fn sin_cos(x: F) -> (F, F) {
+    let ix = high_words(x);
+    let xb = x.to_bits();
+    // Per lane, branch-free: whether musl takes the "medium" case (n = rint(2x/π), with
+    // refinement rounds) or a fixed-n case for |x| ≤ 9π/4, and that fixed n.
+    let mut n_fixed = [0.0_f64; LANES];
+    let mut medium = [0_u64; LANES];
+    let mut small = [0_u64; LANES];
+    let mut large = [0_u64; LANES];
+    for i in 0..LANES {
+        let a = ix[i];
+        let is_small = a <= 0x3fe9_21fb;
+        let le_5pi4 = a <= 0x400f_6a7a;
+        let le_9pi4 = a <= 0x401c_463b;
+        let near = (le_5pi4 & ((a & 0xfffff) == 0x921fb))
+            | (!le_5pi4 & le_9pi4 & ((a == 0x4012_d97c) | (a == 0x4019_21fb)));
+        let med = !is_small & (near | !le_9pi4);
+        let n_abs = 1
+            + u64::from(a > 0x4002_d97c)
+            + u64::from(a > 0x400f_6a7a)
+            + u64::from(a > 0x4015_fdbc);
+        let sign = 1.0 - 2.0 * ((xb[i] >> 63) as f64);
+        n_fixed[i] = sign * n_abs as f64;
+        medium[i] = 0_u64.wrapping_sub(u64::from(med));
+        small[i] = 0_u64.wrapping_sub(u64::from(is_small));
+        large[i] = u64::from(a >= 0x4139_21fb);
+    }
+    let large = Mask(large).any();
+    let medium = Mask(medium);
+    let small = Mask(small);
+    // Medium: rint(x / (π/2)) by the 1.5·2^52 trick; the integer sits in the low bits.
+    let tmp = x * F::splat(INV_PIO2) + F::splat(TO_INT);
+    let f_med = tmp - F::splat(TO_INT);
+    let f_n = medium.select(f_med, F(n_fixed));
+    let r = x - f_n * F::splat(PIO2_1);
+    let w = f_n * F::splat(PIO2_1T);
+    let y0 = r - w;
+    let round2 = medium.and(cancelled(&ix, y0, 16));
+    let (r, w, y0) = if round2.any() {
+        let (r, w, y0) = refine(round2, f_n, r, w, y0, PIO2_2, PIO2_2T);
+        let round3 = round2.and(cancelled(&ix, y0, 49));
+        if round3.any() {
+            refine(round3, f_n, r, w, y0, PIO2_3, PIO2_3T)
+        } else {
+            (r, w, y0)
+        }
+    } else {
+        (r, w, y0)
+    };
+    let y1 = (r - y0) - w;
+    let s = k_sin1(y0, y1);
+    let c = k_cos(y0, y1);
+    // Quadrant n & 3 (two's complement of the integer f_n).
+    let mut q = [0_u64; LANES];
+    for i in 0..LANES {
+        q[i] = (f_n.0[i] as i64 & 3) as u64;
+    }
+    let mut q1 = [0_u64; LANES];
+    let mut q2 = [0_u64; LANES];
+    for i in 0..LANES {
+        q1[i] = if q[i] & 1 != 0 { u64::MAX } else { 0 };
+        q2[i] = if q[i] & 2 != 0 { u64::MAX } else { 0 };
+    }
+    let (odd, upper) = (Mask(q1), Mask(q2));
+    // n&3: 0 → (s, c), 1 → (c, −s), 2 → (−s, −c), 3 → (−c, s).
+    let sin_r = odd.select(c, s);
+    let cos_r = odd.select(-s, c);
+    let flip = |v: F, m: Mask| m.select(-v, v);
+    let sin_r = flip(sin_r, upper);
+    let cos_r = flip(cos_r, upper);
+    // |x| ≤ π/4: no reduction (musl's iy = 0 sine); |x| < 2^-27·√2 gives (x, 1).
+    let tiny = {
+        let mut t = [0_u64; LANES];
+        for i in 0..LANES {
+            t[i] = if ix[i] < 0x3e46_a09e { u64::MAX } else { 0 };
+        }
+        Mask(t)
+    };
+    let sin_small = tiny.select(x, k_sin0(x));
+    let cos_small = tiny.select(F::splat(1.0), k_cos(x, F::zero()));
+    let mut sin_out = small.select(sin_small, sin_r);
+    let mut cos_out = small.select(cos_small, cos_r);
+    if large {
+        for i in 0..LANES {
+            if ix[i] >= 0x4139_21fb {
+                let (s, c) = crate::fmath::sin_cos(x.0[i]);
+                sin_out.0[i] = s;
+                cos_out.0[i] = c;
+            }
+        }
+    }
+    (sin_out, cos_out)
+}
+
+/// `sin x` of every lane, bit for bit [`crate::fmath::sin`].
+#[inline(always)]
+pub fn sin(x: F) -> F {
+    sin_cos(x).0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(xs: &[f64]) {
+        for chunk in xs.chunks(LANES) {
+            let mut v = [0.0; LANES];
+            v[..chunk.len()].copy_from_slice(chunk);
+            let (s, c) = sin_cos(F(v));
+            for (i, &x) in chunk.iter().enumerate() {
+                let (es, ec) = crate::fmath::sin_cos(x);
+                assert_eq!(
+                    s.0[i].to_bits(),
+                    es.to_bits(),
+                    "sin({x:e}) = {:e}, libm {es:e}",
+                    s.0[i]
+                );
+                assert_eq!(
+                    c.0[i].to_bits(),
+                    ec.to_bits(),
+                    "cos({x:e}) = {:e}, libm {ec:e}",
+                    c.0[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sin_cos_equals_libm_bit_for_bit() {
+        // A xorshift stream over every range the reduction distinguishes.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1_u64 << 53) as f64
+        };
+        let mut xs = Vec::new();
+        for scale in [
+            1e-9, 1e-3, 0.8, 2.4, 4.0, 7.1, 10.0, 100.0, 1e4, 1e6, 1e7, 1e300,
+        ] {
+            for _ in 0..20_000 {
+                xs.push((2.0 * next() - 1.0) * scale);
+            }
+        }
+        // Near multiples of π/2 (where musl cancels and refines), and the case boundaries.
+        for k in -64_i32..=64 {
+            let m = f64::from(k) * std::f64::consts::FRAC_PI_2;
+            let mut x = m;
+            for _ in 0..40 {
+                xs.push(x);
+                x = f64::from_bits(x.to_bits() + 1);
+            }
+            for d in [1e-7, 1e-6, 1e-5, 3e-5, 1e-4] {
+                xs.push(m * (1.0 + d));
+                xs.push(m * (1.0 - d));
+            }
+        }
+        for hi in [
+            0x3fe9_21fb_u64,
+            0x400f_6a7a,
+            0x4002_d97c,
+            0x401c_463b,
+            0x4015_fdbc,
+            0x4139_21fb,
+            0x3e46_a09e,
+        ] {
+            for lo in [0_u64, 1, 0xffff_ffff, 0x8000_0000] {
+                let b = (hi << 32) | lo;
+                xs.push(f64::from_bits(b));
+                xs.push(-f64::from_bits(b));
+                xs.push(f64::from_bits(b + (1 << 32)));
+            }
+        }
+        xs.extend([
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ]);
+        let nan_free: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+        check(&nan_free);
+        let (s, c) = sin_cos(F([f64::NAN, f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
+        assert!(s.0[0].is_nan() && c.0[0].is_nan() && s.0[1].is_nan() && c.0[1].is_nan());
+    }
+
+    #[test]
+    fn lane_arithmetic_is_ieee() {
+        let a = F([1.0, -2.0, 0.5, 3.0, f64::NAN, 0.0, -0.0, 7.0]);
+        let b = F::splat(2.0);
+        assert_eq!((a * b + b).0[1], -2.0);
+        assert_eq!(a.abs().0[6].to_bits(), 0.0_f64.to_bits());
+        let c = a.clamp(F::splat(-1.0), F::splat(1.0));
+        assert_eq!(c.0[..4], [1.0, -1.0, 0.5, 1.0]);
+        assert!(c.0[4].is_nan());
+        assert!(a.is_finite().get(0) && !a.is_finite().get(4));
+    }
+}

@@ -1,0 +1,498 @@
+//! The batch engine: many trajectories of one scenario, differing only in their initial
+//! state, advanced together — [`LANES`] at a time in SIMD registers (structure of arrays,
+//! one `f64` lane per trajectory).
+//!
+//! It runs what [`crate::Simulation`] runs — every robot and control law, RK4, continuous or
+//! sampled (zero-order hold) control, torque saturation, divergence and singular-inertia
+//! checks per lane, and the settling metric — and every lane's trajectory is the scalar
+//! engine's **bit for bit** (`tests/batch.rs`): the kernels repeat the scalar formulas'
+//! IEEE operations in the same order ([`kernels`]), and `sin`/`cos` are musl's algorithm
+//! on lanes ([`lanes::sin_cos`]). A diverging lane stops (its failure is kept) while the
+//! others go on.
+//!
+//! What it does not run, [`Batch::new`] names, and callers fall back to the scalar engine:
+//! the adaptive Dormand–Prince integrator (its step differs per lane), a `[plant]` that
+//! differs from the model, `[disturbance]` and `[sensor_noise]`.
+//!
+//! On x86-64 the lane loop is compiled three times — AVX-512, AVX2 + FMA (no fused
+//! operations are emitted: Rust does not contract `a * b + c`) and the baseline — and
+//! the best one the CPU has is picked at run time; other targets use the baseline.
+
+pub mod kernels;
+pub mod lanes;
+
+use kernels::{solve_spd, splat_v, sub, LaneDynamics, LaneInput, LaneLaw, LaneRobot, V};
+pub use lanes::LANES;
+use lanes::{Mask, F};
+
+use crate::control::Controller;
+use crate::integrate::Integrator;
+use crate::linalg::Vector;
+use crate::reference::{Reference, ReferenceSample};
+use crate::robot::{Buap3, Cicese2, Planar2};
+use crate::session::Session;
+use crate::simulation::{DivergenceBounds, Simulation};
+
+/// Why a scenario cannot run in the batch engine (run it with [`Session`] instead).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the batch engine does not run {0}")]
+pub struct Unsupported(pub &'static str);
+
+/// Where and why a lane stopped (the scalar engine's [`crate::SimError`] at that step).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LaneFailure {
+    /// Time (s) of the failing evaluation or state.
+    pub t_s: f64,
+    /// Step during which it failed.
+    pub step: u64,
+    /// Joint, from 1 (`None` for a singular inertia matrix).
+    pub joint: Option<usize>,
+    /// `"position"`, `"velocity"`, `"torque"`, `"acceleration"` or `"singular inertia"`.
+    pub quantity: &'static str,
+}
+
+/// One trajectory's end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LaneOutcome {
+    /// Final joint positions (rad); the last good state when the lane failed.
+    pub q: Vec<f64>,
+    /// Final joint velocities (rad/s).
+    pub dq: Vec<f64>,
+    /// Per joint, the settling time as [`crate::metrics::JointMetrics::settling_s`].
+    pub settling_s: Vec<Option<f64>>,
+    /// The divergence that stopped the lane, if any.
+    pub failure: Option<LaneFailure>,
+}
+
+impl LaneOutcome {
+    /// Settled (every joint) and not diverged: the largest joint settling time.
+    pub fn settled_s(&self) -> Option<f64> {
+        if self.failure.is_some() {
+            return None;
+        }
+        self.settling_s
+            .iter()
+            .try_fold(0.0_f64, |acc, s| s.map(|t| acc.max(t)))
+    }
+}
+
+/// One scenario, ready to run many initial states together.
+#[derive(Clone, Debug)]
+pub struct Batch {
+    inner: AnyEngine,
+    dof: usize,
+}
+
+#[derive(Clone, Debug)]
+enum AnyEngine {
+    Planar2(Engine<Planar2, 2>),
+    Cicese2(Engine<Cicese2, 2>),
+    Buap3(Engine<Buap3, 3>),
+}
+
+#[derive(Clone, Debug)]
+struct Engine<R, const N: usize> {
+    robot: R,
+    controller: Controller<N>,
+    reference: Reference<N>,
+    friction: Vector<N>,
+    step_s: f64,
+    period: u64,
+    bounds: DivergenceBounds,
+    limit: Option<Vector<N>>,
+    settle_rad: f64,
+    total_steps: u64,
+}
+
+impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
+    fn of(sim: &Simulation<R, N>, total_steps: u64) -> Result<Self, Unsupported> {
+        if let Some(what) = sim.batch_unsupported() {
+            return Err(Unsupported(what));
+        }
+        let settings = sim.settings();
+        if !matches!(settings.integrator, Integrator::Rk4) {
+            return Err(Unsupported(
+                "the adaptive Dormand-Prince integrator (use rk4)",
+            ));
+        }
+        Ok(Self {
+            robot: sim.robot().clone(),
+            controller: sim.controller().clone(),
+            reference: sim.reference().clone(),
+            friction: sim.robot().friction(),
+            step_s: settings.step_s,
+            period: settings.control_period_steps,
+            bounds: settings.bounds,
+            limit: sim.torque_limit().copied(),
+            settle_rad: sim.metrics().config().settle_threshold_rad,
+            total_steps,
+        })
+    }
+
+    fn run(&self, starts: &[(Vec<f64>, Vec<f64>)], level: Level) -> Vec<LaneOutcome> {
+        let mut out = Vec::with_capacity(starts.len());
+        for chunk in starts.chunks(LANES) {
+            // Short chunks repeat their last start; those lanes are dropped.
+            let pick = |l: usize| &chunk[l.min(chunk.len() - 1)];
+            let q0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).0[i])));
+            let dq0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).1[i])));
+            let lanes = match &self.controller {
+                Controller::LyapunovCosh(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::LyapunovLogCosh(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::LyapunovQuadratic(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::Sliding(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level),
+            };
+            out.extend(lanes.into_iter().take(chunk.len()));
+        }
+        out
+    }
+}
+
+impl Batch {
+    /// The batch engine for `session`'s scenario, which must not have started (its initial
+    /// state is ignored: every lane brings its own).
+    ///
+    /// # Errors
+    /// What the batch engine does not run ([`Unsupported`]).
+    pub fn new(session: &Session) -> Result<Self, Unsupported> {
+        if session.steps() > 0 {
+            return Err(Unsupported("a session that has already started"));
+        }
+        let total = session.total_steps();
+        let inner = session.with_any_sim(
+            |s| Engine::of(s, total).map(AnyEngine::Planar2),
+            |s| Engine::of(s, total).map(AnyEngine::Cicese2),
+            |s| Engine::of(s, total).map(AnyEngine::Buap3),
+        )?;
+        Ok(Self {
+            inner,
+            dof: session.dof(),
+        })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// Runs every start `(q, q̇)` (each `dof` long) to the scenario's end, in the order given.
+    ///
+    /// # Panics
+    /// When a start does not have `dof` values in both vectors.
+    pub fn run(&self, starts: &[(Vec<f64>, Vec<f64>)]) -> Vec<LaneOutcome> {
+        self.run_at(starts, Level::best())
+    }
+
+    /// [`Batch::run`] with the baseline code only (no AVX), for benchmarks and tests.
+    pub fn run_baseline(&self, starts: &[(Vec<f64>, Vec<f64>)]) -> Vec<LaneOutcome> {
+        self.run_at(starts, Level::Baseline)
+    }
+
+    /// The instruction set [`Batch::run`] uses on this CPU.
+    pub fn instruction_set() -> &'static str {
+        match Level::best() {
+            Level::Baseline => "baseline",
+            #[cfg(target_arch = "x86_64")]
+            Level::Avx2 => "AVX2",
+            #[cfg(target_arch = "x86_64")]
+            Level::Avx512 => "AVX-512",
+        }
+    }
+
+    fn run_at(&self, starts: &[(Vec<f64>, Vec<f64>)], level: Level) -> Vec<LaneOutcome> {
+        for (q, dq) in starts {
+            assert!(
+                q.len() == self.dof && dq.len() == self.dof,
+                "a start needs {} positions and velocities",
+                self.dof
+            );
+        }
+        match &self.inner {
+            AnyEngine::Planar2(e) => e.run(starts, level),
+            AnyEngine::Cicese2(e) => e.run(starts, level),
+            AnyEngine::Buap3(e) => e.run(starts, level),
+        }
+    }
+}
+
+/// Which compiled copy of the lane loop runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Level {
+    Baseline,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Level {
+    fn best() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return Self::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                return Self::Avx2;
+            }
+        }
+        Self::Baseline
+    }
+}
+
+fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+    e: &Engine<R, N>,
+    law: &W,
+    q0: V<N>,
+    dq0: V<N>,
+    level: Level,
+) -> Vec<LaneOutcome> {
+    match level {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `Level::best` found these features on this CPU.
+        #[allow(unsafe_code)]
+        Level::Avx512 => unsafe { avx512::chunk(e, law, q0, dq0) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        #[allow(unsafe_code)]
+        Level::Avx2 => unsafe { avx2::chunk(e, law, q0, dq0) },
+        Level::Baseline => baseline::chunk(e, law, q0, dq0),
+    }
+}
+
+/// The reference at `t`, on every lane.
+#[inline(always)]
+fn reference_lanes<const N: usize>(r: &Reference<N>, t: f64) -> (V<N>, V<N>, V<N>) {
+    let s: ReferenceSample<N> = r.sample(t);
+    (splat_v(&s.q), splat_v(&s.dq), splat_v(&s.ddq))
+}
+
+/// Per-lane record of the first failure.
+struct Failures<const N: usize> {
+    alive: Mask,
+    first: [Option<LaneFailure>; LANES],
+}
+
+impl<const N: usize> Failures<N> {
+    #[inline(always)]
+    fn mark(
+        &mut self,
+        bad: Mask,
+        t_s: f64,
+        step: u64,
+        joint: Option<usize>,
+        quantity: &'static str,
+    ) {
+        let new = bad.and(self.alive);
+        if !new.any() {
+            return;
+        }
+        for l in 0..LANES {
+            if new.get(l) {
+                self.first[l] = Some(LaneFailure {
+                    t_s,
+                    step,
+                    joint,
+                    quantity,
+                });
+            }
+        }
+        self.alive = self.alive.and(new.not());
+    }
+}
+
+/// `x + k h`, per component.
+#[inline(always)]
+fn axpy<const N: usize>(x: &V<N>, k: &V<N>, h: f64) -> V<N> {
+    core::array::from_fn(|i| x[i] + k[i] * F::splat(h))
+}
+
+/// The lane loop, compiled once per instruction set: `$features` are enabled for the
+/// module's functions, so the lane loops inside become AVX-512 / AVX2 instructions. The
+/// robot's dynamics and the law's torque are separate functions of the module (not inlined
+/// into every integrator stage: that kept compile times sane).
+macro_rules! isa {
+    ($module:ident $(, $features:literal)?) => {
+        mod $module {
+            use super::*;
+
+            $(#[target_feature(enable = $features)])?
+            #[inline(never)]
+            fn dynamics<R: LaneRobot<N>, const N: usize>(r: &R, q: &V<N>, dq: &V<N>) -> LaneDynamics<N> {
+                r.lane_dynamics(q, dq)
+            }
+
+            $(#[target_feature(enable = $features)])?
+            #[inline(never)]
+            fn torque<W: LaneLaw<N>, const N: usize>(w: &W, x: &LaneInput<'_, N>) -> V<N> {
+                w.lane_torque(x)
+            }
+
+/// One step's closed-loop evaluation on lanes: the law's command (or the held one), the
+/// saturated torque and the plant's acceleration, with the lanes whose `M` was singular.
+#[inline]
+        $(#[target_feature(enable = $features)])?
+        fn evaluate<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+    e: &Engine<R, N>,
+    law: &W,
+    q: &V<N>,
+    dq: &V<N>,
+    t: f64,
+    held: Option<&V<N>>,
+    friction: &V<N>,
+) -> (V<N>, V<N>, Mask, LaneDynamics<N>) {
+    let d = dynamics(&e.robot, q, dq);
+    let cmd = match held {
+        Some(h) => *h,
+        None => {
+            let (rq, rdq, rddq) = reference_lanes(&e.reference, t);
+            torque(law, &LaneInput {
+                q,
+                dq,
+                rq,
+                rdq,
+                rddq,
+                dynamics: &d,
+                friction,
+            })
+        }
+    };
+    let tau: V<N> = match &e.limit {
+        None => cmd,
+        Some(l) => core::array::from_fn(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
+    };
+    // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
+    let cdq = kernels::mat_vec(&d.coriolis, dq);
+    let rhs: V<N> = core::array::from_fn(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
+    let (ddq, singular) = solve_spd(&d.inertia, &rhs);
+    (cmd, ddq, singular, d)
+}
+
+/// The lane loop: [`Simulation::step`] for [`LANES`] states at once, then `finish`.
+$(#[target_feature(enable = $features)])?
+        pub(super) fn chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+    e: &Engine<R, N>,
+    law: &W,
+    q0: V<N>,
+    dq0: V<N>,
+) -> Vec<LaneOutcome> {
+    let h = e.step_s;
+    let half = 0.5 * h;
+    let w = h / 6.0;
+    let friction = splat_v(&e.friction);
+    let sampled = e.period > 0;
+    let (mut q, mut dq) = (q0, dq0);
+    let mut fail = Failures::<N> {
+        alive: Mask::splat(true),
+        first: Default::default(),
+    };
+    let mut held = [F::zero(); N];
+    // Settling (MetricsAccumulator::record): the time |e_i| last came below the threshold,
+    // NaN while above; "above" starts set, which is what `first` does there.
+    let thr = F::splat(e.settle_rad);
+    let mut candidate = [F::splat(f64::NAN); N];
+    let mut above = [Mask::splat(true); N];
+    let record = |q: &V<N>, rq: &V<N>, t: f64, candidate: &mut V<N>, above: &mut [Mask; N]| {
+        let err = sub(q, rq);
+        for i in 0..N {
+            let over = err[i].abs().gt(thr);
+            let came_below = above[i].and(over.not());
+            candidate[i] = over.select(F::splat(f64::NAN), came_below.select(F::splat(t), candidate[i]));
+            above[i] = over;
+        }
+    };
+    let max_q = F::splat(e.bounds.max_angle_rad);
+    let max_v = F::splat(e.bounds.max_speed_rad_s);
+    for step in 0..e.total_steps {
+        let t = step as f64 * h;
+        if sampled && step.is_multiple_of(e.period) {
+            let d = dynamics(&e.robot, &q, &dq);
+            let (rq, rdq, rddq) = reference_lanes(&e.reference, t);
+            held = torque(law, &LaneInput {
+                q: &q,
+                dq: &dq,
+                rq,
+                rdq,
+                rddq,
+                dynamics: &d,
+                friction: &friction,
+            });
+        }
+        let hold = sampled.then_some(&held);
+        // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
+        let (cmd0, a1, singular, _) = evaluate(e, law, &q, &dq, t, hold, &friction);
+        fail.mark(singular, t, step, None, "singular inertia");
+        for i in 0..N {
+            let bad_cmd = cmd0[i].is_finite().not();
+            let bad_acc = a1[i].is_finite().not().and(bad_cmd.not());
+            fail.mark(bad_cmd, t, step, Some(i + 1), "torque");
+            fail.mark(bad_acc, t, step, Some(i + 1), "acceleration");
+        }
+        // RK4 (integrate::rk4_step).
+        let q2 = axpy(&q, &dq, half);
+        let v2 = axpy(&dq, &a1, half);
+        let (_, a2, s2, _) = evaluate(e, law, &q2, &v2, t + half, hold, &friction);
+        fail.mark(s2, t + half, step, None, "singular inertia");
+        let q3 = axpy(&q, &v2, half);
+        let v3 = axpy(&dq, &a2, half);
+        let (_, a3, s3, _) = evaluate(e, law, &q3, &v3, t + half, hold, &friction);
+        fail.mark(s3, t + half, step, None, "singular inertia");
+        let q4 = axpy(&q, &v3, h);
+        let v4 = axpy(&dq, &a3, h);
+        let (_, a4, s4, _) = evaluate(e, law, &q4, &v4, t + h, hold, &friction);
+        fail.mark(s4, t + h, step, None, "singular inertia");
+        let wl = F::splat(w);
+        let two = F::splat(2.0);
+        let nq: V<N> = core::array::from_fn(|i| q[i] + (dq[i] + (v2[i] + v3[i]) * two + v4[i]) * wl);
+        let nv: V<N> = core::array::from_fn(|i| dq[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * wl);
+        // Metrics of the row at t (Simulation::record_metrics).
+        let rq = splat_v(&e.reference.sample(t).q);
+        record(&q, &rq, t, &mut candidate, &mut above);
+        // Simulation::check_state at t + h.
+        for i in 0..N {
+            let bad_q = nq[i].is_finite().and(nq[i].abs().le(max_q)).not();
+            let bad_v = nv[i].is_finite().and(nv[i].abs().le(max_v)).not();
+            fail.mark(bad_q, t + h, step, Some(i + 1), "position");
+            fail.mark(bad_v.and(bad_q.not()), t + h, step, Some(i + 1), "velocity");
+        }
+        // Failed lanes keep their last good state (and stop costing NaN arithmetic).
+        for i in 0..N {
+            q[i] = fail.alive.select(nq[i], q[i]);
+            dq[i] = fail.alive.select(nv[i], dq[i]);
+        }
+        if !fail.alive.any() {
+            break;
+        }
+    }
+    // Simulation::finish: the final row's metrics.
+    let t_end = e.total_steps as f64 * h;
+    let rq = splat_v(&e.reference.sample(t_end).q);
+    record(&q, &rq, t_end, &mut candidate, &mut above);
+    (0..LANES)
+        .map(|l| LaneOutcome {
+            q: (0..N).map(|i| q[i].0[l]).collect(),
+            dq: (0..N).map(|i| dq[i].0[l]).collect(),
+            settling_s: (0..N)
+                .map(|i| Some(candidate[i].0[l]).filter(|t| !t.is_nan()))
+                .collect(),
+            failure: fail.first[l].take(),
+        })
+        .collect()
+}
+        }
+    };
+}
+
+isa!(baseline);
+#[cfg(target_arch = "x86_64")]
+isa!(avx2, "avx2,fma");
+#[cfg(target_arch = "x86_64")]
+isa!(avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
