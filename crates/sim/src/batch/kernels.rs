@@ -6,7 +6,7 @@
 //! bit for bit; `tests::*_equal_scalar` check every robot and law on random states. A change
 //! to a scalar formula must be made here too, and those tests fail until it is.
 
-use super::lanes::{sin, sin_cos, Mask, F, LANES};
+use super::lanes::{Mask, F, LANES};
 use crate::control::{
     bounded_f, log_cosh, BoundedFamily, ComputedTorque, LogCoshVariant, LyapunovCosh,
     LyapunovLogCosh, LyapunovQuadratic, PdGravity, Sliding, Switch,
@@ -79,8 +79,9 @@ fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
 
 /// Dynamics of one robot model on lane groups.
 pub trait LaneRobot<const N: usize>: Robot<N> {
-    /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`].
-    fn lane_dynamics(&self, q: &V<N>, dq: &V<N>) -> LaneDynamics<N>;
+    /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`]; `sin_cos` is
+    /// [`super::lanes::sin_cos`] compiled for the caller's instruction set.
+    fn lane_dynamics(&self, q: &V<N>, dq: &V<N>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<N>;
 }
 
 /// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]`, as [`crate::robot::two_link_coriolis`].
@@ -91,11 +92,11 @@ fn two_link_coriolis(h: F, dq: &V<2>) -> Mx<2> {
 
 impl LaneRobot<2> for Planar2 {
     #[inline(always)]
-    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>) -> LaneDynamics<2> {
+    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<2> {
         let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
         let (s2, c2) = sin_cos(q[1]);
-        let s1 = sin(q[0]);
-        let s12 = sin(q[0] + q[1]);
+        let s1 = sin_cos(q[0]).0;
+        let s12 = sin_cos(q[0] + q[1]).0;
         // The scalar code's products associate left to right, so their constant prefixes
         // are computed once in f64 with the same bits.
         let d4 = m2 * l2 * l2;
@@ -120,13 +121,13 @@ impl LaneRobot<2> for Planar2 {
 
 impl LaneRobot<2> for Cicese2 {
     #[inline(always)]
-    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>) -> LaneDynamics<2> {
+    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<2> {
         let [m1, m2] = self.m_kg;
         let [i1, i2] = self.inertia_kg_m2;
         let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
         let (s2, c2) = sin_cos(q[1]);
-        let s1 = sin(q[0]);
-        let s12 = sin(q[0] + q[1]);
+        let s1 = sin_cos(q[0]).0;
+        let s12 = sin_cos(q[0] + q[1]).0;
         let m22 = m2 * lc2 * lc2 + i2;
         let m12 = F::splat(m22) + F::splat(m2 * l1 * lc2) * c2;
         let inner = F::splat(l1 * l1 + lc2 * lc2) + F::splat(2.0 * l1 * lc2) * c2;
@@ -145,7 +146,7 @@ impl LaneRobot<2> for Cicese2 {
 
 impl LaneRobot<3> for Buap3 {
     #[inline(always)]
-    fn lane_dynamics(&self, q: &V<3>, dq: &V<3>) -> LaneDynamics<3> {
+    fn lane_dynamics(&self, q: &V<3>, dq: &V<3>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<3> {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
         let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);

@@ -243,28 +243,18 @@ const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
 const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
 const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
 
-/// musl's `__sin(x, y, iy = 1)`.
+/// musl's `__sin(x, y, iy)` for both `iy`: `(iy = 0, iy = 1)` (they share the polynomial).
 #[inline(always)]
-fn k_sin1(x: F, y: F) -> F {
+fn k_sin(x: F, y: F) -> (F, F) {
     let z = x * x;
     let w = z * z;
     let r = F::splat(S2)
         + z * (F::splat(S3) + z * F::splat(S4))
         + z * w * (F::splat(S5) + z * F::splat(S6));
     let v = z * x;
-    x - ((z * (F::splat(0.5) * y - v * r) - y) - v * F::splat(S1))
-}
-
-/// musl's `__sin(x, 0, iy = 0)`.
-#[inline(always)]
-fn k_sin0(x: F) -> F {
-    let z = x * x;
-    let w = z * z;
-    let r = F::splat(S2)
-        + z * (F::splat(S3) + z * F::splat(S4))
-        + z * w * (F::splat(S5) + z * F::splat(S6));
-    let v = z * x;
-    x + v * (F::splat(S1) + z * r)
+    let iy0 = x + v * (F::splat(S1) + z * r);
+    let iy1 = x - ((z * (F::splat(0.5) * y - v * r) - y) - v * F::splat(S1));
+    (iy0, iy1)
 }
 
 /// musl's `__cos(x, y)`.
@@ -301,15 +291,25 @@ fn refine(m: Mask, f_n: F, r: F, w: F, y0: F, p: f64, pt: f64) -> (F, F, F) {
     (m.select(r2, r), m.select(w2, w), m.select(y2, y0))
 }
 
-/// Exponent distance `ex − ey > limit` per lane.
+/// Exponent distance `ex − ey > limit` per lane (`ix`: high words of `|x|`).
 #[inline(always)]
-fn cancelled(ix: &[u64; LANES], y0: F, limit: i64) -> Mask {
+fn cancelled(ix: &[u64; LANES], y0: F, limit: u64) -> Mask {
     let yb = y0.to_bits();
     let mut out = [0_u64; LANES];
     for i in 0..LANES {
-        let ex = (ix[i] >> 20) as i64;
-        let ey = ((yb[i] >> 52) & 0x7ff) as i64;
-        out[i] = if ex - ey > limit { u64::MAX } else { 0 };
+        let ex = ix[i] >> 20;
+        let ey = (yb[i] >> 52) & 0x7ff;
+        out[i] = if ex > ey + limit { u64::MAX } else { 0 };
+    }
+    Mask(out)
+}
+
+/// Per-lane `f(word)` as a mask.
+#[inline(always)]
+fn test(words: &[u64; LANES], f: impl Fn(u64) -> bool) -> Mask {
+    let mut out = [0_u64; LANES];
+    for i in 0..LANES {
+        out[i] = if f(words[i]) { u64::MAX } else { 0 };
     }
     Mask(out)
 }
@@ -318,43 +318,41 @@ fn cancelled(ix: &[u64; LANES], y0: F, limit: i64) -> Mask {
 ///
 /// musl reduces `|x| ≤ 9π/4` by fixed multiples of `π/2` (one round) and larger arguments
 /// below `2^20 π/2` by `rint(2x/π)` with up to three rounds; both are reproduced per lane
-/// with selects. Lanes beyond `2^20 π/2` (≈ 1.6e6 rad, reached only by a diverging run),
-/// infinities and NaN take the scalar function.
+/// with selects (no branch depends on one lane). Lanes beyond `2^20 π/2` (≈ 1.6e6 rad,
+/// reached only by a diverging run), infinities and NaN take the scalar function.
 #[inline(always)]
 pub fn sin_cos(x: F) -> (F, F) {
     let ix = high_words(x);
-    let xb = x.to_bits();
-    // Per lane, branch-free: whether musl takes the "medium" case (n = rint(2x/π), with
-    // refinement rounds) or a fixed-n case for |x| ≤ 9π/4, and that fixed n.
-    let mut n_fixed = [0.0_f64; LANES];
-    let mut medium = [0_u64; LANES];
-    let mut small = [0_u64; LANES];
-    let mut large = [0_u64; LANES];
-    for i in 0..LANES {
-        let a = ix[i];
-        let is_small = a <= 0x3fe9_21fb;
-        let le_5pi4 = a <= 0x400f_6a7a;
-        let le_9pi4 = a <= 0x401c_463b;
-        let near = (le_5pi4 & ((a & 0xfffff) == 0x921fb))
-            | (!le_5pi4 & le_9pi4 & ((a == 0x4012_d97c) | (a == 0x4019_21fb)));
-        let med = !is_small & (near | !le_9pi4);
-        let n_abs = 1
-            + u64::from(a > 0x4002_d97c)
-            + u64::from(a > 0x400f_6a7a)
-            + u64::from(a > 0x4015_fdbc);
-        let sign = 1.0 - 2.0 * ((xb[i] >> 63) as f64);
-        n_fixed[i] = sign * n_abs as f64;
-        medium[i] = 0_u64.wrapping_sub(u64::from(med));
-        small[i] = 0_u64.wrapping_sub(u64::from(is_small));
-        large[i] = u64::from(a >= 0x4139_21fb);
-    }
-    let large = Mask(large).any();
-    let medium = Mask(medium);
-    let small = Mask(small);
-    // Medium: rint(x / (π/2)) by the 1.5·2^52 trick; the integer sits in the low bits.
+    let one = F::splat(1.0);
+    let zero = F::zero();
+    // musl's case split on the high word of |x|.
+    let small = test(&ix, |a| a <= 0x3fe9_21fb);
+    let le_5pi4 = test(&ix, |a| a <= 0x400f_6a7a);
+    let le_9pi4 = test(&ix, |a| a <= 0x401c_463b);
+    let near_1_2 = le_5pi4.and(test(&ix, |a| (a & 0xfffff) == 0x921fb));
+    let near_3_4 = le_5pi4
+        .not()
+        .and(le_9pi4)
+        .and(test(&ix, |a| a == 0x4012_d97c).or(test(&ix, |a| a == 0x4019_21fb)));
+    let medium = small.not().and(near_1_2.or(near_3_4).or(le_9pi4.not()));
+    // The fixed n of |x| ≤ 9π/4: 1 to 4, with the sign of x.
+    // (0 for |x| ≤ π/4, which musl does not reduce: y0 = x, y1 = 0 then.)
+    let n_abs = small.select(zero, one)
+        + test(&ix, |a| a > 0x4002_d97c).select(one, zero)
+        + test(&ix, |a| a > 0x400f_6a7a).select(one, zero)
+        + test(&ix, |a| a > 0x4015_fdbc).select(one, zero);
+    let n_fixed = {
+        let (nb, xb) = (n_abs.to_bits(), x.to_bits());
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = nb[i] | (xb[i] & 0x8000_0000_0000_0000);
+        }
+        F::from_bits(out)
+    };
+    // Medium: rint(x / (π/2)) by the 1.5·2^52 trick.
     let tmp = x * F::splat(INV_PIO2) + F::splat(TO_INT);
     let f_med = tmp - F::splat(TO_INT);
-    let f_n = medium.select(f_med, F(n_fixed));
+    let f_n = medium.select(f_med, n_fixed);
     let r = x - f_n * F::splat(PIO2_1);
     let w = f_n * F::splat(PIO2_1T);
     let y0 = r - w;
@@ -371,39 +369,25 @@ pub fn sin_cos(x: F) -> (F, F) {
         (r, w, y0)
     };
     let y1 = (r - y0) - w;
-    let s = k_sin1(y0, y1);
+    // |x| ≤ π/4 (n = 0, y0 = x, y1 = 0): musl's cosine is the same `__cos(x, 0)`, its sine
+    // the `iy = 0` form.
+    let (s_small, s_reduced) = k_sin(y0, y1);
+    let s = small.select(s_small, s_reduced);
     let c = k_cos(y0, y1);
-    // Quadrant n & 3 (two's complement of the integer f_n).
-    let mut q = [0_u64; LANES];
-    for i in 0..LANES {
-        q[i] = (f_n.0[i] as i64 & 3) as u64;
-    }
-    let mut q1 = [0_u64; LANES];
-    let mut q2 = [0_u64; LANES];
-    for i in 0..LANES {
-        q1[i] = if q[i] & 1 != 0 { u64::MAX } else { 0 };
-        q2[i] = if q[i] & 2 != 0 { u64::MAX } else { 0 };
-    }
-    let (odd, upper) = (Mask(q1), Mask(q2));
+    // n & 3 from the low bits of n + 1.5·2^52 (exact for |n| < 2^51, two's complement).
+    let qbits = (f_n + F::splat(TO_INT)).to_bits();
+    let odd = test(&qbits, |b| b & 1 != 0);
+    let upper = test(&qbits, |b| b & 2 != 0);
     // n&3: 0 → (s, c), 1 → (c, −s), 2 → (−s, −c), 3 → (−c, s).
     let sin_r = odd.select(c, s);
     let cos_r = odd.select(-s, c);
-    let flip = |v: F, m: Mask| m.select(-v, v);
-    let sin_r = flip(sin_r, upper);
-    let cos_r = flip(cos_r, upper);
-    // |x| ≤ π/4: no reduction (musl's iy = 0 sine); |x| < 2^-27·√2 gives (x, 1).
-    let tiny = {
-        let mut t = [0_u64; LANES];
-        for i in 0..LANES {
-            t[i] = if ix[i] < 0x3e46_a09e { u64::MAX } else { 0 };
-        }
-        Mask(t)
-    };
-    let sin_small = tiny.select(x, k_sin0(x));
-    let cos_small = tiny.select(F::splat(1.0), k_cos(x, F::zero()));
-    let mut sin_out = small.select(sin_small, sin_r);
-    let mut cos_out = small.select(cos_small, cos_r);
-    if large {
+    let sin_r = upper.select(-sin_r, sin_r);
+    let cos_r = upper.select(-cos_r, cos_r);
+    // |x| < 2^-27·√2 gives (x, 1).
+    let tiny = test(&ix, |a| a < 0x3e46_a09e);
+    let mut sin_out = tiny.select(x, sin_r);
+    let mut cos_out = tiny.select(one, cos_r);
+    if test(&ix, |a| a >= 0x4139_21fb).any() {
         for i in 0..LANES {
             if ix[i] >= 0x4139_21fb {
                 let (s, c) = crate::fmath::sin_cos(x.0[i]);
@@ -506,7 +490,10 @@ mod tests {
         ]);
         let nan_free: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
         check(&nan_free);
-        let (s, c) = sin_cos(F([f64::NAN, f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
+        let mut v = [0.0; LANES];
+        v[0] = f64::NAN;
+        v[1] = f64::INFINITY;
+        let (s, c) = sin_cos(F(v));
         assert!(s.0[0].is_nan() && c.0[0].is_nan() && s.0[1].is_nan() && c.0[1].is_nan());
     }
 

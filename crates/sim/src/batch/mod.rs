@@ -326,8 +326,14 @@ macro_rules! isa {
 
             $(#[target_feature(enable = $features)])?
             #[inline(never)]
+            fn sin_cos(x: F) -> (F, F) {
+                lanes::sin_cos(x)
+            }
+
+            $(#[target_feature(enable = $features)])?
+            #[inline(never)]
             fn dynamics<R: LaneRobot<N>, const N: usize>(r: &R, q: &V<N>, dq: &V<N>) -> LaneDynamics<N> {
-                r.lane_dynamics(q, dq)
+                r.lane_dynamics(q, dq, |x| sin_cos(x))
             }
 
             $(#[target_feature(enable = $features)])?
