@@ -2,7 +2,7 @@
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
 //! - `brazo tables [--findings | --errata]`
-//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T]`
+//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar]`
 //! - `brazo merge A.csv B.csv... [--csv OUT.csv]`
 //! - `brazo link FILE [--base URL]`, `brazo link --decode LINK`
 //! - `brazo params [--markdown]`
@@ -110,6 +110,10 @@ enum Command {
         /// merge` checks and joins them.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<sweep::Shard>,
+        /// `batch`: 8 trajectories per SIMD lane group (the same map, bit for bit);
+        /// `scalar`: one at a time; `auto`: batch where the scenario allows it.
+        #[arg(long, value_enum, default_value_t = sweep::Engine::Auto)]
+        engine: sweep::Engine,
     },
     /// Print the link (URL with `#v1=…`) that opens a scenario in the web app, exactly.
     Link {
@@ -185,7 +189,8 @@ fn main() -> ExitCode {
             csv,
             threads,
             shard,
-        } => sweep::sweep(&file, grid, csv.as_deref(), threads, shard),
+            engine,
+        } => sweep::sweep(&file, grid, csv.as_deref(), threads, shard, engine),
         Command::Link { file, base, decode } => link(file.as_deref(), &base, decode.as_deref()),
         Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),
         Command::Compare { files, csv } => compare::compare(&files, csv.as_deref()),

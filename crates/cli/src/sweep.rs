@@ -51,25 +51,76 @@ impl Shard {
     }
 }
 
+/// Which engine runs the trajectories.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Engine {
+    /// The batch engine where it runs the scenario, the scalar one otherwise.
+    Auto,
+    /// The batch engine (an error where it does not run the scenario).
+    Batch,
+    /// One trajectory at a time.
+    Scalar,
+}
+
+/// Points per parallel task of the batch engine (whole lane groups).
+const BATCH_CHUNK: usize = 8 * brazo_sim::batch::LANES;
+
 /// Runs the cells `range` of the `n × n` sweep (in parallel on the current rayon pool),
-/// ticking `progress` once a cell. `base` has been validated and built once by the caller.
+/// ticking `progress` as cells finish. `base` has been validated and built once by the
+/// caller. Returns the cells and the engine that ran them.
+///
+/// # Errors
+/// `Engine::Batch` for a scenario the batch engine does not run.
 pub fn run_cells(
     base: &brazo_sim::Scenario,
     n: u32,
     range: std::ops::Range<u64>,
     progress: &indicatif::ProgressBar,
-) -> Vec<SweepCell> {
+    engine: Engine,
+) -> anyhow::Result<(Vec<SweepCell>, String)> {
     let points = grid(n);
     let start = range.start as usize;
     let end = (range.end as usize).min(points.len());
-    points[start.min(end)..end]
-        .par_iter()
-        .map(|&(a, b)| {
-            let c = run_point(base, a, b);
-            progress.inc(1);
-            c
-        })
-        .collect()
+    let points = &points[start.min(end)..end];
+    let batch = match engine {
+        Engine::Scalar => Err("--engine scalar".to_string()),
+        Engine::Auto | Engine::Batch => brazo_sim::sweep::batch_for(base),
+    };
+    match batch {
+        Ok(batch) => {
+            let cells = points
+                .par_chunks(BATCH_CHUNK)
+                .flat_map_iter(|chunk| {
+                    let c = brazo_sim::sweep::run_points(&batch, base, chunk);
+                    progress.inc(chunk.len() as u64);
+                    c
+                })
+                .collect();
+            let name = format!(
+                "batch engine, {} lanes, {}",
+                brazo_sim::batch::LANES,
+                brazo_sim::batch::Batch::instruction_set()
+            );
+            Ok((cells, name))
+        }
+        Err(why) if engine == Engine::Batch => anyhow::bail!("--engine batch: {why}"),
+        Err(why) => {
+            let cells = points
+                .par_iter()
+                .map(|&(a, b)| {
+                    let c = run_point(base, a, b);
+                    progress.inc(1);
+                    c
+                })
+                .collect();
+            let name = if engine == Engine::Scalar {
+                "scalar engine".to_string()
+            } else {
+                format!("scalar engine ({why})")
+            };
+            Ok((cells, name))
+        }
+    }
 }
 
 /// A progress bar on stderr when it is a terminal (hidden otherwise: logs stay clean).
@@ -101,6 +152,7 @@ pub fn sweep(
     csv: Option<&Path>,
     threads: Option<usize>,
     shard: Option<Shard>,
+    engine: Engine,
 ) -> anyhow::Result<()> {
     let scenario = crate::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
@@ -114,7 +166,8 @@ pub fn sweep(
     let range = shard.map_or(0..total, |s| s.cells(total));
     let bar = progress_bar(range.end - range.start);
     let started = std::time::Instant::now();
-    let cells = pool.install(|| run_cells(&scenario, n, range.clone(), &bar));
+    let (cells, engine_name) =
+        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, engine))?;
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let mut w = csv::Writer::from_writer(writer(csv)?);
@@ -140,10 +193,12 @@ pub fn sweep(
     };
     writeln!(
         std::io::stderr().lock(),
-        "{settled} of {} initial conditions settled (|e| < {} rad at the end){of}; {:.1} runs/s on {} threads",
+        "{settled} of {} initial conditions settled (|e| < {} rad at the end){of}; {:.1} runs/s, \
+         {:.1} M steps/s on {} threads ({engine_name})",
         cells.len(),
         scenario.metrics.settle_threshold_rad,
         cells.len() as f64 / elapsed.max(1e-9),
+        cells.len() as f64 * scenario.step_count() as f64 / elapsed.max(1e-9) / 1e6,
         pool.current_num_threads()
     )?;
     Ok(())

@@ -185,6 +185,49 @@ fn sweep_maps_the_grid() {
     assert!(lines[5].ends_with(",4,3"), "{}", lines[5]);
 }
 
+/// `--engine batch` and `--engine scalar` write the same map byte for byte, for a law with
+/// sampled sign switching too; `--engine batch` names what it cannot run.
+#[test]
+fn the_batch_engine_maps_what_the_scalar_one_maps() {
+    for (name, secs) in [
+        ("seed000_ic_sweep_ctrl23.toml", 1.0),
+        ("seed000_table2_sliding_k3.toml", 0.6),
+        ("seed003_table2_tau_b.toml", 0.4),
+    ] {
+        let scen = short_scenario(name, secs);
+        let mut maps = Vec::new();
+        for engine in ["batch", "scalar"] {
+            let out = tmp(&format!("engine_{engine}_{name}.csv"));
+            let o = brazo()
+                .arg("sweep")
+                .arg(&scen)
+                .args(["--grid", "7", "--engine", engine, "--csv"])
+                .arg(&out)
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&o.stderr).to_string();
+            assert!(o.status.success(), "{err}");
+            assert!(err.contains(&format!("{engine} engine")), "{err}");
+            maps.push(std::fs::read(&out).unwrap());
+        }
+        assert_eq!(maps[0], maps[1], "{name}: the engines' maps differ");
+    }
+    let text = std::fs::read_to_string(assets("seed000_ic_sweep_ctrl23.toml"))
+        .unwrap()
+        .replace("kind = \"rk4\"", "kind = \"dopri5\"");
+    let p = tmp("dopri_sweep.toml");
+    std::fs::write(&p, text).unwrap();
+    let o = brazo()
+        .arg("sweep")
+        .arg(&p)
+        .args(["--grid", "2", "--engine", "batch"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("Dormand-Prince"), "{err}");
+}
+
 /// `--shard I/S`: the shards' CSVs concatenated (header once) are the unsharded map byte for
 /// byte; `brazo merge` joins them in any order and refuses gaps, overlaps and mixed grids.
 #[test]
