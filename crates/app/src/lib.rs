@@ -12,6 +12,7 @@ pub mod gpu;
 pub mod mini_plot;
 pub mod panels;
 pub mod plot;
+pub mod roa;
 pub mod runner;
 pub mod scan;
 pub mod seeds_panel;
@@ -109,6 +110,8 @@ pub struct BrazoApp {
     pub compare: Option<compare::CompareState>,
     /// The scan window and its background job.
     pub scan: scan::ScanUi,
+    /// The region-of-attraction map and its background job.
+    pub roa: roa::RoaUi,
     /// The Seeds window: every table and figure of both seeds.
     pub seeds: seeds_panel::SeedsUi,
     /// Seed 003's Figures 1-2 with the current parameters.
@@ -187,6 +190,7 @@ impl BrazoApp {
             view_rects: [egui::Rect::NOTHING; 4],
             compare: None,
             scan: scan::ScanUi::default(),
+            roa: roa::RoaUi::default(),
             seeds: seeds_panel::SeedsUi::default(),
             functions: functions_panel::FunctionsUi::default(),
             help_open: false,
@@ -348,6 +352,13 @@ impl BrazoApp {
                 .clicked()
             {
                 self.scan.open = true;
+            }
+            if ui
+                .button("Region of attraction…")
+                .on_hover_text("settling time from every initial (q1, q2), computed live for the current law and gains; click a cell to run that start")
+                .clicked()
+            {
+                self.roa.open = true;
             }
             if ui
                 .button("Shortcuts")
@@ -1020,6 +1031,25 @@ impl eframe::App for BrazoApp {
         if self.scan.open {
             let scenario = self.runner.scenario().clone();
             scan::scan_window(&ctx, &mut self.scan, &scenario);
+        }
+        if self.roa.open {
+            let scenario = self.runner.scenario().clone();
+            let dt = self
+                .last_frame_at
+                .map_or(0.0, |l| l.elapsed().as_secs_f64());
+            if self.roa.poll(&scenario, scan::slice_budget(dt)) {
+                // Natively the workers compute: look again in a while, not every frame; in the
+                // browser every frame brings a time slice.
+                if cfg!(target_arch = "wasm32") {
+                    ctx.request_repaint();
+                } else {
+                    ctx.request_repaint_after(std::time::Duration::from_millis(100));
+                }
+            }
+            if let Some(roa::RoaAction::Start(sc)) = roa::roa_window(&ctx, &mut self.roa, &scenario)
+            {
+                self.load_scenario(sc);
+            }
         }
         if self.seeds.open {
             if let Some(seeds_panel::SeedsAction::Load(load)) =

@@ -1,5 +1,5 @@
 //! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
-//! [--seeds [ITEM]] [--figures] [--link URL] [--no-restore] [--size WxH]
+//! [--seeds [ITEM]] [--figures] [--roa] [--link URL] [--no-restore] [--size WxH]
 //! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] [--export-csv OUT.csv]]`.
 //!
 //! Without `--scenario`, `--compare`, `--link` or `--frames`, the setup of the last session is
@@ -42,12 +42,13 @@ mod native {
         /// Open the Seeds window, with this item (its name, e.g. "Table 5") selected.
         seeds: Option<Option<String>>,
         figures: bool,
+        roa: bool,
     }
 
     const USAGE: &str =
         "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
-                         [--seeds [ITEM]] [--figures] [--link URL] [--no-restore] [--size WxH] \
+                         [--seeds [ITEM]] [--figures] [--roa] [--link URL] [--no-restore] [--size WxH] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] \
                          [--export-csv OUT.csv]]";
 
@@ -68,6 +69,7 @@ mod native {
             stats: false,
             seeds: None,
             figures: false,
+            roa: false,
         };
         let mut it = std::env::args().skip(1).peekable();
         while let Some(a) = it.next() {
@@ -163,6 +165,7 @@ mod native {
                 }
                 "--stats" => args.stats = true,
                 "--figures" => args.figures = true,
+                "--roa" => args.roa = true,
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
@@ -271,7 +274,7 @@ mod native {
         let link = args.link.clone();
         let speed = args.speed;
         let (at_end, prerun_s, stats) = (args.at_end, args.prerun_s, args.stats);
-        let (seeds, figures) = (args.seeds.clone(), args.figures);
+        let (seeds, figures, roa) = (args.seeds.clone(), args.figures, args.roa);
         let intervals: brazo_app::FrameStatsSlot = Default::default();
         let intervals_out = intervals.clone();
         let run = eframe::run_native(
@@ -315,6 +318,9 @@ mod native {
                 }
                 if figures {
                     app.functions.open = true;
+                }
+                if roa {
+                    app.roa.open = true;
                 }
                 app.screenshot = plan;
                 app.on_exit_stats = Some(intervals_out);

@@ -16,6 +16,8 @@ pub struct SweepCell {
     pub settled: bool,
     /// Largest per-joint settling time (s), when settled.
     pub settling_s: Option<f64>,
+    /// The run stopped early: it diverged (or the start did not build).
+    pub diverged: bool,
 }
 
 /// Grid coordinates: `n` points over [−180°, 180°], ends included (0 for `n = 1`).
@@ -52,6 +54,7 @@ pub fn point_scenario(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> Scenario
 pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
     let sc = point_scenario(base, q1_0_deg, q2_0_deg);
     let outcome = Session::new(&sc).ok().and_then(|mut s| s.run_to_end().ok());
+    let diverged = outcome.is_none();
     let (settled, settling_s) = match outcome {
         Some(m) => {
             let settled = m.joints.iter().all(|j| j.settling_s.is_some());
@@ -69,6 +72,7 @@ pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
         q2_0_deg,
         settled,
         settling_s,
+        diverged,
     }
 }
 
@@ -99,15 +103,14 @@ pub fn run_points(batch: &Batch, base: &Scenario, points: &[(f64, f64)]) -> Vec<
         .iter()
         .zip(&starts)
         .map(|(&(a, b), start)| {
-            let settling_s = start
-                .as_ref()
-                .and_then(|_| outcomes.next())
-                .and_then(|o| o.settled_s());
+            let outcome = start.as_ref().and_then(|_| outcomes.next());
+            let settling_s = outcome.as_ref().and_then(|o| o.settled_s());
             SweepCell {
                 q1_0_deg: a,
                 q2_0_deg: b,
                 settled: settling_s.is_some(),
                 settling_s,
+                diverged: outcome.is_none_or(|o| o.failure.is_some()),
             }
         })
         .collect()

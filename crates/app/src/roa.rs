@@ -1,0 +1,657 @@
+//! The live region-of-attraction map: over initial `(q1, q2)` ∈ [−180°, 180°]², each cell
+//! coloured by the settling time of the current law and gains (the cells of `brazo sweep`,
+//! bit for bit), diverged and not-settled starts marked.
+//!
+//! It refines progressively on nested grids (`2^k + 1` points per axis: 5, 9, 17, 33, 65;
+//! each level computes only the points the coarser ones lack), restarts when anything but
+//! the initial state changes, and never holds up the frame: natively worker threads run the
+//! batch engine ([`brazo_sim::batch`], lane groups of 8 starts); in the browser, which has no
+//! threads, resumable scalar runs advance within each frame's time slice. Clicking a cell
+//! loads that start into the main views.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+use brazo_sim::sweep::{point_scenario, SweepCell};
+use brazo_sim::{Scenario, Session};
+use egui::{Color32, Rect, Sense, Ui};
+use web_time::{Duration, Instant};
+
+/// Finest grid: `2^LEVELS + 1` points per axis.
+pub const LEVELS: u32 = 6;
+/// Coarsest grid shown: `2^FIRST_LEVEL + 1` points per axis.
+pub const FIRST_LEVEL: u32 = 2;
+
+/// Points per axis of level `k`.
+pub fn points_per_axis(k: u32) -> usize {
+    (1 << k) + 1
+}
+
+/// Index on the finest axis of point `i` of level `k`.
+fn fine_index(k: u32, i: usize) -> usize {
+    i << (LEVELS - k)
+}
+
+/// Angle (degrees) of index `i` on the finest axis.
+pub fn angle_deg(i: usize) -> f64 {
+    let n = points_per_axis(LEVELS);
+    -180.0 + 360.0 * i as f64 / (n - 1) as f64
+}
+
+/// The finest-grid indices `(i, j)` (`q1 = angle(i)`, `q2 = angle(j)`) that level `k` adds to
+/// the coarser levels, in row-major order.
+pub fn new_points(k: u32) -> Vec<(usize, usize)> {
+    let n = points_per_axis(k);
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            let coarser = k > FIRST_LEVEL && i % 2 == 0 && j % 2 == 0;
+            if !coarser {
+                out.push((fine_index(k, i), fine_index(k, j)));
+            }
+        }
+    }
+    out
+}
+
+/// What the map's computation depends on: the scenario without its initial state.
+fn signature(sc: &Scenario) -> Scenario {
+    let mut s = sc.clone();
+    s.initial = Default::default();
+    s.name = String::new();
+    s.description = None;
+    s
+}
+
+/// Starts per task (whole lane groups of the batch engine).
+const TASK: usize = 2 * brazo_sim::batch::LANES;
+
+/// The background computation of one map.
+struct Job {
+    base: Arc<Scenario>,
+    /// The points in computing order: level by level, coarse first.
+    order: Arc<Vec<(usize, usize)>>,
+    /// Cells on the finest grid (row-major in `q1`), `None` until computed.
+    cells: Arc<Mutex<Vec<Option<SweepCell>>>>,
+    done: Arc<AtomicUsize>,
+    cancel: Arc<AtomicBool>,
+    threaded: bool,
+    /// Time-sliced state (wasm): the next point and the run in progress.
+    next: usize,
+    current: Option<(usize, Session)>,
+    started: Instant,
+    finished_at: Option<Duration>,
+    engine: &'static str,
+}
+
+fn store(cells: &Mutex<Vec<Option<SweepCell>>>, at: (usize, usize), cell: SweepCell) {
+    let n = points_per_axis(LEVELS);
+    cells
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)[at.0 * n + at.1] = Some(cell);
+}
+
+impl Job {
+    fn new(base: Scenario) -> Self {
+        let order: Vec<(usize, usize)> = (FIRST_LEVEL..=LEVELS).flat_map(new_points).collect();
+        let n = points_per_axis(LEVELS);
+        let mut job = Self {
+            base: Arc::new(base),
+            order: Arc::new(order),
+            cells: Arc::new(Mutex::new(vec![None; n * n])),
+            done: Arc::new(AtomicUsize::new(0)),
+            cancel: Arc::new(AtomicBool::new(false)),
+            threaded: false,
+            next: 0,
+            current: None,
+            started: Instant::now(),
+            finished_at: None,
+            engine: "scalar engine, time slices",
+        };
+        job.spawn();
+        job
+    }
+
+    /// Native: worker threads (all cores but the UI's) take tasks of `TASK` points in order
+    /// and run them with the batch engine (the scalar one where it does not apply).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn spawn(&mut self) {
+        let batch = brazo_sim::sweep::batch_for(&self.base).ok().map(Arc::new);
+        let workers =
+            std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
+        let next_task = Arc::new(AtomicUsize::new(0));
+        for _ in 0..workers {
+            let (base, order, cells, done, cancel, next_task, batch) = (
+                self.base.clone(),
+                self.order.clone(),
+                self.cells.clone(),
+                self.done.clone(),
+                self.cancel.clone(),
+                next_task.clone(),
+                batch.clone(),
+            );
+            let spawned =
+                std::thread::Builder::new()
+                    .name("brazo-roa".into())
+                    .spawn(move || loop {
+                        let t = next_task.fetch_add(1, Ordering::Relaxed);
+                        let Some(task) = order.chunks(TASK).nth(t) else {
+                            break;
+                        };
+                        if cancel.load(Ordering::Relaxed) {
+                            break;
+                        }
+                        let points: Vec<(f64, f64)> = task
+                            .iter()
+                            .map(|&(i, j)| (angle_deg(i), angle_deg(j)))
+                            .collect();
+                        let result = match &batch {
+                            Some(b) => brazo_sim::sweep::run_points(b, &base, &points),
+                            None => points
+                                .iter()
+                                .map(|&(a, b)| brazo_sim::sweep::run_point(&base, a, b))
+                                .collect(),
+                        };
+                        if cancel.load(Ordering::Relaxed) {
+                            break;
+                        }
+                        for (&at, cell) in task.iter().zip(result) {
+                            store(&cells, at, cell);
+                        }
+                        done.fetch_add(task.len(), Ordering::Relaxed);
+                    });
+            if spawned.is_err() {
+                return; // no thread: the frame's time slices do the work
+            }
+        }
+        self.threaded = true;
+        self.engine = if batch.is_some() {
+            "batch engine, worker threads"
+        } else {
+            "scalar engine, worker threads"
+        };
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn spawn(&mut self) {}
+
+    /// Called every frame: on wasm (or without threads) works within `budget`.
+    fn poll(&mut self, budget: Duration) {
+        if self.is_finished() {
+            if self.finished_at.is_none() {
+                self.finished_at = Some(self.started.elapsed());
+            }
+            return;
+        }
+        if self.threaded {
+            return;
+        }
+        let deadline = Instant::now() + budget;
+        while Instant::now() < deadline {
+            if self.current.is_none() {
+                let Some(&(i, j)) = self.order.get(self.next) else {
+                    return;
+                };
+                let k = self.next;
+                self.next += 1;
+                match Session::new(&point_scenario(&self.base, angle_deg(i), angle_deg(j))) {
+                    Ok(s) => self.current = Some((k, s)),
+                    Err(_) => {
+                        store(&self.cells, (i, j), failed(angle_deg(i), angle_deg(j)));
+                        self.done.fetch_add(1, Ordering::Relaxed);
+                        continue;
+                    }
+                }
+            }
+            let Some((k, session)) = self.current.as_mut() else {
+                return;
+            };
+            let (i, j) = self.order[*k];
+            let mut failed_run = false;
+            while !session.finished() && Instant::now() < deadline {
+                for _ in 0..256 {
+                    if session.finished() {
+                        break;
+                    }
+                    if session.step().is_err() {
+                        failed_run = true;
+                        break;
+                    }
+                }
+                if failed_run {
+                    break;
+                }
+            }
+            if failed_run || session.finished() {
+                let cell = if failed_run {
+                    failed(angle_deg(i), angle_deg(j))
+                } else {
+                    let m = session.finish().ok().map(|_| session.metrics());
+                    cell_of(angle_deg(i), angle_deg(j), m)
+                };
+                store(&self.cells, (i, j), cell);
+                self.done.fetch_add(1, Ordering::Relaxed);
+                self.current = None;
+            }
+        }
+    }
+
+    fn is_finished(&self) -> bool {
+        self.done.load(Ordering::Relaxed) >= self.order.len()
+    }
+
+    /// The finest level whose points are all computed, if any.
+    fn complete_level(&self) -> Option<u32> {
+        let done = self.done.load(Ordering::Relaxed);
+        let mut total = 0;
+        let mut best = None;
+        for k in FIRST_LEVEL..=LEVELS {
+            total += new_points(k).len();
+            if done >= total {
+                best = Some(k);
+            }
+        }
+        best
+    }
+}
+
+impl Drop for Job {
+    fn drop(&mut self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+}
+
+fn failed(a: f64, b: f64) -> SweepCell {
+    SweepCell {
+        q1_0_deg: a,
+        q2_0_deg: b,
+        settled: false,
+        settling_s: None,
+        diverged: true,
+    }
+}
+
+/// [`brazo_sim::sweep::run_point`]'s cell from a finished run's metrics.
+fn cell_of(a: f64, b: f64, m: Option<brazo_sim::metrics::MetricsReport>) -> SweepCell {
+    let Some(m) = m else { return failed(a, b) };
+    let settled = m.joints.iter().all(|j| j.settling_s.is_some());
+    let t = m
+        .joints
+        .iter()
+        .filter_map(|j| j.settling_s)
+        .fold(0.0_f64, f64::max);
+    SweepCell {
+        q1_0_deg: a,
+        q2_0_deg: b,
+        settled,
+        settling_s: settled.then_some(t),
+        diverged: false,
+    }
+}
+
+/// The map window's state.
+#[derive(Default)]
+pub struct RoaUi {
+    pub open: bool,
+    job: Option<Job>,
+    /// What the job was started for ([`signature`]).
+    for_scenario: Option<Scenario>,
+    /// Why there is no map (fewer than two joints).
+    pub note: Option<String>,
+}
+
+/// What the window asks of the app.
+pub enum RoaAction {
+    /// Load this start into the main views.
+    Start(Scenario),
+}
+
+impl RoaUi {
+    /// Starts (or restarts) the map when the scenario's physics changed; works a time slice
+    /// on wasm. Returns whether the map is still computing (the app repaints then).
+    pub fn poll(&mut self, scenario: &Scenario, budget: Duration) -> bool {
+        if !self.open {
+            return false;
+        }
+        if scenario.dof() < 2 {
+            self.job = None;
+            self.note = Some("the map needs at least two joints".into());
+            return false;
+        }
+        self.note = None;
+        let sig = signature(scenario);
+        if self.for_scenario.as_ref() != Some(&sig) {
+            self.job = Some(Job::new(scenario.clone()));
+            self.for_scenario = Some(sig);
+        }
+        match &mut self.job {
+            Some(job) => {
+                job.poll(budget);
+                !job.is_finished()
+            }
+            None => false,
+        }
+    }
+
+    /// Share of the points computed (0–1).
+    pub fn progress(&self) -> f64 {
+        self.job.as_ref().map_or(0.0, |j| {
+            j.done.load(Ordering::Relaxed) as f64 / j.order.len().max(1) as f64
+        })
+    }
+
+    /// The computed cells (finest grid, row-major in `q1`).
+    pub fn cells(&self) -> Vec<Option<SweepCell>> {
+        self.job.as_ref().map_or_else(Vec::new, |j| {
+            j.cells
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .clone()
+        })
+    }
+}
+
+/// Settling time `t` of `0..=t_max` as a colour: bright and warm for fast, dark blue for slow.
+pub fn settling_colour(t: f64, t_max: f64) -> Color32 {
+    let x = if t_max > 0.0 {
+        (t / t_max).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    // A viridis-like ramp through four stops.
+    let stops = [
+        (253.0, 231.0, 37.0),
+        (94.0, 201.0, 98.0),
+        (33.0, 145.0, 140.0),
+        (59.0, 82.0, 139.0),
+        (68.0, 1.0, 84.0),
+    ];
+    let f = x * (stops.len() - 1) as f64;
+    let k = (f.floor() as usize).min(stops.len() - 2);
+    let u = f - k as f64;
+    let lerp = |a: f64, b: f64| (a + (b - a) * u).round() as u8;
+    let (a, b) = (stops[k], stops[k + 1]);
+    Color32::from_rgb(lerp(a.0, b.0), lerp(a.1, b.1), lerp(a.2, b.2))
+}
+
+/// Not settled by the end (no divergence).
+pub const NOT_SETTLED: Color32 = Color32::from_rgb(150, 150, 150);
+/// Diverged.
+pub const DIVERGED: Color32 = Color32::from_rgb(200, 40, 40);
+
+/// The map window.
+pub fn roa_window(ctx: &egui::Context, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction> {
+    let mut open = roa.open;
+    let mut action = None;
+    egui::Window::new("Region of attraction")
+        .open(&mut open)
+        .default_size([470.0, 600.0])
+        .show(ctx, |ui| action = roa_ui(ui, roa, scenario));
+    roa.open = open;
+    action
+}
+
+fn roa_ui(ui: &mut Ui, roa: &RoaUi, scenario: &Scenario) -> Option<RoaAction> {
+    if let Some(note) = &roa.note {
+        ui.label(note);
+        return None;
+    }
+    let Some(job) = &roa.job else {
+        ui.label("starting…");
+        return None;
+    };
+    let total = job.order.len();
+    let done = job.done.load(Ordering::Relaxed).min(total);
+    let level = job.complete_level();
+    ui.horizontal_wrapped(|ui| {
+        let grid = level.map_or("—".to_string(), |k| {
+            let n = points_per_axis(k);
+            format!("{n} × {n}")
+        });
+        match job.finished_at {
+            Some(t) => ui.label(format!(
+                "{total} starts, grid {grid}, in {:.1} s ({})",
+                t.as_secs_f64(),
+                job.engine
+            )),
+            None => ui.label(format!(
+                "computing: {done} of {total} starts ({:.0} %), grid {grid} shown, {:.1} s ({})",
+                100.0 * done as f64 / total.max(1) as f64,
+                job.started.elapsed().as_secs_f64(),
+                job.engine
+            )),
+        };
+    });
+    ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).desired_height(6.0));
+    let cells = roa.cells();
+    // The colour scale spans the settling times found so far.
+    let t_max = cells
+        .iter()
+        .flatten()
+        .filter_map(|c| c.settling_s)
+        .fold(0.0_f64, f64::max);
+    legend(ui, t_max);
+    let margin = egui::vec2(38.0, 16.0);
+    let side = (ui.available_width() - margin.x)
+        .min(ui.available_height() - margin.y - 4.0)
+        .max(120.0);
+    let (outer, painter) =
+        ui.allocate_painter(egui::vec2(side + margin.x, side + margin.y), Sense::hover());
+    let rect = Rect::from_min_size(
+        outer.rect.min + egui::vec2(margin.x, 0.0),
+        egui::vec2(side, side),
+    );
+    let resp = ui.interact(rect, outer.id.with("map"), Sense::click());
+    painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
+    let n = points_per_axis(LEVELS);
+    // Each computed point paints the block of the finest grid up to its coarser neighbours:
+    // a point of the finest complete level k covers 2^(LEVELS-k) cells.
+    let block = level.map_or(1, |k| 1 << (LEVELS - k));
+    let cell_w = rect.width() / n as f32;
+    let to_screen = |i: usize, j: usize| {
+        // q1 to the right, q2 up.
+        egui::pos2(
+            rect.left() + (i as f32 + 0.5) * cell_w,
+            rect.bottom() - (j as f32 + 0.5) * cell_w,
+        )
+    };
+    let colour = |c: &SweepCell| match (c.settling_s, c.diverged) {
+        (Some(t), _) => settling_colour(t, t_max),
+        (None, true) => DIVERGED,
+        (None, false) => NOT_SETTLED,
+    };
+    // The shown level's blocks first, then the finer level's points computed so far.
+    for pass_on_level in [true, false] {
+        for i in 0..n {
+            for j in 0..n {
+                let Some(c) = &cells[i * n + j] else { continue };
+                let on_level = i % block == 0 && j % block == 0;
+                if on_level != pass_on_level {
+                    continue;
+                }
+                let size = if on_level { block as f32 } else { 1.0 } * cell_w;
+                let r =
+                    Rect::from_center_size(to_screen(i, j), egui::vec2(size, size)).intersect(rect);
+                painter.rect_filled(r, 0.0, colour(c));
+            }
+        }
+    }
+    // Diverged cells carry a cross too (the colour alone is not enough for everyone).
+    if block <= 4 {
+        let stroke = egui::Stroke::new(1.0, Color32::BLACK);
+        for i in (0..n).step_by(block) {
+            for j in (0..n).step_by(block) {
+                if let Some(c) = &cells[i * n + j] {
+                    if c.diverged {
+                        let p = to_screen(i, j);
+                        let d = (block as f32 * cell_w * 0.3).max(1.5);
+                        painter
+                            .line_segment([p + egui::vec2(-d, -d), p + egui::vec2(d, d)], stroke);
+                        painter
+                            .line_segment([p + egui::vec2(-d, d), p + egui::vec2(d, -d)], stroke);
+                    }
+                }
+            }
+        }
+    }
+    // The current start.
+    let q = scenario.initial_q_rad();
+    if q.len() >= 2 {
+        let f = |deg: f64| ((deg + 180.0) / 360.0 * (n - 1) as f64) as f32;
+        let p = egui::pos2(
+            rect.left() + (f(q[0].to_degrees()) + 0.5) * cell_w,
+            rect.bottom() - (f(q[1].to_degrees()) + 0.5) * cell_w,
+        );
+        painter.circle_stroke(p, 5.0, egui::Stroke::new(2.0, Color32::WHITE));
+        painter.circle_stroke(p, 6.5, egui::Stroke::new(1.0, Color32::BLACK));
+    }
+    // Axes: q1(0) along the bottom, q2(0) up the left side.
+    let font = egui::FontId::proportional(11.0);
+    let ink = ui.visuals().text_color();
+    for (k, label) in ["−180°", "0°", "180°"].into_iter().enumerate() {
+        let frac = 0.5 * k as f32;
+        let ax = [egui::Align::Min, egui::Align::Center, egui::Align::Max][k];
+        let ay = [egui::Align::Max, egui::Align::Center, egui::Align::Min][k];
+        painter.text(
+            egui::pos2(rect.left() + frac * rect.width(), rect.bottom() + 2.0),
+            egui::Align2([ax, egui::Align::Min]),
+            label,
+            font.clone(),
+            ink,
+        );
+        painter.text(
+            egui::pos2(rect.left() - 3.0, rect.bottom() - frac * rect.height()),
+            egui::Align2([egui::Align::Max, ay]),
+            label,
+            font.clone(),
+            ink,
+        );
+    }
+    painter.text(
+        egui::pos2(rect.left() + 0.75 * rect.width(), rect.bottom() + 2.0),
+        egui::Align2::CENTER_TOP,
+        "q1(0)",
+        font.clone(),
+        ink,
+    );
+    painter.text(
+        egui::pos2(rect.left() - 3.0, rect.top() + 0.25 * rect.height()),
+        egui::Align2::RIGHT_CENTER,
+        "q2(0)",
+        font,
+        ink,
+    );
+    let pick = |pos: egui::Pos2| {
+        let i = ((pos.x - rect.left()) / cell_w)
+            .floor()
+            .clamp(0.0, (n - 1) as f32) as usize;
+        let j = ((rect.bottom() - pos.y) / cell_w)
+            .floor()
+            .clamp(0.0, (n - 1) as f32) as usize;
+        // The nearest computed point of the shown level.
+        let snap = |v: usize| ((v + block / 2) / block * block).min(n - 1);
+        (snap(i), snap(j))
+    };
+    let mut action = None;
+    if let Some(pos) = resp.hover_pos() {
+        let (i, j) = pick(pos);
+        let text = match &cells[i * n + j] {
+            Some(c) => match (c.settling_s, c.diverged) {
+                (Some(t), _) => format!("settles in {t:.3} s"),
+                (None, true) => "diverges".into(),
+                (None, false) => "does not settle by the end".into(),
+            },
+            None => "not computed yet".into(),
+        };
+        resp.clone().on_hover_text(format!(
+            "q1(0) = {:.1}°, q2(0) = {:.1}°: {text}\nclick: run this start",
+            angle_deg(i),
+            angle_deg(j)
+        ));
+    }
+    if resp.clicked() {
+        if let Some(pos) = resp.interact_pointer_pos() {
+            let (i, j) = pick(pos);
+            action = Some(RoaAction::Start(point_scenario(
+                scenario,
+                angle_deg(i),
+                angle_deg(j),
+            )));
+        }
+    }
+    action
+}
+
+fn legend(ui: &mut Ui, t_max: f64) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("settling time");
+        let (r, p) = ui.allocate_painter(egui::vec2(120.0, 12.0), Sense::hover());
+        let steps = 24;
+        for k in 0..steps {
+            let x0 = r.rect.left() + r.rect.width() * k as f32 / steps as f32;
+            let x1 = r.rect.left() + r.rect.width() * (k + 1) as f32 / steps as f32;
+            let c = settling_colour(t_max * (k as f64 + 0.5) / steps as f64, t_max);
+            p.rect_filled(Rect::from_x_y_ranges(x0..=x1, r.rect.y_range()), 0.0, c);
+        }
+        ui.label(format!("0 … {t_max:.2} s"));
+        let swatch = |ui: &mut Ui, c: Color32, text: &str| {
+            let (r, p) = ui.allocate_painter(egui::vec2(12.0, 12.0), Sense::hover());
+            p.rect_filled(r.rect, 2.0, c);
+            ui.label(text);
+        };
+        swatch(ui, NOT_SETTLED, "not settled");
+        swatch(ui, DIVERGED, "diverged (×)");
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_levels_cover_the_finest_grid_once() {
+        let n = points_per_axis(LEVELS);
+        let mut seen = vec![0; n * n];
+        for k in FIRST_LEVEL..=LEVELS {
+            for (i, j) in new_points(k) {
+                seen[i * n + j] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+        assert_eq!(angle_deg(0), -180.0);
+        assert_eq!(angle_deg(n - 1), 180.0);
+        assert_eq!(angle_deg(n / 2), 0.0);
+    }
+
+    #[test]
+    fn the_map_equals_brazo_sweep_and_restarts_on_a_gain_change() {
+        let text = brazo_sim::presets::preset("seed000_ic_sweep_ctrl23").expect("preset");
+        let mut sc = Scenario::from_toml_str(text).expect("parses");
+        sc.duration_s = 0.3;
+        let mut roa = RoaUi {
+            open: true,
+            ..RoaUi::default()
+        };
+        let deadline = Instant::now() + Duration::from_secs(120);
+        while roa.poll(&sc, Duration::from_millis(20)) {
+            assert!(Instant::now() < deadline, "the map did not finish");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let cells = roa.cells();
+        let n = points_per_axis(LEVELS);
+        // Spot checks against the scalar engine, cell for cell.
+        for &(i, j) in &[(0, 0), (n / 2, n / 2), (5, 40), (63, 1), (17, 33)] {
+            let want = brazo_sim::sweep::run_point(&sc, angle_deg(i), angle_deg(j));
+            assert_eq!(cells[i * n + j].as_ref(), Some(&want), "cell ({i}, {j})");
+        }
+        // The initial state is not part of the map: moving it keeps the map.
+        let moved = point_scenario(&sc, 10.0, 20.0);
+        assert!(!roa.poll(&moved, Duration::from_millis(1)));
+        assert!((roa.progress() - 1.0).abs() < 1e-12);
+        // A gain change restarts it.
+        let mut retuned = sc.clone();
+        retuned.controller.set("alpha", vec![0.6, 0.6]);
+        assert!(roa.poll(&retuned, Duration::from_millis(1)));
+        assert!(roa.progress() < 1.0);
+    }
+}
