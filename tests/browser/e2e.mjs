@@ -116,6 +116,38 @@ async function main() {
     check(counts[0] > 200, "arm links drawn (arm colour present)");
     check(counts[1] > 30, "tip trail drawn (trace colour present)");
 
+    // The region-of-attraction map in the browser: time slices within the frame budget. The
+    // frame intervals (requestAnimationFrame) before and while it computes, p50 and p95.
+    const frameIntervals = (ms) => page.evaluate((ms) => new Promise((done) => {
+      const t = [];
+      const tick = (now) => {
+        t.push(now);
+        if (now - t[0] < ms) requestAnimationFrame(tick);
+        else done(t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b));
+      };
+      requestAnimationFrame(tick);
+    }), ms);
+    const pct = (v, p) => v.length ? v[Math.min(v.length - 1, Math.round((v.length - 1) * p))] : NaN;
+    const before = await frameIntervals(4000);
+    await page.evaluate(() => window.brazo_handle.set_roa_open(true));
+    const during = await frameIntervals(8000);
+    let roaProgress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    const roaEnd = Date.now() + 60000;
+    while (roaProgress === 0 && Date.now() < roaEnd) {
+      await page.waitForTimeout(500);
+      roaProgress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    }
+    console.log(`frame ms before the map: p50 ${pct(before, 0.5).toFixed(1)} p95 ${pct(before, 0.95).toFixed(1)} `
+      + `(${before.length} frames); while it computes: p50 ${pct(during, 0.5).toFixed(1)} `
+      + `p95 ${pct(during, 0.95).toFixed(1)} (${during.length} frames); map ${(100 * roaProgress).toFixed(1)} % done`);
+    check(roaProgress > 0, "the region-of-attraction map computes in the browser");
+    // Headless Chromium renders in software here (about 1 frame/s before the map): the
+    // check is relative — the map's slices and drawing keep p95 within 2x + 250 ms.
+    check(during.length >= 3 && pct(during, 0.95) <= 2 * pct(before, 0.95) + 250,
+      "frames keep coming while the map computes (p95 within 2x + 250 ms of before)");
+    await page.screenshot({ path: path.join(outDir, "e2e-roa.png") });
+    await page.evaluate(() => window.brazo_handle.set_roa_open(false));
+
     // Drag the first gain's slider (its rect comes from the app's test hook).
     const title0 = await page.title();
     // wasm-bindgen returns a Float32Array (or undefined): make it a plain array.

@@ -64,6 +64,7 @@ fn signature(sc: &Scenario) -> Scenario {
 }
 
 /// Starts per task (whole lane groups of the batch engine).
+#[cfg(not(target_arch = "wasm32"))]
 const TASK: usize = 2 * brazo_sim::batch::LANES;
 
 /// The background computation of one map.
@@ -298,6 +299,8 @@ pub struct RoaUi {
     for_scenario: Option<Scenario>,
     /// Why there is no map (fewer than two joints).
     pub note: Option<String>,
+    /// Where the map was drawn last (tests click in it).
+    pub map_rect: Option<Rect>,
 }
 
 /// What the window asks of the app.
@@ -391,7 +394,7 @@ pub fn roa_window(ctx: &egui::Context, roa: &mut RoaUi, scenario: &Scenario) -> 
     action
 }
 
-fn roa_ui(ui: &mut Ui, roa: &RoaUi, scenario: &Scenario) -> Option<RoaAction> {
+fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction> {
     if let Some(note) = &roa.note {
         ui.label(note);
         return None;
@@ -442,6 +445,7 @@ fn roa_ui(ui: &mut Ui, roa: &RoaUi, scenario: &Scenario) -> Option<RoaAction> {
         egui::vec2(side, side),
     );
     let resp = ui.interact(rect, outer.id.with("map"), Sense::click());
+    roa.map_rect = Some(rect);
     painter.rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
     let n = points_per_axis(LEVELS);
     // Each computed point paints the block of the finest grid up to its coarser neighbours:

@@ -328,6 +328,22 @@ impl WebHandle {
             .unwrap_or_default()
     }
 
+    /// Test hook: opens (the map computes) or closes the region-of-attraction window.
+    #[wasm_bindgen]
+    pub fn set_roa_open(&self, open: bool) {
+        if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            app.roa.open = open;
+        }
+    }
+
+    /// Test hook: share of the region-of-attraction map computed (0–1).
+    #[wasm_bindgen]
+    pub fn roa_progress(&self) -> f64 {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .map_or(0.0, |app| app.roa.progress())
+    }
+
     /// Test hook: the run's simulated time (s).
     #[wasm_bindgen]
     pub fn sim_time(&self) -> f64 {
