@@ -301,6 +301,8 @@ pub struct RoaUi {
     pub note: Option<String>,
     /// Where the map was drawn last (tests click in it).
     pub map_rect: Option<Rect>,
+    /// The map's pixels on the GPU.
+    texture: Option<egui::TextureHandle>,
 }
 
 /// What the window asks of the app.
@@ -464,7 +466,9 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         (None, true) => DIVERGED,
         (None, false) => NOT_SETTLED,
     };
-    // The shown level's blocks first, then the finer level's points computed so far.
+    // One pixel per finest-grid cell, drawn as a single texture (nearest filtering): the shown
+    // level's blocks first, then the finer level's points computed so far.
+    let mut image = egui::ColorImage::filled([n, n], ui.visuals().extreme_bg_color);
     for pass_on_level in [true, false] {
         for i in 0..n {
             for j in 0..n {
@@ -473,13 +477,31 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
                 if on_level != pass_on_level {
                     continue;
                 }
-                let size = if on_level { block as f32 } else { 1.0 } * cell_w;
-                let r =
-                    Rect::from_center_size(to_screen(i, j), egui::vec2(size, size)).intersect(rect);
-                painter.rect_filled(r, 0.0, colour(c));
+                let (reach, fill) = if on_level {
+                    (block / 2, colour(c))
+                } else {
+                    (0, colour(c))
+                };
+                for x in i.saturating_sub(reach)..=(i + reach).min(n - 1) {
+                    for y in j.saturating_sub(reach)..=(j + reach).min(n - 1) {
+                        // Rows from the top: q2 grows upwards.
+                        image[(x, n - 1 - y)] = fill;
+                    }
+                }
             }
         }
     }
+    let texture = roa.texture.get_or_insert_with(|| {
+        ui.ctx()
+            .load_texture("roa-map", image.clone(), egui::TextureOptions::NEAREST)
+    });
+    texture.set(image, egui::TextureOptions::NEAREST);
+    painter.image(
+        texture.id(),
+        rect,
+        Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+        Color32::WHITE,
+    );
     // Diverged cells carry a cross too (the colour alone is not enough for everyone).
     if block <= 4 {
         let stroke = egui::Stroke::new(1.0, Color32::BLACK);

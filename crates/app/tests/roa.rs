@@ -52,7 +52,10 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
         .iter()
         .map(|v| v.to_degrees())
         .collect();
-    assert!((q[0] + 90.0).abs() < 6.0 && (q[1] + 90.0).abs() < 6.0, "start {q:?}");
+    assert!(
+        (q[0] + 90.0).abs() < 6.0 && (q[1] + 90.0).abs() < 6.0,
+        "start {q:?}"
+    );
     // The map is kept: only the start changed.
     assert!((h.state().roa.progress() - 1.0).abs() < 1e-12);
 }

@@ -224,7 +224,7 @@ pub fn solve_spd<const N: usize>(m: &Mx<N>, b: &V<N>) -> (V<N>, Mask) {
         let ok = det.is_finite().and(det.gt(F::zero()));
         x[0] = (m[1][1] * b[0] - m[0][1] * b[1]) / det;
         x[1] = (m[0][0] * b[1] - m[1][0] * b[0]) / det;
-        (x, ok.not())
+        (x, ok.invert())
     } else if N == 3 {
         // nalgebra's 3 × 3 `try_inverse`, then `inverse · b`.
         let (m11, m12, m13) = (m[0][0], m[0][1], m[0][2]);

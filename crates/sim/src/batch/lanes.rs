@@ -194,9 +194,9 @@ impl Mask {
         Mask(out)
     }
 
-    /// Per-lane not.
+    /// Per-lane negation.
     #[inline(always)]
-    pub fn not(self) -> Mask {
+    pub fn invert(self) -> Mask {
         let mut out = [0_u64; LANES];
         for i in 0..LANES {
             out[i] = !self.0[i];
@@ -221,26 +221,45 @@ impl Mask {
     }
 }
 
-// musl's constants (libm 0.2: k_sin.rs, k_cos.rs, rem_pio2.rs).
+// musl's constants (libm 0.2: k_sin.rs, k_cos.rs, rem_pio2.rs), with musl's digits.
+#[allow(clippy::excessive_precision)]
 const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+#[allow(clippy::excessive_precision)]
 const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+#[allow(clippy::excessive_precision)]
 const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+#[allow(clippy::excessive_precision)]
 const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+#[allow(clippy::excessive_precision)]
 const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+#[allow(clippy::excessive_precision)]
 const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+#[allow(clippy::excessive_precision)]
 const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+#[allow(clippy::excessive_precision)]
 const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+#[allow(clippy::excessive_precision)]
 const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+#[allow(clippy::excessive_precision)]
 const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+#[allow(clippy::excessive_precision)]
 const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+#[allow(clippy::excessive_precision)]
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 const TO_INT: f64 = 1.5 / f64::EPSILON;
-const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+/// musl's `invpio2` (0x3FE45F306DC9C883) is the correctly rounded 2/π.
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+#[allow(clippy::excessive_precision)]
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+#[allow(clippy::excessive_precision)]
 const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+#[allow(clippy::excessive_precision)]
 const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+#[allow(clippy::excessive_precision)]
 const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+#[allow(clippy::excessive_precision)]
 const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+#[allow(clippy::excessive_precision)]
 const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
 
 /// musl's `__sin(x, y, iy)` for both `iy`: `(iy = 0, iy = 1)` (they share the polynomial).
@@ -331,10 +350,12 @@ pub fn sin_cos(x: F) -> (F, F) {
     let le_9pi4 = test(&ix, |a| a <= 0x401c_463b);
     let near_1_2 = le_5pi4.and(test(&ix, |a| (a & 0xfffff) == 0x921fb));
     let near_3_4 = le_5pi4
-        .not()
+        .invert()
         .and(le_9pi4)
         .and(test(&ix, |a| a == 0x4012_d97c).or(test(&ix, |a| a == 0x4019_21fb)));
-    let medium = small.not().and(near_1_2.or(near_3_4).or(le_9pi4.not()));
+    let medium = small
+        .invert()
+        .and(near_1_2.or(near_3_4).or(le_9pi4.invert()));
     // The fixed n of |x| ≤ 9π/4: 1 to 4, with the sign of x.
     // (0 for |x| ≤ π/4, which musl does not reduce: y0 = x, y1 = 0 then.)
     let n_abs = small.select(zero, one)

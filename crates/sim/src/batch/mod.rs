@@ -305,7 +305,7 @@ impl<const N: usize> Failures<N> {
                 });
             }
         }
-        self.alive = self.alive.and(new.not());
+        self.alive = self.alive.and(new.invert());
     }
 }
 
@@ -410,7 +410,7 @@ $(#[target_feature(enable = $features)])?
         let err = sub(q, rq);
         for i in 0..N {
             let over = err[i].abs().gt(thr);
-            let came_below = above[i].and(over.not());
+            let came_below = above[i].and(over.invert());
             candidate[i] = over.select(F::splat(f64::NAN), came_below.select(F::splat(t), candidate[i]));
             above[i] = over;
         }
@@ -437,8 +437,8 @@ $(#[target_feature(enable = $features)])?
         let (cmd0, a1, singular, _) = evaluate(e, law, &q, &dq, t, hold, &friction);
         fail.mark(singular, t, step, None, "singular inertia");
         for i in 0..N {
-            let bad_cmd = cmd0[i].is_finite().not();
-            let bad_acc = a1[i].is_finite().not().and(bad_cmd.not());
+            let bad_cmd = cmd0[i].is_finite().invert();
+            let bad_acc = a1[i].is_finite().invert().and(bad_cmd.invert());
             fail.mark(bad_cmd, t, step, Some(i + 1), "torque");
             fail.mark(bad_acc, t, step, Some(i + 1), "acceleration");
         }
@@ -464,10 +464,10 @@ $(#[target_feature(enable = $features)])?
         record(&q, &rq, t, &mut candidate, &mut above);
         // Simulation::check_state at t + h.
         for i in 0..N {
-            let bad_q = nq[i].is_finite().and(nq[i].abs().le(max_q)).not();
-            let bad_v = nv[i].is_finite().and(nv[i].abs().le(max_v)).not();
+            let bad_q = nq[i].is_finite().and(nq[i].abs().le(max_q)).invert();
+            let bad_v = nv[i].is_finite().and(nv[i].abs().le(max_v)).invert();
             fail.mark(bad_q, t + h, step, Some(i + 1), "position");
-            fail.mark(bad_v.and(bad_q.not()), t + h, step, Some(i + 1), "velocity");
+            fail.mark(bad_v.and(bad_q.invert()), t + h, step, Some(i + 1), "velocity");
         }
         // Failed lanes keep their last good state (and stop costing NaN arithmetic).
         for i in 0..N {
