@@ -288,17 +288,6 @@ fn k_cos(x: F, y: F) -> F {
     w + (((F::splat(1.0) - w) - hz) + (z * r - x * y))
 }
 
-/// The high word of `|x|` and the biased exponent, per lane.
-#[inline(always)]
-fn high_words(x: F) -> [u64; LANES] {
-    let bits = x.to_bits();
-    let mut out = [0_u64; LANES];
-    for i in 0..LANES {
-        out[i] = (bits[i] >> 32) & 0x7fff_ffff;
-    }
-    out
-}
-
 /// One refinement round of musl's `rem_pio2` "medium" case, applied where `m` is set.
 #[inline(always)]
 fn refine(m: Mask, f_n: F, r: F, w: F, y0: F, p: f64, pt: f64) -> (F, F, F) {
@@ -310,17 +299,22 @@ fn refine(m: Mask, f_n: F, r: F, w: F, y0: F, p: f64, pt: f64) -> (F, F, F) {
     (m.select(r2, r), m.select(w2, w), m.select(y2, y0))
 }
 
-/// Exponent distance `ex − ey > limit` per lane (`ix`: high words of `|x|`).
+/// Exponent distance `ex − ey > limit` per lane, in floating point: `|y0| · 2^limit` below
+/// `2^ex` (exact: the scaling is a power of two).
 #[inline(always)]
-fn cancelled(ix: &[u64; LANES], y0: F, limit: u64) -> Mask {
-    let yb = y0.to_bits();
-    let mut out = [0_u64; LANES];
-    for i in 0..LANES {
-        let ex = ix[i] >> 20;
-        let ey = (yb[i] >> 52) & 0x7ff;
-        out[i] = if ex > ey + limit { u64::MAX } else { 0 };
+fn cancelled(pow2_ex: F, y0: F, limit: i32) -> Mask {
+    (y0.abs() * F::splat(f64::from(limit).exp2_exact())).lt(pow2_ex)
+}
+
+/// `2^k` for the small whole `k` used here.
+trait Exp2Exact {
+    fn exp2_exact(self) -> f64;
+}
+
+impl Exp2Exact for f64 {
+    fn exp2_exact(self) -> f64 {
+        f64::from_bits(((self as i64 + 1023) as u64) << 52)
     }
-    Mask(out)
 }
 
 /// Per-lane `f(word)` as a mask.
@@ -333,6 +327,20 @@ fn test(words: &[u64; LANES], f: impl Fn(u64) -> bool) -> Mask {
     Mask(out)
 }
 
+/// `|x|`'s high word is at most `word`.
+#[inline(always)]
+fn word_le(ax: F, word: u64) -> Mask {
+    ax.lt(F::splat(f64::from_bits((word + 1) << 32)))
+}
+
+/// `|x|`'s high word is `word`.
+#[inline(always)]
+fn word_eq(ax: F, word: u64) -> Mask {
+    F::splat(f64::from_bits(word << 32))
+        .le(ax)
+        .and(word_le(ax, word))
+}
+
 /// `(sin x, cos x)` of every lane, bit for bit [`crate::fmath::sin_cos`].
 ///
 /// musl reduces `|x| ≤ 9π/4` by fixed multiples of `π/2` (one round) and larger arguments
@@ -341,32 +349,42 @@ fn test(words: &[u64; LANES], f: impl Fn(u64) -> bool) -> Mask {
 /// reached only by a diverging run), infinities and NaN take the scalar function.
 #[inline(always)]
 pub fn sin_cos(x: F) -> (F, F) {
-    let ix = high_words(x);
+    // musl's case split on the high word of |x|, as comparisons of |x| (NaN compares
+    // false everywhere and ends in the scalar fallback).
+    let ax = x.abs();
     let one = F::splat(1.0);
     let zero = F::zero();
-    // musl's case split on the high word of |x|.
-    let small = test(&ix, |a| a <= 0x3fe9_21fb);
-    let le_5pi4 = test(&ix, |a| a <= 0x400f_6a7a);
-    let le_9pi4 = test(&ix, |a| a <= 0x401c_463b);
-    let near_1_2 = le_5pi4.and(test(&ix, |a| (a & 0xfffff) == 0x921fb));
-    let near_3_4 = le_5pi4
-        .invert()
-        .and(le_9pi4)
-        .and(test(&ix, |a| a == 0x4012_d97c).or(test(&ix, |a| a == 0x4019_21fb)));
-    let medium = small
-        .invert()
-        .and(near_1_2.or(near_3_4).or(le_9pi4.invert()));
-    // The fixed n of |x| ≤ 9π/4: 1 to 4, with the sign of x.
-    // (0 for |x| ≤ π/4, which musl does not reduce: y0 = x, y1 = 0 then.)
+    let small = word_le(ax, 0x3fe9_21fb);
+    let le_5pi4 = word_le(ax, 0x400f_6a7a);
+    let le_9pi4 = word_le(ax, 0x401c_463b);
+    // (hw & 0xfffff) == 0x921fb with π/4 < |x| ≤ 5π/4: hw is 0x3ff921fb or 0x400921fb.
+    let near_1_2 = word_eq(ax, 0x3ff9_21fb).or(word_eq(ax, 0x4009_21fb));
+    let near_3_4 = word_eq(ax, 0x4012_d97c).or(word_eq(ax, 0x4019_21fb));
+    let medium = small.invert().and(
+        le_5pi4
+            .and(near_1_2)
+            .or(le_5pi4.invert().and(le_9pi4).and(near_3_4))
+            .or(le_9pi4.invert()),
+    );
+    // The fixed n of |x| ≤ 9π/4: 1 to 4, with the sign of x (0 for |x| ≤ π/4, which musl
+    // does not reduce: y0 = x, y1 = 0 then).
     let n_abs = small.select(zero, one)
-        + test(&ix, |a| a > 0x4002_d97c).select(one, zero)
-        + test(&ix, |a| a > 0x400f_6a7a).select(one, zero)
-        + test(&ix, |a| a > 0x4015_fdbc).select(one, zero);
+        + word_le(ax, 0x4002_d97c).select(zero, one)
+        + le_5pi4.select(zero, one)
+        + word_le(ax, 0x4015_fdbc).select(zero, one);
     let n_fixed = {
         let (nb, xb) = (n_abs.to_bits(), x.to_bits());
         let mut out = [0_u64; LANES];
         for i in 0..LANES {
             out[i] = nb[i] | (xb[i] & 0x8000_0000_0000_0000);
+        }
+        F::from_bits(out)
+    };
+    let pow2_ex = {
+        let xb = x.to_bits();
+        let mut out = [0_u64; LANES];
+        for i in 0..LANES {
+            out[i] = xb[i] & 0x7ff0_0000_0000_0000;
         }
         F::from_bits(out)
     };
@@ -377,10 +395,10 @@ pub fn sin_cos(x: F) -> (F, F) {
     let r = x - f_n * F::splat(PIO2_1);
     let w = f_n * F::splat(PIO2_1T);
     let y0 = r - w;
-    let round2 = medium.and(cancelled(&ix, y0, 16));
+    let round2 = medium.and(cancelled(pow2_ex, y0, 16));
     let (r, w, y0) = if round2.any() {
         let (r, w, y0) = refine(round2, f_n, r, w, y0, PIO2_2, PIO2_2T);
-        let round3 = round2.and(cancelled(&ix, y0, 49));
+        let round3 = round2.and(cancelled(pow2_ex, y0, 49));
         if round3.any() {
             refine(round3, f_n, r, w, y0, PIO2_3, PIO2_3T)
         } else {
@@ -405,12 +423,13 @@ pub fn sin_cos(x: F) -> (F, F) {
     let sin_r = upper.select(-sin_r, sin_r);
     let cos_r = upper.select(-cos_r, cos_r);
     // |x| < 2^-27·√2 gives (x, 1).
-    let tiny = test(&ix, |a| a < 0x3e46_a09e);
+    let tiny = ax.lt(F::splat(f64::from_bits(0x3e46_a09e_u64 << 32)));
     let mut sin_out = tiny.select(x, sin_r);
     let mut cos_out = tiny.select(one, cos_r);
-    if test(&ix, |a| a >= 0x4139_21fb).any() {
+    let large = word_le(ax, 0x4139_21fa).invert();
+    if large.any() {
         for i in 0..LANES {
-            if ix[i] >= 0x4139_21fb {
+            if large.get(i) {
                 let (s, c) = crate::fmath::sin_cos(x.0[i]);
                 sin_out.0[i] = s;
                 cos_out.0[i] = c;
