@@ -299,22 +299,11 @@ fn refine(m: Mask, f_n: F, r: F, w: F, y0: F, p: f64, pt: f64) -> (F, F, F) {
     (m.select(r2, r), m.select(w2, w), m.select(y2, y0))
 }
 
-/// Exponent distance `ex − ey > limit` per lane, in floating point: `|y0| · 2^limit` below
-/// `2^ex` (exact: the scaling is a power of two).
+/// Exponent distance `ex − ey > k` per lane, in floating point: `|y0| · 2^k` below `2^ex`
+/// (`scale = 2^k`; exact, the scaling is a power of two).
 #[inline(always)]
-fn cancelled(pow2_ex: F, y0: F, limit: i32) -> Mask {
-    (y0.abs() * F::splat(f64::from(limit).exp2_exact())).lt(pow2_ex)
-}
-
-/// `2^k` for the small whole `k` used here.
-trait Exp2Exact {
-    fn exp2_exact(self) -> f64;
-}
-
-impl Exp2Exact for f64 {
-    fn exp2_exact(self) -> f64 {
-        f64::from_bits(((self as i64 + 1023) as u64) << 52)
-    }
+fn cancelled(pow2_ex: F, y0: F, scale: f64) -> Mask {
+    (y0.abs() * F::splat(scale)).lt(pow2_ex)
 }
 
 /// Per-lane `f(word)` as a mask.
@@ -395,10 +384,10 @@ pub fn sin_cos(x: F) -> (F, F) {
     let r = x - f_n * F::splat(PIO2_1);
     let w = f_n * F::splat(PIO2_1T);
     let y0 = r - w;
-    let round2 = medium.and(cancelled(pow2_ex, y0, 16));
+    let round2 = medium.and(cancelled(pow2_ex, y0, 65_536.0));
     let (r, w, y0) = if round2.any() {
         let (r, w, y0) = refine(round2, f_n, r, w, y0, PIO2_2, PIO2_2T);
-        let round3 = round2.and(cancelled(pow2_ex, y0, 49));
+        let round3 = round2.and(cancelled(pow2_ex, y0, 562_949_953_421_312.0));
         if round3.any() {
             refine(round3, f_n, r, w, y0, PIO2_3, PIO2_3T)
         } else {
