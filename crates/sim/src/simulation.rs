@@ -20,6 +20,16 @@ use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Dynamics, Robot};
 use crate::stiffness::{self, StiffnessEstimate};
 
+/// An integrator stage found the inertia singular at this time (s).
+#[derive(Clone, Copy, Debug)]
+struct Singular(f64);
+
+impl Singular {
+    fn error(self) -> SimError {
+        SimError::SingularInertia { t_s: self.0 }
+    }
+}
+
 /// Bounds past which a run is declared diverged.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DivergenceBounds {
@@ -253,38 +263,39 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         }
     }
 
-    /// The controller's command at `(t_s, x)`.
-    #[inline]
-    fn command(
+    /// The command of `law` (the controller, or its variant once dispatched) at `(t_s, x)`.
+    #[inline(always)]
+    fn command<L: ControlLaw<N>>(
         &self,
+        law: &L,
         t_s: f64,
         x: &State<N>,
         reference: &ReferenceSample<N>,
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
-        self.controller
-            .torque(&self.input(t_s, x, reference, dynamics))
+        law.torque(&self.input(t_s, x, reference, dynamics))
     }
 
     /// The controller's command at the true state `x`: it sees `x` plus the held measurement
     /// offsets when sensor noise is on (and evaluates its model there).
     #[inline(always)]
-    fn measured_command(
+    fn measured_command<L: ControlLaw<N>>(
         &self,
+        law: &L,
         t_s: f64,
         x: &State<N>,
         reference: &ReferenceSample<N>,
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
         if self.sensor.is_none() {
-            return self.command(t_s, x, reference, dynamics);
+            return self.command(law, t_s, x, reference, dynamics);
         }
         let seen = State {
             q: x.q + self.held_offsets.0,
             dq: x.dq + self.held_offsets.1,
         };
         let model = self.robot.dynamics(&seen.q, &seen.dq);
-        self.command(t_s, &seen, reference, &model)
+        self.command(law, t_s, &seen, reference, &model)
     }
 
     /// The plant's acceleration under the applied torque (and the disturbance), with the
@@ -347,12 +358,23 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// Plant and (for continuous control) controller at `(t, x)`.
     #[inline(always)]
     fn evaluate_at(&self, t_s: f64, x: &State<N>) -> Result<Evaluation<N>, SimError> {
+        self.evaluate_with(&self.controller, t_s, x)
+    }
+
+    /// [`Self::evaluate_at`] with the law given (`law` is `self.controller` or its variant).
+    #[inline(always)]
+    fn evaluate_with<L: ControlLaw<N>>(
+        &self,
+        law: &L,
+        t_s: f64,
+        x: &State<N>,
+    ) -> Result<Evaluation<N>, SimError> {
         let dynamics = self.robot.dynamics(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
         let tau_cmd = if self.is_sampled() {
             self.held_cmd
         } else {
-            self.measured_command(t_s, x, &reference, &dynamics)
+            self.measured_command(law, t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
         let ddq = self
@@ -369,13 +391,28 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         })
     }
 
+    /// An integrator stage: only the acceleration, none of the record an [`Evaluation`]
+    /// keeps (the same arithmetic as [`Self::evaluate_with`]). Fails with the time at which
+    /// the inertia was singular.
     #[inline(always)]
-    fn derivative(&self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, SimError> {
-        let e = self.evaluate_at(t_s, x)?;
-        Ok(Derivative {
-            dq: x.dq,
-            ddq: e.ddq,
-        })
+    fn derivative<L: ControlLaw<N>>(
+        &self,
+        law: &L,
+        t_s: f64,
+        x: &State<N>,
+    ) -> Result<Derivative<N>, Singular> {
+        let dynamics = self.robot.dynamics(&x.q, &x.dq);
+        let tau_cmd = if self.is_sampled() {
+            self.held_cmd
+        } else {
+            let reference = self.reference.sample(t_s);
+            self.measured_command(law, t_s, x, &reference, &dynamics)
+        };
+        let tau = self.saturate(&tau_cmd);
+        let ddq = self
+            .plant_acceleration(t_s, x, &tau, &dynamics)
+            .ok_or(Singular(t_s))?;
+        Ok(Derivative { dq: x.dq, ddq })
     }
 
     /// Applies a pending controller and refreshes the held torque when a control sample
@@ -405,7 +442,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             let x = self.state;
             let dynamics = self.robot.dynamics(&x.q, &x.dq);
             let reference = self.reference.sample(t_s);
-            self.held_cmd = self.measured_command(t_s, &x, &reference, &dynamics);
+            self.held_cmd = self.measured_command(&self.controller, t_s, &x, &reference, &dynamics);
         }
     }
 
@@ -451,26 +488,52 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// Takes one step of size `h`; returns the evaluation at the state the step started from.
     pub fn step(&mut self) -> Result<Evaluation<N>, SimError> {
         self.control_update();
+        // The law is dispatched once a step, not in every stage: each variant gets its own
+        // copy of the stages with the law inlined.
+        let (e0, next, dopri) = match &self.controller {
+            Controller::LyapunovCosh(law) => self.advance(law),
+            Controller::LyapunovLogCosh(law) => self.advance(law),
+            Controller::LyapunovQuadratic(law) => self.advance(law),
+            Controller::Sliding(law) => self.advance(law),
+            Controller::BoundedFamily(law) => self.advance(law),
+            Controller::PdGravity(law) => self.advance(law),
+            Controller::ComputedTorque(law) => self.advance(law),
+        }?;
+        self.dopri = dopri;
+        self.record_metrics(&e0);
+        self.check_state(&next, self.time_s() + self.settings.step_s)?;
+        self.state = next;
+        self.step += 1;
+        Ok(e0)
+    }
+
+    /// The step's integration: the evaluation at its start, the state it ends at and the
+    /// step-size controller's state after it.
+    #[inline(always)]
+    fn advance<L: ControlLaw<N>>(
+        &self,
+        law: &L,
+    ) -> Result<(Evaluation<N>, State<N>, Dopri5State), SimError> {
         let t = self.time_s();
         let h = self.settings.step_s;
         let x = self.state;
-        let e0 = self.evaluate_at(t, &x)?;
+        let e0 = self.evaluate_with(law, t, &x)?;
         self.check_torque(&e0)?;
         let k1 = Derivative {
             dq: x.dq,
             ddq: e0.ddq,
         };
+        let mut dopri = self.dopri;
         let next = match self.settings.integrator {
-            Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(tt, s))?,
+            Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(law, tt, s))
+                .map_err(Singular::error)?,
             Integrator::Dopri5 { rtol, atol } => {
-                let mut st = self.dopri;
-                let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut st, |tt, s| {
-                    self.derivative(tt, s)
+                let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut dopri, |tt, s| {
+                    self.derivative(law, tt, s)
                 });
-                self.dopri = st;
                 match r {
                     Ok(s) => s,
-                    Err(Dopri5Failure::Derivative(err)) => return Err(err),
+                    Err(Dopri5Failure::Derivative(err)) => return Err(err.error()),
                     Err(Dopri5Failure::Underflow { t_s, substep_s }) => {
                         return Err(SimError::StepSizeUnderflow {
                             t_s,
@@ -480,11 +543,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                 }
             }
         };
-        self.record_metrics(&e0);
-        self.check_state(&next, t + h)?;
-        self.state = next;
-        self.step += 1;
-        Ok(e0)
+        Ok((e0, next, dopri))
     }
 
     #[inline]
@@ -571,7 +630,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     pub(crate) fn continuous_field(&self, t_s: f64, x: &State<N>) -> Option<Derivative<N>> {
         let dynamics = self.robot.dynamics(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
-        let cmd = self.command(t_s, x, &reference, &dynamics);
+        let cmd = self.command(&self.controller, t_s, x, &reference, &dynamics);
         let tau = self.saturate(&cmd);
         self.plant_acceleration(t_s, x, &tau, &dynamics)
             .map(|ddq| Derivative { dq: x.dq, ddq })

@@ -55,9 +55,27 @@ pub enum Reference<const N: usize> {
 }
 
 impl<const N: usize> Reference<N> {
-    /// Evaluates the reference at `t_s`.
-    #[inline]
+    /// Evaluates the reference at `t_s` (the straight lines inline, in every stage).
+    #[inline(always)]
     pub fn sample(&self, t_s: f64) -> ReferenceSample<N> {
+        match self {
+            Self::Ramp { q0, rate } => ReferenceSample {
+                q: q0 + rate * t_s,
+                dq: *rate,
+                ddq: Vector::<N>::zeros(),
+            },
+            Self::Setpoint { q } => ReferenceSample {
+                q: *q,
+                dq: Vector::<N>::zeros(),
+                ddq: Vector::<N>::zeros(),
+            },
+            Self::Sine { .. } | Self::TipCircle(_) => self.sample_curve(t_s),
+        }
+    }
+
+    /// The curved references (a call: they cost trigonometry anyway).
+    #[inline(never)]
+    fn sample_curve(&self, t_s: f64) -> ReferenceSample<N> {
         match self {
             Self::Ramp { q0, rate } => ReferenceSample {
                 q: q0 + rate * t_s,
