@@ -228,7 +228,7 @@ impl Job {
                     failed(angle_deg(i), angle_deg(j))
                 } else {
                     let m = session.finish().ok().map(|_| session.metrics());
-                    cell_of(angle_deg(i), angle_deg(j), m)
+                    SweepCell::from_report(angle_deg(i), angle_deg(j), m.as_ref())
                 };
                 store(&self.cells, (i, j), cell);
                 self.done.fetch_add(1, Ordering::Relaxed);
@@ -262,32 +262,9 @@ impl Drop for Job {
     }
 }
 
+/// The cell of a start that diverged or did not build.
 fn failed(a: f64, b: f64) -> SweepCell {
-    SweepCell {
-        q1_0_deg: a,
-        q2_0_deg: b,
-        settled: false,
-        settling_s: None,
-        diverged: true,
-    }
-}
-
-/// [`brazo_sim::sweep::run_point`]'s cell from a finished run's metrics.
-fn cell_of(a: f64, b: f64, m: Option<brazo_sim::metrics::MetricsReport>) -> SweepCell {
-    let Some(m) = m else { return failed(a, b) };
-    let settled = m.joints.iter().all(|j| j.settling_s.is_some());
-    let t = m
-        .joints
-        .iter()
-        .filter_map(|j| j.settling_s)
-        .fold(0.0_f64, f64::max);
-    SweepCell {
-        q1_0_deg: a,
-        q2_0_deg: b,
-        settled,
-        settling_s: settled.then_some(t),
-        diverged: false,
-    }
+    SweepCell::from_report(a, b, None)
 }
 
 /// The map window's state.

@@ -2,6 +2,7 @@
 //! Each point is independent, so callers run them in parallel (the CLI with rayon).
 
 use crate::batch::Batch;
+use crate::metrics::MetricsReport;
 use crate::scenario::Scenario;
 use crate::session::Session;
 
@@ -50,30 +51,38 @@ pub fn point_scenario(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> Scenario
     sc
 }
 
+impl SweepCell {
+    /// The cell of the run from `(q1_0, q2_0)` (degrees) given its metrics at the end;
+    /// `None`: it diverged or did not build. Settled means every joint has a settling time;
+    /// the cell's settling time is the largest.
+    pub fn from_report(q1_0_deg: f64, q2_0_deg: f64, report: Option<&MetricsReport>) -> Self {
+        let (settled, settling_s) = match report {
+            Some(m) => {
+                let settled = m.joints.iter().all(|j| j.settling_s.is_some());
+                let t = m
+                    .joints
+                    .iter()
+                    .filter_map(|j| j.settling_s)
+                    .fold(0.0_f64, f64::max);
+                (settled, settled.then_some(t))
+            }
+            None => (false, None),
+        };
+        Self {
+            q1_0_deg,
+            q2_0_deg,
+            settled,
+            settling_s,
+            diverged: report.is_none(),
+        }
+    }
+}
+
 /// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
 pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
     let sc = point_scenario(base, q1_0_deg, q2_0_deg);
     let outcome = Session::new(&sc).ok().and_then(|mut s| s.run_to_end().ok());
-    let diverged = outcome.is_none();
-    let (settled, settling_s) = match outcome {
-        Some(m) => {
-            let settled = m.joints.iter().all(|j| j.settling_s.is_some());
-            let t = m
-                .joints
-                .iter()
-                .filter_map(|j| j.settling_s)
-                .fold(0.0_f64, f64::max);
-            (settled, settled.then_some(t))
-        }
-        None => (false, None),
-    };
-    SweepCell {
-        q1_0_deg,
-        q2_0_deg,
-        settled,
-        settling_s,
-        diverged,
-    }
+    SweepCell::from_report(q1_0_deg, q2_0_deg, outcome.as_ref())
 }
 
 /// The batch engine for a sweep of `base` (`Err`: run the points with [`run_point`]).
@@ -91,11 +100,7 @@ pub fn run_points(batch: &Batch, base: &Scenario, points: &[(f64, f64)]) -> Vec<
     // not build is a cell that did not settle.
     let starts: Vec<Option<(Vec<f64>, Vec<f64>)>> = points
         .iter()
-        .map(|&(a, b)| {
-            let s = Session::new(&point_scenario(base, a, b)).ok()?;
-            let row = s.sample().ok()?;
-            Some((row.q, row.dq))
-        })
+        .map(|&(a, b)| batch.start_of(&point_scenario(base, a, b)))
         .collect();
     let runnable: Vec<(Vec<f64>, Vec<f64>)> = starts.iter().flatten().cloned().collect();
     let mut outcomes = batch.run(&runnable).into_iter();

@@ -28,8 +28,10 @@ use lanes::{Mask, F};
 use crate::control::Controller;
 use crate::integrate::Integrator;
 use crate::linalg::Vector;
+use crate::params::DefaultContext;
 use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Buap3, Cicese2, Planar2};
+use crate::scenario::Scenario;
 use crate::session::Session;
 use crate::simulation::{DivergenceBounds, Simulation};
 
@@ -81,6 +83,8 @@ impl LaneOutcome {
 pub struct Batch {
     inner: AnyEngine,
     dof: usize,
+    /// The defaults the session read its `[initial]` with (for [`Batch::start_of`]).
+    context: DefaultContext,
 }
 
 #[derive(Clone, Debug)]
@@ -170,7 +174,19 @@ impl Batch {
         Ok(Self {
             inner,
             dof: session.dof(),
+            context: session.default_context(),
         })
+    }
+
+    /// The start `(q, q̇)` of `scenario` — one that differs from this batch's only in
+    /// `[initial]` — read as [`Session::new`] reads it, without building a session; `None`
+    /// where `[initial]` does not read (there the session would not build).
+    pub fn start_of(&self, scenario: &Scenario) -> Option<(Vec<f64>, Vec<f64>)> {
+        let init = scenario.initial_reader(&self.context);
+        Some((
+            init.per_joint("q_rad", self.dof).ok()?,
+            init.per_joint("dq_rad_s", self.dof).ok()?,
+        ))
     }
 
     /// Number of joints.
