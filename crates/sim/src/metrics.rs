@@ -220,8 +220,9 @@ impl<const N: usize> MetricsAccumulator<N> {
         &self.cfg
     }
 
-    /// Adds the evaluation at one grid point (every step, in order).
-    #[inline]
+    /// Adds the evaluation at one grid point (every step, in order). Inlined into the loop:
+    /// it reads the step's record where the step left it.
+    #[inline(always)]
     pub fn record(
         &mut self,
         e: &Evaluation<N>,

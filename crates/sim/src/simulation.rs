@@ -308,14 +308,23 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         tau: &Vector<N>,
         model: &Dynamics<N>,
     ) -> Option<Vector<N>> {
-        let owned;
-        let d = match &self.plant {
-            None => model,
-            Some(p) => {
-                owned = p.dynamics(&x.q, &x.dq);
-                &owned
-            }
-        };
+        // Two calls, not one on a reference chosen at run time: a pointer to either the
+        // model's terms or the plant's would keep both in memory (not registers) in every stage.
+        match &self.plant {
+            None => self.acceleration_with(t_s, x, tau, model),
+            Some(p) => self.acceleration_with(t_s, x, tau, &p.dynamics(&x.q, &x.dq)),
+        }
+    }
+
+    /// `M⁻¹ (τ − C q̇ − g − B q̇ + τ_d)` with the terms `d`.
+    #[inline(always)]
+    fn acceleration_with(
+        &self,
+        t_s: f64,
+        x: &State<N>,
+        tau: &Vector<N>,
+        d: &Dynamics<N>,
+    ) -> Option<Vector<N>> {
         let mut rhs = tau - d.coriolis * x.dq - d.gravity - self.friction.component_mul(&x.dq);
         if let Some(dist) = &self.disturbance {
             rhs += dist.at(t_s, &self.held_noise);
@@ -358,7 +367,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// Plant and (for continuous control) controller at `(t, x)`.
     #[inline(always)]
     fn evaluate_at(&self, t_s: f64, x: &State<N>) -> Result<Evaluation<N>, SimError> {
-        self.evaluate_with(&self.controller, t_s, x)
+        self.evaluate_with(&self.controller, &self.robot.prepared(), t_s, x)
     }
 
     /// [`Self::evaluate_at`] with the law given (`law` is `self.controller` or its variant).
@@ -366,10 +375,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     fn evaluate_with<L: ControlLaw<N>>(
         &self,
         law: &L,
+        model: &impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
         t_s: f64,
         x: &State<N>,
     ) -> Result<Evaluation<N>, SimError> {
-        let dynamics = self.robot.dynamics(&x.q, &x.dq);
+        let dynamics = model(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
         let tau_cmd = if self.is_sampled() {
             self.held_cmd
@@ -398,10 +408,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     fn derivative<L: ControlLaw<N>>(
         &self,
         law: &L,
+        model: &impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
         t_s: f64,
         x: &State<N>,
     ) -> Result<Derivative<N>, Singular> {
-        let dynamics = self.robot.dynamics(&x.q, &x.dq);
+        let dynamics = model(&x.q, &x.dq);
         let tau_cmd = if self.is_sampled() {
             self.held_cmd
         } else {
@@ -517,7 +528,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let t = self.time_s();
         let h = self.settings.step_s;
         let x = self.state;
-        let e0 = self.evaluate_with(law, t, &x)?;
+        // The model's constant products once a step, for all its stages.
+        let model = self.robot.prepared();
+        let e0 = self.evaluate_with(law, &model, t, &x)?;
         self.check_torque(&e0)?;
         let k1 = Derivative {
             dq: x.dq,
@@ -525,11 +538,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         };
         let mut dopri = self.dopri;
         let next = match self.settings.integrator {
-            Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(law, tt, s))
+            Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(law, &model, tt, s))
                 .map_err(Singular::error)?,
             Integrator::Dopri5 { rtol, atol } => {
                 let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut dopri, |tt, s| {
-                    self.derivative(law, tt, s)
+                    self.derivative(law, &model, tt, s)
                 });
                 match r {
                     Ok(s) => s,
@@ -546,7 +559,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         Ok((e0, next, dopri))
     }
 
-    #[inline]
+    #[inline(always)]
     fn record_metrics(&mut self, e: &Evaluation<N>) {
         let sliding = self.controller_surface(e);
         let vdot = if self.lyapunov_metric {

@@ -352,3 +352,46 @@ fn forward_kinematics_matches_seed_eq_50() {
         "q = 0 hangs straight down"
     );
 }
+
+/// `Robot::prepared` (the loop's dynamics, constants hoisted) equals `Robot::dynamics` bit for
+/// bit, for every model and for seed 000's arm with other parameters and the printed C.
+#[test]
+fn prepared_dynamics_equal_dynamics_bit_for_bit() {
+    fn check<R: Robot<N>, const N: usize>(robot: &R, rng: &mut Rng) {
+        let prepared = robot.prepared();
+        for _ in 0..2000 {
+            let (mut q, dq) = random_state::<N>(rng);
+            q *= 1.0 + 50.0 * rng.uniform(0.0, 1.0); // far angles too
+            let (a, b) = (prepared(&q, &dq), robot.dynamics(&q, &dq));
+            let bits = |m: &[f64]| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(a.inertia.as_slice()),
+                bits(b.inertia.as_slice()),
+                "{}: M",
+                robot.name()
+            );
+            assert_eq!(
+                bits(a.coriolis.as_slice()),
+                bits(b.coriolis.as_slice()),
+                "C"
+            );
+            assert_eq!(bits(a.gravity.as_slice()), bits(b.gravity.as_slice()), "g");
+        }
+    }
+    let mut rng = Rng::new(0x9E9A);
+    check(&Planar2::default(), &mut rng);
+    for _ in 0..20 {
+        let arm = Planar2 {
+            l1_m: rng.uniform(0.01, 2.0),
+            l2_m: rng.uniform(0.01, 2.0),
+            m1_kg: rng.uniform(0.001, 5.0),
+            m2_kg: rng.uniform(0.001, 5.0),
+            gravity_m_s2: rng.uniform(0.0, 20.0),
+            printed_coriolis: rng.uniform(0.0, 1.0) < 0.5,
+            ..Planar2::default()
+        };
+        check(&arm, &mut rng);
+    }
+    check(&Cicese2::default(), &mut rng);
+    check(&Buap3::default(), &mut rng);
+}

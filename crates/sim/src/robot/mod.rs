@@ -94,6 +94,15 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
         None
     }
 
+    /// [`Robot::dynamics`] with the model's constant products computed once: the loop asks
+    /// for it once a step and evaluates it in every integrator stage. It must give exactly
+    /// what `dynamics` gives (models that override it hoist only whole left-hand prefixes of
+    /// `dynamics`' products, which leaves every rounding where it was).
+    #[inline(always)]
+    fn prepared(&self) -> impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N> + '_ {
+        move |q, dq| self.dynamics(q, dq)
+    }
+
     /// `M`, `C` and `g` at one state. Models override this to share trigonometry.
     fn dynamics(&self, q: &Vector<N>, dq: &Vector<N>) -> Dynamics<N> {
         Dynamics {

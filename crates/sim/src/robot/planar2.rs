@@ -162,6 +162,42 @@ impl Robot<2> for Planar2 {
         })
     }
 
+    /// The products of `dynamics` that do not depend on the state, once: `d1 = a + b cos θ2`,
+    /// `d2 = D4 + k cos θ2`, `h = k sin θ2`, `g2 = c2 sin(θ1+θ2)`, `g1 = c1 sin θ1 + g2` with the
+    /// constants grouped as `dynamics` rounds them (each a left prefix of its product).
+    #[inline(always)]
+    fn prepared(&self) -> impl Fn(&Vector<2>, &Vector<2>) -> Dynamics<2> + '_ {
+        let (l1, l2, m1, m2, g) = (
+            self.l1_m,
+            self.l2_m,
+            self.m1_kg,
+            self.m2_kg,
+            self.gravity_m_s2,
+        );
+        let d4 = m2 * l2 * l2;
+        let k = m2 * l1 * l2;
+        let a = (m1 + m2) * l1 * l1 + d4;
+        let b = 2.0 * m2 * l1 * l2;
+        let c2g = -m2 * g * l2;
+        let c1g = -(m1 + m2) * g * l1;
+        let printed = self.printed_coriolis;
+        move |q, dq| {
+            let (s2, c2) = fmath::sin_cos(q[1]);
+            let d2 = d4 + k * c2;
+            let h = k * s2;
+            let g2 = c2g * fmath::sin(q[0] + q[1]);
+            Dynamics {
+                inertia: Matrix::<2>::new(a + b * c2, d2, d2, d4),
+                coriolis: if printed {
+                    printed_matrix(h, dq)
+                } else {
+                    two_link_coriolis(h, dq)
+                },
+                gravity: Vector::<2>::new(c1g * fmath::sin(q[0]) + g2, g2),
+            }
+        }
+    }
+
     #[inline(always)]
     fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
         let (s2, c2) = fmath::sin_cos(q[1]);
