@@ -210,14 +210,8 @@ impl Job {
             let (i, j) = self.order[*k];
             let mut failed_run = false;
             while !session.finished() && Instant::now() < deadline {
-                for _ in 0..256 {
-                    if session.finished() {
-                        break;
-                    }
-                    if session.step().is_err() {
-                        failed_run = true;
-                        break;
-                    }
+                if session.step_many(256.min(session.steps_left())).is_err() {
+                    failed_run = true;
                 }
                 if failed_run {
                     break;

@@ -465,14 +465,20 @@ impl Runner {
                     }
                 })
             } else {
-                self.session.step()
+                // The unrecorded steps up to the next recorded one, the frame's last or the
+                // next clock check, in one call.
+                let m = (stride - k % stride)
+                    .min(n - done)
+                    .min(CLOCK_CHECK_STEPS - done % CLOCK_CHECK_STEPS);
+                self.session.step_many(m)
             };
+            let taken = self.session.steps() - k;
             if let Err(e) = result {
                 drop(store);
                 self.stop_with(&e);
-                return done;
+                return done + taken;
             }
-            done += 1;
+            done += taken;
             if done.is_multiple_of(CLOCK_CHECK_STEPS)
                 && deadline.is_some_and(|d| Instant::now() >= d)
             {

@@ -85,16 +85,15 @@ fn advance(
     steps_done: &AtomicU64,
 ) -> Option<Outcome> {
     loop {
-        let mut k = 0;
-        while k < CHUNK_STEPS && !session.finished() {
-            if let Err(e) = session.step() {
-                steps_done.fetch_add(k, Ordering::Relaxed);
-                return Some(Outcome {
-                    report: session.metrics(),
-                    error: Some(e.to_string().lines().next().unwrap_or("failed").to_string()),
-                });
-            }
-            k += 1;
+        let before = session.steps();
+        let result = session.step_many(CHUNK_STEPS.min(session.steps_left()));
+        let k = session.steps() - before;
+        if let Err(e) = result {
+            steps_done.fetch_add(k, Ordering::Relaxed);
+            return Some(Outcome {
+                report: session.metrics(),
+                error: Some(e.to_string().lines().next().unwrap_or("failed").to_string()),
+            });
         }
         steps_done.fetch_add(k, Ordering::Relaxed);
         if session.finished() {

@@ -76,11 +76,17 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
     };
     let total = session.total_steps();
     let outcome: anyhow::Result<()> = (|| {
-        for k in 0..total {
-            match writer.as_mut() {
-                Some(w) if k % every == 0 => w.write_record(session.step_sample()?.csv_row())?,
-                _ => session.step()?,
+        // A row every `every` steps; the steps between at full speed.
+        let mut k = 0;
+        while k < total {
+            let mut n = total - k;
+            if let Some(w) = writer.as_mut() {
+                w.write_record(session.step_sample()?.csv_row())?;
+                k += 1;
+                n = (every - 1).min(total - k);
             }
+            session.step_many(n)?;
+            k += n;
         }
         let last = session.finish()?;
         if let Some(w) = writer.as_mut() {

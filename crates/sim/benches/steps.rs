@@ -44,7 +44,15 @@ fn session(kind: ControllerKind) -> Session {
     Session::new(&sc).expect("bench session")
 }
 
+/// `Session::step_many`: how `brazo run`, sweeps, scans and the app advance a run.
 fn brazo_steps(kind: ControllerKind, steps: usize) -> f64 {
+    let mut s = session(kind);
+    s.step_many(steps as u64).expect("bench run diverged");
+    s.sample().expect("sample").q[0]
+}
+
+/// One `Session::step` call a step (where each row is wanted).
+fn brazo_single_steps(kind: ControllerKind, steps: usize) -> f64 {
     let mut s = session(kind);
     for _ in 0..steps {
         s.step().expect("bench run diverged");
@@ -63,6 +71,9 @@ fn bench_steps(c: &mut Criterion) {
     for kind in ControllerKind::ALL {
         group.bench_function(format!("brazo/{}", kind.key()), |b| {
             b.iter(|| black_box(brazo_steps(kind, STEPS)))
+        });
+        group.bench_function(format!("brazo_step/{}", kind.key()), |b| {
+            b.iter(|| black_box(brazo_single_steps(kind, STEPS)))
         });
         group.bench_function(format!("hand/{}", kind.key()), |b| {
             b.iter(|| black_box(hand_steps::<Portable>(kind, STEPS)))
@@ -112,32 +123,42 @@ fn summary() {
         "\n== steps/s, seed-000 arm, RK4, control in every stage (best of 15 x {STEPS} steps, interleaved) =="
     );
     println!(
-        "{:<20} {:>12} {:>12} {:>7} {:>14} {:>7}",
-        "law", "brazo (M/s)", "hand (M/s)", "ratio", "hand, glibc", "ratio"
+        "{:<20} {:>11} {:>11} {:>11} {:>7} {:>11} {:>7}",
+        "law (M steps/s)", "step_many", "step()", "hand", "ratio", "hand glibc", "ratio"
     );
     for kind in ControllerKind::ALL {
         // Interleaved, best of 15 each: the machine's speed drifts between runs.
-        let (mut b, mut h, mut p) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut best = [f64::INFINITY; 4];
         for _ in 0..15 {
-            b = b.min(best_of(1, || {
-                black_box(brazo_steps(kind, STEPS));
-            }));
-            h = h.min(best_of(1, || {
-                black_box(hand_steps::<Portable>(kind, STEPS));
-            }));
-            p = p.min(best_of(1, || {
-                black_box(hand_steps::<Platform>(kind, STEPS));
-            }));
+            let runs: [&dyn Fn(); 4] = [
+                &|| {
+                    black_box(brazo_steps(kind, STEPS));
+                },
+                &|| {
+                    black_box(brazo_single_steps(kind, STEPS));
+                },
+                &|| {
+                    black_box(hand_steps::<Portable>(kind, STEPS));
+                },
+                &|| {
+                    black_box(hand_steps::<Platform>(kind, STEPS));
+                },
+            ];
+            for (b, run) in best.iter_mut().zip(runs) {
+                *b = b.min(best_of(1, run));
+            }
         }
+        let [many, single, hand, glibc] = best;
         let mps = |secs: f64| STEPS as f64 / secs / 1e6;
         println!(
-            "{:<20} {:>12.3} {:>12.3} {:>7.3} {:>14.3} {:>7.3}",
+            "{:<20} {:>11.3} {:>11.3} {:>11.3} {:>7.3} {:>11.3} {:>7.3}",
             kind.key(),
-            mps(b),
-            mps(h),
-            h / b,
-            mps(p),
-            p / b
+            mps(many),
+            mps(single),
+            mps(hand),
+            hand / many,
+            mps(glibc),
+            glibc / many
         );
     }
     let base = sweep_base();

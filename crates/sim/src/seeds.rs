@@ -1139,7 +1139,8 @@ pub fn strict_lyapunov_at_rest() -> Result<Finding, String> {
     let mut s = session_of(&sc)?;
     let mut along = Vec::new();
     while !s.finished() {
-        s.step().map_err(|e| e.to_string())?;
+        s.step_many((40 - s.steps() % 40).min(s.steps_left()))
+            .map_err(|e| e.to_string())?;
         if s.steps() % 40 == 0 {
             let x = s.sample().map_err(|e| e.to_string())?;
             let qt = crate::linalg::Vector::<3>::from_fn(|i, _| x.q_ref[i] - x.q[i]);
@@ -1196,7 +1197,8 @@ pub fn printed_21_is_half_rate() -> Result<Finding, String> {
         let every = (10.0 / s.step_s()).round() as u64;
         let mut at = Vec::new();
         while !s.finished() {
-            s.step().map_err(|e| e.to_string())?;
+            s.step_many((every - s.steps() % every).min(s.steps_left()))
+                .map_err(|e| e.to_string())?;
             if s.steps() % every == 0 {
                 let x = s.sample().map_err(|e| e.to_string())?;
                 at.push(x.error().iter().fold(0.0_f64, |m, e| m.max(e.abs())));
@@ -1255,7 +1257,8 @@ pub fn printed_coriolis_drift() -> Result<Finding, String> {
         let v0 = s.sample().map_err(|e| e.to_string())?.v.ok_or("no V")?;
         let mut worst = 0.0_f64;
         while !s.finished() {
-            s.step().map_err(|e| e.to_string())?;
+            s.step_many((10 - s.steps() % 10).min(s.steps_left()))
+                .map_err(|e| e.to_string())?;
             if s.steps() % 10 == 0 {
                 let v = s.sample().map_err(|e| e.to_string())?.v.ok_or("no V")?;
                 worst = worst.max((v - v0).abs() / v0.abs());

@@ -488,6 +488,17 @@ impl Session {
         with_sim!(&mut self.sim, s => s.step().map(|_| ()))
     }
 
+    /// `n` steps: what `n` calls of [`Session::step`] do (past the scenario's end too),
+    /// faster — the law is dispatched once for all of them. Stops at the first error.
+    pub fn step_many(&mut self, n: u64) -> Result<(), SimError> {
+        with_sim!(&mut self.sim, s => s.step_many(n))
+    }
+
+    /// Steps left to the scenario's end (0 past it).
+    pub fn steps_left(&self) -> u64 {
+        self.total_steps().saturating_sub(self.steps())
+    }
+
     /// One step; returns the row at the state the step started from.
     pub fn step_sample(&mut self) -> Result<Sample, SimError> {
         with_sim!(&mut self.sim, s => {
@@ -589,9 +600,7 @@ impl Session {
 
     /// Runs the whole scenario headless; returns the final metrics.
     pub fn run_to_end(&mut self) -> Result<MetricsReport, SimError> {
-        while !self.finished() {
-            self.step()?;
-        }
+        self.step_many(self.steps_left())?;
         self.finish()?;
         Ok(self.metrics())
     }

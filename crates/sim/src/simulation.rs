@@ -10,7 +10,7 @@
 use crate::control::{ControlInput, ControlLaw, Controller, Lyapunov};
 use crate::error::SimError;
 use crate::integrate::{
-    dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Integrator, State,
+    dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Field, Integrator, State,
 };
 use crate::linalg::{solve_spd, Vector};
 use crate::metrics::MetricsAccumulator;
@@ -19,6 +19,27 @@ pub use crate::record::Evaluation;
 use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Dynamics, Robot};
 use crate::stiffness::{self, StiffnessEstimate};
+
+/// The loop's vector field for RK4: its stages inline into the step (a closure of this
+/// size is called, not inlined, three times a step).
+struct Stages<'a, R: Robot<N>, L, M, const N: usize> {
+    sim: &'a Simulation<R, N>,
+    law: &'a L,
+    model: &'a M,
+}
+
+impl<R, L, M, const N: usize> Field<N> for Stages<'_, R, L, M, N>
+where
+    R: Robot<N>,
+    L: ControlLaw<N>,
+    M: Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
+{
+    type Error = Singular;
+    #[inline(always)]
+    fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Singular> {
+        self.sim.derivative(self.law, self.model, t_s, x)
+    }
+}
 
 /// An integrator stage found the inertia singular at this time (s).
 #[derive(Clone, Copy, Debug)]
@@ -66,6 +87,8 @@ pub struct LoopSettings {
 pub struct Simulation<R: Robot<N>, const N: usize> {
     robot: R,
     friction: Vector<N>,
+    /// `B = 0` (its terms are skipped: `x ± 0·y` is `x`).
+    frictionless: bool,
     controller: Controller<N>,
     pending: Option<Controller<N>>,
     reference: Reference<N>,
@@ -111,6 +134,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         Self {
             robot,
             friction,
+            frictionless: friction.iter().all(|b| *b == 0.0),
             controller,
             pending: None,
             reference,
@@ -258,7 +282,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             dq: &x.dq,
             reference,
             dynamics,
-            friction: &self.friction,
+            friction: (!self.frictionless).then_some(&self.friction),
             mdot: None,
         }
     }
@@ -325,7 +349,10 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         tau: &Vector<N>,
         d: &Dynamics<N>,
     ) -> Option<Vector<N>> {
-        let mut rhs = tau - d.coriolis * x.dq - d.gravity - self.friction.component_mul(&x.dq);
+        let mut rhs = tau - d.coriolis * x.dq - d.gravity;
+        if !self.frictionless {
+            rhs -= self.friction.component_mul(&x.dq);
+        }
         if let Some(dist) = &self.disturbance {
             rhs += dist.at(t_s, &self.held_noise);
         }
@@ -510,12 +537,58 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             Controller::PdGravity(law) => self.advance(law),
             Controller::ComputedTorque(law) => self.advance(law),
         }?;
+        self.commit(&e0, next, dopri)?;
+        Ok(e0)
+    }
+
+    /// Takes `n` steps, exactly as `n` calls of [`Self::step`] do, with the law dispatched
+    /// once for all of them (a gain change asked for before the call takes effect at its
+    /// first control sample, as it would step by step).
+    pub fn step_many(&mut self, n: u64) -> Result<(), SimError> {
+        if self.pending.is_some() {
+            // A retune is due: the general path applies it at the right sample.
+            for _ in 0..n {
+                self.step()?;
+            }
+            return Ok(());
+        }
+        let controller = self.controller.clone();
+        match &controller {
+            Controller::LyapunovCosh(law) => self.steps_with(law, n),
+            Controller::LyapunovLogCosh(law) => self.steps_with(law, n),
+            Controller::LyapunovQuadratic(law) => self.steps_with(law, n),
+            Controller::Sliding(law) => self.steps_with(law, n),
+            Controller::BoundedFamily(law) => self.steps_with(law, n),
+            Controller::PdGravity(law) => self.steps_with(law, n),
+            Controller::ComputedTorque(law) => self.steps_with(law, n),
+        }
+    }
+
+    /// `n` steps with `law`, which is the controller in effect (no retune is pending, and
+    /// none can be asked for while this runs).
+    fn steps_with<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
+        for _ in 0..n {
+            self.control_update();
+            let (e0, next, dopri) = self.advance(law)?;
+            self.commit(&e0, next, dopri)?;
+        }
+        Ok(())
+    }
+
+    /// Ends a step: the metrics of its first row, the state check, the new state.
+    #[inline(always)]
+    fn commit(
+        &mut self,
+        e0: &Evaluation<N>,
+        next: State<N>,
+        dopri: Dopri5State,
+    ) -> Result<(), SimError> {
         self.dopri = dopri;
-        self.record_metrics(&e0);
+        self.record_metrics(e0);
         self.check_state(&next, self.time_s() + self.settings.step_s)?;
         self.state = next;
         self.step += 1;
-        Ok(e0)
+        Ok(())
     }
 
     /// The step's integration: the evaluation at its start, the state it ends at and the
@@ -538,8 +611,18 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         };
         let mut dopri = self.dopri;
         let next = match self.settings.integrator {
-            Integrator::Rk4 => rk4_step(t, &x, &k1, h, |tt, s| self.derivative(law, &model, tt, s))
-                .map_err(Singular::error)?,
+            Integrator::Rk4 => rk4_step(
+                t,
+                &x,
+                &k1,
+                h,
+                Stages {
+                    sim: self,
+                    law,
+                    model: &model,
+                },
+            )
+            .map_err(Singular::error)?,
             Integrator::Dopri5 { rtol, atol } => {
                 let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut dopri, |tt, s| {
                     self.derivative(law, &model, tt, s)

@@ -203,3 +203,90 @@ fn trace_store_stays_bounded_and_keeps_the_whole_history() {
     );
     assert!(!t.push(&[1.0]), "a row of the wrong width is refused");
 }
+
+/// `Session::step_many(n)` is `n` calls of `step` bit for bit: every preset in uneven
+/// chunks (its state, its metrics, and its error where it fails), a retune asked for between
+/// chunks, and a run that diverges inside a chunk (same step, joint and quantity).
+#[test]
+fn step_many_is_n_steps_bit_for_bit() {
+    let chunks = [1_u64, 7, 100, 3, 512, 29];
+    let check = |name: &str, mut one: Session, mut many: Session, steps: u64| {
+        let mut err_one = None;
+        for _ in 0..steps {
+            if let Err(e) = one.step() {
+                err_one = Some(e.to_string());
+                break;
+            }
+        }
+        let mut err_many = None;
+        let mut k = 0;
+        for n in chunks.iter().cycle() {
+            if k >= steps {
+                break;
+            }
+            let n = (*n).min(steps - k);
+            if let Err(e) = many.step_many(n) {
+                err_many = Some(e.to_string());
+                break;
+            }
+            k += n;
+        }
+        assert_eq!(err_one, err_many, "{name}: errors");
+        assert_eq!(one.steps(), many.steps(), "{name}: steps");
+        assert_eq!(
+            bits(&one.sample().unwrap()),
+            bits(&many.sample().unwrap()),
+            "{name}: state"
+        );
+        assert_eq!(one.metrics(), many.metrics(), "{name}: metrics");
+        err_one
+    };
+    for (name, text) in presets::PRESETS {
+        let sc = scenario(text);
+        let steps = sc.step_count().min(3000);
+        check(
+            name,
+            Session::new(&sc).unwrap(),
+            Session::new(&sc).unwrap(),
+            steps,
+        );
+    }
+    // A retune between chunks takes effect at the same sample.
+    let text = planar2(
+        "kind = \"sliding\"\nk = [1.0, 1.0]\nswitch = \"sat\"\nphi = 0.5",
+        [30.0, -60.0],
+        1.0,
+        1e-4,
+        1e-3,
+    );
+    let (mut a, mut b) = (session(&text), session(&text));
+    a.step_many(25).unwrap();
+    for _ in 0..25 {
+        b.step().unwrap();
+    }
+    let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
+    cfg.set("k", vec![10.0, 10.0])
+        .set("switch", "sat")
+        .set("phi", 0.5);
+    a.set_controller(&cfg).unwrap();
+    b.set_controller(&cfg).unwrap();
+    a.step_many(40).unwrap();
+    for _ in 0..40 {
+        b.step().unwrap();
+    }
+    assert_eq!(a.retune_steps(), b.retune_steps());
+    assert_eq!(bits(&a.sample().unwrap()), bits(&b.sample().unwrap()));
+    // Law (23) at h = 1 ms diverges in a few ms (the stiff seed-000 arm).
+    let stiff = planar2(
+        "kind = \"lyapunov_quadratic\"",
+        [30.0, -60.0],
+        1.0,
+        1e-3,
+        0.0,
+    );
+    let err = check("stiff", session(&stiff), session(&stiff), 1000);
+    assert!(
+        err.is_some_and(|e| e.contains("diverged")),
+        "the stiff run diverges"
+    );
+}

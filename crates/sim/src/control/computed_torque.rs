@@ -22,7 +22,7 @@ impl<const N: usize> ControlLaw<N> for ComputedTorque<N> {
         let a = x.reference.ddq
             - self.kv.component_mul(&x.error_rate())
             - self.kp.component_mul(&x.error());
-        d.inertia * a + d.coriolis * x.dq + d.gravity + x.friction.component_mul(x.dq)
+        x.plus_friction(d.inertia * a + d.coriolis * x.dq + d.gravity, x.dq)
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

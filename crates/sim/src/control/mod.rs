@@ -48,8 +48,9 @@ pub struct ControlInput<'a, const N: usize> {
     pub reference: &'a ReferenceSample<N>,
     /// `M`, `C`, `g` of the model at `(q, q̇)`.
     pub dynamics: &'a Dynamics<N>,
-    /// Diagonal of the model's viscous friction `B`.
-    pub friction: &'a Vector<N>,
+    /// Diagonal of the model's viscous friction `B`; `None` when the model has none (the
+    /// seeds' arms), so that the laws skip its terms.
+    pub friction: Option<&'a Vector<N>>,
     /// `Ṁ` when `C` is not built from the Christoffel symbols of `M` (the printed seed-000
     /// matrix), so that `Ṁ = C + Cᵀ` does not hold; `None` otherwise.
     pub mdot: Option<Matrix<N>>,
@@ -84,10 +85,19 @@ impl<const N: usize> ControlInput<'_, N> {
     #[inline]
     pub fn tracking_feedforward(&self) -> Vector<N> {
         let d = self.dynamics;
-        d.inertia * self.reference.ddq
-            + d.coriolis * self.reference.dq
-            + d.gravity
-            + self.friction.component_mul(&self.reference.dq)
+        self.plus_friction(
+            d.inertia * self.reference.ddq + d.coriolis * self.reference.dq + d.gravity,
+            &self.reference.dq,
+        )
+    }
+
+    /// `sum + B rate` (`sum` when the model has no friction).
+    #[inline(always)]
+    pub fn plus_friction(&self, sum: Vector<N>, rate: &Vector<N>) -> Vector<N> {
+        match self.friction {
+            Some(b) => sum + b.component_mul(rate),
+            None => sum,
+        }
     }
 
     /// Kinetic term of seed 000's Lyapunov functions: `(½ ėᵀ M ė, d/dt of it)` given the

@@ -76,7 +76,7 @@ impl<const N: usize> ControlLaw<N> for Sliding<N> {
         let sw = s.map(|v| self.switch.apply(v));
         let d = x.dynamics;
         let accel = x.reference.ddq - self.lambda.component_mul(&de) - self.k.component_mul(&sw);
-        d.inertia * accel + d.gravity + d.coriolis * x.dq + x.friction.component_mul(x.dq)
+        x.plus_friction(d.inertia * accel + d.gravity + d.coriolis * x.dq, x.dq)
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

@@ -11,6 +11,23 @@ pub use rk4::rk4_step;
 
 use crate::linalg::Vector;
 
+/// A closed-loop vector field: what an integrator evaluates at each stage. Closures are
+/// fields; the simulation loop has its own, whose stages inline into the step.
+pub trait Field<const N: usize> {
+    /// Why an evaluation failed.
+    type Error;
+    /// The derivative at `(t_s, x)`.
+    fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Self::Error>;
+}
+
+impl<const N: usize, E, F: FnMut(f64, &State<N>) -> Result<Derivative<N>, E>> Field<N> for F {
+    type Error = E;
+    #[inline(always)]
+    fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, E> {
+        self(t_s, x)
+    }
+}
+
 /// Joint positions and velocities.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State<const N: usize> {

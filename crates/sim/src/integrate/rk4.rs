@@ -1,10 +1,10 @@
 //! Classical fourth-order Runge–Kutta. Linear stability: `|h λ| ≲ 2.78` on the negative
 //! real axis — the bound that decides the step for the stiff seed-000 arm.
 
-use super::{Derivative, State};
+use super::{Derivative, Field, State};
 
 /// One RK4 step of size `h` from `(t, x)` whose first-stage derivative `k1` the caller has
-/// already evaluated (it doubles as the output sample at `t`). `f(t, x)` evaluates the
+/// already evaluated (it doubles as the output sample at `t`). `f.at(t, x)` evaluates the
 /// closed-loop derivative.
 #[inline(always)]
 pub fn rk4_step<const N: usize, E>(
@@ -12,12 +12,12 @@ pub fn rk4_step<const N: usize, E>(
     x: &State<N>,
     k1: &Derivative<N>,
     h: f64,
-    mut f: impl FnMut(f64, &State<N>) -> Result<Derivative<N>, E>,
+    mut f: impl Field<N, Error = E>,
 ) -> Result<State<N>, E> {
     let half = 0.5 * h;
-    let k2 = f(t + half, &x.add_scaled(k1, half))?;
-    let k3 = f(t + half, &x.add_scaled(&k2, half))?;
-    let k4 = f(t + h, &x.add_scaled(&k3, h))?;
+    let k2 = f.at(t + half, &x.add_scaled(k1, half))?;
+    let k3 = f.at(t + half, &x.add_scaled(&k2, half))?;
+    let k4 = f.at(t + h, &x.add_scaled(&k3, h))?;
     let w = h / 6.0;
     Ok(State {
         q: x.q + (k1.dq + (k2.dq + k3.dq) * 2.0 + k4.dq) * w,
