@@ -10,6 +10,8 @@
 # metrics and 10,000 CSV rows with V and V̇); and each one's ratio to the -O2 C loop. Brazo's
 # figures are its whole process (parse, build, run, print: a few ms of the ~0.3 s). The final
 # q1 of the C loop and of Brazo's CSV are printed too: the same trajectory.
+# BRAZO_BASELINE=/path/to/an/older/brazo adds its two rows, measured in the same alternation
+# (a before/after of a change).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 reps=5
@@ -32,24 +34,37 @@ scenario=assets/bench/seed000_law23_1M_steps.toml
 steps=1000000
 
 now() { date +%s.%N; }
-best_c_O2=0; best_c_O3=0; best_run=0; best_csv=0
+best_c_O2=0; best_c_O3=0; best_run=0; best_csv=0; base_run=0; base_csv=0
+baseline="${BRAZO_BASELINE:-}"
+rate() { awk -v a="$1" -v b="$2" -v n="$steps" 'BEGIN { print n / (b - a) }'; }
 better() { awk -v a="$1" -v b="$2" 'BEGIN { print (a > b ? a : b) }'; }
 for r in $(seq 1 "$reps"); do
   c=$("$out/c_O2" "$steps" 1e-4 2>&1 >/dev/null); best_c_O2=$(better "$best_c_O2" "$c")
   c=$("$out/c_O3" "$steps" 1e-4 2>&1 >/dev/null); best_c_O3=$(better "$best_c_O3" "$c")
   t0=$(now); "$brazo" run "$scenario" >/dev/null; t1=$(now)
-  best_run=$(better "$best_run" "$(awk -v a="$t0" -v b="$t1" -v n="$steps" 'BEGIN { print n / (b - a) }')")
+  best_run=$(better "$best_run" "$(rate "$t0" "$t1")")
   t0=$(now); "$brazo" run "$scenario" --csv "$out/rows.csv" --every 100 >/dev/null; t1=$(now)
-  best_csv=$(better "$best_csv" "$(awk -v a="$t0" -v b="$t1" -v n="$steps" 'BEGIN { print n / (b - a) }')")
+  best_csv=$(better "$best_csv" "$(rate "$t0" "$t1")")
+  if [ -n "$baseline" ]; then
+    t0=$(now); "$baseline" run "$scenario" >/dev/null; t1=$(now)
+    base_run=$(better "$base_run" "$(rate "$t0" "$t1")")
+    t0=$(now); "$baseline" run "$scenario" --csv "$out/base_rows.csv" --every 100 >/dev/null; t1=$(now)
+    base_csv=$(better "$base_csv" "$(rate "$t0" "$t1")")
+  fi
 done
 q_c=$("$out/c_O2" "$steps" 1e-4 2>/dev/null)
 q_brazo=$(tail -1 "$out/rows.csv" | cut -d, -f2)
 echo "== law (23), seed-000 arm, RK4 h = 1e-4, $steps steps (best of $reps, alternating) =="
-awk -v o2="$best_c_O2" -v o3="$best_c_O3" -v run="$best_run" -v csv="$best_csv" 'BEGIN {
+awk -v o2="$best_c_O2" -v o3="$best_c_O3" -v run="$best_run" -v csv="$best_csv" \
+  -v brun="$base_run" -v bcsv="$base_csv" 'BEGIN {
   printf "%-52s %10s %10s\n", "", "M steps/s", "vs C -O2"
   printf "%-52s %10.2f %9.2fx\n", "C loop, gcc -O2", o2 / 1e6, 1
   printf "%-52s %10.2f %9.2fx\n", "C loop, gcc -O3 -march=native", o3 / 1e6, o3 / o2
   printf "%-52s %10.2f %9.2fx\n", "brazo run (metrics)", run / 1e6, run / o2
   printf "%-52s %10.2f %9.2fx\n", "brazo run --csv --every 100 (metrics, V and V̇ rows)", csv / 1e6, csv / o2
+  if (brun > 0) {
+    printf "%-52s %10.2f %9.2fx\n", "baseline brazo run", brun / 1e6, brun / o2
+    printf "%-52s %10.2f %9.2fx\n", "baseline brazo run --csv --every 100", bcsv / 1e6, bcsv / o2
+  }
 }'
 echo "final q1: C loop $q_c, brazo $q_brazo (rad)"
