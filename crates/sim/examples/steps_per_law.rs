@@ -13,36 +13,20 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
+#[path = "../benches/common/mod.rs"]
+mod common;
+
 use brazo_sim::control::{ControllerConfig, ControllerKind};
 use brazo_sim::{Scenario, Session};
 
-/// The controller settings of `benches/steps.rs`.
+/// The controller settings of `benches/steps.rs` (its `common` module, shared).
 fn config(kind: ControllerKind) -> ControllerConfig {
     let mut c = ControllerConfig::new(kind);
-    match kind {
-        ControllerKind::LyapunovCosh
-        | ControllerKind::LyapunovLogcosh
-        | ControllerKind::LyapunovQuadratic => {
-            c.set("alpha", vec![0.3, 0.3]);
-        }
-        ControllerKind::Sliding => {
-            c.set("lambda", vec![1.0, 1.0]);
-            c.set("k", vec![1.0, 1.0]);
-            c.set("switch", "sign");
-        }
-        ControllerKind::BoundedFamily => {
-            c.set("kp_hat", vec![0.05, 0.05]);
-            c.set("kv_hat", vec![0.01, 0.01]);
-            c.set("psi", vec![1.0, 1.0]);
-        }
-        ControllerKind::PdGravity => {
-            c.set("kp", vec![0.5, 0.5]);
-            c.set("kv", vec![0.05, 0.05]);
-        }
-        ControllerKind::ComputedTorque => {
-            c.set("kp", vec![100.0, 100.0]);
-            c.set("kv", vec![20.0, 20.0]);
-        }
+    for (key, values) in common::gains(kind) {
+        c.set(key, values.to_vec());
+    }
+    if kind == ControllerKind::Sliding {
+        c.set("switch", "sign");
     }
     c
 }
@@ -71,12 +55,10 @@ fn default_steps(kind: ControllerKind) -> u64 {
     }
 }
 
-/// Runs `steps` steps; the final `q[0]`.
+/// Runs `steps` steps (`Session::step_many`, as the app and `brazo run` do); the final `q[0]`.
 fn run(s: &mut Session, kind: ControllerKind, steps: u64) -> Result<f64, String> {
-    for _ in 0..steps {
-        s.step()
-            .map_err(|e| format!("{}: step {}: {e}", kind.key(), s.steps()))?;
-    }
+    s.step_many(steps)
+        .map_err(|e| format!("{}: step {}: {e}", kind.key(), s.steps()))?;
     Ok(s.sample().map_err(|e| format!("{}: {e}", kind.key()))?.q[0])
 }
 
