@@ -117,60 +117,47 @@ impl Job {
     /// and run them with the batch engine (the scalar one where it does not apply).
     #[cfg(not(target_arch = "wasm32"))]
     fn spawn(&mut self) {
-        let batch = brazo_sim::sweep::batch_for(&self.base).ok().map(Arc::new);
-        let workers =
-            std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
-        let next_task = Arc::new(AtomicUsize::new(0));
-        for _ in 0..workers {
-            let (base, order, cells, done, cancel, next_task, batch) = (
-                self.base.clone(),
-                self.order.clone(),
-                self.cells.clone(),
-                self.done.clone(),
-                self.cancel.clone(),
-                next_task.clone(),
-                batch.clone(),
-            );
-            let spawned =
-                std::thread::Builder::new()
-                    .name("brazo-roa".into())
-                    .spawn(move || loop {
-                        let t = next_task.fetch_add(1, Ordering::Relaxed);
-                        let Some(task) = order.chunks(TASK).nth(t) else {
-                            break;
-                        };
-                        if cancel.load(Ordering::Relaxed) {
-                            break;
-                        }
-                        let points: Vec<(f64, f64)> = task
-                            .iter()
-                            .map(|&(i, j)| (angle_deg(i), angle_deg(j)))
-                            .collect();
-                        let result = match &batch {
-                            Some(b) => brazo_sim::sweep::run_points(b, &base, &points),
-                            None => points
-                                .iter()
-                                .map(|&(a, b)| brazo_sim::sweep::run_point(&base, a, b))
-                                .collect(),
-                        };
-                        if cancel.load(Ordering::Relaxed) {
-                            break;
-                        }
-                        for (&at, cell) in task.iter().zip(result) {
-                            store(&cells, at, cell);
-                        }
-                        done.fetch_add(task.len(), Ordering::Relaxed);
-                    });
-            if spawned.is_err() {
-                return; // no thread: the frame's time slices do the work
-            }
-        }
-        self.threaded = true;
-        self.engine = if batch.is_some() {
+        let batch = brazo_sim::sweep::batch_for(&self.base).ok();
+        let (base, order, cells, done, cancel) = (
+            self.base.clone(),
+            self.order.clone(),
+            self.cells.clone(),
+            self.done.clone(),
+            self.cancel.clone(),
+        );
+        let engine = if batch.is_some() {
             "batch engine, worker threads"
         } else {
             "scalar engine, worker threads"
         };
+        let tasks = self.order.len().div_ceil(TASK);
+        let started = crate::scan::spawn_workers("brazo-roa", tasks, &self.cancel, move |t| {
+            let task = &order[t * TASK..((t + 1) * TASK).min(order.len())];
+            let points: Vec<(f64, f64)> = task
+                .iter()
+                .map(|&(i, j)| (angle_deg(i), angle_deg(j)))
+                .collect();
+            let result = match &batch {
+                Some(b) => brazo_sim::sweep::run_points(b, &base, &points),
+                None => points
+                    .iter()
+                    .map(|&(a, b)| brazo_sim::sweep::run_point(&base, a, b))
+                    .collect(),
+            };
+            if cancel.load(Ordering::Relaxed) {
+                return false;
+            }
+            for (&at, cell) in task.iter().zip(result) {
+                store(&cells, at, cell);
+            }
+            done.fetch_add(task.len(), Ordering::Relaxed);
+            true
+        });
+        if !started {
+            return; // no thread: the frame's time slices do the work
+        }
+        self.threaded = true;
+        self.engine = engine;
     }
 
     #[cfg(target_arch = "wasm32")]

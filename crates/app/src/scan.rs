@@ -19,6 +19,40 @@ use crate::mini_plot::{mini_plot_ui, Curve, MiniPlot};
 /// Most values of one scan.
 pub const MAX_VALUES: usize = 64;
 
+/// Starts worker threads — one per core but the UI's, at most `tasks` — that take task
+/// indices `0..tasks` in order and run `work` on each, until the tasks are done, `cancel` is
+/// set, or `work` returns `false` (cancelled mid-task). The background frame of the scan and
+/// the region-of-attraction map. `false`: no thread could be started (the caller's frame
+/// time slices do the work instead).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn spawn_workers(
+    name: &str,
+    tasks: usize,
+    cancel: &Arc<AtomicBool>,
+    work: impl Fn(usize) -> bool + Send + Sync + 'static,
+) -> bool {
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get().saturating_sub(1))
+        .clamp(1, tasks.max(1));
+    let next = Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let work = Arc::new(work);
+    for _ in 0..workers {
+        let (next, cancel, work) = (next.clone(), cancel.clone(), work.clone());
+        let spawned = std::thread::Builder::new()
+            .name(name.into())
+            .spawn(move || loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= tasks || cancel.load(Ordering::Relaxed) || !work(i) {
+                    break;
+                }
+            });
+        if spawned.is_err() {
+            return false;
+        }
+    }
+    true
+}
+
 /// The wasm time slice of a frame that came `frame_dt_s` after the previous one: 30 % of it,
 /// 2–100 ms.
 pub fn slice_budget(frame_dt_s: f64) -> Duration {
@@ -173,52 +207,33 @@ impl Job {
     /// Native: one worker per core but one (the UI keeps it), each taking the next run.
     #[cfg(not(target_arch = "wasm32"))]
     fn spawn_workers(&mut self) {
-        let workers = std::thread::available_parallelism()
-            .map_or(1, |n| n.get().saturating_sub(1))
-            .clamp(1, self.scenarios.len());
-        let next = Arc::new(AtomicU64::new(0));
-        for _ in 0..workers {
-            let (scenarios, results, cancel, steps, next) = (
-                self.scenarios.clone(),
-                self.results.clone(),
-                self.cancel.clone(),
-                self.steps_done.clone(),
-                next.clone(),
-            );
-            let lyapunov = self.lyapunov;
-            let spawned = std::thread::Builder::new()
-                .name("brazo-scan".into())
-                .spawn(move || loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed) as usize;
-                    let Some(sc) = scenarios.get(i) else { break };
-                    if cancel.load(Ordering::Relaxed) {
-                        break;
+        let (scenarios, results, cancel, steps) = (
+            self.scenarios.clone(),
+            self.results.clone(),
+            self.cancel.clone(),
+            self.steps_done.clone(),
+        );
+        let lyapunov = self.lyapunov;
+        let store = move |i: usize, o: Outcome| {
+            results
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)[i] = Some(o);
+        };
+        self.threaded = spawn_workers("brazo-scan", self.scenarios.len(), &self.cancel, move |i| {
+            match Session::new(&scenarios[i]).map(|s| lyapunov_metric(s, lyapunov)) {
+                Ok(mut session) => match advance(&mut session, None, &cancel, &steps) {
+                    Some(o) => {
+                        store(i, o);
+                        true
                     }
-                    let mut session = match Session::new(sc).map(|s| lyapunov_metric(s, lyapunov)) {
-                        Ok(s) => s,
-                        Err(e) => {
-                            results
-                                .lock()
-                                .unwrap_or_else(std::sync::PoisonError::into_inner)[i] =
-                                Some(Outcome::failed(e.to_string()));
-                            continue;
-                        }
-                    };
-                    match advance(&mut session, None, &cancel, &steps) {
-                        Some(o) => {
-                            results
-                                .lock()
-                                .unwrap_or_else(std::sync::PoisonError::into_inner)[i] = Some(o);
-                        }
-                        None => break,
-                    }
-                });
-            if spawned.is_err() {
-                // No thread: the frame's time slices do the work.
-                return;
+                    None => false,
+                },
+                Err(e) => {
+                    store(i, Outcome::failed(e.to_string()));
+                    true
+                }
             }
-        }
-        self.threaded = true;
+        });
     }
 
     #[cfg(target_arch = "wasm32")]
