@@ -119,25 +119,36 @@ fn saturation_limits_the_applied_torque_only() {
     assert!(clipped > 0, "the test should exercise the limit");
 }
 
-#[test]
-fn live_retuning_takes_effect_at_the_next_control_sample() {
-    let text = planar2(
+/// The retune tests' scenario: sampled (1 ms) sliding mode with `sat`, k = 1.
+fn retune_scenario() -> String {
+    planar2(
         "kind = \"sliding\"\nk = [1.0, 1.0]\nswitch = \"sat\"\nphi = 0.5",
         [30.0, -60.0],
         1.0,
         1e-4,
         1e-3,
-    );
+    )
+}
+
+/// The retune tests' new gains: k = 10.
+fn retuned_gains() -> ControllerConfig {
+    let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
+    cfg.set("k", vec![10.0, 10.0])
+        .set("switch", "sat")
+        .set("phi", 0.5);
+    cfg
+}
+
+#[test]
+fn live_retuning_takes_effect_at_the_next_control_sample() {
+    let text = retune_scenario();
     let mut a = session(&text);
     let mut b = session(&text);
     for _ in 0..25 {
         a.step().unwrap();
         b.step().unwrap();
     }
-    let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
-    cfg.set("k", vec![10.0, 10.0])
-        .set("switch", "sat")
-        .set("phi", 0.5);
+    let cfg = retuned_gains();
     b.set_controller(&cfg).unwrap();
     // Steps 25..29 still run on the held old torque; the new law acts from step 30 (t = 3 ms).
     let mut ra = Vec::new();
@@ -252,22 +263,13 @@ fn step_many_is_n_steps_bit_for_bit() {
         );
     }
     // A retune between chunks takes effect at the same sample.
-    let text = planar2(
-        "kind = \"sliding\"\nk = [1.0, 1.0]\nswitch = \"sat\"\nphi = 0.5",
-        [30.0, -60.0],
-        1.0,
-        1e-4,
-        1e-3,
-    );
+    let text = retune_scenario();
     let (mut a, mut b) = (session(&text), session(&text));
     a.step_many(25).unwrap();
     for _ in 0..25 {
         b.step().unwrap();
     }
-    let mut cfg = ControllerConfig::new(ControllerKind::Sliding);
-    cfg.set("k", vec![10.0, 10.0])
-        .set("switch", "sat")
-        .set("phi", 0.5);
+    let cfg = retuned_gains();
     a.set_controller(&cfg).unwrap();
     b.set_controller(&cfg).unwrap();
     a.step_many(40).unwrap();

@@ -69,58 +69,54 @@ impl<const N: usize> Reference<N> {
                 dq: Vector::<N>::zeros(),
                 ddq: Vector::<N>::zeros(),
             },
-            Self::Sine { .. } | Self::TipCircle(_) => self.sample_curve(t_s),
-        }
-    }
-
-    /// The curved references (a call: they cost trigonometry anyway).
-    #[inline(never)]
-    fn sample_curve(&self, t_s: f64) -> ReferenceSample<N> {
-        match self {
-            Self::Ramp { q0, rate } => ReferenceSample {
-                q: q0 + rate * t_s,
-                dq: *rate,
-                ddq: Vector::<N>::zeros(),
-            },
-            Self::Setpoint { q } => ReferenceSample {
-                q: *q,
-                dq: Vector::<N>::zeros(),
-                ddq: Vector::<N>::zeros(),
-            },
             Self::Sine {
                 offset,
                 amplitude,
                 frequency_hz,
                 phase,
-            } => {
-                let mut s = ReferenceSample {
-                    q: *offset,
-                    dq: Vector::<N>::zeros(),
-                    ddq: Vector::<N>::zeros(),
-                };
-                for i in 0..N {
-                    let w = std::f64::consts::TAU * frequency_hz[i];
-                    let (sn, cs) = fmath::sin_cos(w * t_s + phase[i]);
-                    s.q[i] += amplitude[i] * sn;
-                    s.dq[i] = amplitude[i] * w * cs;
-                    s.ddq[i] = -amplitude[i] * w * w * sn;
-                }
-                s
-            }
-            Self::TipCircle(c) => {
-                let (q, dq, ddq) = c.joint_sample(t_s);
-                let mut s = ReferenceSample {
-                    q: Vector::<N>::zeros(),
-                    dq: Vector::<N>::zeros(),
-                    ddq: Vector::<N>::zeros(),
-                };
-                for i in 0..N.min(2) {
-                    s.q[i] = q[i];
-                    s.dq[i] = dq[i];
-                    s.ddq[i] = ddq[i];
-                }
-                s
-            }
+            } => sine_sample(offset, amplitude, frequency_hz, phase, t_s),
+            Self::TipCircle(c) => tip_circle_sample(c, t_s),
         }
     }
+}
+
+/// [`Reference::Sine`] at `t_s` (a call: it costs trigonometry anyway).
+#[inline(never)]
+fn sine_sample<const N: usize>(
+    offset: &Vector<N>,
+    amplitude: &Vector<N>,
+    frequency_hz: &Vector<N>,
+    phase: &Vector<N>,
+    t_s: f64,
+) -> ReferenceSample<N> {
+    let mut s = ReferenceSample {
+        q: *offset,
+        dq: Vector::<N>::zeros(),
+        ddq: Vector::<N>::zeros(),
+    };
+    for i in 0..N {
+        let w = std::f64::consts::TAU * frequency_hz[i];
+        let (sn, cs) = fmath::sin_cos(w * t_s + phase[i]);
+        s.q[i] += amplitude[i] * sn;
+        s.dq[i] = amplitude[i] * w * cs;
+        s.ddq[i] = -amplitude[i] * w * w * sn;
+    }
+    s
+}
+
+/// [`Reference::TipCircle`] at `t_s`, in its first two joints (a call, as above).
+#[inline(never)]
+fn tip_circle_sample<const N: usize>(c: &TipCircle, t_s: f64) -> ReferenceSample<N> {
+    let (q, dq, ddq) = c.joint_sample(t_s);
+    let mut s = ReferenceSample {
+        q: Vector::<N>::zeros(),
+        dq: Vector::<N>::zeros(),
+        ddq: Vector::<N>::zeros(),
+    };
+    for i in 0..N.min(2) {
+        s.q[i] = q[i];
+        s.dq[i] = dq[i];
+        s.ddq[i] = ddq[i];
+    }
+    s
 }
