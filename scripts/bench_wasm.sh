@@ -2,7 +2,8 @@
 # The simulation natively against the web build: builds brazo-sim's `steps_per_law` example
 # natively (release) and for wasm32-wasip1 with the web build's profile (`wasm-release`: "z"
 # for everything but the per-package overrides of Cargo.toml; the target features of
-# web/build.sh's WEB_RUSTFLAGS), runs both (the wasm under Node's WASI) and prints, per law,
+# web/build.sh's WEB_RUSTFLAGS) — there as the `brazo-web-bench` crate (crates/web-bench), so
+# that it is linked as the web app is: fat LTO whose final pass runs at "z" — runs both (the wasm under Node's WASI) and prints, per law,
 # native steps/s, wasm steps/s and their ratio. Each measurement is repeated (native and wasm
 # alternating) and the best kept, against noise from other work on the machine. The final
 # `q[0]` bits of every run must agree across builds (the same work was done).
@@ -85,8 +86,10 @@ for v in "${variants[@]}"; do
     for c in "${z_cfg[@]}"; do args+=(--config "${c/PROFILE/$profile}"); done
   fi
   echo "bench_wasm: building wasm32-wasip1 '$name' (profile $profile, RUSTFLAGS='$flags'${zflag:+, opt-level z for every package})"
-  RUSTFLAGS="$flags" cargo build --quiet "${args[@]}" -p brazo-sim --example steps_per_law --target wasm32-wasip1
-  cp "$target_dir/wasm32-wasip1/$profile/examples/steps_per_law.wasm" "$out/$name.wasm"
+  # The example as crates/web-bench builds it: like the web app, a crate at the profile's
+  # opt-level links brazo-sim with fat LTO, whose last pass runs at the linking crate's level.
+  RUSTFLAGS="$flags" cargo build --quiet "${args[@]}" -p brazo-web-bench --bin steps_per_law_web --target wasm32-wasip1
+  cp "$target_dir/wasm32-wasip1/$profile/steps_per_law_web.wasm" "$out/$name.wasm"
   names+=("$name")
 done
 built=$((SECONDS - start))

@@ -14,7 +14,8 @@ pub fn solve_spd<const N: usize>(m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<
     if N == 2 {
         // Cramer's rule, the same arithmetic a hand-written loop does.
         let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        if !(det.is_finite() && det > 0.0) {
+        // `det` finite and positive, in two comparisons (NaN fails both).
+        if !(det > 0.0 && det < f64::INFINITY) {
             return None;
         }
         let mut x = Vector::<N>::zeros();

@@ -22,13 +22,13 @@ use crate::stiffness::{self, StiffnessEstimate};
 
 /// The loop's vector field for RK4: its stages inline into the step (a closure of this
 /// size is called, not inlined, three times a step).
-struct Stages<'a, R: Robot<N>, L, M, const N: usize> {
+struct Stages<'a, R: Robot<N>, L, M, const N: usize, const PLAIN: bool> {
     sim: &'a Simulation<R, N>,
     law: &'a L,
     model: &'a M,
 }
 
-impl<R, L, M, const N: usize> Field<N> for Stages<'_, R, L, M, N>
+impl<R, L, M, const N: usize, const PLAIN: bool> Field<N> for Stages<'_, R, L, M, N, PLAIN>
 where
     R: Robot<N>,
     L: ControlLaw<N>,
@@ -37,7 +37,8 @@ where
     type Error = Singular;
     #[inline(always)]
     fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Singular> {
-        self.sim.derivative(self.law, self.model, t_s, x)
+        self.sim
+            .derivative::<L, PLAIN>(self.law, self.model, t_s, x)
     }
 }
 
@@ -276,13 +277,25 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         reference: &'a ReferenceSample<N>,
         dynamics: &'a Dynamics<N>,
     ) -> ControlInput<'a, N> {
+        self.input_as::<false>(t_s, x, reference, dynamics)
+    }
+
+    /// [`Self::input`]; `PLAIN` (see [`Self::is_plain`]) knows the arm frictionless.
+    #[inline(always)]
+    fn input_as<'a, const PLAIN: bool>(
+        &'a self,
+        t_s: f64,
+        x: &'a State<N>,
+        reference: &'a ReferenceSample<N>,
+        dynamics: &'a Dynamics<N>,
+    ) -> ControlInput<'a, N> {
         ControlInput {
             t_s,
             q: &x.q,
             dq: &x.dq,
             reference,
             dynamics,
-            friction: (!self.frictionless).then_some(&self.friction),
+            friction: (!PLAIN && !self.frictionless).then_some(&self.friction),
             mdot: None,
         }
     }
@@ -311,8 +324,21 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         reference: &ReferenceSample<N>,
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
-        if self.sensor.is_none() {
-            return self.command(law, t_s, x, reference, dynamics);
+        self.measured_command_as::<L, false>(law, t_s, x, reference, dynamics)
+    }
+
+    /// [`Self::measured_command`]; `PLAIN` knows there is no sensor noise.
+    #[inline(always)]
+    fn measured_command_as<L: ControlLaw<N>, const PLAIN: bool>(
+        &self,
+        law: &L,
+        t_s: f64,
+        x: &State<N>,
+        reference: &ReferenceSample<N>,
+        dynamics: &Dynamics<N>,
+    ) -> Vector<N> {
+        if PLAIN || self.sensor.is_none() {
+            return law.torque(&self.input_as::<PLAIN>(t_s, x, reference, dynamics));
         }
         let seen = State {
             q: x.q + self.held_offsets.0,
@@ -332,6 +358,25 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         tau: &Vector<N>,
         model: &Dynamics<N>,
     ) -> Option<Vector<N>> {
+        self.plant_acceleration_as::<false>(t_s, x, tau, model)
+    }
+
+    /// [`Self::plant_acceleration`]; `PLAIN` knows the plant is the model, frictionless and
+    /// undisturbed.
+    #[inline(always)]
+    fn plant_acceleration_as<const PLAIN: bool>(
+        &self,
+        t_s: f64,
+        x: &State<N>,
+        tau: &Vector<N>,
+        model: &Dynamics<N>,
+    ) -> Option<Vector<N>> {
+        if PLAIN {
+            return solve_spd(
+                &model.inertia,
+                &(tau - model.coriolis * x.dq - model.gravity),
+            );
+        }
         // Two calls, not one on a reference chosen at run time: a pointer to either the
         // model's terms or the plant's would keep both in memory (not registers) in every stage.
         match &self.plant {
@@ -394,12 +439,12 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// Plant and (for continuous control) controller at `(t, x)`.
     #[inline(always)]
     fn evaluate_at(&self, t_s: f64, x: &State<N>) -> Result<Evaluation<N>, SimError> {
-        self.evaluate_with(&self.controller, &self.robot.prepared(), t_s, x)
+        self.evaluate_with::<_, false>(&self.controller, &self.robot.prepared(), t_s, x)
     }
 
     /// [`Self::evaluate_at`] with the law given (`law` is `self.controller` or its variant).
     #[inline(always)]
-    fn evaluate_with<L: ControlLaw<N>>(
+    fn evaluate_with<L: ControlLaw<N>, const PLAIN: bool>(
         &self,
         law: &L,
         model: &impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
@@ -408,14 +453,14 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     ) -> Result<Evaluation<N>, SimError> {
         let dynamics = model(&x.q, &x.dq);
         let reference = self.reference.sample(t_s);
-        let tau_cmd = if self.is_sampled() {
+        let tau_cmd = if !PLAIN && self.is_sampled() {
             self.held_cmd
         } else {
-            self.measured_command(law, t_s, x, &reference, &dynamics)
+            self.measured_command_as::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
         let ddq = self
-            .plant_acceleration(t_s, x, &tau, &dynamics)
+            .plant_acceleration_as::<PLAIN>(t_s, x, &tau, &dynamics)
             .ok_or(SimError::SingularInertia { t_s })?;
         Ok(Evaluation {
             t_s,
@@ -432,7 +477,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// keeps (the same arithmetic as [`Self::evaluate_with`]). Fails with the time at which
     /// the inertia was singular.
     #[inline(always)]
-    fn derivative<L: ControlLaw<N>>(
+    fn derivative<L: ControlLaw<N>, const PLAIN: bool>(
         &self,
         law: &L,
         model: &impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
@@ -440,15 +485,15 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         x: &State<N>,
     ) -> Result<Derivative<N>, Singular> {
         let dynamics = model(&x.q, &x.dq);
-        let tau_cmd = if self.is_sampled() {
+        let tau_cmd = if !PLAIN && self.is_sampled() {
             self.held_cmd
         } else {
             let reference = self.reference.sample(t_s);
-            self.measured_command(law, t_s, x, &reference, &dynamics)
+            self.measured_command_as::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
         let ddq = self
-            .plant_acceleration(t_s, x, &tau, &dynamics)
+            .plant_acceleration_as::<PLAIN>(t_s, x, &tau, &dynamics)
             .ok_or(Singular(t_s))?;
         Ok(Derivative { dq: x.dq, ddq })
     }
@@ -529,13 +574,13 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         // The law is dispatched once a step, not in every stage: each variant gets its own
         // copy of the stages with the law inlined.
         let (e0, next, dopri) = match &self.controller {
-            Controller::LyapunovCosh(law) => self.advance(law),
-            Controller::LyapunovLogCosh(law) => self.advance(law),
-            Controller::LyapunovQuadratic(law) => self.advance(law),
-            Controller::Sliding(law) => self.advance(law),
-            Controller::BoundedFamily(law) => self.advance(law),
-            Controller::PdGravity(law) => self.advance(law),
-            Controller::ComputedTorque(law) => self.advance(law),
+            Controller::LyapunovCosh(law) => self.advance::<_, false>(law),
+            Controller::LyapunovLogCosh(law) => self.advance::<_, false>(law),
+            Controller::LyapunovQuadratic(law) => self.advance::<_, false>(law),
+            Controller::Sliding(law) => self.advance::<_, false>(law),
+            Controller::BoundedFamily(law) => self.advance::<_, false>(law),
+            Controller::PdGravity(law) => self.advance::<_, false>(law),
+            Controller::ComputedTorque(law) => self.advance::<_, false>(law),
         }?;
         self.commit(&e0, next, dopri)?;
         Ok(e0)
@@ -567,9 +612,37 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// `n` steps with `law`, which is the controller in effect (no retune is pending, and
     /// none can be asked for while this runs).
     fn steps_with<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
+        if self.is_plain() {
+            self.steps_as::<L, true>(law, n)
+        } else {
+            self.steps_as::<L, false>(law, n)
+        }
+    }
+
+    /// A run with none of the loop's options that act inside a step: continuous control,
+    /// the plant is the model, no friction, no disturbance, no sensor noise. Its steps take
+    /// a copy of the loop without those branches (`PLAIN`); the arithmetic is the same.
+    fn is_plain(&self) -> bool {
+        self.plant.is_none()
+            && self.disturbance.is_none()
+            && self.sensor.is_none()
+            && !self.is_sampled()
+            && self.frictionless
+    }
+
+    /// [`Self::steps_with`], `PLAIN` when [`Self::is_plain`].
+    fn steps_as<L: ControlLaw<N>, const PLAIN: bool>(
+        &mut self,
+        law: &L,
+        n: u64,
+    ) -> Result<(), SimError> {
         for _ in 0..n {
-            self.control_update();
-            let (e0, next, dopri) = self.advance(law)?;
+            if !PLAIN {
+                self.control_update();
+            } else {
+                self.updated_step = Some(self.step);
+            }
+            let (e0, next, dopri) = self.advance::<L, PLAIN>(law)?;
             self.commit(&e0, next, dopri)?;
         }
         Ok(())
@@ -594,7 +667,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// The step's integration: the evaluation at its start, the state it ends at and the
     /// step-size controller's state after it.
     #[inline(always)]
-    fn advance<L: ControlLaw<N>>(
+    fn advance<L: ControlLaw<N>, const PLAIN: bool>(
         &self,
         law: &L,
     ) -> Result<(Evaluation<N>, State<N>, Dopri5State), SimError> {
@@ -603,7 +676,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let x = self.state;
         // The model's constant products once a step, for all its stages.
         let model = self.robot.prepared();
-        let e0 = self.evaluate_with(law, &model, t, &x)?;
+        let e0 = self.evaluate_with::<L, PLAIN>(law, &model, t, &x)?;
         self.check_torque(&e0)?;
         let k1 = Derivative {
             dq: x.dq,
@@ -616,7 +689,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                 &x,
                 &k1,
                 h,
-                Stages {
+                Stages::<_, _, _, N, PLAIN> {
                     sim: self,
                     law,
                     model: &model,
@@ -625,7 +698,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             .map_err(Singular::error)?,
             Integrator::Dopri5 { rtol, atol } => {
                 let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut dopri, |tt, s| {
-                    self.derivative(law, &model, tt, s)
+                    self.derivative::<L, PLAIN>(law, &model, tt, s)
                 });
                 match r {
                     Ok(s) => s,
@@ -684,20 +757,27 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         Ok(())
     }
 
+    #[inline(always)]
     fn check_state(&self, next: &State<N>, t_next: f64) -> Result<(), SimError> {
         let b = self.settings.bounds;
+        // "Finite and within the bound" in one comparison: an infinite bound becomes the
+        // largest finite number (a NaN bound stays NaN, and every state fails it).
+        let finite = |bound: f64| if bound > f64::MAX { f64::MAX } else { bound };
+        let (max_q, max_v) = (finite(b.max_angle_rad), finite(b.max_speed_rad_s));
         for i in 0..N {
             let (p, v) = (next.q[i], next.dq[i]);
-            if !(p.is_finite() && p.abs() <= b.max_angle_rad) {
+            if !(p.abs() <= max_q) {
                 return Err(self.diverged(t_next, i, "position", p));
             }
-            if !(v.is_finite() && v.abs() <= b.max_speed_rad_s) {
+            if !(v.abs() <= max_v) {
                 return Err(self.diverged(t_next, i, "velocity", v));
             }
         }
         Ok(())
     }
 
+    #[cold]
+    #[inline(never)]
     fn diverged(&self, t_s: f64, joint: usize, quantity: &'static str, value: f64) -> SimError {
         let advice = match self.stiffness() {
             Some(est) => est.advice(self.settings.step_s, self.settings.control_period_steps, self.settings.integrator),
