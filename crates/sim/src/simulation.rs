@@ -760,16 +760,12 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     #[inline(always)]
     fn check_state(&self, next: &State<N>, t_next: f64) -> Result<(), SimError> {
         let b = self.settings.bounds;
-        // "Finite and within the bound" in one comparison: an infinite bound becomes the
-        // largest finite number (a NaN bound stays NaN, and every state fails it).
-        let finite = |bound: f64| if bound > f64::MAX { f64::MAX } else { bound };
-        let (max_q, max_v) = (finite(b.max_angle_rad), finite(b.max_speed_rad_s));
         for i in 0..N {
             let (p, v) = (next.q[i], next.dq[i]);
-            if !(p.abs() <= max_q) {
+            if !(p.is_finite() && p.abs() <= b.max_angle_rad) {
                 return Err(self.diverged(t_next, i, "position", p));
             }
-            if !(v.abs() <= max_v) {
+            if !(v.is_finite() && v.abs() <= b.max_speed_rad_s) {
                 return Err(self.diverged(t_next, i, "velocity", v));
             }
         }
