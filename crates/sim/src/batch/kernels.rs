@@ -28,22 +28,40 @@ pub struct LaneDynamics<const N: usize> {
     pub gravity: V<N>,
 }
 
+/// `[f(0), …, f(N − 1)]`: `core::array::from_fn` for the lane kernels. The standard one
+/// runs its closure through iterator adapters that are not `#[inline(always)]`: inside the
+/// engine's `#[target_feature]` functions they stay calls (a function without the features
+/// cannot inline a closure that has them), each copying its arrays through memory. This loop
+/// inlines into its caller, and so does `f`.
+#[inline(always)]
+pub fn lanes<const N: usize>(mut f: impl FnMut(usize) -> F) -> [F; N] {
+    let mut out = [F::zero(); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
 /// Every lane of a scalar vector.
 #[inline(always)]
 pub fn splat_v<const N: usize>(v: &Vector<N>) -> V<N> {
-    core::array::from_fn(|i| F::splat(v[i]))
+    lanes(|i| F::splat(v[i]))
 }
 
 /// Every lane of a scalar matrix.
 #[inline(always)]
 pub fn splat_m<const N: usize>(m: &Matrix<N>) -> Mx<N> {
-    core::array::from_fn(|r| core::array::from_fn(|c| F::splat(m[(r, c)])))
+    let mut out = [[F::zero(); N]; N];
+    for (r, row) in out.iter_mut().enumerate() {
+        *row = lanes(|c| F::splat(m[(r, c)]));
+    }
+    out
 }
 
 /// `A x`, nalgebra's order.
 #[inline(always)]
 pub fn mat_vec<const N: usize>(a: &Mx<N>, x: &V<N>) -> V<N> {
-    core::array::from_fn(|r| {
+    lanes(|r| {
         let mut y = a[r][0] * x[0];
         for c in 1..N {
             y = y + a[r][c] * x[c];
@@ -54,7 +72,7 @@ pub fn mat_vec<const N: usize>(a: &Mx<N>, x: &V<N>) -> V<N> {
 
 #[inline(always)]
 fn zip<const N: usize>(a: &V<N>, b: &V<N>, f: impl Fn(F, F) -> F) -> V<N> {
-    core::array::from_fn(|i| f(a[i], b[i]))
+    lanes(|i| f(a[i], b[i]))
 }
 
 #[inline(always)]
@@ -74,7 +92,7 @@ pub fn mul<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
 
 #[inline(always)]
 fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
-    core::array::from_fn(|i| F::splat(k) * a[i])
+    lanes(|i| F::splat(k) * a[i])
 }
 
 /// Dynamics of one robot model on lane groups.
@@ -333,8 +351,8 @@ impl<const N: usize> LaneLaw<N> for LyapunovCosh<N> {
     #[inline(always)]
     fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
         let e = x.error();
-        let ch: V<N> = core::array::from_fn(|i| e[i].map(fmath::cosh));
-        let sh: V<N> = core::array::from_fn(|i| e[i].map(fmath::sinh));
+        let ch: V<N> = lanes(|i| e[i].map(fmath::cosh));
+        let sh: V<N> = lanes(|i| e[i].map(fmath::sinh));
         let grad = mul(&sh, &mat_vec(&splat_m(&self.alpha), &ch));
         sub(&sub(&x.tracking_feedforward(), &grad), &x.error_rate())
     }
@@ -344,8 +362,8 @@ impl<const N: usize> LaneLaw<N> for LyapunovLogCosh<N> {
     #[inline(always)]
     fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
         let e = x.error();
-        let lc: V<N> = core::array::from_fn(|i| e[i].map(log_cosh));
-        let th: V<N> = core::array::from_fn(|i| e[i].map(fmath::tanh));
+        let lc: V<N> = lanes(|i| e[i].map(log_cosh));
+        let th: V<N> = lanes(|i| e[i].map(fmath::tanh));
         let half = mul(&th, &mat_vec(&splat_m(&self.alpha), &lc));
         let feedback = match self.variant {
             LogCoshVariant::Printed => half,
@@ -375,7 +393,7 @@ impl<const N: usize> LaneLaw<N> for Sliding<N> {
         let de = x.error_rate();
         let lambda = splat_v(&self.lambda);
         let s = add(&mul(&lambda, &x.error()), &de);
-        let sw: V<N> = core::array::from_fn(|i| switch(self.switch, s[i]));
+        let sw: V<N> = lanes(|i| switch(self.switch, s[i]));
         let accel = sub(
             &sub(&x.rddq, &mul(&lambda, &de)),
             &mul(&splat_v(&self.k), &sw),

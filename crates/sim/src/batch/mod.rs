@@ -21,7 +21,7 @@
 pub mod kernels;
 pub mod lanes;
 
-use kernels::{solve_spd, splat_v, sub, LaneDynamics, LaneInput, LaneLaw, LaneRobot, V};
+use kernels::{lanes, solve_spd, splat_v, sub, LaneDynamics, LaneInput, LaneLaw, LaneRobot, V};
 pub use lanes::LANES;
 use lanes::{Mask, F};
 
@@ -328,13 +328,14 @@ impl<const N: usize> Failures<N> {
 /// `x + k h`, per component.
 #[inline(always)]
 fn axpy<const N: usize>(x: &V<N>, k: &V<N>, h: f64) -> V<N> {
-    core::array::from_fn(|i| x[i] + k[i] * F::splat(h))
+    lanes(|i| x[i] + k[i] * F::splat(h))
 }
 
 /// The lane loop, compiled once per instruction set: `$features` are enabled for the
-/// module's functions, so the lane loops inside become AVX-512 / AVX2 instructions. The
-/// robot's dynamics and the law's torque are separate functions of the module (not inlined
-/// into every integrator stage: that kept compile times sane).
+/// module's functions, so the lane loops inside become AVX-512 / AVX2 instructions. Only
+/// `sin_cos` stays out of line (three calls a stage); the robot's dynamics and the law's
+/// torque inline into the stage. Nothing inside may go through `core::array::from_fn`
+/// ([`kernels::lanes`] says why).
 macro_rules! isa {
     ($module:ident $(, $features:literal)?) => {
         mod $module {
@@ -347,19 +348,19 @@ macro_rules! isa {
             }
 
             $(#[target_feature(enable = $features)])?
-            #[inline(never)]
+            #[inline]
             fn dynamics<R: LaneRobot<N>, const N: usize>(r: &R, q: &V<N>, dq: &V<N>) -> LaneDynamics<N> {
                 r.lane_dynamics(q, dq, |x| sin_cos(x))
             }
 
             $(#[target_feature(enable = $features)])?
-            #[inline(never)]
+            #[inline]
             fn torque<W: LaneLaw<N>, const N: usize>(w: &W, x: &LaneInput<'_, N>) -> V<N> {
                 w.lane_torque(x)
             }
 
-/// One step's closed-loop evaluation on lanes: the law's command (or the held one), the
-/// saturated torque and the plant's acceleration, with the lanes whose `M` was singular.
+/// One step's closed-loop evaluation on lanes: the law's command (or the held one) and the
+/// plant's acceleration under the saturated torque, with the lanes whose `M` was singular.
 #[inline]
         $(#[target_feature(enable = $features)])?
         fn evaluate<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
@@ -370,7 +371,7 @@ macro_rules! isa {
     t: f64,
     held: Option<&V<N>>,
     friction: &V<N>,
-) -> (V<N>, V<N>, Mask, LaneDynamics<N>) {
+) -> (V<N>, V<N>, Mask) {
     let d = dynamics(&e.robot, q, dq);
     let cmd = match held {
         Some(h) => *h,
@@ -389,13 +390,13 @@ macro_rules! isa {
     };
     let tau: V<N> = match &e.limit {
         None => cmd,
-        Some(l) => core::array::from_fn(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
+        Some(l) => lanes(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
     };
     // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
     let cdq = kernels::mat_vec(&d.coriolis, dq);
-    let rhs: V<N> = core::array::from_fn(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
+    let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
     let (ddq, singular) = solve_spd(&d.inertia, &rhs);
-    (cmd, ddq, singular, d)
+    (cmd, ddq, singular)
 }
 
 /// The lane loop: [`Simulation::step`] for [`LANES`] states at once, then `finish`.
@@ -450,7 +451,7 @@ $(#[target_feature(enable = $features)])?
         }
         let hold = sampled.then_some(&held);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let (cmd0, a1, singular, _) = evaluate(e, law, &q, &dq, t, hold, &friction);
+        let (cmd0, a1, singular) = evaluate(e, law, &q, &dq, t, hold, &friction);
         fail.mark(singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = cmd0[i].is_finite().invert();
@@ -461,20 +462,20 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let q2 = axpy(&q, &dq, half);
         let v2 = axpy(&dq, &a1, half);
-        let (_, a2, s2, _) = evaluate(e, law, &q2, &v2, t + half, hold, &friction);
+        let (_, a2, s2) = evaluate(e, law, &q2, &v2, t + half, hold, &friction);
         fail.mark(s2, t + half, step, None, "singular inertia");
         let q3 = axpy(&q, &v2, half);
         let v3 = axpy(&dq, &a2, half);
-        let (_, a3, s3, _) = evaluate(e, law, &q3, &v3, t + half, hold, &friction);
+        let (_, a3, s3) = evaluate(e, law, &q3, &v3, t + half, hold, &friction);
         fail.mark(s3, t + half, step, None, "singular inertia");
         let q4 = axpy(&q, &v3, h);
         let v4 = axpy(&dq, &a3, h);
-        let (_, a4, s4, _) = evaluate(e, law, &q4, &v4, t + h, hold, &friction);
+        let (_, a4, s4) = evaluate(e, law, &q4, &v4, t + h, hold, &friction);
         fail.mark(s4, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
-        let nq: V<N> = core::array::from_fn(|i| q[i] + (dq[i] + (v2[i] + v3[i]) * two + v4[i]) * wl);
-        let nv: V<N> = core::array::from_fn(|i| dq[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * wl);
+        let nq: V<N> = lanes(|i| q[i] + (dq[i] + (v2[i] + v3[i]) * two + v4[i]) * wl);
+        let nv: V<N> = lanes(|i| dq[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * wl);
         // Metrics of the row at t (Simulation::record_metrics).
         let rq = splat_v(&e.reference.sample(t).q);
         record(&q, &rq, t, &mut candidate, &mut above);
