@@ -214,7 +214,7 @@ impl<const N: usize> BoundedFamily<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let mut tau = x.dynamics.gravity;
         for i in 0..N {

@@ -16,7 +16,7 @@ pub struct ComputedTorque<const N: usize> {
 }
 
 impl<const N: usize> ControlLaw<N> for ComputedTorque<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let d = x.dynamics;
         let a = x.reference.ddq

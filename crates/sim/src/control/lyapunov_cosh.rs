@@ -26,7 +26,7 @@ impl<const N: usize> LyapunovCosh<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovCosh<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let (grad, _) = self.gradient(&x.error());
         x.tracking_feedforward() - grad - x.error_rate()

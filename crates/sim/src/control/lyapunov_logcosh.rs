@@ -54,7 +54,7 @@ pub(crate) fn log_cosh(x: f64) -> f64 {
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let (half, _) = self.half_gradient(&x.error());
         let feedback = match self.variant {

@@ -13,7 +13,7 @@ pub struct LyapunovQuadratic<const N: usize> {
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovQuadratic<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         x.tracking_feedforward() - 2.0 * (self.alpha * x.error()) - x.error_rate()
     }

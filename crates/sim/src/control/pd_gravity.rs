@@ -16,7 +16,7 @@ pub struct PdGravity<const N: usize> {
 }
 
 impl<const N: usize> ControlLaw<N> for PdGravity<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let qt = x.reference.q - x.q;
         let dqt = x.reference.dq - x.dq;

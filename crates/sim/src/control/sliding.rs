@@ -69,7 +69,7 @@ impl<const N: usize> Sliding<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for Sliding<N> {
-    #[inline]
+    #[inline(always)]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         let de = x.error_rate();
         let s = self.surface(&x.error(), &de);
