@@ -117,23 +117,25 @@ fn main() {
     trig();
 }
 
-/// `sin_cos` on lane groups against `fmath::sin_cos` one value at a time.
+/// `sin_cos` on lane groups (with the engine's instruction set) against `fmath::sin_cos`
+/// one value at a time.
 fn trig() {
-    use brazo_sim::batch::lanes::{sin_cos, F, LANES};
+    use brazo_sim::batch::lanes::{F, LANES};
     let xs: Vec<f64> = (0..4096)
         .map(|k| -7.0 + 14.0 * f64::from(k) / 4096.0)
         .collect();
+    let groups: Vec<F> = xs
+        .chunks_exact(LANES)
+        .map(|c| F(c.try_into().expect("lane group")))
+        .collect();
+    let (mut s, mut c) = (groups.clone(), groups.clone());
     let reps = 200;
     let calls = (xs.len() * reps) as f64;
     let t_lanes = best_of(5, || {
-        let mut acc = F::zero();
         for _ in 0..reps {
-            for c in xs.chunks_exact(LANES) {
-                let (s, co) = sin_cos(F(c.try_into().expect("lane group")));
-                acc = acc + s + co;
-            }
+            Batch::sin_cos_lanes(black_box(&groups), &mut s, &mut c);
+            black_box((&s, &c));
         }
-        black_box(acc);
     });
     let t_scalar = best_of(5, || {
         let mut acc = 0.0;
@@ -146,7 +148,8 @@ fn trig() {
         black_box(acc);
     });
     println!(
-        "\nsin_cos: lanes {:.1} ns per value, libm {:.1} ns per value ({:.2}x)",
+        "\nsin_cos: lanes ({}) {:.1} ns per value, libm {:.1} ns per value ({:.2}x)",
+        Batch::instruction_set(),
         t_lanes / calls * 1e9,
         t_scalar / calls * 1e9,
         t_scalar / t_lanes

@@ -218,6 +218,22 @@ impl Batch {
         }
     }
 
+    /// `(sin, cos)` of every lane of `x` into `s` and `c` (as far as the shortest), with
+    /// the instruction set [`Batch::run`] uses: what the engine's trigonometry costs.
+    pub fn sin_cos_lanes(x: &[F], s: &mut [F], c: &mut [F]) {
+        match Level::best() {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Level::best` found these features on this CPU.
+            #[allow(unsafe_code)]
+            Level::Avx512 => unsafe { avx512::sin_cos_slice(x, s, c) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            #[allow(unsafe_code)]
+            Level::Avx2 => unsafe { avx2::sin_cos_slice(x, s, c) },
+            Level::Baseline => baseline::sin_cos_slice(x, s, c),
+        }
+    }
+
     fn run_at(&self, starts: &[(Vec<f64>, Vec<f64>)], level: Level) -> Vec<LaneOutcome> {
         for (q, dq) in starts {
             assert!(
@@ -345,6 +361,14 @@ macro_rules! isa {
             #[inline(never)]
             fn sin_cos(x: F) -> (F, F) {
                 lanes::sin_cos(x)
+            }
+
+            /// [`Batch::sin_cos_lanes`] with this module's instruction set.
+            $(#[target_feature(enable = $features)])?
+            pub(super) fn sin_cos_slice(x: &[F], s: &mut [F], c: &mut [F]) {
+                for ((x, s), c) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+                    (*s, *c) = sin_cos(*x);
+                }
             }
 
             $(#[target_feature(enable = $features)])?
