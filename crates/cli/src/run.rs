@@ -1,9 +1,92 @@
 //! `brazo run`.
 
 use std::path::Path;
+use std::sync::mpsc;
+use std::thread::JoinHandle;
 
-use anyhow::Context as _;
+use anyhow::{anyhow, Context as _};
 use brazo_sim::metrics::MetricsReport;
+use brazo_sim::Sample;
+
+/// Rows travel to the writer thread in batches of this many.
+const BATCH: usize = 256;
+
+/// The CSV of a run, written by a thread of its own: formatting a row's 13 numbers costs
+/// about as much as 100 steps, and on another core it overlaps the stepping. Rows keep
+/// their order; a row handed over before a failure is written.
+struct CsvSink {
+    batch: Vec<Sample>,
+    tx: Option<mpsc::SyncSender<Vec<Sample>>>,
+    thread: Option<JoinHandle<anyhow::Result<()>>>,
+}
+
+impl CsvSink {
+    /// Creates `path`, writes the header for `dof` joints and starts the writer.
+    fn create(path: &Path, dof: usize) -> anyhow::Result<Self> {
+        let f = std::fs::File::create(path)
+            .with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
+        w.write_record(brazo_sim::csv_header(dof))?;
+        // A few batches in flight: a slow disk holds the simulation back, not memory.
+        let (tx, rx) = mpsc::sync_channel::<Vec<Sample>>(4);
+        let thread = std::thread::Builder::new()
+            .name("brazo-csv".into())
+            .spawn(move || -> anyhow::Result<()> {
+                for batch in rx {
+                    for row in &batch {
+                        w.write_record(row.csv_row())?;
+                    }
+                }
+                w.flush()?;
+                Ok(())
+            })
+            .context("cannot start the CSV writer thread")?;
+        Ok(Self {
+            batch: Vec::with_capacity(BATCH),
+            tx: Some(tx),
+            thread: Some(thread),
+        })
+    }
+
+    /// Queues a row.
+    fn push(&mut self, row: Sample) -> anyhow::Result<()> {
+        self.batch.push(row);
+        if self.batch.len() >= BATCH {
+            self.send()?;
+        }
+        Ok(())
+    }
+
+    fn send(&mut self) -> anyhow::Result<()> {
+        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        let sent = self.tx.as_ref().is_some_and(|tx| tx.send(batch).is_ok());
+        if sent {
+            return Ok(());
+        }
+        // The writer has stopped: its error says why.
+        self.tx = None;
+        self.join()?;
+        Err(anyhow!("the CSV writer stopped"))
+    }
+
+    /// Writes what is queued, flushes and waits for the writer.
+    fn finish(mut self) -> anyhow::Result<()> {
+        if !self.batch.is_empty() {
+            self.send()?;
+        }
+        self.tx = None;
+        self.join()
+    }
+
+    fn join(&mut self) -> anyhow::Result<()> {
+        match self.thread.take() {
+            Some(t) => t
+                .join()
+                .map_err(|_| anyhow!("the CSV writer thread panicked"))?,
+            None => Ok(()),
+        }
+    }
+}
 
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$}"))
@@ -65,13 +148,7 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     let mut writer = match csv {
-        Some(p) => {
-            let f = std::fs::File::create(p)
-                .with_context(|| format!("cannot create {}", p.display()))?;
-            let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
-            w.write_record(brazo_sim::csv_header(session.dof()))?;
-            Some(w)
-        }
+        Some(p) => Some(CsvSink::create(p, session.dof())?),
         None => None,
     };
     let total = session.total_steps();
@@ -81,7 +158,7 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
         while k < total {
             let mut n = total - k;
             if let Some(w) = writer.as_mut() {
-                w.write_record(session.step_sample()?.csv_row())?;
+                w.push(session.step_sample()?)?;
                 k += 1;
                 n = (every - 1).min(total - k);
             }
@@ -91,14 +168,14 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
         let last = session.finish()?;
         if let Some(w) = writer.as_mut() {
             if total % every == 0 {
-                w.write_record(last.csv_row())?;
+                w.push(last)?;
             }
         }
         Ok(())
     })();
     // Rows written before a failure are kept.
-    if let Some(mut w) = writer {
-        w.flush().context("flushing CSV")?;
+    if let Some(w) = writer {
+        w.finish().context("writing CSV")?;
     }
     match outcome {
         Ok(()) => {
