@@ -465,3 +465,56 @@ fn params_lists_every_declared_key() {
         }
     }
 }
+
+/// The CSV is written by a thread of its own: when the run diverges, every row before the
+/// failing step is in the file (here more than one of its 256-row batches), in order.
+#[test]
+fn a_diverging_run_keeps_every_row_before_the_failure() {
+    let div = tmp("div_late.toml");
+    let text = std::fs::read_to_string(assets("seed000_table45_ctrl19.toml"))
+        .unwrap()
+        .replace("step_s = 1e-4", "step_s = 5.8e-4");
+    std::fs::write(&div, text).unwrap();
+    let csv = tmp("div_late.csv");
+    let o = brazo()
+        .arg("run")
+        .arg(&div)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    let step: usize = e
+        .split("(step ")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no failing step in {e}"));
+    assert!(step > 600, "the run should fail late: {e}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let times: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    // One row per step before the failing one: steps 0 … step − 1.
+    assert_eq!(times.len(), step, "{e}");
+    for (k, t) in times.iter().enumerate() {
+        assert!((t - k as f64 * 5.8e-4).abs() < 1e-12, "row {k}: t = {t}");
+    }
+}
+
+/// A CSV that cannot be written ends the run with the writer's error (not a hang, not a
+/// silent success).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_csv_that_cannot_be_written_is_an_error() {
+    let o = brazo()
+        .args(["run", "seed000_table45_ctrl23", "--csv", "/dev/full"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("No space left on device"), "{e}");
+}
