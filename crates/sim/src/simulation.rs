@@ -614,6 +614,13 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     fn steps_with<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
         if self.is_plain() {
             self.steps_as::<L, true>(law, n)
+        } else if cfg!(target_arch = "wasm32") {
+            // The web build keeps two copies of the step per law, not three (the general
+            // one is `step`'s): each costs about 100 kB of gzipped wasm.
+            for _ in 0..n {
+                self.step()?;
+            }
+            Ok(())
         } else {
             self.steps_as::<L, false>(law, n)
         }
