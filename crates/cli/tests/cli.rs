@@ -20,6 +20,25 @@ fn tmp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// `brazo run` of law (19) (`seed000_table45_ctrl19`) at step `step_s` with `--csv`: the
+/// output and the CSV's path.
+fn run_ctrl19_at(step_s: &str, name: &str) -> (std::process::Output, PathBuf) {
+    let scen = tmp(&format!("{name}.toml"));
+    let text = std::fs::read_to_string(assets("seed000_table45_ctrl19.toml"))
+        .unwrap()
+        .replace("step_s = 1e-4", &format!("step_s = {step_s}"));
+    std::fs::write(&scen, text).unwrap();
+    let csv = tmp(&format!("{name}.csv"));
+    let o = brazo()
+        .arg("run")
+        .arg(&scen)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    (o, csv)
+}
+
 fn short_scenario(name: &str, duration_s: f64) -> PathBuf {
     let text = std::fs::read_to_string(assets(name)).unwrap();
     let text = text
@@ -358,19 +377,7 @@ fn errors_exit_nonzero_with_one_clear_line() {
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
 
     // A diverging run: exit 1, the error says when and what to change, CSV rows are kept.
-    let div = tmp("div.toml");
-    let text = std::fs::read_to_string(assets("seed000_table45_ctrl19.toml"))
-        .unwrap()
-        .replace("step_s = 1e-4", "step_s = 1e-3");
-    std::fs::write(&div, text).unwrap();
-    let csv = tmp("div.csv");
-    let o = brazo()
-        .arg("run")
-        .arg(&div)
-        .arg("--csv")
-        .arg(&csv)
-        .output()
-        .unwrap();
+    let (o, csv) = run_ctrl19_at("1e-3", "div");
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -470,19 +477,7 @@ fn params_lists_every_declared_key() {
 /// failing step is in the file (here more than one of its 256-row batches), in order.
 #[test]
 fn a_diverging_run_keeps_every_row_before_the_failure() {
-    let div = tmp("div_late.toml");
-    let text = std::fs::read_to_string(assets("seed000_table45_ctrl19.toml"))
-        .unwrap()
-        .replace("step_s = 1e-4", "step_s = 5.8e-4");
-    std::fs::write(&div, text).unwrap();
-    let csv = tmp("div_late.csv");
-    let o = brazo()
-        .arg("run")
-        .arg(&div)
-        .arg("--csv")
-        .arg(&csv)
-        .output()
-        .unwrap();
+    let (o, csv) = run_ctrl19_at("5.8e-4", "div_late");
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     let step: usize = e

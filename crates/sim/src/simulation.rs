@@ -314,22 +314,10 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     /// The controller's command at the true state `x`: it sees `x` plus the held measurement
-    /// offsets when sensor noise is on (and evaluates its model there).
+    /// offsets when sensor noise is on (and evaluates its model there). `PLAIN` (see
+    /// [`Self::is_plain`]) knows there is no sensor noise.
     #[inline(always)]
-    fn measured_command<L: ControlLaw<N>>(
-        &self,
-        law: &L,
-        t_s: f64,
-        x: &State<N>,
-        reference: &ReferenceSample<N>,
-        dynamics: &Dynamics<N>,
-    ) -> Vector<N> {
-        self.measured_command_as::<L, false>(law, t_s, x, reference, dynamics)
-    }
-
-    /// [`Self::measured_command`]; `PLAIN` knows there is no sensor noise.
-    #[inline(always)]
-    fn measured_command_as<L: ControlLaw<N>, const PLAIN: bool>(
+    fn measured_command<L: ControlLaw<N>, const PLAIN: bool>(
         &self,
         law: &L,
         t_s: f64,
@@ -349,22 +337,10 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     /// The plant's acceleration under the applied torque (and the disturbance), with the
-    /// simulated arm's terms (`model` when the arm is the model).
+    /// simulated arm's terms (`model` when the arm is the model). `PLAIN` knows the plant is
+    /// the model, frictionless and undisturbed.
     #[inline(always)]
-    fn plant_acceleration(
-        &self,
-        t_s: f64,
-        x: &State<N>,
-        tau: &Vector<N>,
-        model: &Dynamics<N>,
-    ) -> Option<Vector<N>> {
-        self.plant_acceleration_as::<false>(t_s, x, tau, model)
-    }
-
-    /// [`Self::plant_acceleration`]; `PLAIN` knows the plant is the model, frictionless and
-    /// undisturbed.
-    #[inline(always)]
-    fn plant_acceleration_as<const PLAIN: bool>(
+    fn plant_acceleration<const PLAIN: bool>(
         &self,
         t_s: f64,
         x: &State<N>,
@@ -456,11 +432,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let tau_cmd = if !PLAIN && self.is_sampled() {
             self.held_cmd
         } else {
-            self.measured_command_as::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
+            self.measured_command::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
         let ddq = self
-            .plant_acceleration_as::<PLAIN>(t_s, x, &tau, &dynamics)
+            .plant_acceleration::<PLAIN>(t_s, x, &tau, &dynamics)
             .ok_or(SimError::SingularInertia { t_s })?;
         Ok(Evaluation {
             t_s,
@@ -489,11 +465,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             self.held_cmd
         } else {
             let reference = self.reference.sample(t_s);
-            self.measured_command_as::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
+            self.measured_command::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
         let ddq = self
-            .plant_acceleration_as::<PLAIN>(t_s, x, &tau, &dynamics)
+            .plant_acceleration::<PLAIN>(t_s, x, &tau, &dynamics)
             .ok_or(Singular(t_s))?;
         Ok(Derivative { dq: x.dq, ddq })
     }
@@ -525,7 +501,8 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             let x = self.state;
             let dynamics = self.robot.dynamics(&x.q, &x.dq);
             let reference = self.reference.sample(t_s);
-            self.held_cmd = self.measured_command(&self.controller, t_s, &x, &reference, &dynamics);
+            self.held_cmd =
+                self.measured_command::<_, false>(&self.controller, t_s, &x, &reference, &dynamics);
         }
     }
 
@@ -811,7 +788,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let reference = self.reference.sample(t_s);
         let cmd = self.command(&self.controller, t_s, x, &reference, &dynamics);
         let tau = self.saturate(&cmd);
-        self.plant_acceleration(t_s, x, &tau, &dynamics)
+        self.plant_acceleration::<false>(t_s, x, &tau, &dynamics)
             .map(|ddq| Derivative { dq: x.dq, ddq })
     }
 }
