@@ -2,7 +2,7 @@
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
 //! - `brazo tables [--findings | --errata]`
-//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar]`
+//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar] [--trig exact|fast]`
 //! - `brazo merge A.csv B.csv... [--csv OUT.csv]`
 //! - `brazo link FILE [--base URL]`, `brazo link --decode LINK`
 //! - `brazo params [--markdown]`
@@ -114,6 +114,11 @@ enum Command {
         /// `scalar`: one at a time; `auto`: batch where the scenario allows it.
         #[arg(long, value_enum, default_value_t = sweep::Engine::Auto)]
         engine: sweep::Engine,
+        /// The batch engine's sines and cosines: `exact` (musl's, every cell the scalar
+        /// engine's bit for bit) or `fast` (within an ulp; trajectories within 1e-12 where
+        /// the flow contracts, not bit for bit).
+        #[arg(long, value_enum, default_value_t = sweep::TrigArg::Exact)]
+        trig: sweep::TrigArg,
     },
     /// Print the link (URL with `#v1=…`) that opens a scenario in the web app, exactly.
     Link {
@@ -190,7 +195,16 @@ fn main() -> ExitCode {
             threads,
             shard,
             engine,
-        } => sweep::sweep(&file, grid, csv.as_deref(), threads, shard, engine),
+            trig,
+        } => sweep::sweep(
+            &file,
+            grid,
+            csv.as_deref(),
+            threads,
+            shard,
+            engine,
+            trig.into(),
+        ),
         Command::Link { file, base, decode } => link(file.as_deref(), &base, decode.as_deref()),
         Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),
         Command::Compare { files, csv } => compare::compare(&files, csv.as_deref()),

@@ -10,6 +10,7 @@ use std::io::{IsTerminal as _, Write as _};
 use std::path::Path;
 
 use anyhow::Context as _;
+use brazo_sim::batch::Trig;
 use brazo_sim::sweep::{grid, run_point, SweepCell};
 use rayon::prelude::*;
 
@@ -62,6 +63,24 @@ pub enum Engine {
     Scalar,
 }
 
+/// `--trig`: [`brazo_sim::batch::Trig`] on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TrigArg {
+    /// musl's sine and cosine: the batch engine's cells are the scalar engine's bit for bit.
+    Exact,
+    /// Fast lane sine and cosine (within an ulp) and angle sums by the addition formulas.
+    Fast,
+}
+
+impl From<TrigArg> for Trig {
+    fn from(t: TrigArg) -> Self {
+        match t {
+            TrigArg::Exact => Trig::Exact,
+            TrigArg::Fast => Trig::Fast,
+        }
+    }
+}
+
 /// Points per parallel task of the batch engine (whole lane groups).
 const BATCH_CHUNK: usize = 8 * brazo_sim::batch::LANES;
 
@@ -77,14 +96,20 @@ pub fn run_cells(
     range: std::ops::Range<u64>,
     progress: &indicatif::ProgressBar,
     engine: Engine,
+    trig: Trig,
 ) -> anyhow::Result<(Vec<SweepCell>, String)> {
     let points = grid(n);
     let start = range.start as usize;
     let end = (range.end as usize).min(points.len());
     let points = &points[start.min(end)..end];
+    if engine == Engine::Scalar && trig == Trig::Fast {
+        anyhow::bail!("--trig fast is the batch engine's: use --engine batch or auto");
+    }
     let batch = match engine {
         Engine::Scalar => Err("--engine scalar".to_string()),
-        Engine::Auto | Engine::Batch => brazo_sim::sweep::batch_for(base),
+        Engine::Auto | Engine::Batch => {
+            brazo_sim::sweep::batch_for(base).map(|b| b.with_trig(trig))
+        }
     };
     match batch {
         Ok(batch) => {
@@ -97,9 +122,13 @@ pub fn run_cells(
                 })
                 .collect();
             let name = format!(
-                "batch engine, {} lanes, {}",
+                "batch engine, {} lanes, {}{}",
                 brazo_sim::batch::LANES,
-                brazo_sim::batch::Batch::instruction_set()
+                brazo_sim::batch::Batch::instruction_set(),
+                match trig {
+                    Trig::Exact => "",
+                    Trig::Fast => ", fast trigonometry",
+                }
             );
             Ok((cells, name))
         }
@@ -113,10 +142,12 @@ pub fn run_cells(
                     c
                 })
                 .collect();
-            let name = if engine == Engine::Scalar {
-                "scalar engine".to_string()
-            } else {
-                format!("scalar engine ({why})")
+            let name = match (engine, trig) {
+                (Engine::Scalar, _) => "scalar engine".to_string(),
+                (_, Trig::Exact) => format!("scalar engine ({why})"),
+                (_, Trig::Fast) => {
+                    format!("scalar engine ({why}; --trig fast is the batch engine's)")
+                }
             };
             Ok((cells, name))
         }
@@ -153,6 +184,7 @@ pub fn sweep(
     threads: Option<usize>,
     shard: Option<Shard>,
     engine: Engine,
+    trig: Trig,
 ) -> anyhow::Result<()> {
     let scenario = crate::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
@@ -167,7 +199,7 @@ pub fn sweep(
     let bar = progress_bar(range.end - range.start);
     let started = std::time::Instant::now();
     let (cells, engine_name) =
-        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, engine))?;
+        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, engine, trig))?;
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let mut w = csv::Writer::from_writer(writer(csv)?);

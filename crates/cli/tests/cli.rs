@@ -247,6 +247,38 @@ fn the_batch_engine_maps_what_the_scalar_one_maps() {
     assert!(err.contains("Dormand-Prince"), "{err}");
 }
 
+/// `--trig fast` (the batch engine's fast sines and cosines) draws the same map as the exact
+/// one here, says so on stderr, and is refused with `--engine scalar`.
+#[test]
+fn the_fast_trigonometry_draws_the_same_map_and_needs_the_batch_engine() {
+    let scen = short_scenario("seed000_ic_sweep_ctrl23.toml", 1.0);
+    let mut maps = Vec::new();
+    for trig in ["exact", "fast"] {
+        let out = tmp(&format!("trig_{trig}.csv"));
+        let o = brazo()
+            .arg("sweep")
+            .arg(&scen)
+            .args(["--grid", "9", "--engine", "batch", "--trig", trig, "--csv"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(o.status.success(), "{err}");
+        assert_eq!(err.contains("fast trigonometry"), trig == "fast", "{err}");
+        maps.push(std::fs::read(&out).unwrap());
+    }
+    assert_eq!(maps[0], maps[1], "--trig fast changed the map");
+    let o = brazo()
+        .arg("sweep")
+        .arg(&scen)
+        .args(["--grid", "2", "--engine", "scalar", "--trig", "fast"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--trig fast is the batch engine's"), "{err}");
+}
+
 /// `--shard I/S`: the shards' CSVs concatenated (header once) are the unsharded map byte for
 /// byte; `brazo merge` joins them in any order and refuses gaps, overlaps and mixed grids.
 #[test]

@@ -4,7 +4,8 @@
 //! The workload is `assets/bench/seed000_sweep_pd_1ms.toml` (seed-000 arm, PD + gravity, RK4
 //! at h = 1 ms, 10 s = 10,000 steps) from a grid of initial `(q1, q2)`, as `brazo sweep`
 //! runs it. Printed: M steps/s on one thread for
-//! - the batch engine with the best instruction set of this CPU, and with the baseline one;
+//! - the batch engine with the best instruction set of this CPU (exact trigonometry, then
+//!   `Trig::Fast`, whose map is checked equal first), and with the baseline one;
 //! - the scalar engine (`Session::run_to_end`, one trajectory at a time);
 //! - a hand-written closed-form scalar loop of the same law (`fmath`'s and glibc's `sin`);
 //!
@@ -18,7 +19,7 @@ use std::hint::black_box;
 use brazo_sim::control::ControllerKind;
 use common::{best_of, hand_rk4, Platform, Portable};
 
-use brazo_sim::batch::Batch;
+use brazo_sim::batch::{Batch, Trig};
 use brazo_sim::sweep::{batch_for, grid, point_scenario, run_points};
 use brazo_sim::{Scenario, Session};
 use rayon::prelude::*;
@@ -65,6 +66,15 @@ fn main() {
     let t_best = best_of(reps, || {
         black_box(batch.run(&starts));
     });
+    let fast = batch.clone().with_trig(Trig::Fast);
+    assert_eq!(
+        run_points(&fast, &base, &points),
+        scalar_cells,
+        "the fast trigonometry's map differs"
+    );
+    let t_fast = best_of(reps, || {
+        black_box(fast.run(&starts));
+    });
     let t_base = best_of(reps, || {
         black_box(batch.run_baseline(&starts));
     });
@@ -93,6 +103,14 @@ fn main() {
                 .sum::<usize>(),
         );
     });
+    let t_all_fast = best_of(reps, || {
+        black_box(
+            starts
+                .par_chunks(chunk)
+                .map(|c| fast.run(c).len())
+                .sum::<usize>(),
+        );
+    });
     let t_map = best_of(3, || {
         one.install(|| black_box(run_points(&batch, &base, &points)));
     });
@@ -108,12 +126,20 @@ fn main() {
         println!("{name:<44} {:>10.2} {:>11.2}x", mps(secs), t_best / secs);
     };
     row(&format!("batch, {}", Batch::instruction_set()), t_best);
+    row(
+        &format!("batch, {}, fast trigonometry", Batch::instruction_set()),
+        t_fast,
+    );
     row("batch, baseline (SSE2)", t_base);
     row("batch via sweep::run_points (starts read too)", t_map);
     row("scalar engine (Session::run_to_end)", t_scalar);
     row("hand-written scalar loop (fmath sin)", t_hand);
     row("hand-written scalar loop (glibc sin)", t_hand_glibc);
     row(&format!("batch, {n} threads"), t_all);
+    row(
+        &format!("batch, fast trigonometry, {n} threads"),
+        t_all_fast,
+    );
     trig();
 }
 
@@ -131,12 +157,16 @@ fn trig() {
     let (mut s, mut c) = (groups.clone(), groups.clone());
     let reps = 200;
     let calls = (xs.len() * reps) as f64;
-    let t_lanes = best_of(5, || {
-        for _ in 0..reps {
-            Batch::sin_cos_lanes(black_box(&groups), &mut s, &mut c);
-            black_box((&s, &c));
-        }
-    });
+    let lanes = |trig: Trig, s: &mut [F], c: &mut [F]| {
+        best_of(5, || {
+            for _ in 0..reps {
+                Batch::sin_cos_lanes(trig, black_box(&groups), s, c);
+                black_box((&*s, &*c));
+            }
+        })
+    };
+    let t_lanes = lanes(Trig::Exact, &mut s, &mut c);
+    let t_fast = lanes(Trig::Fast, &mut s, &mut c);
     let t_scalar = best_of(5, || {
         let mut acc = 0.0;
         for _ in 0..reps {
@@ -148,10 +178,13 @@ fn trig() {
         black_box(acc);
     });
     println!(
-        "\nsin_cos: lanes ({}) {:.1} ns per value, libm {:.1} ns per value ({:.2}x)",
+        "\nsin_cos: lanes ({}) {:.1} ns per value, fast lanes {:.1} ns per value, libm {:.1} ns \
+         per value (lanes {:.2}x, fast lanes {:.2}x)",
         Batch::instruction_set(),
         t_lanes / calls * 1e9,
+        t_fast / calls * 1e9,
         t_scalar / calls * 1e9,
-        t_scalar / t_lanes
+        t_scalar / t_lanes,
+        t_scalar / t_fast
     );
 }

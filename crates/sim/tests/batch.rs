@@ -2,7 +2,7 @@
 //! divergence equal `Session`'s for every preset it runs (bit for bit; the contract is
 //! 1e-12), with every instruction set this CPU has.
 
-use brazo_sim::batch::{Batch, LaneOutcome, LANES};
+use brazo_sim::batch::{Batch, LaneOutcome, Trig, LANES};
 use brazo_sim::presets::PRESETS;
 use brazo_sim::{Scenario, Session, SimError};
 
@@ -220,4 +220,86 @@ fn what_the_batch_engine_does_not_run_is_named() {
         let err = Batch::new(&session).expect_err("unsupported");
         assert!(err.to_string().contains(words), "{err}");
     }
+}
+
+/// The largest relative difference of two final states.
+fn deviation(got: &LaneOutcome, want: &LaneOutcome) -> f64 {
+    got.q
+        .iter()
+        .chain(&got.dq)
+        .zip(want.q.iter().chain(&want.dq))
+        .map(|(a, b)| (a - b).abs() / (1.0 + b.abs()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn fast_trig_lanes_stay_within_1e_12_of_the_scalar_engine() {
+    // `Trig::Fast` is not bit for bit: its rounding differs by an ulp an evaluation. Where
+    // the flow contracts (every preset's own start and the starts around it) the final
+    // state stays within 1e-12 of the scalar engine's, with the same settling times and
+    // failures. The violent start (800 rad/s on the first joint) spins the 3-DOF arm
+    // chaotically: there the two engines' rounding makes two different trajectories, so
+    // only the outcome's kind (failed or not, and how) is compared.
+    let (mut ran, mut differ, mut worst, mut chaotic_worst) = (0, 0, 0.0_f64, 0.0_f64);
+    for (name, text) in PRESETS {
+        let mut sc = brazo_sim::load(text).expect("loads").scenario;
+        if sc.dof() < 2 {
+            continue;
+        }
+        sc.duration_s = sc.duration_s.min(1.5);
+        let session = Session::new(&sc).expect("builds");
+        let Ok(batch) = Batch::new(&session) else {
+            continue;
+        };
+        let batch = batch.with_trig(Trig::Fast);
+        ran += 1;
+        let st = starts(&sc);
+        let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
+        let best = batch.run(&states);
+        assert_eq!(
+            best,
+            batch.run_baseline(&states),
+            "{name}: instruction sets disagree"
+        );
+        let exact = Batch::new(&session).expect("batch").run(&states);
+        let (wild, regular) = best.split_last().expect("starts");
+        for (l, (start, got)) in st.iter().zip(regular).enumerate() {
+            let want = scalar(&sc, start);
+            assert_same(name, l, got, &want);
+            differ += usize::from(got != &exact[l]);
+            if want.failure.is_none() {
+                worst = worst.max(deviation(got, &want));
+            }
+        }
+        let want = scalar(&sc, st.last().expect("wild"));
+        match (&wild.failure, &want.failure) {
+            (None, None) => chaotic_worst = chaotic_worst.max(deviation(wild, &want)),
+            (Some(g), Some(w)) => assert_eq!(
+                (g.joint, g.quantity),
+                (w.joint, w.quantity),
+                "{name}: the violent start fails otherwise"
+            ),
+            (g, w) => panic!("{name}: the violent start: fast {g:?}, scalar {w:?}"),
+        }
+    }
+    assert!(ran >= 20, "only {ran} presets ran in the batch engine");
+    // Most lanes round differently somewhere (the rest are equal by chance).
+    assert!(differ >= 2 * ran, "Trig::Fast changed only {differ} lanes");
+    eprintln!(
+        "Trig::Fast on {ran} presets: {differ} lanes not bit-identical to Trig::Exact, largest relative difference {worst:.1e} (the violent \
+         start: {chaotic_worst:.1e})"
+    );
+}
+
+#[test]
+fn fast_trig_draws_the_same_map_as_exact_on_the_bench_sweep() {
+    let base = Scenario::from_toml_str(include_str!(
+        "../../../assets/bench/seed000_sweep_pd_1ms.toml"
+    ))
+    .expect("bench scenario");
+    let points = brazo_sim::sweep::grid(12);
+    let exact = brazo_sim::sweep::batch_for(&base).expect("batch");
+    let fast = exact.clone().with_trig(Trig::Fast);
+    let cells = brazo_sim::sweep::run_points(&exact, &base, &points);
+    assert_eq!(cells, brazo_sim::sweep::run_points(&fast, &base, &points));
 }

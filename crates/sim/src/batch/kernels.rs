@@ -95,11 +95,46 @@ fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
     lanes(|i| F::splat(k) * a[i])
 }
 
+/// The trigonometry the robots' dynamics use: a lane `sin_cos` compiled for the caller's
+/// instruction set, and whether it is the fast one ([`super::Trig`]).
+#[derive(Clone, Copy)]
+pub struct LaneTrig<S> {
+    /// [`super::lanes::sin_cos`] or [`super::lanes::sin_cos_fast`].
+    pub sin_cos: S,
+    /// [`super::Trig::Fast`]: angle sums by the addition formulas, not a third evaluation.
+    pub fast: bool,
+}
+
+impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
+    /// `(sin x, cos x)`.
+    #[inline(always)]
+    pub fn sin_cos(&self, x: F) -> (F, F) {
+        (self.sin_cos)(x)
+    }
+
+    /// `(sin(a + b), cos(a + b))`, given `(sin a, cos a)` and `(sin b, cos b)`. Exact: the
+    /// scalar code's `sin(a + b)`, the sum rounded first. Fast: the addition formulas
+    /// (within a few ulps, one evaluation fewer).
+    #[inline(always)]
+    pub fn sin_cos_sum(&self, a: F, b: F, (sa, ca): (F, F), (sb, cb): (F, F)) -> (F, F) {
+        if self.fast {
+            (sa * cb + ca * sb, ca * cb - sa * sb)
+        } else {
+            (self.sin_cos)(a + b)
+        }
+    }
+}
+
 /// Dynamics of one robot model on lane groups.
 pub trait LaneRobot<const N: usize>: Robot<N> {
-    /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`]; `sin_cos` is
-    /// [`super::lanes::sin_cos`] compiled for the caller's instruction set.
-    fn lane_dynamics(&self, q: &V<N>, dq: &V<N>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<N>;
+    /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`] (bit for bit with the
+    /// exact trigonometry).
+    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+        &self,
+        q: &V<N>,
+        dq: &V<N>,
+        trig: &LaneTrig<S>,
+    ) -> LaneDynamics<N>;
 }
 
 /// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]`, as [`crate::robot::two_link_coriolis`].
@@ -110,11 +145,17 @@ fn two_link_coriolis(h: F, dq: &V<2>) -> Mx<2> {
 
 impl LaneRobot<2> for Planar2 {
     #[inline(always)]
-    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<2> {
+    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+        &self,
+        q: &V<2>,
+        dq: &V<2>,
+        trig: &LaneTrig<S>,
+    ) -> LaneDynamics<2> {
         let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
-        let (s2, c2) = sin_cos(q[1]);
-        let s1 = sin_cos(q[0]).0;
-        let s12 = sin_cos(q[0] + q[1]).0;
+        let sc2 = trig.sin_cos(q[1]);
+        let sc1 = trig.sin_cos(q[0]);
+        let s12 = trig.sin_cos_sum(q[0], q[1], sc1, sc2).0;
+        let ((s2, c2), s1) = (sc2, sc1.0);
         // The scalar code's products associate left to right, so their constant prefixes
         // are computed once in f64 with the same bits.
         let d4 = m2 * l2 * l2;
@@ -139,13 +180,19 @@ impl LaneRobot<2> for Planar2 {
 
 impl LaneRobot<2> for Cicese2 {
     #[inline(always)]
-    fn lane_dynamics(&self, q: &V<2>, dq: &V<2>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<2> {
+    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+        &self,
+        q: &V<2>,
+        dq: &V<2>,
+        trig: &LaneTrig<S>,
+    ) -> LaneDynamics<2> {
         let [m1, m2] = self.m_kg;
         let [i1, i2] = self.inertia_kg_m2;
         let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
-        let (s2, c2) = sin_cos(q[1]);
-        let s1 = sin_cos(q[0]).0;
-        let s12 = sin_cos(q[0] + q[1]).0;
+        let sc2 = trig.sin_cos(q[1]);
+        let sc1 = trig.sin_cos(q[0]);
+        let s12 = trig.sin_cos_sum(q[0], q[1], sc1, sc2).0;
+        let ((s2, c2), s1) = (sc2, sc1.0);
         let m22 = m2 * lc2 * lc2 + i2;
         let m12 = F::splat(m22) + F::splat(m2 * l1 * lc2) * c2;
         let inner = F::splat(l1 * l1 + lc2 * lc2) + F::splat(2.0 * l1 * lc2) * c2;
@@ -164,13 +211,19 @@ impl LaneRobot<2> for Cicese2 {
 
 impl LaneRobot<3> for Buap3 {
     #[inline(always)]
-    fn lane_dynamics(&self, q: &V<3>, dq: &V<3>, sin_cos: impl Fn(F) -> (F, F)) -> LaneDynamics<3> {
+    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+        &self,
+        q: &V<3>,
+        dq: &V<3>,
+        trig: &LaneTrig<S>,
+    ) -> LaneDynamics<3> {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
         let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);
-        let (s2, c2) = sin_cos(q[1]);
-        let (s23, c23) = sin_cos(q[1] + q[2]);
-        let (s3, c3) = sin_cos(q[2]);
+        let sc2 = trig.sin_cos(q[1]);
+        let sc3 = trig.sin_cos(q[2]);
+        let (s23, c23) = trig.sin_cos_sum(q[1], q[2], sc2, sc3);
+        let ((s2, c2), (s3, c3)) = (sc2, sc3);
         let sp = |v: f64| F::splat(v);
         // Inertia (Buap3::inertia).
         let rho3 = sp(l2) * s2 + sp(lc3) * s23;

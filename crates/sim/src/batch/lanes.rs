@@ -428,6 +428,52 @@ pub fn sin_cos(x: F) -> (F, F) {
     (sin_out, cos_out)
 }
 
+/// `(sin x, cos x)` of every lane within about one ulp, **not** bit for bit `fmath`: the
+/// fast trigonometry of [`crate::batch::Trig::Fast`]. One reduction for every lane, by
+/// `n = rint(2x/π)` against musl's three-part `π/2` (its first two parts have 33
+/// significant bits, so `n·p` is exact for `|n| < 2^20`), then musl's kernel polynomials
+/// on the reduced argument without its tail. No fused operations, so every instruction set
+/// (and wasm) gives the same bits. Lanes beyond `2^20 π/2`, infinities and NaN take the
+/// scalar function, as in [`sin_cos`].
+#[inline(always)]
+pub fn sin_cos_fast(x: F) -> (F, F) {
+    let tmp = x * F::splat(INV_PIO2) + F::splat(TO_INT);
+    let f_n = tmp - F::splat(TO_INT);
+    let r = x - f_n * F::splat(PIO2_1);
+    let r = r - f_n * F::splat(PIO2_2);
+    let r = r - f_n * F::splat(PIO2_3);
+    let z = r * r;
+    let w = z * z;
+    let rs = F::splat(S2)
+        + z * (F::splat(S3) + z * F::splat(S4))
+        + z * w * (F::splat(S5) + z * F::splat(S6));
+    let s = r + z * r * (F::splat(S1) + z * rs);
+    let rc = z * (F::splat(C1) + z * (F::splat(C2) + z * F::splat(C3)))
+        + w * w * (F::splat(C4) + z * (F::splat(C5) + z * F::splat(C6)));
+    let hz = F::splat(0.5) * z;
+    let one = F::splat(1.0);
+    let wc = one - hz;
+    let c = wc + (((one - wc) - hz) + z * rc);
+    let qbits = tmp.to_bits();
+    let odd = test(&qbits, |b| b & 1 != 0);
+    let upper = test(&qbits, |b| b & 2 != 0);
+    let sin_r = odd.select(c, s);
+    let cos_r = odd.select(-s, c);
+    let mut sin_out = upper.select(-sin_r, sin_r);
+    let mut cos_out = upper.select(-cos_r, cos_r);
+    let large = word_le(x.abs(), 0x4139_21fa).invert();
+    if large.any() {
+        for i in 0..LANES {
+            if large.get(i) {
+                let (s, c) = crate::fmath::sin_cos(x.0[i]);
+                sin_out.0[i] = s;
+                cos_out.0[i] = c;
+            }
+        }
+    }
+    (sin_out, cos_out)
+}
+
 /// `sin x` of every lane, bit for bit [`crate::fmath::sin`].
 #[inline(always)]
 pub fn sin(x: F) -> F {
@@ -524,6 +570,37 @@ mod tests {
         v[1] = f64::INFINITY;
         let (s, c) = sin_cos(F(v));
         assert!(s.0[0].is_nan() && c.0[0].is_nan() && s.0[1].is_nan() && c.0[1].is_nan());
+    }
+
+    #[test]
+    fn sin_cos_fast_is_within_two_ulps_of_libm() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1_u64 << 53) as f64
+        };
+        let mut worst = (0.0_f64, 0.0_f64);
+        for scale in [1e-9, 1e-3, 0.8, 2.4, 7.1, 100.0, 1e4, 1e6] {
+            for _ in 0..(20_000 / LANES) {
+                let x = F(core::array::from_fn(|_| (2.0 * next() - 1.0) * scale));
+                let (s, c) = sin_cos_fast(x);
+                for i in 0..LANES {
+                    let (es, ec) = crate::fmath::sin_cos(x.0[i]);
+                    // Error in units of the last place of the larger of the pair (the
+                    // absolute error is what the dynamics see).
+                    let ulp = f64::EPSILON * es.abs().max(ec.abs()).max(f64::MIN_POSITIVE);
+                    worst.0 = worst.0.max((s.0[i] - es).abs() / ulp);
+                    worst.1 = worst.1.max((c.0[i] - ec).abs() / ulp);
+                }
+            }
+        }
+        eprintln!(
+            "sin_cos_fast worst: sin {:.2} ulp, cos {:.2} ulp",
+            worst.0, worst.1
+        );
+        assert!(worst.0 <= 2.0 && worst.1 <= 2.0, "{worst:?}");
     }
 
     #[test]

@@ -10,6 +10,12 @@
 //! on lanes ([`lanes::sin_cos`]). A diverging lane stops (its failure is kept) while the
 //! others go on.
 //!
+//! [`Trig::Fast`] (opt-in: `brazo sweep --trig fast`) trades the bits for speed: one
+//! argument reduction for every lane and angle sums by the addition formulas. Its lanes
+//! stay within 1e-12 of the scalar engine where the flow contracts, and draw the same map
+//! on the benchmark sweep (`tests/batch.rs`); it uses no fused operations, so every
+//! instruction set gives the same bits and sharded sweeps on different machines agree.
+//!
 //! What it does not run, [`Batch::new`] names, and callers fall back to the scalar engine:
 //! the adaptive Dormand–Prince integrator (its step differs per lane), a `[plant]` that
 //! differs from the model, `[disturbance]` and `[sensor_noise]`.
@@ -21,7 +27,9 @@
 pub mod kernels;
 pub mod lanes;
 
-use kernels::{lanes, solve_spd, splat_v, sub, LaneDynamics, LaneInput, LaneLaw, LaneRobot, V};
+use kernels::{
+    lanes, solve_spd, splat_v, sub, LaneDynamics, LaneInput, LaneLaw, LaneRobot, LaneTrig, V,
+};
 pub use lanes::LANES;
 use lanes::{Mask, F};
 
@@ -85,6 +93,22 @@ pub struct Batch {
     dof: usize,
     /// The defaults the session read its `[initial]` with (for [`Batch::start_of`]).
     context: DefaultContext,
+    trig: Trig,
+}
+
+/// The sines and cosines of the robots' dynamics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Trig {
+    /// musl's algorithm on lanes ([`lanes::sin_cos`]): every lane the scalar engine's
+    /// trajectory bit for bit.
+    #[default]
+    Exact,
+    /// One reduction and musl's polynomials for every lane ([`lanes::sin_cos_fast`], within
+    /// an ulp of the exact values), and angle sums by the addition formulas (two
+    /// evaluations a stage, not three). A lane's trajectory leaves the scalar engine's by
+    /// rounding: within 1e-12 where the flow contracts (`tests/batch.rs`), growing where it
+    /// does not (near an unstable equilibrium, a diverging run).
+    Fast,
 }
 
 #[derive(Clone, Debug)]
@@ -133,7 +157,7 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
         })
     }
 
-    fn run(&self, starts: &[(Vec<f64>, Vec<f64>)], level: Level) -> Vec<LaneOutcome> {
+    fn run(&self, starts: &[(Vec<f64>, Vec<f64>)], level: Level, trig: Trig) -> Vec<LaneOutcome> {
         let mut out = Vec::with_capacity(starts.len());
         for chunk in starts.chunks(LANES) {
             // Short chunks repeat their last start; those lanes are dropped.
@@ -141,13 +165,13 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             let q0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).0[i])));
             let dq0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).1[i])));
             let lanes = match &self.controller {
-                Controller::LyapunovCosh(law) => run_chunk(self, law, q0, dq0, level),
-                Controller::LyapunovLogCosh(law) => run_chunk(self, law, q0, dq0, level),
-                Controller::LyapunovQuadratic(law) => run_chunk(self, law, q0, dq0, level),
-                Controller::Sliding(law) => run_chunk(self, law, q0, dq0, level),
-                Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level),
-                Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level),
-                Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level),
+                Controller::LyapunovCosh(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::LyapunovLogCosh(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::LyapunovQuadratic(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::Sliding(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level, trig),
             };
             out.extend(lanes.into_iter().take(chunk.len()));
         }
@@ -175,7 +199,20 @@ impl Batch {
             inner,
             dof: session.dof(),
             context: session.default_context(),
+            trig: Trig::Exact,
         })
+    }
+
+    /// This batch with the trigonometry `trig` ([`Trig::Exact`] unless set).
+    #[must_use]
+    pub fn with_trig(mut self, trig: Trig) -> Self {
+        self.trig = trig;
+        self
+    }
+
+    /// The trigonometry this batch runs with.
+    pub fn trig(&self) -> Trig {
+        self.trig
     }
 
     /// The start `(q, q̇)` of `scenario` — one that differs from this batch's only in
@@ -219,18 +256,12 @@ impl Batch {
     }
 
     /// `(sin, cos)` of every lane of `x` into `s` and `c` (as far as the shortest), with
-    /// the instruction set [`Batch::run`] uses: what the engine's trigonometry costs.
-    pub fn sin_cos_lanes(x: &[F], s: &mut [F], c: &mut [F]) {
-        match Level::best() {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Level::best` found these features on this CPU.
-            #[allow(unsafe_code)]
-            Level::Avx512 => unsafe { avx512::sin_cos_slice(x, s, c) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            #[allow(unsafe_code)]
-            Level::Avx2 => unsafe { avx2::sin_cos_slice(x, s, c) },
-            Level::Baseline => baseline::sin_cos_slice(x, s, c),
+    /// the instruction set [`Batch::run`] uses and the trigonometry `trig`: what the
+    /// engine's trigonometry costs.
+    pub fn sin_cos_lanes(trig: Trig, x: &[F], s: &mut [F], c: &mut [F]) {
+        match trig {
+            Trig::Exact => sin_cos_lanes_as::<false>(x, s, c),
+            Trig::Fast => sin_cos_lanes_as::<true>(x, s, c),
         }
     }
 
@@ -243,9 +274,9 @@ impl Batch {
             );
         }
         match &self.inner {
-            AnyEngine::Planar2(e) => e.run(starts, level),
-            AnyEngine::Cicese2(e) => e.run(starts, level),
-            AnyEngine::Buap3(e) => e.run(starts, level),
+            AnyEngine::Planar2(e) => e.run(starts, level, self.trig),
+            AnyEngine::Cicese2(e) => e.run(starts, level, self.trig),
+            AnyEngine::Buap3(e) => e.run(starts, level, self.trig),
         }
     }
 }
@@ -280,7 +311,35 @@ impl Level {
     }
 }
 
+fn sin_cos_lanes_as<const FAST: bool>(x: &[F], s: &mut [F], c: &mut [F]) {
+    match Level::best() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `Level::best` found these features on this CPU.
+        #[allow(unsafe_code)]
+        Level::Avx512 => unsafe { avx512::sin_cos_slice::<FAST>(x, s, c) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        #[allow(unsafe_code)]
+        Level::Avx2 => unsafe { avx2::sin_cos_slice::<FAST>(x, s, c) },
+        Level::Baseline => baseline::sin_cos_slice::<FAST>(x, s, c),
+    }
+}
+
 fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+    e: &Engine<R, N>,
+    law: &W,
+    q0: V<N>,
+    dq0: V<N>,
+    level: Level,
+    trig: Trig,
+) -> Vec<LaneOutcome> {
+    match trig {
+        Trig::Exact => run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level),
+        Trig::Fast => run_chunk_as::<R, W, N, true>(e, law, q0, dq0, level),
+    }
+}
+
+fn run_chunk_as<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
     e: &Engine<R, N>,
     law: &W,
     q0: V<N>,
@@ -291,12 +350,12 @@ fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `Level::best` found these features on this CPU.
         #[allow(unsafe_code)]
-        Level::Avx512 => unsafe { avx512::chunk(e, law, q0, dq0) },
+        Level::Avx512 => unsafe { avx512::chunk::<R, W, N, FAST>(e, law, q0, dq0) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
         #[allow(unsafe_code)]
-        Level::Avx2 => unsafe { avx2::chunk(e, law, q0, dq0) },
-        Level::Baseline => baseline::chunk(e, law, q0, dq0),
+        Level::Avx2 => unsafe { avx2::chunk::<R, W, N, FAST>(e, law, q0, dq0) },
+        Level::Baseline => baseline::chunk::<R, W, N, FAST>(e, law, q0, dq0),
     }
 }
 
@@ -363,18 +422,32 @@ macro_rules! isa {
                 lanes::sin_cos(x)
             }
 
+            $(#[target_feature(enable = $features)])?
+            #[inline(never)]
+            fn sin_cos_fast(x: F) -> (F, F) {
+                lanes::sin_cos_fast(x)
+            }
+
             /// [`Batch::sin_cos_lanes`] with this module's instruction set.
             $(#[target_feature(enable = $features)])?
-            pub(super) fn sin_cos_slice(x: &[F], s: &mut [F], c: &mut [F]) {
+            pub(super) fn sin_cos_slice<const FAST: bool>(x: &[F], s: &mut [F], c: &mut [F]) {
                 for ((x, s), c) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
-                    (*s, *c) = sin_cos(*x);
+                    (*s, *c) = if FAST { sin_cos_fast(*x) } else { sin_cos(*x) };
                 }
             }
 
             $(#[target_feature(enable = $features)])?
             #[inline]
-            fn dynamics<R: LaneRobot<N>, const N: usize>(r: &R, q: &V<N>, dq: &V<N>) -> LaneDynamics<N> {
-                r.lane_dynamics(q, dq, |x| sin_cos(x))
+            fn dynamics<R: LaneRobot<N>, const N: usize, const FAST: bool>(
+                r: &R,
+                q: &V<N>,
+                dq: &V<N>,
+            ) -> LaneDynamics<N> {
+                let trig = LaneTrig {
+                    sin_cos: |x| if FAST { sin_cos_fast(x) } else { sin_cos(x) },
+                    fast: FAST,
+                };
+                r.lane_dynamics(q, dq, &trig)
             }
 
             $(#[target_feature(enable = $features)])?
@@ -387,7 +460,7 @@ macro_rules! isa {
 /// plant's acceleration under the saturated torque, with the lanes whose `M` was singular.
 #[inline]
         $(#[target_feature(enable = $features)])?
-        fn evaluate<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+        fn evaluate<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
     e: &Engine<R, N>,
     law: &W,
     q: &V<N>,
@@ -396,7 +469,7 @@ macro_rules! isa {
     held: Option<&V<N>>,
     friction: &V<N>,
 ) -> (V<N>, V<N>, Mask) {
-    let d = dynamics(&e.robot, q, dq);
+    let d = dynamics::<R, N, FAST>(&e.robot, q, dq);
     let cmd = match held {
         Some(h) => *h,
         None => {
@@ -425,7 +498,7 @@ macro_rules! isa {
 
 /// The lane loop: [`Simulation::step`] for [`LANES`] states at once, then `finish`.
 $(#[target_feature(enable = $features)])?
-        pub(super) fn chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+        pub(super) fn chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
     e: &Engine<R, N>,
     law: &W,
     q0: V<N>,
@@ -461,7 +534,7 @@ $(#[target_feature(enable = $features)])?
     for step in 0..e.total_steps {
         let t = step as f64 * h;
         if sampled && step.is_multiple_of(e.period) {
-            let d = dynamics(&e.robot, &q, &dq);
+            let d = dynamics::<R, N, FAST>(&e.robot, &q, &dq);
             let (rq, rdq, rddq) = reference_lanes(&e.reference, t);
             held = torque(law, &LaneInput {
                 q: &q,
@@ -475,7 +548,7 @@ $(#[target_feature(enable = $features)])?
         }
         let hold = sampled.then_some(&held);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let (cmd0, a1, singular) = evaluate(e, law, &q, &dq, t, hold, &friction);
+        let (cmd0, a1, singular) = evaluate::<R, W, N, FAST>(e, law, &q, &dq, t, hold, &friction);
         fail.mark(singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = cmd0[i].is_finite().invert();
@@ -486,15 +559,15 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let q2 = axpy(&q, &dq, half);
         let v2 = axpy(&dq, &a1, half);
-        let (_, a2, s2) = evaluate(e, law, &q2, &v2, t + half, hold, &friction);
+        let (_, a2, s2) = evaluate::<R, W, N, FAST>(e, law, &q2, &v2, t + half, hold, &friction);
         fail.mark(s2, t + half, step, None, "singular inertia");
         let q3 = axpy(&q, &v2, half);
         let v3 = axpy(&dq, &a2, half);
-        let (_, a3, s3) = evaluate(e, law, &q3, &v3, t + half, hold, &friction);
+        let (_, a3, s3) = evaluate::<R, W, N, FAST>(e, law, &q3, &v3, t + half, hold, &friction);
         fail.mark(s3, t + half, step, None, "singular inertia");
         let q4 = axpy(&q, &v3, h);
         let v4 = axpy(&dq, &a3, h);
-        let (_, a4, s4) = evaluate(e, law, &q4, &v4, t + h, hold, &friction);
+        let (_, a4, s4) = evaluate::<R, W, N, FAST>(e, law, &q4, &v4, t + h, hold, &friction);
         fail.mark(s4, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
