@@ -124,15 +124,16 @@ impl F {
     compare!(lt, <);
     compare!(gt, >);
     compare!(le, <=);
+    compare!(eq, ==);
 
-    /// Per-lane "finite" (not NaN, not ±∞).
+    /// Per-lane "finite" (not NaN, not ±∞): `x − x == 0`, which holds exactly for finite
+    /// `x` (∞ − ∞ and NaN − NaN are NaN). Two vector instructions: written as
+    /// `f64::is_finite` (or `|x| < ∞`), LLVM turns the test, and its conjunction with a
+    /// comparison, into a floating-point class test that it then computes lane by lane
+    /// in integer code (about 30 instructions a lane, measured in the solve's `det` test).
     #[inline(always)]
     pub fn is_finite(self) -> Mask {
-        let mut out = [0_u64; LANES];
-        for i in 0..LANES {
-            out[i] = if self.0[i].is_finite() { u64::MAX } else { 0 };
-        }
-        Mask(out)
+        (self - self).eq(F::zero())
     }
 
     /// The bits of every lane.
