@@ -286,15 +286,19 @@ fn christoffel<const N: usize>(partials: &[Mx<N>; N], dq: &V<N>) -> Mx<N> {
 }
 
 /// [`crate::linalg::solve_spd`] on lanes: the solution, and the lanes where `M` was singular
-/// (where the scalar function returns `None`).
+/// (where the scalar function returns `None`). `FAST` ([`super::Trig::Fast`]) divides once,
+/// by the determinant, and multiplies by its reciprocal (within an ulp of the quotients;
+/// the exact form divides every entry, as the scalar code does).
 #[inline(always)]
-pub fn solve_spd<const N: usize>(m: &Mx<N>, b: &V<N>) -> (V<N>, Mask) {
+pub fn solve_spd<const N: usize, const FAST: bool>(m: &Mx<N>, b: &V<N>) -> (V<N>, Mask) {
     let mut x = [F::zero(); N];
+    let over = |num: F, det: F, inv: F| if FAST { num * inv } else { num / det };
     if N == 2 {
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
         let ok = det.is_finite().and(det.gt(F::zero()));
-        x[0] = (m[1][1] * b[0] - m[0][1] * b[1]) / det;
-        x[1] = (m[0][0] * b[1] - m[1][0] * b[0]) / det;
+        let inv = if FAST { F::splat(1.0) / det } else { det };
+        x[0] = over(m[1][1] * b[0] - m[0][1] * b[1], det, inv);
+        x[1] = over(m[0][0] * b[1] - m[1][0] * b[0], det, inv);
         (x, ok.invert())
     } else if N == 3 {
         // nalgebra's 3 × 3 `try_inverse`, then `inverse · b`.
@@ -307,21 +311,23 @@ pub fn solve_spd<const N: usize>(m: &Mx<N>, b: &V<N>) -> (V<N>, Mask) {
         let det = m11 * minor_m12_m23 - m12 * minor_m11_m23 + m13 * minor_m11_m22;
         // `det.is_zero()`: ±0 only (a NaN determinant goes on, as in nalgebra).
         let singular = det.le(F::zero()).and(F::zero().le(det));
+        let inv = if FAST { F::splat(1.0) / det } else { det };
+        let d = |num: F| over(num, det, inv);
         let inv = [
             [
-                minor_m12_m23 / det,
-                (m13 * m32 - m33 * m12) / det,
-                (m12 * m23 - m22 * m13) / det,
+                d(minor_m12_m23),
+                d(m13 * m32 - m33 * m12),
+                d(m12 * m23 - m22 * m13),
             ],
             [
-                -minor_m11_m23 / det,
-                (m11 * m33 - m31 * m13) / det,
-                (m13 * m21 - m23 * m11) / det,
+                d(-minor_m11_m23),
+                d(m11 * m33 - m31 * m13),
+                d(m13 * m21 - m23 * m11),
             ],
             [
-                minor_m11_m22 / det,
-                (m12 * m31 - m32 * m11) / det,
-                (m11 * m22 - m21 * m12) / det,
+                d(minor_m11_m22),
+                d(m12 * m31 - m32 * m11),
+                d(m11 * m22 - m21 * m12),
             ],
         ];
         let y: V<3> = mat_vec(&inv, &[b[0], b[1], b[2]]);

@@ -104,8 +104,8 @@ pub enum Trig {
     #[default]
     Exact,
     /// One reduction and musl's polynomials for every lane ([`lanes::sin_cos_fast`], within
-    /// an ulp of the exact values), and angle sums by the addition formulas (two
-    /// evaluations a stage, not three). A lane's trajectory leaves the scalar engine's by
+    /// an ulp of the exact values), angle sums by the addition formulas (two evaluations a
+    /// stage, not three), and one division in the inertia solve, not one an entry. A lane's trajectory leaves the scalar engine's by
     /// rounding: within 1e-12 where the flow contracts (`tests/batch.rs`), growing where it
     /// does not (near an unstable equilibrium, a diverging run).
     Fast,
@@ -492,7 +492,7 @@ macro_rules! isa {
     // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
     let cdq = kernels::mat_vec(&d.coriolis, dq);
     let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
-    let (ddq, singular) = solve_spd(&d.inertia, &rhs);
+    let (ddq, singular) = solve_spd::<N, FAST>(&d.inertia, &rhs);
     (cmd, ddq, singular)
 }
 
