@@ -2,7 +2,7 @@
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
 //! - `brazo tables [--findings | --errata]`
-//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar] [--trig exact|fast]`
+//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar] [--numerics exact|fast]`
 //! - `brazo merge A.csv B.csv... [--csv OUT.csv]`
 //! - `brazo link FILE [--base URL]`, `brazo link --decode LINK`
 //! - `brazo params [--markdown]`
@@ -114,11 +114,11 @@ enum Command {
         /// `scalar`: one at a time; `auto`: batch where the scenario allows it.
         #[arg(long, value_enum, default_value_t = sweep::Engine::Auto)]
         engine: sweep::Engine,
-        /// The batch engine's sines and cosines: `exact` (musl's, every cell the scalar
-        /// engine's bit for bit) or `fast` (within an ulp; trajectories within 1e-12 where
-        /// the flow contracts, not bit for bit).
-        #[arg(long, value_enum, default_value_t = sweep::TrigArg::Exact)]
-        trig: sweep::TrigArg,
+        /// The batch engine's rounding: `exact` (every cell the scalar engine's bit for bit)
+        /// or `fast` (fast sines and cosines, one division per inertia solve: about twice
+        /// the speed; trajectories within 1e-12 where the flow contracts, not bit for bit).
+        #[arg(long, value_enum, default_value_t = sweep::NumericsArg::Exact)]
+        numerics: sweep::NumericsArg,
     },
     /// Print the link (URL with `#v1=…`) that opens a scenario in the web app, exactly.
     Link {
@@ -195,7 +195,7 @@ fn main() -> ExitCode {
             threads,
             shard,
             engine,
-            trig,
+            numerics,
         } => sweep::sweep(
             &file,
             grid,
@@ -203,7 +203,7 @@ fn main() -> ExitCode {
             threads,
             shard,
             engine,
-            trig.into(),
+            numerics.into(),
         ),
         Command::Link { file, base, decode } => link(file.as_deref(), &base, decode.as_deref()),
         Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),

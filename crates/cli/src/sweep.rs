@@ -10,7 +10,7 @@ use std::io::{IsTerminal as _, Write as _};
 use std::path::Path;
 
 use anyhow::Context as _;
-use brazo_sim::batch::Trig;
+use brazo_sim::batch::Numerics;
 use brazo_sim::sweep::{grid, run_point, SweepCell};
 use rayon::prelude::*;
 
@@ -63,20 +63,21 @@ pub enum Engine {
     Scalar,
 }
 
-/// `--trig`: [`brazo_sim::batch::Trig`] on the command line.
+/// `--numerics`: [`brazo_sim::batch::Numerics`] on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum TrigArg {
+pub enum NumericsArg {
     /// musl's sine and cosine: the batch engine's cells are the scalar engine's bit for bit.
     Exact,
-    /// Fast lane sine and cosine (within an ulp) and angle sums by the addition formulas.
+    /// Fast lane sine and cosine (within an ulp), angle sums by the addition formulas, one
+    /// division per inertia solve: not bit for bit.
     Fast,
 }
 
-impl From<TrigArg> for Trig {
-    fn from(t: TrigArg) -> Self {
+impl From<NumericsArg> for Numerics {
+    fn from(t: NumericsArg) -> Self {
         match t {
-            TrigArg::Exact => Trig::Exact,
-            TrigArg::Fast => Trig::Fast,
+            NumericsArg::Exact => Numerics::Exact,
+            NumericsArg::Fast => Numerics::Fast,
         }
     }
 }
@@ -96,19 +97,19 @@ pub fn run_cells(
     range: std::ops::Range<u64>,
     progress: &indicatif::ProgressBar,
     engine: Engine,
-    trig: Trig,
+    numerics: Numerics,
 ) -> anyhow::Result<(Vec<SweepCell>, String)> {
     let points = grid(n);
     let start = range.start as usize;
     let end = (range.end as usize).min(points.len());
     let points = &points[start.min(end)..end];
-    if engine == Engine::Scalar && trig == Trig::Fast {
-        anyhow::bail!("--trig fast is the batch engine's: use --engine batch or auto");
+    if engine == Engine::Scalar && numerics == Numerics::Fast {
+        anyhow::bail!("--numerics fast is the batch engine's: use --engine batch or auto");
     }
     let batch = match engine {
         Engine::Scalar => Err("--engine scalar".to_string()),
         Engine::Auto | Engine::Batch => {
-            brazo_sim::sweep::batch_for(base).map(|b| b.with_trig(trig))
+            brazo_sim::sweep::batch_for(base).map(|b| b.with_numerics(numerics))
         }
     };
     match batch {
@@ -125,9 +126,9 @@ pub fn run_cells(
                 "batch engine, {} lanes, {}{}",
                 brazo_sim::batch::LANES,
                 brazo_sim::batch::Batch::instruction_set(),
-                match trig {
-                    Trig::Exact => "",
-                    Trig::Fast => ", fast trigonometry",
+                match numerics {
+                    Numerics::Exact => "",
+                    Numerics::Fast => ", fast numerics",
                 }
             );
             Ok((cells, name))
@@ -142,11 +143,11 @@ pub fn run_cells(
                     c
                 })
                 .collect();
-            let name = match (engine, trig) {
+            let name = match (engine, numerics) {
                 (Engine::Scalar, _) => "scalar engine".to_string(),
-                (_, Trig::Exact) => format!("scalar engine ({why})"),
-                (_, Trig::Fast) => {
-                    format!("scalar engine ({why}; --trig fast is the batch engine's)")
+                (_, Numerics::Exact) => format!("scalar engine ({why})"),
+                (_, Numerics::Fast) => {
+                    format!("scalar engine ({why}; --numerics fast is the batch engine's)")
                 }
             };
             Ok((cells, name))
@@ -184,7 +185,7 @@ pub fn sweep(
     threads: Option<usize>,
     shard: Option<Shard>,
     engine: Engine,
-    trig: Trig,
+    numerics: Numerics,
 ) -> anyhow::Result<()> {
     let scenario = crate::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
@@ -199,7 +200,7 @@ pub fn sweep(
     let bar = progress_bar(range.end - range.start);
     let started = std::time::Instant::now();
     let (cells, engine_name) =
-        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, engine, trig))?;
+        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, engine, numerics))?;
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let mut w = csv::Writer::from_writer(writer(csv)?);

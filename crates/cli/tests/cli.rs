@@ -247,36 +247,47 @@ fn the_batch_engine_maps_what_the_scalar_one_maps() {
     assert!(err.contains("Dormand-Prince"), "{err}");
 }
 
-/// `--trig fast` (the batch engine's fast sines and cosines) draws the same map as the exact
+/// `--numerics fast` (the batch engine's fast sines and cosines) draws the same map as the exact
 /// one here, says so on stderr, and is refused with `--engine scalar`.
 #[test]
-fn the_fast_trigonometry_draws_the_same_map_and_needs_the_batch_engine() {
+fn the_fast_numerics_draws_the_same_map_and_needs_the_batch_engine() {
     let scen = short_scenario("seed000_ic_sweep_ctrl23.toml", 1.0);
     let mut maps = Vec::new();
-    for trig in ["exact", "fast"] {
-        let out = tmp(&format!("trig_{trig}.csv"));
+    for numerics in ["exact", "fast"] {
+        let out = tmp(&format!("trig_{numerics}.csv"));
         let o = brazo()
             .arg("sweep")
             .arg(&scen)
-            .args(["--grid", "9", "--engine", "batch", "--trig", trig, "--csv"])
+            .args([
+                "--grid",
+                "9",
+                "--engine",
+                "batch",
+                "--numerics",
+                numerics,
+                "--csv",
+            ])
             .arg(&out)
             .output()
             .unwrap();
         let err = String::from_utf8_lossy(&o.stderr).to_string();
         assert!(o.status.success(), "{err}");
-        assert_eq!(err.contains("fast trigonometry"), trig == "fast", "{err}");
+        assert_eq!(err.contains("fast numerics"), numerics == "fast", "{err}");
         maps.push(std::fs::read(&out).unwrap());
     }
-    assert_eq!(maps[0], maps[1], "--trig fast changed the map");
+    assert_eq!(maps[0], maps[1], "--numerics fast changed the map");
     let o = brazo()
         .arg("sweep")
         .arg(&scen)
-        .args(["--grid", "2", "--engine", "scalar", "--trig", "fast"])
+        .args(["--grid", "2", "--engine", "scalar", "--numerics", "fast"])
         .output()
         .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--trig fast is the batch engine's"), "{err}");
+    assert!(
+        err.contains("--numerics fast is the batch engine's"),
+        "{err}"
+    );
 }
 
 /// `--shard I/S`: the shards' CSVs concatenated (header once) are the unsharded map byte for

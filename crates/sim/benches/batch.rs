@@ -5,7 +5,7 @@
 //! at h = 1 ms, 10 s = 10,000 steps) from a grid of initial `(q1, q2)`, as `brazo sweep`
 //! runs it. Printed: M steps/s on one thread for
 //! - the batch engine with the best instruction set of this CPU (exact trigonometry, then
-//!   `Trig::Fast`, whose map is checked equal first), and with the baseline one;
+//!   `Numerics::Fast`, whose map is checked equal first), and with the baseline one;
 //! - the scalar engine (`Session::run_to_end`, one trajectory at a time);
 //! - a hand-written closed-form scalar loop of the same law (`fmath`'s and glibc's `sin`);
 //!
@@ -19,7 +19,7 @@ use std::hint::black_box;
 use brazo_sim::control::ControllerKind;
 use common::{best_of, hand_rk4, Platform, Portable};
 
-use brazo_sim::batch::{Batch, Trig};
+use brazo_sim::batch::{Batch, Numerics};
 use brazo_sim::sweep::{batch_for, grid, point_scenario, run_points};
 use brazo_sim::{Scenario, Session};
 use rayon::prelude::*;
@@ -66,11 +66,11 @@ fn main() {
     let t_best = best_of(reps, || {
         black_box(batch.run(&starts));
     });
-    let fast = batch.clone().with_trig(Trig::Fast);
+    let fast = batch.clone().with_numerics(Numerics::Fast);
     assert_eq!(
         run_points(&fast, &base, &points),
         scalar_cells,
-        "the fast trigonometry's map differs"
+        "the fast numerics's map differs"
     );
     let t_fast = best_of(reps, || {
         black_box(fast.run(&starts));
@@ -127,7 +127,7 @@ fn main() {
     };
     row(&format!("batch, {}", Batch::instruction_set()), t_best);
     row(
-        &format!("batch, {}, fast trigonometry", Batch::instruction_set()),
+        &format!("batch, {}, fast numerics", Batch::instruction_set()),
         t_fast,
     );
     row("batch, baseline (SSE2)", t_base);
@@ -136,16 +136,13 @@ fn main() {
     row("hand-written scalar loop (fmath sin)", t_hand);
     row("hand-written scalar loop (glibc sin)", t_hand_glibc);
     row(&format!("batch, {n} threads"), t_all);
-    row(
-        &format!("batch, fast trigonometry, {n} threads"),
-        t_all_fast,
-    );
-    trig();
+    row(&format!("batch, fast numerics, {n} threads"), t_all_fast);
+    trig_cost();
 }
 
 /// `sin_cos` on lane groups (with the engine's instruction set) against `fmath::sin_cos`
 /// one value at a time.
-fn trig() {
+fn trig_cost() {
     use brazo_sim::batch::lanes::{F, LANES};
     let xs: Vec<f64> = (0..4096)
         .map(|k| -7.0 + 14.0 * f64::from(k) / 4096.0)
@@ -157,16 +154,16 @@ fn trig() {
     let (mut s, mut c) = (groups.clone(), groups.clone());
     let reps = 200;
     let calls = (xs.len() * reps) as f64;
-    let lanes = |trig: Trig, s: &mut [F], c: &mut [F]| {
+    let lanes = |numerics: Numerics, s: &mut [F], c: &mut [F]| {
         best_of(5, || {
             for _ in 0..reps {
-                Batch::sin_cos_lanes(trig, black_box(&groups), s, c);
+                Batch::sin_cos_lanes(numerics, black_box(&groups), s, c);
                 black_box((&*s, &*c));
             }
         })
     };
-    let t_lanes = lanes(Trig::Exact, &mut s, &mut c);
-    let t_fast = lanes(Trig::Fast, &mut s, &mut c);
+    let t_lanes = lanes(Numerics::Exact, &mut s, &mut c);
+    let t_fast = lanes(Numerics::Fast, &mut s, &mut c);
     let t_scalar = best_of(5, || {
         let mut acc = 0.0;
         for _ in 0..reps {

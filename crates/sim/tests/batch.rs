@@ -2,7 +2,7 @@
 //! divergence equal `Session`'s for every preset it runs (bit for bit; the contract is
 //! 1e-12), with every instruction set this CPU has.
 
-use brazo_sim::batch::{Batch, LaneOutcome, Trig, LANES};
+use brazo_sim::batch::{Batch, LaneOutcome, Numerics, LANES};
 use brazo_sim::presets::PRESETS;
 use brazo_sim::{Scenario, Session, SimError};
 
@@ -234,7 +234,7 @@ fn deviation(got: &LaneOutcome, want: &LaneOutcome) -> f64 {
 
 #[test]
 fn fast_trig_lanes_stay_within_1e_12_of_the_scalar_engine() {
-    // `Trig::Fast` is not bit for bit: its rounding differs by an ulp an evaluation. Where
+    // `Numerics::Fast` is not bit for bit: its rounding differs by an ulp an evaluation. Where
     // the flow contracts (every preset's own start and the starts around it) the final
     // state stays within 1e-12 of the scalar engine's, with the same settling times and
     // failures. The violent start (800 rad/s on the first joint) spins the 3-DOF arm
@@ -251,7 +251,7 @@ fn fast_trig_lanes_stay_within_1e_12_of_the_scalar_engine() {
         let Ok(batch) = Batch::new(&session) else {
             continue;
         };
-        let batch = batch.with_trig(Trig::Fast);
+        let batch = batch.with_numerics(Numerics::Fast);
         ran += 1;
         let st = starts(&sc);
         let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
@@ -284,9 +284,12 @@ fn fast_trig_lanes_stay_within_1e_12_of_the_scalar_engine() {
     }
     assert!(ran >= 20, "only {ran} presets ran in the batch engine");
     // Most lanes round differently somewhere (the rest are equal by chance).
-    assert!(differ >= 2 * ran, "Trig::Fast changed only {differ} lanes");
+    assert!(
+        differ >= 2 * ran,
+        "Numerics::Fast changed only {differ} lanes"
+    );
     eprintln!(
-        "Trig::Fast on {ran} presets: {differ} lanes not bit-identical to Trig::Exact, largest relative difference {worst:.1e} (the violent \
+        "Numerics::Fast on {ran} presets: {differ} lanes not bit-identical to Numerics::Exact, largest relative difference {worst:.1e} (the violent \
          start: {chaotic_worst:.1e})"
     );
 }
@@ -299,7 +302,7 @@ fn fast_trig_draws_the_same_map_as_exact_on_the_bench_sweep() {
     .expect("bench scenario");
     let points = brazo_sim::sweep::grid(12);
     let exact = brazo_sim::sweep::batch_for(&base).expect("batch");
-    let fast = exact.clone().with_trig(Trig::Fast);
+    let fast = exact.clone().with_numerics(Numerics::Fast);
     let cells = brazo_sim::sweep::run_points(&exact, &base, &points);
     assert_eq!(cells, brazo_sim::sweep::run_points(&fast, &base, &points));
 }

@@ -96,12 +96,12 @@ fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
 }
 
 /// The trigonometry the robots' dynamics use: a lane `sin_cos` compiled for the caller's
-/// instruction set, and whether it is the fast one ([`super::Trig`]).
+/// instruction set, and whether it is the fast one ([`super::Numerics`]).
 #[derive(Clone, Copy)]
 pub struct LaneTrig<S> {
     /// [`super::lanes::sin_cos`] or [`super::lanes::sin_cos_fast`].
     pub sin_cos: S,
-    /// [`super::Trig::Fast`]: angle sums by the addition formulas, not a third evaluation.
+    /// [`super::Numerics::Fast`]: angle sums by the addition formulas, not a third evaluation.
     pub fast: bool,
 }
 
@@ -286,7 +286,7 @@ fn christoffel<const N: usize>(partials: &[Mx<N>; N], dq: &V<N>) -> Mx<N> {
 }
 
 /// [`crate::linalg::solve_spd`] on lanes: the solution, and the lanes where `M` was singular
-/// (where the scalar function returns `None`). `FAST` ([`super::Trig::Fast`]) divides once,
+/// (where the scalar function returns `None`). `FAST` ([`super::Numerics::Fast`]) divides once,
 /// by the determinant, and multiplies by its reciprocal (within an ulp of the quotients;
 /// the exact form divides every entry, as the scalar code does).
 #[inline(always)]

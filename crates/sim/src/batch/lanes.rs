@@ -132,6 +132,7 @@ impl F {
     /// comparison, into a floating-point class test that it then computes lane by lane
     /// in integer code (about 30 instructions a lane, measured in the solve's `det` test).
     #[inline(always)]
+    #[allow(clippy::eq_op)] // x − x is the test: it is not 0 for ∞ and NaN.
     pub fn is_finite(self) -> Mask {
         (self - self).eq(F::zero())
     }
@@ -430,7 +431,7 @@ pub fn sin_cos(x: F) -> (F, F) {
 }
 
 /// `(sin x, cos x)` of every lane within about one ulp, **not** bit for bit `fmath`: the
-/// fast trigonometry of [`crate::batch::Trig::Fast`]. One reduction for every lane, by
+/// fast numerics of [`crate::batch::Numerics::Fast`]. One reduction for every lane, by
 /// `n = rint(2x/π)` against musl's three-part `π/2` (its first two parts have 33
 /// significant bits, so `n·p` is exact for `|n| < 2^20`), then musl's kernel polynomials
 /// on the reduced argument without its tail. No fused operations, so every instruction set

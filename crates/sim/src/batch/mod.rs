@@ -10,7 +10,7 @@
 //! on lanes ([`lanes::sin_cos`]). A diverging lane stops (its failure is kept) while the
 //! others go on.
 //!
-//! [`Trig::Fast`] (opt-in: `brazo sweep --trig fast`) trades the bits for speed: one
+//! [`Numerics::Fast`] (opt-in: `brazo sweep --numerics fast`) trades the bits for speed: one
 //! argument reduction for every lane and angle sums by the addition formulas. Its lanes
 //! stay within 1e-12 of the scalar engine where the flow contracts, and draw the same map
 //! on the benchmark sweep (`tests/batch.rs`); it uses no fused operations, so every
@@ -93,21 +93,22 @@ pub struct Batch {
     dof: usize,
     /// The defaults the session read its `[initial]` with (for [`Batch::start_of`]).
     context: DefaultContext,
-    trig: Trig,
+    numerics: Numerics,
 }
 
-/// The sines and cosines of the robots' dynamics.
+/// How the batch engine rounds: bit for bit the scalar engine, or faster.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Trig {
-    /// musl's algorithm on lanes ([`lanes::sin_cos`]): every lane the scalar engine's
-    /// trajectory bit for bit.
+pub enum Numerics {
+    /// The scalar engine's operations in its order, and musl's sine and cosine on lanes
+    /// ([`lanes::sin_cos`]): every lane the scalar engine's trajectory bit for bit.
     #[default]
     Exact,
-    /// One reduction and musl's polynomials for every lane ([`lanes::sin_cos_fast`], within
-    /// an ulp of the exact values), angle sums by the addition formulas (two evaluations a
-    /// stage, not three), and one division in the inertia solve, not one an entry. A lane's trajectory leaves the scalar engine's by
+    /// One argument reduction and musl's polynomials for every lane
+    /// ([`lanes::sin_cos_fast`], within an ulp of the exact values), angle sums by the
+    /// addition formulas (two evaluations a stage, not three), and one division in the
+    /// inertia solve, not one an entry. A lane's trajectory leaves the scalar engine's by
     /// rounding: within 1e-12 where the flow contracts (`tests/batch.rs`), growing where it
-    /// does not (near an unstable equilibrium, a diverging run).
+    /// does not (a chaotically spinning arm, a diverging run).
     Fast,
 }
 
@@ -157,7 +158,12 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
         })
     }
 
-    fn run(&self, starts: &[(Vec<f64>, Vec<f64>)], level: Level, trig: Trig) -> Vec<LaneOutcome> {
+    fn run(
+        &self,
+        starts: &[(Vec<f64>, Vec<f64>)],
+        level: Level,
+        numerics: Numerics,
+    ) -> Vec<LaneOutcome> {
         let mut out = Vec::with_capacity(starts.len());
         for chunk in starts.chunks(LANES) {
             // Short chunks repeat their last start; those lanes are dropped.
@@ -165,13 +171,15 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             let q0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).0[i])));
             let dq0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).1[i])));
             let lanes = match &self.controller {
-                Controller::LyapunovCosh(law) => run_chunk(self, law, q0, dq0, level, trig),
-                Controller::LyapunovLogCosh(law) => run_chunk(self, law, q0, dq0, level, trig),
-                Controller::LyapunovQuadratic(law) => run_chunk(self, law, q0, dq0, level, trig),
-                Controller::Sliding(law) => run_chunk(self, law, q0, dq0, level, trig),
-                Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level, trig),
-                Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level, trig),
-                Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level, trig),
+                Controller::LyapunovCosh(law) => run_chunk(self, law, q0, dq0, level, numerics),
+                Controller::LyapunovLogCosh(law) => run_chunk(self, law, q0, dq0, level, numerics),
+                Controller::LyapunovQuadratic(law) => {
+                    run_chunk(self, law, q0, dq0, level, numerics)
+                }
+                Controller::Sliding(law) => run_chunk(self, law, q0, dq0, level, numerics),
+                Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level, numerics),
+                Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level, numerics),
+                Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level, numerics),
             };
             out.extend(lanes.into_iter().take(chunk.len()));
         }
@@ -199,20 +207,20 @@ impl Batch {
             inner,
             dof: session.dof(),
             context: session.default_context(),
-            trig: Trig::Exact,
+            numerics: Numerics::Exact,
         })
     }
 
-    /// This batch with the trigonometry `trig` ([`Trig::Exact`] unless set).
+    /// This batch with the arithmetic `numerics` ([`Numerics::Exact`] unless set).
     #[must_use]
-    pub fn with_trig(mut self, trig: Trig) -> Self {
-        self.trig = trig;
+    pub fn with_numerics(mut self, numerics: Numerics) -> Self {
+        self.numerics = numerics;
         self
     }
 
-    /// The trigonometry this batch runs with.
-    pub fn trig(&self) -> Trig {
-        self.trig
+    /// The arithmetic this batch runs with.
+    pub fn numerics(&self) -> Numerics {
+        self.numerics
     }
 
     /// The start `(q, q̇)` of `scenario` — one that differs from this batch's only in
@@ -256,12 +264,12 @@ impl Batch {
     }
 
     /// `(sin, cos)` of every lane of `x` into `s` and `c` (as far as the shortest), with
-    /// the instruction set [`Batch::run`] uses and the trigonometry `trig`: what the
+    /// the instruction set [`Batch::run`] uses and the arithmetic `numerics`: what the
     /// engine's trigonometry costs.
-    pub fn sin_cos_lanes(trig: Trig, x: &[F], s: &mut [F], c: &mut [F]) {
-        match trig {
-            Trig::Exact => sin_cos_lanes_as::<false>(x, s, c),
-            Trig::Fast => sin_cos_lanes_as::<true>(x, s, c),
+    pub fn sin_cos_lanes(numerics: Numerics, x: &[F], s: &mut [F], c: &mut [F]) {
+        match numerics {
+            Numerics::Exact => sin_cos_lanes_as::<false>(x, s, c),
+            Numerics::Fast => sin_cos_lanes_as::<true>(x, s, c),
         }
     }
 
@@ -274,9 +282,9 @@ impl Batch {
             );
         }
         match &self.inner {
-            AnyEngine::Planar2(e) => e.run(starts, level, self.trig),
-            AnyEngine::Cicese2(e) => e.run(starts, level, self.trig),
-            AnyEngine::Buap3(e) => e.run(starts, level, self.trig),
+            AnyEngine::Planar2(e) => e.run(starts, level, self.numerics),
+            AnyEngine::Cicese2(e) => e.run(starts, level, self.numerics),
+            AnyEngine::Buap3(e) => e.run(starts, level, self.numerics),
         }
     }
 }
@@ -331,11 +339,11 @@ fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
     q0: V<N>,
     dq0: V<N>,
     level: Level,
-    trig: Trig,
+    numerics: Numerics,
 ) -> Vec<LaneOutcome> {
-    match trig {
-        Trig::Exact => run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level),
-        Trig::Fast => run_chunk_as::<R, W, N, true>(e, law, q0, dq0, level),
+    match numerics {
+        Numerics::Exact => run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level),
+        Numerics::Fast => run_chunk_as::<R, W, N, true>(e, law, q0, dq0, level),
     }
 }
 
