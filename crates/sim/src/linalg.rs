@@ -7,6 +7,16 @@ pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 
 /// Solves `M x = b` for a symmetric positive definite `M` (the inertia matrix).
 ///
+/// `x` is finite (not NaN, not ±∞), as [`f64::is_finite`], in two floating-point
+/// instructions: `x − x` is 0 exactly for finite `x`. Written as `is_finite` (`|x| < ∞`),
+/// alone or beside another comparison of `x`, LLVM makes it a class test that x86 computes
+/// in a dozen integer instructions (moved out of the vector registers first).
+#[inline(always)]
+#[allow(clippy::eq_op)] // x − x is the test: it is NaN for ∞ and NaN.
+pub fn finite(x: f64) -> bool {
+    x - x == 0.0
+}
+
 /// 2×2 and 3×3 use the closed-form inverse (fast path of every RK4 stage); larger sizes
 /// use a Cholesky factorisation. Returns `None` when `M` is singular or not finite.
 #[inline]
@@ -15,7 +25,7 @@ pub fn solve_spd<const N: usize>(m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<
         // Cramer's rule, the same arithmetic a hand-written loop does.
         let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
         // `det` finite and positive, in two comparisons (NaN fails both).
-        if !(det > 0.0 && det < f64::INFINITY) {
+        if !(det > 0.0 && finite(det)) {
             return None;
         }
         let mut x = Vector::<N>::zeros();

@@ -12,7 +12,7 @@ use crate::error::SimError;
 use crate::integrate::{
     dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Field, Integrator, State,
 };
-use crate::linalg::{solve_spd, Vector};
+use crate::linalg::{finite, solve_spd, Vector};
 use crate::metrics::MetricsAccumulator;
 use crate::perturb::{Disturbance, SensorNoise};
 pub use crate::record::Evaluation;
@@ -730,7 +730,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     fn check_torque(&self, e: &Evaluation<N>) -> Result<(), SimError> {
-        if let Some(i) = (0..N).find(|&i| !e.tau_cmd[i].is_finite() || !e.ddq[i].is_finite()) {
+        if let Some(i) = (0..N).find(|&i| !finite(e.tau_cmd[i]) || !finite(e.ddq[i])) {
             let (quantity, value) = if e.tau_cmd[i].is_finite() {
                 ("acceleration", e.ddq[i])
             } else {
@@ -746,10 +746,10 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let b = self.settings.bounds;
         for i in 0..N {
             let (p, v) = (next.q[i], next.dq[i]);
-            if !(p.is_finite() && p.abs() <= b.max_angle_rad) {
+            if !(finite(p) && p.abs() <= b.max_angle_rad) {
                 return Err(self.diverged(t_next, i, "position", p));
             }
-            if !(v.is_finite() && v.abs() <= b.max_speed_rad_s) {
+            if !(finite(v) && v.abs() <= b.max_speed_rad_s) {
                 return Err(self.diverged(t_next, i, "velocity", v));
             }
         }
