@@ -261,6 +261,15 @@ pub struct RoaUi {
     pub map_rect: Option<Rect>,
     /// The map's pixels on the GPU.
     texture: Option<egui::TextureHandle>,
+    /// Counts the jobs started: with the points done and the background colour, what the
+    /// texture and `shown_cells` were made from (they are remade only when it changes).
+    generation: u64,
+    shown: Option<(u64, usize, Color32)>,
+    /// The cells the texture shows, and their largest settling time.
+    shown_cells: Vec<Option<SweepCell>>,
+    shown_t_max: f64,
+    /// How many times the texture was made (tests).
+    remakes: u64,
 }
 
 /// What the window asks of the app.
@@ -286,6 +295,7 @@ impl RoaUi {
         if self.for_scenario.as_ref() != Some(&sig) {
             self.job = Some(Job::new(scenario.clone()));
             self.for_scenario = Some(sig);
+            self.generation += 1;
         }
         match &mut self.job {
             Some(job) => {
@@ -386,13 +396,27 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         };
     });
     ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).desired_height(6.0));
-    let cells = roa.cells();
-    // The colour scale spans the settling times found so far.
-    let t_max = cells
-        .iter()
-        .flatten()
-        .filter_map(|c| c.settling_s)
-        .fold(0.0_f64, f64::max);
+    // The cells, their colour scale and the texture are remade only when more points are
+    // done (or a new job or theme began): a finished map costs no copy and no upload a frame.
+    // `done` was read before the cells: they hold at least that many, and a later point
+    // changes `done` again.
+    let background = ui.visuals().extreme_bg_color;
+    let key = (roa.generation, done, background);
+    let remake = roa.shown != Some(key) || roa.texture.is_none();
+    if remake {
+        roa.shown_cells = roa.cells();
+        // The colour scale spans the settling times found so far.
+        roa.shown_t_max = roa
+            .shown_cells
+            .iter()
+            .flatten()
+            .filter_map(|c| c.settling_s)
+            .fold(0.0_f64, f64::max);
+        roa.shown = Some(key);
+        roa.remakes += 1;
+    }
+    let cells = std::mem::take(&mut roa.shown_cells);
+    let t_max = roa.shown_t_max;
     legend(ui, t_max);
     let margin = egui::vec2(38.0, 16.0);
     let side = (ui.available_width() - margin.x)
@@ -426,34 +450,21 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
     };
     // One pixel per finest-grid cell, drawn as a single texture (nearest filtering): the shown
     // level's blocks first, then the finer level's points computed so far.
-    let mut image = egui::ColorImage::filled([n, n], ui.visuals().extreme_bg_color);
-    for pass_on_level in [true, false] {
-        for i in 0..n {
-            for j in 0..n {
-                let Some(c) = &cells[i * n + j] else { continue };
-                let on_level = i % block == 0 && j % block == 0;
-                if on_level != pass_on_level {
-                    continue;
-                }
-                let (reach, fill) = if on_level {
-                    (block / 2, colour(c))
-                } else {
-                    (0, colour(c))
-                };
-                for x in i.saturating_sub(reach)..=(i + reach).min(n - 1) {
-                    for y in j.saturating_sub(reach)..=(j + reach).min(n - 1) {
-                        // Rows from the top: q2 grows upwards.
-                        image[(x, n - 1 - y)] = fill;
-                    }
-                }
+    if remake {
+        let mut image = egui::ColorImage::filled([n, n], background);
+        paint_cells(&mut image, &cells, n, block, colour);
+        match &mut roa.texture {
+            Some(t) => t.set(image, egui::TextureOptions::NEAREST),
+            None => {
+                roa.texture = Some(ui.ctx().load_texture(
+                    "roa-map",
+                    image,
+                    egui::TextureOptions::NEAREST,
+                ));
             }
         }
     }
-    let texture = roa.texture.get_or_insert_with(|| {
-        ui.ctx()
-            .load_texture("roa-map", image.clone(), egui::TextureOptions::NEAREST)
-    });
-    texture.set(image, egui::TextureOptions::NEAREST);
+    let texture = roa.texture.as_ref().expect("made above");
     painter.image(
         texture.id(),
         rect,
@@ -563,7 +574,41 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
             )));
         }
     }
+    roa.shown_cells = cells;
     action
+}
+
+/// The computed cells into the map's image: each point of the shown level (`block` apart)
+/// fills its block, then the finer level's points computed so far their own pixel.
+fn paint_cells(
+    image: &mut egui::ColorImage,
+    cells: &[Option<SweepCell>],
+    n: usize,
+    block: usize,
+    colour: impl Fn(&SweepCell) -> Color32,
+) {
+    for pass_on_level in [true, false] {
+        for i in 0..n {
+            for j in 0..n {
+                let Some(c) = &cells[i * n + j] else { continue };
+                let on_level = i % block == 0 && j % block == 0;
+                if on_level != pass_on_level {
+                    continue;
+                }
+                let (reach, fill) = if on_level {
+                    (block / 2, colour(c))
+                } else {
+                    (0, colour(c))
+                };
+                for x in i.saturating_sub(reach)..=(i + reach).min(n - 1) {
+                    for y in j.saturating_sub(reach)..=(j + reach).min(n - 1) {
+                        // Rows from the top: q2 grows upwards.
+                        image[(x, n - 1 - y)] = fill;
+                    }
+                }
+            }
+        }
+    }
 }
 
 fn legend(ui: &mut Ui, t_max: f64) {
@@ -591,6 +636,44 @@ fn legend(ui: &mut Ui, t_max: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_finished_map_is_not_remade_each_frame() {
+        let text = brazo_sim::presets::preset("seed000_ic_sweep_ctrl23").expect("preset");
+        let mut sc = Scenario::from_toml_str(text).expect("parses");
+        sc.duration_s = 0.2;
+        let mut roa = RoaUi {
+            open: true,
+            ..RoaUi::default()
+        };
+        let deadline = Instant::now() + Duration::from_secs(120);
+        while roa.poll(&sc, Duration::from_millis(20)) {
+            assert!(Instant::now() < deadline, "the map did not finish");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let ctx = egui::Context::default();
+        let mut frame = |roa: &mut RoaUi, sc: &Scenario| {
+            let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
+                roa_window(ui.ctx(), roa, sc);
+            });
+            out.textures_delta.clear();
+        };
+        for _ in 0..3 {
+            frame(&mut roa, &sc);
+        }
+        let made = roa.remakes;
+        assert!(made >= 1, "the map was never drawn");
+        for _ in 0..5 {
+            frame(&mut roa, &sc);
+        }
+        assert_eq!(roa.remakes, made, "a finished map was remade");
+        // A new job draws anew.
+        let mut retuned = sc.clone();
+        retuned.controller.set("alpha", vec![0.6, 0.6]);
+        roa.poll(&retuned, Duration::from_millis(1));
+        frame(&mut roa, &retuned);
+        assert!(roa.remakes > made, "the new job's map was not drawn");
+    }
 
     #[test]
     fn the_levels_cover_the_finest_grid_once() {
