@@ -652,7 +652,7 @@ mod tests {
             std::thread::sleep(Duration::from_millis(5));
         }
         let ctx = egui::Context::default();
-        let mut frame = |roa: &mut RoaUi, sc: &Scenario| {
+        let frame = |roa: &mut RoaUi, sc: &Scenario| {
             let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
                 roa_window(ui.ctx(), roa, sc);
             });
