@@ -233,7 +233,7 @@ fn deviation(got: &LaneOutcome, want: &LaneOutcome) -> f64 {
 }
 
 #[test]
-fn fast_trig_lanes_stay_within_1e_12_of_the_scalar_engine() {
+fn fast_numerics_lanes_stay_within_1e_12_of_the_scalar_engine() {
     // `Numerics::Fast` is not bit for bit: its rounding differs by an ulp an evaluation. Where
     // the flow contracts (every preset's own start and the starts around it) the final
     // state stays within 1e-12 of the scalar engine's, with the same settling times and
@@ -295,7 +295,7 @@ fn fast_trig_lanes_stay_within_1e_12_of_the_scalar_engine() {
 }
 
 #[test]
-fn fast_trig_draws_the_same_map_as_exact_on_the_bench_sweep() {
+fn fast_numerics_draws_the_same_map_as_exact_on_the_bench_sweep() {
     let base = Scenario::from_toml_str(include_str!(
         "../../../assets/bench/seed000_sweep_pd_1ms.toml"
     ))
