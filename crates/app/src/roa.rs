@@ -637,11 +637,11 @@ fn legend(ui: &mut Ui, t_max: f64) {
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_finished_map_is_not_remade_each_frame() {
+    /// The map of `seed000_ic_sweep_ctrl23` shortened to `duration_s`, computed to the end.
+    fn finished_map(duration_s: f64) -> (Scenario, RoaUi) {
         let text = brazo_sim::presets::preset("seed000_ic_sweep_ctrl23").expect("preset");
         let mut sc = Scenario::from_toml_str(text).expect("parses");
-        sc.duration_s = 0.2;
+        sc.duration_s = duration_s;
         let mut roa = RoaUi {
             open: true,
             ..RoaUi::default()
@@ -651,6 +651,12 @@ mod tests {
             assert!(Instant::now() < deadline, "the map did not finish");
             std::thread::sleep(Duration::from_millis(5));
         }
+        (sc, roa)
+    }
+
+    #[test]
+    fn a_finished_map_is_not_remade_each_frame() {
+        let (sc, mut roa) = finished_map(0.2);
         let ctx = egui::Context::default();
         let frame = |roa: &mut RoaUi, sc: &Scenario| {
             let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
@@ -692,18 +698,7 @@ mod tests {
 
     #[test]
     fn the_map_equals_brazo_sweep_and_restarts_on_a_gain_change() {
-        let text = brazo_sim::presets::preset("seed000_ic_sweep_ctrl23").expect("preset");
-        let mut sc = Scenario::from_toml_str(text).expect("parses");
-        sc.duration_s = 0.3;
-        let mut roa = RoaUi {
-            open: true,
-            ..RoaUi::default()
-        };
-        let deadline = Instant::now() + Duration::from_secs(120);
-        while roa.poll(&sc, Duration::from_millis(20)) {
-            assert!(Instant::now() < deadline, "the map did not finish");
-            std::thread::sleep(Duration::from_millis(5));
-        }
+        let (sc, mut roa) = finished_map(0.3);
         let cells = roa.cells();
         let n = points_per_axis(LEVELS);
         // Spot checks against the scalar engine, cell for cell.

@@ -66,6 +66,23 @@ fn scalar(sc: &Scenario, start: &Start) -> LaneOutcome {
     }
 }
 
+/// The presets of two or more joints that the batch engine runs, shortened to 1.5 s: long
+/// enough to settle or diverge in most, short enough for a test.
+fn batch_presets() -> Vec<(&'static str, Scenario, Batch)> {
+    PRESETS
+        .iter()
+        .filter_map(|(name, text)| {
+            let mut sc = brazo_sim::load(text).expect("loads").scenario;
+            if sc.dof() < 2 {
+                return None;
+            }
+            sc.duration_s = sc.duration_s.min(1.5);
+            let batch = Batch::new(&Session::new(&sc).expect("builds")).ok()?;
+            Some((*name, sc, batch))
+        })
+        .collect()
+}
+
 /// Starts around the preset's own: itself, ±20° and ±90° on the first two joints, near the
 /// top, and a violent one that diverges for most laws.
 fn starts(sc: &Scenario) -> Vec<Start> {
@@ -142,17 +159,7 @@ fn every_lane_equals_the_scalar_engine_on_every_preset() {
     let mut bits_equal = 0;
     let mut diverged = 0;
     let mut lanes = 0;
-    for (name, text) in PRESETS {
-        let mut sc = brazo_sim::load(text).expect("loads").scenario;
-        if sc.dof() < 2 {
-            continue;
-        }
-        // Long enough to settle or diverge in most presets, short enough for a test.
-        sc.duration_s = sc.duration_s.min(1.5);
-        let session = Session::new(&sc).expect("builds");
-        let Ok(batch) = Batch::new(&session) else {
-            continue;
-        };
+    for (name, sc, batch) in batch_presets() {
         ran += 1;
         let st = starts(&sc);
         let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
@@ -241,17 +248,8 @@ fn fast_numerics_lanes_stay_within_1e_12_of_the_scalar_engine() {
     // chaotically: there the two engines' rounding makes two different trajectories, so
     // only the outcome's kind (failed or not, and how) is compared.
     let (mut ran, mut differ, mut worst, mut chaotic_worst) = (0, 0, 0.0_f64, 0.0_f64);
-    for (name, text) in PRESETS {
-        let mut sc = brazo_sim::load(text).expect("loads").scenario;
-        if sc.dof() < 2 {
-            continue;
-        }
-        sc.duration_s = sc.duration_s.min(1.5);
-        let session = Session::new(&sc).expect("builds");
-        let Ok(batch) = Batch::new(&session) else {
-            continue;
-        };
-        let batch = batch.with_numerics(Numerics::Fast);
+    for (name, sc, exact) in batch_presets() {
+        let batch = exact.clone().with_numerics(Numerics::Fast);
         ran += 1;
         let st = starts(&sc);
         let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
@@ -261,7 +259,7 @@ fn fast_numerics_lanes_stay_within_1e_12_of_the_scalar_engine() {
             batch.run_baseline(&states),
             "{name}: instruction sets disagree"
         );
-        let exact = Batch::new(&session).expect("batch").run(&states);
+        let exact = exact.run(&states);
         let (wild, regular) = best.split_last().expect("starts");
         for (l, (start, got)) in st.iter().zip(regular).enumerate() {
             let want = scalar(&sc, start);

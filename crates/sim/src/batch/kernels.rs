@@ -125,6 +125,30 @@ impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
     }
 }
 
+/// What a two-link arm's dynamics read: `sin q1`, `sin q2`, `cos q2`, `sin(q1 + q2)`.
+struct TwoLinkTrig {
+    s1: F,
+    s2: F,
+    c2: F,
+    s12: F,
+}
+
+impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
+    /// The sines and cosines of [`Planar2`]'s and [`Cicese2`]'s dynamics.
+    #[inline(always)]
+    fn two_link(&self, q: &V<2>) -> TwoLinkTrig {
+        let (s2, c2) = self.sin_cos(q[1]);
+        let sc1 = self.sin_cos(q[0]);
+        let s12 = self.sin_cos_sum(q[0], q[1], sc1, (s2, c2)).0;
+        TwoLinkTrig {
+            s1: sc1.0,
+            s2,
+            c2,
+            s12,
+        }
+    }
+}
+
 /// Dynamics of one robot model on lane groups.
 pub trait LaneRobot<const N: usize>: Robot<N> {
     /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`] (bit for bit with the
@@ -152,10 +176,7 @@ impl LaneRobot<2> for Planar2 {
         trig: &LaneTrig<S>,
     ) -> LaneDynamics<2> {
         let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
-        let sc2 = trig.sin_cos(q[1]);
-        let sc1 = trig.sin_cos(q[0]);
-        let s12 = trig.sin_cos_sum(q[0], q[1], sc1, sc2).0;
-        let ((s2, c2), s1) = (sc2, sc1.0);
+        let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q);
         // The scalar code's products associate left to right, so their constant prefixes
         // are computed once in f64 with the same bits.
         let d4 = m2 * l2 * l2;
@@ -189,10 +210,7 @@ impl LaneRobot<2> for Cicese2 {
         let [m1, m2] = self.m_kg;
         let [i1, i2] = self.inertia_kg_m2;
         let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
-        let sc2 = trig.sin_cos(q[1]);
-        let sc1 = trig.sin_cos(q[0]);
-        let s12 = trig.sin_cos_sum(q[0], q[1], sc1, sc2).0;
-        let ((s2, c2), s1) = (sc2, sc1.0);
+        let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q);
         let m22 = m2 * lc2 * lc2 + i2;
         let m12 = F::splat(m22) + F::splat(m2 * l1 * lc2) * c2;
         let inner = F::splat(l1 * l1 + lc2 * lc2) + F::splat(2.0 * l1 * lc2) * c2;

@@ -282,12 +282,52 @@ fn k_sin(x: F, y: F) -> (F, F) {
 #[inline(always)]
 fn k_cos(x: F, y: F) -> F {
     let z = x * x;
+    cos_from(z, z * cos_poly(z) - x * y)
+}
+
+/// `__cos`'s polynomial `r` of `z = x²`.
+#[inline(always)]
+fn cos_poly(z: F) -> F {
     let w = z * z;
-    let r = z * (F::splat(C1) + z * (F::splat(C2) + z * F::splat(C3)))
-        + w * w * (F::splat(C4) + z * (F::splat(C5) + z * F::splat(C6)));
+    z * (F::splat(C1) + z * (F::splat(C2) + z * F::splat(C3)))
+        + w * w * (F::splat(C4) + z * (F::splat(C5) + z * F::splat(C6)))
+}
+
+/// `__cos`'s last steps, from `z = x²` and its correction `z·r − x·y`.
+#[inline(always)]
+fn cos_from(z: F, correction: F) -> F {
     let hz = F::splat(0.5) * z;
     let w = F::splat(1.0) - hz;
-    w + (((F::splat(1.0) - w) - hz) + (z * r - x * y))
+    w + (((F::splat(1.0) - w) - hz) + correction)
+}
+
+/// `(sin, cos)` of `x = n·π/2 + y` from `(sin y, cos y)` and the low bits of
+/// `n + 1.5·2^52` (n & 3, exact for |n| < 2^51, two's complement).
+#[inline(always)]
+fn quadrant(qbits: &[u64; LANES], s: F, c: F) -> (F, F) {
+    let odd = test(qbits, |b| b & 1 != 0);
+    let upper = test(qbits, |b| b & 2 != 0);
+    // n&3: 0 → (s, c), 1 → (c, −s), 2 → (−s, −c), 3 → (−c, s).
+    let sin_r = odd.select(c, s);
+    let cos_r = odd.select(-s, c);
+    (upper.select(-sin_r, sin_r), upper.select(-cos_r, cos_r))
+}
+
+/// The scalar function's `(sin, cos)` on the lanes beyond `2^20 π/2` (and ±∞, NaN), where
+/// the lane reductions do not hold.
+#[inline(always)]
+fn scalar_where_large(x: F, (mut sin_out, mut cos_out): (F, F)) -> (F, F) {
+    let large = word_le(x.abs(), 0x4139_21fa).invert();
+    if large.any() {
+        for i in 0..LANES {
+            if large.get(i) {
+                let (s, c) = crate::fmath::sin_cos(x.0[i]);
+                sin_out.0[i] = s;
+                cos_out.0[i] = c;
+            }
+        }
+    }
+    (sin_out, cos_out)
 }
 
 /// One refinement round of musl's `rem_pio2` "medium" case, applied where `m` is set.
@@ -404,30 +444,10 @@ pub fn sin_cos(x: F) -> (F, F) {
     let (s_small, s_reduced) = k_sin(y0, y1);
     let s = small.select(s_small, s_reduced);
     let c = k_cos(y0, y1);
-    // n & 3 from the low bits of n + 1.5·2^52 (exact for |n| < 2^51, two's complement).
-    let qbits = (f_n + F::splat(TO_INT)).to_bits();
-    let odd = test(&qbits, |b| b & 1 != 0);
-    let upper = test(&qbits, |b| b & 2 != 0);
-    // n&3: 0 → (s, c), 1 → (c, −s), 2 → (−s, −c), 3 → (−c, s).
-    let sin_r = odd.select(c, s);
-    let cos_r = odd.select(-s, c);
-    let sin_r = upper.select(-sin_r, sin_r);
-    let cos_r = upper.select(-cos_r, cos_r);
+    let (sin_r, cos_r) = quadrant(&(f_n + F::splat(TO_INT)).to_bits(), s, c);
     // |x| < 2^-27·√2 gives (x, 1).
     let tiny = ax.lt(F::splat(f64::from_bits(0x3e46_a09e_u64 << 32)));
-    let mut sin_out = tiny.select(x, sin_r);
-    let mut cos_out = tiny.select(one, cos_r);
-    let large = word_le(ax, 0x4139_21fa).invert();
-    if large.any() {
-        for i in 0..LANES {
-            if large.get(i) {
-                let (s, c) = crate::fmath::sin_cos(x.0[i]);
-                sin_out.0[i] = s;
-                cos_out.0[i] = c;
-            }
-        }
-    }
-    (sin_out, cos_out)
+    scalar_where_large(x, (tiny.select(x, sin_r), tiny.select(one, cos_r)))
 }
 
 /// `(sin x, cos x)` of every lane within about one ulp, **not** bit for bit `fmath`: the
@@ -444,36 +464,12 @@ pub fn sin_cos_fast(x: F) -> (F, F) {
     let r = x - f_n * F::splat(PIO2_1);
     let r = r - f_n * F::splat(PIO2_2);
     let r = r - f_n * F::splat(PIO2_3);
+    // musl's kernels with a zero tail: `__sin(r, 0, 0)` and `__cos(r, 0)` without the
+    // correction's `− r·0`.
+    let s = k_sin(r, F::zero()).0;
     let z = r * r;
-    let w = z * z;
-    let rs = F::splat(S2)
-        + z * (F::splat(S3) + z * F::splat(S4))
-        + z * w * (F::splat(S5) + z * F::splat(S6));
-    let s = r + z * r * (F::splat(S1) + z * rs);
-    let rc = z * (F::splat(C1) + z * (F::splat(C2) + z * F::splat(C3)))
-        + w * w * (F::splat(C4) + z * (F::splat(C5) + z * F::splat(C6)));
-    let hz = F::splat(0.5) * z;
-    let one = F::splat(1.0);
-    let wc = one - hz;
-    let c = wc + (((one - wc) - hz) + z * rc);
-    let qbits = tmp.to_bits();
-    let odd = test(&qbits, |b| b & 1 != 0);
-    let upper = test(&qbits, |b| b & 2 != 0);
-    let sin_r = odd.select(c, s);
-    let cos_r = odd.select(-s, c);
-    let mut sin_out = upper.select(-sin_r, sin_r);
-    let mut cos_out = upper.select(-cos_r, cos_r);
-    let large = word_le(x.abs(), 0x4139_21fa).invert();
-    if large.any() {
-        for i in 0..LANES {
-            if large.get(i) {
-                let (s, c) = crate::fmath::sin_cos(x.0[i]);
-                sin_out.0[i] = s;
-                cos_out.0[i] = c;
-            }
-        }
-    }
-    (sin_out, cos_out)
+    let c = cos_from(z, z * cos_poly(z));
+    scalar_where_large(x, quadrant(&tmp.to_bits(), s, c))
 }
 
 /// `sin x` of every lane, bit for bit [`crate::fmath::sin`].
