@@ -414,11 +414,75 @@ fn axpy<const N: usize>(x: &V<N>, k: &V<N>, h: f64) -> V<N> {
     lanes(|i| x[i] + k[i] * F::splat(h))
 }
 
+/// What a step's four evaluations share: the engine, the law, the trigonometry of the
+/// chunk's instruction set and the friction on lanes.
+struct Stage<'a, R, W, S, const N: usize> {
+    e: &'a Engine<R, N>,
+    law: &'a W,
+    trig: LaneTrig<S>,
+    friction: V<N>,
+}
+
+impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'_, R, W, S, N> {
+    /// The step's closed-loop evaluation on lanes: the law's command (or the held one) and
+    /// the plant's acceleration under the saturated torque, with the lanes whose `M` was
+    /// singular. Not a `#[target_feature]` function, so that it inlines into each
+    /// instruction set's `chunk` and is compiled with its features; `trig` calls that
+    /// set's out-of-line `sin_cos`.
+    #[inline(always)]
+    fn evaluate(&self, q: &V<N>, dq: &V<N>, t: f64, held: Option<&V<N>>) -> (V<N>, V<N>, Mask) {
+        let (e, friction) = (self.e, &self.friction);
+        let d = e.robot.lane_dynamics(q, dq, &self.trig);
+        let cmd = match held {
+            Some(h) => *h,
+            None => self.torque(q, dq, t, &d),
+        };
+        let tau: V<N> = match &e.limit {
+            None => cmd,
+            Some(l) => lanes(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
+        };
+        // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
+        let cdq = kernels::mat_vec(&d.coriolis, dq);
+        let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
+        let (ddq, singular) = if self.trig.fast {
+            solve_spd::<N, true>(&d.inertia, &rhs)
+        } else {
+            solve_spd::<N, false>(&d.inertia, &rhs)
+        };
+        (cmd, ddq, singular)
+    }
+
+    /// The law's torque at `(q, q̇)` and `t`, given the dynamics there.
+    #[inline(always)]
+    fn torque(&self, q: &V<N>, dq: &V<N>, t: f64, d: &LaneDynamics<N>) -> V<N> {
+        let (rq, rdq, rddq) = reference_lanes(&self.e.reference, t);
+        self.law.lane_torque(&LaneInput {
+            q,
+            dq,
+            rq,
+            rdq,
+            rddq,
+            dynamics: d,
+            friction: &self.friction,
+        })
+    }
+
+    /// The sampled law's command at the start of a control period.
+    #[inline(always)]
+    fn command(&self, q: &V<N>, dq: &V<N>, t: f64) -> V<N> {
+        let d = self.e.robot.lane_dynamics(q, dq, &self.trig);
+        self.torque(q, dq, t, &d)
+    }
+}
+
 /// The lane loop, compiled once per instruction set: `$features` are enabled for the
 /// module's functions, so the lane loops inside become AVX-512 / AVX2 instructions. Only
-/// `sin_cos` stays out of line (three calls a stage); the robot's dynamics and the law's
-/// torque inline into the stage. Nothing inside may go through `core::array::from_fn`
-/// ([`kernels::lanes`] says why).
+/// `sin_cos` stays out of line (three calls a stage exact, two fast); the four stages'
+/// evaluations — the robot's dynamics, the law's torque, the solve — inline into `chunk`
+/// (`#[inline(always)]` functions without `#[target_feature]`, which take the features of
+/// the function they inline into), so a step's state stays in registers: the exact engine
+/// ran 30–50 % faster so than with `evaluate` a call. Nothing inside may go through
+/// `core::array::from_fn` ([`kernels::lanes`] says why).
 macro_rules! isa {
     ($module:ident $(, $features:literal)?) => {
         mod $module {
@@ -444,66 +508,6 @@ macro_rules! isa {
                 }
             }
 
-            $(#[target_feature(enable = $features)])?
-            #[inline]
-            fn dynamics<R: LaneRobot<N>, const N: usize, const FAST: bool>(
-                r: &R,
-                q: &V<N>,
-                dq: &V<N>,
-            ) -> LaneDynamics<N> {
-                let trig = LaneTrig {
-                    sin_cos: |x| if FAST { sin_cos_fast(x) } else { sin_cos(x) },
-                    fast: FAST,
-                };
-                r.lane_dynamics(q, dq, &trig)
-            }
-
-            $(#[target_feature(enable = $features)])?
-            #[inline]
-            fn torque<W: LaneLaw<N>, const N: usize>(w: &W, x: &LaneInput<'_, N>) -> V<N> {
-                w.lane_torque(x)
-            }
-
-/// One step's closed-loop evaluation on lanes: the law's command (or the held one) and the
-/// plant's acceleration under the saturated torque, with the lanes whose `M` was singular.
-#[inline]
-        $(#[target_feature(enable = $features)])?
-        fn evaluate<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
-    e: &Engine<R, N>,
-    law: &W,
-    q: &V<N>,
-    dq: &V<N>,
-    t: f64,
-    held: Option<&V<N>>,
-    friction: &V<N>,
-) -> (V<N>, V<N>, Mask) {
-    let d = dynamics::<R, N, FAST>(&e.robot, q, dq);
-    let cmd = match held {
-        Some(h) => *h,
-        None => {
-            let (rq, rdq, rddq) = reference_lanes(&e.reference, t);
-            torque(law, &LaneInput {
-                q,
-                dq,
-                rq,
-                rdq,
-                rddq,
-                dynamics: &d,
-                friction,
-            })
-        }
-    };
-    let tau: V<N> = match &e.limit {
-        None => cmd,
-        Some(l) => lanes(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
-    };
-    // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
-    let cdq = kernels::mat_vec(&d.coriolis, dq);
-    let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
-    let (ddq, singular) = solve_spd::<N, FAST>(&d.inertia, &rhs);
-    (cmd, ddq, singular)
-}
-
 /// The lane loop: [`Simulation::step`] for [`LANES`] states at once, then `finish`.
 $(#[target_feature(enable = $features)])?
         pub(super) fn chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
@@ -512,10 +516,18 @@ $(#[target_feature(enable = $features)])?
     q0: V<N>,
     dq0: V<N>,
 ) -> Vec<LaneOutcome> {
+    let stage = Stage {
+        e,
+        law,
+        trig: LaneTrig {
+            sin_cos: |x| if FAST { sin_cos_fast(x) } else { sin_cos(x) },
+            fast: FAST,
+        },
+        friction: splat_v(&e.friction),
+    };
     let h = e.step_s;
     let half = 0.5 * h;
     let w = h / 6.0;
-    let friction = splat_v(&e.friction);
     let sampled = e.period > 0;
     let (mut q, mut dq) = (q0, dq0);
     let mut fail = Failures::<N> {
@@ -542,21 +554,11 @@ $(#[target_feature(enable = $features)])?
     for step in 0..e.total_steps {
         let t = step as f64 * h;
         if sampled && step.is_multiple_of(e.period) {
-            let d = dynamics::<R, N, FAST>(&e.robot, &q, &dq);
-            let (rq, rdq, rddq) = reference_lanes(&e.reference, t);
-            held = torque(law, &LaneInput {
-                q: &q,
-                dq: &dq,
-                rq,
-                rdq,
-                rddq,
-                dynamics: &d,
-                friction: &friction,
-            });
+            held = stage.command(&q, &dq, t);
         }
         let hold = sampled.then_some(&held);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let (cmd0, a1, singular) = evaluate::<R, W, N, FAST>(e, law, &q, &dq, t, hold, &friction);
+        let (cmd0, a1, singular) = stage.evaluate(&q, &dq, t, hold);
         fail.mark(singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = cmd0[i].is_finite().invert();
@@ -567,15 +569,15 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let q2 = axpy(&q, &dq, half);
         let v2 = axpy(&dq, &a1, half);
-        let (_, a2, s2) = evaluate::<R, W, N, FAST>(e, law, &q2, &v2, t + half, hold, &friction);
+        let (_, a2, s2) = stage.evaluate(&q2, &v2, t + half, hold);
         fail.mark(s2, t + half, step, None, "singular inertia");
         let q3 = axpy(&q, &v2, half);
         let v3 = axpy(&dq, &a2, half);
-        let (_, a3, s3) = evaluate::<R, W, N, FAST>(e, law, &q3, &v3, t + half, hold, &friction);
+        let (_, a3, s3) = stage.evaluate(&q3, &v3, t + half, hold);
         fail.mark(s3, t + half, step, None, "singular inertia");
         let q4 = axpy(&q, &v3, h);
         let v4 = axpy(&dq, &a3, h);
-        let (_, a4, s4) = evaluate::<R, W, N, FAST>(e, law, &q4, &v4, t + h, hold, &friction);
+        let (_, a4, s4) = stage.evaluate(&q4, &v4, t + h, hold);
         fail.mark(s4, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
