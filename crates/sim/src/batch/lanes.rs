@@ -94,6 +94,22 @@ impl F {
         F(out)
     }
 
+    /// `self · a + b` rounded once, as `f64::mul_add`: one fused instruction where the
+    /// function is compiled with FMA (AVX2, AVX-512), a call elsewhere (x86-64's baseline:
+    /// glibc's `fma`; wasm: compiler-builtins' port of musl's), correctly rounded either
+    /// way, so the same bits on every target (`tests/batch.rs` checks the baseline against
+    /// AVX). For [`super::Numerics::Fast`] only: the scalar engine and the exact lanes do
+    /// not fuse (`src/fmath.rs`), and fused code is slow where the hardware lacks FMA.
+    #[inline(always)]
+    #[allow(clippy::disallowed_methods)]
+    pub fn mul_add(self, a: F, b: F) -> F {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = self.0[i].mul_add(a.0[i], b.0[i]);
+        }
+        F(out)
+    }
+
     /// `|x|` (clears the sign bit, as `f64::abs`).
     #[inline(always)]
     pub fn abs(self) -> F {
@@ -454,21 +470,37 @@ pub fn sin_cos(x: F) -> (F, F) {
 /// fast numerics of [`crate::batch::Numerics::Fast`]. One reduction for every lane, by
 /// `n = rint(2x/π)` against musl's three-part `π/2` (its first two parts have 33
 /// significant bits, so `n·p` is exact for `|n| < 2^20`), then musl's kernel polynomials
-/// on the reduced argument without its tail. No fused operations, so every instruction set
-/// (and wasm) gives the same bits. Lanes beyond `2^20 π/2`, infinities and NaN take the
-/// scalar function, as in [`sin_cos`].
+/// on the reduced argument without its tail, in Horner's form with fused multiply-adds.
+/// Fused operations round once on every target ([`F::mul_add`]), so every instruction set
+/// and wasm give the same bits (the baseline and wasm slowly, by a library call). Lanes
+/// beyond `2^20 π/2`, infinities and NaN take the scalar function, as in [`sin_cos`].
 #[inline(always)]
 pub fn sin_cos_fast(x: F) -> (F, F) {
-    let tmp = x * F::splat(INV_PIO2) + F::splat(TO_INT);
-    let f_n = tmp - F::splat(TO_INT);
-    let r = x - f_n * F::splat(PIO2_1);
-    let r = r - f_n * F::splat(PIO2_2);
-    let r = r - f_n * F::splat(PIO2_3);
-    // musl's kernels with a zero tail: `__sin(r, 0, 0)` and `__cos(r, 0)` without the
-    // correction's `− r·0`.
-    let s = k_sin(r, F::zero()).0;
+    let sp = F::splat;
+    let tmp = x.mul_add(sp(INV_PIO2), sp(TO_INT));
+    let f_n = tmp - sp(TO_INT);
+    let m_n = -f_n;
+    let r = m_n.mul_add(sp(PIO2_1), x);
+    let r = m_n.mul_add(sp(PIO2_2), r);
+    let r = m_n.mul_add(sp(PIO2_3), r);
     let z = r * r;
-    let c = cos_from(z, z * cos_poly(z));
+    // sin r = r + r z (S1 + z (S2 + … + z S6)).
+    let ps = z.mul_add(sp(S6), sp(S5));
+    let ps = z.mul_add(ps, sp(S4));
+    let ps = z.mul_add(ps, sp(S3));
+    let ps = z.mul_add(ps, sp(S2));
+    let ps = z.mul_add(ps, sp(S1));
+    let s = (r * z).mul_add(ps, r);
+    // cos r = w + (((1 − w) − z/2) + z² (C1 + z (C2 + … + z C6))), w = 1 − z/2: musl's
+    // `__cos` with the rounding error of w carried.
+    let pc = z.mul_add(sp(C6), sp(C5));
+    let pc = z.mul_add(pc, sp(C4));
+    let pc = z.mul_add(pc, sp(C3));
+    let pc = z.mul_add(pc, sp(C2));
+    let pc = z.mul_add(pc, sp(C1));
+    let hz = sp(0.5) * z;
+    let w = sp(1.0) - hz;
+    let c = w + (z * z).mul_add(pc, (sp(1.0) - w) - hz);
     scalar_where_large(x, quadrant(&tmp.to_bits(), s, c))
 }
 

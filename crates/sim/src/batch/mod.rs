@@ -11,18 +11,20 @@
 //! others go on.
 //!
 //! [`Numerics::Fast`] (opt-in: `brazo sweep --numerics fast`) trades the bits for speed: one
-//! argument reduction for every lane and angle sums by the addition formulas. Its lanes
-//! stay within 1e-12 of the scalar engine where the flow contracts, and draw the same map
-//! on the benchmark sweep (`tests/batch.rs`); it uses no fused operations, so every
-//! instruction set gives the same bits and sharded sweeps on different machines agree.
+//! argument reduction for every lane, its polynomials by fused multiply-adds, and angle
+//! sums by the addition formulas. Its lanes stay within 1e-12 of the scalar engine where
+//! the flow contracts, and draw the same map on the benchmark sweep (`tests/batch.rs`); its
+//! fused operations round once on every target ([`F::mul_add`]), so every instruction set
+//! gives the same bits and sharded sweeps on different machines agree.
 //!
 //! What it does not run, [`Batch::new`] names, and callers fall back to the scalar engine:
 //! the adaptive Dormand–Prince integrator (its step differs per lane), a `[plant]` that
 //! differs from the model, `[disturbance]` and `[sensor_noise]`.
 //!
-//! On x86-64 the lane loop is compiled three times — AVX-512, AVX2 + FMA (no fused
-//! operations are emitted: Rust does not contract `a * b + c`) and the baseline — and
-//! the best one the CPU has is picked at run time; other targets use the baseline.
+//! On x86-64 the lane loop is compiled three times — AVX-512, AVX2 + FMA (Rust does not
+//! contract `a * b + c`: only the fast numerics' explicit `mul_add` fuses) and the
+//! baseline — and the best one the CPU has is picked at run time; other targets use the
+//! baseline.
 
 pub mod kernels;
 pub mod lanes;
@@ -103,8 +105,8 @@ pub enum Numerics {
     /// ([`lanes::sin_cos`]): every lane the scalar engine's trajectory bit for bit.
     #[default]
     Exact,
-    /// One argument reduction and musl's polynomials for every lane
-    /// ([`lanes::sin_cos_fast`], within an ulp of the exact values), angle sums by the
+    /// One argument reduction and musl's polynomials, by fused multiply-adds, for every
+    /// lane ([`lanes::sin_cos_fast`], within an ulp of the exact values), angle sums by the
     /// addition formulas (two evaluations a stage, not three), and one division in the
     /// inertia solve, not one an entry. A lane's trajectory leaves the scalar engine's by
     /// rounding: within 1e-12 where the flow contracts (`tests/batch.rs`), growing where it
@@ -367,11 +369,34 @@ fn run_chunk_as<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool
     }
 }
 
-/// The reference at `t`, on every lane.
-#[inline(always)]
-fn reference_lanes<const N: usize>(r: &Reference<N>, t: f64) -> (V<N>, V<N>, V<N>) {
-    let s: ReferenceSample<N> = r.sample(t);
-    (splat_v(&s.q), splat_v(&s.dq), splat_v(&s.ddq))
+/// The reference at one time, on every lane.
+#[derive(Clone, Copy)]
+struct RefLanes<const N: usize> {
+    q: V<N>,
+    dq: V<N>,
+    ddq: V<N>,
+}
+
+impl<const N: usize> RefLanes<N> {
+    /// `r` at `t`: sampled once (a step samples the times `t`, `t + h/2` and `t + h`
+    /// once each, not once per stage and once more for the metrics).
+    #[inline(always)]
+    fn at(r: &Reference<N>, t: f64) -> Self {
+        let s: ReferenceSample<N> = r.sample(t);
+        Self {
+            q: splat_v(&s.q),
+            dq: splat_v(&s.dq),
+            ddq: splat_v(&s.ddq),
+        }
+    }
+}
+
+/// What an evaluation's command is: the law's at a reference sample, or the one held
+/// since the control period began (sampled control).
+#[derive(Clone, Copy)]
+enum Command<'a, const N: usize> {
+    Law(&'a RefLanes<N>),
+    Held(&'a V<N>),
 }
 
 /// Per-lane record of the first failure.
@@ -430,12 +455,12 @@ impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'
     /// instruction set's `chunk` and is compiled with its features; `trig` calls that
     /// set's out-of-line `sin_cos`.
     #[inline(always)]
-    fn evaluate(&self, q: &V<N>, dq: &V<N>, t: f64, held: Option<&V<N>>) -> (V<N>, V<N>, Mask) {
+    fn evaluate(&self, q: &V<N>, dq: &V<N>, command: Command<'_, N>) -> (V<N>, V<N>, Mask) {
         let (e, friction) = (self.e, &self.friction);
         let d = e.robot.lane_dynamics(q, dq, &self.trig);
-        let cmd = match held {
-            Some(h) => *h,
-            None => self.torque(q, dq, t, &d),
+        let cmd = match command {
+            Command::Held(h) => *h,
+            Command::Law(r) => self.torque(q, dq, r, &d),
         };
         let tau: V<N> = match &e.limit {
             None => cmd,
@@ -452,16 +477,15 @@ impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'
         (cmd, ddq, singular)
     }
 
-    /// The law's torque at `(q, q̇)` and `t`, given the dynamics there.
+    /// The law's torque at `(q, q̇)` and the reference `r`, given the dynamics there.
     #[inline(always)]
-    fn torque(&self, q: &V<N>, dq: &V<N>, t: f64, d: &LaneDynamics<N>) -> V<N> {
-        let (rq, rdq, rddq) = reference_lanes(&self.e.reference, t);
+    fn torque(&self, q: &V<N>, dq: &V<N>, r: &RefLanes<N>, d: &LaneDynamics<N>) -> V<N> {
         self.law.lane_torque(&LaneInput {
             q,
             dq,
-            rq,
-            rdq,
-            rddq,
+            rq: r.q,
+            rdq: r.dq,
+            rddq: r.ddq,
             dynamics: d,
             friction: &self.friction,
         })
@@ -469,9 +493,9 @@ impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'
 
     /// The sampled law's command at the start of a control period.
     #[inline(always)]
-    fn command(&self, q: &V<N>, dq: &V<N>, t: f64) -> V<N> {
+    fn command(&self, q: &V<N>, dq: &V<N>, r: &RefLanes<N>) -> V<N> {
         let d = self.e.robot.lane_dynamics(q, dq, &self.trig);
-        self.torque(q, dq, t, &d)
+        self.torque(q, dq, r, &d)
     }
 }
 
@@ -553,12 +577,21 @@ $(#[target_feature(enable = $features)])?
     let max_v = F::splat(e.bounds.max_speed_rad_s);
     for step in 0..e.total_steps {
         let t = step as f64 * h;
+        let r0 = RefLanes::at(&e.reference, t);
         if sampled && step.is_multiple_of(e.period) {
-            held = stage.command(&q, &dq, t);
+            held = stage.command(&q, &dq, &r0);
         }
-        let hold = sampled.then_some(&held);
+        // The stages' commands: the held one, or the law's at t, t + h/2 (twice) and t + h.
+        let (r_half, r_end);
+        let [c0, c_half, c_end] = if sampled {
+            [Command::Held(&held); 3]
+        } else {
+            r_half = RefLanes::at(&e.reference, t + half);
+            r_end = RefLanes::at(&e.reference, t + h);
+            [Command::Law(&r0), Command::Law(&r_half), Command::Law(&r_end)]
+        };
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let (cmd0, a1, singular) = stage.evaluate(&q, &dq, t, hold);
+        let (cmd0, a1, singular) = stage.evaluate(&q, &dq, c0);
         fail.mark(singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = cmd0[i].is_finite().invert();
@@ -569,23 +602,22 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let q2 = axpy(&q, &dq, half);
         let v2 = axpy(&dq, &a1, half);
-        let (_, a2, s2) = stage.evaluate(&q2, &v2, t + half, hold);
+        let (_, a2, s2) = stage.evaluate(&q2, &v2, c_half);
         fail.mark(s2, t + half, step, None, "singular inertia");
         let q3 = axpy(&q, &v2, half);
         let v3 = axpy(&dq, &a2, half);
-        let (_, a3, s3) = stage.evaluate(&q3, &v3, t + half, hold);
+        let (_, a3, s3) = stage.evaluate(&q3, &v3, c_half);
         fail.mark(s3, t + half, step, None, "singular inertia");
         let q4 = axpy(&q, &v3, h);
         let v4 = axpy(&dq, &a3, h);
-        let (_, a4, s4) = stage.evaluate(&q4, &v4, t + h, hold);
+        let (_, a4, s4) = stage.evaluate(&q4, &v4, c_end);
         fail.mark(s4, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
         let nq: V<N> = lanes(|i| q[i] + (dq[i] + (v2[i] + v3[i]) * two + v4[i]) * wl);
         let nv: V<N> = lanes(|i| dq[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * wl);
         // Metrics of the row at t (Simulation::record_metrics).
-        let rq = splat_v(&e.reference.sample(t).q);
-        record(&q, &rq, t, &mut candidate, &mut above);
+        record(&q, &r0.q, t, &mut candidate, &mut above);
         // Simulation::check_state at t + h.
         for i in 0..N {
             let bad_q = nq[i].is_finite().and(nq[i].abs().le(max_q)).invert();
