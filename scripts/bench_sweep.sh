@@ -67,7 +67,7 @@ for r in $(seq 1 "$reps"); do
 done
 cmp -s "$out/map_exact.csv" "$out/map_fast.csv" && same=yes || same=no
 echo "== --grid $grid sweep, seed-000 arm, PD + gravity, RK4 h = 1 ms, 10 s (best of $reps, alternating) =="
-printf "%-44s %14s %10s %14s %10s\n" "" "1 thread" "vs C" "$cores threads" "vs C"
+printf "%-50s %14s %10s %14s %10s\n" "" "1 thread" "vs C" "$cores threads" "vs C"
 label() {
   case "$1" in
     c) echo "C SIMD loop (gcc -O3 -march=native -ffast-math)" ;;
@@ -80,6 +80,6 @@ label() {
 for row in "${rows[@]}"; do
   awk -v l="$(label "$row")" -v a="${best[$row,1]}" -v ca="${best[c,1]}" \
     -v b="${best[$row,$cores]}" -v cb="${best[c,$cores]}" 'BEGIN {
-    printf "%-44s %14.1f %9.2fx %14.1f %9.2fx\n", l, a, a / ca, b, b / cb }'
+    printf "%-50s %14.1f %9.2fx %14.1f %9.2fx\n", l, a, a / ca, b, b / cb }'
 done
 echo "settled cells: C loop $c_settled, brazo $b_settled; exact and fast maps identical: $same"

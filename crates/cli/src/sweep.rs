@@ -126,7 +126,7 @@ pub fn run_cells(
                 "batch engine, {} lanes, {}{}",
                 brazo_sim::batch::LANES,
                 brazo_sim::batch::Batch::instruction_set(),
-                match numerics {
+                match batch.numerics() {
                     Numerics::Exact => "",
                     Numerics::Fast => ", fast numerics",
                 }
