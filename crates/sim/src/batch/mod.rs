@@ -505,7 +505,7 @@ impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'
 /// evaluations — the robot's dynamics, the law's torque, the solve — inline into `chunk`
 /// (`#[inline(always)]` functions without `#[target_feature]`, which take the features of
 /// the function they inline into), so a step's state stays in registers: the exact engine
-/// ran 30–50 % faster so than with `evaluate` a call. Nothing inside may go through
+/// ran 30–50 % faster than with `evaluate` a call of its own. Nothing inside may go through
 /// `core::array::from_fn` ([`kernels::lanes`] says why).
 macro_rules! isa {
     ($module:ident $(, $features:literal)?) => {
