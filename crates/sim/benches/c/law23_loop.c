@@ -8,12 +8,8 @@
 #include <stdlib.h>
 #include <time.h>
 
-#define L1 0.1
-#define L2 0.15
-#define M1 0.05
-#define M2 0.03
-#define G 9.81
-#define RATE 0.2
+#include "arm.h"
+
 #define ALPHA 0.3
 
 static void accel(double t, const double q[2], const double w[2], double a[2]) {

@@ -18,12 +18,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#define L1 0.1
-#define L2 0.15
-#define M1 0.05
-#define M2 0.03
-#define G 9.81
-#define RATE 0.2
+#include "arm.h"
+
 #define KP 0.5
 #define KV 0.05
 #define H 1e-3
