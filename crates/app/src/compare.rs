@@ -3,7 +3,7 @@
 //! others keep running. A live table gives each run's per-joint metrics
 //! ([`brazo_sim::metrics::METRIC_COLUMNS`], the columns of `brazo compare`), copied as CSV.
 
-use brazo_sim::compare::{Comparison, MAX_RUNS};
+use brazo_sim::compare::{CompareRun, Comparison, MAX_RUNS};
 use brazo_sim::metrics::METRIC_COLUMNS;
 use brazo_sim::Scenario;
 use egui::Ui;
@@ -83,6 +83,24 @@ impl CompareState {
                 message: None,
             },
         ))
+    }
+
+    /// The comparison as it stands, live edits included: the selected run (`main`) first,
+    /// then the others in their order, each with its label (what Save writes).
+    pub fn comparison(&self, main: &Runner) -> Comparison {
+        let mut runs = vec![CompareRun {
+            label: self.main_label.clone(),
+            scenario: main.scenario().clone(),
+        }];
+        runs.extend(self.others.iter().map(|s| CompareRun {
+            label: s.label.clone(),
+            scenario: s.runner.scenario().clone(),
+        }));
+        Comparison {
+            title: self.title.clone(),
+            description: self.description.clone(),
+            runs,
+        }
     }
 
     /// Number of runs, the selected one included.

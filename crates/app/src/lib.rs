@@ -424,13 +424,25 @@ impl BrazoApp {
             {
                 self.share.open();
             }
+            let save_hint = if self.compare.is_some() {
+                "save the comparison, every run with its live edits and label, as one comparison TOML (Open or brazo compare reads it)"
+            } else {
+                "save the whole setup, live edits included, as the scenario TOML"
+            };
             if ui
                 .add_enabled(!busy, egui::Button::new("Save…"))
-                .on_hover_text("save the whole setup, live edits included, as the scenario TOML")
+                .on_hover_text(save_hint)
                 .clicked()
             {
-                match self.runner.scenario().to_toml_string() {
-                    Ok(t) => self.share.save(&format!("{}.toml", self.stem()), t.into_bytes()),
+                let (stem, text) = match &self.compare {
+                    Some(c) => (
+                        share::file_stem(&c.title),
+                        c.comparison(&self.runner).to_toml_string(),
+                    ),
+                    None => (self.stem(), self.runner.scenario().to_toml_string()),
+                };
+                match text {
+                    Ok(t) => self.share.save(&format!("{stem}.toml"), t.into_bytes()),
                     Err(e) => self.share.message = Some((e.to_string(), true)),
                 }
             }
@@ -749,7 +761,14 @@ impl BrazoApp {
             let saved = plan
                 .save_scenario
                 .as_ref()
-                .map(|p| save_scenario(p, self.runner.scenario()))
+                .map(|p| match &self.compare {
+                    Some(c) => c
+                        .comparison(&self.runner)
+                        .to_toml_string()
+                        .map_err(|e| e.to_string())
+                        .and_then(|t| save_text(p, &t)),
+                    None => save_scenario(p, self.runner.scenario()),
+                })
                 .unwrap_or(Ok(()))
                 .and_then(|()| match &plan.export_csv {
                     Some(p) => save_text(p, &self.runner.trace.to_csv()),

@@ -96,7 +96,9 @@ const CHUNK_STEPS: u64 = 1024;
 pub struct Job {
     pub key: String,
     pub values: Vec<f64>,
-    scenarios: Arc<Vec<Scenario>>,
+    /// Each run's session, built once (a scan's while validating its values), taken by the
+    /// worker or the time slice that runs it; or why it could not be built.
+    sessions: Arc<Vec<Mutex<Option<Result<Session, String>>>>>,
     results: Arc<Mutex<Vec<Option<Outcome>>>>,
     cancel: Arc<AtomicBool>,
     steps_done: Arc<AtomicU64>,
@@ -105,8 +107,6 @@ pub struct Job {
     next: usize,
     current: Option<(usize, Session)>,
     threaded: bool,
-    /// Count the time with `V̇ > 0` in each run.
-    lyapunov: bool,
     pub started: Instant,
 }
 
@@ -143,12 +143,12 @@ fn advance(
     }
 }
 
-fn lyapunov_metric(s: Session, on: bool) -> Session {
-    if on {
-        s.with_lyapunov_metric()
-    } else {
-        s
-    }
+/// The session of a job's slot (each is run once: a second take is a failed outcome).
+fn take_session(slot: &Mutex<Option<Result<Session, String>>>) -> Result<Session, String> {
+    slot.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .take()
+        .unwrap_or_else(|| Err("already run".into()))
 }
 
 impl Job {
@@ -160,36 +160,45 @@ impl Job {
         if values.is_empty() || values.len() > MAX_VALUES {
             return Err(format!("a scan takes 1 to {MAX_VALUES} values"));
         }
-        let scenarios = values
+        let sessions = values
             .iter()
-            .map(|v| set_number(base, key, *v).map_err(|e| format!("{key} = {v}: {e}")))
+            .map(|v| {
+                let sc = set_number(base, key, *v).map_err(|e| format!("{key} = {v}: {e}"))?;
+                Session::new(&sc)
+                    .map(Session::with_lyapunov_metric)
+                    .map_err(|e| format!("{key} = {v}: {e}"))
+            })
             .collect::<Result<Vec<_>, _>>()?;
-        for (sc, v) in scenarios.iter().zip(&values) {
-            Session::new(sc).map_err(|e| format!("{key} = {v}: {e}"))?;
-        }
-        Ok(Self::from_scenarios(key, values, scenarios, true))
+        Ok(Self::from_sessions(
+            key,
+            values,
+            sessions.into_iter().map(Ok).collect(),
+        ))
     }
 
     /// Runs of any scenarios (the Seeds panel's table cells), each to its end; `values` are
     /// the indices. Scenarios that do not build end as failed outcomes.
     pub fn runs(scenarios: Vec<Scenario>) -> Self {
         let values = (0..scenarios.len()).map(|i| i as f64).collect();
-        Self::from_scenarios("", values, scenarios, false)
+        let sessions = scenarios
+            .iter()
+            .map(|sc| Session::new(sc).map_err(|e| e.to_string()))
+            .collect();
+        Self::from_sessions("", values, sessions)
     }
 
-    /// `lyapunov`: count the time with `V̇ > 0` (a scan's metric; it costs up to 11× a step).
-    fn from_scenarios(
-        key: &str,
-        values: Vec<f64>,
-        scenarios: Vec<Scenario>,
-        lyapunov: bool,
-    ) -> Self {
-        let total_steps = scenarios.iter().map(Scenario::step_count).sum();
-        let n = scenarios.len();
+    /// A job of sessions built beforehand (those of a scan count the time with `V̇ > 0`,
+    /// which costs up to 11× a step; a table's do not).
+    fn from_sessions(key: &str, values: Vec<f64>, sessions: Vec<Result<Session, String>>) -> Self {
+        let total_steps = sessions
+            .iter()
+            .map(|s| s.as_ref().map_or(0, Session::steps_left))
+            .sum();
+        let n = sessions.len();
         let mut job = Self {
             key: key.to_string(),
             values,
-            scenarios: Arc::new(scenarios),
+            sessions: Arc::new(sessions.into_iter().map(|s| Mutex::new(Some(s))).collect()),
             results: Arc::new(Mutex::new(vec![None; n])),
             cancel: Arc::new(AtomicBool::new(false)),
             steps_done: Arc::new(AtomicU64::new(0)),
@@ -197,7 +206,6 @@ impl Job {
             next: 0,
             current: None,
             threaded: false,
-            lyapunov,
             started: Instant::now(),
         };
         job.spawn_workers();
@@ -207,20 +215,19 @@ impl Job {
     /// Native: one worker per core but one (the UI keeps it), each taking the next run.
     #[cfg(not(target_arch = "wasm32"))]
     fn spawn_workers(&mut self) {
-        let (scenarios, results, cancel, steps) = (
-            self.scenarios.clone(),
+        let (sessions, results, cancel, steps) = (
+            self.sessions.clone(),
             self.results.clone(),
             self.cancel.clone(),
             self.steps_done.clone(),
         );
-        let lyapunov = self.lyapunov;
         let store = move |i: usize, o: Outcome| {
             results
                 .lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner)[i] = Some(o);
         };
-        self.threaded = spawn_workers("brazo-scan", self.scenarios.len(), &self.cancel, move |i| {
-            match Session::new(&scenarios[i]).map(|s| lyapunov_metric(s, lyapunov)) {
+        self.threaded = spawn_workers("brazo-scan", self.sessions.len(), &self.cancel, move |i| {
+            match take_session(&sessions[i]) {
                 Ok(mut session) => match advance(&mut session, None, &cancel, &steps) {
                     Some(o) => {
                         store(i, o);
@@ -229,7 +236,7 @@ impl Job {
                     None => false,
                 },
                 Err(e) => {
-                    store(i, Outcome::failed(e.to_string()));
+                    store(i, Outcome::failed(e));
                     true
                 }
             }
@@ -247,18 +254,18 @@ impl Job {
         let deadline = Instant::now() + budget;
         while Instant::now() < deadline {
             if self.current.is_none() {
-                let Some(sc) = self.scenarios.get(self.next) else {
+                let Some(slot) = self.sessions.get(self.next) else {
                     return;
                 };
                 let i = self.next;
                 self.next += 1;
-                match Session::new(sc).map(|s| lyapunov_metric(s, self.lyapunov)) {
+                match take_session(slot) {
                     Ok(s) => self.current = Some((i, s)),
                     Err(e) => {
                         self.results
                             .lock()
                             .unwrap_or_else(std::sync::PoisonError::into_inner)[i] =
-                            Some(Outcome::failed(e.to_string()));
+                            Some(Outcome::failed(e));
                         continue;
                     }
                 }

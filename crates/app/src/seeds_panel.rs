@@ -14,6 +14,8 @@ use crate::scan::Job;
 /// The cells of one table being computed.
 struct TableJob {
     table: &'static str,
+    /// The table's cells, as [`seeds::specs`] gives them (kept for when the runs are done).
+    specs: Vec<seeds::CellSpec>,
     runs: Vec<seeds::Run>,
     job: Job,
 }
@@ -71,6 +73,7 @@ impl SeedsUi {
             Ok(scenarios) => {
                 self.job = Some(TableJob {
                     table,
+                    specs,
                     runs,
                     job: Job::runs(scenarios),
                 });
@@ -125,11 +128,7 @@ impl SeedsUi {
                     reports.insert(run.id(), r);
                 }
                 let table = t.table;
-                let specs: Vec<_> = seeds::specs()
-                    .into_iter()
-                    .filter(|c| c.table == table)
-                    .collect();
-                let result = seeds::cells(specs, &reports).map(|cells| {
+                let result = seeds::cells(std::mem::take(&mut t.specs), &reports).map(|cells| {
                     let findings = seeds::findings(&cells)
                         .into_iter()
                         .filter(|f| f.topic == table)

@@ -237,3 +237,48 @@ fn window_png_and_view_png_are_written() {
     assert_eq!(img.width(), (r.width() * ppp).round() as u32);
     assert!(img.height() > 100);
 }
+
+/// In compare mode Save writes the whole comparison (every run, its label and its live edits)
+/// as one file, and Open brings compare mode back with the same runs.
+#[test]
+fn compare_mode_saves_every_run_and_open_restores_them() {
+    let mut h = harness_sized(preset("seed000_table45_sliding.toml"), [1280.0, 1000.0]);
+    h.run();
+    h.get_by_label("compare preset").click();
+    h.run();
+    h.get_by_label("compare_seed000_fig29_sliding_k").click();
+    h.run();
+    // A live edit of the selected run that the file must keep.
+    let c = brazo_sim::compare::set_number(h.state().runner.scenario(), "controller.lambda", 0.75)
+        .expect("lambda is a key")
+        .controller;
+    assert!(h.state_mut().runner.retune(&c));
+    let before = {
+        let app = h.state();
+        app.compare
+            .as_ref()
+            .expect("compare mode")
+            .comparison(&app.runner)
+    };
+    assert_eq!(before.runs.len(), 4);
+    let file = temp("saved_comparison.toml");
+    h.state_mut().share.dialogs = Box::new(FixedPath(file.clone()));
+    click(&mut h, "Save…");
+    let text = std::fs::read_to_string(&file).expect("saved");
+    assert!(brazo_sim::compare::is_comparison(&text), "{text}");
+    assert!(text.contains("0.75"), "{text}");
+
+    // Leave compare mode, then open the file: the same four runs, the edited one selected.
+    h.get_by_label("Leave compare").click();
+    h.run();
+    assert!(h.state().compare.is_none());
+    click(&mut h, "Open…");
+    let app = h.state();
+    let after = app
+        .compare
+        .as_ref()
+        .expect("the file opens compare mode")
+        .comparison(&app.runner);
+    assert_eq!(after, before);
+    assert_eq!(app.runner.session.time_s(), 0.0);
+}

@@ -53,6 +53,30 @@ fn col(rows: &[Vec<String>], name: &str) -> usize {
         .unwrap_or_else(|| panic!("no column {name}"))
 }
 
+/// A comparison file of one run labelled `label`: the scenario file `scenario` inline under
+/// `[compare.run.scenario]`, its `duration_s` set to `duration` (TOML text).
+fn inline_run(label: &str, scenario: &PathBuf, duration: &str) -> String {
+    let mut out =
+        format!("[compare]\n[[compare.run]]\nlabel = \"{label}\"\n[compare.run.scenario]\n");
+    for line in std::fs::read_to_string(scenario).unwrap().lines() {
+        if let Some(table) = line.strip_prefix('[') {
+            out.push_str(&format!("[compare.run.scenario.{table}\n"));
+        } else if line.starts_with("duration_s") {
+            out.push_str(&format!("duration_s = {duration}\n"));
+        } else {
+            out.push_str(&format!("{line}\n"));
+        }
+    }
+    out
+}
+
+/// Writes `text` to a file of test `test`; its path as an argument.
+fn write_case(test: &str, name: &str, text: &str) -> String {
+    let p = tmp(test, name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
 /// `brazo compare FILE --csv OUT` must succeed; returns the CSV's rows (header first).
 fn compare_csv(file: &PathBuf, out: &PathBuf) -> Vec<Vec<String>> {
     let o = brazo()
@@ -182,6 +206,56 @@ fn every_compare_preset_loads() {
                 .unwrap_or_else(|e| panic!("{name}/{}: {e}", r.label));
         }
     }
+}
+
+/// A comparison saved as one file (every run's scenario inline, as the app's Save writes in
+/// compare mode) reads back to the same runs, and `brazo compare` measures the same.
+#[test]
+fn a_saved_comparison_reads_back_to_the_same_runs() {
+    let t = "a_saved_comparison_reads_back_to_the_same_runs";
+    let no_files = |n: &str| -> Result<String, brazo_sim::ConfigError> {
+        Err(brazo_sim::ConfigError::Invalid {
+            key: "scenario".into(),
+            message: format!("a saved comparison names no other file ({n})"),
+        })
+    };
+    for (name, text) in brazo_sim::presets::COMPARE_PRESETS {
+        let c = brazo_sim::compare::parse_comparison(text, &|n| {
+            brazo_sim::presets::preset(n)
+                .map(str::to_string)
+                .ok_or_else(|| brazo_sim::ConfigError::Invalid {
+                    key: "scenario".into(),
+                    message: format!("no preset {n}"),
+                })
+        })
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let saved = c.to_toml_string().unwrap();
+        assert!(brazo_sim::compare::is_comparison(&saved), "{name}");
+        let back = brazo_sim::compare::parse_comparison(&saved, &no_files)
+            .unwrap_or_else(|e| panic!("{name}: {e}\n{saved}"));
+        assert_eq!(back, c, "{name}");
+    }
+    // The same metrics from the saved file as from the original (short runs, files beside).
+    let a = short(t, "seed000_table45_ctrl19", 0.2);
+    let b = short(t, "seed000_table45_sliding", 0.2);
+    let original = tmp(t, "original.toml");
+    std::fs::write(
+        &original,
+        format!(
+            "[compare]\ntitle = \"two laws\"\n[[compare.run]]\nlabel = \"(19)\"\nscenario = \"{}\"\n\
+             [[compare.run]]\nlabel = \"sliding, k = 2\"\nscenario = \"{}\"\nset = {{ \"controller.k\" = 2.0 }}\n",
+            a.display(),
+            b.display()
+        ),
+    )
+    .unwrap();
+    let c = brazo_sim::compare::comparison_from_files(std::slice::from_ref(&original)).unwrap();
+    let saved = tmp(t, "saved.toml");
+    std::fs::write(&saved, c.to_toml_string().unwrap()).unwrap();
+    let from_original = compare_csv(&original, &tmp(t, "original.csv"));
+    let from_saved = compare_csv(&saved, &tmp(t, "saved.csv"));
+    assert_eq!(from_original.len(), 5, "header and 2 runs × 2 joints");
+    assert_eq!(from_saved, from_original);
 }
 
 /// Seed 000's conclusion, measured: a boundary layer `φ` removes chattering and costs a
@@ -326,6 +400,24 @@ fn scan_and_compare_errors_are_clear() {
         (
             vec!["compare".into(), "no_such_comparison".into()],
             "no such file",
+        ),
+        (
+            vec![
+                "compare".into(),
+                write_case(
+                    t,
+                    "scenario_number.toml",
+                    "[compare]\n[[compare.run]]\nscenario = 3\n",
+                ),
+            ],
+            "compare.run[0].scenario",
+        ),
+        (
+            vec![
+                "compare".into(),
+                write_case(t, "inline_bad.toml", &inline_run("mine", &base, "-1.0")),
+            ],
+            "run \"mine\"`: `duration_s` = -1",
         ),
     ];
     for (args, needle) in cases {

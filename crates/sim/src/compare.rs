@@ -22,10 +22,20 @@
 //! values = [[60.0, -60.0], [30.0, 30.0], [-45.0, 90.0]]
 //! labels = ["A", "B", "C"]                  # optional
 //! ```
+//! A run's `scenario` may also be the scenario itself, an inline table of scenario keys
+//! (what [`Comparison::to_toml_string`] writes, so that a saved comparison needs no other file):
+//! ```toml
+//! [[compare.run]]
+//! label = "retuned"
+//! [compare.run.scenario]
+//! duration_s = 5.0
+//! [compare.run.scenario.robot]
+//! model = "planar2"
+//! ```
 //! A **scan** sets one dotted key to each of a list of numbers ([`set_key`]); both feed the
 //! same per-joint metrics ([`crate::metrics::METRIC_COLUMNS`]).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{ConfigError, SimError};
 use crate::fmath;
@@ -81,10 +91,62 @@ struct CompareTable {
 struct RunTable {
     #[serde(default)]
     label: Option<String>,
+    /// A preset name or a file (a string), or the scenario's keys (a table).
     #[serde(default)]
-    scenario: Option<String>,
+    scenario: Option<toml::Value>,
     #[serde(default)]
     set: toml::Table,
+}
+
+/// What [`Comparison::to_toml_string`] writes: the `[compare]` table, every run's scenario
+/// inline.
+#[derive(Serialize)]
+struct SavedFile<'a> {
+    compare: SavedCompare<'a>,
+}
+
+#[derive(Serialize)]
+struct SavedCompare<'a> {
+    title: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    description: Option<&'a str>,
+    run: Vec<SavedRun<'a>>,
+}
+
+#[derive(Serialize)]
+struct SavedRun<'a> {
+    label: &'a str,
+    scenario: &'a Scenario,
+}
+
+impl Comparison {
+    /// The comparison as a self-contained comparison file: its title, description and every
+    /// run with its label and its whole scenario inline (`[compare.run.scenario]`), which
+    /// [`parse_comparison`] reads back to the same runs.
+    ///
+    /// # Errors
+    /// A scenario that does not serialise (not expected for a validated one).
+    pub fn to_toml_string(&self) -> Result<String, ConfigError> {
+        let file = SavedFile {
+            compare: SavedCompare {
+                title: &self.title,
+                description: self.description.as_deref(),
+                run: self
+                    .runs
+                    .iter()
+                    .map(|r| SavedRun {
+                        label: &r.label,
+                        scenario: &r.scenario,
+                    })
+                    .collect(),
+            },
+        };
+        let body = toml::to_string(&file).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        Ok(format!(
+            "# A Brazo comparison: {} runs, each with its whole scenario (brazo compare FILE, or Open in the app).\n{body}",
+            self.runs.len()
+        ))
+    }
 }
 
 /// Whether a TOML text is a comparison file (has a top-level `[compare]` table).
@@ -194,7 +256,19 @@ pub fn parse_comparison(
     } else {
         for (i, r) in compare.run.iter().enumerate() {
             let from = match &r.scenario {
-                Some(name) => load(name)?,
+                Some(toml::Value::String(name)) => load(name)?,
+                Some(toml::Value::Table(keys)) => inline_scenario(keys).map_err(|e| {
+                    in_run(r.label.as_deref().unwrap_or(&format!("run {}", i + 1)), e)
+                })?,
+                Some(other) => {
+                    return Err(invalid(
+                        &format!("compare.run[{i}].scenario"),
+                        format!(
+                            "must be a preset name, a file or a table of scenario keys (found: {})",
+                            other.type_str()
+                        ),
+                    ))
+                }
                 None => base.clone().ok_or_else(|| {
                     invalid(
                         &format!("compare.run[{i}].scenario"),
@@ -240,6 +314,15 @@ pub fn parse_comparison(
         description: compare.description,
         runs,
     })
+}
+
+/// A run's inline `[compare.run.scenario]` table: the scenario, validated.
+fn inline_scenario(keys: &toml::Table) -> Result<Scenario, ConfigError> {
+    let sc: Scenario = toml::Value::Table(keys.clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| ConfigError::Parse(format!("scenario: {}", e.message())))?;
+    sc.validate()?;
+    Ok(sc)
 }
 
 /// The runs of the files named on a command line: each a comparison file (all its runs;

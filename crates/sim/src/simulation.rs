@@ -26,6 +26,22 @@ struct Stages<'a, R: Robot<N>, L, M, const N: usize, const PLAIN: bool> {
     sim: &'a Simulation<R, N>,
     law: &'a L,
     model: &'a M,
+    /// The reference sample of the last stage: RK4's second and third stages are at the
+    /// same `t + h/2`, so the reference (sines, or the tip circle's inverse kinematics, for
+    /// some kinds) is sampled three times a step, not four.
+    last: ReferenceSample<N>,
+}
+
+impl<'a, R: Robot<N>, L, M, const N: usize, const PLAIN: bool> Stages<'a, R, L, M, N, PLAIN> {
+    #[inline(always)]
+    fn new(sim: &'a Simulation<R, N>, law: &'a L, model: &'a M) -> Self {
+        Self {
+            sim,
+            law,
+            model,
+            last: ReferenceSample::zeros(),
+        }
+    }
 }
 
 impl<R, L, M, const N: usize, const PLAIN: bool> Field<N> for Stages<'_, R, L, M, N, PLAIN>
@@ -37,8 +53,20 @@ where
     type Error = Singular;
     #[inline(always)]
     fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Singular> {
-        self.sim
-            .derivative::<L, PLAIN>(self.law, self.model, t_s, x)
+        let sim = self.sim;
+        if !PLAIN && sim.is_sampled() {
+            return sim.derivative_seeing::<L, PLAIN>(self.law, self.model, t_s, x, None);
+        }
+        self.last = sim.reference.sample(t_s);
+        sim.derivative_seeing::<L, PLAIN>(self.law, self.model, t_s, x, Some(&self.last))
+    }
+    #[inline(always)]
+    fn at_same_time(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Singular> {
+        let sim = self.sim;
+        if !PLAIN && sim.is_sampled() {
+            return sim.derivative_seeing::<L, PLAIN>(self.law, self.model, t_s, x, None);
+        }
+        sim.derivative_seeing::<L, PLAIN>(self.law, self.model, t_s, x, Some(&self.last))
     }
 }
 
@@ -460,11 +488,28 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         t_s: f64,
         x: &State<N>,
     ) -> Result<Derivative<N>, Singular> {
+        self.derivative_seeing::<L, PLAIN>(law, model, t_s, x, None)
+    }
+
+    /// [`Self::derivative`] with the reference at `t_s` given (sampled here when `None`;
+    /// not read under sampled control, whose stages hold the command).
+    #[inline(always)]
+    fn derivative_seeing<L: ControlLaw<N>, const PLAIN: bool>(
+        &self,
+        law: &L,
+        model: &impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
+        t_s: f64,
+        x: &State<N>,
+        reference: Option<&ReferenceSample<N>>,
+    ) -> Result<Derivative<N>, Singular> {
         let dynamics = model(&x.q, &x.dq);
         let tau_cmd = if !PLAIN && self.is_sampled() {
             self.held_cmd
         } else {
-            let reference = self.reference.sample(t_s);
+            let reference = match reference {
+                Some(r) => *r,
+                None => self.reference.sample(t_s),
+            };
             self.measured_command::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
         };
         let tau = self.saturate(&tau_cmd);
@@ -673,11 +718,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                 &x,
                 &k1,
                 h,
-                Stages::<_, _, _, N, PLAIN> {
-                    sim: self,
-                    law,
-                    model: &model,
-                },
+                Stages::<_, _, _, N, PLAIN>::new(self, law, &model),
             )
             .map_err(Singular::error)?,
             Integrator::Dopri5 { rtol, atol } => {

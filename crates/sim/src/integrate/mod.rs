@@ -18,6 +18,12 @@ pub trait Field<const N: usize> {
     type Error;
     /// The derivative at `(t_s, x)`.
     fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Self::Error>;
+    /// The derivative at `(t_s, x)` where `t_s` is the time of the previous call (RK4's
+    /// second and third stages): a field can reuse what depends on time alone.
+    #[inline(always)]
+    fn at_same_time(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Self::Error> {
+        self.at(t_s, x)
+    }
 }
 
 impl<const N: usize, E, F: FnMut(f64, &State<N>) -> Result<Derivative<N>, E>> Field<N> for F {

@@ -16,7 +16,7 @@ pub fn rk4_step<const N: usize, E>(
 ) -> Result<State<N>, E> {
     let half = 0.5 * h;
     let k2 = f.at(t + half, &x.add_scaled(k1, half))?;
-    let k3 = f.at(t + half, &x.add_scaled(&k2, half))?;
+    let k3 = f.at_same_time(t + half, &x.add_scaled(&k2, half))?;
     let k4 = f.at(t + h, &x.add_scaled(&k3, h))?;
     let w = h / 6.0;
     Ok(State {

@@ -24,6 +24,17 @@ pub struct ReferenceSample<const N: usize> {
     pub ddq: Vector<N>,
 }
 
+impl<const N: usize> ReferenceSample<N> {
+    /// Rest at the origin.
+    pub fn zeros() -> Self {
+        Self {
+            q: Vector::<N>::zeros(),
+            dq: Vector::<N>::zeros(),
+            ddq: Vector::<N>::zeros(),
+        }
+    }
+}
+
 /// A joint-space reference trajectory.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Reference<const N: usize> {
