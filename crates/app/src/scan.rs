@@ -98,7 +98,7 @@ pub struct Job {
     pub values: Vec<f64>,
     /// Each run's session, built once (a scan's while validating its values), taken by the
     /// worker or the time slice that runs it; or why it could not be built.
-    sessions: Arc<Vec<Mutex<Option<Result<Session, String>>>>>,
+    sessions: Arc<Vec<Slot>>,
     results: Arc<Mutex<Vec<Option<Outcome>>>>,
     cancel: Arc<AtomicBool>,
     steps_done: Arc<AtomicU64>,
@@ -143,8 +143,11 @@ fn advance(
     }
 }
 
+/// A run of a job: its built session until a worker takes it, or why it could not be built.
+type Slot = Mutex<Option<Result<Session, String>>>;
+
 /// The session of a job's slot (each is run once: a second take is a failed outcome).
-fn take_session(slot: &Mutex<Option<Result<Session, String>>>) -> Result<Session, String> {
+fn take_session(slot: &Slot) -> Result<Session, String> {
     slot.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
         .take()
