@@ -35,7 +35,7 @@
 //! A **scan** sets one dotted key to each of a list of numbers ([`set_key`]); both feed the
 //! same per-joint metrics ([`crate::metrics::METRIC_COLUMNS`]).
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use crate::error::{ConfigError, SimError};
 use crate::fmath;
@@ -98,27 +98,6 @@ struct RunTable {
     set: toml::Table,
 }
 
-/// What [`Comparison::to_toml_string`] writes: the `[compare]` table, every run's scenario
-/// inline.
-#[derive(Serialize)]
-struct SavedFile<'a> {
-    compare: SavedCompare<'a>,
-}
-
-#[derive(Serialize)]
-struct SavedCompare<'a> {
-    title: &'a str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    description: Option<&'a str>,
-    run: Vec<SavedRun<'a>>,
-}
-
-#[derive(Serialize)]
-struct SavedRun<'a> {
-    label: &'a str,
-    scenario: &'a Scenario,
-}
-
 impl Comparison {
     /// The comparison as a self-contained comparison file: its title, description and every
     /// run with its label and its whole scenario inline (`[compare.run.scenario]`), which
@@ -127,26 +106,74 @@ impl Comparison {
     /// # Errors
     /// A scenario that does not serialise (not expected for a validated one).
     pub fn to_toml_string(&self) -> Result<String, ConfigError> {
-        let file = SavedFile {
-            compare: SavedCompare {
-                title: &self.title,
-                description: self.description.as_deref(),
-                run: self
-                    .runs
-                    .iter()
-                    .map(|r| SavedRun {
-                        label: &r.label,
-                        scenario: &r.scenario,
-                    })
-                    .collect(),
-            },
-        };
-        let body = toml::to_string(&file).map_err(|e| ConfigError::Parse(e.to_string()))?;
-        Ok(format!(
-            "# A Brazo comparison: {} runs, each with its whole scenario (brazo compare FILE, or Open in the app).\n{body}",
-            self.runs.len()
-        ))
+        // Each scenario's own TOML with its table headers moved under the run: the web build
+        // then links no serialiser of TOML tables (7 kB of gzipped wasm).
+        let mut out = format!(
+            "# A Brazo comparison: {} runs, each with its whole scenario (brazo compare FILE, or Open in the app).\n\
+             [compare]\ntitle = {}\n",
+            self.runs.len(),
+            basic_string(&self.title)
+        );
+        if let Some(d) = &self.description {
+            out.push_str(&format!("description = {}\n", basic_string(d)));
+        }
+        for r in &self.runs {
+            out.push_str(&format!(
+                "\n[[compare.run]]\nlabel = {}\n\n[compare.run.scenario]\n",
+                basic_string(&r.label)
+            ));
+            let mut in_multiline = false;
+            for line in r.scenario.to_toml_string()?.lines() {
+                let header = !in_multiline && line.starts_with('[');
+                if (line.matches("\"\"\"").count() + line.matches("\'\'\'").count()) % 2 == 1 {
+                    in_multiline = !in_multiline;
+                }
+                match (header, line.strip_prefix("[[")) {
+                    (true, Some(rest)) => out.push_str(&format!("[[compare.run.scenario.{rest}\n")),
+                    (true, None) => {
+                        out.push_str(&format!("[compare.run.scenario.{}\n", &line[1..]))
+                    }
+                    (false, _) => {
+                        out.push_str(line);
+                        out.push('\n');
+                    }
+                }
+            }
+        }
+        // What was written must read back to these runs: a file that would not is an error,
+        // never a silently different comparison.
+        let back = parse_comparison(&out, &|name| {
+            Err(invalid(
+                "scenario",
+                format!("{name}: a saved comparison names no file"),
+            ))
+        })?;
+        if back != *self {
+            return Err(ConfigError::Parse(
+                "the comparison did not read back to the same runs; not saved".into(),
+            ));
+        }
+        Ok(out)
     }
+}
+
+/// `s` as a TOML basic string (quoted, escaped).
+fn basic_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 /// Whether a TOML text is a comparison file (has a top-level `[compare]` table).
