@@ -415,15 +415,7 @@ pub fn runs_ui(ui: &mut Ui, compare: &CompareState, main: &Runner) -> Option<Com
 /// # Errors
 /// A malformed comparison, or a run naming no preset.
 pub fn comparison_from_presets(text: &str) -> Result<Comparison, String> {
-    brazo_sim::compare::parse_comparison(text, &|name| {
-        brazo_sim::presets::preset(name)
-            .map(str::to_string)
-            .ok_or_else(|| brazo_sim::ConfigError::Invalid {
-                key: "scenario".into(),
-                message: format!("{name}: no preset of that name"),
-            })
-    })
-    .map_err(|e| e.to_string())
+    brazo_sim::compare::comparison_from_presets(text).map_err(|e| e.to_string())
 }
 
 /// The comparison of the files named on the command line (see

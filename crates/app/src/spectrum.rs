@@ -1,8 +1,8 @@
 //! The amplitude spectrum of a recorded signal (the chattering of `τ` shows as a peak near the
 //! sampling frequency's half): the last `2^k` uniformly spaced samples, mean removed, Hann
-//! window, FFT (`rustfft`), single-sided amplitude `2 |X_k| / Σ w`.
+//! window, FFT (`rustfft`'s radix-4 algorithm), single-sided amplitude `2 |X_k| / Σ w`.
 
-use rustfft::{num_complex::Complex, FftPlanner};
+use rustfft::{algorithm::Radix4, num_complex::Complex, Fft, FftDirection};
 
 /// Most samples transformed (the newest of the recording).
 pub const MAX_SAMPLES: usize = 4096;
@@ -31,7 +31,9 @@ pub fn amplitude_spectrum(points: &[[f32; 2]]) -> Vec<[f64; 2]> {
         .zip(&window)
         .map(|(p, w)| Complex::new((f64::from(p[1]) - mean) * w, 0.0))
         .collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    // `n` is a power of two: radix 4 directly, not `FftPlanner`, which would link every
+    // algorithm it can choose from (mixed radix, Rader, Bluestein, …) into the web build.
+    Radix4::new(n, FftDirection::Forward).process(&mut buf);
     (1..=n / 2)
         .map(|k| [k as f64 / (n as f64 * dt), 2.0 * buf[k].norm() / gain])
         .collect()

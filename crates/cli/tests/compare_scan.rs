@@ -187,14 +187,7 @@ fn compare_keeps_a_diverging_run_and_says_why() {
 #[test]
 fn every_compare_preset_loads() {
     for (name, text) in brazo_sim::presets::COMPARE_PRESETS {
-        let c = brazo_sim::compare::parse_comparison(text, &|n| {
-            brazo_sim::presets::preset(n)
-                .map(str::to_string)
-                .ok_or_else(|| brazo_sim::ConfigError::Invalid {
-                    key: "scenario".into(),
-                    message: format!("no preset {n}"),
-                })
-        })
+        let c = brazo_sim::compare::comparison_from_presets(text)
         .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(
             (2..=8).contains(&c.runs.len()),
@@ -220,14 +213,7 @@ fn a_saved_comparison_reads_back_to_the_same_runs() {
         })
     };
     for (name, text) in brazo_sim::presets::COMPARE_PRESETS {
-        let c = brazo_sim::compare::parse_comparison(text, &|n| {
-            brazo_sim::presets::preset(n)
-                .map(str::to_string)
-                .ok_or_else(|| brazo_sim::ConfigError::Invalid {
-                    key: "scenario".into(),
-                    message: format!("no preset {n}"),
-                })
-        })
+        let c = brazo_sim::compare::comparison_from_presets(text)
         .unwrap_or_else(|e| panic!("{name}: {e}"));
         let saved = c.to_toml_string().unwrap();
         assert!(brazo_sim::compare::is_comparison(&saved), "{name}");

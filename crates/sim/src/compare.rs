@@ -352,6 +352,19 @@ fn inline_scenario(keys: &toml::Table) -> Result<Scenario, ConfigError> {
     Ok(sc)
 }
 
+/// Parses a comparison whose `scenario`/`base` entries name embedded presets only (what the
+/// browser can open, and what the compare presets hold).
+///
+/// # Errors
+/// A malformed comparison, or a run naming no preset.
+pub fn comparison_from_presets(src: &str) -> Result<Comparison, ConfigError> {
+    parse_comparison(src, &|name| {
+        crate::presets::preset(name)
+            .map(str::to_string)
+            .ok_or_else(|| invalid("scenario", format!("{name}: no preset of that name")))
+    })
+}
+
 /// The runs of the files named on a command line: each a comparison file (all its runs;
 /// its `scenario`/`base` entries are files relative to its folder when they exist, else preset
 /// names) or a scenario (one run, labelled by its name, else its path). The title joins the

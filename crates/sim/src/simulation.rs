@@ -481,21 +481,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     /// An integrator stage: only the acceleration, none of the record an [`Evaluation`]
-    /// keeps (the same arithmetic as [`Self::evaluate_with`]). Fails with the time at which
-    /// the inertia was singular.
-    #[inline(always)]
-    fn derivative<L: ControlLaw<N>, const PLAIN: bool>(
-        &self,
-        law: &L,
-        model: &impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N>,
-        t_s: f64,
-        x: &State<N>,
-    ) -> Result<Derivative<N>, Singular> {
-        self.derivative_seeing::<L, PLAIN>(law, model, t_s, x, None)
-    }
-
-    /// [`Self::derivative`] with the reference at `t_s` given (sampled here when `None`;
-    /// not read under sampled control, whose stages hold the command).
+    /// keeps (the same arithmetic as [`Self::evaluate_with`]), with the reference at `t_s`
+    /// given (sampled here when `None`; not read under sampled control, whose stages hold the
+    /// command). Fails with the time at which the inertia was singular.
     #[inline(always)]
     fn derivative_seeing<L: ControlLaw<N>, const PLAIN: bool>(
         &self,
@@ -726,7 +714,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             .map_err(Singular::error)?,
             Integrator::Dopri5 { rtol, atol } => {
                 let r = dopri5_step(t, &x, &k1, h, rtol, atol, &mut dopri, |tt, s| {
-                    self.derivative::<L, PLAIN>(law, &model, tt, s)
+                    self.derivative_seeing::<L, PLAIN>(law, &model, tt, s, None)
                 });
                 match r {
                     Ok(s) => s,
