@@ -7,7 +7,8 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Ui};
 
 use crate::plot::{nice_step, tick_values, to_color32};
 
-/// One curve: points `(x, y)`, colour, legend label; drawn with point markers when `dots`.
+/// One curve: points `(x, y)`, colour, legend label (none when empty); drawn with point
+/// markers when `dots`.
 pub struct Curve {
     pub points: Vec<[f64; 2]>,
     pub color: Rgba,
@@ -182,7 +183,8 @@ pub fn mini_plot_ui(ui: &mut Ui, rect: Rect, plot: &MiniPlot<'_>) {
         }
     }
     let mut lx = rect.right() - 8.0;
-    for c in plot.curves.iter().rev() {
+    // Curves with an empty label share the entry of one before them.
+    for c in plot.curves.iter().rev().filter(|c| !c.label.is_empty()) {
         let g = painter.layout_no_wrap(c.label.clone(), font.clone(), text);
         lx -= g.size().x;
         painter.galley(Pos2::new(lx, inner.top() + 2.0), g, text);

@@ -48,6 +48,9 @@ pub struct PlotSpec<'a> {
     pub markers_x: Vec<f64>,
     /// Shaded x intervals, e.g. where V̇ > 0.
     pub bands: Vec<[f64; 2]>,
+    /// Rows of strips along the top edge, one per run in a comparison (colour, x intervals):
+    /// each run's own intervals where one shading for all could not tell them apart.
+    pub band_rows: Vec<(Rgba, Vec<[f64; 2]>)>,
     /// Tick labels of the y axis are powers of ten of the value (a log10 axis).
     pub log_y: bool,
 }
@@ -68,6 +71,32 @@ pub fn to_color32(c: Rgba) -> Color32 {
         (s * 255.0).round() as u8
     };
     Color32::from_rgba_unmultiplied(e(c[0]), e(c[1]), e(c[2]), (c[3] * 255.0) as u8)
+}
+
+/// Height of one row of [`PlotSpec::band_rows`], the gap under it and the first row's
+/// distance from the top edge (logical px).
+const BAND_ROW_PX: f32 = 4.0;
+const BAND_ROW_GAP_PX: f32 = 2.0;
+const BAND_ROWS_TOP_PX: f32 = 2.0;
+
+/// The bands of [`PlotSpec::band_rows`]: row `k` is a strip `BAND_ROW_PX` high, under the
+/// rows before it, in its run's colour.
+pub fn row_bands(rows: &[(Rgba, Vec<[f64; 2]>)], pixels_per_point: f32) -> Vec<Band> {
+    rows.iter()
+        .enumerate()
+        .flat_map(|(k, (color, intervals))| {
+            let top =
+                (BAND_ROWS_TOP_PX + k as f32 * (BAND_ROW_PX + BAND_ROW_GAP_PX)) * pixels_per_point;
+            let y_px = Some([top, top + BAND_ROW_PX * pixels_per_point]);
+            let color = [color[0], color[1], color[2], 0.9];
+            intervals.iter().map(move |b| Band {
+                x0: b[0],
+                x1: b[1],
+                color,
+                y_px,
+            })
+        })
+        .collect()
 }
 
 fn pad(r: [f64; 2], frac: f64, min_span: f64) -> [f64; 2] {
@@ -288,8 +317,10 @@ pub fn plot_ui(
             x0: b[0],
             x1: b[1],
             color: BAND_COLOR,
+            y_px: None,
         })
         .collect();
+    frame.bands.extend(row_bands(&spec.band_rows, ppp));
     extra(&mut frame, x, y);
     painter.add(egui_wgpu::Callback::new_paint_callback(
         inner,
@@ -497,4 +528,34 @@ pub fn union_bounds(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each run's intervals in a row of its own colour, the rows one under the other and
+    /// apart, scaled with the display's pixels per point.
+    #[test]
+    fn band_rows_stack_one_run_a_row() {
+        let a = [1.0, 0.0, 0.0, 1.0];
+        let b = [0.0, 0.0, 1.0, 1.0];
+        let rows = vec![
+            (a, vec![[0.1, 0.2], [0.5, 0.6]]),
+            (b, Vec::new()),
+            (b, vec![[0.3, 0.4]]),
+        ];
+        let bands = row_bands(&rows, 2.0);
+        assert_eq!(bands.len(), 3);
+        assert_eq!(bands[0].y_px, bands[1].y_px);
+        let [top0, bottom0] = bands[0].y_px.unwrap();
+        let [top2, bottom2] = bands[2].y_px.unwrap();
+        assert_eq!(bottom0 - top0, 2.0 * BAND_ROW_PX);
+        assert_eq!(bottom2 - top2, 2.0 * BAND_ROW_PX);
+        // The third row, under the (empty) second.
+        assert_eq!(top2 - top0, 2.0 * 2.0 * (BAND_ROW_PX + BAND_ROW_GAP_PX));
+        assert_eq!(&bands[0].color[..3], &a[..3]);
+        assert_eq!(&bands[2].color[..3], &b[..3]);
+        assert_eq!((bands[2].x0, bands[2].x1), (0.3, 0.4));
+    }
 }

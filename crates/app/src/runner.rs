@@ -541,7 +541,9 @@ fn record(store: &mut SeriesStore, session: &Session, s: &Sample) {
     }
     if let Some(vdot) = s.vdot {
         store.push(SeriesKey::Vdot, [t, vdot as f32]);
-        store.push_vdot_sign(s.t_s, vdot > 0.0);
+        // The metric's test (the rounding of a vanishing V̇ is not shaded).
+        let positive = brazo_sim::metrics::vdot_is_positive(s.v.unwrap_or(0.0), vdot);
+        store.push_vdot_sign(s.t_s, positive);
     }
     let model = session.model();
     if let Some(tip) = session.forward_kinematics(&s.q).last() {

@@ -215,3 +215,91 @@ fn the_disturbance_and_noise_groups_show_their_sliders() {
     }
     h.get_by_label("d_kind");
 }
+
+/// The views shade `V̇ > 0` where the metric counts it: the free arm with the printed
+/// Coriolis matrix gains energy at times, the derived one conserves it (its `V̇` only rounding),
+/// so only the first run has intervals, and both runs' agree with their `dV/dt>0 s` cells.
+#[test]
+fn vdot_positive_intervals_are_the_metrics_own() {
+    let mut h = harness(preset("feeding_circle.toml"));
+    h.run();
+    open_compare_preset(&mut h, "compare_seed000_coriolis_printed");
+    step_all(&mut h, 2.0);
+    let app = h.state();
+    let c = app.compare.as_ref().expect("compare mode");
+    for (label, _, runner, _) in c.ordered(&app.runner) {
+        let intervals = runner.series.lock().vdot_positive.clone();
+        let shaded: f64 = intervals.iter().map(|i| i[1] - i[0]).sum();
+        let metric = runner
+            .session
+            .metrics()
+            .vdot_positive_s
+            .expect("a law with V");
+        match label {
+            "printed C" => {
+                assert!(metric > 0.1, "{label}: {metric} s with V̇ > 0");
+                // The shading spans the counted time, to a recorded sample per interval.
+                let slack = 1e-3 * (intervals.len() as f64 + 1.0);
+                assert!(
+                    (shaded - metric).abs() <= slack,
+                    "{label}: {shaded} vs {metric}"
+                );
+            }
+            "derived C" => {
+                assert_eq!(metric, 0.0, "{label}");
+                assert!(intervals.is_empty(), "{label}: {intervals:?}");
+            }
+            other => panic!("unexpected run {other}"),
+        }
+    }
+}
+
+/// In compare mode the τ spectrum shows every run's, in its colour (`BRAZO_TEST_PNG=DIR`
+/// keeps the picture to look at).
+#[test]
+fn the_spectrum_shows_every_run() {
+    let mut h = harness(preset("feeding_circle.toml"));
+    h.run();
+    open_compare_preset(&mut h, "compare_seed000_fig29_sliding_k");
+    step_all(&mut h, 1.0);
+    h.get_by_label("τ spectrum").click();
+    // A short joints view shows one plot at a time: the third.
+    h.state_mut().joints_shown = 2;
+    h.run();
+    assert!(h.state().spectrum);
+    let image = h.render().expect("render");
+    if let Some(dir) = std::env::var_os("BRAZO_TEST_PNG") {
+        image
+            .save(std::path::Path::new(&dir).join("compare_spectrum.png"))
+            .expect("save");
+    }
+    let view = h.state().view_rects[3];
+    let app = h.state();
+    let colours: Vec<[u8; 3]> = app
+        .compare
+        .as_ref()
+        .expect("compare mode")
+        .ordered(&app.runner)
+        .iter()
+        .map(|r| {
+            let c = brazo_app::plot::to_color32(brazo_app::panels::run_color(r.1));
+            [c.r(), c.g(), c.b()]
+        })
+        .collect();
+    assert_eq!(colours.len(), 4);
+    for c in colours {
+        let n = (view.top() as u32..(view.bottom() as u32).min(image.height()))
+            .flat_map(|y| {
+                (view.left() as u32..(view.right() as u32).min(image.width())).map(move |x| (x, y))
+            })
+            .filter(|&(x, y)| {
+                let p = image.get_pixel(x, y).0;
+                (0..3).all(|k| p[k].abs_diff(c[k]) <= 24)
+            })
+            .count();
+        assert!(
+            n >= 100,
+            "run colour {c:?}: {n} pixels in the spectrum view"
+        );
+    }
+}

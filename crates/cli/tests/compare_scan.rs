@@ -188,7 +188,7 @@ fn compare_keeps_a_diverging_run_and_says_why() {
 fn every_compare_preset_loads() {
     for (name, text) in brazo_sim::presets::COMPARE_PRESETS {
         let c = brazo_sim::compare::comparison_from_presets(text)
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(
             (2..=8).contains(&c.runs.len()),
             "{name}: {} runs",
@@ -214,7 +214,7 @@ fn a_saved_comparison_reads_back_to_the_same_runs() {
     };
     for (name, text) in brazo_sim::presets::COMPARE_PRESETS {
         let c = brazo_sim::compare::comparison_from_presets(text)
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         let saved = c.to_toml_string().unwrap();
         assert!(brazo_sim::compare::is_comparison(&saved), "{name}");
         let back = brazo_sim::compare::parse_comparison(&saved, &no_files)

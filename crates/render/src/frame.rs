@@ -160,12 +160,16 @@ pub struct Marker {
     pub width_px: f32,
 }
 
-/// A shaded vertical interval `[x0, x1]` spanning the whole view height (e.g. where V̇ > 0).
+/// A shaded vertical interval `[x0, x1]` (e.g. where V̇ > 0): the whole view height, or the
+/// rows `y_px` only.
 #[derive(Clone, Copy, PartialEq, Debug)]
 pub struct Band {
     pub x0: f64,
     pub x1: f64,
     pub color: Rgba,
+    /// Rows `[top, bottom]` in physical px from the view's top edge (one strip per run in a
+    /// comparison); `None`: the whole height.
+    pub y_px: Option<[f32; 2]>,
 }
 
 /// Draw a GPU-resident trace in this view. World x of a sample is `x * x_scale + x_offset`.

@@ -429,7 +429,11 @@ impl Renderer {
         for band in &frame.bands {
             let x0 = t.apply([band.x0, 0.0])[0] as f32;
             let x1 = t.apply([band.x1, 0.0])[0] as f32;
-            if let Some(s) = strip(0, x0, x1, vp, self.color(band.color)) {
+            let shape = strip(0, x0, x1, vp, self.color(band.color));
+            if let Some(s) = band
+                .y_px
+                .map_or(shape, |rows| shape.and_then(|s| in_rows(s, rows, vp)))
+            {
                 batch.push_shape(s);
             }
         }
@@ -904,6 +908,22 @@ fn strip(axis: usize, c0: f32, c1: f32, vp: [f32; 2], color: [f32; 4]) -> Option
     })
 }
 
+/// A full-height strip cut to the rows `[top, bottom]` (px from the top edge), clipped to the
+/// viewport; `None` when the rows are not finite or fall outside it.
+fn in_rows(mut s: ShapeInstance, [top, bottom]: [f32; 2], vp: [f32; 2]) -> Option<ShapeInstance> {
+    if !(top.is_finite() && bottom.is_finite()) {
+        return None;
+    }
+    let lo = top.min(bottom).max(-FRINGE_PX);
+    let hi = top.max(bottom).min(vp[1] + FRINGE_PX);
+    if lo > hi {
+        return None;
+    }
+    s.a[1] = lo;
+    s.b[1] = hi;
+    Some(s)
+}
+
 /// World positions `k · spacing` (integer `k`) of the grid lines in `[lo, hi]`, in increasing
 /// order; none when the spacing is not positive and finite, when the range is not finite, when
 /// there would be more than `max_lines`, or when `|k|` reaches 2^52 (consecutive lines would no
@@ -1196,6 +1216,14 @@ mod tests {
         assert_eq!((s.a, s.b), ([-FRINGE_PX, -FRINGE_PX], [104.0, 54.0]));
         let s = strip(1, 12.0, 10.0, vp, c).unwrap();
         assert_eq!((s.a, s.b), ([-FRINGE_PX, 10.0], [104.0, 12.0]));
+        // A band's rows: cut, clipped, or dropped when outside or not finite.
+        let full = strip(0, 10.0, 20.0, vp, c).unwrap();
+        let s = in_rows(full, [7.0, 3.0], vp).unwrap();
+        assert_eq!((s.a, s.b), ([10.0, 3.0], [20.0, 7.0]));
+        let s = in_rows(full, [40.0, 1e9], vp).unwrap();
+        assert_eq!((s.a, s.b), ([10.0, 40.0], [20.0, 54.0]));
+        assert!(in_rows(full, [60.0, 70.0], vp).is_none());
+        assert!(in_rows(full, [f32::NAN, 3.0], vp).is_none());
     }
 
     #[test]

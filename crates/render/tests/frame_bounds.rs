@@ -258,7 +258,7 @@ prop_compose! {
         raw_transform in prop::option::weighted(0.2, (wild_f64(), wild_f64(), wild_f64(), wild_f64())),
         grid in prop::option::of((spacing(), spacing(), wild_f32())),
         markers in prop::collection::vec((wild_f64(), wild_f32()), 0..6),
-        bands in prop::collection::vec((wild_f64(), wild_f64()), 0..6),
+        bands in prop::collection::vec((wild_f64(), wild_f64(), prop::option::of((wild_f32(), wild_f32()))), 0..6),
         polylines in prop::collection::vec(
             (prop::collection::vec(point(), 0..12), wild_f32(), prop::option::of(wild_f32())),
             0..4,
@@ -283,7 +283,7 @@ prop_compose! {
             .collect();
         frame.bands = bands
             .into_iter()
-            .map(|(x0, x1)| Band { x0, x1, color: COLOR })
+            .map(|(x0, x1, rows)| Band { x0, x1, color: COLOR, y_px: rows.map(|(a, b)| [a, b]) })
             .collect();
         frame.polylines = polylines
             .into_iter()

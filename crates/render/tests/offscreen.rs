@@ -322,6 +322,7 @@ fn grid_band_marker() {
         x0: 2.0,
         x1: 4.0,
         color: [0.1, 0.8, 0.2, 0.25],
+        y_px: None,
     });
     frame.markers.push(Marker {
         x: 7.0,

@@ -22,6 +22,13 @@
 use crate::linalg::Vector;
 use crate::record::Evaluation;
 
+/// Whether a sample counts as `V̇ > 0`: above `1e-12·(1 + |V|)`, so that the rounding of a
+/// vanishing `V̇` (a conservative loop) does not. The metric and the views' shading use it.
+#[inline]
+pub fn vdot_is_positive(v: f64, vdot: f64) -> bool {
+    vdot > 1e-12 * (1.0 + v.abs())
+}
+
 /// Thresholds and windows of the metrics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MetricsConfig {
@@ -239,7 +246,7 @@ impl<const N: usize> MetricsAccumulator<N> {
         }
         if let Some((v, vdot)) = lyapunov {
             self.has_lyapunov = true;
-            if vdot > 1e-12 * (1.0 + v.abs()) {
+            if vdot_is_positive(v, vdot) {
                 self.vdot_positive += 1;
             }
         }

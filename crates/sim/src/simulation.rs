@@ -54,15 +54,12 @@ where
     #[inline(always)]
     fn at(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Singular> {
         let sim = self.sim;
-        if cfg!(target_arch = "wasm32") || (!PLAIN && sim.is_sampled()) {
+        if !PLAIN && sim.is_sampled() {
             return sim.derivative_seeing::<L, PLAIN>(self.law, self.model, t_s, x, None);
         }
         self.last = sim.reference.sample(t_s);
         sim.derivative_seeing::<L, PLAIN>(self.law, self.model, t_s, x, Some(&self.last))
     }
-    // Not in the web build: there the shared sample made each of the 42 inlined copies of
-    // the step (7 laws × 3 robots × 2) larger, 15 kB of gzipped wasm in all.
-    #[cfg(not(target_arch = "wasm32"))]
     #[inline(always)]
     fn at_same_time(&mut self, t_s: f64, x: &State<N>) -> Result<Derivative<N>, Singular> {
         let sim = self.sim;

@@ -162,6 +162,7 @@ fn side_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_
         equal_aspect: true,
         markers_x: Vec::new(),
         bands: Vec::new(),
+        band_rows: Vec::new(),
         log_y: false,
     };
     // The other runs' arms, translucent in their colours (same robot model only).

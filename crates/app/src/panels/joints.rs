@@ -118,6 +118,7 @@ pub fn joints_ui(
                 equal_aspect: false,
                 markers_x: markers.clone(),
                 bands: Vec::new(),
+                band_rows: Vec::new(),
                 log_y: false,
             },
             &runner.series,
@@ -126,24 +127,38 @@ pub fn joints_ui(
     }
 }
 
-/// The amplitude spectrum of each joint's applied torque (the selected run), log scale.
+/// The amplitude spectrum of each joint's applied torque, log scale: in a comparison every
+/// run's in its colour, one legend entry a run (its joints in one colour, as in the other
+/// joint plots).
 fn spectrum_ui(ui: &mut Ui, rect: Rect, runs: &super::Runs<'_>) {
-    let runner = runs.main;
-    let n = runner.session.dof();
-    let store = runner.series.lock();
-    let curves: Vec<crate::mini_plot::Curve> = (0..n)
-        .filter_map(|j| {
-            let s = store.series.get(&SeriesKey::Tau(j))?;
-            let spec = crate::spectrum::amplitude_spectrum(&s.points);
-            Some(crate::mini_plot::Curve {
-                points: spec,
-                color: joint_color(j),
-                label: format!("|τ{}(f)|", j + 1),
+    let n = runs.main.session.dof();
+    let shown: Vec<(&crate::runner::Runner, Option<(brazo_render::Rgba, &str)>)> =
+        std::iter::once((runs.main, runs.compare))
+            .chain(
+                runs.others
+                    .iter()
+                    .map(|o| (o.runner, Some((o.color, o.label)))),
+            )
+            .collect();
+    let mut curves = Vec::new();
+    for (run, colour) in shown {
+        let store = run.series.lock();
+        for j in 0..n {
+            let Some(s) = store.series.get(&SeriesKey::Tau(j)) else {
+                continue;
+            };
+            let (color, label) = match colour {
+                Some((c, l)) => (c, if j == 0 { l.to_string() } else { String::new() }),
+                None => (joint_color(j), format!("|τ{}(f)|", j + 1)),
+            };
+            curves.push(crate::mini_plot::Curve {
+                points: crate::spectrum::amplitude_spectrum(&s.points),
+                color,
+                label,
                 dots: false,
-            })
-        })
-        .collect();
-    drop(store);
+            });
+        }
+    }
     let title = format!(
         "Spectrum of τ, newest {} samples",
         crate::spectrum::MAX_SAMPLES

@@ -29,7 +29,13 @@ pub fn lyapunov_ui(
     let t = runs.time_bounds();
     let v_bounds = runs.bounds(&[v_key]).map(|b| (t, b.1));
     let vdot_bounds = runs.bounds(&[SeriesKey::Vdot]).map(|b| (t, b.1));
-    let bands = runner.series.lock().vdot_positive.clone();
+    // One run: its `V̇ > 0` intervals shaded over the whole height. A comparison: each run's
+    // in a row of strips of its colour along the top edge (one shading could not tell whose).
+    let (bands, band_rows) = if runs.comparing() {
+        (Vec::new(), runs.vdot_positive_rows())
+    } else {
+        (runner.series.lock().vdot_positive.clone(), Vec::new())
+    };
     let v_color = runs.main_color(V_COLOR);
     let vdot_color = runs.main_color(VDOT_COLOR);
     let (v_legend, vdot_legend) = if runs.comparing() {
@@ -65,10 +71,11 @@ pub fn lyapunov_ui(
         sv,
         PlotSpec {
             view: ViewId(3),
-            title: if log_v {
-                "Lyapunov V (log10)"
-            } else {
-                "Lyapunov V"
+            title: match (log_v, runs.comparing()) {
+                (false, false) => "Lyapunov V",
+                (true, false) => "Lyapunov V (log10)",
+                (false, true) => "Lyapunov V (strips on top: dV/dt > 0 per run)",
+                (true, true) => "Lyapunov V (log10; strips on top: dV/dt > 0 per run)",
             },
             x_label: "t (s)",
             y_label: "V",
@@ -82,6 +89,7 @@ pub fn lyapunov_ui(
             equal_aspect: false,
             markers_x: markers.clone(),
             bands: bands.clone(),
+            band_rows: band_rows.clone(),
             log_y: log_v,
         },
         &runner.series,
@@ -106,6 +114,7 @@ pub fn lyapunov_ui(
             equal_aspect: false,
             markers_x: markers,
             bands,
+            band_rows,
             log_y: false,
         },
         &runner.series,

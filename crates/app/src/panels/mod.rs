@@ -101,6 +101,16 @@ impl<'a> Runs<'a> {
     }
 
     /// The legend of compare mode: one entry per run.
+    /// Each run's `V̇ > 0` intervals in its colour, the selected run first (one row each
+    /// of [`crate::plot::PlotSpec::band_rows`]).
+    pub fn vdot_positive_rows(&self) -> Vec<(Rgba, Vec<[f64; 2]>)> {
+        let main = self.main_color(crate::plot::BAND_COLOR);
+        std::iter::once((main, self.main))
+            .chain(self.others.iter().map(|o| (o.color, o.runner)))
+            .map(|(c, r)| (c, r.series.lock().vdot_positive.clone()))
+            .collect()
+    }
+
     pub fn run_legend(&self) -> Vec<(String, Rgba)> {
         let mut v = Vec::new();
         if let Some((c, l)) = self.compare {

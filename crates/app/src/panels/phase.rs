@@ -125,6 +125,7 @@ pub fn phase_ui(
         equal_aspect: false,
         markers_x: Vec::new(),
         bands: Vec::new(),
+        band_rows: Vec::new(),
         log_y: false,
     };
     plot_ui(ui, rect, state, spec, &runner.series, |frame, x, y| {
