@@ -100,7 +100,6 @@ impl<'a> Runs<'a> {
             .fold([0.0, 1.0], |a, b| [0.0, a[1].max(b[1])])
     }
 
-    /// The legend of compare mode: one entry per run.
     /// Each run's `V̇ > 0` intervals in its colour, the selected run first (one row each
     /// of [`crate::plot::PlotSpec::band_rows`]).
     pub fn vdot_positive_rows(&self) -> Vec<(Rgba, Vec<[f64; 2]>)> {
@@ -111,6 +110,7 @@ impl<'a> Runs<'a> {
             .collect()
     }
 
+    /// The legend of compare mode: one entry per run.
     pub fn run_legend(&self) -> Vec<(String, Rgba)> {
         let mut v = Vec::new();
         if let Some((c, l)) = self.compare {
