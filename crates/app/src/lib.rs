@@ -90,6 +90,8 @@ pub struct BrazoApp {
     pub log_v: bool,
     /// The joints view shows the spectrum of τ instead of its trace.
     pub spectrum: bool,
+    /// The τ spectra drawn, kept until their curves change.
+    pub spectrum_cache: spectrum::SpectrumCache,
     /// The phase plane shows level curves of the law's V.
     pub phase_levels: bool,
     /// Run the simulation from the wall clock each frame (off in tests: they step explicitly).
@@ -179,6 +181,7 @@ impl BrazoApp {
             phase_joint: 0,
             log_v: false,
             spectrum: false,
+            spectrum_cache: spectrum::SpectrumCache::default(),
             phase_levels: true,
             realtime: true,
             frames: 0,
@@ -920,7 +923,7 @@ impl BrazoApp {
             jo_body,
             &mut self.plots.joints,
             &runs,
-            self.spectrum,
+            self.spectrum.then_some(&mut self.spectrum_cache),
             only,
         );
     }

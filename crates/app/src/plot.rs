@@ -45,12 +45,12 @@ pub struct PlotSpec<'a> {
     /// One world unit the same length on both axes (the arm's workspace).
     pub equal_aspect: bool,
     /// Vertical lines (x in world units), e.g. retune moments.
-    pub markers_x: Vec<f64>,
+    pub markers_x: &'a [f64],
     /// Shaded x intervals, e.g. where V̇ > 0.
-    pub bands: Vec<[f64; 2]>,
+    pub bands: &'a [[f64; 2]],
     /// Rows of strips along the top edge, one per run in a comparison (colour, x intervals):
     /// each run's own intervals where one shading for all could not tell them apart.
-    pub band_rows: Vec<(Rgba, Vec<[f64; 2]>)>,
+    pub band_rows: &'a [(Rgba, Vec<[f64; 2]>)],
     /// Tick labels of the y axis are powers of ten of the value (a log10 axis).
     pub log_y: bool,
 }
@@ -320,7 +320,7 @@ pub fn plot_ui(
             y_px: None,
         })
         .collect();
-    frame.bands.extend(row_bands(&spec.band_rows, ppp));
+    frame.bands.extend(row_bands(spec.band_rows, ppp));
     extra(&mut frame, x, y);
     painter.add(egui_wgpu::Callback::new_paint_callback(
         inner,

@@ -17,6 +17,16 @@ fn open_compare_preset(h: &mut Harness<'static, BrazoApp>, name: &str) {
     h.run();
 }
 
+/// A harness in compare mode: compare preset `name` opened over the feeding circle, every
+/// run advanced `sim_s` seconds of simulated time.
+fn compare_harness(name: &str, sim_s: f64) -> Harness<'static, BrazoApp> {
+    let mut h = harness(preset("feeding_circle.toml"));
+    h.run();
+    open_compare_preset(&mut h, name);
+    step_all(&mut h, sim_s);
+    h
+}
+
 fn step_all(h: &mut Harness<'static, BrazoApp>, sim_s: f64) {
     let app = h.state_mut();
     let main = &mut app.runner;
@@ -221,10 +231,7 @@ fn the_disturbance_and_noise_groups_show_their_sliders() {
 /// so only the first run has intervals, and both runs' agree with their `dV/dt>0 s` cells.
 #[test]
 fn vdot_positive_intervals_are_the_metrics_own() {
-    let mut h = harness(preset("feeding_circle.toml"));
-    h.run();
-    open_compare_preset(&mut h, "compare_seed000_coriolis_printed");
-    step_all(&mut h, 2.0);
+    let h = compare_harness("compare_seed000_coriolis_printed", 2.0);
     let app = h.state();
     let c = app.compare.as_ref().expect("compare mode");
     for (label, _, runner, _) in c.ordered(&app.runner) {
@@ -258,10 +265,7 @@ fn vdot_positive_intervals_are_the_metrics_own() {
 /// keeps the picture to look at).
 #[test]
 fn the_spectrum_shows_every_run() {
-    let mut h = harness(preset("feeding_circle.toml"));
-    h.run();
-    open_compare_preset(&mut h, "compare_seed000_fig29_sliding_k");
-    step_all(&mut h, 1.0);
+    let mut h = compare_harness("compare_seed000_fig29_sliding_k", 1.0);
     h.get_by_label("τ spectrum").click();
     // A short joints view shows one plot at a time: the third.
     h.state_mut().joints_shown = 2;

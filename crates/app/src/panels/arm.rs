@@ -160,9 +160,9 @@ fn side_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_
         .concat(),
         data_bounds: ([-reach * 1.1, reach * 1.1], [-reach * 1.1, reach * 1.1]),
         equal_aspect: true,
-        markers_x: Vec::new(),
-        bands: Vec::new(),
-        band_rows: Vec::new(),
+        markers_x: &[],
+        bands: &[],
+        band_rows: &[],
         log_y: false,
     };
     // The other runs' arms, translucent in their colours (same robot model only).

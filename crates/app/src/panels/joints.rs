@@ -9,14 +9,15 @@ use crate::series::SeriesKey;
 
 use super::{joint_color, joint_ref_color};
 
-/// Draws the three joint plots stacked in `rect`; with `spectrum`, the third shows the
-/// amplitude spectrum of the applied torque over the newest samples instead of its trace.
+/// Draws the three joint plots stacked in `rect`; with `spectrum` (the spectra computed so
+/// far), the third shows the amplitude spectrum of the applied torque over the newest samples
+/// instead of its trace.
 pub fn joints_ui(
     ui: &mut Ui,
     rect: Rect,
     states: &mut [PlotState; 3],
     runs: &super::Runs<'_>,
-    spectrum: bool,
+    mut spectrum: Option<&mut crate::spectrum::SpectrumCache>,
     only: Option<usize>,
 ) {
     let runner = runs.main;
@@ -99,8 +100,8 @@ pub fn joints_ui(
         if only.is_some_and(|k| k != i) {
             continue;
         }
-        if spectrum && i == 2 {
-            spectrum_ui(ui, rects[2], runs);
+        if let (Some(cache), 2) = (spectrum.as_deref_mut(), i) {
+            spectrum_ui(ui, rects[2], runs, cache);
             continue;
         }
         plot_ui(
@@ -116,9 +117,9 @@ pub fn joints_ui(
                 traces,
                 data_bounds: bounds[i],
                 equal_aspect: false,
-                markers_x: markers.clone(),
-                bands: Vec::new(),
-                band_rows: Vec::new(),
+                markers_x: &markers,
+                bands: &[],
+                band_rows: &[],
                 log_y: false,
             },
             &runner.series,
@@ -130,7 +131,12 @@ pub fn joints_ui(
 /// The amplitude spectrum of each joint's applied torque, log scale: in a comparison every
 /// run's in its colour, one legend entry a run (its joints in one colour, as in the other
 /// joint plots).
-fn spectrum_ui(ui: &mut Ui, rect: Rect, runs: &super::Runs<'_>) {
+fn spectrum_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    runs: &super::Runs<'_>,
+    cache: &mut crate::spectrum::SpectrumCache,
+) {
     let n = runs.main.session.dof();
     let shown: Vec<(&crate::runner::Runner, Option<(brazo_render::Rgba, &str)>)> =
         std::iter::once((runs.main, runs.compare))
@@ -141,6 +147,7 @@ fn spectrum_ui(ui: &mut Ui, rect: Rect, runs: &super::Runs<'_>) {
             )
             .collect();
     let mut curves = Vec::new();
+    let mut drawn = Vec::new();
     for (run, colour) in shown {
         let store = run.series.lock();
         for j in 0..n {
@@ -151,14 +158,17 @@ fn spectrum_ui(ui: &mut Ui, rect: Rect, runs: &super::Runs<'_>) {
                 Some((c, l)) => (c, if j == 0 { l.to_string() } else { String::new() }),
                 None => (joint_color(j), format!("|τ{}(f)|", j + 1)),
             };
+            let key = (run.series.id(), j);
+            drawn.push(key);
             curves.push(crate::mini_plot::Curve {
-                points: crate::spectrum::amplitude_spectrum(&s.points),
+                points: cache.spectrum(key, store.generation, s).to_vec(),
                 color,
                 label,
                 dots: false,
             });
         }
     }
+    cache.retain(&drawn);
     let title = format!(
         "Spectrum of τ, newest {} samples",
         crate::spectrum::MAX_SAMPLES

@@ -123,9 +123,9 @@ pub fn phase_ui(
         .concat(),
         data_bounds: bounds,
         equal_aspect: false,
-        markers_x: Vec::new(),
-        bands: Vec::new(),
-        band_rows: Vec::new(),
+        markers_x: &[],
+        bands: &[],
+        band_rows: &[],
         log_y: false,
     };
     plot_ui(ui, rect, state, spec, &runner.series, |frame, x, y| {
