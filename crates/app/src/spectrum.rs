@@ -83,11 +83,14 @@ pub fn amplitude_spectrum(points: &[[f32; 2]]) -> Vec<[f64; 2]> {
 /// a curve only ever grows at its end or is compacted, so equal stamps mean equal input.
 type Stamp = (u64, u64, usize, Option<[u32; 2]>);
 
-/// Spectra of the curves drawn last frame, keyed by the caller's curve identity (a store's id
-/// and a joint), and the plans of the lengths used.
+/// A curve's identity for [`SpectrumCache`]: its store's id and its joint.
+pub type CurveKey = (u64, usize);
+
+/// Spectra of the curves drawn last frame, keyed by [`CurveKey`], and the plans of the
+/// lengths used.
 #[derive(Default)]
 pub struct SpectrumCache {
-    spectra: HashMap<(u64, usize), (Stamp, Vec<[f64; 2]>)>,
+    spectra: HashMap<CurveKey, (Stamp, Vec<[f64; 2]>)>,
     plans: HashMap<usize, Plan>,
     /// Transforms computed since the cache was made (what the tests count).
     pub computed: u64,
@@ -96,7 +99,7 @@ pub struct SpectrumCache {
 impl SpectrumCache {
     /// The spectrum of `series` (see [`amplitude_spectrum`]), computed again only when the
     /// curve changed since the last call with the same `key` and `generation`.
-    pub fn spectrum(&mut self, key: (u64, usize), generation: u64, series: &Series) -> &[[f64; 2]] {
+    pub fn spectrum(&mut self, key: CurveKey, generation: u64, series: &Series) -> &[[f64; 2]] {
         let last = series
             .points
             .last()
@@ -120,7 +123,7 @@ impl SpectrumCache {
     }
 
     /// Forgets the spectra of curves not in `keep` (runs removed, a smaller arm).
-    pub fn retain(&mut self, keep: &[(u64, usize)]) {
+    pub fn retain(&mut self, keep: &[CurveKey]) {
         self.spectra.retain(|k, _| keep.contains(k));
     }
 }

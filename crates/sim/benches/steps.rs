@@ -7,7 +7,9 @@
 //! The hand-written loop (`common::hand_rk4`) is run twice: with `brazo_sim::fmath` (libm,
 //! the functions Brazo computes with, so native and wasm agree bit for bit) — the loop Brazo
 //! is measured against — and with the platform's `sin`, `tanh`, … (glibc natively), which
-//! shows what the portable functions cost.
+//! shows what the portable functions cost. A third run reads the hand loop's plant and
+//! gains from memory (`common::hand_rk4_runtime`, the same arithmetic, bit for bit), as the
+//! engine must: the part of the gap that constant folding gives the hand loop.
 #![allow(clippy::disallowed_methods)]
 
 mod common;
@@ -19,7 +21,7 @@ use brazo_sim::{Scenario, Session};
 use criterion::{criterion_group, Criterion};
 use rayon::prelude::*;
 
-use common::{best_of, hand_rk4, Platform, Portable};
+use common::{best_of, hand_rk4, hand_rk4_runtime, Platform, Portable};
 
 const H: f64 = 1e-4;
 const STEPS: usize = 20_000;
@@ -65,6 +67,11 @@ fn hand_steps<X: common::Math>(kind: ControllerKind, steps: usize) -> f64 {
     hand_rk4::<X>(kind, q0, steps as u64, H)[0]
 }
 
+fn hand_runtime_steps(kind: ControllerKind, steps: usize) -> f64 {
+    let q0 = [30f64.to_radians(), -60f64.to_radians()];
+    hand_rk4_runtime::<Portable>(kind, q0, steps as u64, H)[0]
+}
+
 fn bench_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar2_rk4_20k_steps");
     group.sample_size(20);
@@ -80,6 +87,9 @@ fn bench_steps(c: &mut Criterion) {
         });
         group.bench_function(format!("hand_platform/{}", kind.key()), |b| {
             b.iter(|| black_box(hand_steps::<Platform>(kind, STEPS)))
+        });
+        group.bench_function(format!("hand_runtime/{}", kind.key()), |b| {
+            b.iter(|| black_box(hand_runtime_steps(kind, STEPS)))
         });
     }
     group.finish();
@@ -123,14 +133,22 @@ fn summary() {
         "\n== steps/s, seed-000 arm, RK4, control in every stage (best of 15 x {STEPS} steps, interleaved) =="
     );
     println!(
-        "{:<20} {:>11} {:>11} {:>11} {:>7} {:>11} {:>7}",
-        "law (M steps/s)", "step_many", "step()", "hand", "ratio", "hand glibc", "ratio"
+        "{:<20} {:>11} {:>11} {:>11} {:>7} {:>11} {:>7} {:>11} {:>7}",
+        "law (M steps/s)",
+        "step_many",
+        "step()",
+        "hand",
+        "ratio",
+        "hand glibc",
+        "ratio",
+        "hand rt",
+        "ratio"
     );
     for kind in ControllerKind::ALL {
         // Interleaved, best of 15 each: the machine's speed drifts between runs.
-        let mut best = [f64::INFINITY; 4];
+        let mut best = [f64::INFINITY; 5];
         for _ in 0..15 {
-            let runs: [&dyn Fn(); 4] = [
+            let runs: [&dyn Fn(); 5] = [
                 &|| {
                     black_box(brazo_steps(kind, STEPS));
                 },
@@ -143,22 +161,27 @@ fn summary() {
                 &|| {
                     black_box(hand_steps::<Platform>(kind, STEPS));
                 },
+                &|| {
+                    black_box(hand_runtime_steps(kind, STEPS));
+                },
             ];
             for (b, run) in best.iter_mut().zip(runs) {
                 *b = b.min(best_of(1, run));
             }
         }
-        let [many, single, hand, glibc] = best;
+        let [many, single, hand, glibc, runtime] = best;
         let mps = |secs: f64| STEPS as f64 / secs / 1e6;
         println!(
-            "{:<20} {:>11.3} {:>11.3} {:>11.3} {:>7.3} {:>11.3} {:>7.3}",
+            "{:<20} {:>11.3} {:>11.3} {:>11.3} {:>7.3} {:>11.3} {:>7.3} {:>11.3} {:>7.3}",
             kind.key(),
             mps(many),
             mps(single),
             mps(hand),
             hand / many,
             mps(glibc),
-            glibc / many
+            glibc / many,
+            mps(runtime),
+            runtime / many
         );
     }
     let base = sweep_base();

@@ -3,10 +3,12 @@
 //! from q = (30°, −60°)), as a plain program that also builds for `wasm32-wasip1`:
 //! `scripts/bench_wasm.sh` runs it natively and under Node's WASI and prints both.
 //!
-//! `cargo run --release -p brazo-sim --example steps_per_law [-- --steps N] [--law KEY] [--hand]`.
-//! With `--hand`, the bench's minimal hand-written loop of the same law (`common::hand_rk4`
-//! with `brazo_sim::fmath`) runs instead of the engine: the baseline, for the web build or
-//! an instruction count (`valgrind --tool=callgrind`).
+//! `cargo run --release -p brazo-sim --example steps_per_law [-- --steps N] [--law KEY]
+//! [--hand | --hand-runtime]`. With `--hand`, the bench's minimal hand-written loop of the same
+//! law (`common::hand_rk4` with `brazo_sim::fmath`, its plant and gains folded in as
+//! constants) runs instead of the engine; with `--hand-runtime`, the same loop reading them
+//! from memory (`common::hand_rk4_runtime`). Baselines for the web build or an instruction
+//! count (`valgrind --tool=callgrind`).
 //! One line a law on stdout: `law steps_per_s steps q1_bits`, where `q1_bits` is the final
 //! `q[0]`'s `f64` bits (hex; the same on every platform, so the two builds can be checked to
 //! have done the same work). Each law runs a warm-up of a tenth of its steps on a fresh session
@@ -65,10 +67,13 @@ fn run(s: &mut Session, kind: ControllerKind, steps: u64) -> Result<f64, String>
     Ok(s.sample().map_err(|e| format!("{}: {e}", kind.key()))?.q[0])
 }
 
+/// A hand loop: `(law, q0, steps, h)` to the final joint angles.
+type HandLoop = fn(ControllerKind, [f64; 2], u64, f64) -> [f64; 2];
+
 fn main() -> ExitCode {
     let mut steps: Option<u64> = None;
     let mut only: Option<String> = None;
-    let mut hand = false;
+    let mut hand: Option<HandLoop> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -80,9 +85,12 @@ fn main() -> ExitCode {
                 }
             },
             "--law" => only = args.next(),
-            "--hand" => hand = true,
+            "--hand" => hand = Some(common::hand_rk4::<common::Portable>),
+            "--hand-runtime" => hand = Some(common::hand_rk4_runtime::<common::Portable>),
             other => {
-                eprintln!("unknown argument {other:?} (use --steps N, --law KEY, --hand)");
+                eprintln!(
+                    "unknown argument {other:?} (use --steps N, --law KEY, --hand, --hand-runtime)"
+                );
                 return ExitCode::FAILURE;
             }
         }
@@ -94,17 +102,11 @@ fn main() -> ExitCode {
         }
         ran += 1;
         let n = steps.unwrap_or_else(|| default_steps(kind));
-        let measured = if hand {
+        let measured = if let Some(hand) = hand {
             let q0 = [30f64.to_radians(), -60f64.to_radians()];
-            std::hint::black_box(common::hand_rk4::<common::Portable>(
-                kind,
-                q0,
-                (n / 10).max(1),
-                1e-4,
-            ));
+            std::hint::black_box(hand(kind, q0, (n / 10).max(1), 1e-4));
             let t = Instant::now();
-            let q =
-                std::hint::black_box(common::hand_rk4::<common::Portable>(kind, q0, n, 1e-4))[0];
+            let q = std::hint::black_box(hand(kind, q0, n, 1e-4))[0];
             Ok((t.elapsed().as_secs_f64(), q))
         } else {
             session(kind).and_then(|mut warm| {
