@@ -67,13 +67,37 @@ fn run(s: &mut Session, kind: ControllerKind, steps: u64) -> Result<f64, String>
     Ok(s.sample().map_err(|e| format!("{}: {e}", kind.key()))?.q[0])
 }
 
-/// A hand loop: `(law, q0, steps, h)` to the final joint angles.
-type HandLoop = fn(ControllerKind, [f64; 2], u64, f64) -> [f64; 2];
+/// The hand loop of `kind` (`runtime`: its plant and gains read from memory) from `q0`, `steps`
+/// steps of 0.1 ms; the final joint angles. Each law is its own copy with the law a constant,
+/// as in the steps bench, so that no dispatch on the law is left inside the stages.
+fn hand_loop(kind: ControllerKind, runtime: bool, q0: [f64; 2], steps: u64) -> [f64; 2] {
+    use common::{hand_rk4, hand_rk4_runtime, Portable};
+    use ControllerKind as K;
+    macro_rules! law {
+        ($k:expr) => {
+            if runtime {
+                hand_rk4_runtime::<Portable>($k, q0, steps, 1e-4)
+            } else {
+                hand_rk4::<Portable>($k, q0, steps, 1e-4)
+            }
+        };
+    }
+    match kind {
+        K::LyapunovCosh => law!(K::LyapunovCosh),
+        K::LyapunovLogcosh => law!(K::LyapunovLogcosh),
+        K::LyapunovQuadratic => law!(K::LyapunovQuadratic),
+        K::Sliding => law!(K::Sliding),
+        K::BoundedFamily => law!(K::BoundedFamily),
+        K::PdGravity => law!(K::PdGravity),
+        K::ComputedTorque => law!(K::ComputedTorque),
+    }
+}
 
 fn main() -> ExitCode {
     let mut steps: Option<u64> = None;
     let mut only: Option<String> = None;
-    let mut hand: Option<HandLoop> = None;
+    // `Some(runtime)`: the hand loop instead of the engine.
+    let mut hand: Option<bool> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -85,8 +109,8 @@ fn main() -> ExitCode {
                 }
             },
             "--law" => only = args.next(),
-            "--hand" => hand = Some(common::hand_rk4::<common::Portable>),
-            "--hand-runtime" => hand = Some(common::hand_rk4_runtime::<common::Portable>),
+            "--hand" => hand = Some(false),
+            "--hand-runtime" => hand = Some(true),
             other => {
                 eprintln!(
                     "unknown argument {other:?} (use --steps N, --law KEY, --hand, --hand-runtime)"
@@ -102,11 +126,11 @@ fn main() -> ExitCode {
         }
         ran += 1;
         let n = steps.unwrap_or_else(|| default_steps(kind));
-        let measured = if let Some(hand) = hand {
+        let measured = if let Some(runtime) = hand {
             let q0 = [30f64.to_radians(), -60f64.to_radians()];
-            std::hint::black_box(hand(kind, q0, (n / 10).max(1), 1e-4));
+            std::hint::black_box(hand_loop(kind, runtime, q0, (n / 10).max(1)));
             let t = Instant::now();
-            let q = std::hint::black_box(hand(kind, q0, n, 1e-4))[0];
+            let q = std::hint::black_box(hand_loop(kind, runtime, q0, n))[0];
             Ok((t.elapsed().as_secs_f64(), q))
         } else {
             session(kind).and_then(|mut warm| {

@@ -281,7 +281,7 @@ pub fn hand_rk4<X: Math>(kind: ControllerKind, q0: [f64; 2], steps: u64, h: f64)
 
 /// [`hand_rk4`] with the plant and gains read from memory at run time, as the engine's are
 /// (the same arithmetic, so the same result to the bit).
-#[inline(never)]
+#[inline(always)]
 pub fn hand_rk4_runtime<X: Math>(
     kind: ControllerKind,
     q0: [f64; 2],
