@@ -270,6 +270,9 @@ pub struct RoaUi {
     shown_t_max: f64,
     /// How many times the texture was made (tests).
     remakes: u64,
+    /// The longest time one [`Self::poll`] spent in the job since it started: on wasm, a
+    /// frame's slice of the map (at most its budget, plus the end of the run in hand).
+    pub longest_slice: Duration,
 }
 
 /// What the window asks of the app.
@@ -296,10 +299,13 @@ impl RoaUi {
             self.job = Some(Job::new(scenario.clone()));
             self.for_scenario = Some(sig);
             self.generation += 1;
+            self.longest_slice = Duration::ZERO;
         }
         match &mut self.job {
             Some(job) => {
+                let start = Instant::now();
                 job.poll(budget);
+                self.longest_slice = self.longest_slice.max(start.elapsed());
                 !job.is_finished()
             }
             None => false,

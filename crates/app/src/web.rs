@@ -344,6 +344,15 @@ impl WebHandle {
             .map_or(0.0, |app| app.roa.progress())
     }
 
+    /// Test hook: the longest time one frame spent computing the region-of-attraction map
+    /// since it started (ms).
+    #[wasm_bindgen]
+    pub fn roa_longest_slice_ms(&self) -> f64 {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .map_or(0.0, |app| app.roa.longest_slice.as_secs_f64() * 1e3)
+    }
+
     /// Test hook: the run's simulated time (s).
     #[wasm_bindgen]
     pub fn sim_time(&self) -> f64 {
