@@ -4,16 +4,23 @@
 //! `scripts/bench_wasm.sh` runs it natively and under Node's WASI and prints both.
 //!
 //! `cargo run --release -p brazo-sim --example steps_per_law [-- --steps N] [--law KEY]
-//! [--hand | --hand-runtime]`. With `--hand`, the bench's minimal hand-written loop of the same
+//! [--hand | --hand-runtime] [--run-steps R]`. With `--hand`, the bench's minimal hand-written loop of the same
 //! law (`common::hand_rk4` with `brazo_sim::fmath`, its plant and gains folded in as
 //! constants) runs instead of the engine; with `--hand-runtime`, the same loop reading them
 //! from memory (`common::hand_rk4_runtime`). Baselines for the web build or an instruction
 //! count (`valgrind --tool=callgrind`).
 //! One line a law on stdout: `law steps_per_s steps q1_bits`, where `q1_bits` is the final
 //! `q[0]`'s `f64` bits (hex; the same on every platform, so the two builds can be checked to
-//! have done the same work). Each law runs a warm-up of a tenth of its steps on a fresh session
-//! first, then its steps on another fresh session, timed with `std::time::Instant`. Without
-//! `--steps`, each law's count is sized to take about 0.5–1 s natively on an idle machine.
+//! have done the same work). Each law runs a warm-up of a tenth of its steps first, then its
+//! steps, timed with `std::time::Instant`. Without `--steps`, each law's count is sized to take
+//! about 0.5–1 s natively on an idle machine.
+//!
+//! The steps are taken as runs of the bench's length, 20,000 steps (`--run-steps R`), each
+//! from the bench's start on a fresh session (or hand loop): the reference is a ramp, so a
+//! single run of millions of steps would take the joints to tens of radians, where every
+//! `sin` pays for a longer argument reduction (libm's `rem_pio2`) and the loop measured is no
+//! longer the bench's. One run of 3 M steps of law (23) ran at 2.4 M steps/s (engine) and
+//! 3.4 M (hand loop), runs of 20,000 at 3.5 M and 6.2 M: the same per-step work as the bench.
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -60,6 +67,14 @@ fn default_steps(kind: ControllerKind) -> u64 {
     }
 }
 
+/// The length of the steps bench's runs (`benches/steps.rs`'s `STEPS`).
+const BENCH_RUN_STEPS: u64 = 20_000;
+
+/// `total` steps as runs of `run` steps (the last one shorter when it does not divide).
+fn run_lengths(total: u64, run: u64) -> impl Iterator<Item = u64> {
+    (0..total.div_ceil(run)).map(move |i| run.min(total - i * run))
+}
+
 /// Runs `steps` steps (`Session::step_many`, as the app and `brazo run` do); the final `q[0]`.
 fn run(s: &mut Session, kind: ControllerKind, steps: u64) -> Result<f64, String> {
     s.step_many(steps)
@@ -98,6 +113,7 @@ fn main() -> ExitCode {
     let mut only: Option<String> = None;
     // `Some(runtime)`: the hand loop instead of the engine.
     let mut hand: Option<bool> = None;
+    let mut run_steps = BENCH_RUN_STEPS;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -109,11 +125,18 @@ fn main() -> ExitCode {
                 }
             },
             "--law" => only = args.next(),
+            "--run-steps" => match args.next().map(|v| v.parse::<u64>()) {
+                Some(Ok(n)) if n > 0 => run_steps = n,
+                _ => {
+                    eprintln!("--run-steps needs a positive integer");
+                    return ExitCode::FAILURE;
+                }
+            },
             "--hand" => hand = Some(false),
             "--hand-runtime" => hand = Some(true),
             other => {
                 eprintln!(
-                    "unknown argument {other:?} (use --steps N, --law KEY, --hand, --hand-runtime)"
+                    "unknown argument {other:?} (use --steps N, --law KEY, --hand, --hand-runtime, --run-steps R)"
                 );
                 return ExitCode::FAILURE;
             }
@@ -128,16 +151,29 @@ fn main() -> ExitCode {
         let n = steps.unwrap_or_else(|| default_steps(kind));
         let measured = if let Some(runtime) = hand {
             let q0 = [30f64.to_radians(), -60f64.to_radians()];
-            std::hint::black_box(hand_loop(kind, runtime, q0, (n / 10).max(1)));
+            let runs = |total: u64| {
+                let mut q = 0.0;
+                for len in run_lengths(total, run_steps) {
+                    q = std::hint::black_box(hand_loop(kind, runtime, q0, len))[0];
+                }
+                q
+            };
+            runs((n / 10).max(1));
             let t = Instant::now();
-            let q = std::hint::black_box(hand_loop(kind, runtime, q0, n))[0];
+            let q = runs(n);
             Ok((t.elapsed().as_secs_f64(), q))
         } else {
-            session(kind).and_then(|mut warm| {
-                run(&mut warm, kind, (n / 10).max(1))?;
-                let mut s = session(kind)?;
+            session(kind).and_then(|start| {
+                let runs = |total: u64| -> Result<f64, String> {
+                    let mut q = 0.0;
+                    for len in run_lengths(total, run_steps) {
+                        q = run(&mut start.clone(), kind, len)?;
+                    }
+                    Ok(q)
+                };
+                runs((n / 10).max(1))?;
                 let t = Instant::now();
-                let q = run(&mut s, kind, n)?;
+                let q = runs(n)?;
                 Ok((t.elapsed().as_secs_f64(), q))
             })
         };
