@@ -8,8 +8,11 @@
 # alternating) and the best kept, against noise from other work on the machine. The final
 # `q[0]` bits of every run must agree across builds (the same work was done).
 #
-#   bash scripts/bench_wasm.sh [--all] [--chromium] [--reps R] [--steps N]
+#   bash scripts/bench_wasm.sh [--all] [--chromium] [--hand] [--reps R] [--steps N]
 #
+# --hand also runs the steps bench's hand-written loop (the example's --hand) in every build:
+# rows hand/<law>, the part of the gap that is the wasm engine's own (V8's code for the same
+# scalar loop), not Brazo's structure.
 # --chromium also runs every wasm build in headless Chromium (a newer V8 than Node 20's; a
 # minimal WASI shim, scripts/wasi_chromium.mjs; needs /usr/bin/chromium and playwright-core in
 # tests/browser/node_modules, as for the browser tests).
@@ -24,13 +27,15 @@ reps=3
 steps=()
 all=0
 chromium=0
+hand=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --all) all=1 ;;
     --chromium) chromium=1 ;;
+    --hand) hand=1 ;;
     --reps) reps="$2"; shift ;;
     --steps) steps=(--steps "$2"); shift ;;
-    *) echo "bench_wasm: unknown argument $1 (use --all, --chromium, --reps R, --steps N)" >&2; exit 2 ;;
+    *) echo "bench_wasm: unknown argument $1 (use --all, --chromium, --hand, --reps R, --steps N)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -104,14 +109,21 @@ const instance = await WebAssembly.instantiate(module, wasi.getImportObject());
 process.exitCode = wasi.start(instance);
 '
 rm -f "$out"/*.rep*.txt
+loops=("|")
+if [ "$hand" = 1 ]; then loops+=("--hand|.hand"); fi
 for r in $(seq 1 "$reps"); do
   echo "bench_wasm: rep $r/$reps"
-  "$out/native" "${steps[@]}" >"$out/native.rep$r.txt"
-  for name in "${names[@]}"; do
-    node --no-warnings --input-type=module -e "$wasi_run" "$out/$name.wasm" "${steps[@]}" >"$out/$name.rep$r.txt"
-    if [ "$chromium" = 1 ]; then
-      node scripts/wasi_chromium.mjs "$PWD/tests/browser/package.json" "$out/$name.wasm" "${steps[@]}" >"$out/$name@chromium.rep$r.txt"
-    fi
+  for l in "${loops[@]}"; do
+    IFS='|' read -r flag suffix <<<"$l"
+    extra=("${steps[@]}")
+    if [ -n "$flag" ]; then extra+=("$flag"); fi
+    "$out/native" "${extra[@]}" >"$out/native$suffix.rep$r.txt"
+    for name in "${names[@]}"; do
+      node --no-warnings --input-type=module -e "$wasi_run" "$out/$name.wasm" "${extra[@]}" >"$out/$name$suffix.rep$r.txt"
+      if [ "$chromium" = 1 ]; then
+        node scripts/wasi_chromium.mjs "$PWD/tests/browser/package.json" "$out/$name.wasm" "${extra[@]}" >"$out/$name@chromium$suffix.rep$r.txt"
+      fi
+    done
   done
 done
 results=()
@@ -130,8 +142,11 @@ let bad = 0;
 for (const b of builds) {
   best[b] = {};
   for (let r = 1; r <= Number(reps); r++) {
-    for (const line of fs.readFileSync(`${out}/${b}.rep${r}.txt`, "utf8").trim().split("\n")) {
-      const [law, sps, n, q] = line.split(" ");
+    const files = [[`${out}/${b}.rep${r}.txt`, ""], [`${out}/${b}.hand.rep${r}.txt`, "hand/"]]
+      .filter(([f]) => fs.existsSync(f));
+    for (const [file, prefix] of files) for (const line of fs.readFileSync(file, "utf8").trim().split("\n")) {
+      const [key0, sps, n, q] = line.split(" ");
+      const law = prefix + key0;
       if (!laws.includes(law)) laws.push(law);
       best[b][law] = Math.max(best[b][law] ?? 0, Number(sps));
       const key = `${law} ${n}`;
@@ -141,11 +156,11 @@ for (const b of builds) {
   }
 }
 const pad = (s, w) => String(s).padStart(w);
-let head = "law".padEnd(20) + pad("native M/s", 12);
+let head = "law".padEnd(24) + pad("native M/s", 12);
 for (const b of names) head += pad(`${b} M/s`, Math.max(12, b.length + 5)) + pad("ratio", 7);
 console.log(head);
 for (const law of laws) {
-  let row = law.padEnd(20) + pad((best.native[law] / 1e6).toFixed(3), 12);
+  let row = law.padEnd(24) + pad((best.native[law] / 1e6).toFixed(3), 12);
   for (const b of names) {
     row += pad((best[b][law] / 1e6).toFixed(3), Math.max(12, b.length + 5));
     row += pad((best[b][law] / best.native[law]).toFixed(2), 7);
