@@ -525,9 +525,9 @@ fn run_paths(scene: &mut Scene3d, view: &mut Arm3dView, runs: &super::Runs<'_>, 
         color: TIP_REF_TRAIL_COLOR,
         width_px: 1.5,
     });
-    for (o, tip) in &others {
+    for (o, tip) in others {
         scene.paths.push(Path3d {
-            points_m: tip.clone(),
+            points_m: tip,
             color: o.color,
             width_px: 1.5,
         });
