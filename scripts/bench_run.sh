@@ -14,6 +14,8 @@
 # (a before/after of a change).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/machine.sh
+source scripts/machine.sh
 reps=5
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -68,3 +70,4 @@ awk -v o2="$best_c_O2" -v o3="$best_c_O3" -v run="$best_run" -v csv="$best_csv" 
   }
 }'
 echo "final q1: C loop $q_c, brazo $q_brazo (rad)"
+machine_line

@@ -13,6 +13,8 @@
 # settled cells: they must agree. BRAZO_BASELINE=/path/to/an/older/brazo adds its rows.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/machine.sh
+source scripts/machine.sh
 reps=5
 grid=32
 while [ $# -gt 0 ]; do
@@ -83,3 +85,4 @@ for row in "${rows[@]}"; do
     printf "%-50s %14.1f %9.2fx %14.1f %9.2fx\n", l, a, a / ca, b, b / cb }'
 done
 echo "settled cells: C loop $c_settled, brazo $b_settled; exact and fast maps identical: $same"
+echo "$(machine_line); brazo's lanes: $(sed -n 's/.*(batch engine, \(.*\)).*/\1/p' "$out/brazo.txt")"

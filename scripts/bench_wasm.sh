@@ -22,6 +22,8 @@
 # Outputs are kept in <target dir>/bench_wasm/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/machine.sh
+source scripts/machine.sh
 
 reps=3
 steps=()
@@ -171,7 +173,8 @@ if (bad) process.exit(1);
  ' "$out" "$reps" "${results[@]}"
 
 echo
-echo "build settings: $(rustc --version); node $(node --version) (name@chromium: $( [ "$chromium" = 1 ] && chromium --version 2>/dev/null | head -1 || echo not run)); $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "build settings: $(rustc --version); node $(node --version) (name@chromium: $( [ "$chromium" = 1 ] && chromium --version 2>/dev/null | head -1 || echo not run))"
+machine_line
 echo "  native: --release (opt-level 3, thin-local LTO defaults), x86_64"
 echo "  web:    --profile wasm-release --target wasm32-wasip1 (opt-level \"z\", lto, codegen-units 1, panic abort;"
 echo "          per-package opt-level 3: $(grep -o 'profile\.wasm-release\.package\.[a-z_-]*' Cargo.toml | sed 's/.*\.//' | paste -sd, -)); RUSTFLAGS='$WEB_RUSTFLAGS'"
