@@ -4,8 +4,8 @@
 //! `scripts/bench_wasm.sh` runs it natively and under Node's WASI and prints both.
 //!
 //! `cargo run --release -p brazo-sim --example steps_per_law [-- --steps N] [--law KEY]
-//! [--hand | --hand-runtime] [--run-steps R]`. With `--hand`, the bench's minimal hand-written loop of the same
-//! law (`common::hand_rk4` with `brazo_sim::fmath`, its plant and gains folded in as
+//! [--hand | --hand-runtime] [--run-steps R]`. With `--hand`, the bench's minimal
+//! hand-written loop of the same law (`common::hand_rk4` with `brazo_sim::fmath`, its plant and gains folded in as
 //! constants) runs instead of the engine; with `--hand-runtime`, the same loop reading them
 //! from memory (`common::hand_rk4_runtime`). Baselines for the web build or an instruction
 //! count (`valgrind --tool=callgrind`).
@@ -149,34 +149,29 @@ fn main() -> ExitCode {
         }
         ran += 1;
         let n = steps.unwrap_or_else(|| default_steps(kind));
-        let measured = if let Some(runtime) = hand {
-            let q0 = [30f64.to_radians(), -60f64.to_radians()];
-            let runs = |total: u64| {
-                let mut q = 0.0;
-                for len in run_lengths(total, run_steps) {
-                    q = std::hint::black_box(hand_loop(kind, runtime, q0, len))[0];
+        // One run of `len` steps from the bench's start: a copy of a fresh session, or the
+        // hand loop; its final `q[0]`.
+        let start = match hand {
+            Some(_) => None,
+            None => match session(kind) {
+                Ok(s) => Some(s),
+                Err(e) => {
+                    eprintln!("{e}");
+                    return ExitCode::FAILURE;
                 }
-                q
-            };
-            runs((n / 10).max(1));
-            let t = Instant::now();
-            let q = runs(n);
-            Ok((t.elapsed().as_secs_f64(), q))
-        } else {
-            session(kind).and_then(|start| {
-                let runs = |total: u64| -> Result<f64, String> {
-                    let mut q = 0.0;
-                    for len in run_lengths(total, run_steps) {
-                        q = run(&mut start.clone(), kind, len)?;
-                    }
-                    Ok(q)
-                };
-                runs((n / 10).max(1))?;
-                let t = Instant::now();
-                let q = runs(n)?;
-                Ok((t.elapsed().as_secs_f64(), q))
-            })
+            },
         };
+        let q0 = [30f64.to_radians(), -60f64.to_radians()];
+        let one_run = |len: u64| match &start {
+            Some(s) => run(&mut s.clone(), kind, len),
+            None => Ok(std::hint::black_box(hand_loop(kind, hand == Some(true), q0, len))[0]),
+        };
+        let runs = |total: u64| run_lengths(total, run_steps).try_fold(0.0, |_, len| one_run(len));
+        let measured = runs((n / 10).max(1)).and_then(|_| {
+            let t = Instant::now();
+            let q = runs(n)?;
+            Ok((t.elapsed().as_secs_f64(), q))
+        });
         match measured {
             Ok((secs, q)) => println!(
                 "{} {:.0} {n} {:016x}",
