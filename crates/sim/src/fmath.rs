@@ -65,6 +65,30 @@ pub fn cosh(x: f64) -> f64 {
     libm::cosh(x)
 }
 
+/// `(sinh x, cosh x)`, the same bits as [`sinh`] and [`cosh`] separately, for the price of
+/// one where the two share their work: for `2^-26 ≤ |x| < ln 2` musl computes both from
+/// `t = expm1(|x|)` (`sinh = ±½(2t − t²/(t + 1))`, `cosh = 1 + t²/(2(1 + t))`), so one
+/// `expm1` serves both, with musl's own formulas; below `2^-26` they are `(x, 1)`. Elsewhere
+/// (`cosh` switches to `exp` at `ln 2`, `sinh` at 1) it calls the two. Law (19) takes both
+/// of every error component in every stage, and its errors stay below `ln 2` once it tracks.
+#[inline]
+pub fn sinh_cosh(x: f64) -> (f64, f64) {
+    let w = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
+    // musl's thresholds on the high word of |x|: ln 2 (cosh's expm1 branch) and 2^-26.
+    if w < 0x3fe6_2e42 {
+        if w < 0x3ff0_0000 - (26 << 20) {
+            return (x, 1.0);
+        }
+        let t = libm::expm1(x.abs());
+        let h = if x.is_sign_negative() { -0.5 } else { 0.5 };
+        return (
+            h * (2.0 * t - t * t / (t + 1.0)),
+            1.0 + t * t / (2.0 * (1.0 + t)),
+        );
+    }
+    (sinh(x), cosh(x))
+}
+
 /// Hyperbolic tangent.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
@@ -142,6 +166,36 @@ mod tests {
             let (s, c) = sin_cos(x);
             assert_eq!(s.to_bits(), sin(x).to_bits(), "sin {x}");
             assert_eq!(c.to_bits(), cos(x).to_bits(), "cos {x}");
+        }
+    }
+
+    #[test]
+    fn sinh_cosh_is_sinh_and_cosh() {
+        let ln2 = std::f64::consts::LN_2;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1e-300,
+            f64::MIN_POSITIVE,
+            2f64.powi(-26),
+            2f64.powi(-26) * (1.0 - f64::EPSILON),
+            ln2,
+            ln2 * (1.0 - f64::EPSILON),
+            ln2 * (1.0 + f64::EPSILON),
+            1.0,
+            22.0,
+            709.0,
+            710.0,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        xs.extend((-3000..=3000).map(|k| f64::from(k) * 0.000_437));
+        xs.extend((-400..=400).map(|k| f64::from(k) * 0.0913));
+        for x in xs.iter().flat_map(|&x| [x, -x]) {
+            let (s, c) = sinh_cosh(x);
+            assert_eq!(s.to_bits(), sinh(x).to_bits(), "sinh {x:e}");
+            assert_eq!(c.to_bits(), cosh(x).to_bits(), "cosh {x:e}");
         }
     }
 

@@ -34,6 +34,8 @@ pub trait Math {
     fn sin_cos(x: f64) -> (f64, f64);
     fn sinh(x: f64) -> f64;
     fn cosh(x: f64) -> f64;
+    /// `(sinh x, cosh x)`, the same bits as the two.
+    fn sinh_cosh(x: f64) -> (f64, f64);
     fn tanh(x: f64) -> f64;
     fn ln(x: f64) -> f64;
     fn atan(x: f64) -> f64;
@@ -60,6 +62,10 @@ impl Math for Portable {
     #[inline(always)]
     fn cosh(x: f64) -> f64 {
         fmath::cosh(x)
+    }
+    #[inline(always)]
+    fn sinh_cosh(x: f64) -> (f64, f64) {
+        fmath::sinh_cosh(x)
     }
     #[inline(always)]
     fn tanh(x: f64) -> f64 {
@@ -91,6 +97,10 @@ impl Math for Platform {
     #[inline(always)]
     fn cosh(x: f64) -> f64 {
         x.cosh()
+    }
+    #[inline(always)]
+    fn sinh_cosh(x: f64) -> (f64, f64) {
+        (x.sinh(), x.cosh())
     }
     #[inline(always)]
     fn tanh(x: f64) -> f64 {
@@ -208,7 +218,10 @@ pub fn hand_accel<X: Math>(
     let ff = [c11 * rate + c12 * rate + g1, c21 * rate + g2];
     let tau = match kind {
         ControllerKind::LyapunovCosh => {
-            let f = |x: f64| alpha * X::sinh(x) * X::cosh(x);
+            let f = |x: f64| {
+                let (sh, ch) = X::sinh_cosh(x);
+                alpha * sh * ch
+            };
             [ff[0] - f(e[0]) - de[0], ff[1] - f(e[1]) - de[1]]
         }
         ControllerKind::LyapunovLogcosh => {

@@ -428,8 +428,12 @@ impl<const N: usize> LaneLaw<N> for LyapunovCosh<N> {
     #[inline(always)]
     fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
         let e = x.error();
-        let ch: V<N> = lanes(|i| e[i].map(fmath::cosh));
-        let sh: V<N> = lanes(|i| e[i].map(fmath::sinh));
+        let (mut sh, mut ch) = ([F::zero(); N], [F::zero(); N]);
+        for i in 0..N {
+            for l in 0..LANES {
+                (sh[i].0[l], ch[i].0[l]) = fmath::sinh_cosh(e[i].0[l]);
+            }
+        }
         let grad = mul(&sh, &mat_vec(&splat_m(&self.alpha), &ch));
         sub(&sub(&x.tracking_feedforward(), &grad), &x.error_rate())
     }

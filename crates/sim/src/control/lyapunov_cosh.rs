@@ -19,8 +19,11 @@ pub struct LyapunovCosh<const N: usize> {
 impl<const N: usize> LyapunovCosh<N> {
     #[inline]
     fn gradient(&self, e: &Vector<N>) -> (Vector<N>, Vector<N>) {
-        let ch = e.map(fmath::cosh);
-        let grad = e.map(fmath::sinh).component_mul(&(self.alpha * ch));
+        let (mut sh, mut ch) = (Vector::<N>::zeros(), Vector::<N>::zeros());
+        for i in 0..N {
+            (sh[i], ch[i]) = fmath::sinh_cosh(e[i]);
+        }
+        let grad = sh.component_mul(&(self.alpha * ch));
         (grad, ch)
     }
 }
