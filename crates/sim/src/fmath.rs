@@ -177,8 +177,8 @@ mod tests {
             -0.0,
             1e-300,
             f64::MIN_POSITIVE,
-            2f64.powi(-26),
-            2f64.powi(-26) * (1.0 - f64::EPSILON),
+            f64::from_bits(0x3e50_0000_0000_0000), // 2^-26
+            f64::from_bits(0x3e50_0000_0000_0000) * (1.0 - f64::EPSILON),
             ln2,
             ln2 * (1.0 - f64::EPSILON),
             ln2 * (1.0 + f64::EPSILON),
