@@ -68,8 +68,9 @@ pub enum Engine {
 pub enum NumericsArg {
     /// musl's sine and cosine: the batch engine's cells are the scalar engine's bit for bit.
     Exact,
-    /// Fast lane sine and cosine (within an ulp), angle sums by the addition formulas, one
-    /// division per inertia solve: not bit for bit.
+    /// Fast lane sine and cosine (within an ulp), angle sums by the addition formulas, RK4
+    /// stages' angles turned from the step's start, one division per inertia solve: not
+    /// bit for bit.
     Fast,
 }
 

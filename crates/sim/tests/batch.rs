@@ -191,24 +191,49 @@ fn every_lane_equals_the_scalar_engine_on_every_preset() {
 
 #[test]
 fn a_full_lane_group_and_a_partial_one_give_the_same_lanes() {
-    let sc =
-        brazo_sim::load(brazo_sim::presets::preset("seed000_ic_sweep_ctrl23").expect("preset"))
-            .expect("loads")
-            .scenario;
+    let mut sc = Scenario::from_toml_str(include_str!(
+        "../../../assets/bench/seed000_sweep_pd_1ms.toml"
+    ))
+    .expect("bench scenario");
+    // 200 steps: long enough for the lanes to round differently with the two numerics, too
+    // short for the flow to wash a difference out of the final state.
+    sc.duration_s = 0.2;
     let session = Session::new(&sc).expect("builds");
-    let batch = Batch::new(&session).expect("runs in the batch engine");
+    let exact = Batch::new(&session).expect("runs in the batch engine");
     let row = session.sample().expect("row");
+    // One violent start in the first group: its RK4 increments are too large for the fast
+    // numerics' rotated angles, which the other lanes of its group still take.
     let starts: Vec<_> = (0..LANES + 3)
         .map(|k| {
             let mut q = row.q.clone();
             q[0] += 0.1 * k as f64;
-            (q, row.dq.clone())
+            let mut dq = row.dq.clone();
+            if k == 2 {
+                dq[0] = 800.0;
+            }
+            (q, dq)
         })
         .collect();
-    let all = batch.run(&starts);
-    assert_eq!(all.len(), starts.len());
-    for (k, s) in starts.iter().enumerate() {
-        assert_eq!(batch.run(std::slice::from_ref(s))[0], all[k], "start {k}");
+    let fast = exact.clone().with_numerics(Numerics::Fast);
+    let differ = (exact.run(&starts).iter().zip(fast.run(&starts)))
+        .filter(|(a, b)| *a != b)
+        .count();
+    // Most lanes round alike in so few steps; some do not.
+    assert!(
+        differ >= 2,
+        "the two numerics differ on only {differ} lanes"
+    );
+    for batch in [exact, fast] {
+        let all = batch.run(&starts);
+        assert_eq!(all.len(), starts.len());
+        for (k, s) in starts.iter().enumerate() {
+            assert_eq!(
+                batch.run(std::slice::from_ref(s))[0],
+                all[k],
+                "{:?}: start {k}",
+                batch.numerics()
+            );
+        }
     }
 }
 

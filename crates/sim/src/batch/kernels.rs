@@ -95,13 +95,18 @@ fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
     lanes(|i| F::splat(k) * a[i])
 }
 
+/// `(sin qᵢ, cos qᵢ)` of the joints a robot's dynamics read ([`LaneRobot::READS`]; zero
+/// for the others), on every lane.
+pub type Angles<const N: usize> = [(F, F); N];
+
 /// The trigonometry the robots' dynamics use: a lane `sin_cos` compiled for the caller's
 /// instruction set, and whether it is the fast one ([`super::Numerics`]).
 #[derive(Clone, Copy)]
 pub struct LaneTrig<S> {
     /// [`super::lanes::sin_cos`] or [`super::lanes::sin_cos_fast`].
     pub sin_cos: S,
-    /// [`super::Numerics::Fast`]: angle sums by the addition formulas, not a third evaluation.
+    /// [`super::Numerics::Fast`]: angle sums by the addition formulas, not a third
+    /// evaluation, and an RK4 stage's angles rotated from the step's start.
     pub fast: bool,
 }
 
@@ -110,6 +115,54 @@ impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
     #[inline(always)]
     pub fn sin_cos(&self, x: F) -> (F, F) {
         (self.sin_cos)(x)
+    }
+
+    /// The angles `reads` at `q`, evaluated.
+    #[inline(always)]
+    pub fn angles<const N: usize>(&self, q: &V<N>, reads: &[bool; N]) -> Angles<N> {
+        let mut out = [(F::zero(), F::zero()); N];
+        for i in 0..N {
+            if reads[i] {
+                out[i] = self.sin_cos(q[i]);
+            }
+        }
+        out
+    }
+
+    /// The angles `reads` at an RK4 stage's `q`, given those at the step's start `q0`.
+    /// Exact: evaluated, as the scalar engine does. Fast: a joint whose increment
+    /// `qᵢ − q0ᵢ` is within [`super::lanes::SMALL_ANGLE`] rotates the start's values by it
+    /// ([`super::lanes::rotate`], within two ulps, a fifth of an evaluation's cost); a lane
+    /// with a larger increment (a fast-spinning or diverging arm) or NaN takes the
+    /// evaluated values, which are computed only when some lane needs them.
+    #[inline(always)]
+    pub fn angles_from<const N: usize>(
+        &self,
+        q: &V<N>,
+        q0: &V<N>,
+        at_q0: &Angles<N>,
+        reads: &[bool; N],
+    ) -> Angles<N> {
+        if !self.fast {
+            return self.angles(q, reads);
+        }
+        let mut out = [(F::zero(), F::zero()); N];
+        for i in 0..N {
+            if reads[i] {
+                let d = q[i] - q0[i];
+                let turned = super::lanes::rotate(at_q0[i], d);
+                // Per lane, so that a lane's bits never depend on the lanes beside it (a
+                // shard's lane groups differ from the whole sweep's).
+                let large = d.abs().le(F::splat(super::lanes::SMALL_ANGLE)).invert();
+                out[i] = if large.any() {
+                    let (s, c) = self.sin_cos(q[i]);
+                    (large.select(s, turned.0), large.select(c, turned.1))
+                } else {
+                    turned
+                };
+            }
+        }
+        out
     }
 
     /// `(sin(a + b), cos(a + b))`, given `(sin a, cos a)` and `(sin b, cos b)`. Exact: the
@@ -136,9 +189,8 @@ struct TwoLinkTrig {
 impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
     /// The sines and cosines of [`Planar2`]'s and [`Cicese2`]'s dynamics.
     #[inline(always)]
-    fn two_link(&self, q: &V<2>) -> TwoLinkTrig {
-        let (s2, c2) = self.sin_cos(q[1]);
-        let sc1 = self.sin_cos(q[0]);
+    fn two_link(&self, q: &V<2>, angles: &Angles<2>) -> TwoLinkTrig {
+        let [sc1, (s2, c2)] = *angles;
         let s12 = self.sin_cos_sum(q[0], q[1], sc1, (s2, c2)).0;
         TwoLinkTrig {
             s1: sc1.0,
@@ -151,12 +203,16 @@ impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
 
 /// Dynamics of one robot model on lane groups.
 pub trait LaneRobot<const N: usize>: Robot<N> {
+    /// The joints whose sine and cosine the dynamics read.
+    const READS: [bool; N];
+
     /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`] (bit for bit with the
-    /// exact trigonometry).
+    /// exact trigonometry), given `angles` at `q` ([`LaneTrig::angles`] of [`Self::READS`]).
     fn lane_dynamics<S: Fn(F) -> (F, F)>(
         &self,
         q: &V<N>,
         dq: &V<N>,
+        angles: &Angles<N>,
         trig: &LaneTrig<S>,
     ) -> LaneDynamics<N>;
 }
@@ -168,15 +224,18 @@ fn two_link_coriolis(h: F, dq: &V<2>) -> Mx<2> {
 }
 
 impl LaneRobot<2> for Planar2 {
+    const READS: [bool; 2] = [true, true];
+
     #[inline(always)]
     fn lane_dynamics<S: Fn(F) -> (F, F)>(
         &self,
         q: &V<2>,
         dq: &V<2>,
+        angles: &Angles<2>,
         trig: &LaneTrig<S>,
     ) -> LaneDynamics<2> {
         let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
-        let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q);
+        let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q, angles);
         // The scalar code's products associate left to right, so their constant prefixes
         // are computed once in f64 with the same bits.
         let d4 = m2 * l2 * l2;
@@ -200,17 +259,20 @@ impl LaneRobot<2> for Planar2 {
 }
 
 impl LaneRobot<2> for Cicese2 {
+    const READS: [bool; 2] = [true, true];
+
     #[inline(always)]
     fn lane_dynamics<S: Fn(F) -> (F, F)>(
         &self,
         q: &V<2>,
         dq: &V<2>,
+        angles: &Angles<2>,
         trig: &LaneTrig<S>,
     ) -> LaneDynamics<2> {
         let [m1, m2] = self.m_kg;
         let [i1, i2] = self.inertia_kg_m2;
         let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
-        let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q);
+        let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q, angles);
         let m22 = m2 * lc2 * lc2 + i2;
         let m12 = F::splat(m22) + F::splat(m2 * l1 * lc2) * c2;
         let inner = F::splat(l1 * l1 + lc2 * lc2) + F::splat(2.0 * l1 * lc2) * c2;
@@ -228,18 +290,20 @@ impl LaneRobot<2> for Cicese2 {
 }
 
 impl LaneRobot<3> for Buap3 {
+    const READS: [bool; 3] = [false, true, true];
+
     #[inline(always)]
     fn lane_dynamics<S: Fn(F) -> (F, F)>(
         &self,
         q: &V<3>,
         dq: &V<3>,
+        angles: &Angles<3>,
         trig: &LaneTrig<S>,
     ) -> LaneDynamics<3> {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
         let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);
-        let sc2 = trig.sin_cos(q[1]);
-        let sc3 = trig.sin_cos(q[2]);
+        let [_, sc2, sc3] = *angles;
         let (s23, c23) = trig.sin_cos_sum(q[1], q[2], sc2, sc3);
         let ((s2, c2), (s3, c3)) = (sc2, sc3);
         let sp = |v: f64| F::splat(v);

@@ -504,6 +504,41 @@ pub fn sin_cos_fast(x: F) -> (F, F) {
     scalar_where_large(x, quadrant(&tmp.to_bits(), s, c))
 }
 
+/// The largest increment (rad) [`rotate`] takes: there the Taylor series of
+/// [`sin_cosm1_small`] end below 3·10⁻¹⁹ (`d¹¹/11!` and `d¹⁰/10!`), under a thousandth of
+/// an ulp of the results.
+pub const SMALL_ANGLE: f64 = 0.0625;
+
+/// `(sin d, cos d − 1)` for `|d| ≤` [`SMALL_ANGLE`]: their Taylor series to `d⁹` and `d⁸`,
+/// in Horner's form with fused multiply-adds (for [`super::Numerics::Fast`] only). Nine
+/// fused operations and three products, where [`sin_cos_fast`] takes about fifty.
+#[inline(always)]
+pub fn sin_cosm1_small(d: F) -> (F, F) {
+    let sp = F::splat;
+    let z = d * d;
+    // sin d = d + d z (−1/3! + z (1/5! − z (1/7! − z/9!))).
+    let ps = z.mul_add(sp(1.0 / 362_880.0), sp(-1.0 / 5_040.0));
+    let ps = z.mul_add(ps, sp(1.0 / 120.0));
+    let ps = z.mul_add(ps, sp(-1.0 / 6.0));
+    let s = (d * z).mul_add(ps, d);
+    // cos d − 1 = z (−1/2! + z (1/4! − z (1/6! − z/8!))).
+    let pc = z.mul_add(sp(1.0 / 40_320.0), sp(-1.0 / 720.0));
+    let pc = z.mul_add(pc, sp(1.0 / 24.0));
+    let pc = z.mul_add(pc, sp(-0.5));
+    (s, z * pc)
+}
+
+/// `(sin(a + d), cos(a + d))` from `(sin a, cos a)` and a small `d` (`|d| ≤`
+/// [`SMALL_ANGLE`]) by the addition formulas, each written as `sin a` (or `cos a`) plus a
+/// correction below `|d|`, so that the sum rounds once at the result's scale: within an
+/// ulp of the values [`sin_cos_fast`] gives for `a + d`, at a fifth of its cost. For
+/// [`super::Numerics::Fast`] only: how an RK4 stage's angles come from the step's start.
+#[inline(always)]
+pub fn rotate((s, c): (F, F), d: F) -> (F, F) {
+    let (sd, cm1) = sin_cosm1_small(d);
+    (s + c.mul_add(sd, s * cm1), c + c.mul_add(cm1, -(s * sd)))
+}
+
 /// `sin x` of every lane, bit for bit [`crate::fmath::sin`].
 #[inline(always)]
 pub fn sin(x: F) -> F {
@@ -631,6 +666,62 @@ mod tests {
             worst.0, worst.1
         );
         assert!(worst.0 <= 2.0 && worst.1 <= 2.0, "{worst:?}");
+    }
+
+    #[test]
+    fn rotate_is_within_two_ulps_of_libm() {
+        // Angles over several turns, increments over the whole range `rotate` takes (its
+        // ends, zero, tiny and subnormal ones included), against libm at the sum.
+        let mut state = 0x5851_f42d_4c95_7f2d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1_u64 << 53) as f64
+        };
+        let edges = [
+            SMALL_ANGLE,
+            -SMALL_ANGLE,
+            0.0,
+            -0.0,
+            1e-300,
+            5e-324,
+            1e-9,
+            -3e-5,
+        ];
+        let mut worst = (0.0_f64, 0.0_f64);
+        for round in 0..4_000 {
+            let a = F(core::array::from_fn(|_| (2.0 * next() - 1.0) * 20.0));
+            let d = F(core::array::from_fn(|l| {
+                if round < edges.len() {
+                    edges[(round + l) % edges.len()]
+                } else {
+                    (2.0 * next() - 1.0) * SMALL_ANGLE
+                }
+            }));
+            let (s, c) = rotate(sin_cos(a), d);
+            for i in 0..LANES {
+                // libm at the rounded sum, moved by the sum's rounding error (TwoSum): the
+                // exact sum is what `rotate` turns by.
+                let (x, y) = (a.0[i], d.0[i]);
+                let sum = x + y;
+                let back = sum - x;
+                let err = (x - (sum - back)) + (y - back);
+                let (s0, c0) = crate::fmath::sin_cos(sum);
+                let (es, ec) = (s0 + c0 * err, c0 - s0 * err);
+                let ulp = f64::EPSILON * es.abs().max(ec.abs());
+                worst.0 = worst.0.max((s.0[i] - es).abs() / ulp);
+                worst.1 = worst.1.max((c.0[i] - ec).abs() / ulp);
+            }
+        }
+        eprintln!(
+            "rotate worst: sin {:.2} ulp, cos {:.2} ulp",
+            worst.0, worst.1
+        );
+        assert!(worst.0 <= 2.0 && worst.1 <= 2.0, "{worst:?}");
+        // At d = 0 it returns the start's values.
+        let a = F::splat(1.25);
+        assert_eq!(rotate(sin_cos(a), F::zero()), sin_cos(a));
     }
 
     #[test]

@@ -11,8 +11,9 @@
 //! others go on.
 //!
 //! [`Numerics::Fast`] (opt-in: `brazo sweep --numerics fast`) trades the bits for speed: one
-//! argument reduction for every lane, its polynomials by fused multiply-adds, and angle
-//! sums by the addition formulas. Its lanes stay within 1e-12 of the scalar engine where
+//! argument reduction for every lane, its polynomials by fused multiply-adds, angle sums
+//! by the addition formulas, and each RK4 stage's angles turned from the step's start by
+//! the stage's small increment ([`lanes::rotate`]). Its lanes stay within 1e-12 of the scalar engine where
 //! the flow contracts, and draw the same map on the benchmark sweep (`tests/batch.rs`); its
 //! fused operations round once on every target ([`F::mul_add`]), so every instruction set
 //! gives the same bits and sharded sweeps on different machines agree.
@@ -30,7 +31,8 @@ pub mod kernels;
 pub mod lanes;
 
 use kernels::{
-    lanes, solve_spd, splat_v, sub, LaneDynamics, LaneInput, LaneLaw, LaneRobot, LaneTrig, V,
+    lanes, solve_spd, splat_v, sub, Angles, LaneDynamics, LaneInput, LaneLaw, LaneRobot, LaneTrig,
+    V,
 };
 pub use lanes::LANES;
 use lanes::{Mask, F};
@@ -107,7 +109,10 @@ pub enum Numerics {
     Exact,
     /// One argument reduction and musl's polynomials, by fused multiply-adds, for every
     /// lane ([`lanes::sin_cos_fast`], within an ulp of the exact values), angle sums by the
-    /// addition formulas (two evaluations a stage, not three), and one division in the
+    /// addition formulas (two evaluations a stage, not three), the angles of a step's
+    /// three later stages turned from its start's by a short series of the increment
+    /// ([`lanes::rotate`], within two ulps; a lane whose increment is above
+    /// [`lanes::SMALL_ANGLE`] evaluates instead), and one division in the
     /// inertia solve, not one an entry. A lane's trajectory leaves the scalar engine's by
     /// rounding: within 1e-12 where the flow contracts (`tests/batch.rs`), growing where it
     /// does not (a chaotically spinning arm, a diverging run).
@@ -451,13 +456,19 @@ struct Stage<'a, R, W, S, const N: usize> {
 impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'_, R, W, S, N> {
     /// The step's closed-loop evaluation on lanes: the law's command (or the held one) and
     /// the plant's acceleration under the saturated torque, with the lanes whose `M` was
-    /// singular. Not a `#[target_feature]` function, so that it inlines into each
-    /// instruction set's `chunk` and is compiled with its features; `trig` calls that
-    /// set's out-of-line `sin_cos`.
+    /// singular, given the `angles` at `q`. Not a `#[target_feature]` function, so that it
+    /// inlines into each instruction set's `chunk` and is compiled with its features;
+    /// `trig` calls that set's out-of-line `sin_cos`.
     #[inline(always)]
-    fn evaluate(&self, q: &V<N>, dq: &V<N>, command: Command<'_, N>) -> (V<N>, V<N>, Mask) {
+    fn evaluate(
+        &self,
+        q: &V<N>,
+        dq: &V<N>,
+        angles: &Angles<N>,
+        command: Command<'_, N>,
+    ) -> (V<N>, V<N>, Mask) {
         let (e, friction) = (self.e, &self.friction);
-        let d = e.robot.lane_dynamics(q, dq, &self.trig);
+        let d = e.robot.lane_dynamics(q, dq, angles, &self.trig);
         let cmd = match command {
             Command::Held(h) => *h,
             Command::Law(r) => self.torque(q, dq, r, &d),
@@ -493,15 +504,16 @@ impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'
 
     /// The sampled law's command at the start of a control period.
     #[inline(always)]
-    fn command(&self, q: &V<N>, dq: &V<N>, r: &RefLanes<N>) -> V<N> {
-        let d = self.e.robot.lane_dynamics(q, dq, &self.trig);
+    fn command(&self, q: &V<N>, dq: &V<N>, angles: &Angles<N>, r: &RefLanes<N>) -> V<N> {
+        let d = self.e.robot.lane_dynamics(q, dq, angles, &self.trig);
         self.torque(q, dq, r, &d)
     }
 }
 
 /// The lane loop, compiled once per instruction set: `$features` are enabled for the
 /// module's functions, so the lane loops inside become AVX-512 / AVX2 instructions. Only
-/// `sin_cos` stays out of line (three calls a stage exact, two fast); the four stages'
+/// `sin_cos` stays out of line (three calls a stage exact; fast, two at a step's start and
+/// none in its later stages while their increments are small); the four stages'
 /// evaluations — the robot's dynamics, the law's torque, the solve — inline into `chunk`
 /// (`#[inline(always)]` functions without `#[target_feature]`, which take the features of
 /// the function they inline into), so a step's state stays in registers: the exact engine
@@ -578,8 +590,9 @@ $(#[target_feature(enable = $features)])?
     for step in 0..e.total_steps {
         let t = step as f64 * h;
         let r0 = RefLanes::at(&e.reference, t);
+        let at_q = stage.trig.angles(&q, &R::READS);
         if sampled && step.is_multiple_of(e.period) {
-            held = stage.command(&q, &dq, &r0);
+            held = stage.command(&q, &dq, &at_q, &r0);
         }
         // The stages' commands: the held one, or the law's at t, t + h/2 (twice) and t + h.
         let (r_half, r_end);
@@ -591,7 +604,7 @@ $(#[target_feature(enable = $features)])?
             [Command::Law(&r0), Command::Law(&r_half), Command::Law(&r_end)]
         };
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let (cmd0, a1, singular) = stage.evaluate(&q, &dq, c0);
+        let (cmd0, a1, singular) = stage.evaluate(&q, &dq, &at_q, c0);
         fail.mark(singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = cmd0[i].is_finite().invert();
@@ -602,15 +615,18 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let q2 = axpy(&q, &dq, half);
         let v2 = axpy(&dq, &a1, half);
-        let (_, a2, s2) = stage.evaluate(&q2, &v2, c_half);
+        let at_q2 = stage.trig.angles_from(&q2, &q, &at_q, &R::READS);
+        let (_, a2, s2) = stage.evaluate(&q2, &v2, &at_q2, c_half);
         fail.mark(s2, t + half, step, None, "singular inertia");
         let q3 = axpy(&q, &v2, half);
         let v3 = axpy(&dq, &a2, half);
-        let (_, a3, s3) = stage.evaluate(&q3, &v3, c_half);
+        let at_q3 = stage.trig.angles_from(&q3, &q, &at_q, &R::READS);
+        let (_, a3, s3) = stage.evaluate(&q3, &v3, &at_q3, c_half);
         fail.mark(s3, t + half, step, None, "singular inertia");
         let q4 = axpy(&q, &v3, h);
         let v4 = axpy(&dq, &a3, h);
-        let (_, a4, s4) = stage.evaluate(&q4, &v4, c_end);
+        let at_q4 = stage.trig.angles_from(&q4, &q, &at_q, &R::READS);
+        let (_, a4, s4) = stage.evaluate(&q4, &v4, &at_q4, c_end);
         fail.mark(s4, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
