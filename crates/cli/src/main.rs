@@ -115,7 +115,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = sweep::Engine::Auto)]
         engine: sweep::Engine,
         /// The batch engine's rounding: `exact` (every cell the scalar engine's bit for bit)
-        /// or `fast` (fast sines and cosines, one division per inertia solve: about twice
+        /// or `fast` (fast sines and cosines, one division per inertia solve: about 2.5 times
         /// the speed; trajectories within 1e-12 where the flow contracts, not bit for bit).
         #[arg(long, value_enum, default_value_t = sweep::NumericsArg::Exact)]
         numerics: sweep::NumericsArg,
