@@ -549,6 +549,16 @@ pub fn sin(x: F) -> F {
 mod tests {
     use super::*;
 
+    /// A xorshift stream of uniform values in [0, 1) from `seed`.
+    fn uniform(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1_u64 << 53) as f64
+        }
+    }
+
     fn check(xs: &[f64]) {
         for chunk in xs.chunks(LANES) {
             let mut v = [0.0; LANES];
@@ -575,13 +585,7 @@ mod tests {
     #[test]
     fn sin_cos_equals_libm_bit_for_bit() {
         // A xorshift stream over every range the reduction distinguishes.
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1_u64 << 53) as f64
-        };
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15_u64);
         let mut xs = Vec::new();
         for scale in [
             1e-9, 1e-3, 0.8, 2.4, 4.0, 7.1, 10.0, 100.0, 1e4, 1e6, 1e7, 1e300,
@@ -639,13 +643,7 @@ mod tests {
 
     #[test]
     fn sin_cos_fast_is_within_two_ulps_of_libm() {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1_u64 << 53) as f64
-        };
+        let mut next = uniform(0x2545_f491_4f6c_dd1d_u64);
         let mut worst = (0.0_f64, 0.0_f64);
         for scale in [1e-9, 1e-3, 0.8, 2.4, 7.1, 100.0, 1e4, 1e6] {
             for _ in 0..(20_000 / LANES) {
@@ -672,13 +670,7 @@ mod tests {
     fn rotate_is_within_two_ulps_of_libm() {
         // Angles over several turns, increments over the whole range `rotate` takes (its
         // ends, zero, tiny and subnormal ones included), against libm at the sum.
-        let mut state = 0x5851_f42d_4c95_7f2d_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1_u64 << 53) as f64
-        };
+        let mut next = uniform(0x5851_f42d_4c95_7f2d_u64);
         let edges = [
             SMALL_ANGLE,
             -SMALL_ANGLE,
