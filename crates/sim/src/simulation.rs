@@ -622,7 +622,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// `n` steps with `law`, which is the controller in effect (no retune is pending, and
     /// none can be asked for while this runs).
     fn steps_with<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
-        if self.is_plain() {
+        if self.is_plain() && self.settings.integrator == Integrator::Rk4 {
+            self.plain_rk4_steps(law, n)
+        } else if self.is_plain() {
             self.steps_as::<L, true>(law, n)
         } else if cfg!(target_arch = "wasm32") {
             // The web build keeps two copies of the step per law, not three (the general
@@ -645,6 +647,79 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             && self.sensor.is_none()
             && !self.is_sampled()
             && self.frictionless
+    }
+
+    /// [`Self::steps_as`] for a plain run under RK4 (the bench's and most runs' case): the
+    /// same steps, the same arithmetic and the same record, with the state, the step count
+    /// and the metrics held in locals for the whole call and written back once at its end
+    /// (or where a step fails, as [`Self::step`] leaves them), so that they stay in
+    /// registers and the stack rather than going through `self` every step.
+    fn plain_rk4_steps<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
+        if n == 0 {
+            return Ok(());
+        }
+        let h = self.settings.step_s;
+        let bounds = self.settings.bounds;
+        let limit = self.torque_limit;
+        let mut metrics = self.metrics.clone();
+        let mut x = self.state;
+        let mut step = self.step;
+        let end = step + n;
+        let mut failure = None;
+        {
+            let this = &*self;
+            let model = this.robot.prepared();
+            while step < end {
+                let t = step as f64 * h;
+                let e0 = match this.evaluate_with::<L, true>(law, &model, t, &x) {
+                    Ok(e) => e,
+                    Err(err) => {
+                        failure = Some(Failure::Error(err));
+                        break;
+                    }
+                };
+                if let Some(f) = torque_fault(&e0) {
+                    failure = Some(Failure::Diverged(t, f));
+                    break;
+                }
+                let k1 = Derivative {
+                    dq: x.dq,
+                    ddq: e0.ddq,
+                };
+                let next = match rk4_step(
+                    t,
+                    &x,
+                    &k1,
+                    h,
+                    Stages::<_, _, _, N, true>::new(this, law, &model),
+                ) {
+                    Ok(next) => next,
+                    Err(s) => {
+                        failure = Some(Failure::Error(s.error()));
+                        break;
+                    }
+                };
+                let surface = this.controller_surface(&e0);
+                metrics.record(&e0, surface.as_ref(), None, limit.as_ref());
+                if let Some(f) = state_fault(&next, &bounds) {
+                    failure = Some(Failure::Diverged(t + h, f));
+                    break;
+                }
+                x = next;
+                step += 1;
+            }
+        }
+        self.metrics = metrics;
+        self.state = x;
+        self.step = step;
+        self.updated_step = Some(step.min(end - 1));
+        match failure {
+            None => Ok(()),
+            Some(Failure::Error(err)) => Err(err),
+            Some(Failure::Diverged(t_s, (joint, quantity, value))) => {
+                Err(self.diverged(t_s, joint, quantity, value))
+            }
+        }
     }
 
     /// [`Self::steps_with`], `PLAIN` when [`Self::is_plain`].
@@ -759,30 +834,18 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     }
 
     fn check_torque(&self, e: &Evaluation<N>) -> Result<(), SimError> {
-        if let Some(i) = (0..N).find(|&i| !finite(e.tau_cmd[i]) || !finite(e.ddq[i])) {
-            let (quantity, value) = if e.tau_cmd[i].is_finite() {
-                ("acceleration", e.ddq[i])
-            } else {
-                ("torque", e.tau_cmd[i])
-            };
-            return Err(self.diverged(e.t_s, i, quantity, value));
+        match torque_fault(e) {
+            Some((i, quantity, value)) => Err(self.diverged(e.t_s, i, quantity, value)),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     #[inline(always)]
     fn check_state(&self, next: &State<N>, t_next: f64) -> Result<(), SimError> {
-        let b = self.settings.bounds;
-        for i in 0..N {
-            let (p, v) = (next.q[i], next.dq[i]);
-            if !(finite(p) && p.abs() <= b.max_angle_rad) {
-                return Err(self.diverged(t_next, i, "position", p));
-            }
-            if !(finite(v) && v.abs() <= b.max_speed_rad_s) {
-                return Err(self.diverged(t_next, i, "velocity", v));
-            }
+        match state_fault(next, &self.settings.bounds) {
+            Some((i, quantity, value)) => Err(self.diverged(t_next, i, quantity, value)),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     #[cold]
@@ -820,4 +883,41 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.plant_acceleration::<false>(t_s, x, &tau, &dynamics)
             .map(|ddq| Derivative { dq: x.dq, ddq })
     }
+}
+
+/// Why a plain run's loop stopped early (the error is built once its state is written back).
+enum Failure {
+    Error(SimError),
+    /// Diverged at this time: the joint, the quantity and its value.
+    Diverged(f64, (usize, &'static str, f64)),
+}
+
+/// The first joint whose command or acceleration is not finite: the joint, which of the two
+/// and its value.
+#[inline(always)]
+fn torque_fault<const N: usize>(e: &Evaluation<N>) -> Option<(usize, &'static str, f64)> {
+    let i = (0..N).find(|&i| !finite(e.tau_cmd[i]) || !finite(e.ddq[i]))?;
+    Some(if e.tau_cmd[i].is_finite() {
+        (i, "acceleration", e.ddq[i])
+    } else {
+        (i, "torque", e.tau_cmd[i])
+    })
+}
+
+/// The first joint whose angle or speed is not finite or past `bounds`.
+#[inline(always)]
+fn state_fault<const N: usize>(
+    next: &State<N>,
+    bounds: &DivergenceBounds,
+) -> Option<(usize, &'static str, f64)> {
+    for i in 0..N {
+        let (p, v) = (next.q[i], next.dq[i]);
+        if !(finite(p) && p.abs() <= bounds.max_angle_rad) {
+            return Some((i, "position", p));
+        }
+        if !(finite(v) && v.abs() <= bounds.max_speed_rad_s) {
+            return Some((i, "velocity", v));
+        }
+    }
+    None
 }
