@@ -17,7 +17,7 @@ pub struct LyapunovCosh<const N: usize> {
 }
 
 impl<const N: usize> LyapunovCosh<N> {
-    #[inline]
+    #[inline(always)]
     fn gradient(&self, e: &Vector<N>) -> (Vector<N>, Vector<N>) {
         let (mut sh, mut ch) = (Vector::<N>::zeros(), Vector::<N>::zeros());
         for i in 0..N {
