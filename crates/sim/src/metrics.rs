@@ -149,6 +149,18 @@ impl MetricsReport {
     }
 }
 
+/// `f64::max(peak, x)` for a `peak` that is never NaN (a running peak of magnitudes from
+/// +0): `x` when it is larger, else `peak` (NaN `x` keeps `peak`, as `max` does), in one
+/// compare-and-select where `max` also tests `peak` for NaN.
+#[inline(always)]
+fn larger(peak: f64, x: f64) -> f64 {
+    if x > peak {
+        x
+    } else {
+        peak
+    }
+}
+
 /// Streaming accumulator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricsAccumulator<const N: usize> {
@@ -271,8 +283,8 @@ impl<const N: usize> MetricsAccumulator<N> {
                 }
                 self.tau2_last[i] = t2;
             }
-            self.peak_tau[i] = self.peak_tau[i].max(tau.abs());
-            self.peak_cmd[i] = self.peak_cmd[i].max(e.tau_cmd[i].abs());
+            self.peak_tau[i] = larger(self.peak_tau[i], tau.abs());
+            self.peak_cmd[i] = larger(self.peak_cmd[i], e.tau_cmd[i].abs());
             if let Some(l) = limit {
                 if e.tau_cmd[i].abs() > l[i] {
                     self.saturated[i] += 1;
@@ -287,8 +299,10 @@ impl<const N: usize> MetricsAccumulator<N> {
                 self.above[i] = false;
                 self.settle_candidate[i] = Some(t);
             }
-            if let Some(prev) = self.prev_tau {
-                self.tv[i] += (tau - prev[i]).abs();
+        }
+        if let Some(prev) = self.prev_tau {
+            for i in 0..N {
+                self.tv[i] += (tau_now[i] - prev[i]).abs();
             }
         }
         self.prev_tau = Some(tau_now);
