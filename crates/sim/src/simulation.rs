@@ -624,15 +624,16 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     fn steps_with<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
         if self.is_plain() && self.settings.integrator == Integrator::Rk4 {
             self.plain_rk4_steps(law, n)
-        } else if self.is_plain() {
-            self.steps_as::<L, true>(law, n)
         } else if cfg!(target_arch = "wasm32") {
-            // The web build keeps two copies of the step per law, not three (the general
-            // one is `step`'s): each costs about 100 kB of gzipped wasm.
+            // The web build keeps two copies of the step per law, not three or four (the
+            // general one is `step`'s): each costs about 100 kB of gzipped wasm. A plain run
+            // under DOPRI5 takes the general step there.
             for _ in 0..n {
                 self.step()?;
             }
             Ok(())
+        } else if self.is_plain() {
+            self.steps_as::<L, true>(law, n)
         } else {
             self.steps_as::<L, false>(law, n)
         }
