@@ -700,8 +700,8 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                         break;
                     }
                 };
-                let surface = this.controller_surface(&e0);
-                metrics.record(&e0, surface.as_ref(), None, limit.as_ref());
+                let (surface, vdot) = this.metric_inputs(&e0);
+                metrics.record(&e0, surface.as_ref(), vdot, limit.as_ref());
                 if let Some(f) = state_fault(&next, &bounds) {
                     failure = Some(Failure::Diverged(t + h, f));
                     break;
@@ -806,6 +806,15 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
 
     #[inline(always)]
     fn record_metrics(&mut self, e: &Evaluation<N>) {
+        let (sliding, vdot) = self.metric_inputs(e);
+        self.metrics
+            .record(e, sliding.as_ref(), vdot, self.torque_limit.as_ref());
+    }
+
+    /// What the metrics record beside an evaluation: the sliding variable (the sliding law)
+    /// and `(V, V̇)` (when [`Self::track_lyapunov`] is on and the law defines them).
+    #[inline(always)]
+    fn metric_inputs(&self, e: &Evaluation<N>) -> (Option<Vector<N>>, Option<(f64, f64)>) {
         let sliding = self.controller_surface(e);
         let vdot = if self.lyapunov_metric {
             self.controller
@@ -814,8 +823,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         } else {
             None
         };
-        self.metrics
-            .record(e, sliding.as_ref(), vdot, self.torque_limit.as_ref());
+        (sliding, vdot)
     }
 
     #[inline]

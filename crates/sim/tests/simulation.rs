@@ -262,6 +262,17 @@ fn step_many_is_n_steps_bit_for_bit() {
             steps,
         );
     }
+    // With the metrics' time with V̇ > 0 counted (what comparisons, scans and the app show):
+    // the free arm under the printed Coriolis matrix gains energy at times, so the count is
+    // not zero, and step_many must record it as step does.
+    let printed = presets::preset("seed000_printed_coriolis_free").unwrap();
+    let tracked = || session(printed).with_lyapunov_metric();
+    check("V̇ > 0 counted", tracked(), tracked(), 5000);
+    let vdot = tracked().run_to_end().unwrap().vdot_positive_s;
+    assert!(
+        vdot.is_some_and(|s| s > 0.1),
+        "the printed C shows V̇ > 0: {vdot:?}"
+    );
     // A retune between chunks takes effect at the same sample.
     let text = retune_scenario();
     let (mut a, mut b) = (session(&text), session(&text));
