@@ -272,7 +272,7 @@ pub struct RoaUi {
     remakes: u64,
     /// The longest time one [`Self::poll`] spent in the job since it started: on wasm, a
     /// frame's slice of the map (at most its budget, plus the end of the run in hand).
-    pub longest_slice: Duration,
+    pub(crate) longest_slice: Duration,
 }
 
 /// What the window asks of the app.

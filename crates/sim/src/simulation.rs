@@ -655,6 +655,14 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// and the metrics held in locals for the whole call and written back once at its end
     /// (or where a step fails, as [`Self::step`] leaves them), so that they stay in
     /// registers and the stack rather than going through `self` every step.
+    ///
+    /// Its loop body repeats the RK4 half of [`Self::advance`] (the evaluation, its torque
+    /// check, the four stages) on purpose. One function shared by both loops, returning the
+    /// evaluation and the next state through a `Result`, was measured at 1–8 % more
+    /// instructions a step on every law (callgrind, `examples/steps_per_law`, 44,000 steps,
+    /// 2026-12-20: law (23) 1,566 against 1,513, PD 1,359 against 1,288, sliding 1,613 against
+    /// 1,510), with its error type a `SimError` or a small `Copy` enum alike. So the two stay
+    /// apart, and `step_many_is_n_steps_bit_for_bit` holds them to the same bits.
     fn plain_rk4_steps<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
         if n == 0 {
             return Ok(());
