@@ -21,11 +21,16 @@ target_dir="${CARGO_TARGET_DIR:-target}"
 out="$target_dir/determinism"
 mkdir -p "$out"
 start=$SECONDS
-cargo build --quiet --release -p brazo-sim --example preset_digest
-cargo build --quiet --release -p brazo-sim --example preset_digest --target wasm32-wasip1
+# The dev profile, where brazo-sim is at opt-level 3 (Cargo.toml). Natively that is the build
+# `cargo test --workspace` has just made (the test command runs this check after it: the same
+# packages, so the same features and the same artifacts), so only the wasm build costs time:
+# about 230 s here, where the two release builds took 645 s of CI. The bits do not depend on
+# the opt-level or the profile: Rust never reassociates or contracts floating-point arithmetic.
+cargo build --quiet --workspace --example preset_digest
+cargo build --quiet -p brazo-sim --example preset_digest --target wasm32-wasip1
 built=$SECONDS
 
-"$target_dir/release/examples/preset_digest" >"$out/native.txt" 2>"$out/native.log" || {
+"$target_dir/debug/examples/preset_digest" >"$out/native.txt" 2>"$out/native.log" || {
   echo "check_determinism: the native run failed:" >&2
   tail -5 "$out/native.log" >&2
   exit 1
@@ -45,7 +50,7 @@ process.exitCode = wasi.start(instance);
 '
 wasm_start=$SECONDS
 node --no-warnings --input-type=module -e "$wasi_run" \
-  "$target_dir/wasm32-wasip1/release/examples/preset_digest.wasm" >"$out/wasm32-wasip1.txt" 2>"$out/wasm32-wasip1.log" || {
+  "$target_dir/wasm32-wasip1/debug/examples/preset_digest.wasm" >"$out/wasm32-wasip1.txt" 2>"$out/wasm32-wasip1.log" || {
   echo "check_determinism: the wasm32-wasip1 run failed:" >&2
   tail -5 "$out/wasm32-wasip1.log" >&2
   exit 1
