@@ -8,6 +8,9 @@
 #
 # BASELINE_BIN=path/to/older/brazo-app adds that binary's live run, measured the same way in the
 # same run (an older build has no --prerun-s/--stats: only wall time and RSS are compared).
+# Last, frame time while the region-of-attraction map computes (--roa) against the same window
+# idle, same run: p50/p95 of each and their ratios. ONLY=map runs that section alone; BIN=… a
+# build other than the release one (e.g. target/debug/brazo-app, for a quick look).
 # Not part of the test command (it takes minutes); run by hand: bash scripts/bench_frames.sh
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -15,7 +18,9 @@ cd "$ROOT"
 FRAMES="${FRAMES:-60}"
 FRAMES_LIVE="${FRAMES_LIVE:-100 400}"
 LENGTHS="${LENGTHS:-60 600 3600}"
-cargo build --release -p brazo-app
+if [ -z "${BIN:-}" ]; then
+  cargo build --release -p brazo-app
+fi
 BIN="${BIN:-$ROOT/target/release/brazo-app}"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
@@ -24,6 +29,30 @@ OUT="$(mktemp -d)"
 xrun() {
   timeout 900 xvfb-run -a -s "-screen 0 1280x800x24" /usr/bin/time -f "rss_kb %M wall_s %e" "$@"
 }
+
+map_frames() {
+  local frames="${MAP_FRAMES:-200}"
+  echo "== frame interval while the map computes (seed000_ic_sweep_ctrl23, $frames frames) =="
+  local p50=() p95=()
+  for mode in idle map; do
+    local flag=""
+    [ "$mode" = map ] && flag="--roa"
+    # shellcheck disable=SC2086
+    xrun "$BIN" --scenario seed000_ic_sweep_ctrl23 $flag --stats --frames "$frames" \
+      --save-scenario "$OUT/m.toml" 2> "$OUT/log" || { cat "$OUT/log"; exit 1; }
+    local stats
+    stats=$(grep '^stats:' "$OUT/log" | sed 's/^stats: //')
+    echo "$mode: $stats"
+    p50+=("$(grep -o 'p50 [0-9.]*' <<<"$stats" | awk '{print $2}')")
+    p95+=("$(grep -o 'p95 [0-9.]*' <<<"$stats" | awk '{print $2}')")
+  done
+  awk -v a="${p50[0]}" -v b="${p50[1]}" -v c="${p95[0]}" -v d="${p95[1]}" \
+    'BEGIN { printf "map / idle: p50 %.2fx, p95 %.2fx\n", b / a, d / c }'
+}
+if [ "${ONLY:-}" = map ]; then
+  map_frames
+  exit 0
+fi
 
 echo "== frame cost after T simulated seconds (feeding_circle, x1000, $FRAMES frames) =="
 for T in $LENGTHS; do
@@ -49,3 +78,4 @@ live "this build" "$BIN" --at-end continue
 if [ -n "${BASELINE_BIN:-}" ]; then
   live "baseline $(basename "$(dirname "$(dirname "$BASELINE_BIN")")")" "$BASELINE_BIN"
 fi
+map_frames

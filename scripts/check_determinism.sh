@@ -57,6 +57,40 @@ node --no-warnings --input-type=module -e "$wasi_run" \
 }
 wasm_s=$((SECONDS - wasm_start))
 
+# The native bits against the committed ones (tests/golden/preset_digest.txt): a refactor
+# must leave every preset's final state and metrics as they were, bit for bit. A deliberate
+# change (a new preset, a corrected formula) is re-blessed with BLESS=1 and shows in the diff.
+golden=tests/golden/preset_digest.txt
+grep -v '^digest ' "$out/native.txt" >"$out/native.lines"
+if [ "${BLESS:-0}" = 1 ]; then
+  mkdir -p "$(dirname "$golden")"
+  cp "$out/native.lines" "$golden"
+  echo "check_determinism: blessed $golden ($(wc -l <"$golden") presets)"
+elif [ ! -f "$golden" ]; then
+  echo "check_determinism: $golden is missing (BLESS=1 writes it)" >&2
+  exit 1
+elif ! cmp -s "$golden" "$out/native.lines"; then
+  python3 - "$golden" "$out/native.lines" >&2 <<'PY'
+import sys
+read = lambda f: {l.split(" ", 1)[0]: l for l in open(f).read().splitlines()}
+want, got = read(sys.argv[1]), read(sys.argv[2])
+print(f"check_determinism: the native bits differ from {sys.argv[1]}:")
+for name in sorted(set(want) | set(got)):
+    if name not in got:
+        print(f"  {name}: no longer run")
+    elif name not in want:
+        print(f"  {name}: new, not in the golden file")
+    elif want[name] != got[name]:
+        a, b = want[name].split(" "), got[name].split(" ")
+        first = next((x for x, y in zip(a, b) if x != y), "length")
+        print(f"  {name}: differs, first at {first.split('=')[0]}")
+print("(a deliberate change: BLESS=1 bash scripts/check_determinism.sh, and say why in the commit)")
+PY
+  exit 1
+else
+  echo "check_determinism: all $(wc -l <"$golden") presets bit-identical to $golden"
+fi
+
 # Compare line by line: `<preset> key=hex,hex,... ...`, last line `digest ...`.
 compare='
 const fs = require("node:fs");
@@ -97,7 +131,15 @@ if (differ > 0) {
   console.error(`first: ${first}`);
   process.exit(1);
 }
-console.log(`check_determinism: all ${a.length} presets bit-identical native and wasm32-wasip1`);
+// A preset that fails the same way on both targets is not a determinism result: every preset
+// must load and run to its end.
+const failed = a.filter((l) => / (load-error|sim-error) /.test(l));
+if (failed.length > 0) {
+  console.error(`check_determinism: ${failed.length} of ${a.length} presets failed (on both targets):`);
+  for (const l of failed) console.error(`  ${l}`);
+  process.exit(1);
+}
+console.log(`check_determinism: all ${a.length} presets ran to their end, bit-identical native and wasm32-wasip1`);
 '
 node -e "$compare" "$out/native.txt" "$out/wasm32-wasip1.txt" || {
   echo "check_determinism: outputs in $out/ (native.txt, wasm32-wasip1.txt)" >&2

@@ -81,15 +81,42 @@ rm -f "$OUT/phone.png"
 timeout 180 xvfb-run -a -s "-screen 0 1280x900x24" \
   "$BIN" --size 390x844 --frames 20 --screenshot "$OUT/phone.png"
 test -s "$OUT/phone.png" || { echo "FAIL: --size 390x844 wrote no screenshot" >&2; fail=1; }
-# Non-finite or out-of-range flags are refused before any window opens.
-for bad in "--speed nan" "--speed inf" "--speed 0" "--prerun-s -1" "--at-end sometimes" \
-  "--compare" "--compare no_such_comparison" "--scenario feeding_circle --compare feeding_circle" \
-  "--seeds Table99" "--size 10x10" "--size wide" "--export-csv out.csv" \
-  "--link x --scenario feeding_circle"; do
+# Non-finite or out-of-range flags are refused before any window opens: each under the virtual
+# X server (so that a flag wrongly accepted would open the window and run, not fail for want of a
+# display), with exit status 2 and its own message. A flag accepted by mistake runs until the
+# timeout (no --frames) and fails here.
+refusals=0
+while IFS='|' read -r bad want; do
+  [ -n "$bad" ] || continue
+  set +e
   # shellcheck disable=SC2086
-  if "$BIN" $bad > /dev/null 2>&1; then
-    echo "FAIL: brazo-app $bad was accepted" >&2; fail=1
+  msg=$(timeout 60 xvfb-run -a -s "-screen 0 1280x800x24" "$BIN" $bad 2>&1 >/dev/null)
+  rc=$?
+  set -e
+  if [ "$rc" -ne 2 ]; then
+    echo "FAIL: brazo-app $bad exited $rc, not 2 (refused): ${msg:0:200}" >&2; fail=1
+  elif ! grep -qF -- "$want" <<<"$msg"; then
+    echo "FAIL: brazo-app $bad was refused without saying \"$want\": ${msg:0:200}" >&2; fail=1
+  else
+    refusals=$((refusals + 1))
   fi
-done
+done <<'CASES'
+--speed nan|--speed nan: expected a number in [
+--speed inf|--speed inf: expected a number in [
+--speed 0|--speed 0: expected a number in [
+--prerun-s -1|--prerun-s -1: expected seconds in [0, 1e5]
+--at-end sometimes|--at-end sometimes: expected pause, continue or loop
+--compare|--compare needs at least one file or preset
+--compare no_such_comparison|no_such_comparison: no such file, and no preset of that name
+--scenario feeding_circle --compare feeding_circle|give one of --scenario, --compare and --link
+--seeds Table99|--seeds Table99: no such table or figure
+--size 10x10|--size 10x10: expected WxH in points
+--size wide|--size wide: expected WxH in points
+--export-csv out.csv|--frames goes with --screenshot
+--link x --scenario feeding_circle|give one of --scenario, --compare and --link
+--frames 5|--frames goes with --screenshot
+--no-such-flag|unknown argument --no-such-flag
+CASES
+echo "refused flags: $refusals of 15, each with exit 2 and its message"
 [ "$fail" -eq 0 ] && echo "native smoke: ok ($OUT/shot.png)"
 exit "$fail"

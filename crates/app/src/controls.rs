@@ -677,11 +677,13 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<Edit>) {
         return;
     }
     let mut c = current.clone();
+    // A law with two groups of parameters that exclude each other shows one at a time.
+    let alternatives = kind.spec().alternatives;
     let explicit = c.explicit_gains();
-    let skip: &[&str] = match (kind, explicit) {
-        (ControllerKind::BoundedFamily, true) => &["delta", "gamma"],
-        (ControllerKind::BoundedFamily, false) => &["kp_hat", "kv_hat"],
-        _ => &[],
+    let skip: &[&str] = match alternatives {
+        Some(a) if explicit => a.default,
+        Some(a) => a.other,
+        None => &[],
     };
     let mut changed = params_ui(
         ui,
@@ -692,20 +694,13 @@ fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<Edit>) {
         &context,
         skip,
     );
-    if kind == ControllerKind::BoundedFamily {
+    if let Some(a) = alternatives {
         let mut on = explicit;
-        if ui
-            .checkbox(
-                &mut on,
-                "explicit kp_hat, kv_hat (instead of rule (30) delta, gamma)",
-            )
-            .changed()
-        {
-            c.params.remove("delta");
-            c.params.remove("gamma");
-            c.params.remove("kp_hat");
-            c.params.remove("kv_hat");
-            if on {
+        if ui.checkbox(&mut on, a.switch_label).changed() {
+            for key in a.default.iter().chain(a.other) {
+                c.params.remove(*key);
+            }
+            if on && kind == ControllerKind::BoundedFamily {
                 // Start from the gains rule (30) gives now, so the law does not jump.
                 if let Ok((kp, kv)) = current.rule30_gains(&context.torque_limits_nm) {
                     c.set("kp_hat", kp).set("kv_hat", kv);

@@ -11,6 +11,7 @@ pub mod functions_panel;
 pub mod gpu;
 pub mod mini_plot;
 pub mod panels;
+pub mod persist;
 pub mod plot;
 pub mod roa;
 pub mod runner;
@@ -19,6 +20,8 @@ pub mod seeds_panel;
 pub mod series;
 pub mod share;
 pub mod spectrum;
+#[cfg(target_arch = "wasm32")]
+pub mod browser;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -146,10 +149,7 @@ pub const NARROW_WIDTH: f32 = 760.0;
 /// Below this height (points) the joints view shows one of its three plots at a time.
 pub const JOINT_PLOTS_MIN_HEIGHT: f32 = 300.0;
 
-/// Storage key of the setup kept between starts (the scenario TOML).
-pub const STORAGE_SCENARIO: &str = "brazo.scenario";
-/// Storage key of the preset that setup came from.
-pub const STORAGE_ORIGIN: &str = "brazo.origin_preset";
+pub use persist::{STORAGE_COMPARISON, STORAGE_ORIGIN, STORAGE_SCENARIO};
 
 impl BrazoApp {
     /// Creates the app for `scenario`, installing the renderer into eframe's wgpu state.
@@ -223,70 +223,6 @@ impl BrazoApp {
             self.plots = Plots::default();
         }
         ok
-    }
-
-    /// Loads the setup kept by the last session, if any. A setup that no longer reads (an
-    /// older Brazo's keys) is reported in the banner and the current scenario stays.
-    pub fn restore(&mut self, storage: &dyn eframe::Storage) {
-        if let Some(i) = storage
-            .get_string(STORAGE_ORIGIN)
-            .and_then(|name| brazo_sim::presets::PRESETS.iter().position(|p| p.0 == name))
-        {
-            self.origin_preset = Some(i);
-        }
-        let Some(text) = storage.get_string(STORAGE_SCENARIO) else {
-            return;
-        };
-        match brazo_sim::load(&text) {
-            Ok(l) => {
-                let origin = self.origin_preset;
-                if self.load_scenario(l.scenario) {
-                    self.origin_preset = self.controls.preset.or(origin);
-                }
-            }
-            Err(e) => {
-                self.banner = Some(format!(
-                    "The setup kept from the last session could not be read ({e}); the default preset is loaded."
-                ));
-            }
-        }
-    }
-
-    /// Opens the scenario a link (or bare fragment) carries; a broken link or one of an unknown
-    /// version shows why in the banner and loads the default preset. Returns whether the link
-    /// was opened.
-    pub fn open_link(&mut self, link: &str) -> bool {
-        let opened = brazo_sim::link::decode(link).map_err(|e| e.to_string());
-        let result = opened.and_then(|sc| {
-            if self.load_scenario(sc) {
-                Ok(())
-            } else {
-                Err(self.runner.config_error.take().unwrap_or_default())
-            }
-        });
-        match result {
-            Ok(()) => {
-                self.banner = None;
-                true
-            }
-            Err(e) => {
-                self.banner = Some(format!(
-                    "This link could not be opened: {e}\nThe default preset is loaded instead."
-                ));
-                if let Ok(sc) = default_scenario() {
-                    self.load_scenario(sc);
-                }
-                false
-            }
-        }
-    }
-
-    /// The link that reproduces the current run, under `base`.
-    ///
-    /// # Errors
-    /// When the scenario does not serialise.
-    pub fn link(&self, base: &str) -> Result<String, String> {
-        brazo_sim::link::encode_link(base, self.runner.scenario()).map_err(|e| e.to_string())
     }
 
     /// The file name stem of the current scenario.
@@ -471,7 +407,7 @@ impl BrazoApp {
                 .on_hover_text(format!(
                     "the recorded rows at full precision, with brazo run's header ({} rows, one every {} steps)",
                     self.runner.trace.len(),
-                    self.runner.trace.stride
+                    self.runner.trace.stride()
                 ))
                 .clicked()
             {
@@ -530,7 +466,7 @@ impl BrazoApp {
     /// Copies the run's link to the clipboard (and, in the browser, puts it in the address bar).
     pub fn copy_link(&mut self, ctx: &egui::Context) {
         #[cfg(target_arch = "wasm32")]
-        let base = web::page_base();
+        let base = browser::page_base();
         #[cfg(not(target_arch = "wasm32"))]
         let base = brazo_sim::link::DEFAULT_BASE.to_string();
         match self.link(&base) {
@@ -539,7 +475,7 @@ impl BrazoApp {
                     Some((format!("link copied ({} characters)", link.len()), false));
                 #[cfg(target_arch = "wasm32")]
                 if let Some((_, fragment)) = link.split_once('#') {
-                    web::replace_hash(fragment);
+                    browser::replace_hash(fragment);
                     self.last_hash = fragment.to_string();
                 }
                 ctx.copy_text(link);
@@ -750,7 +686,7 @@ impl BrazoApp {
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
             #[cfg(target_arch = "wasm32")]
-            web::set_document_title(&title);
+            browser::set_document_title(&title);
             self.title = title;
         }
     }
@@ -870,8 +806,14 @@ impl BrazoApp {
                 }
                 ui.checkbox(&mut self.phase_levels, "V levels")
                     .on_hover_text("level curves of the law's Lyapunov function V through the current state (other joints held)");
-                let sliding = self.runner.scenario().controller.kind
-                    == brazo_sim::control::ControllerKind::Sliding;
+                let sliding = self
+                    .runner
+                    .scenario()
+                    .controller
+                    .kind
+                    .spec()
+                    .surface_slope
+                    .is_some();
                 if sliding
                     && ui
                         .button("zoom on S = 0")
@@ -1127,7 +1069,7 @@ impl eframe::App for BrazoApp {
         #[cfg(target_arch = "wasm32")]
         {
             // A link pasted into the same tab changes only the fragment (no reload).
-            let hash = web::location_hash();
+            let hash = browser::location_hash();
             if hash != self.last_hash {
                 self.last_hash = hash.clone();
                 if !hash.is_empty() {
@@ -1143,7 +1085,7 @@ impl eframe::App for BrazoApp {
                 self.linked_scenario = Some(self.runner.scenario().clone());
                 if let Ok(fragment) = brazo_sim::link::encode_fragment(self.runner.scenario()) {
                     if fragment != self.last_hash {
-                        web::replace_hash(&fragment);
+                        browser::replace_hash(&fragment);
                         self.last_hash = fragment;
                     }
                 }
@@ -1165,18 +1107,7 @@ impl eframe::App for BrazoApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        if !self.persist {
-            return;
-        }
-        match self.runner.scenario().to_toml_string() {
-            Ok(t) => storage.set_string(STORAGE_SCENARIO, t),
-            Err(e) => log::warn!("brazo: the setup is not kept: {e}"),
-        }
-        let origin = self
-            .origin_preset
-            .and_then(|i| brazo_sim::presets::PRESETS.get(i))
-            .map_or("", |p| p.0);
-        storage.set_string(STORAGE_ORIGIN, origin.to_string());
+        self.keep(storage);
     }
 
     fn persist_egui_memory(&self) -> bool {

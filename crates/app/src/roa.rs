@@ -4,7 +4,7 @@
 //!
 //! It refines progressively on nested grids (`2^k + 1` points per axis: 5, 9, 17, 33, 65;
 //! each level computes only the points the coarser ones lack), restarts when anything but
-//! the initial state changes, and never holds up the frame: natively worker threads run the
+//! the start's `(q1, q2)` changes (the initial velocities included), and never holds up the frame: natively worker threads run the
 //! batch engine ([`brazo_sim::batch`], lane groups of 8 starts); in the browser, which has no
 //! threads, resumable scalar runs advance within each frame's time slice. Clicking a cell
 //! loads that start into the main views.
@@ -54,10 +54,11 @@ pub fn new_points(k: u32) -> Vec<(usize, usize)> {
     out
 }
 
-/// What the map's computation depends on: the scenario without its initial state.
+/// What the map's computation depends on: the scenario with the two swept initial angles
+/// set aside (every cell sets them), but every other part of the start — the initial
+/// velocities, the third joint's angle — kept, since each cell starts from them.
 fn signature(sc: &Scenario) -> Scenario {
-    let mut s = sc.clone();
-    s.initial = Default::default();
+    let mut s = point_scenario(sc, 0.0, 0.0);
     s.name = String::new();
     s.description = None;
     s
@@ -720,6 +721,16 @@ mod tests {
         let mut retuned = sc.clone();
         retuned.controller.set("alpha", vec![0.6, 0.6]);
         assert!(roa.poll(&retuned, Duration::from_millis(1)));
+        assert!(roa.progress() < 1.0);
+    }
+
+    #[test]
+    fn an_initial_velocity_edit_restarts_the_map() {
+        let (sc, mut roa) = finished_map(0.3);
+        // Every cell starts with the scenario's initial velocities: a new one is a new map.
+        let mut pushed = sc.clone();
+        pushed.set_initial_dq(vec![0.5, 0.0]);
+        assert!(roa.poll(&pushed, Duration::from_millis(1)));
         assert!(roa.progress() < 1.0);
     }
 }

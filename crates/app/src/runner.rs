@@ -6,6 +6,7 @@
 
 use brazo_sim::control::ControllerConfig;
 use brazo_sim::scenario::{RobotModel, TorqueLimit};
+use brazo_sim::trace::TraceStore;
 use brazo_sim::{Sample, Scenario, Session};
 use web_time::{Duration, Instant};
 
@@ -96,64 +97,67 @@ pub fn project(model: RobotModel, p: [f64; 3]) -> [f64; 2] {
 pub const MAX_TRACE_ROWS: usize = 200_000;
 
 /// Every recorded row at full precision, as `brazo run --csv --every stride` writes them (the
-/// panels' series are decimated `f32`; exports read this).
+/// panels' series are decimated `f32`; exports read this): a [`TraceStore`] (brazo-sim's bounded
+/// table) of the rows offered at every multiple of the recording stride.
 #[derive(Clone, Debug)]
 pub struct TraceRecord {
     /// Joints.
     pub dof: usize,
-    /// Steps between rows (the runner's recording stride times a power of two).
-    pub stride: u64,
+    /// Steps between offered rows (the runner's recording stride).
+    base_stride: u64,
     /// Row-major values under [`brazo_sim::csv_header`]; `NaN` stands for an empty `V`/`Vdot`.
-    values: Vec<f64>,
+    store: TraceStore,
+    /// The step of the last row offered (a paused run's final row is the first of its
+    /// continuation: it is offered once).
+    last_step: Option<u64>,
+    /// The row being written (no allocation a row).
+    row: Vec<f64>,
 }
 
 impl TraceRecord {
-    fn new(dof: usize, stride: u64) -> Self {
+    fn new(dof: usize, base_stride: u64) -> Self {
         Self {
             dof,
-            stride,
-            values: Vec::new(),
+            base_stride: base_stride.max(1),
+            store: TraceStore::new(1 + 5 * dof + 2, MAX_TRACE_ROWS),
+            last_step: None,
+            row: Vec::new(),
         }
     }
 
-    fn width(&self) -> usize {
-        1 + 5 * self.dof + 2
+    /// Steps between the rows kept: the recording stride times a power of two (doubled each
+    /// time the table was full).
+    pub fn stride(&self) -> u64 {
+        self.base_stride * self.store.stride()
     }
 
     /// Rows recorded.
     pub fn len(&self) -> usize {
-        self.values.len() / self.width()
+        self.store.len()
     }
 
     /// Whether no row is recorded.
     pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
+        self.store.is_empty()
     }
 
-    /// Appends a row (not twice for the same instant: the final row of a paused run is the
-    /// first of its continuation).
-    fn push(&mut self, s: &Sample) {
-        let w = self.width();
-        if self.values.len() >= w && self.values[self.values.len() - w] == s.t_s {
+    /// Offers the row of step `step`: kept when it falls on the table's stride; a step off
+    /// the recording stride, or offered before, is ignored.
+    fn offer(&mut self, step: u64, s: &Sample) {
+        if self.last_step == Some(step) || !step.is_multiple_of(self.base_stride) {
             return;
         }
-        if self.len() >= MAX_TRACE_ROWS {
-            let kept: Vec<f64> = self
-                .values
-                .chunks_exact(w)
-                .step_by(2)
-                .flatten()
-                .copied()
-                .collect();
-            self.values = kept;
-            self.stride *= 2;
-        }
-        self.values.push(s.t_s);
+        self.last_step = Some(step);
+        self.row.clear();
+        self.row.push(s.t_s);
         for v in [&s.q, &s.dq, &s.q_ref, &s.tau_cmd, &s.tau] {
-            self.values.extend(v.iter().copied());
+            self.row.extend(v.iter().copied());
         }
-        self.values.push(s.v.unwrap_or(f64::NAN));
-        self.values.push(s.vdot.unwrap_or(f64::NAN));
+        self.row.push(s.v.unwrap_or(f64::NAN));
+        self.row.push(s.vdot.unwrap_or(f64::NAN));
+        // The width is the store's own: every field above has one entry a joint.
+        let kept = self.store.push(&self.row);
+        debug_assert!(kept, "a trace row of the wrong width");
     }
 
     /// The CSV text: `brazo run`'s header, then one line per row with the same numbers
@@ -161,7 +165,7 @@ impl TraceRecord {
     pub fn to_csv(&self) -> String {
         let mut out = brazo_sim::csv_header(self.dof).join(",");
         out.push('\n');
-        for row in self.values.chunks_exact(self.width()) {
+        for row in (0..self.store.len()).filter_map(|i| self.store.row(i)) {
             for (i, v) in row.iter().enumerate() {
                 if i > 0 {
                     out.push(',');
@@ -460,9 +464,7 @@ impl Runner {
             let result = if k.is_multiple_of(stride) {
                 self.session.step_sample().map(|s| {
                     record(&mut store, &self.session, &s);
-                    if k.is_multiple_of(self.trace.stride) {
-                        self.trace.push(&s);
-                    }
+                    self.trace.offer(k, &s);
                 })
             } else {
                 // The unrecorded steps up to the next recorded one, the frame's last or the
@@ -490,10 +492,7 @@ impl Runner {
             if let Ok(s) = self.session.sample() {
                 record(&mut store, &self.session, &s);
                 // The last row of `brazo run --every stride`, when the end falls on the stride.
-                let end = self.session.steps();
-                if end.is_multiple_of(self.trace.stride) {
-                    self.trace.push(&s);
-                }
+                self.trace.offer(self.session.steps(), &s);
             }
             drop(store);
             self.at_the_end();

@@ -134,7 +134,7 @@ impl Dialogs for SystemDialogs {
     }
 
     fn save(&self, suggested: &str, bytes: Vec<u8>, tx: Sender<Outcome>) {
-        let outcome = match crate::web::download(suggested, &bytes) {
+        let outcome = match crate::browser::download(suggested, &bytes) {
             Ok(()) => Outcome::Saved(format!("{suggested} (downloaded)")),
             Err(e) => Outcome::Failed(e),
         };

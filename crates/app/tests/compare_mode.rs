@@ -307,3 +307,69 @@ fn the_spectrum_shows_every_run() {
         );
     }
 }
+
+/// The compare limit itself: a comparison grown to eight runs holds eight, each in its own
+/// colour, all stepped together and listed in the live table; a ninth is refused with the
+/// limit named, and so is a comparison file of nine runs.
+#[test]
+fn eight_runs_are_compared_and_a_ninth_is_refused() {
+    let mut h = harness(preset("seed000_table45_sliding.toml"));
+    h.run();
+    open_compare_preset(&mut h, "compare_seed000_fig29_sliding_k");
+    while h.state().compare.as_ref().unwrap().len() < brazo_sim::compare::MAX_RUNS {
+        let before = h.state().compare.as_ref().unwrap().len();
+        h.get_by_label("Duplicate").click();
+        h.run();
+        assert_eq!(h.state().compare.as_ref().unwrap().len(), before + 1);
+    }
+    assert_eq!(brazo_sim::compare::MAX_RUNS, 8);
+    {
+        let c = h.state().compare.as_ref().unwrap();
+        let mut colors: Vec<usize> = c.others.iter().map(|s| s.color).collect();
+        colors.push(c.main_color);
+        colors.sort_unstable();
+        colors.dedup();
+        assert_eq!(colors.len(), 8, "eight runs, eight colours: {colors:?}");
+    }
+    step_all(&mut h, 0.05);
+    {
+        let app = h.state();
+        let c = app.compare.as_ref().unwrap();
+        let t_main = app.runner.session.time_s();
+        assert!(t_main >= 0.05 - 1e-9, "the selected run is at {t_main} s");
+        for s in &c.others {
+            assert_eq!(
+                s.runner.session.time_s().to_bits(),
+                t_main.to_bits(),
+                "{} is not at the selected run's time",
+                s.label
+            );
+        }
+        assert_eq!(c.ordered(&app.runner).len(), 8);
+    }
+    // The table lists every run by its label: the copies have their own.
+    assert!(h.query_all_by_label("k = 1 (copy)").count() >= 1);
+    // A ninth: refused, the limit named, nothing lost.
+    h.get_by_label("Duplicate").click();
+    h.run();
+    let c = h.state().compare.as_ref().unwrap();
+    assert_eq!(c.len(), 8);
+    assert_eq!(
+        c.message.as_deref(),
+        Some("a comparison holds at most 8 runs")
+    );
+    assert!(h
+        .query_by_label("a comparison holds at most 8 runs")
+        .is_some());
+    // Nine runs from files: refused before anything opens.
+    let dir = std::env::temp_dir().join(format!("brazo-nine-runs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("nine.toml");
+    let runs: String = (1..=9)
+        .map(|i| format!("[[compare.run]]\nlabel = \"run {i}\"\nscenario = \"feeding_circle\"\n"))
+        .collect();
+    std::fs::write(&file, format!("[compare]\ntitle = \"nine\"\n{runs}")).unwrap();
+    let err = brazo_app::compare::comparison_from_files(&[file]).expect_err("nine runs");
+    assert!(err.contains("at most 8"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

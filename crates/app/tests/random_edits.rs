@@ -48,7 +48,7 @@ fn op() -> impl Strategy<Value = Op> {
         6 => (0usize..64, prop_oneof![-2000.0f32..-200.0, -60.0f32..60.0, 200.0f32..2000.0])
             .prop_map(|(index, dx)| Op::Drag { index, dx }),
         1 => (0usize..3).prop_map(Op::Robot),
-        1 => (0usize..7).prop_map(Op::Controller),
+        1 => (0usize..ControllerKind::ALL.len()).prop_map(Op::Controller),
         1 => (0usize..4).prop_map(Op::Reference),
         1 => (0usize..64).prop_map(Op::Preset),
         1 => Just(Op::Step),
@@ -116,6 +116,82 @@ fn apply(h: &mut Harness<'static, BrazoApp>, op: &Op) -> Result<(), TestCaseErro
     }
 }
 
+/// The parts of a scenario that one edit may change, by name.
+fn sections(sc: &Scenario) -> Vec<(&'static str, String)> {
+    vec![
+        ("name", format!("{:?}", (&sc.name, &sc.description))),
+        ("duration", format!("{:?}", sc.duration_s.to_bits())),
+        ("robot", format!("{:?}", sc.robot)),
+        ("initial", format!("{:?}", sc.initial)),
+        ("reference", format!("{:?}", sc.reference)),
+        ("controller", format!("{:?}", sc.controller)),
+        ("integrator", format!("{:?}", sc.integrator)),
+        ("control", format!("{:?}", sc.control)),
+        ("metrics", format!("{:?}", sc.metrics)),
+        ("plant", format!("{:?}", sc.plant)),
+        ("disturbance", format!("{:?}", sc.disturbance)),
+        ("sensor_noise", format!("{:?}", sc.sensor_noise)),
+    ]
+}
+
+/// What each operation may change: a step nothing; a slider one section (its own); a switch of
+/// the law only the controller; a switch of the reference only the reference; a switch of the
+/// robot the robot and what has one entry a joint (the start, the reference, the gains); a
+/// preset anything. And a switch that took effect selected what was picked.
+fn only_the_edit_changed(
+    op: &Op,
+    before: &Scenario,
+    after: &Scenario,
+) -> Result<(), TestCaseError> {
+    let changed: Vec<&str> = sections(before)
+        .into_iter()
+        .zip(sections(after))
+        .filter(|(a, b)| a.1 != b.1)
+        .map(|(a, _)| a.0)
+        .collect();
+    let allowed: &[&str] = match op {
+        Op::Step => &[],
+        Op::Drag { .. } => {
+            prop_assert!(changed.len() <= 1, "{op:?} changed {changed:?}");
+            return Ok(());
+        }
+        Op::Controller(i) => {
+            if !changed.is_empty() {
+                prop_assert_eq!(after.controller.kind, ControllerKind::ALL[*i]);
+            }
+            &["controller"]
+        }
+        Op::Reference(i) => {
+            if !changed.is_empty() {
+                prop_assert_eq!(after.reference.kind, ReferenceKind::ALL[*i]);
+            }
+            &["reference"]
+        }
+        Op::Robot(i) => {
+            if !changed.is_empty() {
+                prop_assert_eq!(after.robot.model, RobotModel::ALL[*i]);
+            }
+            &[
+                "robot",
+                "initial",
+                "reference",
+                "controller",
+                "control",
+                "plant",
+                "disturbance",
+                "sensor_noise",
+            ]
+        }
+        Op::Preset(_) => return Ok(()),
+    };
+    let extra: Vec<&&str> = changed.iter().filter(|c| !allowed.contains(c)).collect();
+    prop_assert!(
+        extra.is_empty(),
+        "{op:?} also changed {extra:?} (changed: {changed:?})"
+    );
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 10, max_shrink_iters: 20, .. ProptestConfig::default() })]
 
@@ -137,10 +213,8 @@ proptest! {
             let text = sc.to_toml_string().map_err(|e| TestCaseError::fail(e.to_string()))?;
             let back = brazo_sim::load(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
             prop_assert_eq!(&back.scenario, sc);
-            // ... and only a drag or a switch changes it.
-            if matches!(op, Op::Step) {
-                prop_assert_eq!(&before, sc);
-            }
+            // ... and only what the user edited changed.
+            only_the_edit_changed(op, &before, sc)?;
             // A switch never leaves a permanent rejection behind.
             if matches!(op, Op::Robot(_) | Op::Reference(_) | Op::Controller(_)) {
                 prop_assert!(app.runner.config_error.is_none(), "{op:?}: {:?}", app.runner.config_error);

@@ -106,7 +106,7 @@ fn exported_traces_are_brazo_runs_rows() {
     click(&mut h, "traces CSV");
     let csv = std::fs::read_to_string(&file).expect("exported");
     let mut lines = csv.lines();
-    let stride = h.state().runner.trace.stride;
+    let stride = h.state().runner.trace.stride();
     assert_eq!(
         lines.next().expect("header"),
         brazo_sim::csv_header(sc.dof()).join(",")
@@ -281,4 +281,76 @@ fn compare_mode_saves_every_run_and_open_restores_them() {
         .comparison(&app.runner);
     assert_eq!(after, before);
     assert_eq!(app.runner.session.time_s(), 0.0);
+}
+
+/// A comparison open at exit is open again at the next start: every run with its label and
+/// its live edits, the selected run still selected; leaving compare mode forgets it, and a
+/// kept comparison that no longer reads is said in the banner and its selected run loads.
+#[test]
+fn a_comparison_is_kept_for_the_next_start() {
+    let mut h = harness_sized(preset("seed000_table45_sliding.toml"), [1280.0, 1000.0]);
+    h.run();
+    h.get_by_label("compare preset").click();
+    h.run();
+    h.get_by_label("compare_seed000_fig29_sliding_k").click();
+    h.run();
+    // Select the third run and retune it: both must survive the restart.
+    h.query_all_by_label("k = 10")
+        .next()
+        .expect("listed")
+        .click();
+    h.run();
+    let c = brazo_sim::compare::set_number(h.state().runner.scenario(), "controller.lambda", 0.6)
+        .expect("lambda is a key")
+        .controller;
+    assert!(h.state_mut().runner.retune(&c));
+    let before = {
+        let app = h.state();
+        app.compare
+            .as_ref()
+            .expect("compare mode")
+            .comparison(&app.runner)
+    };
+    let mut storage = Memory::default();
+    h.state_mut().persist = true;
+    h.state_mut().save(&mut storage);
+
+    let start = || {
+        BrazoApp::without_gpu_setup(brazo_app::default_scenario().expect("default"))
+            .expect("starts")
+    };
+    let mut next = start();
+    next.restore(&storage);
+    let c = next.compare.as_ref().expect("compare mode comes back");
+    assert_eq!(c.main_label, "k = 10");
+    assert_eq!(c.comparison(&next.runner), before);
+    assert!(next.banner.is_none(), "{:?}", next.banner);
+
+    // Damaged: the banner says so and the selected run is loaded alone.
+    let mut damaged = Memory(storage.0.clone());
+    damaged.0.insert(
+        brazo_app::STORAGE_COMPARISON.into(),
+        "[compare]\ntitle = 3".into(),
+    );
+    let mut broken = start();
+    broken.restore(&damaged);
+    assert!(broken.compare.is_none());
+    assert!(
+        broken
+            .banner
+            .as_ref()
+            .is_some_and(|b| b.contains("comparison kept from the last session")),
+        "{:?}",
+        broken.banner
+    );
+    assert_eq!(broken.runner.scenario(), &before.runs[0].scenario);
+
+    // Out of compare mode, nothing of the comparison is kept.
+    h.get_by_label("Leave compare").click();
+    h.run();
+    h.state_mut().save(&mut storage);
+    let mut plain = start();
+    plain.restore(&storage);
+    assert!(plain.compare.is_none());
+    assert_eq!(plain.runner.scenario(), &before.runs[0].scenario);
 }

@@ -161,7 +161,7 @@ pub fn scan_values(values: Option<&[f64]>, range: Option<&str>) -> anyhow::Resul
 
 /// `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`.
 pub fn scan(file: &Path, key: &str, values: &[f64], csv: Option<&Path>) -> anyhow::Result<()> {
-    let base = crate::load_scenario(file)?.scenario;
+    let base = crate::source::load_scenario(file)?.scenario;
     if compare::declaration(&base, key).is_none() {
         anyhow::bail!(
             "--param {key}: not a numeric parameter of this scenario (law {}, robot {}, reference {}); `brazo params` lists every key",

@@ -12,6 +12,7 @@
 mod compare;
 mod params;
 mod run;
+mod source;
 mod sweep;
 mod tables;
 
@@ -147,16 +148,6 @@ fn parse_shard(s: &str) -> Result<sweep::Shard, String> {
     sweep::Shard::parse(s).map_err(|e| e.to_string())
 }
 
-/// Reads and builds a scenario (once) from a file, or from the embedded presets by name.
-///
-/// A path that exists is always read as a file (and its read errors reported: not UTF-8, a
-/// directory); only an argument that names no existing path and has no directory part means a
-/// preset.
-pub(crate) fn load_scenario(path: &std::path::Path) -> anyhow::Result<brazo_sim::Loaded> {
-    let text = brazo_sim::presets::read_scenario_source(path)?;
-    brazo_sim::load(&text).with_context(|| format!("{}", path.display()))
-}
-
 /// `brazo link`: the link of a scenario, or (`--decode`) the scenario of a link.
 fn link(file: Option<&std::path::Path>, base: &str, decode: Option<&str>) -> anyhow::Result<()> {
     if let Some(l) = decode {
@@ -166,7 +157,7 @@ fn link(file: Option<&std::path::Path>, base: &str, decode: Option<&str>) -> any
         return Ok(());
     }
     let path = file.context("give a scenario file or preset name")?;
-    let brazo_sim::Loaded { scenario, .. } = load_scenario(path)?;
+    let brazo_sim::Loaded { scenario, .. } = source::load_scenario(path)?;
     println!("{}", brazo_sim::link::encode_link(base, &scenario)?);
     Ok(())
 }

@@ -143,7 +143,7 @@ pub fn run(file: &Path, csv: Option<&Path>, every: u64) -> anyhow::Result<()> {
     let brazo_sim::Loaded {
         scenario,
         mut session,
-    } = crate::load_scenario(file)?;
+    } = crate::source::load_scenario(file)?;
     for w in session.warnings() {
         eprintln!("warning: {w}");
     }

@@ -188,7 +188,7 @@ pub fn sweep(
     engine: Engine,
     numerics: Numerics,
 ) -> anyhow::Result<()> {
-    let scenario = crate::load_scenario(file)?.scenario;
+    let scenario = crate::source::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
         anyhow::bail!("sweep needs at least two joints");
     }

@@ -151,7 +151,9 @@ fn tables_prints_every_table_with_verdicts() {
     assert!(s.contains("Seed 003 rule (30), delta = 0.85 omega"));
 }
 
-/// The README's findings and docs/seeds.md's errata are what `brazo tables` computes now.
+/// The README's findings are what `brazo tables` computes now (from runs), and docs/seeds.md's
+/// errata block is the hand-kept `seeds::ERRATA` as `brazo tables --errata` prints it: this
+/// keeps the files current; it checks no erratum against the seeds.
 #[test]
 fn readme_findings_and_errata_match_brazo_tables() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

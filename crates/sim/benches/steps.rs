@@ -82,6 +82,9 @@ fn bench_steps(c: &mut Criterion) {
         group.bench_function(format!("brazo_step/{}", kind.key()), |b| {
             b.iter(|| black_box(brazo_single_steps(kind, STEPS)))
         });
+        if !common::has_hand_loop(kind) {
+            continue;
+        }
         group.bench_function(format!("hand/{}", kind.key()), |b| {
             b.iter(|| black_box(hand_steps::<Portable>(kind, STEPS)))
         });
@@ -145,6 +148,7 @@ fn summary() {
         "ratio"
     );
     for kind in ControllerKind::ALL {
+        let hand_loop = common::has_hand_loop(kind);
         // Interleaved, best of 15 each: the machine's speed drifts between runs.
         let mut best = [f64::INFINITY; 5];
         for _ in 0..15 {
@@ -165,12 +169,23 @@ fn summary() {
                     black_box(hand_runtime_steps(kind, STEPS));
                 },
             ];
+            let runs = if hand_loop { &runs[..] } else { &runs[..2] };
             for (b, run) in best.iter_mut().zip(runs) {
                 *b = b.min(best_of(1, run));
             }
         }
         let [many, single, hand, glibc, runtime] = best;
         let mps = |secs: f64| STEPS as f64 / secs / 1e6;
+        if !hand_loop {
+            println!(
+                "{:<20} {:>11.3} {:>11.3} {:>11} (no hand loop of this law)",
+                kind.key(),
+                mps(many),
+                mps(single),
+                "-"
+            );
+            continue;
+        }
         println!(
             "{:<20} {:>11.3} {:>11.3} {:>11.3} {:>7.3} {:>11.3} {:>7.3} {:>11.3} {:>7.3}",
             kind.key(),

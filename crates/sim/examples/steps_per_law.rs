@@ -60,10 +60,7 @@ fn default_steps(kind: ControllerKind) -> u64 {
         ControllerKind::LyapunovCosh => 2_000_000,
         ControllerKind::LyapunovLogcosh => 1_500_000,
         ControllerKind::BoundedFamily => 1_000_000,
-        ControllerKind::LyapunovQuadratic
-        | ControllerKind::Sliding
-        | ControllerKind::PdGravity
-        | ControllerKind::ComputedTorque => 3_000_000,
+        _ => 3_000_000,
     }
 }
 
@@ -105,6 +102,8 @@ fn hand_loop(kind: ControllerKind, runtime: bool, q0: [f64; 2], steps: u64) -> [
         K::BoundedFamily => law!(K::BoundedFamily),
         K::PdGravity => law!(K::PdGravity),
         K::ComputedTorque => law!(K::ComputedTorque),
+        // No hand loop of a law added since (`main` skips it).
+        _ => [f64::NAN; 2],
     }
 }
 
@@ -145,6 +144,9 @@ fn main() -> ExitCode {
     let mut ran = 0;
     for kind in ControllerKind::ALL {
         if only.as_deref().is_some_and(|k| k != kind.key()) {
+            continue;
+        }
+        if hand.is_some() && !common::has_hand_loop(kind) {
             continue;
         }
         ran += 1;

@@ -292,9 +292,12 @@ impl<const N: usize> SensorNoise<N> {
     }
 }
 
-const STREAM_TORQUE: u64 = 1;
-const STREAM_Q: u64 = 2;
-const STREAM_DQ: u64 = 3;
+/// The counter-based noise's stream of the disturbance torque ([`gaussian`]'s `stream`).
+pub const STREAM_TORQUE: u64 = 1;
+/// The stream of the angle measurement noise.
+pub const STREAM_Q: u64 = 2;
+/// The stream of the speed measurement noise.
+pub const STREAM_DQ: u64 = 3;
 
 /// `SplitMix64`'s finaliser: a bijective mix of 64 bits.
 #[inline]
@@ -433,35 +436,4 @@ pub fn sensor_noise<const N: usize>(set: &ParamSet) -> Result<Option<SensorNoise
         .chain(noise.dq_std.iter())
         .all(|s| *s == 0.0);
     Ok((!silent).then_some(noise))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gaussian_is_standard_normal_and_reproducible() {
-        let n = 200_000u64;
-        let xs: Vec<f64> = (0..n).map(|k| gaussian(7, STREAM_Q, k, 0)).collect();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
-        assert!(mean.abs() < 0.01, "mean {mean}");
-        assert!((var - 1.0).abs() < 0.01, "variance {var}");
-        assert_eq!(gaussian(7, STREAM_Q, 12345, 0), xs[12345]);
-        assert_ne!(gaussian(8, STREAM_Q, 12345, 0), xs[12345]);
-        assert_ne!(gaussian(7, STREAM_Q, 12345, 1), xs[12345]);
-        // Neighbouring values are uncorrelated.
-        let lag1 = xs.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / n as f64;
-        assert!(lag1.abs() < 0.01, "lag-1 correlation {lag1}");
-    }
-
-    #[test]
-    fn payload_moves_the_centre_of_mass_to_the_tip() {
-        let (m, lc, i) = link_with_payload(1.0, 0.5, 0.1, 1.0, 1.0);
-        assert_eq!(m, 2.0);
-        assert!((lc - 0.75).abs() < 1e-15);
-        // 0.1 + 1·0.25² + 1·0.25²
-        assert!((i - 0.225).abs() < 1e-15);
-        assert_eq!(link_with_payload(1.0, 0.5, 0.1, 1.0, 0.0), (1.0, 0.5, 0.1));
-    }
 }

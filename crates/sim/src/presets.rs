@@ -36,6 +36,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../assets/scenarios/seed000_sliding_sat.toml"),
     ),
     (
+        "seed000_super_twisting.toml",
+        include_str!("../../../assets/scenarios/seed000_super_twisting.toml"),
+    ),
+    (
         "seed000_table1_ctrl19_alpha0_29.toml",
         include_str!("../../../assets/scenarios/seed000_table1_ctrl19_alpha0_29.toml"),
     ),
@@ -128,6 +132,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../assets/scenarios/seed003_pd_linearised_so.toml"),
     ),
     (
+        "seed003_pid_payload.toml",
+        include_str!("../../../assets/scenarios/seed003_pid_payload.toml"),
+    ),
+    (
         "seed003_rule30_delta085_a.toml",
         include_str!("../../../assets/scenarios/seed003_rule30_delta085_a.toml"),
     ),
@@ -215,6 +223,10 @@ pub const COMPARE_PRESETS: &[(&str, &str)] = &[
     (
         "compare_seed000_tables45_laws.toml",
         include_str!("../../../assets/compare/compare_seed000_tables45_laws.toml"),
+    ),
+    (
+        "compare_seed003_pd_pid_payload.toml",
+        include_str!("../../../assets/compare/compare_seed003_pd_pid_payload.toml"),
     ),
     (
         "compare_seed003_rule30_delta085.toml",

@@ -1346,7 +1346,9 @@ pub struct Erratum {
     pub text: &'static str,
 }
 
-/// Every erratum checked (see also the module docs of the robots and laws they concern).
+/// Every erratum checked, a hand-kept list: `holds` is the reading of the seed's text, and the
+/// runs that show it are the tests and checks each entry names (see also the module docs of
+/// the robots and laws they concern). Not computed, unlike the findings.
 pub const ERRATA: &[Erratum] = &[
     Erratum {
         seed: "000",

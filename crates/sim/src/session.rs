@@ -198,10 +198,10 @@ fn build_sim<R: Robot<N>, const N: usize>(
     let reference = build_reference(&robot, sc)?;
     let ctx = default_context(&robot);
     let init = sc.initial_reader(&ctx);
-    let initial = State {
-        q: vector_of::<N>(&init.per_joint("q_rad", N)?),
-        dq: vector_of::<N>(&init.per_joint("dq_rad_s", N)?),
-    };
+    let initial = State::new(
+        vector_of::<N>(&init.per_joint("q_rad", N)?),
+        vector_of::<N>(&init.per_joint("dq_rad_s", N)?),
+    );
     let torque_limit = sc
         .torque_limit(Some(&vec_of(&limits)))?
         .map(|v| vector_of::<N>(&v));
@@ -542,13 +542,14 @@ impl Session {
         })
     }
 
-    /// The law's `V` at joint angles `q` and speeds `dq` (rad, rad/s) and the current time;
-    /// `None` for a law without one or a wrong length.
+    /// The law's `V` at joint angles `q` and speeds `dq` (rad, rad/s), the current time and
+    /// the law's current own state; `None` for a law without one or a wrong length.
     pub fn lyapunov_value(&self, q: &[f64], dq: &[f64]) -> Option<f64> {
         with_sim!(&self.sim, s => {
             let x = State {
                 q: crate::linalg::vector_from_slice(q)?,
                 dq: crate::linalg::vector_from_slice(dq)?,
+                z: s.state().z,
             };
             s.lyapunov_value_at(&x)
         })

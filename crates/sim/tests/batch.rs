@@ -1,6 +1,6 @@
-//! The batch engine against the scalar one: every lane's trajectory, settling times and
-//! divergence equal `Session`'s for every preset it runs (bit for bit; the contract is
-//! 1e-12), with every instruction set this CPU has.
+//! The batch engine against the scalar one: every lane's final state, settling times and
+//! divergence equal `Session`'s for every preset it runs, bit for bit, with every instruction
+//! set this CPU has (`Numerics::Exact`; `Numerics::Fast` is held to 1e-12).
 
 use brazo_sim::batch::{Batch, LaneOutcome, Numerics, LANES};
 use brazo_sim::presets::PRESETS;
@@ -154,11 +154,11 @@ fn assert_same(name: &str, lane: usize, got: &LaneOutcome, want: &LaneOutcome) {
 }
 
 #[test]
-fn every_lane_equals_the_scalar_engine_on_every_preset() {
+fn every_lane_equals_the_scalar_engine_bit_for_bit_on_every_preset() {
     let mut ran = 0;
-    let mut bits_equal = 0;
     let mut diverged = 0;
     let mut lanes = 0;
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     for (name, sc, batch) in batch_presets() {
         ran += 1;
         let st = starts(&sc);
@@ -170,10 +170,26 @@ fn every_lane_equals_the_scalar_engine_on_every_preset() {
             let want = scalar(&sc, start);
             assert_same(name, l, got, &want);
             lanes += 1;
-            if want.failure.is_some() {
-                diverged += 1;
-            } else if got.q == want.q && got.dq == want.dq {
-                bits_equal += 1;
+            match (&got.failure, &want.failure) {
+                (Some(g), Some(w)) => {
+                    diverged += 1;
+                    assert_eq!(
+                        g.t_s.to_bits(),
+                        w.t_s.to_bits(),
+                        "{name} lane {l}: failure time {} against the scalar {}",
+                        g.t_s,
+                        w.t_s
+                    );
+                }
+                _ => assert_eq!(
+                    (bits(&got.q), bits(&got.dq)),
+                    (bits(&want.q), bits(&want.dq)),
+                    "{name} lane {l}: final state {:?} {:?} is not the scalar engine's {:?} {:?} bit for bit",
+                    got.q,
+                    got.dq,
+                    want.q,
+                    want.dq
+                ),
             }
         }
     }
@@ -183,8 +199,9 @@ fn every_lane_equals_the_scalar_engine_on_every_preset() {
         "no lane diverged: the failure path went untested"
     );
     eprintln!(
-        "{ran} presets, {lanes} lanes: {diverged} diverged at the same step, {bits_equal} of the \
-         others ended bit-identical ({})",
+        "{ran} presets, {lanes} lanes: {diverged} diverged at the same step and time, the other {} \
+         ended bit-identical to the scalar engine ({})",
+        lanes - diverged,
         Batch::instruction_set()
     );
 }

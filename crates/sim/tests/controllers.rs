@@ -307,3 +307,154 @@ fn controller_parameters_are_range_checked() {
         .to_string()
         .contains("does not apply"));
 }
+
+/// The registry: every law's key, label and parameter keys are its own, its kind reads back
+/// from its key, and every law builds from its declared defaults on every arm and runs.
+#[test]
+fn every_registered_law_builds_from_its_defaults_and_runs_on_every_arm() {
+    let mut keys: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.key()).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    assert_eq!(keys.len(), ControllerKind::ALL.len(), "duplicate law keys");
+    for kind in ControllerKind::ALL {
+        assert_eq!(ControllerKind::from_key(kind.key()), Some(kind));
+        let mut params: Vec<&str> = kind.params().iter().map(|p| p.key).collect();
+        params.sort_unstable();
+        params.dedup();
+        assert_eq!(
+            params.len(),
+            kind.params().len(),
+            "{}: a key declared twice",
+            kind.key()
+        );
+        if let Some(key) = kind.spec().surface_slope {
+            assert!(
+                kind.params().iter().any(|p| p.key == key),
+                "{}: {key}",
+                kind.key()
+            );
+        }
+        for (model, q) in [
+            ("planar2", "[30.0, -60.0]"),
+            ("cicese2", "[10.0, 20.0]"),
+            ("buap3", "[10.0, 20.0, 30.0]"),
+        ] {
+            let text = format!(
+                "duration_s = 0.05\n[robot]\nmodel = \"{model}\"\n[initial]\nq_deg = {q}\n[reference]\nkind = \"setpoint\"\n\
+                 [controller]\nkind = \"{}\"\n[integrator]\nstep_s = 1e-5\n",
+                kind.key()
+            );
+            let mut s = session(&text);
+            let m = s
+                .run_to_end()
+                .unwrap_or_else(|e| panic!("{} on {model}: {e}", kind.key()));
+            assert!(
+                m.joints.iter().all(|j| j.effort_nm2_s.is_finite()),
+                "{} on {model}",
+                kind.key()
+            );
+        }
+    }
+    // An unknown law names every known one.
+    let e = brazo_sim::load(&planar2("kind = \"pid\"", [0.0, 0.0], 1.0, 1e-4, 0.0))
+        .err()
+        .unwrap()
+        .to_string();
+    for kind in ControllerKind::ALL {
+        assert!(e.contains(kind.key()), "{e}");
+    }
+}
+
+/// Super-twisting on seed 000's surface: with the model exact and control in every stage,
+/// Moreno and Osorio's `V` never grows (`V̇ = −ζᵀQζ / |S|^½ ≤ 0`), `S` reaches zero in finite
+/// time, and then `e` decays as `exp(−λt)`.
+#[test]
+fn super_twisting_vdot_is_never_positive_and_s_reaches_zero_in_finite_time() {
+    let law = "kind = \"super_twisting\"\nlambda = [1.0, 1.0]\nk1 = [1.5, 1.5]\nk2 = [1.1, 1.1]";
+    let samples = run_samples(&planar2(law, [30.0, -60.0], 6.0, 1e-4, 0.0));
+    let scale = samples[0].v.unwrap();
+    for s in &samples {
+        let vdot = s.vdot.unwrap();
+        assert!(vdot <= 1e-9 * scale, "t = {}: V̇ = {vdot}", s.t_s);
+    }
+    let reached = samples
+        .iter()
+        .find(|s| s.surface.as_ref().unwrap().iter().all(|v| v.abs() < 1e-6))
+        .map(|s| s.t_s)
+        .expect("S reaches zero");
+    assert!(reached < 4.0, "S reached zero only at {reached} s");
+    // On the surface: ė = −λe, e(t) = e(t_r) exp(−λ (t − t_r)).
+    let at = |t: f64| samples.iter().find(|s| s.t_s >= t).unwrap();
+    let (a, b) = (at(reached + 0.5), at(reached + 1.5));
+    for i in 0..2 {
+        let ratio = b.error()[i] / a.error()[i];
+        assert!(
+            (ratio - (-1.0_f64).exp()).abs() < 1e-3,
+            "joint {i}: {ratio}"
+        );
+    }
+}
+
+/// The chattering comparison of seed 000's conclusions, with super-twisting beside sign, sat
+/// and tanh under the same 1 ms hold: its torque is continuous (its variation a small part of
+/// sign's), and its surface stays closer to zero than sign's chattering band.
+#[test]
+fn super_twisting_removes_the_chattering_of_sign() {
+    let run = |law: &str| {
+        session(&planar2(law, [30.0, -60.0], 10.0, 1e-4, 1e-3))
+            .run_to_end()
+            .unwrap()
+    };
+    let sign = run("kind = \"sliding\"\nlambda = [1.0, 1.0]\nk = [1.0, 1.0]\nswitch = \"sign\"");
+    let st =
+        run("kind = \"super_twisting\"\nlambda = [1.0, 1.0]\nk1 = [1.5, 1.5]\nk2 = [1.1, 1.1]");
+    for i in 0..2 {
+        let (a, b) = (&st.joints[i], &sign.joints[i]);
+        assert!(
+            a.tau_variation_nm_per_s < 0.05 * b.tau_variation_nm_per_s,
+            "joint {i}: τ variation {} against sign's {}",
+            a.tau_variation_nm_per_s,
+            b.tau_variation_nm_per_s
+        );
+        assert!(a.settling_s.is_some(), "joint {i} settles");
+        eprintln!(
+            "joint {i}: S sign changes/s super-twisting {:?} sign {:?}; τ variation {} against {}",
+            a.s_sign_changes_per_s,
+            b.s_sign_changes_per_s,
+            a.tau_variation_nm_per_s,
+            b.tau_variation_nm_per_s
+        );
+    }
+}
+
+/// PID + gravity against PD + gravity on seed 003's arm with a payload the model does not
+/// know: PD settles with a constant error, the integral removes it, and the integral term
+/// never passes its clamp.
+#[test]
+fn pid_gravity_removes_the_error_pd_leaves_under_an_unmodelled_payload() {
+    let text = brazo_sim::presets::preset("seed003_pid_payload").unwrap();
+    let pid = run_samples(text);
+    let pd = run_samples(&text.replace("ki = [4.0, 40.0, 3.0]", "ki = [0.0, 0.0, 0.0]"));
+    let (pid_end, pd_end) = (pid.last().unwrap(), pd.last().unwrap());
+    let err = |s: &Sample| s.error().iter().map(|v| v.abs()).fold(0.0, f64::max);
+    assert!(
+        err(pd_end) > 0.1,
+        "PD + gravity's steady error {}",
+        err(pd_end)
+    );
+    assert!(
+        err(pid_end) < 0.02 * err(pd_end),
+        "PID {} against PD {}",
+        err(pid_end),
+        err(pd_end)
+    );
+    // A clamp of zero leaves no integral term: PD + gravity, bit for bit.
+    let clamped = run_samples(&text.replace("i_max = [5.0, 5.0, 5.0]", "i_max = [0.0, 0.0, 0.0]"));
+    let bits = |s: &Sample| {
+        s.q.iter()
+            .chain(&s.dq)
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(clamped.last().unwrap()), bits(pd_end));
+}

@@ -111,15 +111,9 @@ fn free_energy_drift<R: Robot<N>, const N: usize>(
     let f = |_t: f64, x: &State<N>| -> Result<Derivative<N>, ()> {
         let m: Matrix<N> = robot.inertia(&x.q);
         let rhs = -coriolis(&x.q, &x.dq) - robot.gravity(&x.q);
-        Ok(Derivative {
-            dq: x.dq,
-            ddq: solve_spd(&m, &rhs).ok_or(())?,
-        })
+        Ok(Derivative::new(x.dq, solve_spd(&m, &rhs).ok_or(())?))
     };
-    let mut x = State {
-        q: q0,
-        dq: Vector::<N>::zeros(),
-    };
+    let mut x = State::new(q0, Vector::<N>::zeros());
     let e0 = total_energy(robot, &x);
     let scale = e0.abs().max(robot.potential_energy(&q0).abs()).max(1e-12);
     let steps = (10.0 / step_s).round() as usize;
@@ -164,15 +158,15 @@ fn free_arms_conserve_energy() {
     // Start spinning about the base so all three joints couple.
     let f = |_t: f64, x: &State<3>| -> Result<Derivative<3>, ()> {
         let rhs = -b.coriolis(&x.q, &x.dq) * x.dq - b.gravity(&x.q);
-        Ok(Derivative {
-            dq: x.dq,
-            ddq: solve_spd(&b.inertia(&x.q), &rhs).ok_or(())?,
-        })
+        Ok(Derivative::new(
+            x.dq,
+            solve_spd(&b.inertia(&x.q), &rhs).ok_or(())?,
+        ))
     };
-    let mut x = State {
-        q: Vector::<3>::new(0.0, 1.0, -0.5),
-        dq: Vector::<3>::new(2.0, 0.0, 0.5),
-    };
+    let mut x = State::new(
+        Vector::<3>::new(0.0, 1.0, -0.5),
+        Vector::<3>::new(2.0, 0.0, 0.5),
+    );
     let e0 = total_energy(&b, &x);
     let h = 1e-4;
     let mut worst: f64 = 0.0;

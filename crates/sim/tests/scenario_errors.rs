@@ -173,10 +173,23 @@ fn scenario_text(
             v(gain * 100.0),
             v(gain)
         ),
-        _ => format!(
+        6 => format!(
             "kind = \"computed_torque\"\nkp = {}\nkv = {}",
             v(gain * 100.0),
             v(gain * 10.0)
+        ),
+        7 => format!(
+            "kind = \"super_twisting\"\nlambda = {}\nk1 = {}\nk2 = {}",
+            v(gain),
+            v(gain * 3.0),
+            v(gain * 2.0)
+        ),
+        _ => format!(
+            "kind = \"pid_gravity\"\nkp = {}\nki = {}\nkv = {}\ni_max = {}",
+            v(gain * 100.0),
+            v(gain * 10.0),
+            v(gain),
+            v(gain * 5.0)
         ),
     };
     let step = fmath::powf(10.0, step_exp);
@@ -196,7 +209,7 @@ proptest! {
     /// end or fails with a typed error; nothing panics or hangs.
     #[test]
     fn random_parameter_sets_never_panic(
-        kind in 0usize..7,
+        kind in 0usize..9,
         model in 0usize..3,
         q in (-720.0f64..720.0, -720.0f64..720.0),
         gain in prop_oneof![1e-6f64..1e-3, 1e-3f64..10.0, 10.0f64..2e4, Just(0.0), Just(-1.0)],
@@ -205,16 +218,39 @@ proptest! {
         sat in any::<bool>(),
     ) {
         let text = scenario_text(kind, model, q, gain, step_exp, period_mult, sat);
-        if let Ok(sc) = Scenario::from_toml_str(&text) {
-            if let Ok(mut s) = Session::new(&sc) {
-                match s.run_to_end() {
-                    Ok(m) => {
-                        prop_assert!(m.joints.iter().all(|j| j.effort_nm2_s.is_finite()));
-                        let last = s.sample();
-                        prop_assert!(last.is_ok());
-                    }
+        match Scenario::from_toml_str(&text) {
+            Ok(sc) => {
+                // A negative gain is out of range for every law: it never gets this far.
+                prop_assert!(gain >= 0.0, "gain {gain} accepted:\n{text}");
+                match Session::new(&sc) {
+                    Ok(mut s) => match s.run_to_end() {
+                        Ok(m) => {
+                            prop_assert!(m.joints.iter().all(|j| j.effort_nm2_s.is_finite()));
+                            let last = s.sample();
+                            prop_assert!(last.is_ok());
+                        }
+                        Err(e) => prop_assert!(
+                            e.to_string().contains("t = ") && e.time_s().is_finite(),
+                            "a run's error says when: {e}"
+                        ),
+                    },
                     Err(e) => prop_assert!(!e.to_string().is_empty()),
                 }
+            }
+            // Every refusal of these texts is a parameter out of its declared range or in
+            // conflict with another: typed, naming the section and key.
+            Err(e) => {
+                let message = e.to_string();
+                prop_assert!(
+                    matches!(e, ConfigError::OutOfRange { .. } | ConfigError::Invalid { .. }),
+                    "untyped refusal {e:?}\n{text}"
+                );
+                prop_assert!(
+                    ["controller.", "integrator.", "control."]
+                        .iter()
+                        .any(|section| message.contains(section)),
+                    "the refusal names no key: {message}\n{text}"
+                );
             }
         }
     }

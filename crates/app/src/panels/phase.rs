@@ -1,7 +1,6 @@
 //! Phase plane `(e_i, ė_i)` of one joint, with the sliding surface `S_i = λ_i e + ė = 0`.
 
 use brazo_render::{Disc, Length, Polyline, ViewId};
-use brazo_sim::control::ControllerKind;
 use egui::{Rect, Ui};
 
 use crate::gpu::TraceSpec;
@@ -89,14 +88,17 @@ pub fn phase_ui(
     drop(store);
     let controller = &runner.scenario().controller;
     let context = runner.session.default_context();
-    let lambda = (controller.kind == ControllerKind::Sliding)
-        .then(|| {
+    // The sliding surface's slope, for the laws that have one (their registry entry names it).
+    let lambda = controller
+        .kind
+        .spec()
+        .surface_slope
+        .and_then(|key| {
             controller
                 .reader(&context)
-                .per_joint("lambda", runner.session.dof())
+                .per_joint(key, runner.session.dof())
                 .ok()
         })
-        .flatten()
         .and_then(|l| l.get(joint).copied());
     let color = runs.main_color(super::joint_color(joint));
     let mut legend = if runs.comparing() {

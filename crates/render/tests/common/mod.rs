@@ -130,8 +130,9 @@ pub fn write_png(path: &std::path::Path, size: [u32; 2], pixels: &[u8]) {
 
 /// Compares RGBA8 `pixels` with `tests/snapshots/{name}.png` as `offscreen.rs` does: a pixel
 /// differs when a channel differs by more than 24 (of 255), and at most 0.5 % may differ. On
-/// failure writes `{name}-actual.png` and `{name}-diff.png`; `UPDATE_SNAPSHOTS=1` (or a missing
-/// snapshot) writes the snapshot instead.
+/// failure writes `{name}-actual.png` and `{name}-diff.png`; `UPDATE_SNAPSHOTS=1` writes the
+/// snapshot instead. A missing snapshot fails (it writes `{name}-actual.png` to look at): a test
+/// that writes its own expectation checks nothing.
 pub fn check_snapshot(name: &str, size: [u32; 2], pixels: &[u8]) {
     const CHANNEL_TOLERANCE: u8 = 24;
     const MAX_DIFFERING_SHARE: f64 = 0.005;
@@ -139,11 +140,21 @@ pub fn check_snapshot(name: &str, size: [u32; 2], pixels: &[u8]) {
     let expected_path = dir.join(format!("{name}.png"));
     let actual_path = dir.join(format!("{name}-actual.png"));
     let diff_path = dir.join(format!("{name}-diff.png"));
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") || !expected_path.exists() {
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
         std::fs::create_dir_all(&dir).unwrap();
         write_png(&expected_path, size, pixels);
         eprintln!("wrote snapshot {}", expected_path.display());
         return;
+    }
+    if !expected_path.exists() {
+        std::fs::create_dir_all(&dir).unwrap();
+        write_png(&actual_path, size, pixels);
+        panic!(
+            "{name}: no snapshot {}; wrote {} — look at it, then run with UPDATE_SNAPSHOTS=1 to \
+             keep it",
+            expected_path.display(),
+            actual_path.display()
+        );
     }
     let decoder = png::Decoder::new(std::io::BufReader::new(
         std::fs::File::open(&expected_path).unwrap(),

@@ -179,7 +179,24 @@ pub fn gains(kind: ControllerKind) -> &'static [(&'static str, &'static [f64])] 
         ],
         ControllerKind::PdGravity => &[("kp", &[0.5, 0.5]), ("kv", &[0.05, 0.05])],
         ControllerKind::ComputedTorque => &[("kp", &[100.0, 100.0]), ("kv", &[20.0, 20.0])],
+        // A law added since: its declared defaults.
+        _ => &[],
     }
+}
+
+/// Whether the benches have a hand-written loop of `kind` to compare the engine with (the
+/// seeds' laws and the two baselines; a law added since runs in the engine only).
+pub fn has_hand_loop(kind: ControllerKind) -> bool {
+    matches!(
+        kind,
+        ControllerKind::LyapunovCosh
+            | ControllerKind::LyapunovLogcosh
+            | ControllerKind::LyapunovQuadratic
+            | ControllerKind::Sliding
+            | ControllerKind::BoundedFamily
+            | ControllerKind::PdGravity
+            | ControllerKind::ComputedTorque
+    )
 }
 
 /// The closed loop's acceleration: scalars only, closed-form `M`, `C`, `g` and law.
@@ -276,6 +293,8 @@ pub fn hand_accel<X: Math>(
                 d2 * a[0] + d4 * a[1] + cw[1] + g2,
             ]
         }
+        // No hand loop ([`has_hand_loop`]): the benches never run one.
+        _ => [f64::NAN; 2],
     };
     let r = [tau[0] - cw[0] - g1, tau[1] - cw[1] - g2];
     let det = d1 * d4 - d2 * d2;

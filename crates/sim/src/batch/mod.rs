@@ -187,6 +187,9 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
                 Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level, numerics),
                 Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level, numerics),
                 Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level, numerics),
+                // The laws with state of its own have no lane form yet: [`Engine::of`]
+                // refuses them (`Simulation::batch_unsupported`), so no run meets one.
+                Controller::SuperTwisting(_) | Controller::PidGravity(_) => Vec::new(),
             };
             out.extend(lanes.into_iter().take(chunk.len()));
         }

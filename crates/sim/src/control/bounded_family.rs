@@ -26,6 +26,11 @@ use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
 
+use super::config::vector_of;
+use super::{Alternatives, Build, LawSpec};
+use crate::error::ConfigError;
+use crate::params::{DefaultContext, DefaultRule as D, ParamSet, ParamSpec, Range, Reader, Shape};
+
 /// Shape of the variable gains' argument function, seed 003 eq. (17)–(19).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -384,5 +389,168 @@ impl<const N: usize> BoundedFamily<N> {
         let d1 = c.k_c + c.mu * c.beta;
         let d2 = c.kappa * c.n.sqrt() * c.b_max + c.mu * c.kappa * kv_max;
         (a / r * n1) / (a / (r * r) * d1 + 0.25 * d2 * d2)
+    }
+}
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "shape",
+        "",
+        Shape::Choice(&["tanh", "atan", "algebraic"]),
+        Range::closed(0.0, 0.0),
+        D::Word("tanh"),
+        "shape s of the variable gains; seed 003 eqs. (17) tanh, (18) atan, (19) algebraic",
+    ),
+    ParamSpec::new(
+        "psi",
+        "1/rad",
+        Shape::PerJoint,
+        Range::open(0.0, 100.0),
+        D::Value(1.0),
+        "slope ψ_i of the bounded function f; seed 003 eq. (9)",
+    )
+    .log(),
+    ParamSpec::new(
+        "delta",
+        "",
+        Shape::PerJoint,
+        Range::open(0.0, 100.0),
+        D::Rule30Delta,
+        "δ_i of tuning rule (30), kp_hat = 2δ√τmax, in (0, √τmax/2); default 0.85 √τmax/2 (seed 003)",
+    )
+    .log(),
+    ParamSpec::new(
+        "gamma",
+        "",
+        Shape::PerJoint,
+        Range::open(0.0, 10.0),
+        D::Value(0.8),
+        "γ_i of tuning rule (30), kv_hat = γ(2δ√τmax + 1), in (0, 1); seed 003",
+    ),
+    ParamSpec::new(
+        "kp_hat",
+        "N·m",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e4),
+        D::Unset,
+        "kp_hat_i of the variable gain (13), given directly instead of rule (30); seed 003",
+    )
+    .log(),
+    ParamSpec::new(
+        "kv_hat",
+        "N·m",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e4),
+        D::Unset,
+        "kv_hat_i of the variable gain (15), given directly instead of rule (30); seed 003",
+    )
+    .log(),
+    ParamSpec::new(
+        "epsilon0",
+        "",
+        Shape::Scalar,
+        Range::closed(0.0, 10.0),
+        D::Value(0.0),
+        "ε0 of the strict Lyapunov function (23)–(24); 0 gives the energy-like function (seed 003)",
+    ),
+];
+
+/// Law (8) in the registry: its gains by rule (30) from `δ`, `γ` and the motor limits, or
+/// `k̂_p`, `k̂_v` given directly.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "bounded_family",
+    label: "Bounded family (8)",
+    params: PARAMS,
+    surface_slope: None,
+    alternatives: Some(Alternatives {
+        switch_label: "explicit kp_hat, kv_hat (instead of rule (30) delta, gamma)",
+        default: &["delta", "gamma"],
+        other: &["kp_hat", "kv_hat"],
+    }),
+};
+
+/// `(k̂_p, k̂_v)` that tuning rule (30) gives for the written `δ`, `γ` (or their defaults)
+/// and the motor limits `torque_limits_nm` (one per joint).
+pub(super) fn rule30_gains(
+    set: &ParamSet,
+    torque_limits_nm: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
+    let n = torque_limits_nm.len();
+    let context = DefaultContext {
+        torque_limits_nm: torque_limits_nm.to_vec(),
+        two_link: None,
+    };
+    let r = Reader {
+        section: "controller",
+        specs: PARAMS,
+        set,
+        context: &context,
+    };
+    let rule = TuningRule {
+        delta: r.per_joint("delta", n)?,
+        gamma: r.per_joint("gamma", n)?,
+        torque_max_nm: torque_limits_nm.to_vec(),
+    };
+    let (kp, kv, _) = rule.gains();
+    Ok((kp, kv))
+}
+
+impl<const N: usize> BoundedFamily<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        let (kp_hat, kv_hat) = Self::gains(b)?;
+        let law = Self {
+            psi: b.joints("psi")?,
+            kp_hat,
+            kv_hat,
+            shape: match b.word("shape")? {
+                "atan" => GainShape::Atan,
+                "algebraic" => GainShape::Algebraic,
+                _ => GainShape::Tanh,
+            },
+            epsilon0: b.scalar("epsilon0")?,
+        };
+        for i in 0..N {
+            let bound = law.torque_bound(i);
+            if bound > b.torque_limits[i] {
+                b.warnings.push(format!(
+                    "joint {}: the bounded law can command up to {bound:.2} N m beyond gravity, \
+                     above the motor limit {:.2} N m",
+                    i + 1,
+                    b.torque_limits[i]
+                ));
+            }
+        }
+        Ok(law)
+    }
+
+    /// `(k̂_p, k̂_v)`: given directly, or by rule (30).
+    fn gains(b: &mut Build<'_, N>) -> Result<(Vector<N>, Vector<N>), ConfigError> {
+        match (b.is_set("kp_hat"), b.is_set("kv_hat")) {
+            (true, true) => {
+                if b.is_set("delta") || b.is_set("gamma") {
+                    return Err(ConfigError::Invalid {
+                        key: "controller.kp_hat".into(),
+                        message:
+                            "give either kp_hat and kv_hat, or delta and gamma (rule 30), not both"
+                                .into(),
+                    });
+                }
+                Ok((b.joints("kp_hat")?, b.joints("kv_hat")?))
+            }
+            (false, false) => {
+                let rule = TuningRule {
+                    delta: b.reader.per_joint("delta", N)?,
+                    gamma: b.reader.per_joint("gamma", N)?,
+                    torque_max_nm: b.torque_limits.iter().copied().collect(),
+                };
+                let (kp, kv, w) = rule.gains();
+                b.warnings.extend(w);
+                Ok((vector_of::<N>(&kp), vector_of::<N>(&kv)))
+            }
+            _ => Err(ConfigError::Invalid {
+                key: "controller.kp_hat".into(),
+                message: "kp_hat and kv_hat must be given together".into(),
+            }),
+        }
     }
 }

@@ -6,6 +6,10 @@
 use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::linalg::Vector;
 
+use super::{Build, LawSpec};
+use crate::error::ConfigError;
+use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+
 /// Computed torque with diagonal gains.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ComputedTorque<const N: usize> {
@@ -33,6 +37,45 @@ impl<const N: usize> ControlLaw<N> for ComputedTorque<N> {
         Some(Lyapunov {
             v: 0.5 * de.dot(&de) + 0.5 * e.dot(&ke),
             vdot: de.dot(&dde) + ke.dot(&de),
+        })
+    }
+}
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "kp",
+        "1/s²",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e6),
+        D::Value(100.0),
+        "proportional gain of computed torque τ = M(d²q_d/dt² − Kv ė − Kp e) + C dq/dt + g",
+    )
+    .log(),
+    ParamSpec::new(
+        "kv",
+        "1/s",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e5),
+        D::Value(20.0),
+        "derivative gain of computed torque",
+    )
+    .log(),
+];
+
+/// Computed torque in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "computed_torque",
+    label: "Computed torque",
+    params: PARAMS,
+    surface_slope: None,
+    alternatives: None,
+};
+
+impl<const N: usize> ComputedTorque<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        Ok(Self {
+            kp: b.joints("kp")?,
+            kv: b.joints("kv")?,
         })
     }
 }

@@ -9,6 +9,10 @@ use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 
+use super::{Build, LawSpec};
+use crate::error::ConfigError;
+use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+
 /// Law (19) with a symmetric positive definite gain `α`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LyapunovCosh<const N: usize> {
@@ -42,6 +46,33 @@ impl<const N: usize> ControlLaw<N> for LyapunovCosh<N> {
         Some(Lyapunov {
             v: vk + 0.5 * ch.dot(&(self.alpha * ch)),
             vdot: vkdot + grad.dot(&x.error_rate()),
+        })
+    }
+}
+
+pub(super) const ALPHA: ParamSpec = ParamSpec::new(
+    "alpha",
+    "N·m",
+    Shape::Matrix,
+    Range::open(0.0, 1.0e4),
+    D::Value(0.3),
+    "gain α of the potential term, symmetric positive definite; seed 000 eqs. (10), (20), (22), default 0.3 I (section 5.3)",
+)
+.log();
+
+/// Law (19) in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "lyapunov_cosh",
+    label: "Lyapunov cosh (19)",
+    params: &[ALPHA],
+    surface_slope: None,
+    alternatives: None,
+};
+
+impl<const N: usize> LyapunovCosh<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        Ok(Self {
+            alpha: b.spd_matrix("alpha")?,
         })
     }
 }

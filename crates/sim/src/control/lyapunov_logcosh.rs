@@ -17,6 +17,11 @@ use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 
+use super::lyapunov_cosh::ALPHA;
+use super::{Build, LawSpec};
+use crate::error::ConfigError;
+use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+
 /// Which feedback term law (21) uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -70,6 +75,39 @@ impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {
         Some(Lyapunov {
             v: vk + lc.dot(&(self.alpha * lc)),
             vdot: vkdot + 2.0 * half.dot(&x.error_rate()),
+        })
+    }
+}
+
+const PARAMS: &[ParamSpec] = &[
+    ALPHA,
+    ParamSpec::new(
+        "variant",
+        "",
+        Shape::Choice(&["printed", "gradient"]),
+        Range::closed(0.0, 0.0),
+        D::Word("printed"),
+        "law (21) as printed, or with the factor 2 of the gradient of (20)",
+    ),
+];
+
+/// Law (21) in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "lyapunov_logcosh",
+    label: "Lyapunov log-cosh (21)",
+    params: PARAMS,
+    surface_slope: None,
+    alternatives: None,
+};
+
+impl<const N: usize> LyapunovLogCosh<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        Ok(Self {
+            alpha: b.spd_matrix("alpha")?,
+            variant: match b.word("variant")? {
+                "gradient" => LogCoshVariant::Gradient,
+                _ => LogCoshVariant::Printed,
+            },
         })
     }
 }

@@ -5,6 +5,10 @@
 use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::linalg::{Matrix, Vector};
 
+use super::lyapunov_cosh::ALPHA;
+use super::{Build, LawSpec};
+use crate::error::ConfigError;
+
 /// Law (23).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LyapunovQuadratic<const N: usize> {
@@ -25,6 +29,23 @@ impl<const N: usize> ControlLaw<N> for LyapunovQuadratic<N> {
         Some(Lyapunov {
             v: vk + e.dot(&ae),
             vdot: vkdot + 2.0 * ae.dot(&x.error_rate()),
+        })
+    }
+}
+
+/// Law (23) in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "lyapunov_quadratic",
+    label: "Lyapunov quadratic (23)",
+    params: &[ALPHA],
+    surface_slope: None,
+    alternatives: None,
+};
+
+impl<const N: usize> LyapunovQuadratic<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        Ok(Self {
+            alpha: b.spd_matrix("alpha")?,
         })
     }
 }

@@ -1,10 +1,18 @@
-//! Controllers of both seeds, generic over the number of joints `N`.
+//! Controllers, generic over the number of joints `N`, and the one registry of them.
 //!
-//! Each law lives in its own file and cites its seed equations. Every law returns the
-//! commanded torque and, where one is defined, its Lyapunov function `V` and the exact
-//! derivative `V̇` along the actual closed loop (evaluated with the plant's acceleration
-//! under the applied — possibly saturated — torque, so it is what a finite difference of
-//! `V` along the trajectory gives).
+//! **A law is one plug.** Each lives in its own file, which holds everything about it: its
+//! [`LawSpec`] (scenario key, label, the declaration of its parameters, what the phase plane
+//! and the side panel need), its `build` from the written parameters, and its
+//! [`ControlLaw`] implementation (torque, `V` and `V̇`, the sliding surface) with the seed's
+//! equation numbers. The [`laws!`] list below is the registry: one line a law generates the
+//! scenario's [`ControllerKind`], the built [`Controller`], their dispatch and every
+//! per-law table the scenario, the CLI and the app read. Adding a law is its file, its line
+//! there, its presets and its docs.
+//!
+//! Every law returns the commanded torque and, where one is defined, its Lyapunov function
+//! `V` and the exact derivative `V̇` along the actual closed loop (evaluated with the plant's
+//! acceleration under the applied — possibly saturated — torque, so it is what a finite
+//! difference of `V` along the trajectory gives).
 //!
 //! Error conventions follow the seeds: seed 000 uses `e = θ − θ_d`; seed 003 uses
 //! `q̃ = q_d − q`.
@@ -16,22 +24,30 @@ mod lyapunov_cosh;
 mod lyapunov_logcosh;
 mod lyapunov_quadratic;
 mod pd_gravity;
+mod pid_gravity;
 mod sliding;
+mod super_twisting;
 
 pub use bounded_family::{
     bounded_f, bounded_f_derivative, bounded_f_peak, BoundedFamily, GainShape, StrictBound,
     TuningRule,
 };
 pub use computed_torque::ComputedTorque;
-pub use config::{key_spec, BuiltController, ControllerConfig, ControllerKind};
+pub use config::{key_spec, Build, BuiltController, ControllerConfig};
 pub use lyapunov_cosh::LyapunovCosh;
 pub(crate) use lyapunov_logcosh::log_cosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;
 pub use pd_gravity::PdGravity;
+pub use pid_gravity::PidGravity;
 pub use sliding::{Sliding, Switch};
+pub use super_twisting::SuperTwisting;
 
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
 use crate::linalg::{Matrix, Vector};
+use crate::params::ParamSpec;
 use crate::reference::ReferenceSample;
 use crate::robot::Dynamics;
 
@@ -46,6 +62,8 @@ pub struct ControlInput<'a, const N: usize> {
     pub dq: &'a Vector<N>,
     /// Desired trajectory at `t_s`.
     pub reference: &'a ReferenceSample<N>,
+    /// The law's own state `z` ([`ControlLaw::STATEFUL`]; zero for the others).
+    pub z: &'a Vector<N>,
     /// `M`, `C`, `g` of the model at `(q, q̇)`.
     pub dynamics: &'a Dynamics<N>,
     /// Diagonal of the model's viscous friction `B`; `None` when the model has none (the
@@ -124,8 +142,21 @@ pub struct Lyapunov {
 
 /// The interface every control law implements.
 pub trait ControlLaw<const N: usize> {
+    /// Whether the law has state of its own, `z` (one entry a joint), integrated with the
+    /// plant by the same integrator, stage by stage: `ż` = [`ControlLaw::state_rate`]. It
+    /// starts at zero, is kept across a retune of the same law and reset by a switch to
+    /// another. Under sampled control the command is held between samples while `z` still
+    /// integrates continuously (an analogue integrator ahead of the sampler).
+    const STATEFUL: bool = false;
+
     /// Commanded torque `τ` (N m), before saturation.
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N>;
+
+    /// `ż`, the rate of the law's own state at this input ([`ControlLaw::STATEFUL`] laws).
+    #[inline(always)]
+    fn state_rate(&self, _x: &ControlInput<'_, N>) -> Vector<N> {
+        Vector::<N>::zeros()
+    }
 
     /// `V` and `V̇` at this state given the actual joint acceleration `ddq`; `None` when the
     /// law defines no Lyapunov function.
@@ -137,43 +168,191 @@ pub trait ControlLaw<const N: usize> {
     }
 }
 
-/// A built controller: one of the laws, chosen at run time.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Controller<const N: usize> {
-    /// Seed 000 eq. (19).
-    LyapunovCosh(LyapunovCosh<N>),
-    /// Seed 000 eq. (21).
-    LyapunovLogCosh(LyapunovLogCosh<N>),
-    /// Seed 000 eq. (23).
-    LyapunovQuadratic(LyapunovQuadratic<N>),
-    /// Seed 000 eq. (49).
-    Sliding(Sliding<N>),
-    /// Seed 003 eq. (8).
-    BoundedFamily(BoundedFamily<N>),
-    /// PD with gravity compensation (seed 003's baseline).
-    PdGravity(PdGravity<N>),
-    /// Computed torque.
-    ComputedTorque(ComputedTorque<N>),
+/// What the rest of Brazo knows of a law without building it: one constant in the law's
+/// file, read by the scenario (keys, validation), `brazo params`, the app's side panel and
+/// phase plane, and the docs.
+#[derive(Clone, Copy, Debug)]
+pub struct LawSpec {
+    /// The scenario-file spelling (`[controller] kind = "…"`).
+    pub key: &'static str,
+    /// A human label with the seed equation.
+    pub label: &'static str,
+    /// The declaration of its parameters (the keys of `[controller]` besides `kind`).
+    pub params: &'static [ParamSpec],
+    /// The key of the per-joint slope `Λ` of its sliding surface `S = Λe + ė`, for the laws
+    /// that have one: the phase plane draws `S = 0` and zooms onto it.
+    pub surface_slope: Option<&'static str>,
+    /// Two groups of parameters that exclude each other, the side panel showing one at a time
+    /// (the bounded family's gains by rule (30), or given directly).
+    pub alternatives: Option<Alternatives>,
 }
 
-macro_rules! dispatch {
-    ($self:ident, $law:ident => $e:expr) => {
-        match $self {
-            Controller::LyapunovCosh($law) => $e,
-            Controller::LyapunovLogCosh($law) => $e,
-            Controller::LyapunovQuadratic($law) => $e,
-            Controller::Sliding($law) => $e,
-            Controller::BoundedFamily($law) => $e,
-            Controller::PdGravity($law) => $e,
-            Controller::ComputedTorque($law) => $e,
+/// Parameter groups of a law that exclude each other ([`LawSpec::alternatives`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Alternatives {
+    /// The side panel's switch between them, which selects [`Alternatives::other`].
+    pub switch_label: &'static str,
+    /// The keys used unless one of [`Alternatives::other`] is written.
+    pub default: &'static [&'static str],
+    /// The keys that replace them.
+    pub other: &'static [&'static str],
+}
+
+impl Alternatives {
+    /// Whether `set` uses the other group (one of its keys is written).
+    pub fn other_chosen(&self, set: &crate::params::ParamSet) -> bool {
+        self.other.iter().any(|k| set.contains_key(*k))
+    }
+}
+
+/// The registry: `Kind: Variant(module::Type)` a law. Generates [`ControllerKind`] (the
+/// scenario's choice), [`Controller`] (the built law), `dispatch!` (a `match` over the built
+/// law whose arms each see the law's own type, so that the loop inlines it) and the build.
+/// `$d` is a `$` token, so that this macro can define `dispatch!` with variables of its own.
+macro_rules! laws {
+    ($d:tt $($kind:ident: $variant:ident($module:ident::$ty:ident),)*) => {
+        /// Which law (the scenario's `[controller] kind`); one per line of the registry.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum ControllerKind {
+            $(
+                #[doc = concat!("See [`", stringify!($ty), "`].")]
+                $kind,
+            )*
         }
+
+        impl ControllerKind {
+            /// Every kind, in display order.
+            pub const ALL: [Self; [$(stringify!($kind),)*].len()] = [$(Self::$kind,)*];
+
+            /// The law's declaration.
+            pub fn spec(self) -> &'static LawSpec {
+                match self {
+                    $(Self::$kind => &$module::SPEC,)*
+                }
+            }
+        }
+
+        /// A built controller: one of the laws, chosen at run time.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum Controller<const N: usize> {
+            $(
+                #[doc = concat!("See [`", stringify!($ty), "`].")]
+                $variant($ty<N>),
+            )*
+        }
+
+        impl<const N: usize> Controller<N> {
+            /// Which law this is.
+            pub fn kind(&self) -> ControllerKind {
+                match self {
+                    $(Self::$variant(_) => ControllerKind::$kind,)*
+                }
+            }
+
+            /// Builds the law `kind` from its parameters.
+            pub(crate) fn build(kind: ControllerKind, b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+                Ok(match kind {
+                    $(ControllerKind::$kind => Self::$variant($ty::build(b)?),)*
+                })
+            }
+        }
+
+        /// `match` over a built [`Controller`], binding the law as its own type in every arm
+        /// (`dispatch!(controller, law => law.torque(x))`).
+        macro_rules! dispatch {
+            ($d controller:expr, $d law:ident => $d e:expr) => {
+                match $d controller {
+                    $(crate::control::Controller::$variant($d law) => $d e,)*
+                }
+            };
+        }
+        pub(crate) use dispatch;
     };
 }
 
+laws! {$
+    LyapunovCosh: LyapunovCosh(lyapunov_cosh::LyapunovCosh),
+    LyapunovLogcosh: LyapunovLogCosh(lyapunov_logcosh::LyapunovLogCosh),
+    LyapunovQuadratic: LyapunovQuadratic(lyapunov_quadratic::LyapunovQuadratic),
+    Sliding: Sliding(sliding::Sliding),
+    BoundedFamily: BoundedFamily(bounded_family::BoundedFamily),
+    PdGravity: PdGravity(pd_gravity::PdGravity),
+    ComputedTorque: ComputedTorque(computed_torque::ComputedTorque),
+    SuperTwisting: SuperTwisting(super_twisting::SuperTwisting),
+    PidGravity: PidGravity(pid_gravity::PidGravity),
+}
+
+impl ControllerKind {
+    /// The scenario-file spelling.
+    pub fn key(self) -> &'static str {
+        self.spec().key
+    }
+
+    /// A human label with the seed equation.
+    pub fn label(self) -> &'static str {
+        self.spec().label
+    }
+
+    /// The declaration of this law's parameters (the keys of `[controller]` besides `kind`).
+    pub fn params(self) -> &'static [ParamSpec] {
+        self.spec().params
+    }
+
+    /// The keys of `[controller]` this kind accepts (besides `kind`).
+    pub fn keys(self) -> Vec<&'static str> {
+        self.params().iter().map(|p| p.key).collect()
+    }
+
+    /// The kind whose key is `key`.
+    pub fn from_key(key: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|k| k.key() == key)
+    }
+}
+
+impl Serialize for ControllerKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.key())
+    }
+}
+
+impl<'de> Deserialize<'de> for ControllerKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let key = String::deserialize(d)?;
+        Self::from_key(&key).ok_or_else(|| {
+            let keys: Vec<&str> = Self::ALL.iter().map(|k| k.key()).collect();
+            serde::de::Error::custom(format!(
+                "unknown variant `{key}`, expected one of {}",
+                keys.iter()
+                    .map(|k| format!("`{k}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })
+    }
+}
+
+impl<const N: usize> Controller<N> {
+    /// Whether the law has state of its own ([`ControlLaw::STATEFUL`]).
+    pub fn is_stateful(&self) -> bool {
+        fn of<const N: usize, L: ControlLaw<N>>(_: &L) -> bool {
+            L::STATEFUL
+        }
+        dispatch!(self, law => of(law))
+    }
+}
+
 impl<const N: usize> ControlLaw<N> for Controller<N> {
+    /// Any of the laws: the state is read and moved whenever the law in it has one.
+    const STATEFUL: bool = true;
+
     #[inline]
     fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
         dispatch!(self, law => law.torque(x))
+    }
+
+    #[inline]
+    fn state_rate(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+        dispatch!(self, law => law.state_rate(x))
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

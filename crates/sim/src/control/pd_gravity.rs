@@ -6,6 +6,10 @@
 use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::linalg::Vector;
 
+use super::{Build, LawSpec};
+use crate::error::ConfigError;
+use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+
 /// PD + gravity with diagonal gains.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PdGravity<const N: usize> {
@@ -31,6 +35,45 @@ impl<const N: usize> ControlLaw<N> for PdGravity<N> {
         Some(Lyapunov {
             v: 0.5 * x.dq.dot(&(m * x.dq)) + 0.5 * qt.dot(&kq),
             vdot: x.dq.dot(&(m * ddq)) + 0.5 * x.dq.dot(&(x.inertia_rate() * x.dq)) + kq.dot(&dqt),
+        })
+    }
+}
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "kp",
+        "N·m/rad",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e6),
+        D::Value(10.0),
+        "proportional gain of τ = Kp (q_d − q) − Kv dq/dt + g(q) (classical PD + gravity, seed 003's baseline)",
+    )
+    .log(),
+    ParamSpec::new(
+        "kv",
+        "N·m·s/rad",
+        Shape::PerJoint,
+        Range::closed(0.0, 1.0e5),
+        D::Value(2.0),
+        "derivative gain of PD + gravity",
+    )
+    .log(),
+];
+
+/// PD + gravity in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "pd_gravity",
+    label: "PD + gravity",
+    params: PARAMS,
+    surface_slope: None,
+    alternatives: None,
+};
+
+impl<const N: usize> PdGravity<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        Ok(Self {
+            kp: b.joints("kp")?,
+            kv: b.joints("kv")?,
         })
     }
 }

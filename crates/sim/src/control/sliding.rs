@@ -13,6 +13,10 @@ use super::{ControlInput, ControlLaw, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
 
+use super::{Build, LawSpec};
+use crate::error::ConfigError;
+use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+
 /// Switching function of the discontinuous term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Switch {
@@ -92,5 +96,67 @@ impl<const N: usize> ControlLaw<N> for Sliding<N> {
     #[inline]
     fn sliding_surface(&self, x: &ControlInput<'_, N>) -> Option<Vector<N>> {
         Some(self.surface(&x.error(), &x.error_rate()))
+    }
+}
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "lambda",
+        "1/s",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e3),
+        D::Value(1.0),
+        "slope λ_i of the sliding surface S = Λe + ė; seed 000 eq. (33)",
+    )
+    .log(),
+    ParamSpec::new(
+        "k",
+        "rad/s²",
+        Shape::PerJoint,
+        Range::open(0.0, 1.0e4),
+        D::Value(1.0),
+        "reaching gain k_i of dS/dt = −K sign(S), t_r = |S(0)|/k; seed 000 eqs. (36), (45)",
+    )
+    .log(),
+    ParamSpec::new(
+        "switch",
+        "",
+        Shape::Choice(&["sign", "sat", "tanh"]),
+        Range::closed(0.0, 0.0),
+        D::Word("sign"),
+        "switching function of law (49): sign chatters; sat/tanh add a boundary layer φ (seed 000, conclusions)",
+    ),
+    ParamSpec::new(
+        "phi",
+        "rad/s",
+        Shape::Scalar,
+        Range::open(0.0, 10.0),
+        D::Value(0.05),
+        "boundary-layer width φ of sat(S/φ) and tanh(S/φ)",
+    )
+    .log(),
+];
+
+/// Law (49) in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "sliding",
+    label: "Sliding mode (49)",
+    params: PARAMS,
+    surface_slope: Some("lambda"),
+    alternatives: None,
+};
+
+impl<const N: usize> Sliding<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        let phi = b.scalar("phi")?;
+        Ok(Self {
+            lambda: b.joints("lambda")?,
+            k: b.joints("k")?,
+            switch: match b.word("switch")? {
+                "sat" => Switch::Sat { phi },
+                "tanh" => Switch::Tanh { phi },
+                _ => Switch::Sign,
+            },
+        })
     }
 }

@@ -3,6 +3,7 @@
 
 use super::{Derivative, State};
 use crate::fmath;
+use crate::linalg::Vector;
 
 /// Carried between simulation steps: the last accepted sub-step size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,13 +62,48 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-fn combo<const N: usize>(x: &State<N>, h: f64, terms: &[(f64, &Derivative<N>)]) -> State<N> {
+fn combo<const N: usize>(
+    x: &State<N>,
+    h: f64,
+    terms: &[(f64, &Derivative<N>)],
+    moves_z: bool,
+) -> State<N> {
     let mut out = *x;
     for (c, d) in terms {
         out.q += d.dq * (h * c);
         out.dq += d.ddq * (h * c);
+        if moves_z {
+            out.z += d.dz * (h * c);
+        }
     }
     out
+}
+
+/// The largest local error of one part of the state over the joints, each scaled by its
+/// tolerance `atol + rtol · max(|x0|, |x1|)`: `k` holds that part of the derivatives at the
+/// stages the error estimate weighs (1, 3, 4, 5, 6, 7).
+#[inline(always)]
+fn scaled_error<const N: usize>(
+    dt: f64,
+    k: [&Vector<N>; 6],
+    x0: &Vector<N>,
+    x1: &Vector<N>,
+    atol: f64,
+    rtol: f64,
+) -> f64 {
+    let mut err: f64 = 0.0;
+    for i in 0..N {
+        let e = dt
+            * (E1 * k[0][i]
+                + E3 * k[1][i]
+                + E4 * k[2][i]
+                + E5 * k[3][i]
+                + E6 * k[4][i]
+                + E7 * k[5][i]);
+        let s = atol + rtol * x0[i].abs().max(x1[i].abs());
+        err = err.max((e / s).abs());
+    }
+    err
 }
 
 /// Outcome of a failed adaptive step.
@@ -85,7 +121,8 @@ pub enum Dopri5Failure<E> {
 }
 
 /// Advances from `(t, x)` over `[t, t + h]` with tolerances `rtol`, `atol`, given the
-/// derivative `k1` at `(t, x)`.
+/// derivative `k1` at `(t, x)`. `moves_z`: the control law has state of its own
+/// ([`super::Field::MOVES_Z`]), integrated and error-controlled with the plant's.
 #[allow(clippy::too_many_arguments)]
 pub fn dopri5_step<const N: usize, E>(
     t: f64,
@@ -95,6 +132,7 @@ pub fn dopri5_step<const N: usize, E>(
     rtol: f64,
     atol: f64,
     st: &mut Dopri5State,
+    moves_z: bool,
     mut f: impl FnMut(f64, &State<N>) -> Result<Derivative<N>, E>,
 ) -> Result<State<N>, Dopri5Failure<E>> {
     let t_end = t + h;
@@ -130,19 +168,28 @@ pub fn dopri5_step<const N: usize, E>(
                  f: &mut dyn FnMut(f64, &State<N>) -> Result<Derivative<N>, E>| {
                     f(tt, s).map_err(Dopri5Failure::Derivative)
                 };
-            let k2 = ev(&combo(&xc, dt, &[(A21, &k1c)]), tc + C2 * dt, &mut f)?;
+            let k2 = ev(
+                &combo(&xc, dt, &[(A21, &k1c)], moves_z),
+                tc + C2 * dt,
+                &mut f,
+            )?;
             let k3 = ev(
-                &combo(&xc, dt, &[(A31, &k1c), (A32, &k2)]),
+                &combo(&xc, dt, &[(A31, &k1c), (A32, &k2)], moves_z),
                 tc + C3 * dt,
                 &mut f,
             )?;
             let k4 = ev(
-                &combo(&xc, dt, &[(A41, &k1c), (A42, &k2), (A43, &k3)]),
+                &combo(&xc, dt, &[(A41, &k1c), (A42, &k2), (A43, &k3)], moves_z),
                 tc + C4 * dt,
                 &mut f,
             )?;
             let k5 = ev(
-                &combo(&xc, dt, &[(A51, &k1c), (A52, &k2), (A53, &k3), (A54, &k4)]),
+                &combo(
+                    &xc,
+                    dt,
+                    &[(A51, &k1c), (A52, &k2), (A53, &k3), (A54, &k4)],
+                    moves_z,
+                ),
                 tc + C5 * dt,
                 &mut f,
             )?;
@@ -151,6 +198,7 @@ pub fn dopri5_step<const N: usize, E>(
                     &xc,
                     dt,
                     &[(A61, &k1c), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+                    moves_z,
                 ),
                 tc + dt,
                 &mut f,
@@ -159,27 +207,17 @@ pub fn dopri5_step<const N: usize, E>(
                 &xc,
                 dt,
                 &[(B1, &k1c), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
+                moves_z,
             );
             let k7 = ev(&x_new, tc + dt, &mut f)?;
-            let mut err: f64 = 0.0;
-            for i in 0..N {
-                let eq = dt
-                    * (E1 * k1c.dq[i]
-                        + E3 * k3.dq[i]
-                        + E4 * k4.dq[i]
-                        + E5 * k5.dq[i]
-                        + E6 * k6.dq[i]
-                        + E7 * k7.dq[i]);
-                let ed = dt
-                    * (E1 * k1c.ddq[i]
-                        + E3 * k3.ddq[i]
-                        + E4 * k4.ddq[i]
-                        + E5 * k5.ddq[i]
-                        + E6 * k6.ddq[i]
-                        + E7 * k7.ddq[i]);
-                let sq = atol + rtol * xc.q[i].abs().max(x_new.q[i].abs());
-                let sd = atol + rtol * xc.dq[i].abs().max(x_new.dq[i].abs());
-                err = err.max((eq / sq).abs()).max((ed / sd).abs());
+            let k = |f: fn(&Derivative<N>) -> &Vector<N>| {
+                [f(&k1c), f(&k3), f(&k4), f(&k5), f(&k6), f(&k7)]
+            };
+            let mut err = scaled_error(dt, k(|d| &d.dq), &xc.q, &x_new.q, atol, rtol).max(
+                scaled_error(dt, k(|d| &d.ddq), &xc.dq, &x_new.dq, atol, rtol),
+            );
+            if moves_z {
+                err = err.max(scaled_error(dt, k(|d| &d.dz), &xc.z, &x_new.z, atol, rtol));
             }
             if !err.is_finite() {
                 err = 1e10;
