@@ -4,6 +4,8 @@
 //!
 //! The native entry is `main.rs`; the browser entry is [`web::WebHandle`] (wasm32 only).
 
+#[cfg(target_arch = "wasm32")]
+pub mod browser;
 pub mod compare;
 pub mod contour;
 pub mod controls;
@@ -20,8 +22,6 @@ pub mod seeds_panel;
 pub mod series;
 pub mod share;
 pub mod spectrum;
-#[cfg(target_arch = "wasm32")]
-pub mod browser;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

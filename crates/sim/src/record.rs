@@ -21,8 +21,6 @@ pub struct Evaluation<const N: usize> {
     pub tau: Vector<N>,
     /// Plant acceleration under `tau`.
     pub ddq: Vector<N>,
-    /// Rate of the control law's own state (zero for the laws without one).
-    pub dz: Vector<N>,
     /// Model terms at the state.
     pub dynamics: Dynamics<N>,
 }

@@ -389,7 +389,7 @@ fn super_twisting_vdot_is_never_positive_and_s_reaches_zero_in_finite_time() {
     for i in 0..2 {
         let ratio = b.error()[i] / a.error()[i];
         assert!(
-            (ratio - (-1.0_f64).exp()).abs() < 1e-3,
+            (ratio - fmath::exp(-1.0)).abs() < 1e-3,
             "joint {i}: {ratio}"
         );
     }

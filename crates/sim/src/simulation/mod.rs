@@ -61,6 +61,9 @@ pub struct Simulation<R: Robot<N>, const N: usize> {
     /// `B = 0` (its terms are skipped: `x ± 0·y` is `x`).
     frictionless: bool,
     controller: Controller<N>,
+    /// The controller has a sliding surface (its registry entry names one): the metrics
+    /// record `S` (a field, so that the others pay one test a step).
+    has_surface: bool,
     pending: Option<Controller<N>>,
     reference: Reference<N>,
     settings: LoopSettings,
@@ -106,6 +109,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             robot,
             friction,
             frictionless: friction.iter().all(|b| *b == 0.0),
+            has_surface: controller.kind().spec().surface_slope.is_some(),
             controller,
             pending: None,
             reference,
@@ -431,11 +435,6 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         } else {
             self.measured_command::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
         };
-        let dz = if L::STATEFUL {
-            self.measured_state_rate::<L, PLAIN>(law, t_s, x, &reference, &dynamics)
-        } else {
-            Vector::<N>::zeros()
-        };
         let tau = self.saturate(&tau_cmd);
         let ddq = self
             .plant_acceleration::<PLAIN>(t_s, x, &tau, &dynamics)
@@ -447,9 +446,34 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             tau_cmd,
             tau,
             ddq,
-            dz,
             dynamics,
         })
+    }
+
+    /// RK4's first stage from the step's evaluation `e0`: `(q̇, q̈)` and, for a law with state
+    /// of its own, its rate there (the record keeps no `ż`: the other laws pay nothing for it).
+    #[inline(always)]
+    pub(super) fn first_stage<L: ControlLaw<N>, const PLAIN: bool>(
+        &self,
+        law: &L,
+        e0: &Evaluation<N>,
+    ) -> Derivative<N> {
+        let dz = if L::STATEFUL {
+            self.measured_state_rate::<L, PLAIN>(
+                law,
+                e0.t_s,
+                &e0.state,
+                &e0.reference,
+                &e0.dynamics,
+            )
+        } else {
+            Vector::<N>::zeros()
+        };
+        Derivative {
+            dq: e0.state.dq,
+            ddq: e0.ddq,
+            dz,
+        }
     }
 
     /// An integrator stage: only the acceleration, none of the record an [`Evaluation`]
@@ -517,6 +541,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                 if c.kind() != self.controller.kind() {
                     self.state.z = Vector::<N>::zeros();
                 }
+                self.has_surface = c.kind().spec().surface_slope.is_some();
                 self.controller = c;
                 self.retunes.push(self.step);
             }

@@ -170,11 +170,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                     failure = Some(Failure::Diverged(t, f));
                     break;
                 }
-                let k1 = Derivative {
-                    dq: x.dq,
-                    ddq: e0.ddq,
-                    dz: e0.dz,
-                };
+                let k1 = this.first_stage::<L, true>(law, &e0);
                 let next = match rk4_step(
                     t,
                     &x,
@@ -259,11 +255,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let model = self.robot.prepared();
         let e0 = self.evaluate_with::<L, PLAIN>(law, &model, t, &x)?;
         self.check_torque(&e0)?;
-        let k1 = Derivative {
-            dq: x.dq,
-            ddq: e0.ddq,
-            dz: e0.dz,
-        };
+        let k1 = self.first_stage::<L, PLAIN>(law, &e0);
         let mut dopri = self.dopri;
         let next = match self.settings.integrator {
             Integrator::Rk4 => rk4_step(
@@ -326,7 +318,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     #[inline]
     fn controller_surface(&self, e: &Evaluation<N>) -> Option<Vector<N>> {
         // Only the laws with a sliding surface record it (not a call per step for the others).
-        self.controller.kind().spec().surface_slope?;
+        if !self.has_surface {
+            return None;
+        }
         self.controller.sliding_surface(&self.input_at(e))
     }
 
