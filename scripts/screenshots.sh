@@ -26,6 +26,10 @@ shot() {
 shot main 1280x800 --scenario feeding_circle --prerun-s 6 --frames 30
 # Sliding mode (49) with sign(): chattering on the phase plane and in the torque spectrum.
 shot chattering 1280x800 --scenario seed000_table45_sliding --prerun-s 8 --frames 30
+# The switch trade-off: sign, sat, tanh, a faster sample and super-twisting under the same hold.
+shot super_twisting 1280x800 --compare compare_seed000_sliding_switch --speed 1 --frames 200
+# PD + gravity against PID + gravity under a payload the model does not know (seed 003's arm).
+shot pid 1280x800 --compare compare_seed003_pd_pid_payload --speed 3 --frames 200
 # Compare mode: the four laws of Tables 4-5 from the same start.
 shot compare 1280x800 --compare compare_seed000_tables45_laws --speed 3 --frames 80
 # The Seeds window on Table 5: the seed's cells beside Brazo's, with verdicts.
