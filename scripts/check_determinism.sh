@@ -1,19 +1,25 @@
 #!/usr/bin/env bash
-# Bit-for-bit determinism, native against wasm: runs every scenario preset to its end with the
-# `preset_digest` example of brazo-sim, built natively and for wasm32-wasip1 (run under Node's
-# WASI), and requires the two outputs — the final state's and every metric's f64 bits — to be
-# identical. Fails on the first differing preset, saying how many of the N differ and by how
-# many ULP the first differing value is off. Needs the wasm32-wasip1 target (scripts/setup.sh)
-# and Node >= 20. Outputs are kept in target/determinism/.
+# Bit-for-bit determinism, native against the browser: runs every scenario preset to its end
+# natively (the `preset_digest` example of brazo-sim) and in headless Chromium by the web build
+# (web/dist's wasm, `WebHandle::preset_digest`, tests/browser/digest.mjs), and requires the two
+# outputs — the final state's and every metric's f64 bits — to be identical, and the native one
+# to equal the committed tests/golden/preset_digest.txt. Fails on the first differing preset,
+# saying how many of the N differ and by how many ULP the first differing value is off. Builds
+# web/dist when it is missing (web/build.sh; the test command builds it first). Needs Chromium
+# and playwright-core (scripts/setup.sh). Outputs are kept in target/determinism/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! rustup target list --installed | grep -qx wasm32-wasip1; then
-  echo "check_determinism: the wasm32-wasip1 target is missing (bash scripts/setup.sh installs it)" >&2
+if [ -n "${BRAZO_DIGEST_MAX_STEPS:-}" ]; then
+  echo "check_determinism: runs every preset to its end; unset BRAZO_DIGEST_MAX_STEPS (the example alone takes it)" >&2
   exit 1
 fi
 if ! command -v node >/dev/null; then
-  echo "check_determinism: node (>= 20, for node:wasi) is missing" >&2
+  echo "check_determinism: node (>= 20) is missing" >&2
+  exit 1
+fi
+if [ ! -d tests/browser/node_modules/playwright-core ]; then
+  echo "check_determinism: playwright-core is missing (bash scripts/setup.sh installs it)" >&2
   exit 1
 fi
 
@@ -21,13 +27,15 @@ target_dir="${CARGO_TARGET_DIR:-target}"
 out="$target_dir/determinism"
 mkdir -p "$out"
 start=$SECONDS
-# The dev profile, where brazo-sim is at opt-level 3 (Cargo.toml). Natively that is the build
-# `cargo test --workspace` has just made (the test command runs this check after it: the same
-# packages, so the same features and the same artifacts), so only the wasm build costs time:
-# about 230 s here, where the two release builds took 645 s of CI. The bits do not depend on
-# the opt-level or the profile: Rust never reassociates or contracts floating-point arithmetic.
+# The dev profile, where brazo-sim is at opt-level 3 (Cargo.toml): the build `cargo test
+# --workspace` has just made (the same packages, so the same features and artifacts). The
+# browser's side is the web build itself (wasm-release), what users run: no wasm build of its
+# own. The bits do not depend on the opt-level or the profile: Rust never reassociates or
+# contracts floating-point arithmetic.
 cargo build --quiet --workspace --example preset_digest
-cargo build --quiet -p brazo-sim --example preset_digest --target wasm32-wasip1
+if [ ! -f web/dist/index.html ] || [ ! -f web/dist/brazo_app_bg.wasm ]; then
+  web/build.sh
+fi
 built=$SECONDS
 
 "$target_dir/debug/examples/preset_digest" >"$out/native.txt" 2>"$out/native.log" || {
@@ -37,22 +45,10 @@ built=$SECONDS
 }
 native_s=$((SECONDS - built))
 
-# Node's WASI (preview1): the example needs no files, only its environment
-# (BRAZO_DIGEST_MAX_STEPS, when set).
-wasi_run='
-import { readFile } from "node:fs/promises";
-import { WASI } from "node:wasi";
-const wasm = process.argv[1];
-const wasi = new WASI({ version: "preview1", args: [wasm], env: process.env, preopens: {}, returnOnExit: true });
-const module = await WebAssembly.compile(await readFile(wasm));
-const instance = await WebAssembly.instantiate(module, wasi.getImportObject());
-process.exitCode = wasi.start(instance);
-'
 wasm_start=$SECONDS
-node --no-warnings --input-type=module -e "$wasi_run" \
-  "$target_dir/wasm32-wasip1/debug/examples/preset_digest.wasm" >"$out/wasm32-wasip1.txt" 2>"$out/wasm32-wasip1.log" || {
-  echo "check_determinism: the wasm32-wasip1 run failed:" >&2
-  tail -5 "$out/wasm32-wasip1.log" >&2
+node tests/browser/digest.mjs web/dist >"$out/browser.txt" 2>"$out/browser.log" || {
+  echo "check_determinism: the browser run failed:" >&2
+  tail -5 "$out/browser.log" >&2
   exit 1
 }
 wasm_s=$((SECONDS - wasm_start))
@@ -98,7 +94,7 @@ const [nativeFile, wasmFile] = process.argv.slice(1);
 const read = (f) => fs.readFileSync(f, "utf8").trimEnd().split("\n").filter((l) => !l.startsWith("digest "));
 const a = read(nativeFile), b = read(wasmFile);
 if (a.length !== b.length) {
-  console.error(`check_determinism: native ran ${a.length} presets, wasm32-wasip1 ${b.length}`);
+  console.error(`check_determinism: native ran ${a.length} presets, browser ${b.length}`);
   process.exit(1);
 }
 const key = (bits) => (bits >> 63n ? -(bits & ((1n << 63n) - 1n)) : bits);
@@ -119,15 +115,15 @@ for (let i = 0; i < a.length; i++) {
       const ba = BigInt("0x" + xa[j]), bb = BigInt("0x" + xb[j]);
       let ulp = key(ba) - key(bb);
       if (ulp < 0n) ulp = -ulp;
-      first = `${ta[0]}: ${ka}[joint ${j + 1}] native ${xa[j]} (${value(ba)}) vs wasm32-wasip1 ${xb[j]} (${value(bb)}): ${ulp} ULP`;
+      first = `${ta[0]}: ${ka}[joint ${j + 1}] native ${xa[j]} (${value(ba)}) vs browser ${xb[j]} (${value(bb)}): ${ulp} ULP`;
     } else {
-      first = `${ta[0]}: "${ta[t] ?? ""}" native vs "${tb[t] ?? ""}" wasm32-wasip1`;
+      first = `${ta[0]}: "${ta[t] ?? ""}" native vs "${tb[t] ?? ""}" browser`;
     }
     break;
   }
 }
 if (differ > 0) {
-  console.error(`check_determinism: ${differ} of ${a.length} presets differ between native and wasm32-wasip1`);
+  console.error(`check_determinism: ${differ} of ${a.length} presets differ between native and browser`);
   console.error(`first: ${first}`);
   process.exit(1);
 }
@@ -139,10 +135,10 @@ if (failed.length > 0) {
   for (const l of failed) console.error(`  ${l}`);
   process.exit(1);
 }
-console.log(`check_determinism: all ${a.length} presets ran to their end, bit-identical native and wasm32-wasip1`);
+console.log(`check_determinism: all ${a.length} presets ran to their end, bit-identical native and browser`);
 '
-node -e "$compare" "$out/native.txt" "$out/wasm32-wasip1.txt" || {
-  echo "check_determinism: outputs in $out/ (native.txt, wasm32-wasip1.txt)" >&2
+node -e "$compare" "$out/native.txt" "$out/browser.txt" || {
+  echo "check_determinism: outputs in $out/ (native.txt, browser.txt)" >&2
   exit 1
 }
-echo "check_determinism: build $((built - start)) s, native run ${native_s} s, wasm32-wasip1 run ${wasm_s} s"
+echo "check_determinism: build $((built - start)) s, native run ${native_s} s, browser run ${wasm_s} s"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything Brazo's build and tests need on a fresh Debian machine (idempotent):
 # Mesa software GPU drivers (offscreen wgpu tests), Xvfb (native window test), Chromium +
-# playwright-core (browser test), the wasm32 targets (browser; WASI for the determinism check)
-# and wasm-bindgen-cli 0.2.130.
+# playwright-core (browser and determinism checks), the wasm32 target (the web build) and
+# wasm-bindgen-cli 0.2.130. (scripts/bench_wasm.sh adds wasm32-wasip1 itself.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,11 +18,6 @@ fi
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
-fi
-
-# wasm32-wasip1: scripts/check_determinism.sh runs the simulation under Node's WASI.
-if ! rustup target list --installed | grep -qx wasm32-wasip1; then
-  rustup target add wasm32-wasip1
 fi
 
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen 0.2.130" ]; then

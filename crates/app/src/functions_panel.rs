@@ -149,7 +149,11 @@ fn functions_ui(ui: &mut Ui, st: &mut FunctionsUi, runner: &Runner) {
         ui.label("Load a seed 003 case (Seeds window, or a seed003_ preset) to see its P/D terms and torques.");
         return;
     };
-    // Figure 2: the i-th P and D terms of (21) for the current parameters.
+    fig2_ui(ui, st, &law);
+}
+
+/// Figure 2: the i-th P and D terms of (21) for the current parameters.
+fn fig2_ui(ui: &mut Ui, st: &mut FunctionsUi, law: &BoundedFamily<3>) {
     ui.horizontal(|ui| {
         ui.label(RichText::new("Fig. 2: P and D terms (21), joint").strong());
         for j in 0..3 {

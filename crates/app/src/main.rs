@@ -23,6 +23,8 @@ mod native {
 
     use brazo_app::runner::AtEnd;
     use brazo_app::{BrazoApp, ScreenshotPlan};
+    use brazo_sim::compare::Comparison;
+    use brazo_sim::Scenario;
 
     struct Args {
         scenario: Option<PathBuf>,
@@ -87,17 +89,7 @@ mod native {
             if a == "--seeds" {
                 let item = it.next_if(|v| !v.starts_with("--"));
                 if let Some(name) = &item {
-                    if !brazo_sim::seeds::ITEMS
-                        .iter()
-                        .any(|i| i.name == name.as_str())
-                    {
-                        let names: Vec<&str> =
-                            brazo_sim::seeds::ITEMS.iter().map(|i| i.name).collect();
-                        return Err(format!(
-                            "--seeds {name}: no such table or figure; one of: {}",
-                            names.join(", ")
-                        ));
-                    }
+                    check_seed_item(name)?;
                 }
                 args.seeds = Some(item);
                 continue;
@@ -112,55 +104,20 @@ mod native {
                 "--export-csv" => args.export_csv = Some(value("--export-csv")?.into()),
                 "--link" => args.link = Some(value("--link")?),
                 "--no-restore" => args.no_restore = true,
-                "--size" => {
-                    let v = value("--size")?;
-                    let parsed = v
-                        .split_once('x')
-                        .and_then(|(w, h)| Some([w.parse::<f32>().ok()?, h.parse::<f32>().ok()?]));
-                    match parsed {
-                        Some([w, h])
-                            if (200.0..=8000.0).contains(&w) && (200.0..=8000.0).contains(&h) =>
-                        {
-                            args.size = [w, h];
-                        }
-                        _ => {
-                            return Err(format!(
-                            "--size {v}: expected WxH in points, 200 to 8000 each (e.g. 390x844)"
-                        ))
-                        }
-                    }
-                }
+                "--size" => args.size = parse_size(&value("--size")?)?,
                 "--frames" => {
                     let v = value("--frames")?;
                     args.frames = Some(v.parse().map_err(|e| format!("--frames {v}: {e}"))?);
                 }
                 "--speed" => {
-                    let v = value("--speed")?;
-                    let speed: f64 = v.parse().map_err(|e| format!("--speed {v}: {e}"))?;
                     let (lo, hi) = brazo_app::runner::SPEED_RANGE;
-                    if !(speed.is_finite() && (lo..=hi).contains(&speed)) {
-                        return Err(format!("--speed {v}: expected a number in [{lo}, {hi}]"));
-                    }
-                    args.speed = Some(speed);
+                    let what = format!("a number in [{lo}, {hi}]");
+                    args.speed = Some(parse_in("--speed", &value("--speed")?, lo..=hi, &what)?);
                 }
-                "--at-end" => {
-                    args.at_end = Some(match value("--at-end")?.as_str() {
-                        "pause" => AtEnd::Pause,
-                        "continue" => AtEnd::Continue,
-                        "loop" => AtEnd::Loop,
-                        other => {
-                            return Err(format!(
-                                "--at-end {other}: expected pause, continue or loop"
-                            ))
-                        }
-                    });
-                }
+                "--at-end" => args.at_end = Some(parse_at_end(&value("--at-end")?)?),
                 "--prerun-s" => {
                     let v = value("--prerun-s")?;
-                    let t: f64 = v.parse().map_err(|e| format!("--prerun-s {v}: {e}"))?;
-                    if !(t.is_finite() && (0.0..=1.0e5).contains(&t)) {
-                        return Err(format!("--prerun-s {v}: expected seconds in [0, 1e5]"));
-                    }
+                    let t = parse_in("--prerun-s", &v, 0.0..=1.0e5, "seconds in [0, 1e5]")?;
                     args.prerun_s = Some(t);
                 }
                 "--stats" => args.stats = true,
@@ -188,6 +145,59 @@ mod native {
         Ok(args)
     }
 
+    /// `--size WxH`, in points, 200 to 8000 each.
+    fn parse_size(v: &str) -> Result<[f32; 2], String> {
+        let parsed = v
+            .split_once('x')
+            .and_then(|(w, h)| Some([w.parse::<f32>().ok()?, h.parse::<f32>().ok()?]));
+        match parsed {
+            Some([w, h]) if (200.0..=8000.0).contains(&w) && (200.0..=8000.0).contains(&h) => {
+                Ok([w, h])
+            }
+            _ => Err(format!(
+                "--size {v}: expected WxH in points, 200 to 8000 each (e.g. 390x844)"
+            )),
+        }
+    }
+
+    /// A finite number of `range` for flag `flag`; `what` says what is expected.
+    fn parse_in(
+        flag: &str,
+        v: &str,
+        range: std::ops::RangeInclusive<f64>,
+        what: &str,
+    ) -> Result<f64, String> {
+        let x: f64 = v.parse().map_err(|e| format!("{flag} {v}: {e}"))?;
+        if x.is_finite() && range.contains(&x) {
+            Ok(x)
+        } else {
+            Err(format!("{flag} {v}: expected {what}"))
+        }
+    }
+
+    fn parse_at_end(v: &str) -> Result<AtEnd, String> {
+        match v {
+            "pause" => Ok(AtEnd::Pause),
+            "continue" => Ok(AtEnd::Continue),
+            "loop" => Ok(AtEnd::Loop),
+            other => Err(format!(
+                "--at-end {other}: expected pause, continue or loop"
+            )),
+        }
+    }
+
+    /// `--seeds ITEM`: ITEM must name a table or figure.
+    fn check_seed_item(name: &str) -> Result<(), String> {
+        if brazo_sim::seeds::ITEMS.iter().any(|i| i.name == name) {
+            return Ok(());
+        }
+        let names: Vec<&str> = brazo_sim::seeds::ITEMS.iter().map(|i| i.name).collect();
+        Err(format!(
+            "--seeds {name}: no such table or figure; one of: {}",
+            names.join(", ")
+        ))
+    }
+
     /// `frames N, frame interval p50/p95/max ms, simulated t s, recorded points` on stderr.
     fn print_stats(slot: &std::sync::Mutex<Option<(Vec<f64>, f64, u64)>>) {
         let Some((mut v, t_s, points)) = slot
@@ -213,14 +223,8 @@ mod native {
         );
     }
 
-    pub fn main() -> ExitCode {
-        let args = match parse_args() {
-            Ok(a) => a,
-            Err(e) => {
-                eprintln!("{e}");
-                return ExitCode::from(2);
-            }
-        };
+    /// The scenario (`--scenario`, or the default preset) and the comparison (`--compare`).
+    fn inputs(args: &Args) -> Result<(Scenario, Option<Comparison>), String> {
         let scenario = match &args.scenario {
             // A path that exists is read as a file; a bare name may be a preset.
             Some(path) => brazo_sim::presets::read_scenario_source(path)
@@ -231,23 +235,105 @@ mod native {
                         .map_err(|e| format!("{}: {e}", path.display()))
                 }),
             None => brazo_app::default_scenario().map_err(|e| e.to_string()),
-        };
-        let scenario = match scenario {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("{e}");
-                return ExitCode::from(2);
-            }
-        };
+        }?;
         let comparison = if args.compare.is_empty() {
             None
         } else {
-            match brazo_app::compare::comparison_from_files(&args.compare) {
-                Ok(c) => Some(c),
-                Err(e) => {
-                    eprintln!("{e}");
-                    return ExitCode::from(2);
-                }
+            Some(brazo_app::compare::comparison_from_files(&args.compare)?)
+        };
+        Ok((scenario, comparison))
+    }
+
+    /// What the app is set up with before its first frame.
+    struct Startup {
+        args: Args,
+        comparison: Option<Comparison>,
+        restore: bool,
+        plan: Option<ScreenshotPlan>,
+        stats_out: brazo_app::FrameStatsSlot,
+    }
+
+    /// The app as the flags ask, before its first frame.
+    fn configure(
+        app: &mut BrazoApp,
+        cc: &eframe::CreationContext<'_>,
+        s: Startup,
+    ) -> Result<(), String> {
+        let args = s.args;
+        app.persist = s.plan.is_none();
+        if let (true, Some(storage)) = (s.restore, cc.storage) {
+            app.restore(storage);
+        }
+        if let Some(l) = &args.link {
+            app.open_link(l);
+        }
+        if let Some(c) = s.comparison {
+            app.open_comparison(c)?;
+        }
+        if let Some(v) = args.speed {
+            app.runner.speed = v;
+        }
+        if let Some(a) = args.at_end {
+            app.runner.at_end = a;
+        }
+        if let Some(t) = args.prerun_s {
+            // Simulate (and record) before the first frame: frame cost against run length.
+            app.runner.step_for(t);
+        }
+        if args.stats {
+            app.frame_intervals_s = Some(Vec::with_capacity(100_000));
+        }
+        if let Some(item) = args.seeds {
+            let index =
+                item.and_then(|name| brazo_sim::seeds::ITEMS.iter().position(|i| i.name == name));
+            let seeds = app.tools.get_mut::<brazo_app::seeds_panel::SeedsUi>();
+            let load = seeds.and_then(|s| {
+                s.open = true;
+                index.and_then(|i| s.select(i))
+            });
+            if let Some(brazo_app::seeds_panel::SeedsAction::Load(load)) = load {
+                app.load_seed_item(load);
+            }
+        }
+        if args.figures {
+            app.tools.open::<brazo_app::functions_panel::FunctionsUi>();
+        }
+        if args.roa {
+            app.tools.open::<brazo_app::roa::RoaUi>();
+        }
+        app.screenshot = s.plan;
+        app.on_exit_stats = Some(s.stats_out);
+        Ok(())
+    }
+
+    /// The scripted run's outcome: what the frames were to write, written or not.
+    fn scripted_result(slot: &std::sync::Mutex<Option<Result<(), String>>>) -> ExitCode {
+        let res = slot
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take();
+        match res {
+            Some(Ok(())) => ExitCode::SUCCESS,
+            Some(Err(e)) => {
+                eprintln!("brazo-app: {e}");
+                ExitCode::FAILURE
+            }
+            None => {
+                eprintln!("brazo-app: the window closed before the frames were done");
+                ExitCode::FAILURE
+            }
+        }
+    }
+
+    pub fn main() -> ExitCode {
+        let (args, (scenario, comparison)) = match parse_args().and_then(|a| {
+            let inputs = inputs(&a)?;
+            Ok((a, inputs))
+        }) {
+            Ok(x) => x,
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(2);
             }
         };
         let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
@@ -270,60 +356,21 @@ mod native {
             ..Default::default()
         };
         let explicit = args.scenario.is_some() || !args.compare.is_empty() || args.link.is_some();
-        let restore = !explicit && !wants_shot && !args.no_restore;
-        let link = args.link.clone();
-        let speed = args.speed;
-        let (at_end, prerun_s, stats) = (args.at_end, args.prerun_s, args.stats);
-        let (seeds, figures, roa) = (args.seeds.clone(), args.figures, args.roa);
+        let stats = args.stats;
         let intervals: brazo_app::FrameStatsSlot = Default::default();
-        let intervals_out = intervals.clone();
+        let startup = Startup {
+            restore: !explicit && !wants_shot && !args.no_restore,
+            args,
+            comparison,
+            plan,
+            stats_out: intervals.clone(),
+        };
         let run = eframe::run_native(
             "Brazo",
             options,
             Box::new(move |cc| {
                 let mut app = BrazoApp::new(cc, scenario)?;
-                app.persist = !wants_shot;
-                if let (true, Some(storage)) = (restore, cc.storage) {
-                    app.restore(storage);
-                }
-                if let Some(l) = &link {
-                    app.open_link(l);
-                }
-                if let Some(c) = comparison {
-                    app.open_comparison(c)?;
-                }
-                if let Some(s) = speed {
-                    app.runner.speed = s;
-                }
-                if let Some(a) = at_end {
-                    app.runner.at_end = a;
-                }
-                if let Some(t) = prerun_s {
-                    // Simulate (and record) before the first frame: frame cost against run length.
-                    app.runner.step_for(t);
-                }
-                if stats {
-                    app.frame_intervals_s = Some(Vec::with_capacity(100_000));
-                }
-                if let Some(item) = seeds {
-                    app.seeds.open = true;
-                    let index = item.and_then(|name| {
-                        brazo_sim::seeds::ITEMS.iter().position(|i| i.name == name)
-                    });
-                    if let Some(brazo_app::seeds_panel::SeedsAction::Load(load)) =
-                        index.and_then(|i| app.seeds.select(i))
-                    {
-                        app.load_seed_item(load);
-                    }
-                }
-                if figures {
-                    app.functions.open = true;
-                }
-                if roa {
-                    app.roa.open = true;
-                }
-                app.screenshot = plan;
-                app.on_exit_stats = Some(intervals_out);
+                configure(&mut app, cc, startup)?;
                 Ok(Box::new(app))
             }),
         );
@@ -335,21 +382,7 @@ mod native {
             return ExitCode::FAILURE;
         }
         if wants_shot {
-            let res = result_slot
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)
-                .take();
-            match res {
-                Some(Ok(())) => {}
-                Some(Err(e)) => {
-                    eprintln!("brazo-app: {e}");
-                    return ExitCode::FAILURE;
-                }
-                None => {
-                    eprintln!("brazo-app: the window closed before the frames were done");
-                    return ExitCode::FAILURE;
-                }
-            }
+            return scripted_result(&result_slot);
         }
         ExitCode::SUCCESS
     }

@@ -92,25 +92,7 @@ pub fn mini_plot_ui(ui: &mut Ui, rect: Rect, plot: &MiniPlot<'_>) {
         );
         return;
     }
-    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
-        (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        ),
-        |(a, b, c, d), (x, y)| (a.min(*x), b.max(*x), c.min(*y), d.max(*y)),
-    );
-    if x1 - x0 < 1e-12 {
-        x0 -= 0.5;
-        x1 += 0.5;
-    }
-    if y1 - y0 < 1e-12 * y1.abs().max(1.0) {
-        y0 -= 0.5 * y0.abs().max(1e-9);
-        y1 += 0.5 * y1.abs().max(1e-9);
-    }
-    let pad = 0.05 * (y1 - y0);
-    let (y0, y1) = (y0 - pad, y1 + pad);
+    let ([x0, x1], [y0, y1]) = ranges(&pts);
     let px = |x: f64| inner.left() + ((x - x0) / (x1 - x0)) as f32 * inner.width();
     let py = |y: f64| inner.bottom() - ((y - y0) / (y1 - y0)) as f32 * inner.height();
     let font = FontId::proportional(11.0);
@@ -160,7 +142,40 @@ pub fn mini_plot_ui(ui: &mut Ui, rect: Rect, plot: &MiniPlot<'_>) {
         font.clone(),
         text,
     );
-    let clip = painter.with_clip_rect(inner);
+    curves_ui(&painter.with_clip_rect(inner), plot, px, py);
+    legend_ui(&painter, rect, inner, plot, text);
+}
+
+/// The data's ranges, widened where they are degenerate, with 5 % room above and below.
+fn ranges(pts: &[(f64, f64)]) -> ([f64; 2], [f64; 2]) {
+    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), (x, y)| (a.min(*x), b.max(*x), c.min(*y), d.max(*y)),
+    );
+    if x1 - x0 < 1e-12 {
+        x0 -= 0.5;
+        x1 += 0.5;
+    }
+    if y1 - y0 < 1e-12 * y1.abs().max(1.0) {
+        y0 -= 0.5 * y0.abs().max(1e-9);
+        y1 += 0.5 * y1.abs().max(1e-9);
+    }
+    let pad = 0.05 * (y1 - y0);
+    ([x0, x1], [y0 - pad, y1 + pad])
+}
+
+/// Each curve's line (and dots), clipped to the plot.
+fn curves_ui(
+    clip: &egui::Painter,
+    plot: &MiniPlot<'_>,
+    px: impl Fn(f64) -> f32,
+    py: impl Fn(f64) -> f32,
+) {
     for c in &plot.curves {
         let color = to_color32(c.color);
         let line: Vec<Pos2> = c
@@ -182,6 +197,11 @@ pub fn mini_plot_ui(ui: &mut Ui, rect: Rect, plot: &MiniPlot<'_>) {
             }
         }
     }
+}
+
+/// The legend, right-aligned on the plot's top edge.
+fn legend_ui(painter: &egui::Painter, rect: Rect, inner: Rect, plot: &MiniPlot<'_>, text: Color32) {
+    let font = FontId::proportional(11.0);
     let mut lx = rect.right() - 8.0;
     // Curves with an empty label share the entry of one before them.
     for c in plot.curves.iter().rev().filter(|c| !c.label.is_empty()) {

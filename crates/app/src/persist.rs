@@ -130,4 +130,30 @@ impl BrazoApp {
             .map_or("", |p| p.0);
         storage.set_string(STORAGE_ORIGIN, origin.to_string());
     }
+
+    /// The browser's address bar, each frame: a link pasted into the same tab changes only
+    /// the fragment (no reload), and is opened; a page opened from a link keeps its address
+    /// a link to what it shows: after an edit (or a broken link's default) the fragment
+    /// follows, so a reload or a copy of the address bar reproduces the current setup.
+    #[cfg(target_arch = "wasm32")]
+    pub(crate) fn follow_address_bar(&mut self) {
+        let hash = crate::browser::location_hash();
+        if hash != self.last_hash {
+            self.last_hash = hash.clone();
+            if !hash.is_empty() {
+                self.open_link(&hash);
+            }
+        }
+        if !self.last_hash.is_empty()
+            && self.linked_scenario.as_ref() != Some(self.runner.scenario())
+        {
+            self.linked_scenario = Some(self.runner.scenario().clone());
+            if let Ok(fragment) = brazo_sim::link::encode_fragment(self.runner.scenario()) {
+                if fragment != self.last_hash {
+                    crate::browser::replace_hash(&fragment);
+                    self.last_hash = fragment;
+                }
+            }
+        }
+    }
 }

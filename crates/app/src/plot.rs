@@ -196,7 +196,7 @@ pub fn plot_ui(
     ui: &mut Ui,
     rect: Rect,
     state: &mut PlotState,
-    spec: PlotSpec<'_>,
+    mut spec: PlotSpec<'_>,
     series: &SharedSeries,
     extra: impl FnOnce(&mut Frame, [f64; 2], [f64; 2]),
 ) -> egui::Response {
@@ -207,10 +207,42 @@ pub fn plot_ui(
     );
     let id = ui.scope_id().with(("plot", spec.view.0));
     let response = ui.interact(inner, id, Sense::click_and_drag());
+    pan_and_zoom(ui, &response, inner, state);
+    let (x, y) = visible_ranges(state, &spec, inner);
+
+    let painter = ui.painter_at(rect);
+    let visuals = ui.visuals();
+    let bg = if visuals.dark_mode {
+        Color32::from_gray(18)
+    } else {
+        Color32::from_gray(250)
+    };
+    let text_color = visuals.text_color();
+    let axis_color = visuals.weak_text_color();
+    painter.rect_filled(inner, 0.0, bg);
+    let xstep = nice_step(x[1] - x[0], f64::from(inner.width() / 80.0));
+    let ystep = nice_step(y[1] - y[0], f64::from(inner.height() / 28.0));
+    let dark = visuals.dark_mode;
+    let frame = view_frame(ui, inner, &spec, [x, y], [xstep, ystep], dark, extra);
+    painter.add(egui_wgpu::Callback::new_paint_callback(
+        inner,
+        ViewCallback {
+            view: spec.view,
+            frame,
+            traces: std::mem::take(&mut spec.traces),
+            series: series.clone(),
+        },
+    ));
+    let colors = [text_color, axis_color];
+    axes(&painter, rect, inner, &spec, [x, y], [xstep, ystep], colors);
+    legend.paint(&painter, text_color);
+    response
+}
+
+/// Drag: pan; scroll or pinch: zoom about the pointer (shift: x only); double-click: fit.
+fn pan_and_zoom(ui: &Ui, response: &egui::Response, inner: Rect, state: &mut PlotState) {
     let inner_w = f64::from(inner.width().max(1.0));
     let inner_h = f64::from(inner.height().max(1.0));
-
-    // Interaction.
     if response.double_clicked() {
         state.auto = true;
     } else if response.dragged() {
@@ -250,6 +282,13 @@ pub fn plot_ui(
             }
         }
     }
+}
+
+/// The ranges shown: the state's (fitted to the data in auto mode, reset where degenerate),
+/// one axis widened for an equal aspect where the spec asks.
+fn visible_ranges(state: &mut PlotState, spec: &PlotSpec<'_>, inner: Rect) -> ([f64; 2], [f64; 2]) {
+    let inner_w = f64::from(inner.width().max(1.0));
+    let inner_h = f64::from(inner.height().max(1.0));
     if state.auto {
         let (bx, by) = spec.data_bounds;
         state.x = pad(bx, 0.0, 1e-9);
@@ -273,18 +312,19 @@ pub fn plot_ui(
         y = [cy - 0.5 * s * inner_h, cy + 0.5 * s * inner_h];
     }
 
-    let painter = ui.painter_at(rect);
-    let visuals = ui.visuals();
-    let bg = if visuals.dark_mode {
-        Color32::from_gray(18)
-    } else {
-        Color32::from_gray(250)
-    };
-    let text_color = visuals.text_color();
-    let axis_color = visuals.weak_text_color();
-    painter.rect_filled(inner, 0.0, bg);
+    (x, y)
+}
 
-    // The wgpu view.
+/// The wgpu view's frame: the grid, markers and bands, then what the caller adds (`extra`).
+fn view_frame(
+    ui: &Ui,
+    inner: Rect,
+    spec: &PlotSpec<'_>,
+    [x, y]: [[f64; 2]; 2],
+    [xstep, ystep]: [f64; 2],
+    dark: bool,
+    extra: impl FnOnce(&mut Frame, [f64; 2], [f64; 2]),
+) -> Frame {
     let ppp = ui.ctx().pixels_per_point();
     let left = (inner.left() * ppp).round();
     let top = (inner.top() * ppp).round();
@@ -293,9 +333,7 @@ pub fn plot_ui(
         ((inner.bottom() * ppp).round() - top).max(1.0),
     ];
     let mut frame = Frame::new(viewport_px, ppp, x, y);
-    let xstep = nice_step(x[1] - x[0], f64::from(inner.width() / 80.0));
-    let ystep = nice_step(y[1] - y[0], f64::from(inner.height() / 28.0));
-    let grid_rgb = if visuals.dark_mode { 0.05 } else { 0.75 };
+    let grid_rgb = if dark { 0.05 } else { 0.75 };
     frame.grid = Some(Grid {
         spacing: [xstep, if spec.log_y { ystep.max(1.0) } else { ystep }],
         color: [grid_rgb, grid_rgb, grid_rgb, 1.0],
@@ -322,17 +360,21 @@ pub fn plot_ui(
         .collect();
     frame.bands.extend(row_bands(spec.band_rows, ppp));
     extra(&mut frame, x, y);
-    painter.add(egui_wgpu::Callback::new_paint_callback(
-        inner,
-        ViewCallback {
-            view: spec.view,
-            frame,
-            traces: spec.traces,
-            series: series.clone(),
-        },
-    ));
+    frame
+}
 
-    // Axes, ticks, labels.
+/// The frame, ticks and their labels on both axes, the axis label and the title.
+fn axes(
+    painter: &egui::Painter,
+    rect: Rect,
+    inner: Rect,
+    spec: &PlotSpec<'_>,
+    [x, y]: [[f64; 2]; 2],
+    [xstep, ystep]: [f64; 2],
+    [text_color, axis_color]: [Color32; 2],
+) {
+    let inner_w = f64::from(inner.width().max(1.0));
+    let inner_h = f64::from(inner.height().max(1.0));
     let font = FontId::proportional(11.0);
     let to_px_x = |v: f64| inner.left() + ((v - x[0]) / (x[1] - x[0]) * inner_w) as f32;
     let to_px_y = |v: f64| inner.bottom() - ((v - y[0]) / (y[1] - y[0]) * inner_h) as f32;
@@ -403,8 +445,6 @@ pub fn plot_ui(
         FontId::proportional(12.0),
         text_color,
     );
-    legend.paint(&painter, text_color);
-    response
 }
 
 /// The legend's entries in rows: right-aligned on the title line where they fit beside the

@@ -10,12 +10,14 @@
 //! loads that start into the main views.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 
 use brazo_sim::sweep::{point_scenario, SweepCell};
 use brazo_sim::{Scenario, Session};
 use egui::{Color32, Rect, Sense, Ui};
 use web_time::{Duration, Instant};
+
+use crate::jobs::{Jobs, Work};
 
 /// Finest grid: `2^LEVELS + 1` points per axis.
 pub const LEVELS: u32 = 6;
@@ -64,107 +66,165 @@ fn signature(sc: &Scenario) -> Scenario {
     s
 }
 
-/// Starts per task (whole lane groups of the batch engine).
-#[cfg(not(target_arch = "wasm32"))]
+/// Starts per task: whole lane groups of the batch engine.
 const TASK: usize = 2 * brazo_sim::batch::LANES;
 
-/// The background computation of one map.
+/// The background computation of one map ([`crate::jobs`]).
 struct Job {
-    base: Arc<Scenario>,
-    /// The points in computing order: level by level, coarse first.
-    order: Arc<Vec<(usize, usize)>>,
-    /// Cells on the finest grid (row-major in `q1`), `None` until computed.
-    cells: Arc<Mutex<Vec<Option<SweepCell>>>>,
-    done: Arc<AtomicUsize>,
-    cancel: Arc<AtomicBool>,
-    threaded: bool,
-    /// Time-sliced state (wasm): the next point and the run in progress.
-    next: usize,
-    current: Option<(usize, Session)>,
+    jobs: Jobs<MapWork>,
     started: Instant,
     finished_at: Option<Duration>,
     engine: &'static str,
 }
 
-fn store(cells: &Mutex<Vec<Option<SweepCell>>>, at: (usize, usize), cell: SweepCell) {
-    let n = points_per_axis(LEVELS);
-    cells
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)[at.0 * n + at.1] = Some(cell);
+/// A map's work: the starts in computing order (level by level, coarse first), `TASK` of them
+/// a task, and the cells they give.
+struct MapWork {
+    base: Scenario,
+    order: Vec<(usize, usize)>,
+    /// Cells on the finest grid (row-major in `q1`), `None` until computed.
+    cells: Mutex<Vec<Option<SweepCell>>>,
+    done: AtomicUsize,
+    /// The batch engine for the base scenario, natively where it applies.
+    batch: Option<brazo_sim::batch::Batch>,
+}
+
+/// A task begun on the frame's thread: its next start and that start's run, if begun.
+struct MapTask {
+    task: usize,
+    next: usize,
+    run: Option<Session>,
+}
+
+impl MapWork {
+    fn store(&self, at: (usize, usize), cell: SweepCell) {
+        let n = points_per_axis(LEVELS);
+        self.cells
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)[at.0 * n + at.1] = Some(cell);
+        self.done.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// The starts of task `t`.
+    fn task(&self, t: usize) -> &[(usize, usize)] {
+        &self.order[t * TASK..((t + 1) * TASK).min(self.order.len())]
+    }
+}
+
+impl Work for MapWork {
+    type Partial = MapTask;
+
+    fn tasks(&self) -> usize {
+        self.order.len().div_ceil(TASK)
+    }
+
+    /// Natively: the batch engine on the task's lane groups (the scalar one where it does
+    /// not apply).
+    fn run(&self, t: usize, cancel: &AtomicBool) -> bool {
+        let task = self.task(t);
+        let points: Vec<(f64, f64)> = task
+            .iter()
+            .map(|&(i, j)| (angle_deg(i), angle_deg(j)))
+            .collect();
+        let result = match &self.batch {
+            Some(b) => brazo_sim::sweep::run_points(b, &self.base, &points),
+            None => points
+                .iter()
+                .map(|&(a, b)| brazo_sim::sweep::run_point(&self.base, a, b))
+                .collect(),
+        };
+        if cancel.load(Ordering::Relaxed) {
+            return false;
+        }
+        for (&at, cell) in task.iter().zip(result) {
+            self.store(at, cell);
+        }
+        true
+    }
+
+    fn begin(&self, t: usize) -> Option<MapTask> {
+        Some(MapTask {
+            task: t,
+            next: 0,
+            run: None,
+        })
+    }
+
+    /// In the browser: the task's starts one after the other, each a resumable scalar run.
+    fn advance(&self, m: &mut MapTask, deadline: Instant, cancel: &AtomicBool) -> bool {
+        let task = self.task(m.task);
+        while Instant::now() < deadline && !cancel.load(Ordering::Relaxed) {
+            let Some(&(i, j)) = task.get(m.next) else {
+                return true;
+            };
+            let (a, b) = (angle_deg(i), angle_deg(j));
+            let session = match &mut m.run {
+                Some(s) => s,
+                None => match Session::new(&point_scenario(&self.base, a, b)) {
+                    Ok(s) => m.run.insert(s),
+                    Err(_) => {
+                        self.store((i, j), failed(a, b));
+                        m.next += 1;
+                        continue;
+                    }
+                },
+            };
+            let mut failed_run = false;
+            while !session.finished() && Instant::now() < deadline {
+                if session.step_many(256.min(session.steps_left())).is_err() {
+                    failed_run = true;
+                    break;
+                }
+            }
+            if failed_run || session.finished() {
+                let cell = if failed_run {
+                    failed(a, b)
+                } else {
+                    let m = session.finish().ok().map(|_| session.metrics());
+                    SweepCell::from_report(a, b, m.as_ref())
+                };
+                self.store((i, j), cell);
+                m.run = None;
+                m.next += 1;
+            }
+        }
+        m.next >= task.len()
+    }
 }
 
 impl Job {
     fn new(base: Scenario) -> Self {
         let order: Vec<(usize, usize)> = (FIRST_LEVEL..=LEVELS).flat_map(new_points).collect();
         let n = points_per_axis(LEVELS);
-        let mut job = Self {
-            base: Arc::new(base),
-            order: Arc::new(order),
-            cells: Arc::new(Mutex::new(vec![None; n * n])),
-            done: Arc::new(AtomicUsize::new(0)),
-            cancel: Arc::new(AtomicBool::new(false)),
-            threaded: false,
-            next: 0,
-            current: None,
-            started: Instant::now(),
-            finished_at: None,
-            engine: "scalar engine, time slices",
-        };
-        job.spawn();
-        job
-    }
-
-    /// Native: worker threads (all cores but the UI's) take tasks of `TASK` points in order
-    /// and run them with the batch engine (the scalar one where it does not apply).
-    #[cfg(not(target_arch = "wasm32"))]
-    fn spawn(&mut self) {
-        let batch = brazo_sim::sweep::batch_for(&self.base).ok();
-        let (base, order, cells, done, cancel) = (
-            self.base.clone(),
-            self.order.clone(),
-            self.cells.clone(),
-            self.done.clone(),
-            self.cancel.clone(),
-        );
-        let engine = if batch.is_some() {
-            "batch engine, worker threads"
+        // The batch engine runs on worker threads; the browser's slices run scalar sessions.
+        let batch = if cfg!(target_arch = "wasm32") {
+            None
         } else {
-            "scalar engine, worker threads"
+            brazo_sim::sweep::batch_for(&base).ok()
         };
-        let tasks = self.order.len().div_ceil(TASK);
-        let started = crate::scan::spawn_workers("brazo-roa", tasks, &self.cancel, move |t| {
-            let task = &order[t * TASK..((t + 1) * TASK).min(order.len())];
-            let points: Vec<(f64, f64)> = task
-                .iter()
-                .map(|&(i, j)| (angle_deg(i), angle_deg(j)))
-                .collect();
-            let result = match &batch {
-                Some(b) => brazo_sim::sweep::run_points(b, &base, &points),
-                None => points
-                    .iter()
-                    .map(|&(a, b)| brazo_sim::sweep::run_point(&base, a, b))
-                    .collect(),
-            };
-            if cancel.load(Ordering::Relaxed) {
-                return false;
-            }
-            for (&at, cell) in task.iter().zip(result) {
-                store(&cells, at, cell);
-            }
-            done.fetch_add(task.len(), Ordering::Relaxed);
-            true
-        });
-        if !started {
-            return; // no thread: the frame's time slices do the work
+        let batched = batch.is_some();
+        let work = MapWork {
+            base,
+            order,
+            cells: Mutex::new(vec![None; n * n]),
+            done: AtomicUsize::new(0),
+            batch,
+        };
+        let jobs = Jobs::start(work, "brazo-roa");
+        let engine = match (jobs.threaded(), batched) {
+            (true, true) => "batch engine, worker threads",
+            (true, false) => "scalar engine, worker threads",
+            (false, _) => "scalar engine, time slices",
+        };
+        Self {
+            started: jobs.started,
+            jobs,
+            finished_at: None,
+            engine,
         }
-        self.threaded = true;
-        self.engine = engine;
     }
 
-    #[cfg(target_arch = "wasm32")]
-    fn spawn(&mut self) {}
-
-    /// Called every frame: on wasm (or without threads) works within `budget`.
+    /// Called every frame: in the browser (or without threads) works within `budget`.
     fn poll(&mut self, budget: Duration) {
         if self.is_finished() {
             if self.finished_at.is_none() {
@@ -172,60 +232,26 @@ impl Job {
             }
             return;
         }
-        if self.threaded {
-            return;
-        }
-        let deadline = Instant::now() + budget;
-        while Instant::now() < deadline {
-            if self.current.is_none() {
-                let Some(&(i, j)) = self.order.get(self.next) else {
-                    return;
-                };
-                let k = self.next;
-                self.next += 1;
-                match Session::new(&point_scenario(&self.base, angle_deg(i), angle_deg(j))) {
-                    Ok(s) => self.current = Some((k, s)),
-                    Err(_) => {
-                        store(&self.cells, (i, j), failed(angle_deg(i), angle_deg(j)));
-                        self.done.fetch_add(1, Ordering::Relaxed);
-                        continue;
-                    }
-                }
-            }
-            let Some((k, session)) = self.current.as_mut() else {
-                return;
-            };
-            let (i, j) = self.order[*k];
-            let mut failed_run = false;
-            while !session.finished() && Instant::now() < deadline {
-                if session.step_many(256.min(session.steps_left())).is_err() {
-                    failed_run = true;
-                }
-                if failed_run {
-                    break;
-                }
-            }
-            if failed_run || session.finished() {
-                let cell = if failed_run {
-                    failed(angle_deg(i), angle_deg(j))
-                } else {
-                    let m = session.finish().ok().map(|_| session.metrics());
-                    SweepCell::from_report(angle_deg(i), angle_deg(j), m.as_ref())
-                };
-                store(&self.cells, (i, j), cell);
-                self.done.fetch_add(1, Ordering::Relaxed);
-                self.current = None;
-            }
-        }
+        self.jobs.poll(budget);
+    }
+
+    /// The starts computed.
+    fn done(&self) -> usize {
+        self.jobs.work.done.load(Ordering::Relaxed)
+    }
+
+    /// The starts in all.
+    fn total(&self) -> usize {
+        self.jobs.work.order.len()
     }
 
     fn is_finished(&self) -> bool {
-        self.done.load(Ordering::Relaxed) >= self.order.len()
+        self.done() >= self.total()
     }
 
     /// The finest level whose points are all computed, if any.
     fn complete_level(&self) -> Option<u32> {
-        let done = self.done.load(Ordering::Relaxed);
+        let done = self.done();
         let mut total = 0;
         let mut best = None;
         for k in FIRST_LEVEL..=LEVELS {
@@ -235,12 +261,6 @@ impl Job {
             }
         }
         best
-    }
-}
-
-impl Drop for Job {
-    fn drop(&mut self) {
-        self.cancel.store(true, Ordering::Relaxed);
     }
 }
 
@@ -315,15 +335,17 @@ impl RoaUi {
 
     /// Share of the points computed (0–1).
     pub fn progress(&self) -> f64 {
-        self.job.as_ref().map_or(0.0, |j| {
-            j.done.load(Ordering::Relaxed) as f64 / j.order.len().max(1) as f64
-        })
+        self.job
+            .as_ref()
+            .map_or(0.0, |j| j.done() as f64 / j.total().max(1) as f64)
     }
 
     /// The computed cells (finest grid, row-major in `q1`).
     pub fn cells(&self) -> Vec<Option<SweepCell>> {
         self.job.as_ref().map_or_else(Vec::new, |j| {
-            j.cells
+            j.jobs
+                .work
+                .cells
                 .lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner)
                 .clone()
@@ -380,28 +402,10 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         ui.label("starting…");
         return None;
     };
-    let total = job.order.len();
-    let done = job.done.load(Ordering::Relaxed).min(total);
+    let total = job.total();
+    let done = job.done().min(total);
     let level = job.complete_level();
-    ui.horizontal_wrapped(|ui| {
-        let grid = level.map_or("—".to_string(), |k| {
-            let n = points_per_axis(k);
-            format!("{n} × {n}")
-        });
-        match job.finished_at {
-            Some(t) => ui.label(format!(
-                "{total} starts, grid {grid}, in {:.1} s ({})",
-                t.as_secs_f64(),
-                job.engine
-            )),
-            None => ui.label(format!(
-                "computing: {done} of {total} starts ({:.0} %), grid {grid} shown, {:.1} s ({})",
-                100.0 * done as f64 / total.max(1) as f64,
-                job.started.elapsed().as_secs_f64(),
-                job.engine
-            )),
-        };
-    });
+    status_ui(ui, job, total, done, level);
     ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).desired_height(6.0));
     // The cells, their colour scale and the texture are remade only when more points are
     // done (or a new job or theme began): a finished map costs no copy and no upload a frame.
@@ -478,25 +482,66 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
         Color32::WHITE,
     );
-    // Diverged cells carry a cross too (the colour alone is not enough for everyone).
     if block <= 4 {
-        let stroke = egui::Stroke::new(1.0, Color32::BLACK);
-        for i in (0..n).step_by(block) {
-            for j in (0..n).step_by(block) {
-                if let Some(c) = &cells[i * n + j] {
-                    if c.diverged {
-                        let p = to_screen(i, j);
-                        let d = (block as f32 * cell_w * 0.3).max(1.5);
-                        painter
-                            .line_segment([p + egui::vec2(-d, -d), p + egui::vec2(d, d)], stroke);
-                        painter
-                            .line_segment([p + egui::vec2(-d, d), p + egui::vec2(d, -d)], stroke);
-                    }
+        diverged_marks(&painter, &cells, n, block, to_screen, cell_w);
+    }
+    start_marker(&painter, rect, cell_w, n, scenario);
+    map_axes(&painter, rect, ui.visuals().text_color());
+    let action = pick_ui(&resp, rect, n, block, &cells, scenario);
+    roa.shown_cells = cells;
+    action
+}
+
+/// The map's status line: how far it is, on which grid, how long it took, on which engine.
+fn status_ui(ui: &mut Ui, job: &Job, total: usize, done: usize, level: Option<u32>) {
+    ui.horizontal_wrapped(|ui| {
+        let grid = level.map_or("—".to_string(), |k| {
+            let n = points_per_axis(k);
+            format!("{n} × {n}")
+        });
+        match job.finished_at {
+            Some(t) => ui.label(format!(
+                "{total} starts, grid {grid}, in {:.1} s ({})",
+                t.as_secs_f64(),
+                job.engine
+            )),
+            None => ui.label(format!(
+                "computing: {done} of {total} starts ({:.0} %), grid {grid} shown, {:.1} s ({})",
+                100.0 * done as f64 / total.max(1) as f64,
+                job.started.elapsed().as_secs_f64(),
+                job.engine
+            )),
+        };
+    });
+}
+
+/// A cross on every diverged point of the shown level (the colour alone is not enough for
+/// everyone).
+fn diverged_marks(
+    painter: &egui::Painter,
+    cells: &[Option<SweepCell>],
+    n: usize,
+    block: usize,
+    to_screen: impl Fn(usize, usize) -> egui::Pos2,
+    cell_w: f32,
+) {
+    let stroke = egui::Stroke::new(1.0, Color32::BLACK);
+    for i in (0..n).step_by(block) {
+        for j in (0..n).step_by(block) {
+            if let Some(c) = &cells[i * n + j] {
+                if c.diverged {
+                    let p = to_screen(i, j);
+                    let d = (block as f32 * cell_w * 0.3).max(1.5);
+                    painter.line_segment([p + egui::vec2(-d, -d), p + egui::vec2(d, d)], stroke);
+                    painter.line_segment([p + egui::vec2(-d, d), p + egui::vec2(d, -d)], stroke);
                 }
             }
         }
     }
-    // The current start.
+}
+
+/// The current start, ringed.
+fn start_marker(painter: &egui::Painter, rect: Rect, cell_w: f32, n: usize, scenario: &Scenario) {
     let q = scenario.initial_q_rad();
     if q.len() >= 2 {
         let f = |deg: f64| ((deg + 180.0) / 360.0 * (n - 1) as f64) as f32;
@@ -507,9 +552,11 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         painter.circle_stroke(p, 5.0, egui::Stroke::new(2.0, Color32::WHITE));
         painter.circle_stroke(p, 6.5, egui::Stroke::new(1.0, Color32::BLACK));
     }
-    // Axes: q1(0) along the bottom, q2(0) up the left side.
+}
+
+/// Axes: q1(0) along the bottom, q2(0) up the left side, from −180° to 180°.
+fn map_axes(painter: &egui::Painter, rect: Rect, ink: Color32) {
     let font = egui::FontId::proportional(11.0);
-    let ink = ui.visuals().text_color();
     for (k, label) in ["−180°", "0°", "180°"].into_iter().enumerate() {
         let frac = 0.5 * k as f32;
         let ax = [egui::Align::Min, egui::Align::Center, egui::Align::Max][k];
@@ -543,6 +590,19 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         font,
         ink,
     );
+}
+
+/// The map's hover text (the start under the pointer and what it gives) and click (run that
+/// start): the nearest computed point of the shown level, `block` cells apart.
+fn pick_ui(
+    resp: &egui::Response,
+    rect: Rect,
+    n: usize,
+    block: usize,
+    cells: &[Option<SweepCell>],
+    scenario: &Scenario,
+) -> Option<RoaAction> {
+    let cell_w = rect.width() / n as f32;
     let pick = |pos: egui::Pos2| {
         let i = ((pos.x - rect.left()) / cell_w)
             .floor()
@@ -581,7 +641,6 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
             )));
         }
     }
-    roa.shown_cells = cells;
     action
 }
 

@@ -5,7 +5,7 @@
 //! The rows are those of `brazo scan` (`value,joint,` then the metrics).
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 
 use brazo_sim::compare::set_number;
 use brazo_sim::metrics::{MetricsReport, METRIC_COLUMNS, METRIC_DOCS};
@@ -14,55 +14,13 @@ use brazo_sim::{Scenario, Session};
 use egui::Ui;
 use web_time::{Duration, Instant};
 
+use crate::jobs::{Jobs, Work};
 use crate::mini_plot::{mini_plot_ui, Curve, MiniPlot};
 
 /// Most values of one scan.
 pub const MAX_VALUES: usize = 64;
 
-/// Starts worker threads — one per core but the UI's, at most `tasks` — that take task
-/// indices `0..tasks` in order and run `work` on each, until the tasks are done, `cancel` is
-/// set, or `work` returns `false` (cancelled mid-task). The background frame of the scan and
-/// the region-of-attraction map. `false`: no thread could be started (the caller's frame
-/// time slices do the work instead).
-#[cfg(not(target_arch = "wasm32"))]
-pub fn spawn_workers(
-    name: &str,
-    tasks: usize,
-    cancel: &Arc<AtomicBool>,
-    work: impl Fn(usize) -> bool + Send + Sync + 'static,
-) -> bool {
-    let workers = std::thread::available_parallelism()
-        .map_or(1, |n| n.get().saturating_sub(1))
-        .clamp(1, tasks.max(1));
-    let next = Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    let work = Arc::new(work);
-    for _ in 0..workers {
-        let (next, cancel, work) = (next.clone(), cancel.clone(), work.clone());
-        let spawned = std::thread::Builder::new()
-            .name(name.into())
-            .spawn(move || loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= tasks || cancel.load(Ordering::Relaxed) || !work(i) {
-                    break;
-                }
-            });
-        if spawned.is_err() {
-            return false;
-        }
-    }
-    true
-}
-
-/// The wasm time slice of a frame that came `frame_dt_s` after the previous one: 30 % of it,
-/// 2–100 ms.
-pub fn slice_budget(frame_dt_s: f64) -> Duration {
-    let s = if frame_dt_s.is_finite() {
-        0.3 * frame_dt_s
-    } else {
-        0.0
-    };
-    Duration::from_secs_f64(s.clamp(0.002, 0.1))
-}
+pub use crate::jobs::slice_budget;
 
 /// What a finished run gave: its metrics (up to a failure) and the failure.
 #[derive(Clone, Debug)]
@@ -92,22 +50,80 @@ impl Outcome {
 /// Steps between checks of the cancel flag and the deadline.
 const CHUNK_STEPS: u64 = 1024;
 
-/// A set of runs computed off the frame: by worker threads natively, by time slices on wasm.
+/// A set of runs computed off the frame ([`crate::jobs`]: worker threads natively, time slices
+/// in the browser).
 pub struct Job {
     pub key: String,
     pub values: Vec<f64>,
+    jobs: Jobs<Runs>,
+    total_steps: u64,
+    pub started: Instant,
+}
+
+/// The runs of a job, one task each, and their outcomes.
+struct Runs {
     /// Each run's session, built once (a scan's while validating its values), taken by the
     /// worker or the time slice that runs it; or why it could not be built.
-    sessions: Arc<Vec<Slot>>,
-    results: Arc<Mutex<Vec<Option<Outcome>>>>,
-    cancel: Arc<AtomicBool>,
-    steps_done: Arc<AtomicU64>,
-    total_steps: u64,
-    /// Time-sliced state (wasm): the next run to start and the one in progress.
-    next: usize,
-    current: Option<(usize, Session)>,
-    threaded: bool,
-    pub started: Instant,
+    sessions: Vec<Slot>,
+    results: Mutex<Vec<Option<Outcome>>>,
+    steps_done: AtomicU64,
+}
+
+impl Runs {
+    fn store(&self, i: usize, o: Outcome) {
+        self.results
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)[i] = Some(o);
+    }
+}
+
+impl Work for Runs {
+    type Partial = (usize, Session);
+
+    fn tasks(&self) -> usize {
+        self.sessions.len()
+    }
+
+    fn run(&self, i: usize, cancel: &AtomicBool) -> bool {
+        match take_session(&self.sessions[i]) {
+            Ok(mut session) => match advance(&mut session, None, cancel, &self.steps_done) {
+                Some(o) => {
+                    self.store(i, o);
+                    true
+                }
+                None => false,
+            },
+            Err(e) => {
+                self.store(i, Outcome::failed(e));
+                true
+            }
+        }
+    }
+
+    fn begin(&self, i: usize) -> Option<(usize, Session)> {
+        match take_session(&self.sessions[i]) {
+            Ok(s) => Some((i, s)),
+            Err(e) => {
+                self.store(i, Outcome::failed(e));
+                None
+            }
+        }
+    }
+
+    fn advance(
+        &self,
+        (i, session): &mut (usize, Session),
+        deadline: Instant,
+        cancel: &AtomicBool,
+    ) -> bool {
+        match advance(session, Some(deadline), cancel, &self.steps_done) {
+            Some(o) => {
+                self.store(*i, o);
+                true
+            }
+            None => false,
+        }
+    }
 }
 
 /// Runs `session` for at most `budget_steps` steps or until `deadline`; `Some` when the run
@@ -198,91 +214,25 @@ impl Job {
             .map(|s| s.as_ref().map_or(0, Session::steps_left))
             .sum();
         let n = sessions.len();
-        let mut job = Self {
+        let runs = Runs {
+            sessions: sessions.into_iter().map(|s| Mutex::new(Some(s))).collect(),
+            results: Mutex::new(vec![None; n]),
+            steps_done: AtomicU64::new(0),
+        };
+        let jobs = Jobs::start(runs, "brazo-scan");
+        Self {
             key: key.to_string(),
             values,
-            sessions: Arc::new(sessions.into_iter().map(|s| Mutex::new(Some(s))).collect()),
-            results: Arc::new(Mutex::new(vec![None; n])),
-            cancel: Arc::new(AtomicBool::new(false)),
-            steps_done: Arc::new(AtomicU64::new(0)),
+            started: jobs.started,
+            jobs,
             total_steps,
-            next: 0,
-            current: None,
-            threaded: false,
-            started: Instant::now(),
-        };
-        job.spawn_workers();
-        job
-    }
-
-    /// Native: one worker per core but one (the UI keeps it), each taking the next run.
-    #[cfg(not(target_arch = "wasm32"))]
-    fn spawn_workers(&mut self) {
-        let (sessions, results, cancel, steps) = (
-            self.sessions.clone(),
-            self.results.clone(),
-            self.cancel.clone(),
-            self.steps_done.clone(),
-        );
-        let store = move |i: usize, o: Outcome| {
-            results
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)[i] = Some(o);
-        };
-        self.threaded = spawn_workers("brazo-scan", self.sessions.len(), &self.cancel, move |i| {
-            match take_session(&sessions[i]) {
-                Ok(mut session) => match advance(&mut session, None, &cancel, &steps) {
-                    Some(o) => {
-                        store(i, o);
-                        true
-                    }
-                    None => false,
-                },
-                Err(e) => {
-                    store(i, Outcome::failed(e));
-                    true
-                }
-            }
-        });
-    }
-
-    #[cfg(target_arch = "wasm32")]
-    fn spawn_workers(&mut self) {}
-
-    /// Called every frame: on wasm, works within `budget`; natively the workers do.
-    pub fn poll(&mut self, budget: Duration) {
-        if self.threaded || self.finished() || self.cancel.load(Ordering::Relaxed) {
-            return;
         }
-        let deadline = Instant::now() + budget;
-        while Instant::now() < deadline {
-            if self.current.is_none() {
-                let Some(slot) = self.sessions.get(self.next) else {
-                    return;
-                };
-                let i = self.next;
-                self.next += 1;
-                match take_session(slot) {
-                    Ok(s) => self.current = Some((i, s)),
-                    Err(e) => {
-                        self.results
-                            .lock()
-                            .unwrap_or_else(std::sync::PoisonError::into_inner)[i] =
-                            Some(Outcome::failed(e));
-                        continue;
-                    }
-                }
-            }
-            let Some((i, session)) = self.current.as_mut() else {
-                return;
-            };
-            if let Some(o) = advance(session, Some(deadline), &self.cancel, &self.steps_done) {
-                let i = *i;
-                self.results
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner)[i] = Some(o);
-                self.current = None;
-            }
+    }
+
+    /// Called every frame: in the browser, works within `budget`; natively the workers do.
+    pub fn poll(&mut self, budget: Duration) {
+        if !self.finished() {
+            self.jobs.poll(budget);
         }
     }
 
@@ -291,12 +241,15 @@ impl Job {
         if self.total_steps == 0 {
             return 1.0;
         }
-        (self.steps_done.load(Ordering::Relaxed) as f64 / self.total_steps as f64).min(1.0)
+        (self.jobs.work.steps_done.load(Ordering::Relaxed) as f64 / self.total_steps as f64)
+            .min(1.0)
     }
 
     /// The outcomes so far (`None`: not done yet).
     pub fn results(&self) -> Vec<Option<Outcome>> {
-        self.results
+        self.jobs
+            .work
+            .results
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
             .clone()
@@ -304,7 +257,9 @@ impl Job {
 
     /// Whether every run has ended.
     pub fn finished(&self) -> bool {
-        self.results
+        self.jobs
+            .work
+            .results
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
             .iter()
@@ -313,7 +268,7 @@ impl Job {
 
     /// Stops the work (the workers end at their next check).
     pub fn cancel(&self) {
-        self.cancel.store(true, Ordering::Relaxed);
+        self.jobs.cancel();
     }
 
     /// The rows of `brazo scan`: `value,joint,` then [`METRIC_COLUMNS`], then `status`.
@@ -333,12 +288,6 @@ impl Job {
             }
         }
         out
-    }
-}
-
-impl Drop for Job {
-    fn drop(&mut self) {
-        self.cancel();
     }
 }
 
@@ -453,7 +402,8 @@ pub fn scan_window(ctx: &egui::Context, scan: &mut ScanUi, base: &Scenario) {
     scan.open = open;
 }
 
-fn scan_ui(ui: &mut Ui, scan: &mut ScanUi, base: &Scenario) {
+/// The scan's settings: the key (every scannable key of `base`), its span and spacing.
+fn settings_ui(ui: &mut Ui, scan: &mut ScanUi, base: &Scenario) {
     let keys = scannable_keys(base);
     if scan.key.is_empty() || !keys.iter().any(|(k, _)| *k == scan.key) {
         if let Some((k, s)) = keys.first() {
@@ -503,6 +453,10 @@ fn scan_ui(ui: &mut Ui, scan: &mut ScanUi, base: &Scenario) {
         );
         ui.checkbox(&mut scan.log_spacing, "log spacing");
     });
+}
+
+fn scan_ui(ui: &mut Ui, scan: &mut ScanUi, base: &Scenario) {
+    settings_ui(ui, scan, base);
     ui.horizontal(|ui| {
         let running = scan.job.as_ref().is_some_and(|j| !j.finished());
         if running {

@@ -146,12 +146,9 @@ impl Dialogs for SystemDialogs {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PngPart {
     Window,
-    /// One of the four views, in [`crate::BrazoApp::view_rects`]' order.
+    /// One of the views, in [`crate::views::Views`]' order.
     View(usize),
 }
-
-/// The views' names, in [`crate::BrazoApp::view_rects`]' order (file names too).
-pub const VIEW_NAMES: [&str; 4] = ["arm", "phase", "lyapunov", "joints"];
 
 /// A PNG export waiting for its screenshot.
 struct PendingPng {

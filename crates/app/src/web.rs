@@ -63,6 +63,21 @@ impl WebHandle {
         self.runner.destroy();
     }
 
+    /// The number of scenario presets ([`Self::preset_digest`]'s indices).
+    #[wasm_bindgen]
+    pub fn preset_count(&self) -> usize {
+        brazo_sim::presets::PRESETS.len()
+    }
+
+    /// Preset `index` run to its end in this page, its line of the determinism digest
+    /// ([`brazo_sim::digest::preset_line`]): `scripts/check_determinism.sh` requires every
+    /// line to equal the native one, bit for bit. Runs on the page's thread (seconds).
+    #[wasm_bindgen]
+    pub fn preset_digest(&self, index: usize) -> Option<String> {
+        let (name, text) = brazo_sim::presets::PRESETS.get(index)?;
+        Some(brazo_sim::digest::preset_line(name, text, None))
+    }
+
     /// Test hook: `[x0, y0, x1, y1]` (CSS pixels) of the widget labelled `label`, if drawn.
     #[wasm_bindgen]
     pub fn widget_rect(&self, label: &str) -> Option<Vec<f32>> {
@@ -110,8 +125,9 @@ impl WebHandle {
         else {
             return Some(format!("no seed item {name}"));
         };
-        app.seeds.open = true;
-        if let Some(crate::seeds_panel::SeedsAction::Load(load)) = app.seeds.select(i) {
+        let seeds = app.tools.get_mut::<crate::seeds_panel::SeedsUi>()?;
+        seeds.open = true;
+        if let Some(crate::seeds_panel::SeedsAction::Load(load)) = seeds.select(i) {
             app.load_seed_item(load);
         }
         app.runner.config_error.clone()
@@ -124,7 +140,8 @@ impl WebHandle {
         self.runner
             .app_mut::<BrazoApp>()
             .and_then(|app| {
-                app.seeds.selected_cells().map(|cells| {
+                let seeds = app.tools.get::<crate::seeds_panel::SeedsUi>()?;
+                seeds.selected_cells().map(|cells| {
                     cells
                         .iter()
                         .map(|c| c.verdict.as_str())
@@ -151,13 +168,14 @@ impl WebHandle {
     pub fn start_scan(&self, key: &str, lo: f64, hi: f64, n: usize) -> Option<String> {
         let mut app = self.runner.app_mut::<BrazoApp>()?;
         let base = app.runner.scenario().clone();
-        app.scan.open = true;
-        app.scan.key = key.to_string();
-        app.scan.lo = lo;
-        app.scan.hi = hi;
-        app.scan.n = n;
-        app.scan.start(&base);
-        app.scan.error.clone()
+        let scan = app.tools.get_mut::<crate::scan::ScanUi>()?;
+        scan.open = true;
+        scan.key = key.to_string();
+        scan.lo = lo;
+        scan.hi = hi;
+        scan.n = n;
+        scan.start(&base);
+        scan.error.clone()
     }
 
     /// Test hook: the running scan's progress (0–1), or -1 without one.
@@ -165,7 +183,10 @@ impl WebHandle {
     pub fn scan_progress(&self) -> f64 {
         self.runner
             .app_mut::<BrazoApp>()
-            .and_then(|app| app.scan.job.as_ref().map(crate::scan::Job::progress))
+            .and_then(|app| {
+                let scan = app.tools.get::<crate::scan::ScanUi>()?;
+                scan.job.as_ref().map(crate::scan::Job::progress)
+            })
             .unwrap_or(-1.0)
     }
 
@@ -186,7 +207,7 @@ impl WebHandle {
             .map_or(0, |app| app.runner.trace.stride())
     }
 
-    /// Test hook: the four views' rects (CSS pixels), `[x0, y0, x1, y1]` each, flattened.
+    /// Test hook: the views' rects (CSS pixels), `[x0, y0, x1, y1]` each, flattened.
     #[wasm_bindgen]
     pub fn view_rects(&self) -> Vec<f32> {
         let Some(app) = self.runner.app_mut::<BrazoApp>() else {
@@ -196,7 +217,8 @@ impl WebHandle {
             .egui_ctx
             .as_ref()
             .map_or(1.0, egui::Context::zoom_factor);
-        app.view_rects
+        app.views
+            .rects
             .iter()
             .flat_map(|r| [r.min.x, r.min.y, r.max.x, r.max.y])
             .map(|v| v * zoom)
@@ -232,7 +254,7 @@ impl WebHandle {
                 app.request_png(&ctx, crate::share::PngPart::Window);
             }
             view => {
-                let i = crate::share::VIEW_NAMES.iter().position(|v| *v == view)?;
+                let i = app.views.names().iter().position(|v| *v == view)?;
                 let ctx = app.egui_ctx.clone()?;
                 app.request_png(&ctx, crate::share::PngPart::View(i));
             }
@@ -271,7 +293,9 @@ impl WebHandle {
     #[wasm_bindgen]
     pub fn set_roa_open(&self, open: bool) {
         if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
-            app.roa.open = open;
+            if let Some(roa) = app.tools.get_mut::<crate::roa::RoaUi>() {
+                roa.open = open;
+            }
         }
     }
 
@@ -280,7 +304,12 @@ impl WebHandle {
     pub fn roa_progress(&self) -> f64 {
         self.runner
             .app_mut::<BrazoApp>()
-            .map_or(0.0, |app| app.roa.progress())
+            .and_then(|app| {
+                app.tools
+                    .get::<crate::roa::RoaUi>()
+                    .map(crate::roa::RoaUi::progress)
+            })
+            .unwrap_or(0.0)
     }
 
     /// Test hook: the longest time one frame spent computing the region-of-attraction map
@@ -289,7 +318,11 @@ impl WebHandle {
     pub fn roa_longest_slice_ms(&self) -> f64 {
         self.runner
             .app_mut::<BrazoApp>()
-            .map_or(0.0, |app| app.roa.longest_slice.as_secs_f64() * 1e3)
+            .and_then(|app| {
+                let roa = app.tools.get::<crate::roa::RoaUi>()?;
+                Some(roa.longest_slice.as_secs_f64() * 1e3)
+            })
+            .unwrap_or(0.0)
     }
 
     /// Test hook: the run's simulated time (s).

@@ -11,7 +11,7 @@ use egui_kittest::Harness;
 /// The arm view's pixels (RGBA8, the harness renders at 1 point per pixel).
 fn arm_pixels(h: &mut Harness<'static, brazo_app::BrazoApp>) -> image::RgbaImage {
     let image = h.render().expect("render");
-    let rect = h.state().view_rects[0];
+    let rect = h.state().views.rects[0];
     let (x, y) = (rect.left() as u32, rect.top() as u32);
     let w = (rect.width() as u32).min(image.width() - x);
     let hgt = (rect.height() as u32).min(image.height() - y);
@@ -49,7 +49,7 @@ fn buap3_is_drawn_in_3d_orbits_and_toggles_to_the_side_view() {
     assert!(hi - lo > 40, "blue from {lo} to {hi}");
 
     // A drag across the view orbits the camera: the picture changes.
-    let rect = h.state().view_rects[0];
+    let rect = h.state().views.rects[0];
     let start = rect.center();
     h.drag_at(start);
     h.run();

@@ -268,16 +268,26 @@ fn the_spectrum_shows_every_run() {
     let mut h = compare_harness("compare_seed000_fig29_sliding_k", 1.0);
     h.get_by_label("τ spectrum").click();
     // A short joints view shows one plot at a time: the third.
-    h.state_mut().joints_shown = 2;
+    h.state_mut()
+        .views
+        .get_mut::<brazo_app::views::JointsView>()
+        .unwrap()
+        .shown = 2;
     h.run();
-    assert!(h.state().spectrum);
+    assert!(
+        h.state()
+            .views
+            .get::<brazo_app::views::JointsView>()
+            .unwrap()
+            .spectrum
+    );
     let image = h.render().expect("render");
     if let Some(dir) = std::env::var_os("BRAZO_TEST_PNG") {
         image
             .save(std::path::Path::new(&dir).join("compare_spectrum.png"))
             .expect("save");
     }
-    let view = h.state().view_rects[3];
+    let view = h.state().views.rects[3];
     let app = h.state();
     let colours: Vec<[u8; 3]> = app
         .compare

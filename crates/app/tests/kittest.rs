@@ -139,7 +139,7 @@ fn snapshots_of_each_view() {
         .threshold(2.0)
         .max_failed_pixels(2000);
     let names = ["arm", "phase", "lyapunov", "joints"];
-    for (name, rect) in names.iter().zip(h.state().view_rects) {
+    for (name, rect) in names.iter().zip(h.state().views.rects.clone()) {
         let x = (rect.left() * ppp) as u32;
         let y = (rect.top() * ppp) as u32;
         let w = ((rect.width() * ppp) as u32).min(image.width() - x);

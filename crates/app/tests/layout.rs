@@ -32,7 +32,7 @@ fn views_fit_every_window_and_nothing_is_cut_off() {
     for size in SIZES {
         let mut h = harness_sized(preset("feeding_circle.toml"), size);
         h.run();
-        let rects = h.state().view_rects;
+        let rects = h.state().views.rects.clone();
         for (i, r) in rects.iter().enumerate() {
             assert!(
                 r.width() >= 150.0 && r.height() >= 120.0,
@@ -62,7 +62,7 @@ fn a_phone_shows_the_views_first_and_the_controls_on_demand() {
         h.query_by_label("Save…").is_none(),
         "the controls start hidden"
     );
-    let arm = h.state().view_rects[0];
+    let arm = h.state().views.rects[0];
     assert!(arm.width() > 350.0, "the views take the width: {arm:?}");
     h.get_by_label("Controls").click();
     h.run();
@@ -73,7 +73,7 @@ fn a_phone_shows_the_views_first_and_the_controls_on_demand() {
     h.get_by_label("Views").click();
     h.run();
     assert!(!h.state().controls_open);
-    assert!(h.state().view_rects[0].width() > 350.0);
+    assert!(h.state().views.rects[0].width() > 350.0);
     // The bar's Play works over the views.
     h.get_by_label("Play").click();
     h.step();

@@ -15,24 +15,47 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
     h.run();
     h.get_by_label("Region of attraction…").click();
     h.run();
-    assert!(h.state().roa.open);
+    assert!(h.state().tools.get::<brazo_app::roa::RoaUi>().unwrap().open);
     // Frames go on while the workers compute; the map finishes.
     let started = std::time::Instant::now();
-    while h.state().roa.progress() < 1.0 {
+    while h
+        .state()
+        .tools
+        .get::<brazo_app::roa::RoaUi>()
+        .unwrap()
+        .progress()
+        < 1.0
+    {
         assert!(
             started.elapsed().as_secs() < 240,
             "the map did not finish: {:.0} %",
-            100.0 * h.state().roa.progress()
+            100.0
+                * h.state()
+                    .tools
+                    .get::<brazo_app::roa::RoaUi>()
+                    .unwrap()
+                    .progress()
         );
         h.step();
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     h.step();
-    let cells = h.state().roa.cells();
+    let cells = h
+        .state()
+        .tools
+        .get::<brazo_app::roa::RoaUi>()
+        .unwrap()
+        .cells();
     assert!(cells.iter().all(Option::is_some));
     assert!(cells.iter().flatten().any(|c| c.settled));
     // A click in the map's lower-left quarter loads that start: q1(0), q2(0) ≈ −90°.
-    let map = h.state().roa.map_rect.expect("the map is drawn");
+    let map = h
+        .state()
+        .tools
+        .get::<brazo_app::roa::RoaUi>()
+        .unwrap()
+        .map_rect
+        .expect("the map is drawn");
     let at = egui::pos2(
         map.left() + 0.25 * map.width(),
         map.bottom() - 0.25 * map.height(),
@@ -57,5 +80,14 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
         "start {q:?}"
     );
     // The map is kept: only the start changed.
-    assert!((h.state().roa.progress() - 1.0).abs() < 1e-12);
+    assert!(
+        (h.state()
+            .tools
+            .get::<brazo_app::roa::RoaUi>()
+            .unwrap()
+            .progress()
+            - 1.0)
+            .abs()
+            < 1e-12
+    );
 }

@@ -232,7 +232,7 @@ fn window_png_and_view_png_are_written() {
     assert!(!h.state().share.png_pending(), "the screenshot arrived");
     let bytes = std::fs::read(&file).expect("written");
     let img = image::load_from_memory(&bytes).expect("a PNG");
-    let r = h.state().view_rects[1];
+    let r = h.state().views.rects[1];
     let ppp = h.ctx.pixels_per_point();
     assert_eq!(img.width(), (r.width() * ppp).round() as u32);
     assert!(img.height() > 100);

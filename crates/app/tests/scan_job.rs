@@ -68,12 +68,26 @@ fn the_scan_window_runs_a_scan_from_the_ui() {
     // The window repaints while the scan runs: step frames rather than wait for quiet.
     h.step();
     h.step();
-    let job = h.state_mut().scan.job.as_mut().expect("a scan started");
+    let job = h
+        .state_mut()
+        .tools
+        .get_mut::<brazo_app::scan::ScanUi>()
+        .unwrap()
+        .job
+        .as_mut()
+        .expect("a scan started");
     wait(job);
     h.step();
     h.run();
     h.get_by_label("Copy CSV");
-    let job = h.state().scan.job.as_ref().unwrap();
+    let job = h
+        .state()
+        .tools
+        .get::<brazo_app::scan::ScanUi>()
+        .unwrap()
+        .job
+        .as_ref()
+        .unwrap();
     assert_eq!(job.key, "controller.lambda");
     assert_eq!(job.results().len(), 8);
 }

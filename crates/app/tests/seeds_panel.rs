@@ -17,7 +17,13 @@ fn open_seeds(h: &mut Harness<'static, BrazoApp>) {
 /// Steps frames until the selected item's table and finding are computed (worker threads).
 fn wait_done(h: &mut Harness<'static, BrazoApp>) {
     let start = std::time::Instant::now();
-    while !h.state().seeds.selected_done() {
+    while !h
+        .state()
+        .tools
+        .get::<brazo_app::seeds_panel::SeedsUi>()
+        .unwrap()
+        .selected_done()
+    {
         assert!(
             start.elapsed().as_secs() < 120,
             "the seed table was not computed"
@@ -58,7 +64,11 @@ fn table_5_loads_the_laws_and_shows_the_cells_of_brazo_tables() {
     let c = h.state().compare.as_ref().unwrap_or_else(|| {
         panic!(
             "compare mode opened: selected {:?}, error {:?}",
-            h.state().seeds.selected,
+            h.state()
+                .tools
+                .get::<brazo_app::seeds_panel::SeedsUi>()
+                .unwrap()
+                .selected,
             h.state().runner.config_error
         )
     });
@@ -71,7 +81,13 @@ fn table_5_loads_the_laws_and_shows_the_cells_of_brazo_tables() {
         .collect();
     let reports = brazo_sim::seeds::run_all(&specs);
     let want = brazo_sim::seeds::cells(specs, &reports).unwrap();
-    let got = h.state().seeds.selected_cells().expect("cells");
+    let got = h
+        .state()
+        .tools
+        .get::<brazo_app::seeds_panel::SeedsUi>()
+        .unwrap()
+        .selected_cells()
+        .expect("cells");
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(&want) {
         assert_eq!(g.ours, w.ours, "{} {}", w.spec.row, w.spec.column);
@@ -110,7 +126,11 @@ fn a_check_and_the_functions_panel() {
         h.state().runner.scenario().controller.kind.key(),
         "bounded_family",
         "selected {:?}, error {:?}",
-        h.state().seeds.selected,
+        h.state()
+            .tools
+            .get::<brazo_app::seeds_panel::SeedsUi>()
+            .unwrap()
+            .selected,
         h.state().runner.config_error
     );
     wait_done(&mut h);
@@ -122,7 +142,13 @@ fn a_check_and_the_functions_panel() {
         .find(|i| i.name == "Figures 1-2")
         .expect("Figures 1-2");
     click(&mut h, item);
-    assert!(h.state().functions.open);
+    assert!(
+        h.state()
+            .tools
+            .get::<brazo_app::functions_panel::FunctionsUi>()
+            .unwrap()
+            .open
+    );
     assert!(h
         .query_by_label_contains("Per joint: rule (30) and the motor limits")
         .is_some());

@@ -33,14 +33,26 @@ fn space_s_and_r_drive_the_run_and_f1_lists_them() {
     // F1: the help lists every shortcut.
     h.key_press(egui::Key::F1);
     h.run();
-    assert!(h.state().help_open);
+    assert!(
+        h.state()
+            .tools
+            .get::<brazo_app::tools::HelpUi>()
+            .unwrap()
+            .open
+    );
     for (key, what) in brazo_app::controls::SHORTCUTS {
         assert!(h.query_by_label(key).is_some(), "{key} is not listed");
         assert!(h.query_by_label(what).is_some(), "{what} is not listed");
     }
     h.key_press(egui::Key::F1);
     h.run();
-    assert!(!h.state().help_open);
+    assert!(
+        !h.state()
+            .tools
+            .get::<brazo_app::tools::HelpUi>()
+            .unwrap()
+            .open
+    );
 }
 
 #[test]

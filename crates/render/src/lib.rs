@@ -17,7 +17,9 @@
 /// The maths types of [`OrbitCamera::view_proj`] and friends.
 pub use glam;
 
+mod compile;
 mod frame;
+mod pipeline;
 mod renderer;
 pub mod scene3d;
 mod scene3d_renderer;

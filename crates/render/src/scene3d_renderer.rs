@@ -9,7 +9,9 @@ use std::collections::HashMap;
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::renderer::{srgb_from_linear, FrameBuffer};
+use crate::compile::srgb_from_linear;
+use crate::pipeline::{pipeline_layout, shader, PipelineSpec};
+use crate::renderer::FrameBuffer;
 use crate::scene3d::{Geometry, LineInstance, MeshInstance, Scene3d, Scene3dStats};
 use crate::ViewId;
 
@@ -72,6 +74,62 @@ impl Mesh {
 }
 
 /// A closed cylinder of radius 1 from z = 0 to z = 1: flat-shaded caps, smooth sides.
+
+/// The copy of an offscreen-drawn scene into a pass: the texture and sampler's bind group
+/// layout, the full-screen pipeline (premultiplied alpha over the pass) and the sampler.
+fn blit(
+    device: &wgpu::Device,
+    target_format: wgpu::TextureFormat,
+) -> (wgpu::BindGroupLayout, wgpu::RenderPipeline, wgpu::Sampler) {
+    let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("brazo-render scene3d blit"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    let blit_module = shader(device, "brazo-render blit.wgsl", BLIT_WGSL);
+    let blit_pipeline_layout =
+        pipeline_layout(device, "brazo-render scene3d blit", &[&blit_layout]);
+    let blit_pipeline = PipelineSpec {
+        label: "brazo-render scene3d blit",
+        layout: &blit_pipeline_layout,
+        module: &blit_module,
+        vertex: "vs_main",
+        fragment: "fs_main",
+        buffers: &[],
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        cull: None,
+        depth: None,
+        sample_count: 1,
+        format: target_format,
+        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+    }
+    .build(device);
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("brazo-render scene3d blit"),
+        mag_filter: wgpu::FilterMode::Nearest,
+        min_filter: wgpu::FilterMode::Nearest,
+        ..wgpu::SamplerDescriptor::default()
+    });
+
+    (blit_layout, blit_pipeline, sampler)
+}
+
 fn cylinder_mesh() -> (Vec<MeshVertex>, Vec<u16>) {
     let mut v = Vec::new();
     let mut idx = Vec::new();
@@ -214,53 +272,14 @@ impl Scene3dRenderer {
         target_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Self {
-        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("brazo-render scene3d globals"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<Globals>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("brazo-render scene3d blit"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("brazo-render scene3d.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(SCENE3D_WGSL.into()),
-        });
-        let blit_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("brazo-render blit.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(BLIT_WGSL.into()),
-        });
-        let scene_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("brazo-render scene3d"),
-            bind_group_layouts: &[Some(&globals_layout)],
-            immediate_size: 0,
-        });
+        let globals_layout = crate::pipeline::uniform_layout(
+            device,
+            "brazo-render scene3d globals",
+            size_of::<Globals>() as u64,
+            false,
+        );
+        let scene_module = shader(device, "brazo-render scene3d.wgsl", SCENE3D_WGSL);
+        let scene_layout = pipeline_layout(device, "brazo-render scene3d", &[&globals_layout]);
 
         let mesh_vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let mesh_instance_attrs = wgpu::vertex_attr_array![
@@ -285,123 +304,44 @@ impl Scene3dRenderer {
             attributes: &line_attrs,
         })];
 
-        let make = |label: &str,
-                    vs: &str,
-                    fs: &str,
-                    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-                    topology: wgpu::PrimitiveTopology,
-                    cull: Option<wgpu::Face>,
-                    depth_write: bool,
-                    blend: Option<wgpu::BlendState>| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&scene_layout),
-                vertex: wgpu::VertexState {
-                    module: &scene_module,
-                    entry_point: Some(vs),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology,
-                    cull_mode: cull,
-                    ..wgpu::PrimitiveState::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(depth_write),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: wgpu::StencilState::default(),
-                    bias: wgpu::DepthBiasState::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: sample_count,
-                    ..wgpu::MultisampleState::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &scene_module,
-                    entry_point: Some(fs),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: target_format,
-                        blend,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
         let blend = Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING);
         let triangles = wgpu::PrimitiveTopology::TriangleList;
         let back = Some(wgpu::Face::Back);
-        let opaque_pipeline = make(
-            "brazo-render scene3d opaque",
-            "vs_mesh",
-            "fs_mesh",
-            &mesh_buffers,
-            triangles,
-            back,
-            true,
-            None,
-        );
-        let translucent_pipeline = make(
-            "brazo-render scene3d translucent",
-            "vs_mesh",
-            "fs_mesh",
-            &mesh_buffers,
-            triangles,
-            back,
-            false,
+        let spec = PipelineSpec {
+            label: "brazo-render scene3d opaque",
+            layout: &scene_layout,
+            module: &scene_module,
+            vertex: "vs_mesh",
+            fragment: "fs_mesh",
+            buffers: &mesh_buffers,
+            topology: triangles,
+            cull: back,
+            depth: Some((DEPTH_FORMAT, true)),
+            sample_count,
+            format: target_format,
+            blend: None,
+        };
+        let opaque_pipeline = spec.build(device);
+        let translucent_pipeline = PipelineSpec {
+            label: "brazo-render scene3d translucent",
+            depth: Some((DEPTH_FORMAT, false)),
             blend,
-        );
-        let line_pipeline = make(
-            "brazo-render scene3d lines",
-            "vs_line",
-            "fs_line",
-            &line_buffers,
-            wgpu::PrimitiveTopology::TriangleStrip,
-            None,
-            false,
+            ..spec
+        }
+        .build(device);
+        let line_pipeline = PipelineSpec {
+            label: "brazo-render scene3d lines",
+            vertex: "vs_line",
+            fragment: "fs_line",
+            buffers: &line_buffers,
+            topology: wgpu::PrimitiveTopology::TriangleStrip,
+            cull: None,
+            depth: Some((DEPTH_FORMAT, false)),
             blend,
-        );
-
-        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("brazo-render scene3d blit"),
-            bind_group_layouts: &[Some(&blit_layout)],
-            immediate_size: 0,
-        });
-        let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("brazo-render scene3d blit"),
-            layout: Some(&blit_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &blit_module,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &blit_module,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("brazo-render scene3d blit"),
-            mag_filter: wgpu::FilterMode::Nearest,
-            min_filter: wgpu::FilterMode::Nearest,
-            ..wgpu::SamplerDescriptor::default()
-        });
+            ..spec
+        }
+        .build(device);
+        let (blit_layout, blit_pipeline, sampler) = blit(device, target_format);
 
         let (cv, ci) = cylinder_mesh();
         let (sv, si) = sphere_mesh();

@@ -220,17 +220,7 @@ pub fn parse_comparison(
         sc.validate().map_err(|e| spans.locate(e))?;
         Some(sc)
     };
-    let load = |name: &str| -> Result<Scenario, ConfigError> {
-        let text = resolve(name)?;
-        if is_comparison(&text) {
-            return Err(invalid(
-                "compare",
-                format!("{name} is a comparison; a run needs a scenario"),
-            ));
-        }
-        Scenario::from_toml_str(&text)
-            .map_err(|e| invalid(&format!("scenario \"{name}\""), e.to_string()))
-    };
+    let load = |name: &str| load_scenario(resolve, name);
     let base = match (&compare.base, own_base) {
         (Some(_), Some(_)) => {
             return Err(invalid(
@@ -241,85 +231,10 @@ pub fn parse_comparison(
         (Some(name), None) => Some(load(name)?),
         (None, own) => own,
     };
-    let mut runs = Vec::new();
-    if let Some(key) = &compare.vary {
-        if !compare.run.is_empty() {
-            return Err(invalid(
-                "compare.vary",
-                "give either compare.vary with values or [[compare.run]] entries, not both",
-            ));
-        }
-        let base = base.as_ref().ok_or_else(|| {
-            invalid(
-                "compare.vary",
-                "needs a base scenario (compare.base or scenario keys in this file)",
-            )
-        })?;
-        if compare.values.is_empty() {
-            return Err(invalid("compare.values", "list the values of compare.vary"));
-        }
-        if !compare.labels.is_empty() && compare.labels.len() != compare.values.len() {
-            return Err(invalid(
-                "compare.labels",
-                format!(
-                    "{} labels for {} values",
-                    compare.labels.len(),
-                    compare.values.len()
-                ),
-            ));
-        }
-        for (i, v) in compare.values.iter().enumerate() {
-            let label = compare
-                .labels
-                .get(i)
-                .cloned()
-                .unwrap_or_else(|| format!("{key} = {v}"));
-            let sc = set_key(base, key, v.clone()).map_err(|e| in_run(&label, e))?;
-            runs.push(CompareRun {
-                label,
-                scenario: sc,
-            });
-        }
-    } else {
-        for (i, r) in compare.run.iter().enumerate() {
-            let from = match &r.scenario {
-                Some(toml::Value::String(name)) => load(name)?,
-                Some(toml::Value::Table(keys)) => inline_scenario(keys).map_err(|e| {
-                    in_run(r.label.as_deref().unwrap_or(&format!("run {}", i + 1)), e)
-                })?,
-                Some(other) => {
-                    return Err(invalid(
-                        &format!("compare.run[{i}].scenario"),
-                        format!(
-                            "must be a preset name, a file or a table of scenario keys (found: {})",
-                            other.type_str()
-                        ),
-                    ))
-                }
-                None => base.clone().ok_or_else(|| {
-                    invalid(
-                        &format!("compare.run[{i}].scenario"),
-                        "names no scenario and the file has no base",
-                    )
-                })?,
-            };
-            let label = r.label.clone().unwrap_or_else(|| {
-                if from.name.is_empty() {
-                    format!("run {}", i + 1)
-                } else {
-                    from.name.clone()
-                }
-            });
-            let mut sc = from;
-            for (key, value) in &r.set {
-                sc = set_key(&sc, key, value.clone()).map_err(|e| in_run(&label, e))?;
-            }
-            runs.push(CompareRun {
-                label,
-                scenario: sc,
-            });
-        }
-    }
+    let runs = match &compare.vary {
+        Some(key) => varied_runs(&compare, key, base.as_ref())?,
+        None => listed_runs(&compare, base.as_ref(), &load)?,
+    };
     if runs.is_empty() {
         return Err(invalid(
             "compare",
@@ -341,6 +256,117 @@ pub fn parse_comparison(
         description: compare.description,
         runs,
     })
+}
+
+/// A run's named scenario (a preset or a file, by `resolve`): a scenario, not a comparison.
+fn load_scenario(
+    resolve: &dyn Fn(&str) -> Result<String, ConfigError>,
+    name: &str,
+) -> Result<Scenario, ConfigError> {
+    let text = resolve(name)?;
+    if is_comparison(&text) {
+        return Err(invalid(
+            "compare",
+            format!("{name} is a comparison; a run needs a scenario"),
+        ));
+    }
+    Scenario::from_toml_str(&text)
+        .map_err(|e| invalid(&format!("scenario \"{name}\""), e.to_string()))
+}
+
+/// The runs of `compare.vary = key` over `compare.values` on `base`.
+fn varied_runs(
+    compare: &CompareTable,
+    key: &str,
+    base: Option<&Scenario>,
+) -> Result<Vec<CompareRun>, ConfigError> {
+    let mut runs = Vec::new();
+    if !compare.run.is_empty() {
+        return Err(invalid(
+            "compare.vary",
+            "give either compare.vary with values or [[compare.run]] entries, not both",
+        ));
+    }
+    let base = base.ok_or_else(|| {
+        invalid(
+            "compare.vary",
+            "needs a base scenario (compare.base or scenario keys in this file)",
+        )
+    })?;
+    if compare.values.is_empty() {
+        return Err(invalid("compare.values", "list the values of compare.vary"));
+    }
+    if !compare.labels.is_empty() && compare.labels.len() != compare.values.len() {
+        return Err(invalid(
+            "compare.labels",
+            format!(
+                "{} labels for {} values",
+                compare.labels.len(),
+                compare.values.len()
+            ),
+        ));
+    }
+    for (i, v) in compare.values.iter().enumerate() {
+        let label = compare
+            .labels
+            .get(i)
+            .cloned()
+            .unwrap_or_else(|| format!("{key} = {v}"));
+        let sc = set_key(base, key, v.clone()).map_err(|e| in_run(&label, e))?;
+        runs.push(CompareRun {
+            label,
+            scenario: sc,
+        });
+    }
+    Ok(runs)
+}
+
+/// The runs of the `[[compare.run]]` entries, each from its scenario (or `base`) with its
+/// `set` keys.
+fn listed_runs(
+    compare: &CompareTable,
+    base: Option<&Scenario>,
+    load: &dyn Fn(&str) -> Result<Scenario, ConfigError>,
+) -> Result<Vec<CompareRun>, ConfigError> {
+    let mut runs = Vec::new();
+    for (i, r) in compare.run.iter().enumerate() {
+        let from = match &r.scenario {
+            Some(toml::Value::String(name)) => load(name)?,
+            Some(toml::Value::Table(keys)) => inline_scenario(keys)
+                .map_err(|e| in_run(r.label.as_deref().unwrap_or(&format!("run {}", i + 1)), e))?,
+            Some(other) => {
+                return Err(invalid(
+                    &format!("compare.run[{i}].scenario"),
+                    format!(
+                        "must be a preset name, a file or a table of scenario keys (found: {})",
+                        other.type_str()
+                    ),
+                ))
+            }
+            None => base.cloned().ok_or_else(|| {
+                invalid(
+                    &format!("compare.run[{i}].scenario"),
+                    "names no scenario and the file has no base",
+                )
+            })?,
+        };
+        let label = r.label.clone().unwrap_or_else(|| {
+            if from.name.is_empty() {
+                format!("run {}", i + 1)
+            } else {
+                from.name.clone()
+            }
+        });
+        let mut sc = from;
+        for (key, value) in &r.set {
+            sc = set_key(&sc, key, value.clone()).map_err(|e| in_run(&label, e))?;
+        }
+        runs.push(CompareRun {
+            label,
+            scenario: sc,
+        });
+    }
+    Ok(runs)
 }
 
 /// A run's inline `[compare.run.scenario]` table: the scenario, validated.

@@ -17,6 +17,7 @@
 pub mod batch;
 pub mod compare;
 pub mod control;
+pub mod digest;
 pub mod error;
 pub mod fmath;
 pub mod integrate;

@@ -1,0 +1,229 @@
+//! What the app does on behalf of its buttons, shortcuts, tool windows and links: load a
+//! scenario, a comparison or a Seeds item, open a file's text, export a PNG, copy a link.
+
+use brazo_sim::Scenario;
+
+use crate::{compare, controls, default_scenario, preset_index, runner, share, BrazoApp};
+
+impl BrazoApp {
+    /// Replaces the run with `scenario` (leaving compare mode); false, with the reason in
+    /// `runner.config_error`, when it does not build.
+    pub fn load_scenario(&mut self, scenario: Scenario) -> bool {
+        self.compare = None;
+        let ok = self.runner.apply(runner::Edit::Replace {
+            scenario: Box::new(scenario),
+            note: None,
+        });
+        if ok {
+            self.controls.preset = preset_index(self.runner.scenario());
+            self.origin_preset = self.controls.preset.or(self.origin_preset);
+            self.views.fit_all();
+        }
+        ok
+    }
+
+    /// The file name stem of the current scenario.
+    pub(crate) fn stem(&self) -> String {
+        share::file_stem(&self.runner.scenario().name)
+    }
+
+    /// The text of an opened file: a scenario (or a comparison of presets) replaces the run.
+    pub(crate) fn open_text(&mut self, name: &str, text: &str) {
+        if brazo_sim::compare::is_comparison(text) {
+            match compare::comparison_from_presets(text).and_then(|c| self.open_comparison(c)) {
+                Ok(()) => self.share.message = Some((format!("opened {name}"), false)),
+                Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+            }
+            return;
+        }
+        match brazo_sim::load(text) {
+            Ok(l) => {
+                if self.load_scenario(l.scenario) {
+                    self.share.message = Some((format!("opened {name}"), false));
+                } else {
+                    let e = self.runner.config_error.take().unwrap_or_default();
+                    self.share.message = Some((format!("{name}: {e}"), true));
+                }
+            }
+            Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+        }
+    }
+
+    /// The preset the setup came from, loaded again (the default preset when none).
+    pub fn reset_to_preset(&mut self) {
+        let text = self
+            .origin_preset
+            .and_then(|i| brazo_sim::presets::PRESETS.get(i))
+            .map(|p| p.1);
+        let sc = match text {
+            Some(t) => Scenario::from_toml_str(t),
+            None => default_scenario(),
+        };
+        match sc {
+            Ok(sc) => {
+                self.load_scenario(sc);
+                self.banner = None;
+            }
+            Err(e) => self.share.message = Some((e.to_string(), true)),
+        }
+    }
+
+    /// Asks for a PNG of the window or of one view.
+    pub fn request_png(&mut self, ctx: &egui::Context, part: share::PngPart) {
+        let (rect, suffix) = match part {
+            share::PngPart::Window => (ctx.content_rect(), "window".to_string()),
+            share::PngPart::View(i) => (
+                self.views
+                    .rects
+                    .get(i)
+                    .copied()
+                    .unwrap_or(egui::Rect::NOTHING),
+                self.views
+                    .names()
+                    .get(i)
+                    .copied()
+                    .unwrap_or("view")
+                    .to_string(),
+            ),
+        };
+        let name = format!("{}_{suffix}.png", self.stem());
+        self.share.request_png(part, rect, name);
+        ctx.request_repaint();
+    }
+
+    /// Copies the run's link to the clipboard (and, in the browser, puts it in the address bar).
+    pub fn copy_link(&mut self, ctx: &egui::Context) {
+        #[cfg(target_arch = "wasm32")]
+        let base = browser::page_base();
+        #[cfg(not(target_arch = "wasm32"))]
+        let base = brazo_sim::link::DEFAULT_BASE.to_string();
+        match self.link(&base) {
+            Ok(link) => {
+                self.share.message =
+                    Some((format!("link copied ({} characters)", link.len()), false));
+                #[cfg(target_arch = "wasm32")]
+                if let Some((_, fragment)) = link.split_once('#') {
+                    browser::replace_hash(fragment);
+                    self.last_hash = fragment.to_string();
+                }
+                ctx.copy_text(link);
+            }
+            Err(e) => self.share.message = Some((e, true)),
+        }
+    }
+
+    /// Opens compare mode on `comparison` (its first run selected).
+    ///
+    /// # Errors
+    /// A run that does not build; the current run is kept.
+    pub fn open_comparison(
+        &mut self,
+        comparison: brazo_sim::compare::Comparison,
+    ) -> Result<(), String> {
+        let (main, state) = compare::CompareState::open(comparison)?;
+        let (speed, at_end, running) = (self.runner.speed, self.runner.at_end, self.runner.running);
+        self.runner = main;
+        self.runner.speed = speed;
+        self.runner.at_end = at_end;
+        self.runner.running = running;
+        for s in &mut self.compare.insert(state).others {
+            s.runner.speed = speed;
+            s.runner.at_end = at_end;
+        }
+        self.controls.preset = preset_index(self.runner.scenario());
+        self.views.fit_all();
+        Ok(())
+    }
+
+    /// Acts on a keyboard shortcut (the same as the buttons it names).
+    pub fn apply_shortcut(&mut self, key: controls::Shortcut) {
+        use controls::Shortcut;
+        match key {
+            Shortcut::PlayPause => controls::play_pause(&mut self.runner),
+            Shortcut::Reset => match &mut self.compare {
+                Some(c) => {
+                    let running = self.runner.running;
+                    c.reset_all(&mut self.runner);
+                    self.runner.running = running;
+                }
+                None => self.runner.reset(),
+            },
+            Shortcut::Step => {
+                self.runner.running = false;
+                match &mut self.compare {
+                    Some(c) => c.step_all(&mut self.runner, 0.01),
+                    None => {
+                        self.runner.step_for(0.01);
+                    }
+                }
+            }
+            Shortcut::Help => {
+                if let Some(help) = self.tools.get_mut::<crate::tools::HelpUi>() {
+                    help.open = !help.open;
+                }
+            }
+        }
+    }
+
+    /// Loads what a Seeds item names: a preset, a comparison preset or the functions panel.
+    pub fn load_seed_item(&mut self, load: brazo_sim::seeds::Load) {
+        use brazo_sim::seeds::Load;
+        let result = match load {
+            Load::Scenario(name) => match brazo_sim::presets::preset(name)
+                .ok_or_else(|| format!("preset {name} is missing"))
+                .and_then(|t| Scenario::from_toml_str(t).map_err(|e| e.to_string()))
+            {
+                Ok(sc) => {
+                    if self.load_scenario(sc) {
+                        Ok(())
+                    } else {
+                        Err(self.runner.config_error.clone().unwrap_or_default())
+                    }
+                }
+                Err(e) => Err(e),
+            },
+            Load::Compare(name) => brazo_sim::presets::preset(name)
+                .ok_or_else(|| format!("comparison {name} is missing"))
+                .and_then(compare::comparison_from_presets)
+                .and_then(|c| self.open_comparison(c)),
+            Load::Functions => {
+                self.tools.open::<crate::functions_panel::FunctionsUi>();
+                Ok(())
+            }
+            Load::Nothing => Ok(()),
+        };
+        if let Err(e) = result {
+            self.runner.config_error = Some(e);
+        }
+    }
+
+    /// Compare mode with the current run and a copy of it.
+    pub fn start_comparing(&mut self) {
+        if self.compare.is_some() {
+            return;
+        }
+        let sc = self.runner.scenario().clone();
+        let label = if sc.name.is_empty() {
+            "run 1".to_string()
+        } else {
+            sc.name.clone()
+        };
+        let c = brazo_sim::compare::Comparison {
+            title: "comparison".into(),
+            description: None,
+            runs: vec![
+                brazo_sim::compare::CompareRun {
+                    label: label.clone(),
+                    scenario: sc.clone(),
+                },
+                brazo_sim::compare::CompareRun {
+                    label: format!("{label} (copy)"),
+                    scenario: sc,
+                },
+            ],
+        };
+        if let Err(e) = self.open_comparison(c) {
+            self.runner.config_error = Some(e);
+        }
+    }
+}

@@ -1,0 +1,148 @@
+//! The app's one background-job engine: work split into tasks and computed off the frame —
+//! natively by worker threads (one per core but the UI's, each task whole), in the browser by
+//! time slices of the frame (each task resumable, a slice at most its budget) — and cancelled
+//! when dropped. The scan and the Seeds window's tables ([`crate::scan::Job`]) and the
+//! region-of-attraction map ([`crate::roa`]) run on it; each says what a task is ([`Work`]) and
+//! keeps its results in its own shared state.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use web_time::{Duration, Instant};
+
+/// Work split into tasks `0..tasks()`, each storing its own result.
+pub trait Work: Send + Sync + 'static {
+    /// A task in progress on the frame's thread (the browser's time slices).
+    type Partial;
+    /// The number of tasks.
+    fn tasks(&self) -> usize;
+    /// Task `t`, whole, on a worker thread; `false` when it stopped on `cancel` (nothing
+    /// stored).
+    fn run(&self, t: usize, cancel: &AtomicBool) -> bool;
+    /// Task `t` begun on the frame's thread: its state, or `None` when it ended at once (a
+    /// run that could not be built, its failure stored).
+    fn begin(&self, t: usize) -> Option<Self::Partial>;
+    /// Advances a begun task until `deadline` (or `cancel`): `true` when it ended, its
+    /// result stored.
+    fn advance(&self, task: &mut Self::Partial, deadline: Instant, cancel: &AtomicBool) -> bool;
+}
+
+/// A [`Work`] being computed.
+pub struct Jobs<W: Work> {
+    /// The work and its results.
+    pub work: Arc<W>,
+    cancel: Arc<AtomicBool>,
+    /// Worker threads compute it (natively); otherwise [`Self::poll`]'s time slices do.
+    threaded: bool,
+    /// Time-sliced state: the next task to begin and the one in progress.
+    next: usize,
+    current: Option<W::Partial>,
+    /// When it started.
+    pub started: Instant,
+}
+
+impl<W: Work> Jobs<W> {
+    /// Starts `work`: on worker threads named `name` where threads can be started, else by
+    /// the time slices of [`Self::poll`].
+    pub fn start(work: W, name: &str) -> Self {
+        let work = Arc::new(work);
+        let cancel = Arc::new(AtomicBool::new(false));
+        let threaded = spawn(name, &work, &cancel);
+        Self {
+            work,
+            cancel,
+            threaded,
+            next: 0,
+            current: None,
+            started: Instant::now(),
+        }
+    }
+
+    /// Whether worker threads compute the work.
+    pub fn threaded(&self) -> bool {
+        self.threaded
+    }
+
+    /// Called every frame: without worker threads, computes for at most `budget` (the task
+    /// in hand may run over by its last chunk of steps).
+    pub fn poll(&mut self, budget: Duration) {
+        if self.threaded || self.cancel.load(Ordering::Relaxed) {
+            return;
+        }
+        let deadline = Instant::now() + budget;
+        while Instant::now() < deadline {
+            match &mut self.current {
+                Some(task) => {
+                    if self.work.advance(task, deadline, &self.cancel) {
+                        self.current = None;
+                    }
+                }
+                None => {
+                    if self.next >= self.work.tasks() {
+                        return;
+                    }
+                    self.current = self.work.begin(self.next);
+                    self.next += 1;
+                }
+            }
+        }
+    }
+
+    /// Stops the work (the workers end at their next check).
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+}
+
+impl<W: Work> Drop for Jobs<W> {
+    fn drop(&mut self) {
+        self.cancel();
+    }
+}
+
+/// Natively: worker threads — one per core but the UI's, at most one a task — that take the
+/// tasks in order until they are done, `cancel` is set or a task stops on it. `false`: no
+/// thread could be started (the time slices do the work instead); where only some could, they
+/// take every task between them.
+#[cfg(not(target_arch = "wasm32"))]
+fn spawn<W: Work>(name: &str, work: &Arc<W>, cancel: &Arc<AtomicBool>) -> bool {
+    let tasks = work.tasks();
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get().saturating_sub(1))
+        .clamp(1, tasks.max(1));
+    let next = Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let mut started = 0;
+    for _ in 0..workers {
+        let (next, cancel, work) = (next.clone(), cancel.clone(), work.clone());
+        let spawned = std::thread::Builder::new()
+            .name(name.into())
+            .spawn(move || loop {
+                let t = next.fetch_add(1, Ordering::Relaxed);
+                if t >= tasks || cancel.load(Ordering::Relaxed) || !work.run(t, &cancel) {
+                    break;
+                }
+            });
+        if spawned.is_err() {
+            break;
+        }
+        started += 1;
+    }
+    started > 0
+}
+
+/// The browser has no threads (the page's own; Web Workers are another issue's).
+#[cfg(target_arch = "wasm32")]
+fn spawn<W: Work>(_name: &str, _work: &Arc<W>, _cancel: &Arc<AtomicBool>) -> bool {
+    false
+}
+
+/// The time slice of a frame that came `frame_dt_s` after the previous one: 30 % of it,
+/// 2–100 ms (with the simulation's half, a frame stays under twice what drawing alone costs).
+pub fn slice_budget(frame_dt_s: f64) -> Duration {
+    let s = if frame_dt_s.is_finite() {
+        0.3 * frame_dt_s
+    } else {
+        0.0
+    };
+    Duration::from_secs_f64(s.clamp(0.002, 0.1))
+}
