@@ -94,7 +94,7 @@ impl BrazoApp {
     /// Copies the run's link to the clipboard (and, in the browser, puts it in the address bar).
     pub fn copy_link(&mut self, ctx: &egui::Context) {
         #[cfg(target_arch = "wasm32")]
-        let base = browser::page_base();
+        let base = crate::browser::page_base();
         #[cfg(not(target_arch = "wasm32"))]
         let base = brazo_sim::link::DEFAULT_BASE.to_string();
         match self.link(&base) {
@@ -103,7 +103,7 @@ impl BrazoApp {
                     Some((format!("link copied ({} characters)", link.len()), false));
                 #[cfg(target_arch = "wasm32")]
                 if let Some((_, fragment)) = link.split_once('#') {
-                    browser::replace_hash(fragment);
+                    crate::browser::replace_hash(fragment);
                     self.last_hash = fragment.to_string();
                 }
                 ctx.copy_text(link);

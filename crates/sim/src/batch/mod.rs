@@ -343,6 +343,13 @@ fn sin_cos_lanes_as<const FAST: bool>(x: &[F], s: &mut [F], c: &mut [F]) {
     }
 }
 
+/// The numerics are a const parameter of the lane loop in optimised builds (two copies, each
+/// with its branches folded: the fast numerics' loop ran 10 % slower, the exact one up to 4 %,
+/// with the choice a run-time argument of one copy, by instruction counts of `brazo sweep`),
+/// and a run-time argument of one copy where debug assertions are on (the dev and test
+/// profile, where brazo-sim is still optimised): half the lane loops to compile — the copies,
+/// robots × laws × instruction sets, are most of brazo-sim's compile time — for the same
+/// operations in the same order, so the same bits.
 fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
     e: &Engine<R, N>,
     law: &W,
@@ -351,29 +358,36 @@ fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
     level: Level,
     numerics: Numerics,
 ) -> Vec<LaneOutcome> {
-    match numerics {
-        Numerics::Exact => run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level),
-        Numerics::Fast => run_chunk_as::<R, W, N, true>(e, law, q0, dq0, level),
+    let fast = numerics == Numerics::Fast;
+    #[cfg(debug_assertions)]
+    return run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level, fast);
+    #[cfg(not(debug_assertions))]
+    if fast {
+        run_chunk_as::<R, W, N, true>(e, law, q0, dq0, level, true)
+    } else {
+        run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level, false)
     }
 }
 
+/// The lane loop of `level` (`FAST` and `fast` as [`run_chunk`] says).
 fn run_chunk_as<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
     e: &Engine<R, N>,
     law: &W,
     q0: V<N>,
     dq0: V<N>,
     level: Level,
+    fast: bool,
 ) -> Vec<LaneOutcome> {
     match level {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `Level::best` found these features on this CPU.
         #[allow(unsafe_code)]
-        Level::Avx512 => unsafe { avx512::chunk::<R, W, N, FAST>(e, law, q0, dq0) },
+        Level::Avx512 => unsafe { avx512::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
         #[allow(unsafe_code)]
-        Level::Avx2 => unsafe { avx2::chunk::<R, W, N, FAST>(e, law, q0, dq0) },
-        Level::Baseline => baseline::chunk::<R, W, N, FAST>(e, law, q0, dq0),
+        Level::Avx2 => unsafe { avx2::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast) },
+        Level::Baseline => baseline::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast),
     }
 }
 
@@ -554,13 +568,16 @@ $(#[target_feature(enable = $features)])?
     law: &W,
     q0: V<N>,
     dq0: V<N>,
+    fast: bool,
 ) -> Vec<LaneOutcome> {
+    // Optimised builds: the const, folded; with debug assertions, the argument (`run_chunk`).
+    let fast = if cfg!(debug_assertions) { fast } else { FAST };
     let stage = Stage {
         e,
         law,
         trig: LaneTrig {
-            sin_cos: |x| if FAST { sin_cos_fast(x) } else { sin_cos(x) },
-            fast: FAST,
+            sin_cos: move |x| if fast { sin_cos_fast(x) } else { sin_cos(x) },
+            fast,
         },
         friction: splat_v(&e.friction),
     };
