@@ -570,8 +570,7 @@ $(#[target_feature(enable = $features)])?
     dq0: V<N>,
     fast: bool,
 ) -> Vec<LaneOutcome> {
-    // Optimised builds: the const, folded; with debug assertions, the argument (`run_chunk`).
-    let fast = if cfg!(debug_assertions) { fast } else { FAST };
+    let fast = if cfg!(debug_assertions) { fast } else { FAST }; // `run_chunk` says why
     let stage = Stage {
         e,
         law,
@@ -581,9 +580,7 @@ $(#[target_feature(enable = $features)])?
         },
         friction: splat_v(&e.friction),
     };
-    let h = e.step_s;
-    let half = 0.5 * h;
-    let w = h / 6.0;
+    let (h, half, w) = (e.step_s, 0.5 * e.step_s, e.step_s / 6.0);
     let sampled = e.period > 0;
     let (mut q, mut dq) = (q0, dq0);
     let mut fail = Failures::<N> {
