@@ -2,54 +2,19 @@
 // preset run to its end by the page's wasm (WebHandle.preset_digest), one line a preset, as
 // the native `preset_digest` example prints them. scripts/check_determinism.sh compares the two.
 // Usage: node digest.mjs DIST_DIR > browser.txt ; progress and errors on stderr.
-import { chromium } from "playwright-core";
-import { spawn } from "node:child_process";
-import { mkdtempSync, existsSync } from "node:fs";
-import { createServer } from "node:net";
-import { tmpdir } from "node:os";
+import { existsSync } from "node:fs";
 import path from "node:path";
+
+import { launch, serve } from "./serve.mjs";
 
 const dist = path.resolve(process.argv[2] || "web/dist");
 
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const srv = createServer();
-    srv.listen(0, "127.0.0.1", () => {
-      const { port } = srv.address();
-      srv.close(() => resolve(port));
-    });
-    srv.on("error", reject);
-  });
-}
-
-async function waitForServer(url, ms) {
-  const end = Date.now() + ms;
-  while (Date.now() < end) {
-    try {
-      const r = await fetch(url);
-      if (r.ok) return;
-    } catch { /* not up yet */ }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`server at ${url} did not start`);
-}
-
 async function main() {
   if (!existsSync(path.join(dist, "index.html"))) throw new Error(`no ${dist}/index.html: run web/build.sh`);
-  const port = await freePort();
-  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dist],
-    { stdio: "ignore" });
-  const url = `http://127.0.0.1:${port}/`;
+  const { url, server } = await serve(dist);
   let context;
   try {
-    await waitForServer(url, 10000);
-    context = await chromium.launchPersistentContext(mkdtempSync(path.join(tmpdir(), "brazo-digest-")), {
-      executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-      headless: true,
-      viewport: { width: 800, height: 600 },
-      args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
-    });
+    context = await launch("brazo-digest", { width: 800, height: 600 });
     const page = context.pages()[0] || await context.newPage();
     const errors = [];
     page.on("pageerror", (e) => errors.push(String(e)));

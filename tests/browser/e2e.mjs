@@ -1,12 +1,11 @@
 // End-to-end test of web/dist in headless Chromium (WebGL2 via SwiftShader).
 // Usage: node e2e.mjs [DIST_DIR] ; exits non-zero on failure.
-import { chromium } from "playwright-core";
-import { spawn, execFileSync } from "node:child_process";
-import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, existsSync } from "node:fs";
-import { createServer } from "node:net";
-import { tmpdir } from "node:os";
+import { execFileSync } from "node:child_process";
+import { mkdirSync, writeFileSync, readFileSync, existsSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
+
+import { launch, serve } from "./serve.mjs";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, "../..");
@@ -24,29 +23,6 @@ const failures = [];
 function check(ok, what) {
   console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
   if (!ok) failures.push(what);
-}
-
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const srv = createServer();
-    srv.listen(0, "127.0.0.1", () => {
-      const { port } = srv.address();
-      srv.close(() => resolve(port));
-    });
-    srv.on("error", reject);
-  });
-}
-
-async function waitForServer(url, ms) {
-  const end = Date.now() + ms;
-  while (Date.now() < end) {
-    try {
-      const r = await fetch(url);
-      if (r.ok) return;
-    } catch { /* not up yet */ }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`server at ${url} did not start`);
 }
 
 async function countColours(page, png, targets = [ARM_RGB, TRAIL_RGB]) {
@@ -74,21 +50,10 @@ async function countColours(page, png, targets = [ARM_RGB, TRAIL_RGB]) {
 
 async function main() {
   if (!existsSync(path.join(dist, "index.html"))) throw new Error(`no ${dist}/index.html: run web/build.sh`);
-  const port = await freePort();
-  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dist],
-    { stdio: "ignore" });
-  const url = `http://127.0.0.1:${port}/`;
+  const { url, server } = await serve(dist);
   let browser;
   try {
-    await waitForServer(url, 10000);
-    const userDataDir = mkdtempSync(path.join(tmpdir(), "brazo-chromium-"));
-    const context = await chromium.launchPersistentContext(userDataDir, {
-      executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-      headless: true,
-      viewport: { width: 1280, height: 800 },
-      args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
-    });
+    const context = await launch("brazo-chromium", { width: 1280, height: 800 });
     browser = context;
     const page = context.pages()[0] || await context.newPage();
     const consoleErrors = [];

@@ -12,6 +12,7 @@
 //! The native entry is `main.rs`; the browser entry is [`web::WebHandle`] (wasm32 only).
 
 mod actions;
+pub mod any;
 #[cfg(target_arch = "wasm32")]
 pub mod browser;
 pub mod compare;

@@ -6,7 +6,7 @@
 //! background work (time slices in the browser) and draws it while open, and the app carries
 //! out what it asks ([`ToolAction`]).
 
-use std::any::Any;
+use crate::any::AsAny;
 use std::time::Duration;
 
 use brazo_sim::Scenario;
@@ -66,7 +66,7 @@ pub struct Launcher {
 }
 
 /// A window over the views with work of its own.
-pub trait ToolWindow: Any {
+pub trait ToolWindow: AsAny {
     /// Its button in the side panel.
     fn launcher(&self) -> Launcher;
     /// Whether the window is shown.
@@ -85,10 +85,6 @@ pub trait ToolWindow: Any {
     }
     /// Draws the window (called only while it is open); what it asks of the app.
     fn show(&mut self, ctx: &egui::Context, cx: &ToolContext<'_>) -> Option<ToolAction>;
-    /// For [`Tools::get`].
-    fn as_any(&self) -> &dyn Any;
-    /// For [`Tools::get_mut`].
-    fn as_any_mut(&mut self) -> &mut dyn Any;
 }
 
 /// The tool windows, in their launchers' order.
@@ -116,14 +112,14 @@ impl Tools {
 
     /// The tool of type `T`, if listed.
     pub fn get<T: ToolWindow>(&self) -> Option<&T> {
-        self.list.iter().find_map(|t| t.as_any().downcast_ref())
+        self.list.iter().find_map(|t| (**t).as_any().downcast_ref())
     }
 
     /// The tool of type `T`, if listed.
     pub fn get_mut<T: ToolWindow>(&mut self) -> Option<&mut T> {
         self.list
             .iter_mut()
-            .find_map(|t| t.as_any_mut().downcast_mut())
+            .find_map(|t| (**t).as_any_mut().downcast_mut())
     }
 
     /// Opens the tool of type `T`, if listed.
@@ -221,14 +217,6 @@ impl ToolWindow for ScanUi {
         scan::scan_window(ctx, self, cx.runner.scenario());
         None
     }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
-    }
 }
 
 impl ToolWindow for RoaUi {
@@ -265,14 +253,6 @@ impl ToolWindow for RoaUi {
             None => None,
         }
     }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
-    }
 }
 
 impl ToolWindow for SeedsUi {
@@ -305,14 +285,6 @@ impl ToolWindow for SeedsUi {
             None => None,
         }
     }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
-    }
 }
 
 impl ToolWindow for FunctionsUi {
@@ -334,14 +306,6 @@ impl ToolWindow for FunctionsUi {
     fn show(&mut self, ctx: &egui::Context, cx: &ToolContext<'_>) -> Option<ToolAction> {
         functions_panel::functions_window(ctx, self, cx.runner);
         None
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }
 
@@ -386,13 +350,5 @@ impl ToolWindow for HelpUi {
                 ui.weak("Keys act when no text field has the keyboard.");
             });
         None
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }

@@ -5,7 +5,7 @@
 //! plane, Lyapunov, joints); the layout reads only the list, so a fifth view is one type that
 //! implements [`View`] and one line in that list.
 
-use std::any::Any;
+use crate::any::AsAny;
 
 use egui::{Rect, Ui, UiBuilder};
 
@@ -30,7 +30,7 @@ pub struct ViewContext<'a, 'r> {
 }
 
 /// One view of the central area.
-pub trait View: Any {
+pub trait View: AsAny {
     /// Its name: the PNG export's file suffix and the test hooks' (`"arm"`, `"phase"`, …).
     fn name(&self) -> &'static str;
     /// The header row: the view's title and its own toggles. `body` is where the view
@@ -40,10 +40,6 @@ pub trait View: Any {
     fn show(&mut self, ui: &mut Ui, rect: Rect, cx: &ViewContext<'_, '_>);
     /// Back to fitting its data (a new scenario or comparison); the view's toggles stay.
     fn fit(&mut self);
-    /// For [`Views::get`].
-    fn as_any(&self) -> &dyn Any;
-    /// For [`Views::get_mut`].
-    fn as_any_mut(&mut self) -> &mut dyn Any;
 }
 
 /// The views in their order on screen (row by row), and where each was drawn last frame.
@@ -86,14 +82,14 @@ impl Views {
 
     /// The view of type `V`, if listed.
     pub fn get<V: View>(&self) -> Option<&V> {
-        self.list.iter().find_map(|v| v.as_any().downcast_ref())
+        self.list.iter().find_map(|v| (**v).as_any().downcast_ref())
     }
 
     /// The view of type `V`, if listed.
     pub fn get_mut<V: View>(&mut self) -> Option<&mut V> {
         self.list
             .iter_mut()
-            .find_map(|v| v.as_any_mut().downcast_mut())
+            .find_map(|v| (**v).as_any_mut().downcast_mut())
     }
 
     /// Every view back to fitting its data.
@@ -181,14 +177,6 @@ impl View for ArmView {
     fn fit(&mut self) {
         self.plot = PlotState::default();
     }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
-    }
 }
 
 /// The phase plane `(e, ė)` of one joint, with the sliding surface and the level sets of V.
@@ -250,14 +238,6 @@ impl View for PhaseView {
     fn fit(&mut self) {
         self.plot = PlotState::default();
     }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
-    }
 }
 
 /// The Lyapunov function V and its derivative V̇ along the run, with V̇ > 0 shaded.
@@ -286,14 +266,6 @@ impl View for LyapunovView {
 
     fn fit(&mut self) {
         self.plots = Default::default();
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }
 
@@ -341,14 +313,6 @@ impl View for JointsView {
 
     fn fit(&mut self) {
         self.plots = Default::default();
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }
 
@@ -399,6 +363,19 @@ mod tests {
         assert_eq!(r[2].min.x, r[0].min.x);
         assert!(r[2].min.y > r[0].max.y);
         assert!((r[3].max.x - 1010.0).abs() < 1e-3 && (r[3].max.y - 826.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_registry_finds_each_view_by_its_type() {
+        let mut views = Views::default();
+        assert_eq!(views.names(), ["arm", "phase", "lyapunov", "joints"]);
+        assert!(views.get::<ArmView>().is_some() && views.get::<LyapunovView>().is_some());
+        views.get_mut::<JointsView>().expect("listed").shown = 2;
+        assert_eq!(views.get::<JointsView>().map(|j| j.shown), Some(2));
+        let mut tools = crate::tools::Tools::default();
+        tools.open::<crate::roa::RoaUi>();
+        assert!(tools.get::<crate::roa::RoaUi>().is_some_and(|r| r.open));
+        assert_eq!(tools.open_states(), [false, false, true, false, false]);
     }
 
     #[test]
