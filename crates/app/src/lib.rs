@@ -274,7 +274,7 @@ impl BrazoApp {
             for action in actions {
                 match action {
                     tools::ToolAction::Load(sc) => {
-                        self.load_scenario(sc);
+                        self.load_scenario(*sc);
                     }
                     tools::ToolAction::Seed(load) => self.load_seed_item(load),
                 }

@@ -29,7 +29,7 @@ pub struct ToolContext<'a> {
 /// What a tool window asks of the app after its frame.
 pub enum ToolAction {
     /// Load this scenario into the main views (a map cell's start).
-    Load(Scenario),
+    Load(Box<Scenario>),
     /// Load what a Seeds item names.
     Seed(brazo_sim::seeds::Load),
 }
@@ -248,10 +248,8 @@ impl ToolWindow for RoaUi {
     }
 
     fn show(&mut self, ctx: &egui::Context, cx: &ToolContext<'_>) -> Option<ToolAction> {
-        match roa::roa_window(ctx, self, cx.runner.scenario()) {
-            Some(roa::RoaAction::Start(sc)) => Some(ToolAction::Load(sc)),
-            None => None,
-        }
+        roa::roa_window(ctx, self, cx.runner.scenario())
+            .map(|roa::RoaAction::Start(sc)| ToolAction::Load(Box::new(sc)))
     }
 }
 
@@ -280,10 +278,8 @@ impl ToolWindow for SeedsUi {
     }
 
     fn show(&mut self, ctx: &egui::Context, _cx: &ToolContext<'_>) -> Option<ToolAction> {
-        match seeds_panel::seeds_window(ctx, self) {
-            Some(seeds_panel::SeedsAction::Load(load)) => Some(ToolAction::Seed(load)),
-            None => None,
-        }
+        seeds_panel::seeds_window(ctx, self)
+            .map(|seeds_panel::SeedsAction::Load(load)| ToolAction::Seed(load))
     }
 }
 

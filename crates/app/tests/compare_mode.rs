@@ -271,14 +271,14 @@ fn the_spectrum_shows_every_run() {
     h.state_mut()
         .views
         .get_mut::<brazo_app::views::JointsView>()
-        .unwrap()
+        .expect("registered")
         .shown = 2;
     h.run();
     assert!(
         h.state()
             .views
             .get::<brazo_app::views::JointsView>()
-            .unwrap()
+            .expect("registered")
             .spectrum
     );
     let image = h.render().expect("render");

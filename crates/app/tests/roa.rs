@@ -15,14 +15,20 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
     h.run();
     h.get_by_label("Region of attraction…").click();
     h.run();
-    assert!(h.state().tools.get::<brazo_app::roa::RoaUi>().unwrap().open);
+    assert!(
+        h.state()
+            .tools
+            .get::<brazo_app::roa::RoaUi>()
+            .expect("registered")
+            .open
+    );
     // Frames go on while the workers compute; the map finishes.
     let started = std::time::Instant::now();
     while h
         .state()
         .tools
         .get::<brazo_app::roa::RoaUi>()
-        .unwrap()
+        .expect("registered")
         .progress()
         < 1.0
     {
@@ -33,7 +39,7 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
                 * h.state()
                     .tools
                     .get::<brazo_app::roa::RoaUi>()
-                    .unwrap()
+                    .expect("registered")
                     .progress()
         );
         h.step();
@@ -44,7 +50,7 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
         .state()
         .tools
         .get::<brazo_app::roa::RoaUi>()
-        .unwrap()
+        .expect("registered")
         .cells();
     assert!(cells.iter().all(Option::is_some));
     assert!(cells.iter().flatten().any(|c| c.settled));
@@ -53,7 +59,7 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
         .state()
         .tools
         .get::<brazo_app::roa::RoaUi>()
-        .unwrap()
+        .expect("registered")
         .map_rect
         .expect("the map is drawn");
     let at = egui::pos2(
@@ -84,7 +90,7 @@ fn the_map_computes_in_the_background_and_a_click_runs_that_start() {
         (h.state()
             .tools
             .get::<brazo_app::roa::RoaUi>()
-            .unwrap()
+            .expect("registered")
             .progress()
             - 1.0)
             .abs()

@@ -72,7 +72,7 @@ fn the_scan_window_runs_a_scan_from_the_ui() {
         .state_mut()
         .tools
         .get_mut::<brazo_app::scan::ScanUi>()
-        .unwrap()
+        .expect("registered")
         .job
         .as_mut()
         .expect("a scan started");
@@ -84,7 +84,7 @@ fn the_scan_window_runs_a_scan_from_the_ui() {
         .state()
         .tools
         .get::<brazo_app::scan::ScanUi>()
-        .unwrap()
+        .expect("registered")
         .job
         .as_ref()
         .unwrap();

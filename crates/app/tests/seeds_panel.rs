@@ -21,7 +21,7 @@ fn wait_done(h: &mut Harness<'static, BrazoApp>) {
         .state()
         .tools
         .get::<brazo_app::seeds_panel::SeedsUi>()
-        .unwrap()
+        .expect("registered")
         .selected_done()
     {
         assert!(
@@ -67,7 +67,7 @@ fn table_5_loads_the_laws_and_shows_the_cells_of_brazo_tables() {
             h.state()
                 .tools
                 .get::<brazo_app::seeds_panel::SeedsUi>()
-                .unwrap()
+                .expect("registered")
                 .selected,
             h.state().runner.config_error
         )
@@ -85,7 +85,7 @@ fn table_5_loads_the_laws_and_shows_the_cells_of_brazo_tables() {
         .state()
         .tools
         .get::<brazo_app::seeds_panel::SeedsUi>()
-        .unwrap()
+        .expect("registered")
         .selected_cells()
         .expect("cells");
     assert_eq!(got.len(), want.len());
@@ -129,7 +129,7 @@ fn a_check_and_the_functions_panel() {
         h.state()
             .tools
             .get::<brazo_app::seeds_panel::SeedsUi>()
-            .unwrap()
+            .expect("registered")
             .selected,
         h.state().runner.config_error
     );
@@ -146,7 +146,7 @@ fn a_check_and_the_functions_panel() {
         h.state()
             .tools
             .get::<brazo_app::functions_panel::FunctionsUi>()
-            .unwrap()
+            .expect("registered")
             .open
     );
     assert!(h

@@ -37,7 +37,7 @@ fn space_s_and_r_drive_the_run_and_f1_lists_them() {
         h.state()
             .tools
             .get::<brazo_app::tools::HelpUi>()
-            .unwrap()
+            .expect("registered")
             .open
     );
     for (key, what) in brazo_app::controls::SHORTCUTS {
@@ -50,7 +50,7 @@ fn space_s_and_r_drive_the_run_and_f1_lists_them() {
         !h.state()
             .tools
             .get::<brazo_app::tools::HelpUi>()
-            .unwrap()
+            .expect("registered")
             .open
     );
 }

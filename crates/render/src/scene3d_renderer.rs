@@ -73,8 +73,6 @@ impl Mesh {
     }
 }
 
-/// A closed cylinder of radius 1 from z = 0 to z = 1: flat-shaded caps, smooth sides.
-
 /// The copy of an offscreen-drawn scene into a pass: the texture and sampler's bind group
 /// layout, the full-screen pipeline (premultiplied alpha over the pass) and the sampler.
 fn blit(
@@ -130,6 +128,7 @@ fn blit(
     (blit_layout, blit_pipeline, sampler)
 }
 
+/// A closed cylinder of radius 1 from z = 0 to z = 1: flat-shaded caps, smooth sides.
 fn cylinder_mesh() -> (Vec<MeshVertex>, Vec<u16>) {
     let mut v = Vec::new();
     let mut idx = Vec::new();

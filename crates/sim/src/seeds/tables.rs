@@ -305,7 +305,7 @@ fn tables45_cells(v: &mut Vec<CellSpec>) {
     }
 }
 
-/// Seed 003: L2 norms, T_e = 10 s; Brazo adds the PD linearised from tau_so.
+/// Seed 003: L2 norms, `T_e` = 10 s; Brazo adds the PD linearised from `tau_so`.
 fn l2_cells(v: &mut Vec<CellSpec>) {
     for (preset, label, l2) in [
         ("seed003_pd", "PD (preset gains)", Some("31.451")),
