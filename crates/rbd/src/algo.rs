@@ -1,0 +1,342 @@
+//! The tree algorithms, in world coordinates ([`crate::spatial`]), written once over the
+//! number type ([`Real`]):
+//! - [`Model::frames`]: forward kinematics — every body's placement, joint axis as a spatial
+//!   motion `Sᵢ` and inertia;
+//! - [`Model::rnea`]: the recursive Newton–Euler algorithm, `τ = M q̈ + C q̇ + g`;
+//! - [`Model::crba`]: the composite-rigid-body algorithm, `M`;
+//! - [`Model::aba`]: the articulated-body algorithm, `q̈ = M⁻¹ (τ − C q̇ − g)` in O(n);
+//! - [`Model::coriolis_matrix`]: `C(q, q̇)` from the Christoffel symbols of `M`, so that
+//!   `Ṁ − 2C` is skew-symmetric, by forward-mode differentiation ([`Dual`]) of the same code.
+//!
+//! Matrices are row-major `n × n` in a flat `Vec`.
+
+use crate::model::{JointKind, Model};
+use crate::real::{Dual, Real};
+use crate::spatial::{Force, Inertia, Motion, M3, V3};
+
+/// Every body's placement and what the algorithms read of it, at one `q`.
+#[derive(Clone, Debug)]
+pub struct Frames<T> {
+    /// Each body's orientation (body → world).
+    pub rotation: Vec<M3<T>>,
+    /// Each body's origin (the joint's position) in world coordinates.
+    pub origin: Vec<V3<T>>,
+    /// Each joint's motion subspace `Sᵢ` (world coordinates, about the origin).
+    pub axis: Vec<Motion<T>>,
+    /// Each body's spatial inertia (world coordinates, about the origin).
+    pub inertia: Vec<Inertia<T>>,
+}
+
+impl Model {
+    /// Forward kinematics at `q` (`q.len()` = [`Model::dof`]).
+    pub fn frames<T: Real>(&self, q: &[T]) -> Frames<T> {
+        let n = self.dof();
+        let mut fr = Frames {
+            rotation: Vec::with_capacity(n),
+            origin: Vec::with_capacity(n),
+            axis: Vec::with_capacity(n),
+            inertia: Vec::with_capacity(n),
+        };
+        for (i, j) in self.joints.iter().enumerate() {
+            let (rp, pp) = match j.parent {
+                Some(p) => (fr.rotation[p], fr.origin[p]),
+                None => (M3::identity(), V3::zero()),
+            };
+            let r0 = rp.times(&M3::cst(j.origin.rotation));
+            let mut origin = pp.plus(rp.apply(V3::cst(j.origin.translation)));
+            let w = r0.apply(V3::cst(j.axis));
+            let (rotation, axis) = match j.kind {
+                JointKind::Revolute => (
+                    r0.times(&M3::rotation(j.axis, q[i])),
+                    Motion {
+                        w,
+                        v: origin.cross(w),
+                    },
+                ),
+                JointKind::Prismatic => {
+                    origin = origin.plus(w.times(q[i]));
+                    (
+                        r0,
+                        Motion {
+                            w: V3::zero(),
+                            v: w,
+                        },
+                    )
+                }
+            };
+            let b = &j.body;
+            let com = origin.plus(rotation.apply(V3::cst(b.com_m)));
+            let ic = rotation
+                .times(&M3::cst(b.inertia_kg_m2))
+                .times(&rotation.transpose());
+            fr.inertia
+                .push(Inertia::from_com(T::cst(b.mass_kg), com, &ic));
+            fr.rotation.push(rotation);
+            fr.origin.push(origin);
+            fr.axis.push(axis);
+        }
+        fr
+    }
+
+    /// Inverse dynamics by RNEA: `M q̈ + C q̇ + g` (with `gravity`), or `M q̈ + C q̇` without.
+    pub fn rnea<T: Real>(&self, fr: &Frames<T>, dq: &[T], ddq: &[T], gravity: bool) -> Vec<T> {
+        let n = self.dof();
+        let a0 = Motion {
+            w: V3::zero(),
+            v: if gravity {
+                V3::cst(self.gravity.map(|g| -g))
+            } else {
+                V3::zero()
+            },
+        };
+        let mut v = Vec::with_capacity(n);
+        let mut f = Vec::with_capacity(n);
+        let mut a = Vec::with_capacity(n);
+        for (i, j) in self.joints.iter().enumerate() {
+            let (vp, ap) = match j.parent {
+                Some(p) => (v[p], a[p]),
+                None => (Motion::zero(), a0),
+            };
+            let s = fr.axis[i];
+            let vi = vp.plus(s.times(dq[i]));
+            let ai = ap
+                .plus(s.times(ddq[i]))
+                .plus(vi.cross_motion(s.times(dq[i])));
+            let inertia = &fr.inertia[i];
+            f.push(inertia.apply(ai).plus(vi.cross_force(inertia.apply(vi))));
+            v.push(vi);
+            a.push(ai);
+        }
+        let mut tau = vec![T::cst(0.0); n];
+        for i in (0..n).rev() {
+            tau[i] = fr.axis[i].dot(&f[i]);
+            if let Some(p) = self.joints[i].parent {
+                f[p] = f[p].plus(f[i]);
+            }
+        }
+        tau
+    }
+
+    /// The joint-space inertia matrix `M(q)` by CRBA.
+    pub fn crba<T: Real>(&self, fr: &Frames<T>) -> Vec<T> {
+        let n = self.dof();
+        let mut composite = fr.inertia.clone();
+        for i in (0..n).rev() {
+            if let Some(p) = self.joints[i].parent {
+                composite[p] = composite[p].plus(&composite[i]);
+            }
+        }
+        let mut m = vec![T::cst(0.0); n * n];
+        for i in 0..n {
+            let force = composite[i].apply(fr.axis[i]);
+            m[i * n + i] = fr.axis[i].dot(&force);
+            let mut j = self.joints[i].parent;
+            while let Some(k) = j {
+                let mij = fr.axis[k].dot(&force);
+                m[i * n + k] = mij;
+                m[k * n + i] = mij;
+                j = self.joints[k].parent;
+            }
+        }
+        m
+    }
+
+    /// `M(q)`.
+    pub fn mass_matrix(&self, q: &[f64]) -> Vec<f64> {
+        self.crba(&self.frames(q))
+    }
+
+    /// The bias `C(q, q̇) q̇ + g(q)`.
+    pub fn bias(&self, q: &[f64], dq: &[f64]) -> Vec<f64> {
+        self.rnea(&self.frames(q), dq, &vec![0.0; self.dof()], true)
+    }
+
+    /// Gravity torques `g(q) = ∂U/∂q`.
+    pub fn gravity_torques(&self, q: &[f64]) -> Vec<f64> {
+        let z = vec![0.0; self.dof()];
+        self.rnea(&self.frames(q), &z, &z, true)
+    }
+
+    /// Inverse dynamics `M q̈ + C q̇ + g`.
+    pub fn inverse_dynamics(&self, q: &[f64], dq: &[f64], ddq: &[f64]) -> Vec<f64> {
+        self.rnea(&self.frames(q), dq, ddq, true)
+    }
+
+    /// `M`, `C` and `g` at one state, sharing the kinematics: `C` from the Christoffel symbols
+    /// of `M`, `C = ½ (Ṁ + J − Jᵀ)` with `Ṁ = Σᵢ ∂M/∂qᵢ q̇ᵢ` and `J = ∂(M q̇)/∂q`, both by
+    /// forward-mode differentiation of CRBA and RNEA (one pass along `q̇`, one a joint).
+    pub fn dynamics(&self, q: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = self.dof();
+        let fr = self.frames(q);
+        let m = self.crba(&fr);
+        let z = vec![0.0; n];
+        let g = self.rnea(&fr, &z, &z, true);
+        (m, self.coriolis_matrix(q, dq), g)
+    }
+
+    /// `C(q, q̇)` (Christoffel symbols of the first kind), see [`Model::dynamics`].
+    pub fn coriolis_matrix(&self, q: &[f64], dq: &[f64]) -> Vec<f64> {
+        let n = self.dof();
+        let along = |dir: &dyn Fn(usize) -> f64| -> Vec<Dual> {
+            (0..n).map(|i| Dual::new(q[i], dir(i))).collect()
+        };
+        let mdot: Vec<f64> = self
+            .crba(&self.frames(&along(&|i| dq[i])))
+            .iter()
+            .map(|d| d.du)
+            .collect();
+        let zero = vec![Dual::default(); n];
+        let dqd: Vec<Dual> = dq.iter().map(|&v| Dual::cst(v)).collect();
+        // J[:, k] = ∂(M q̇)/∂q_k: RNEA with q̈ = q̇, no velocity and no gravity gives M q̇.
+        let mut jac = vec![0.0; n * n];
+        for k in 0..n {
+            let col = self.rnea(
+                &self.frames(&along(&|i| if i == k { 1.0 } else { 0.0 })),
+                &zero,
+                &dqd,
+                false,
+            );
+            for r in 0..n {
+                jac[r * n + k] = col[r].du;
+            }
+        }
+        let mut c = vec![0.0; n * n];
+        for r in 0..n {
+            for k in 0..n {
+                c[r * n + k] = 0.5 * (mdot[r * n + k] + jac[r * n + k] - jac[k * n + r]);
+            }
+        }
+        c
+    }
+
+    /// `∂M/∂qₖ` for every joint `k` (n matrices).
+    pub fn inertia_partials(&self, q: &[f64]) -> Vec<Vec<f64>> {
+        let n = self.dof();
+        (0..n)
+            .map(|k| {
+                let qd: Vec<Dual> = (0..n)
+                    .map(|i| Dual::new(q[i], if i == k { 1.0 } else { 0.0 }))
+                    .collect();
+                self.crba(&self.frames(&qd)).iter().map(|d| d.du).collect()
+            })
+            .collect()
+    }
+
+    /// Potential energy `U(q) = −Σ mᵢ g · cᵢ` (J; zero with every centre of mass at the origin's height).
+    pub fn potential_energy<T: Real>(&self, q: &[T]) -> T {
+        let fr = self.frames(q);
+        let g = V3::<T>::cst(self.gravity);
+        fr.inertia.iter().fold(T::cst(0.0), |u, b| u - g.dot(b.h))
+    }
+
+    /// Kinetic energy `½ q̇ᵀ M q̇`.
+    pub fn kinetic_energy(&self, q: &[f64], dq: &[f64]) -> f64 {
+        let n = self.dof();
+        let m = self.mass_matrix(q);
+        let mut e = 0.0;
+        for r in 0..n {
+            for c in 0..n {
+                e += 0.5 * dq[r] * m[r * n + c] * dq[c];
+            }
+        }
+        e
+    }
+
+    /// World positions of every joint (in coordinate order) and of the tip: `n + 1` points.
+    pub fn joint_positions(&self, q: &[f64]) -> Vec<[f64; 3]> {
+        let fr = self.frames(q);
+        let mut out: Vec<[f64; 3]> = fr.origin.iter().map(|o| o.value()).collect();
+        let t = self.tip;
+        out.push(
+            fr.origin[t.joint]
+                .plus(fr.rotation[t.joint].apply(V3::cst(t.point_m)))
+                .value(),
+        );
+        out
+    }
+
+    /// Forward dynamics by ABA: `q̈` under the joint torques `τ`.
+    pub fn aba(&self, q: &[f64], dq: &[f64], tau: &[f64]) -> Vec<f64> {
+        let n = self.dof();
+        let fr = self.frames(q);
+        let mut v = Vec::with_capacity(n);
+        let mut c = Vec::with_capacity(n);
+        let mut ia: Vec<[[f64; 6]; 6]> = Vec::with_capacity(n);
+        let mut pa: Vec<[f64; 6]> = Vec::with_capacity(n);
+        for (i, j) in self.joints.iter().enumerate() {
+            let vp = j.parent.map_or(Motion::zero(), |p| v[p]);
+            let s = fr.axis[i];
+            let vi = vp.plus(s.times(dq[i]));
+            c.push(vi.cross_motion(s.times(dq[i])));
+            let inertia = &fr.inertia[i];
+            ia.push(inertia.matrix());
+            pa.push(force6(&vi.cross_force(inertia.apply(vi))));
+            v.push(vi);
+        }
+        let mut u = vec![[0.0; 6]; n];
+        let mut d = vec![0.0; n];
+        let mut uu = vec![0.0; n];
+        for i in (0..n).rev() {
+            let s = motion6(&fr.axis[i]);
+            u[i] = mat6_vec(&ia[i], &s);
+            d[i] = dot6(&s, &u[i]);
+            uu[i] = tau[i] - dot6(&s, &pa[i]);
+            if let Some(p) = self.joints[i].parent {
+                let mut iai = ia[i];
+                for r in 0..6 {
+                    for k in 0..6 {
+                        iai[r][k] -= u[i][r] * u[i][k] / d[i];
+                    }
+                }
+                let ci = mat6_vec(&iai, &motion6(&c[i]));
+                for r in 0..6 {
+                    pa[p][r] += pa[i][r] + ci[r] + u[i][r] * uu[i] / d[i];
+                    for k in 0..6 {
+                        ia[p][r][k] += iai[r][k];
+                    }
+                }
+            }
+        }
+        let a0 = [
+            0.0,
+            0.0,
+            0.0,
+            -self.gravity[0],
+            -self.gravity[1],
+            -self.gravity[2],
+        ];
+        let mut a = vec![[0.0; 6]; n];
+        let mut ddq = vec![0.0; n];
+        for i in 0..n {
+            let ap = self.joints[i].parent.map_or(a0, |p| a[p]);
+            let ci = motion6(&c[i]);
+            let mut ai = [0.0; 6];
+            for r in 0..6 {
+                ai[r] = ap[r] + ci[r];
+            }
+            ddq[i] = (uu[i] - dot6(&u[i], &ai)) / d[i];
+            let s = motion6(&fr.axis[i]);
+            for r in 0..6 {
+                ai[r] += s[r] * ddq[i];
+            }
+            a[i] = ai;
+        }
+        ddq
+    }
+}
+
+fn motion6(m: &Motion<f64>) -> [f64; 6] {
+    [m.w.0[0], m.w.0[1], m.w.0[2], m.v.0[0], m.v.0[1], m.v.0[2]]
+}
+
+fn force6(f: &Force<f64>) -> [f64; 6] {
+    [f.n.0[0], f.n.0[1], f.n.0[2], f.f.0[0], f.f.0[1], f.f.0[2]]
+}
+
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn mat6_vec(m: &[[f64; 6]; 6], x: &[f64; 6]) -> [f64; 6] {
+    m.map(|row| dot6(&row, x))
+}
