@@ -147,6 +147,18 @@ pub const CORIOLIS_CHOICE: ParamSpec = ParamSpec::new(
      section 2 (wrong: Mdot - 2C is not skew and the free arm's energy drifts)",
 );
 
+/// `[robot] dynamics`: the model's closed form or the general tree algorithms.
+pub const DYNAMICS_CHOICE: ParamSpec = ParamSpec::new(
+    "dynamics",
+    "",
+    Shape::Choice(&["closed_form", "tree"]),
+    Range::closed(0.0, 0.0),
+    D::Word("closed_form"),
+    "how M, C and g are computed: the model's closed form (fast), or the general tree \
+     algorithms (CRBA, RNEA, C by differentiation) on the same arm written as a kinematic \
+     tree, the path an arm read from a file takes (equal to rounding, slower)",
+);
+
 const PLANAR2_PARAMS: &[ParamSpec] = &[
     LINK1,
     LINK2,
@@ -170,9 +182,17 @@ const PLANAR2_PARAMS: &[ParamSpec] = &[
     FRICTION,
     MOTOR_LIMIT,
     CORIOLIS_CHOICE,
+    DYNAMICS_CHOICE,
 ];
-const CICESE2_PARAMS: &[ParamSpec] = &[LINK1, LINK2, GRAVITY, FRICTION, MOTOR_LIMIT];
-const BUAP3_PARAMS: &[ParamSpec] = &[GRAVITY, FRICTION, MOTOR_LIMIT];
+const CICESE2_PARAMS: &[ParamSpec] = &[
+    LINK1,
+    LINK2,
+    GRAVITY,
+    FRICTION,
+    MOTOR_LIMIT,
+    DYNAMICS_CHOICE,
+];
+const BUAP3_PARAMS: &[ParamSpec] = &[GRAVITY, FRICTION, MOTOR_LIMIT, DYNAMICS_CHOICE];
 
 impl RobotModel {
     /// The parameters a scenario may override for this model.

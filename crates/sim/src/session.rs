@@ -9,7 +9,7 @@ use crate::metrics::{MetricsAccumulator, MetricsConfig, MetricsReport};
 use crate::params::DefaultContext;
 use crate::record::Evaluation;
 use crate::reference::{Reference, TipCircle};
-use crate::robot::{Buap3, Cicese2, Planar2, Robot};
+use crate::robot::{Buap3, Cicese2, Planar2, Robot, TreeArm};
 use crate::scenario::{IntegratorKind, ReferenceKind, RobotModel, Scenario, TorqueLimit};
 use crate::simulation::{DivergenceBounds, LoopSettings, Simulation};
 use crate::stiffness::StiffnessEstimate;
@@ -80,22 +80,87 @@ impl Sample {
 }
 
 // One per session, never in a hot collection: the size difference does not matter.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug)]
-enum AnySim {
-    Planar2(Simulation<Planar2, 2>),
-    Cicese2(Simulation<Cicese2, 2>),
-    Buap3(Simulation<Buap3, 3>),
-}
+/// The session's simulation: a seed arm's closed form, or a tree arm
+/// ([`crate::robot::TreeArm`]) with the simulation compiled for its number of joints, chosen
+/// when the tree is read (`Tree$n` for 1 to [`brazo_rbd::MAX_JOINTS`] joints).
+macro_rules! any_sim {
+    ($d:tt $($tree:ident = $n:literal),*) => {
+        #[allow(clippy::large_enum_variant)]
+        #[derive(Clone, Debug)]
+        enum AnySim {
+            Planar2(Simulation<Planar2, 2>),
+            Cicese2(Simulation<Cicese2, 2>),
+            Buap3(Simulation<Buap3, 3>),
+            $($tree(Simulation<TreeArm<$n>, $n>),)*
+        }
 
-macro_rules! with_sim {
-    ($self:expr, $s:ident => $e:expr) => {
-        match $self {
-            AnySim::Planar2($s) => $e,
-            AnySim::Cicese2($s) => $e,
-            AnySim::Buap3($s) => $e,
+        /// `match` over the session's simulation, binding it as its own type in every arm.
+        macro_rules! with_sim {
+            ($d self_:expr, $d s:ident => $d e:expr) => {
+                match $d self_ {
+                    AnySim::Planar2($d s) => $d e,
+                    AnySim::Cicese2($d s) => $d e,
+                    AnySim::Buap3($d s) => $d e,
+                    $(AnySim::$tree($d s) => $d e,)*
+                }
+            };
+        }
+
+        /// The simulation of a tree arm, compiled for its number of joints.
+        fn tree_sim(
+            arm: TreeSpec,
+            sc: &Scenario,
+            warnings: &mut Vec<String>,
+        ) -> Result<AnySim, ConfigError> {
+            match arm.model.dof() {
+                $($n => {
+                    let joints = |v: &[f64]| -> [f64; $n] { std::array::from_fn(|i| v[i]) };
+                    let (friction, limits) = (joints(&arm.friction), joints(&arm.torque_limits));
+                    let mut built = TreeArm::<$n>::new(arm.model, arm.name, friction, limits)
+                        .ok_or_else(|| unreachable_dof($n))?;
+                    if let Some(g) = arm.geometry {
+                        built = built.with_two_link_geometry(g);
+                    }
+                    Ok(AnySim::$tree(build_sim(built, sc, warnings)?))
+                })*
+                n => Err(unreachable_dof(n)),
+            }
         }
     };
+}
+
+any_sim!($ Tree1 = 1, Tree2 = 2, Tree3 = 3, Tree4 = 4, Tree5 = 5, Tree6 = 6, Tree7 = 7, Tree8 = 8,
+    Tree9 = 9, Tree10 = 10, Tree11 = 11, Tree12 = 12);
+
+/// A tree arm before its joint count is known to the compiler.
+struct TreeSpec {
+    model: brazo_rbd::Model,
+    name: &'static str,
+    geometry: Option<crate::robot::TwoLinkGeometry>,
+    friction: Vec<f64>,
+    torque_limits: Vec<f64>,
+}
+
+impl TreeSpec {
+    fn of<const N: usize>(arm: &TreeArm<N>) -> Self {
+        Self {
+            model: arm.model().clone(),
+            name: arm.name(),
+            geometry: arm.two_link_geometry(),
+            friction: vec_of(&arm.friction()),
+            torque_limits: vec_of(&arm.torque_limits()),
+        }
+    }
+}
+
+fn unreachable_dof(n: usize) -> ConfigError {
+    ConfigError::Invalid {
+        key: "robot".into(),
+        message: format!(
+            "{n} joints: Brazo simulates arms of 1 to {} joints",
+            brazo_rbd::MAX_JOINTS
+        ),
+    }
 }
 
 /// A running scenario.
@@ -310,6 +375,7 @@ fn overrides(sc: &Scenario) -> Result<Overrides, ConfigError> {
         friction: r.per_joint_opt("friction_nm_s_rad", n)?,
         torque_limit: r.per_joint_opt("torque_limit_nm", n)?,
         printed_coriolis: sc.robot.model == RobotModel::Planar2 && r.word("coriolis")? == "printed",
+        tree: r.word("dynamics")? == "tree",
     })
 }
 
@@ -324,6 +390,8 @@ struct Overrides {
     torque_limit: Option<Vec<f64>>,
     /// `coriolis = "printed"` (planar2 only).
     printed_coriolis: bool,
+    /// `dynamics = "tree"`: the general tree algorithms instead of the closed form.
+    tree: bool,
 }
 
 impl Overrides {
@@ -384,6 +452,12 @@ impl Session {
         scenario.validate()?;
         let o = overrides(scenario)?;
         let mut warnings = Vec::new();
+        if o.tree && o.printed_coriolis {
+            return Err(ConfigError::Invalid {
+                key: "robot.dynamics".into(),
+                message: "the tree algorithms compute the Christoffel C; coriolis = \"printed\" needs dynamics = \"closed_form\"".into(),
+            });
+        }
         let sim = match scenario.robot.model {
             RobotModel::Planar2 => {
                 let mut arm = Planar2::default();
@@ -394,7 +468,15 @@ impl Session {
                 arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
                 arm.printed_coriolis = o.printed_coriolis;
                 o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
-                AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
+                if o.tree {
+                    tree_sim(
+                        TreeSpec::of(&TreeArm::planar2(&arm)),
+                        scenario,
+                        &mut warnings,
+                    )?
+                } else {
+                    AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
+                }
             }
             RobotModel::Cicese2 => {
                 let mut arm = Cicese2::default();
@@ -402,9 +484,24 @@ impl Session {
                 arm.l2_m = o.l2_m.unwrap_or(arm.l2_m);
                 arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
                 o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
-                AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
+                if o.tree {
+                    tree_sim(
+                        TreeSpec::of(&TreeArm::cicese2(&arm)),
+                        scenario,
+                        &mut warnings,
+                    )?
+                } else {
+                    AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
+                }
             }
-            RobotModel::Buap3 => AnySim::Buap3(build_sim(buap3_arm(&o), scenario, &mut warnings)?),
+            RobotModel::Buap3 => {
+                let arm = buap3_arm(&o);
+                if o.tree {
+                    tree_sim(TreeSpec::of(&TreeArm::buap3(&arm)), scenario, &mut warnings)?
+                } else {
+                    AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
+                }
+            }
         };
         Ok(Self {
             sim,
@@ -413,17 +510,19 @@ impl Session {
         })
     }
 
-    /// Calls the function for this session's robot with its simulation.
+    /// Calls the function for this session's robot with its simulation (`tree` for a tree arm).
     pub(crate) fn with_any_sim<T>(
         &self,
         planar2: impl FnOnce(&Simulation<Planar2, 2>) -> T,
         cicese2: impl FnOnce(&Simulation<Cicese2, 2>) -> T,
         buap3: impl FnOnce(&Simulation<Buap3, 3>) -> T,
+        tree: impl FnOnce() -> T,
     ) -> T {
         match &self.sim {
             AnySim::Planar2(s) => planar2(s),
             AnySim::Cicese2(s) => cicese2(s),
             AnySim::Buap3(s) => buap3(s),
+            _ => tree(),
         }
     }
 

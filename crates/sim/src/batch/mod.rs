@@ -212,6 +212,11 @@ impl Batch {
             |s| Engine::of(s, total).map(AnyEngine::Planar2),
             |s| Engine::of(s, total).map(AnyEngine::Cicese2),
             |s| Engine::of(s, total).map(AnyEngine::Buap3),
+            || {
+                Err(Unsupported(
+                    "an arm on the tree algorithms (dynamics = \"tree\"): no lane form yet",
+                ))
+            },
         )?;
         Ok(Self {
             inner,

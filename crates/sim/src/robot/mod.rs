@@ -9,10 +9,12 @@
 mod buap3;
 mod cicese2;
 mod planar2;
+mod tree;
 
 pub use buap3::Buap3;
 pub use cicese2::Cicese2;
 pub use planar2::{printed_coriolis_matrix, printed_coriolis_vector, Planar2};
+pub use tree::TreeArm;
 
 use crate::linalg::{Matrix, Vector};
 

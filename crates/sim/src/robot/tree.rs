@@ -1,0 +1,323 @@
+//! Any arm written as a kinematic tree ([`brazo_rbd::Model`]): `M` by CRBA, `g` by RNEA and
+//! the Christoffel `C(q, q̇)` by forward-mode differentiation of both (see `brazo-rbd`). The
+//! number of joints is the tree's, known when the tree is built (from a file, later); the
+//! session picks the simulation compiled for it ([`crate::session`], 1 to 12 joints).
+//!
+//! The seed arms are trees too ([`TreeArm::planar2`], [`TreeArm::cicese2`],
+//! [`TreeArm::buap3`]): `[robot] dynamics = "tree"` runs them on these general algorithms
+//! instead of their closed forms, which stay the fast path. Both agree to rounding
+//! (`tests/tree_arms.rs`: `M`, `C`, `g`, `U` and the tip to 1e-12 on random states, and every
+//! closed-loop run to 1e-9).
+
+use std::sync::Arc;
+
+use brazo_rbd::{Body, Joint, JointKind, Model, Placement, Tip};
+
+use super::{Buap3, Cicese2, Dynamics, Planar2, Robot, TwoLinkGeometry};
+use crate::linalg::{Matrix, Vector};
+use crate::perturb::PlantChange;
+
+/// A tree arm with `N` joints, its motors' friction and limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TreeArm<const N: usize> {
+    model: Arc<Model>,
+    name: &'static str,
+    friction: [f64; N],
+    torque_limit: [f64; N],
+    geometry: Option<TwoLinkGeometry>,
+}
+
+fn matrix<const N: usize>(flat: &[f64]) -> Matrix<N> {
+    Matrix::<N>::from_fn(|r, c| flat[r * N + c])
+}
+
+fn vector<const N: usize>(v: &[f64]) -> Vector<N> {
+    Vector::<N>::from_fn(|i, _| v[i])
+}
+
+fn diag(x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
+    [[x, 0.0, 0.0], [0.0, y, 0.0], [0.0, 0.0, z]]
+}
+
+fn revolute(name: &str, parent: Option<usize>, at: [f64; 3], axis: [f64; 3], body: Body) -> Joint {
+    Joint {
+        name: name.into(),
+        parent,
+        kind: JointKind::Revolute,
+        origin: Placement::translation(at),
+        axis,
+        body,
+    }
+}
+
+fn built(joints: Vec<Joint>, gravity: [f64; 3], tip: Tip) -> Model {
+    // The seed arms' parameters are checked where they are read; a tree of them is valid.
+    match Model::new(joints, gravity, tip) {
+        Ok(m) => m,
+        Err(e) => unreachable!("a seed arm as a tree: {e}"),
+    }
+}
+
+impl<const N: usize> TreeArm<N> {
+    /// A tree with its motors. `None` when the tree does not have `N` joints.
+    pub fn new(
+        model: Model,
+        name: &'static str,
+        friction: [f64; N],
+        torque_limit: [f64; N],
+    ) -> Option<Self> {
+        (model.dof() == N).then(|| Self {
+            model: Arc::new(model),
+            name,
+            friction,
+            torque_limit,
+            geometry: None,
+        })
+    }
+
+    /// The tree.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// This arm, planar with two links of this geometry (the `tip_circle` reference reads it).
+    pub fn with_two_link_geometry(mut self, g: TwoLinkGeometry) -> Self {
+        self.geometry = Some(g);
+        self
+    }
+}
+
+impl TreeArm<2> {
+    /// Seed 000's arm as a tree: joints about `−z` (angles from the upward vertical, the
+    /// plane z = 0, y up), point masses at the elbow and the spoon tip.
+    pub fn planar2(arm: &Planar2) -> Self {
+        let down = [0.0, 0.0, -1.0];
+        let model = built(
+            vec![
+                revolute(
+                    "shoulder",
+                    None,
+                    [0.0; 3],
+                    down,
+                    Body::point(arm.m1_kg, [0.0, arm.l1_m, 0.0]),
+                ),
+                revolute(
+                    "elbow",
+                    Some(0),
+                    [0.0, arm.l1_m, 0.0],
+                    down,
+                    Body::point(arm.m2_kg, [0.0, arm.l2_m, 0.0]),
+                ),
+            ],
+            [0.0, -arm.gravity_m_s2, 0.0],
+            Tip {
+                joint: 1,
+                point_m: [0.0, arm.l2_m, 0.0],
+            },
+        );
+        let geometry = arm.two_link_geometry().unwrap_or(TwoLinkGeometry {
+            l1_m: arm.l1_m,
+            l2_m: arm.l2_m,
+            y_sign: 1.0,
+        });
+        Self {
+            model: Arc::new(model),
+            name: "planar2",
+            friction: arm.friction_nm_s_rad,
+            torque_limit: arm.torque_limit_nm,
+            geometry: None,
+        }
+        .with_two_link_geometry(geometry)
+    }
+
+    /// The CICESE arm as a tree: joints about `+z` (angles from the downward vertical), links
+    /// along `−y` with their inertia about the joint axes.
+    pub fn cicese2(arm: &Cicese2) -> Self {
+        let z = [0.0, 0.0, 1.0];
+        let link = |m: f64, lc: f64, i: f64| Body {
+            mass_kg: m,
+            com_m: [0.0, -lc, 0.0],
+            inertia_kg_m2: diag(i, 0.0, i),
+        };
+        let model = built(
+            vec![
+                revolute(
+                    "shoulder",
+                    None,
+                    [0.0; 3],
+                    z,
+                    link(arm.m_kg[0], arm.lc1_m, arm.inertia_kg_m2[0]),
+                ),
+                revolute(
+                    "elbow",
+                    Some(0),
+                    [0.0, -arm.l1_m, 0.0],
+                    z,
+                    link(arm.m_kg[1], arm.lc2_m, arm.inertia_kg_m2[1]),
+                ),
+            ],
+            [0.0, -arm.gravity_m_s2, 0.0],
+            Tip {
+                joint: 1,
+                point_m: [0.0, -arm.l2_m, 0.0],
+            },
+        );
+        Self {
+            model: Arc::new(model),
+            name: "cicese2",
+            friction: arm.friction_nm_s_rad,
+            torque_limit: arm.torque_limit_nm,
+            geometry: None,
+        }
+        .with_two_link_geometry(TwoLinkGeometry {
+            l1_m: arm.l1_m,
+            l2_m: arm.l2_m,
+            y_sign: -1.0,
+        })
+    }
+}
+
+impl TreeArm<3> {
+    /// Seed 003's arm (the surrogate) as a tree: the base about `+z`, shoulder and elbow about
+    /// `−y` (angles from the downward vertical), links along `−z`, z up.
+    pub fn buap3(arm: &Buap3) -> Self {
+        let across = [0.0, -1.0, 0.0];
+        let link = |m: f64, lc: f64, i: f64| Body {
+            mass_kg: m,
+            com_m: [0.0, 0.0, -lc],
+            inertia_kg_m2: diag(i, i, 0.0),
+        };
+        let i1 = arm.base_inertia_kg_m2;
+        let model = built(
+            vec![
+                revolute(
+                    "base",
+                    None,
+                    [0.0; 3],
+                    [0.0, 0.0, 1.0],
+                    Body {
+                        inertia_kg_m2: diag(0.5 * i1, 0.5 * i1, i1),
+                        ..Body::MASSLESS
+                    },
+                ),
+                revolute(
+                    "shoulder",
+                    Some(0),
+                    [0.0; 3],
+                    across,
+                    link(arm.m_kg[0], arm.lc2_m, arm.inertia_kg_m2[0]),
+                ),
+                revolute(
+                    "elbow",
+                    Some(1),
+                    [0.0, 0.0, -arm.l2_m],
+                    across,
+                    link(arm.m_kg[1], arm.lc3_m, arm.inertia_kg_m2[1]),
+                ),
+            ],
+            [0.0, 0.0, -arm.gravity_m_s2],
+            Tip {
+                joint: 2,
+                point_m: [0.0, 0.0, -arm.l3_m],
+            },
+        );
+        Self {
+            model: Arc::new(model),
+            name: "buap3",
+            friction: arm.friction_nm_s_rad,
+            torque_limit: arm.torque_limit_nm,
+            geometry: None,
+        }
+    }
+}
+
+impl<const N: usize> Robot<N> for TreeArm<N> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn inertia(&self, q: &Vector<N>) -> Matrix<N> {
+        matrix(&self.model.mass_matrix(q.as_slice()))
+    }
+
+    fn inertia_partials(&self, q: &Vector<N>) -> [Matrix<N>; N] {
+        let p = self.model.inertia_partials(q.as_slice());
+        std::array::from_fn(|k| matrix(&p[k]))
+    }
+
+    fn coriolis(&self, q: &Vector<N>, dq: &Vector<N>) -> Matrix<N> {
+        matrix(&self.model.coriolis_matrix(q.as_slice(), dq.as_slice()))
+    }
+
+    fn gravity(&self, q: &Vector<N>) -> Vector<N> {
+        vector(&self.model.gravity_torques(q.as_slice()))
+    }
+
+    fn potential_energy(&self, q: &Vector<N>) -> f64 {
+        self.model.potential_energy(q.as_slice())
+    }
+
+    fn friction(&self) -> Vector<N> {
+        Vector::<N>::from(self.friction)
+    }
+
+    fn torque_limits(&self) -> Vector<N> {
+        Vector::<N>::from(self.torque_limit)
+    }
+
+    fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]> {
+        self.model.joint_positions(q.as_slice())
+    }
+
+    /// Body `i`: mass `· s_mᵢ`, inertia `· s_mᵢ s_lᵢ²`, centre of mass `· s_lᵢ`; the origins of
+    /// the joints it carries and the tip `· s_lᵢ`; then the payload, a point mass at the tip,
+    /// folded into the tip's body.
+    fn perturbed(&self, change: &PlantChange) -> Result<Self, String> {
+        let (ms, ls) = (&change.mass_scale, &change.length_scale);
+        let mut joints = self.model.joints().to_vec();
+        let parents: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
+        for (i, j) in joints.iter_mut().enumerate() {
+            let (sm, sl) = (ms[i], ls[i]);
+            let b = &mut j.body;
+            b.mass_kg *= sm;
+            b.com_m = b.com_m.map(|x| x * sl);
+            b.inertia_kg_m2 = b.inertia_kg_m2.map(|r| r.map(|x| x * sm * sl * sl));
+            if let Some(p) = parents[i] {
+                j.origin.translation = j.origin.translation.map(|x| x * ls[p]);
+            }
+        }
+        let mut tip = self.model.tip();
+        tip.point_m = tip.point_m.map(|x| x * ls[tip.joint]);
+        if change.payload_kg != 0.0 {
+            let b = &mut joints[tip.joint].body;
+            *b = b.fold(
+                &Body::point(change.payload_kg, tip.point_m),
+                &Placement::IDENTITY,
+            );
+        }
+        let model = Model::new(joints, self.model.gravity(), tip).map_err(|e| e.to_string())?;
+        Ok(Self {
+            model: Arc::new(model),
+            geometry: self.geometry.map(|g| TwoLinkGeometry {
+                l1_m: g.l1_m * ls[0],
+                l2_m: g.l2_m * ls[1],
+                ..g
+            }),
+            ..self.clone()
+        })
+    }
+
+    fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {
+        self.geometry
+    }
+
+    /// One forward-kinematics pass for `M` and `g`; `C` by differentiation.
+    fn dynamics(&self, q: &Vector<N>, dq: &Vector<N>) -> Dynamics<N> {
+        let (m, c, g) = self.model.dynamics(q.as_slice(), dq.as_slice());
+        Dynamics {
+            inertia: matrix(&m),
+            coriolis: matrix(&c),
+            gravity: vector(&g),
+        }
+    }
+}

@@ -1,0 +1,205 @@
+//! The seed arms written as kinematic trees (`brazo-rbd`'s general algorithms) against their
+//! closed forms: the same `M`, `C`, `g`, `U`, `∂M/∂q` and kinematics to rounding, and every
+//! preset on those arms, run with `[robot] dynamics = "tree"`, along the closed form's path.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
+
+mod common;
+
+use brazo_sim::batch::Batch;
+use brazo_sim::linalg::{Matrix, Vector};
+use brazo_sim::params::ParamValue;
+use brazo_sim::presets::PRESETS;
+use brazo_sim::robot::{Buap3, Cicese2, Planar2, Robot, TreeArm};
+use brazo_sim::{Scenario, Session};
+use common::Rng;
+
+fn rel(a: f64, b: f64, scale: f64) -> f64 {
+    (a - b).abs() / scale.max(1.0)
+}
+
+fn max_rel<const R: usize, const C: usize>(
+    a: &nalgebra::SMatrix<f64, R, C>,
+    b: &nalgebra::SMatrix<f64, R, C>,
+) -> f64 {
+    let scale = a.abs().max().max(b.abs().max());
+    (a - b).abs().max() / scale.max(1e-300)
+}
+
+fn same_dynamics<R: Robot<N>, const N: usize>(closed: &R, tree: &TreeArm<N>) {
+    let mut rng = Rng::new(0x7EE + N as u64);
+    let pi = std::f64::consts::PI;
+    for _ in 0..300 {
+        let q = Vector::<N>::from_fn(|_, _| rng.uniform(-pi, pi));
+        let dq = Vector::<N>::from_fn(|_, _| rng.uniform(-5.0, 5.0));
+        let name = closed.name();
+        let (a, b) = (closed.dynamics(&q, &dq), tree.dynamics(&q, &dq));
+        assert!(
+            max_rel(&a.inertia, &b.inertia) < 1e-12,
+            "{name}: M {} vs {}",
+            a.inertia,
+            b.inertia
+        );
+        assert!(
+            max_rel(&a.gravity, &b.gravity) < 1e-12,
+            "{name}: g {} vs {}",
+            a.gravity,
+            b.gravity
+        );
+        // C scales with |q̇|·|∂M/∂q|: compare against that scale.
+        let cscale = a.coriolis.abs().max().max(1e-9 * a.inertia.abs().max());
+        let dc = (a.coriolis - b.coriolis).abs().max() / cscale;
+        assert!(
+            dc < 1e-11,
+            "{name}: C {} vs {} ({dc:e})",
+            a.coriolis,
+            b.coriolis
+        );
+        let (pa, pb) = (closed.inertia_partials(&q), tree.inertia_partials(&q));
+        for k in 0..N {
+            let d = (pa[k] - pb[k]).abs().max() / a.inertia.abs().max();
+            assert!(d < 1e-12, "{name}: ∂M/∂q{k} {} vs {}", pa[k], pb[k]);
+        }
+        let (ua, ub) = (closed.potential_energy(&q), tree.potential_energy(&q));
+        assert!(rel(ua, ub, ua.abs()) < 1e-12, "{name}: U {ua} vs {ub}");
+        let (fa, fb) = (closed.forward_kinematics(&q), tree.forward_kinematics(&q));
+        assert_eq!(fa.len(), fb.len(), "{name}: points");
+        for (x, y) in fa.iter().zip(&fb) {
+            for k in 0..3 {
+                assert!(
+                    (x[k] - y[k]).abs() < 1e-14,
+                    "{name}: kinematics {fa:?} vs {fb:?}"
+                );
+            }
+        }
+    }
+    assert_eq!(closed.friction(), tree.friction());
+    assert_eq!(closed.torque_limits(), tree.torque_limits());
+    assert_eq!(closed.two_link_geometry(), tree.two_link_geometry());
+}
+
+#[test]
+fn the_seed_arms_as_trees_equal_their_closed_forms() {
+    let p = Planar2::default();
+    same_dynamics(&p, &TreeArm::planar2(&p));
+    let c = Cicese2::default();
+    same_dynamics(&c, &TreeArm::cicese2(&c));
+    let b = Buap3::default();
+    same_dynamics(&b, &TreeArm::buap3(&b));
+}
+
+#[test]
+fn perturbed_trees_equal_the_perturbed_closed_forms() {
+    let change = brazo_sim::perturb::PlantChange {
+        payload_kg: 0.2,
+        mass_scale: vec![1.1, 0.8, 1.3],
+        length_scale: vec![1.0, 0.9, 1.05],
+    };
+    let two = brazo_sim::perturb::PlantChange {
+        mass_scale: change.mass_scale[..2].to_vec(),
+        length_scale: vec![1.05, 0.9],
+        ..change.clone()
+    };
+    let p = Planar2::default();
+    same_dynamics(
+        &p.perturbed(&two).unwrap(),
+        &TreeArm::planar2(&p).perturbed(&two).unwrap(),
+    );
+    let c = Cicese2::default();
+    same_dynamics(
+        &c.perturbed(&two).unwrap(),
+        &TreeArm::cicese2(&c).perturbed(&two).unwrap(),
+    );
+    let b = Buap3::default();
+    same_dynamics(
+        &b.perturbed(&change).unwrap(),
+        &TreeArm::buap3(&b).perturbed(&change).unwrap(),
+    );
+}
+
+fn on_tree(sc: &Scenario) -> Scenario {
+    let mut t = sc.clone();
+    t.robot
+        .params
+        .insert("dynamics".into(), ParamValue::Word("tree".into()));
+    t
+}
+
+/// Every preset on a seed arm, for its first second (the whole run where shorter): the tree
+/// dynamics follow the closed form's path: every final `q` within 1e-12 rad (seen: at most
+/// 1.1e-15, 2026-12-21). A switching law (sign, sampled) may decide a sign from a
+/// rounding-level difference and part the paths by up to its chattering band: 1e-6 there.
+#[test]
+fn every_preset_runs_the_same_on_the_tree_algorithms() {
+    let mut report = Vec::new();
+    for (name, text) in PRESETS {
+        let mut sc = Scenario::from_toml_str(text).unwrap();
+        if sc.robot.params.get("coriolis") == Some(&ParamValue::Word("printed".into())) {
+            continue;
+        }
+        sc.duration_s = sc.duration_s.min(1.0);
+        let (mut a, mut b) = match (Session::new(&sc), Session::new(&on_tree(&sc))) {
+            (Ok(a), Ok(b)) => (a, b),
+            (Err(e), _) => panic!("{name}: {e}"),
+            (_, Err(e)) => panic!("{name} on the tree: {e}"),
+        };
+        match (a.run_to_end(), b.run_to_end()) {
+            (Ok(_), Ok(_)) => {}
+            (Err(x), Err(y)) => {
+                assert_eq!(
+                    x.to_string().split(" at ").next(),
+                    y.to_string().split(" at ").next(),
+                    "{name}"
+                );
+                continue;
+            }
+            (x, y) => panic!("{name}: closed form {x:?}, tree {y:?}"),
+        }
+        let (sa, sb) = (a.sample().unwrap(), b.sample().unwrap());
+        let dq =
+            sa.q.iter()
+                .zip(&sb.q)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        let switching = sc.controller.kind.spec().surface_slope.is_some();
+        let bound = if switching { 1e-6 } else { 1e-12 };
+        report.push(format!("{name}: |Δq| = {dq:.1e}"));
+        assert!(dq < bound, "{name}: final q {:?} vs {:?}", sa.q, sb.q);
+    }
+    println!("{}", report.join("\n"));
+    assert!(report.len() > 20, "{} presets compared", report.len());
+}
+
+#[test]
+fn the_tree_refuses_the_printed_coriolis_and_the_batch_engine() {
+    let sc = common::scenario(
+        PRESETS
+            .iter()
+            .find(|(n, _)| n.contains("printed"))
+            .unwrap()
+            .1,
+    );
+    let e = Session::new(&on_tree(&sc)).unwrap_err().to_string();
+    assert!(
+        e.contains("robot.dynamics") && e.contains("closed_form"),
+        "{e}"
+    );
+    let sc = common::scenario(PRESETS[0].1);
+    let s = Session::new(&on_tree(&sc)).unwrap();
+    let e = Batch::new(&s).unwrap_err().to_string();
+    assert!(e.contains("tree"), "{e}");
+    let mut bad = sc.clone();
+    bad.robot
+        .params
+        .insert("dynamics".into(), ParamValue::Word("spline".into()));
+    let e = Session::new(&bad).unwrap_err().to_string();
+    assert!(e.contains("closed_form") && e.contains("tree"), "{e}");
+}
+
+#[test]
+fn a_tree_arms_matrices_are_the_closed_forms_type() {
+    // The tree arm is a Robot like the others: the generic helpers apply.
+    let t = TreeArm::planar2(&Planar2::default());
+    let q = Vector::<2>::new(0.3, -0.4);
+    let dq = Vector::<2>::new(1.0, 2.0);
+    let c: Matrix<2> = brazo_sim::robot::christoffel_coriolis(&t.inertia_partials(&q), &dq);
+    assert!(max_rel(&c, &t.coriolis(&q, &dq)) < 1e-12);
+}
