@@ -82,7 +82,7 @@ impl Sample {
 // One per session, never in a hot collection: the size difference does not matter.
 /// The session's simulation: a seed arm's closed form, or a tree arm
 /// ([`crate::robot::TreeArm`]) with the simulation compiled for its number of joints, chosen
-/// when the tree is read (`Tree$n` for 1 to [`brazo_rbd::MAX_JOINTS`] joints).
+/// when the tree is read (`Tree$n`, for the counts listed below).
 macro_rules! any_sim {
     ($d:tt $($tree:ident = $n:literal),*) => {
         #[allow(clippy::large_enum_variant)]
@@ -107,6 +107,7 @@ macro_rules! any_sim {
         }
 
         /// The simulation of a tree arm, compiled for its number of joints.
+        #[cfg_attr(target_arch = "wasm32", allow(unused_variables, clippy::ptr_arg))]
         fn tree_sim(
             arm: TreeSpec,
             sc: &Scenario,
@@ -129,10 +130,29 @@ macro_rules! any_sim {
     };
 }
 
-any_sim!($ Tree1 = 1, Tree2 = 2, Tree3 = 3, Tree4 = 4, Tree5 = 5, Tree6 = 6, Tree7 = 7, Tree8 = 8,
-    Tree9 = 9, Tree10 = 10, Tree11 = 11, Tree12 = 12);
+// The joint counts a tree arm is compiled for. Each is a whole copy of the simulation (about
+// 170 kB of gzipped wasm and a tenth of brazo-sim's compile time each, measured 2026-12-21 with
+// 1 to 12: 5.10 MB against 3.01), so the list holds the counts a scenario can reach today, the
+// seed arms as trees, and none in the web build (its size limit); arms of any count read from
+// a file wait for a simulation whose joint count is a run-time value (issue #28).
+#[cfg(not(target_arch = "wasm32"))]
+any_sim!($ Tree2 = 2, Tree3 = 3);
+#[cfg(target_arch = "wasm32")]
+any_sim!($);
+
+fn unreachable_dof(n: usize) -> ConfigError {
+    ConfigError::Invalid {
+        key: "robot.dynamics".into(),
+        message: if cfg!(target_arch = "wasm32") {
+            "dynamics = \"tree\" is not in the browser build yet: use \"closed_form\"".into()
+        } else {
+            format!("{n} joints: the tree algorithms are compiled for 2 and 3 joints today")
+        },
+    }
+}
 
 /// A tree arm before its joint count is known to the compiler.
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 struct TreeSpec {
     model: brazo_rbd::Model,
     name: &'static str,
@@ -150,16 +170,6 @@ impl TreeSpec {
             friction: vec_of(&arm.friction()),
             torque_limits: vec_of(&arm.torque_limits()),
         }
-    }
-}
-
-fn unreachable_dof(n: usize) -> ConfigError {
-    ConfigError::Invalid {
-        key: "robot".into(),
-        message: format!(
-            "{n} joints: Brazo simulates arms of 1 to {} joints",
-            brazo_rbd::MAX_JOINTS
-        ),
     }
 }
 
@@ -522,6 +532,8 @@ impl Session {
             AnySim::Planar2(s) => planar2(s),
             AnySim::Cicese2(s) => cicese2(s),
             AnySim::Buap3(s) => buap3(s),
+            // The web build compiles no tree arm (see `any_sim!`).
+            #[allow(unreachable_patterns)]
             _ => tree(),
         }
     }

@@ -271,7 +271,7 @@ impl Batch {
     pub fn instruction_set() -> &'static str {
         match Level::best() {
             Level::Baseline => "baseline",
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(all(target_arch = "x86_64", not(debug_assertions)))]
             Level::Avx2 => "AVX2",
             #[cfg(target_arch = "x86_64")]
             Level::Avx512 => "AVX-512",
@@ -308,13 +308,17 @@ impl Batch {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Level {
     Baseline,
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(debug_assertions)))]
     Avx2,
     #[cfg(target_arch = "x86_64")]
     Avx512,
 }
 
 impl Level {
+    /// The best copy this CPU runs. Where debug assertions are on (the dev and test profile)
+    /// the AVX2 copy is not compiled — on an AVX-512 machine (CI's) the tests never ran it, and
+    /// it was a third of the lane loops brazo-sim's test build compiles —: a CPU without
+    /// AVX-512 runs the baseline copy there. Optimised builds keep all three.
     fn best() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
@@ -324,6 +328,7 @@ impl Level {
             {
                 return Self::Avx512;
             }
+            #[cfg(not(debug_assertions))]
             if std::arch::is_x86_feature_detected!("avx2")
                 && std::arch::is_x86_feature_detected!("fma")
             {
@@ -340,7 +345,7 @@ fn sin_cos_lanes_as<const FAST: bool>(x: &[F], s: &mut [F], c: &mut [F]) {
         // SAFETY: `Level::best` found these features on this CPU.
         #[allow(unsafe_code)]
         Level::Avx512 => unsafe { avx512::sin_cos_slice::<FAST>(x, s, c) },
-        #[cfg(target_arch = "x86_64")]
+        #[cfg(all(target_arch = "x86_64", not(debug_assertions)))]
         // SAFETY: as above.
         #[allow(unsafe_code)]
         Level::Avx2 => unsafe { avx2::sin_cos_slice::<FAST>(x, s, c) },
@@ -388,7 +393,7 @@ fn run_chunk_as<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool
         // SAFETY: `Level::best` found these features on this CPU.
         #[allow(unsafe_code)]
         Level::Avx512 => unsafe { avx512::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast) },
-        #[cfg(target_arch = "x86_64")]
+        #[cfg(all(target_arch = "x86_64", not(debug_assertions)))]
         // SAFETY: as above.
         #[allow(unsafe_code)]
         Level::Avx2 => unsafe { avx2::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast) },
@@ -692,7 +697,7 @@ $(#[target_feature(enable = $features)])?
 }
 
 isa!(baseline);
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(target_arch = "x86_64", not(debug_assertions)))]
 isa!(avx2, "avx2,fma");
 #[cfg(target_arch = "x86_64")]
 isa!(avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
