@@ -32,7 +32,7 @@ fn matrix(v: &Value) -> Vec<f64> {
     v.as_array()
         .expect("rows")
         .iter()
-        .flat_map(|r| floats(r))
+        .flat_map(floats)
         .collect()
 }
 
