@@ -1,4 +1,4 @@
-//! Rigid-body dynamics of any serial or branched arm with up to [`MAX_JOINTS`] revolute or
+//! Rigid-body dynamics of any serial or branched arm, read from URDF ([`read_urdf`]) or built, with up to [`MAX_JOINTS`] revolute or
 //! prismatic joints: the kinematic tree ([`Model`]), forward kinematics, RNEA, CRBA, ABA and
 //! the Christoffel Coriolis matrix `C(q, q̇)` (so that `Ṁ − 2C` is skew-symmetric, the property
 //! the Lyapunov laws of both seeds rest on: seed 000 eq. (7)–(9), seed 003 Property 4).
@@ -14,9 +14,11 @@ mod linalg;
 mod model;
 mod real;
 mod spatial;
+mod urdf;
 
 pub use algo::Frames;
 pub use linalg::{cholesky, cholesky_solve};
 pub use model::{Body, Joint, JointKind, Model, ModelError, Placement, Tip, MAX_JOINTS};
 pub use real::{Dual, Real};
 pub use spatial::{Force, Inertia, Motion, M3, V3};
+pub use urdf::{read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError, UrdfOptions};

@@ -254,45 +254,51 @@ fn finite(v: &[f64]) -> bool {
 }
 
 fn check_inertia(j: &Joint) -> Result<(), ModelError> {
-    let i = &j.body.inertia_kg_m2;
-    let err = |why: String| ModelError::Inertia {
+    j.body.check().map_err(|why| ModelError::Inertia {
         joint: j.name.clone(),
         why,
-    };
-    let scale = i
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, x| a.max(x.abs()))
-        .max(f64::MIN_POSITIVE);
-    for r in 0..3 {
-        for c in 0..3 {
-            if (i[r][c] - i[c][r]).abs() > 1e-12 * scale {
-                return Err(err(format!("is not symmetric ({r},{c})")));
+    })
+}
+
+impl Body {
+    /// Whether this is a body's inertia: symmetric, positive semi-definite, its principal
+    /// moments obeying the triangle inequality. `Err` says what is wrong.
+    ///
+    /// # Errors
+    /// The first property that fails, in words.
+    pub fn check(&self) -> Result<(), String> {
+        let i = &self.inertia_kg_m2;
+        let scale = i
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, x| a.max(x.abs()))
+            .max(f64::MIN_POSITIVE);
+        for r in 0..3 {
+            for c in 0..3 {
+                if (i[r][c] - i[c][r]).abs() > 1e-12 * scale {
+                    return Err(format!("is not symmetric ({r},{c})"));
+                }
             }
         }
+        let (a, b, c) = (i[0][0], i[1][1], i[2][2]);
+        if a < 0.0 || b < 0.0 || c < 0.0 {
+            return Err(format!("has a negative principal moment ({a}, {b}, {c})"));
+        }
+        // Positive semi-definite: the leading minors, to rounding (a point mass has I = 0).
+        let tol = 1e-12 * scale;
+        let m2 = a * b - i[0][1] * i[0][1];
+        let det = a * (b * c - i[1][2] * i[1][2]) - i[0][1] * (i[0][1] * c - i[1][2] * i[0][2])
+            + i[0][2] * (i[0][1] * i[1][2] - b * i[0][2]);
+        if m2 < -tol * scale || det < -tol * scale * scale {
+            return Err("is not positive semi-definite".into());
+        }
+        // The triangle inequality of the moments, checked on the diagonal (exact on principal
+        // axes, necessary on any).
+        if a + b < c - tol || b + c < a - tol || a + c < b - tol {
+            return Err(format!("breaks the triangle inequality ({a}, {b}, {c})"));
+        }
+        Ok(())
     }
-    // Positive semi-definite: the leading minors of I + ε (a point mass has I = 0).
-    let (a, b, c) = (i[0][0], i[1][1], i[2][2]);
-    if a < 0.0 || b < 0.0 || c < 0.0 {
-        return Err(err(format!(
-            "has a negative principal moment ({a}, {b}, {c})"
-        )));
-    }
-    let tol = 1e-12 * scale;
-    let m2 = a * b - i[0][1] * i[0][1];
-    let det = a * (b * c - i[1][2] * i[1][2]) - i[0][1] * (i[0][1] * c - i[1][2] * i[0][2])
-        + i[0][2] * (i[0][1] * i[1][2] - b * i[0][2]);
-    if m2 < -tol * scale || det < -tol * scale * scale {
-        return Err(err("is not positive semi-definite".into()));
-    }
-    // The triangle inequality of the principal moments, checked on the diagonal (exact for
-    // principal axes, necessary in any).
-    if a + b < c - tol || b + c < a - tol || a + c < b - tol {
-        return Err(err(format!(
-            "breaks the triangle inequality ({a}, {b}, {c})"
-        )));
-    }
-    Ok(())
 }
 
 impl Model {

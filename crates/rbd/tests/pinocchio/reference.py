@@ -9,6 +9,10 @@ potential energy at random states, and writes them with the trees to reference.j
 
     python3 -m venv V && V/bin/pip install pin
     V/bin/python crates/rbd/tests/pinocchio/reference.py
+
+It also reads the bundled arms (`assets/robots/*.urdf`) with Pinocchio's URDF parser and writes
+the same quantities to urdf_reference.json, which `tests/urdf.rs` compares brazo-rbd's URDF
+reader with.
 """
 
 import json
@@ -18,6 +22,15 @@ import numpy as np
 import pinocchio as pin
 
 OUT = pathlib.Path(__file__).with_name("reference.json")
+URDF_OUT = pathlib.Path(__file__).with_name("urdf_reference.json")
+ROBOTS = pathlib.Path(__file__).resolve().parents[4] / "assets" / "robots"
+# The bundled arms and the joints each locks (name, value): Panda's fingers (a mimic pair).
+URDFS = [
+    ("double_pendulum.urdf", []),
+    ("ur5.urdf", []),
+    ("panda.urdf", [("panda_finger_joint1", 0.01), ("panda_finger_joint2", 0.01)]),
+    ("so101.urdf", []),
+]
 
 
 def rotation(rng):
@@ -128,6 +141,43 @@ def evaluate(model, rng, states):
     return out
 
 
+def urdf_reference(rng):
+    out = []
+    for file, lock in URDFS:
+        full = pin.buildModelFromUrdf(str(ROBOTS / file))
+        q_lock = pin.neutral(full)
+        for name, value in lock:
+            q_lock[full.joints[full.getJointId(name)].idx_q] = value
+        ids = [full.getJointId(name) for name, _ in lock]
+        model = pin.buildReducedModel(full, ids, q_lock) if ids else full
+        data = model.createData()
+        names = [model.names[i] for i in range(1, model.njoints)]
+        states = []
+        for _ in range(4):
+            theta = rng.uniform(-2.0, 2.0, model.nv)
+            q = np.zeros(model.nq)
+            for k in range(1, model.njoints):
+                jm = model.joints[k]
+                if jm.nq == 2:  # continuous: (cos, sin)
+                    q[jm.idx_q:jm.idx_q + 2] = [np.cos(theta[jm.idx_v]), np.sin(theta[jm.idx_v])]
+                else:
+                    q[jm.idx_q] = theta[jm.idx_v]
+            dq = rng.uniform(-3.0, 3.0, model.nv)
+            tau = rng.uniform(-5.0, 5.0, model.nv)
+            m = pin.crba(model, data, q)
+            m = np.triu(m) + np.triu(m, 1).T
+            states.append({
+                "q": theta.tolist(), "dq": dq.tolist(), "tau": tau.tolist(), "m": m.tolist(),
+                "bias": pin.rnea(model, data, q, dq, np.zeros(model.nv)).tolist(),
+                "g": pin.computeGeneralizedGravity(model, data, q).tolist(),
+                "ddq": pin.aba(model, data, q, dq, tau).tolist(),
+            })
+        out.append({"file": file, "lock": lock, "joints": names, "states": states})
+    lines = ",\n".join(json.dumps(m, separators=(",", ":")) for m in out)
+    URDF_OUT.write_text(f'{{"pinocchio":"{pin.__version__}","robots":[\n{lines}\n]}}\n')
+    print(f"{URDF_OUT}: {len(out)} bundled arms")
+
+
 def main():
     rng = np.random.default_rng(20261221)
     gravity = [0.0, 0.0, -9.81]
@@ -144,6 +194,7 @@ def main():
     lines = ",\n".join(json.dumps(m, separators=(",", ":")) for m in models)
     OUT.write_text(f'{{"pinocchio":"{pin.__version__}","models":[\n{lines}\n]}}\n')
     print(f"{OUT}: {len(models)} models, Pinocchio {pin.__version__}")
+    urdf_reference(np.random.default_rng(20261222))
 
 
 if __name__ == "__main__":
