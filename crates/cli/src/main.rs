@@ -10,6 +10,7 @@
 //! - `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`
 
 mod compare;
+mod dynamics;
 mod params;
 mod run;
 mod source;
@@ -133,6 +134,26 @@ enum Command {
         #[arg(long, value_name = "LINK", conflicts_with_all = ["file", "base"])]
         decode: Option<String>,
     },
+    /// Rigid-body dynamics of a URDF arm at one state, as JSON: `{"joints", "m", "bias", "g",
+    /// "ddq"}` (SI units; `bias` = `C(q, dq) dq + g`, `ddq` by ABA under `--tau`), gravity
+    /// `[0, 0, -9.81]`.
+    Dynamics {
+        /// URDF file, or the name of a bundled arm (`ur5`, `panda`, `so101`, `double_pendulum`).
+        file: PathBuf,
+        /// Joint positions (rad or m), comma separated in the order of "joints"; zero if omitted.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        q: Option<Vec<f64>>,
+        /// Joint speeds, as --q.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        dq: Option<Vec<f64>>,
+        /// Joint torques (N m or N), as --q.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        tau: Option<Vec<f64>>,
+        /// Joints held at a value and folded into their parent's body: NAME=VALUE, comma
+        /// separated (a bundled Panda locks its fingers at 0 unless this is given).
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        lock: Option<Vec<String>>,
+    },
     /// Join the CSVs of `brazo sweep --shard` into the whole map, checking gaps and overlaps.
     Merge {
         /// Shard CSVs, in any order.
@@ -198,6 +219,13 @@ fn main() -> ExitCode {
         ),
         Command::Link { file, base, decode } => link(file.as_deref(), &base, decode.as_deref()),
         Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),
+        Command::Dynamics {
+            file,
+            q,
+            dq,
+            tau,
+            lock,
+        } => dynamics::dynamics(&file, [q, dq, tau], lock),
         Command::Compare { files, csv } => compare::compare(&files, csv.as_deref()),
         Command::Scan {
             file,

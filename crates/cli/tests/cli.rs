@@ -558,3 +558,118 @@ fn a_csv_that_cannot_be_written_is_an_error() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("No space left on device"), "{e}");
 }
+
+fn dynamics(args: &[&str]) -> std::process::Output {
+    brazo().arg("dynamics").args(args).output().unwrap()
+}
+
+fn json(o: &std::process::Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn list(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:e}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// `brazo dynamics`: the JSON contract, and physics through it: under `τ = g` the arm at rest
+/// does not accelerate, under `τ = bias + M eₖ` it accelerates by `eₖ`.
+#[test]
+fn dynamics_prints_m_bias_g_and_aba_as_json() {
+    let q = "0.3,-1.1,0.8,0.2,-0.5,1.4";
+    let out = json(&dynamics(&[
+        "ur5",
+        "--q",
+        q,
+        "--dq",
+        "0.5,0.1,-0.3,1.0,0.2,-0.7",
+    ]));
+    let joints: Vec<&str> = out["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j.as_str().unwrap())
+        .collect();
+    assert_eq!(joints[0], "shoulder_pan_joint");
+    assert_eq!(joints.len(), 6);
+    let m: Vec<Vec<f64>> = out["m"].as_array().unwrap().iter().map(floats).collect();
+    for r in 0..6 {
+        assert!(m[r][r] > 0.0);
+        for c in 0..6 {
+            assert_eq!(m[r][c], m[c][r], "M symmetric");
+        }
+    }
+    let g = floats(&out["g"]);
+    let rest = json(&dynamics(&["ur5", "--q", q, "--tau", &list(&g)]));
+    assert!(
+        floats(&rest["ddq"]).iter().all(|a| a.abs() < 1e-9),
+        "{rest}"
+    );
+    let bias = floats(&out["bias"]);
+    let tau: Vec<f64> = (0..6).map(|r| bias[r] + m[r][2]).collect();
+    let dq = "0.5,0.1,-0.3,1.0,0.2,-0.7";
+    let pushed = floats(
+        &json(&dynamics(&[
+            "ur5",
+            "--q",
+            q,
+            "--dq",
+            dq,
+            "--tau",
+            &list(&tau),
+        ]))["ddq"],
+    );
+    for (k, a) in pushed.iter().enumerate() {
+        let want = if k == 2 { 1.0 } else { 0.0 };
+        assert!((a - want).abs() < 1e-9, "ddq {pushed:?}");
+    }
+    // A file by path; a bundled Panda locks its fingers (7 joints).
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/robots/double_pendulum.urdf");
+    let pendulum = json(&dynamics(&[path.to_str().unwrap()]));
+    assert_eq!(pendulum["joints"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        json(&dynamics(&["panda"]))["joints"]
+            .as_array()
+            .unwrap()
+            .len(),
+        7
+    );
+}
+
+#[test]
+fn dynamics_refuses_bad_input_clearly() {
+    let err = |o: std::process::Output| {
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let e = err(dynamics(&["ur5", "--q", "1,2,3"]));
+    assert!(
+        e.contains("--q has 3 values") && e.contains("6 joints") && e.contains("wrist_3_joint"),
+        "{e}"
+    );
+    let e = err(dynamics(&["nowhere_arm"]));
+    assert!(e.contains("no bundled arm") && e.contains("ur5"), "{e}");
+    let broken = tmp("broken.urdf");
+    std::fs::write(&broken, "<robot name=\"x\">\n<link name=\"a\">\n</robot>\n").unwrap();
+    let e = err(dynamics(&[broken.to_str().unwrap()]));
+    assert!(e.contains("line 3") && e.contains("not XML"), "{e}");
+    let e = err(dynamics(&["panda", "--lock", "panda_finger_joint1"]));
+    assert!(e.contains("NAME=VALUE"), "{e}");
+    let e = err(dynamics(&["panda", "--lock", "panda_finger_joint1=0.01"]));
+    assert!(
+        e.contains("panda_finger_joint2") && e.contains("mimic"),
+        "{e}"
+    );
+}

@@ -10,6 +10,7 @@
 //! one of its robots.
 
 mod algo;
+mod bundled;
 mod linalg;
 mod model;
 mod real;
@@ -17,6 +18,7 @@ mod spatial;
 mod urdf;
 
 pub use algo::Frames;
+pub use bundled::{bundled, default_lock, BUNDLED};
 pub use linalg::{cholesky, cholesky_solve};
 pub use model::{Body, Joint, JointKind, Model, ModelError, Placement, Tip, MAX_JOINTS};
 pub use real::{Dual, Real};
