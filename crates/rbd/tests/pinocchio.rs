@@ -8,33 +8,11 @@
 use brazo_rbd::{Body, Joint, JointKind, Model, Placement, Tip};
 use serde_json::Value;
 
+mod reference;
+
+use reference::{check, floats, mat3, matrix, vec3};
+
 const REFERENCE: &str = include_str!("pinocchio/reference.json");
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-fn vec3(v: &Value) -> [f64; 3] {
-    let f = floats(v);
-    [f[0], f[1], f[2]]
-}
-
-fn mat3(v: &Value) -> [[f64; 3]; 3] {
-    let rows: Vec<[f64; 3]> = v.as_array().expect("rows").iter().map(vec3).collect();
-    [rows[0], rows[1], rows[2]]
-}
-
-fn matrix(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("rows")
-        .iter()
-        .flat_map(floats)
-        .collect()
-}
 
 fn model(m: &Value) -> Model {
     let joints: Vec<Joint> = m["joints"]
@@ -70,21 +48,6 @@ fn model(m: &Value) -> Model {
         },
     )
     .expect("a valid tree")
-}
-
-fn check(what: &str, ours: &[f64], theirs: &[f64], rel: f64) -> f64 {
-    assert_eq!(ours.len(), theirs.len(), "{what}: lengths");
-    let scale = theirs.iter().fold(1.0f64, |a, x| a.max(x.abs()));
-    let err = ours
-        .iter()
-        .zip(theirs)
-        .fold(0.0f64, |e, (a, b)| e.max((a - b).abs()))
-        / scale;
-    assert!(
-        err <= rel,
-        "{what}: relative error {err:e}\n ours   {ours:?}\n theirs {theirs:?}"
-    );
-    err
 }
 
 #[test]

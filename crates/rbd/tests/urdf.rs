@@ -5,6 +5,10 @@
 use brazo_rbd::{read_urdf, read_urdf_bytes, Urdf, UrdfError, UrdfOptions};
 use serde_json::Value;
 
+mod reference;
+
+use reference::{floats, matrix};
+
 const REFERENCE: &str = include_str!("pinocchio/urdf_reference.json");
 
 fn robot_file(name: &str) -> String {
@@ -12,35 +16,9 @@ fn robot_file(name: &str) -> String {
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-fn matrix(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("rows")
-        .iter()
-        .flat_map(floats)
-        .collect()
-}
-
+/// [`reference::check`] to 1e-10.
 fn check(what: &str, ours: &[f64], theirs: &[f64]) -> f64 {
-    assert_eq!(ours.len(), theirs.len(), "{what}: lengths");
-    let scale = theirs.iter().fold(1.0f64, |a, x| a.max(x.abs()));
-    let err = ours
-        .iter()
-        .zip(theirs)
-        .fold(0.0f64, |e, (a, b)| e.max((a - b).abs()))
-        / scale;
-    assert!(
-        err <= 1e-10,
-        "{what}: relative error {err:e}\n ours   {ours:?}\n theirs {theirs:?}"
-    );
-    err
+    reference::check(what, ours, theirs, 1e-10)
 }
 
 fn read(file: &str, lock: Vec<(String, f64)>) -> Urdf {

@@ -75,6 +75,14 @@ impl<const N: usize> TreeArm<N> {
         })
     }
 
+    /// A seed arm's tree, `N` joints by construction.
+    fn seed(model: Model, name: &'static str, friction: [f64; N], torque_limit: [f64; N]) -> Self {
+        match Self::new(model, name, friction, torque_limit) {
+            Some(arm) => arm,
+            None => unreachable!("{name} as a tree has {N} joints"),
+        }
+    }
+
     /// The tree.
     pub fn model(&self) -> &Model {
         &self.model
@@ -115,19 +123,12 @@ impl TreeArm<2> {
                 point_m: [0.0, arm.l2_m, 0.0],
             },
         );
-        let geometry = arm.two_link_geometry().unwrap_or(TwoLinkGeometry {
-            l1_m: arm.l1_m,
-            l2_m: arm.l2_m,
-            y_sign: 1.0,
-        });
-        Self {
-            model: Arc::new(model),
-            name: "planar2",
-            friction: arm.friction_nm_s_rad,
-            torque_limit: arm.torque_limit_nm,
-            geometry: None,
-        }
-        .with_two_link_geometry(geometry)
+        Self::seed(model, "planar2", arm.friction_nm_s_rad, arm.torque_limit_nm)
+            .with_two_link_geometry(TwoLinkGeometry {
+                l1_m: arm.l1_m,
+                l2_m: arm.l2_m,
+                y_sign: 1.0,
+            })
     }
 
     /// The CICESE arm as a tree: joints about `+z` (angles from the downward vertical), links
@@ -162,18 +163,12 @@ impl TreeArm<2> {
                 point_m: [0.0, -arm.l2_m, 0.0],
             },
         );
-        Self {
-            model: Arc::new(model),
-            name: "cicese2",
-            friction: arm.friction_nm_s_rad,
-            torque_limit: arm.torque_limit_nm,
-            geometry: None,
-        }
-        .with_two_link_geometry(TwoLinkGeometry {
-            l1_m: arm.l1_m,
-            l2_m: arm.l2_m,
-            y_sign: -1.0,
-        })
+        Self::seed(model, "cicese2", arm.friction_nm_s_rad, arm.torque_limit_nm)
+            .with_two_link_geometry(TwoLinkGeometry {
+                l1_m: arm.l1_m,
+                l2_m: arm.l2_m,
+                y_sign: -1.0,
+            })
     }
 }
 
@@ -221,13 +216,7 @@ impl TreeArm<3> {
                 point_m: [0.0, 0.0, -arm.l3_m],
             },
         );
-        Self {
-            model: Arc::new(model),
-            name: "buap3",
-            friction: arm.friction_nm_s_rad,
-            torque_limit: arm.torque_limit_nm,
-            geometry: None,
-        }
+        Self::seed(model, "buap3", arm.friction_nm_s_rad, arm.torque_limit_nm)
     }
 }
 
