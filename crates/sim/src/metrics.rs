@@ -188,6 +188,8 @@ pub struct MetricsAccumulator<const N: usize> {
     vdot_positive: u64,
     has_lyapunov: bool,
     reach_tol: [f64; N],
+    /// The arm's joints, `≤ N` (the report's per-joint entries; see [`crate::robot::Robot`]).
+    joints: usize,
 }
 
 impl<const N: usize> MetricsAccumulator<N> {
@@ -218,7 +220,15 @@ impl<const N: usize> MetricsAccumulator<N> {
             vdot_positive: 0,
             has_lyapunov: false,
             reach_tol: [cfg.reach_tolerance; N],
+            joints: N,
         }
+    }
+
+    /// The same accumulator reporting the first `n` joints (an arm of `n < N` joints).
+    #[must_use]
+    pub fn with_joints(mut self, n: usize) -> Self {
+        self.joints = n.min(N);
+        self
     }
 
     /// One reaching tolerance per joint (the sliding law under continuous control:
@@ -330,7 +340,7 @@ impl<const N: usize> MetricsAccumulator<N> {
         let h = self.cfg.step_s;
         let duration = self.t_last;
         let per_s = |x: f64| if duration > 0.0 { x / duration } else { 0.0 };
-        let joints = (0..N)
+        let joints = (0..self.joints)
             .map(|i| {
                 let effort = if self.effort_samples < 2 {
                     0.0

@@ -382,12 +382,16 @@ fn vector<const N: usize>(v: &[f64]) -> Vector<N> {
     Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(0.0))
 }
 
-/// `[disturbance]`; `None` for kind `"none"` or a zero amplitude.
-pub fn disturbance<const N: usize>(set: &ParamSet) -> Result<Option<Disturbance<N>>, ConfigError> {
+/// `[disturbance]` for an arm of `n ≤ N` joints (none beyond them); `None` for kind `"none"`
+/// or a zero amplitude.
+pub fn disturbance<const N: usize>(
+    set: &ParamSet,
+    n: usize,
+) -> Result<Option<Disturbance<N>>, ConfigError> {
     let ctx = DefaultContext::default();
     let r = disturbance_reader(set, &ctx);
-    r.check_all("[disturbance]", N)?;
-    let amplitude = vector::<N>(&r.per_joint("amplitude_nm", N)?);
+    r.check_all("[disturbance]", n)?;
+    let amplitude = vector::<N>(&r.per_joint("amplitude_nm", n)?);
     let start_s = r.scalar("start_s")?;
     let seed = whole_seed(&r)?;
     let frequency_hz = r.scalar("frequency_hz")?;
@@ -420,14 +424,18 @@ pub fn disturbance<const N: usize>(set: &ParamSet) -> Result<Option<Disturbance<
     })
 }
 
-/// `[sensor_noise]`; `None` when every standard deviation is zero.
-pub fn sensor_noise<const N: usize>(set: &ParamSet) -> Result<Option<SensorNoise<N>>, ConfigError> {
+/// `[sensor_noise]` for an arm of `n ≤ N` joints (none beyond them); `None` when every
+/// standard deviation is zero.
+pub fn sensor_noise<const N: usize>(
+    set: &ParamSet,
+    n: usize,
+) -> Result<Option<SensorNoise<N>>, ConfigError> {
     let ctx = DefaultContext::default();
     let r = sensor_noise_reader(set, &ctx);
-    r.check_all("[sensor_noise]", N)?;
+    r.check_all("[sensor_noise]", n)?;
     let noise = SensorNoise {
-        q_std: vector::<N>(&r.per_joint("q_std_rad", N)?),
-        dq_std: vector::<N>(&r.per_joint("dq_std_rad_s", N)?),
+        q_std: vector::<N>(&r.per_joint("q_std_rad", n)?),
+        dq_std: vector::<N>(&r.per_joint("dq_std_rad_s", n)?),
         seed: whole_seed(&r)?,
     };
     let silent = noise

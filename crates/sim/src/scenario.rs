@@ -828,11 +828,8 @@ impl Scenario {
         }
         let none = DefaultContext::default();
         crate::perturb::plant_change(&self.plant, n)?;
-        match n {
-            2 => self.check_perturbations::<2>()?,
-            3 => self.check_perturbations::<3>()?,
-            _ => {}
-        }
+        crate::perturb::disturbance::<{ crate::robot::MAX_JOINTS }>(&self.disturbance, n)?;
+        crate::perturb::sensor_noise::<{ crate::robot::MAX_JOINTS }>(&self.sensor_noise, n)?;
         self.robot_reader(&none)
             .check_all(&format!("model = \"{}\"", self.robot.model.key()), n)?;
         self.initial_reader(&none).check_all("[initial]", n)?;
@@ -847,12 +844,6 @@ impl Scenario {
         self.controller
             .reader(&ctx)
             .check_all(&format!("kind = \"{}\"", self.controller.kind.key()), n)?;
-        Ok(())
-    }
-
-    fn check_perturbations<const N: usize>(&self) -> Result<(), ConfigError> {
-        crate::perturb::disturbance::<N>(&self.disturbance)?;
-        crate::perturb::sensor_noise::<N>(&self.sensor_noise)?;
         Ok(())
     }
 

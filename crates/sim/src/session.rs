@@ -9,7 +9,7 @@ use crate::metrics::{MetricsAccumulator, MetricsConfig, MetricsReport};
 use crate::params::DefaultContext;
 use crate::record::Evaluation;
 use crate::reference::{Reference, TipCircle};
-use crate::robot::{Buap3, Cicese2, Planar2, Robot, TreeArm};
+use crate::robot::{Buap3, Cicese2, Planar2, Robot, TreeArm, MAX_JOINTS};
 use crate::scenario::{IntegratorKind, ReferenceKind, RobotModel, Scenario, TorqueLimit};
 use crate::simulation::{DivergenceBounds, LoopSettings, Simulation};
 use crate::stiffness::StiffnessEstimate;
@@ -79,98 +79,49 @@ impl Sample {
     }
 }
 
+/// A tree arm in the simulation compiled once for every joint count (see [`Robot`]).
+type TreeSim = Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>;
+
 // One per session, never in a hot collection: the size difference does not matter.
-/// The session's simulation: a seed arm's closed form, or a tree arm
-/// ([`crate::robot::TreeArm`]) with the simulation compiled for its number of joints, chosen
-/// when the tree is read (`Tree$n`, for the counts listed below).
-macro_rules! any_sim {
-    ($d:tt $($tree:ident = $n:literal),*) => {
-        #[allow(clippy::large_enum_variant)]
-        #[derive(Clone, Debug)]
-        enum AnySim {
-            Planar2(Simulation<Planar2, 2>),
-            Cicese2(Simulation<Cicese2, 2>),
-            Buap3(Simulation<Buap3, 3>),
-            $($tree(Simulation<TreeArm<$n>, $n>),)*
-        }
+/// The session's simulation: a seed arm's closed form, or a tree arm of any joint count
+/// ([`crate::robot::TreeArm`], the simulation compiled once for [`MAX_JOINTS`]).
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+enum AnySim {
+    Planar2(Simulation<Planar2, 2>),
+    Cicese2(Simulation<Cicese2, 2>),
+    Buap3(Simulation<Buap3, 3>),
+    Tree(TreeSim),
+}
 
-        /// `match` over the session's simulation, binding it as its own type in every arm.
-        macro_rules! with_sim {
-            ($d self_:expr, $d s:ident => $d e:expr) => {
-                match $d self_ {
-                    AnySim::Planar2($d s) => $d e,
-                    AnySim::Cicese2($d s) => $d e,
-                    AnySim::Buap3($d s) => $d e,
-                    $(AnySim::$tree($d s) => $d e,)*
-                }
-            };
-        }
-
-        /// The simulation of a tree arm, compiled for its number of joints.
-        #[cfg_attr(target_arch = "wasm32", allow(unused_variables, clippy::ptr_arg))]
-        fn tree_sim(
-            arm: TreeSpec,
-            sc: &Scenario,
-            warnings: &mut Vec<String>,
-        ) -> Result<AnySim, ConfigError> {
-            match arm.model.dof() {
-                $($n => {
-                    let joints = |v: &[f64]| -> [f64; $n] { std::array::from_fn(|i| v[i]) };
-                    let (friction, limits) = (joints(&arm.friction), joints(&arm.torque_limits));
-                    let mut built = TreeArm::<$n>::new(arm.model, arm.name, friction, limits)
-                        .ok_or_else(|| unreachable_dof($n))?;
-                    if let Some(g) = arm.geometry {
-                        built = built.with_two_link_geometry(g);
-                    }
-                    Ok(AnySim::$tree(build_sim(built, sc, warnings)?))
-                })*
-                n => Err(unreachable_dof(n)),
-            }
+/// `match` over the session's simulation, binding it as its own type in every arm.
+macro_rules! with_sim {
+    ($self_:expr, $s:ident => $e:expr) => {
+        match $self_ {
+            AnySim::Planar2($s) => $e,
+            AnySim::Cicese2($s) => $e,
+            AnySim::Buap3($s) => $e,
+            AnySim::Tree($s) => $e,
         }
     };
 }
 
-// The joint counts a tree arm is compiled for. Each is a whole copy of the simulation (about
-// 170 kB of gzipped wasm and a tenth of brazo-sim's compile time each, measured 2026-12-21 with
-// 1 to 12: 5.10 MB against 3.01), so the list holds the counts a scenario can reach today, the
-// seed arms as trees, and none in the web build (its size limit); arms of any count read from
-// a file wait for a simulation whose joint count is a run-time value (issue #28).
-#[cfg(not(target_arch = "wasm32"))]
-any_sim!($ Tree2 = 2, Tree3 = 3);
-#[cfg(target_arch = "wasm32")]
-any_sim!($);
-
-fn unreachable_dof(n: usize) -> ConfigError {
-    ConfigError::Invalid {
-        key: "robot.dynamics".into(),
-        message: if cfg!(target_arch = "wasm32") {
-            "dynamics = \"tree\" is not in the browser build yet: use \"closed_form\"".into()
-        } else {
-            format!("{n} joints: the tree algorithms are compiled for 2 and 3 joints today")
-        },
-    }
-}
-
-/// A tree arm before its joint count is known to the compiler.
-#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
-struct TreeSpec {
-    model: brazo_rbd::Model,
-    name: &'static str,
-    geometry: Option<crate::robot::TwoLinkGeometry>,
-    friction: Vec<f64>,
-    torque_limits: Vec<f64>,
-}
-
-impl TreeSpec {
-    fn of<const N: usize>(arm: &TreeArm<N>) -> Self {
-        Self {
-            model: arm.model().clone(),
-            name: arm.name(),
-            geometry: arm.two_link_geometry(),
-            friction: vec_of(&arm.friction()),
-            torque_limits: vec_of(&arm.torque_limits()),
-        }
-    }
+/// The simulation of a tree arm of `n ≤ 12` joints.
+fn tree_sim<const N: usize>(
+    arm: &TreeArm<N>,
+    sc: &Scenario,
+    warnings: &mut Vec<String>,
+) -> Result<AnySim, ConfigError> {
+    let built = arm
+        .with_capacity::<MAX_JOINTS>()
+        .ok_or_else(|| ConfigError::Invalid {
+            key: "robot.model".into(),
+            message: format!(
+                "{} joints: a tree arm has at most {MAX_JOINTS}",
+                arm.joints()
+            ),
+        })?;
+    Ok(AnySim::Tree(build_sim(built, sc, warnings)?))
 }
 
 /// A running scenario.
@@ -181,34 +132,43 @@ pub struct Session {
     warnings: Vec<String>,
 }
 
-fn vec_of<const N: usize>(v: &Vector<N>) -> Vec<f64> {
-    v.iter().copied().collect()
+/// The arm's `n` joints of a vector of the simulation's coordinates (see [`Robot`]).
+fn vec_of<const N: usize>(v: &Vector<N>, n: usize) -> Vec<f64> {
+    v.iter().take(n).copied().collect()
 }
 
 fn sample_of<R: Robot<N>, const N: usize>(sim: &Simulation<R, N>, e: &Evaluation<N>) -> Sample {
     let (lyap, surface) = sim.lyapunov(e);
+    let n = sim.joints();
     Sample {
         t_s: e.t_s,
-        q: vec_of(&e.state.q),
-        dq: vec_of(&e.state.dq),
-        q_ref: vec_of(&e.reference.q),
-        dq_ref: vec_of(&e.reference.dq),
-        tau_cmd: vec_of(&e.tau_cmd),
-        tau: vec_of(&e.tau),
+        q: vec_of(&e.state.q, n),
+        dq: vec_of(&e.state.dq, n),
+        q_ref: vec_of(&e.reference.q, n),
+        dq_ref: vec_of(&e.reference.dq, n),
+        tau_cmd: vec_of(&e.tau_cmd, n),
+        tau: vec_of(&e.tau, n),
         v: lyap.map(|l| l.v),
         vdot: lyap.map(|l| l.vdot),
-        surface: surface.map(|s| vec_of(&s)),
+        surface: surface.map(|s| vec_of(&s, n)),
     }
 }
 
+/// `v` in the first coordinates, zeros beyond (the coordinates at rest, see [`Robot`]).
 fn vector_of<const N: usize>(v: &[f64]) -> Vector<N> {
     Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(0.0))
+}
+
+/// `v`, one value per joint of an arm of `n` joints, as the simulation's coordinates; `None`
+/// for a wrong length.
+fn joint_vector<const N: usize>(v: &[f64], n: usize) -> Option<Vector<N>> {
+    (v.len() == n && n <= N).then(|| vector_of(v))
 }
 
 /// What derived defaults of `robot` depend on.
 fn default_context<R: Robot<N>, const N: usize>(robot: &R) -> DefaultContext {
     DefaultContext {
-        torque_limits_nm: vec_of(&robot.torque_limits()),
+        torque_limits_nm: vec_of(&robot.torque_limits(), robot.joints()),
         two_link: robot
             .two_link_geometry()
             .map(|g| (g.l1_m + g.l2_m, g.y_sign)),
@@ -222,7 +182,8 @@ fn build_reference<R: Robot<N>, const N: usize>(
     let ctx = default_context(robot);
     let r = sc.reference_reader(&ctx);
     r.check_keys(&format!("reference kind = \"{}\"", sc.reference.kind.key()))?;
-    let joints = |key: &str| r.per_joint(key, N).map(|v| vector_of::<N>(&v));
+    let n = robot.joints();
+    let joints = |key: &str| r.per_joint(key, n).map(|v| vector_of::<N>(&v));
     Ok(match sc.reference.kind {
         ReferenceKind::Ramp => Reference::Ramp {
             q0: joints("q0_rad")?,
@@ -259,27 +220,34 @@ fn build_reference<R: Robot<N>, const N: usize>(
     })
 }
 
+/// A saturation of the arm's joints; beyond them (no torque there) the last joint's.
+fn padded_limit<const N: usize>(v: &[f64]) -> Vector<N> {
+    let last = v.last().copied().unwrap_or(f64::INFINITY);
+    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(last))
+}
+
 fn build_sim<R: Robot<N>, const N: usize>(
     robot: R,
     sc: &Scenario,
     warnings: &mut Vec<String>,
 ) -> Result<Simulation<R, N>, ConfigError> {
     let limits = robot.torque_limits();
+    let n = robot.joints();
     let BuiltController {
         controller,
         warnings: w,
-    } = sc.controller.build::<N>(&limits)?;
+    } = sc.controller.build_for::<N>(&limits, n)?;
     warnings.extend(w);
     let reference = build_reference(&robot, sc)?;
     let ctx = default_context(&robot);
     let init = sc.initial_reader(&ctx);
     let initial = State::new(
-        vector_of::<N>(&init.per_joint("q_rad", N)?),
-        vector_of::<N>(&init.per_joint("dq_rad_s", N)?),
+        vector_of::<N>(&init.per_joint("q_rad", n)?),
+        vector_of::<N>(&init.per_joint("dq_rad_s", n)?),
     );
     let torque_limit = sc
-        .torque_limit(Some(&vec_of(&limits)))?
-        .map(|v| vector_of::<N>(&v));
+        .torque_limit(Some(&vec_of(&limits, n)))?
+        .map(|v| padded_limit::<N>(&v));
     let integrator = match sc.integrator.kind {
         IntegratorKind::Rk4 => Integrator::Rk4,
         IntegratorKind::Dopri5 => Integrator::Dopri5 {
@@ -308,7 +276,7 @@ fn build_sim<R: Robot<N>, const N: usize>(
         Some(tol) => metrics.with_reach_tolerance(tol),
         None => metrics,
     };
-    let plant = match crate::perturb::plant_change(&sc.plant, N)? {
+    let plant = match crate::perturb::plant_change(&sc.plant, n)? {
         Some(change) => Some(
             robot
                 .perturbed(&change)
@@ -319,8 +287,8 @@ fn build_sim<R: Robot<N>, const N: usize>(
         ),
         None => None,
     };
-    let disturbance = crate::perturb::disturbance::<N>(&sc.disturbance)?;
-    let sensor = crate::perturb::sensor_noise::<N>(&sc.sensor_noise)?;
+    let disturbance = crate::perturb::disturbance::<N>(&sc.disturbance, n)?;
+    let sensor = crate::perturb::sensor_noise::<N>(&sc.sensor_noise, n)?;
     let mut sim = Simulation::new(
         robot,
         controller,
@@ -479,11 +447,7 @@ impl Session {
                 arm.printed_coriolis = o.printed_coriolis;
                 o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 if o.tree {
-                    tree_sim(
-                        TreeSpec::of(&TreeArm::planar2(&arm)),
-                        scenario,
-                        &mut warnings,
-                    )?
+                    tree_sim(&TreeArm::planar2(&arm), scenario, &mut warnings)?
                 } else {
                     AnySim::Planar2(build_sim(arm, scenario, &mut warnings)?)
                 }
@@ -495,11 +459,7 @@ impl Session {
                 arm.gravity_m_s2 = o.gravity_m_s2.unwrap_or(arm.gravity_m_s2);
                 o.motors(&mut arm.friction_nm_s_rad, &mut arm.torque_limit_nm);
                 if o.tree {
-                    tree_sim(
-                        TreeSpec::of(&TreeArm::cicese2(&arm)),
-                        scenario,
-                        &mut warnings,
-                    )?
+                    tree_sim(&TreeArm::cicese2(&arm), scenario, &mut warnings)?
                 } else {
                     AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
                 }
@@ -507,7 +467,7 @@ impl Session {
             RobotModel::Buap3 => {
                 let arm = buap3_arm(&o);
                 if o.tree {
-                    tree_sim(TreeSpec::of(&TreeArm::buap3(&arm)), scenario, &mut warnings)?
+                    tree_sim(&TreeArm::buap3(&arm), scenario, &mut warnings)?
                 } else {
                     AnySim::Buap3(build_sim(arm, scenario, &mut warnings)?)
                 }
@@ -532,9 +492,7 @@ impl Session {
             AnySim::Planar2(s) => planar2(s),
             AnySim::Cicese2(s) => cicese2(s),
             AnySim::Buap3(s) => buap3(s),
-            // The web build compiles no tree arm (see `any_sim!`).
-            #[allow(unreachable_patterns)]
-            _ => tree(),
+            AnySim::Tree(_) => tree(),
         }
     }
 
@@ -647,7 +605,7 @@ impl Session {
     /// Joint and tip positions (m) of the simulated arm (with `[plant]`'s lengths) for joint
     /// angles `q` (rad): `dof + 1` points.
     pub fn forward_kinematics(&self, q: &[f64]) -> Vec<[f64; 3]> {
-        with_sim!(&self.sim, s => match crate::linalg::vector_from_slice(q) {
+        with_sim!(&self.sim, s => match joint_vector(q, s.joints()) {
             Some(v) => s.plant().forward_kinematics(&v),
             None => Vec::new(),
         })
@@ -658,8 +616,8 @@ impl Session {
     pub fn lyapunov_value(&self, q: &[f64], dq: &[f64]) -> Option<f64> {
         with_sim!(&self.sim, s => {
             let x = State {
-                q: crate::linalg::vector_from_slice(q)?,
-                dq: crate::linalg::vector_from_slice(dq)?,
+                q: joint_vector(q, s.joints())?,
+                dq: joint_vector(dq, s.joints())?,
                 z: s.state().z,
             };
             s.lyapunov_value_at(&x)
@@ -668,7 +626,7 @@ impl Session {
 
     /// Motor torque limits of the model (N m).
     pub fn robot_torque_limits(&self) -> Vec<f64> {
-        with_sim!(&self.sim, s => vec_of(&s.robot().torque_limits()))
+        with_sim!(&self.sim, s => vec_of(&s.robot().torque_limits(), s.joints()))
     }
 
     /// The same session with the metrics' time with `V̇ > 0` counted (a Lyapunov evaluation
@@ -688,7 +646,7 @@ impl Session {
         let mut scenario = self.scenario.clone();
         scenario.controller = config.clone();
         let warnings = with_sim!(&mut self.sim, s => {
-            let built = config.build(&s.robot().torque_limits())?;
+            let built = config.build_for(&s.robot().torque_limits(), s.joints())?;
             if let Some(tol) = scaled_reach_tolerance(&built.controller, &scenario) {
                 s.set_reach_tolerance(tol);
             }
@@ -705,7 +663,10 @@ impl Session {
         scenario.control.torque_limit_nm = limit;
         let robot = self.robot_torque_limits();
         let resolved = scenario.torque_limit(Some(&robot))?;
-        with_sim!(&mut self.sim, s => s.set_torque_limit(resolved.as_deref().and_then(crate::linalg::vector_from_slice)));
+        with_sim!(&mut self.sim, s => {
+            let n = s.joints();
+            s.set_torque_limit(resolved.as_deref().and_then(|v| (v.len() == n).then(|| padded_limit(v))));
+        });
         self.scenario = scenario;
         Ok(())
     }

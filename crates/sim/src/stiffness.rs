@@ -57,31 +57,34 @@ impl StiffnessEstimate {
     }
 }
 
-/// Linearises the vector field `field` at `x` by central differences and returns its fastest
-/// eigenvalue; `None` when the field or its Jacobian is not finite there.
+/// Linearises the vector field `field` at `x` by central differences in the first `n`
+/// joints' coordinates (those beyond are at rest: see [`crate::robot::Robot`]) and returns its
+/// fastest eigenvalue; `None` when the field or its Jacobian is not finite there.
 pub fn estimate<const N: usize>(
     x: &State<N>,
+    n: usize,
     field: impl Fn(&State<N>) -> Option<Derivative<N>>,
 ) -> Option<StiffnessEstimate> {
-    let n2 = 2 * N;
+    let n = n.min(N);
+    let n2 = 2 * n;
     let mut jac = nalgebra::DMatrix::<f64>::zeros(n2, n2);
     for col in 0..n2 {
-        let base = if col < N { x.q[col] } else { x.dq[col - N] };
+        let base = if col < n { x.q[col] } else { x.dq[col - n] };
         let eps = 1e-6 * (1.0 + base.abs());
         let mut plus = *x;
         let mut minus = *x;
-        if col < N {
+        if col < n {
             plus.q[col] += eps;
             minus.q[col] -= eps;
         } else {
-            plus.dq[col - N] += eps;
-            minus.dq[col - N] -= eps;
+            plus.dq[col - n] += eps;
+            minus.dq[col - n] -= eps;
         }
         let fp = field(&plus)?;
         let fm = field(&minus)?;
-        for row in 0..N {
+        for row in 0..n {
             jac[(row, col)] = (fp.dq[row] - fm.dq[row]) / (2.0 * eps);
-            jac[(row + N, col)] = (fp.ddq[row] - fm.ddq[row]) / (2.0 * eps);
+            jac[(row + n, col)] = (fp.ddq[row] - fm.ddq[row]) / (2.0 * eps);
         }
     }
     if jac.iter().any(|v| !v.is_finite()) {

@@ -203,3 +203,124 @@ fn a_tree_arms_matrices_are_the_closed_forms_type() {
     let c: Matrix<2> = brazo_sim::robot::christoffel_coriolis(&t.inertia_partials(&q), &dq);
     assert!(max_rel(&c, &t.coriolis(&q, &dq)) < 1e-12);
 }
+
+/// A chain of `n` revolute joints, axes turning between z, y and x, links of 0.3 m along x.
+fn chain(n: usize) -> brazo_rbd::Model {
+    use brazo_rbd::{Body, Joint, JointKind, Placement, Tip};
+    let axes = [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]];
+    let joints = (0..n)
+        .map(|i| Joint {
+            name: format!("j{}", i + 1),
+            parent: i.checked_sub(1),
+            kind: JointKind::Revolute,
+            origin: Placement::translation(if i == 0 { [0.0; 3] } else { [0.3, 0.0, 0.0] }),
+            axis: axes[i % 3],
+            body: Body {
+                mass_kg: 1.0 + 0.1 * i as f64,
+                com_m: [0.15, 0.01, 0.0],
+                inertia_kg_m2: [[0.05, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05]],
+            },
+        })
+        .collect();
+    let tip = Tip {
+        joint: n - 1,
+        point_m: [0.3, 0.0, 0.0],
+    };
+    brazo_rbd::Model::new(joints, [0.0, 0.0, -9.81], tip).unwrap()
+}
+
+/// A chain of `n` joints in a simulation of capacity `N` under PD + gravity towards 0.3 rad
+/// each, from rest at 0, every coordinate beyond `n` started at `rest`.
+fn chain_sim<const N: usize>(
+    n: usize,
+    rest: f64,
+) -> brazo_sim::simulation::Simulation<TreeArm<N>, N> {
+    use brazo_sim::control::{ControllerConfig, ControllerKind};
+    use brazo_sim::integrate::{Integrator, State};
+    use brazo_sim::metrics::{MetricsAccumulator, MetricsConfig};
+    use brazo_sim::reference::Reference;
+    use brazo_sim::simulation::{DivergenceBounds, LoopSettings, Simulation};
+    let arm = TreeArm::<N>::new(chain(n), "chain", &vec![0.0; n], &vec![40.0; n]).unwrap();
+    let law = ControllerConfig::new(ControllerKind::PdGravity)
+        .with("kp", 200.0)
+        .with("kv", 40.0)
+        .build_for(&arm.torque_limits(), arm.joints())
+        .unwrap()
+        .controller;
+    let target = Vector::<N>::from_fn(|i, _| if i < n { 0.3 } else { 0.0 });
+    let start = Vector::<N>::from_fn(|i, _| if i < n { 0.0 } else { rest });
+    let settings = LoopSettings {
+        step_s: 1e-3,
+        integrator: Integrator::Rk4,
+        control_period_steps: 0,
+        bounds: DivergenceBounds::default(),
+    };
+    let metrics = MetricsAccumulator::new(MetricsConfig {
+        settle_threshold_rad: 0.01,
+        reach_tolerance: 1e-3,
+        l2_window_s: None,
+        effort_window_s: None,
+        step_s: 1e-3,
+        zero_order_hold: false,
+    });
+    Simulation::new(
+        arm,
+        law,
+        Reference::Setpoint { q: target },
+        State::new(start, Vector::<N>::zeros()),
+        settings,
+        None,
+        metrics,
+    )
+}
+
+/// The joint count is the tree's, known at run time: chains of 1 to 12 joints run in the one
+/// simulation compiled for 12 coordinates. Under PD + gravity the energy function
+/// `V = ½ q̇ᵀ M q̇ + ½ eᵀ K_p e` never rises (`V̇ = −K_v |q̇|²`) and falls to under half in
+/// 2 s; the coordinates beyond the arm's joints — started away from 0 on purpose, where the
+/// law commands a torque — stay exactly where they are (no torque is applied there); the
+/// metrics report the arm's joints only. A 4-joint chain there follows the simulation
+/// compiled for 4 coordinates to 1e-12.
+#[test]
+fn trees_of_1_to_12_joints_run_in_one_simulation() {
+    use brazo_sim::robot::MAX_JOINTS;
+    for n in 1..=MAX_JOINTS {
+        let mut sim = chain_sim::<MAX_JOINTS>(n, 0.0);
+        assert_eq!(sim.joints(), n);
+        let v = |sim: &brazo_sim::simulation::Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>| {
+            let e = sim.evaluate().unwrap();
+            sim.lyapunov(&e).0.unwrap().v
+        };
+        let v0 = v(&sim);
+        let mut last = v0;
+        for _ in 0..20 {
+            sim.step_many(100).unwrap();
+            let now = v(&sim);
+            assert!(
+                now <= last * (1.0 + 1e-9),
+                "n = {n}: V rose from {last} to {now}"
+            );
+            last = now;
+        }
+        assert!(last < 0.5 * v0, "n = {n}: V from {v0} to {last}");
+        assert_eq!(sim.metrics().report().joints.len(), n);
+        let mut held = chain_sim::<MAX_JOINTS>(n, 0.25);
+        held.step_many(500).unwrap();
+        let x = held.state();
+        for i in n..MAX_JOINTS {
+            assert_eq!(
+                (x.q[i], x.dq[i]),
+                (0.25, 0.0),
+                "n = {n}: coordinate {i} moved"
+            );
+        }
+    }
+    let mut wide = chain_sim::<MAX_JOINTS>(4, 0.0);
+    let mut exact = chain_sim::<4>(4, 0.0);
+    wide.step_many(2000).unwrap();
+    exact.step_many(2000).unwrap();
+    for i in 0..4 {
+        let (a, b) = (wide.state().q[i], exact.state().q[i]);
+        assert!((a - b).abs() < 1e-12, "joint {i}: {a} vs {b}");
+    }
+}

@@ -360,7 +360,7 @@ impl<const N: usize> BoundedFamily<N> {
         }
         let b = robot.friction();
         StrictBound {
-            n: N as f64,
+            n: robot.joints() as f64,
             rho_l,
             kappa: bounded_f_peak().0,
             mu,
@@ -509,7 +509,7 @@ impl<const N: usize> BoundedFamily<N> {
             },
             epsilon0: b.scalar("epsilon0")?,
         };
-        for i in 0..N {
+        for i in 0..b.joints {
             let bound = law.torque_bound(i);
             if bound > b.torque_limits[i] {
                 b.warnings.push(format!(
@@ -539,9 +539,9 @@ impl<const N: usize> BoundedFamily<N> {
             }
             (false, false) => {
                 let rule = TuningRule {
-                    delta: b.reader.per_joint("delta", N)?,
-                    gamma: b.reader.per_joint("gamma", N)?,
-                    torque_max_nm: b.torque_limits.iter().copied().collect(),
+                    delta: b.reader.per_joint("delta", b.joints)?,
+                    gamma: b.reader.per_joint("gamma", b.joints)?,
+                    torque_max_nm: b.torque_limits.iter().take(b.joints).copied().collect(),
                 };
                 let (kp, kv, w) = rule.gains();
                 b.warnings.extend(w);

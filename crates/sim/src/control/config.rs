@@ -34,16 +34,23 @@ pub struct BuiltController<const N: usize> {
 pub struct Build<'a, const N: usize> {
     /// The parameters, read against the law's declaration.
     pub reader: Reader<'a>,
-    /// Motor torque limits (N m), one per joint.
+    /// Motor torque limits (N m), one per coordinate.
     pub torque_limits: &'a Vector<N>,
+    /// The arm's joints `n ≤ N`: a per-joint parameter has `n` values (see
+    /// [`crate::robot::Robot`] for the coordinates beyond).
+    pub joints: usize,
     /// Non-fatal findings about the parameters.
     pub warnings: Vec<String>,
 }
 
 impl<const N: usize> Build<'_, N> {
-    /// A per-joint parameter.
+    /// A per-joint parameter: `n` values written (or one for all); the coordinates at rest
+    /// beyond `n` repeat the last joint's value, a valid one, so that no law divides by zero
+    /// there (their torque is not applied).
     pub fn joints(&self, key: &str) -> Result<Vector<N>, ConfigError> {
-        self.reader.per_joint(key, N).map(|v| vector_of::<N>(&v))
+        self.reader
+            .per_joint(key, self.joints)
+            .map(|v| vector_of::<N>(&v))
     }
 
     /// A scalar parameter.
@@ -62,16 +69,29 @@ impl<const N: usize> Build<'_, N> {
     }
 
     /// A matrix parameter that must be symmetric positive definite (the Lyapunov laws' `α`).
+    ///
+    /// `n × n` values written; the identity beyond (the coordinates at rest).
     pub fn spd_matrix(&self, key: &str) -> Result<Matrix<N>, ConfigError> {
-        let rows = self.reader.matrix(key, N)?;
-        let m = Matrix::<N>::from_fn(|i, j| rows[i][j]);
+        let n = self.joints;
+        let rows = self.reader.matrix(key, n)?;
+        let m = Matrix::<N>::from_fn(|i, j| {
+            if i < n && j < n {
+                rows[i][j]
+            } else if i == j {
+                1.0
+            } else {
+                0.0
+            }
+        });
         check_spd(&format!("controller.{key}"), &m)?;
         Ok(m)
     }
 }
 
+/// `v` in the first coordinates, its last value repeated beyond (see [`Build::joints`]).
 pub(super) fn vector_of<const N: usize>(v: &[f64]) -> Vector<N> {
-    Vector::<N>::from_fn(|i, _| v[i])
+    let last = v.last().copied().unwrap_or(0.0);
+    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(last))
 }
 
 fn check_spd<const N: usize>(key: &str, m: &Matrix<N>) -> Result<(), ConfigError> {
@@ -143,8 +163,19 @@ impl ControllerConfig {
         &self,
         torque_limits: &Vector<N>,
     ) -> Result<BuiltController<N>, ConfigError> {
+        self.build_for(torque_limits, N)
+    }
+
+    /// [`Self::build`] for an arm of `joints ≤ N` joints in a simulation of capacity `N`
+    /// (see [`crate::robot::Robot`]): `joints` values a per-joint parameter.
+    pub fn build_for<const N: usize>(
+        &self,
+        torque_limits: &Vector<N>,
+        joints: usize,
+    ) -> Result<BuiltController<N>, ConfigError> {
+        let joints = joints.min(N);
         let context = DefaultContext {
-            torque_limits_nm: torque_limits.iter().copied().collect(),
+            torque_limits_nm: torque_limits.iter().take(joints).copied().collect(),
             two_link: None,
         };
         let reader = self.reader(&context);
@@ -152,6 +183,7 @@ impl ControllerConfig {
         let mut b = Build {
             reader,
             torque_limits,
+            joints,
             warnings: Vec::new(),
         };
         let controller = Controller::build(self.kind, &mut b)?;

@@ -45,10 +45,38 @@ pub struct TwoLinkGeometry {
     pub y_sign: f64,
 }
 
-/// A serial robot arm with `N` revolute joints.
+/// A robot arm whose simulation is compiled for `N` joint coordinates.
+///
+/// **The joint count is the arm's, known at run time:** an arm of `n = joints() ≤ N` joints
+/// (a tree read from a file, [`TreeArm`]) runs in the first `n` coordinates of a simulation
+/// compiled once for the capacity `N` ([`MAX_JOINTS`] for trees). The `N − n` coordinates
+/// beyond them are at rest by construction: unit inertia, coupled to nothing, no gravity, no
+/// friction, and no torque ([`Robot::hold_rest`]), so they start at 0 and stay there exactly;
+/// everything the simulation shows (rows, metrics, limits) is cut to the first `n`. The seed
+/// arms' closed forms fill their `N` (`joints() = N`), and `hold_rest` is empty for them.
 pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
+    /// Whether the loop takes a copy of its stages per law, the law inlined (dispatched once
+    /// a step). True for the seed arms' closed forms, whose stages are a few hundred
+    /// instructions; an arm whose dynamics dominate a stage (a tree: allocations, `n`
+    /// differentiated passes for `C`) sets it false and runs every law through one copy of
+    /// the loop, the law chosen in each stage — a ninth of the code (a copy of a 12-joint
+    /// loop per law was 276 kB of gzipped wasm), no measurable cost.
+    const INLINE_LAW: bool = true;
+
     /// Model name as used in scenario files (`planar2`, `cicese2`, `buap3`).
     fn name(&self) -> &'static str;
+
+    /// The arm's number of joints `n ≤ N` (see the trait's documentation).
+    #[inline(always)]
+    fn joints(&self) -> usize {
+        N
+    }
+
+    /// Zeroes the torque of the coordinates beyond [`Robot::joints`] (the simulation applies
+    /// it to every command, before the plant), so that a law's output there — whatever the
+    /// law — never moves them. Empty for arms that fill their `N`.
+    #[inline(always)]
+    fn hold_rest(&self, _tau: &mut Vector<N>) {}
 
     /// Inertia matrix `M(q)`.
     fn inertia(&self, q: &Vector<N>) -> Matrix<N>;
@@ -158,6 +186,10 @@ pub fn inertia_rate<const N: usize>(partials: &[Matrix<N>; N], dq: &Vector<N>) -
         .zip(dq.iter())
         .fold(Matrix::<N>::zeros(), |acc, (p, v)| acc + p * *v)
 }
+
+/// The most joints an arm may have (a tree read from a file): the capacity the simulation of
+/// tree arms is compiled for.
+pub const MAX_JOINTS: usize = brazo_rbd::MAX_JOINTS;
 
 /// Default standard gravity (m/s²) used by every model.
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;

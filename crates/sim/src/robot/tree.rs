@@ -1,7 +1,9 @@
 //! Any arm written as a kinematic tree ([`brazo_rbd::Model`]): `M` by CRBA, `g` by RNEA and
 //! the Christoffel `C(q, q̇)` by forward-mode differentiation of both (see `brazo-rbd`). The
-//! number of joints is the tree's, known when the tree is built (from a file, later); the
-//! session picks the simulation compiled for it ([`crate::session`], 1 to 12 joints).
+//! number of joints `n` is the tree's, known when the tree is built (from a file); a
+//! `TreeArm<N>` holds any tree of `n ≤ N` joints, the coordinates beyond `n` at rest (see
+//! [`Robot`]): the session runs every tree in one simulation compiled for
+//! [`super::MAX_JOINTS`] (1 to 12 joints, natively and in the browser).
 //!
 //! The seed arms are trees too ([`TreeArm::planar2`], [`TreeArm::cicese2`],
 //! [`TreeArm::buap3`]): `[robot] dynamics = "tree"` runs them on these general algorithms
@@ -17,22 +19,38 @@ use super::{Buap3, Cicese2, Dynamics, Planar2, Robot, TwoLinkGeometry};
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::PlantChange;
 
-/// A tree arm with `N` joints, its motors' friction and limits.
+/// A tree arm of `n ≤ N` joints, its motors' friction and limits.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TreeArm<const N: usize> {
     model: Arc<Model>,
+    /// The tree's joints `n`.
+    n: usize,
     name: &'static str,
+    /// Per coordinate; 0 beyond `n`.
     friction: [f64; N],
+    /// Per coordinate; beyond `n` the last joint's (a valid limit for the laws that read it,
+    /// tuning rule (30); the torque there is zero whatever it is).
     torque_limit: [f64; N],
     geometry: Option<TwoLinkGeometry>,
 }
 
-fn matrix<const N: usize>(flat: &[f64]) -> Matrix<N> {
-    Matrix::<N>::from_fn(|r, c| flat[r * N + c])
+/// The `n × n` row-major `flat` in the top-left corner of an `N × N` matrix, `rest` on the
+/// diagonal beyond it (1 for `M`: the coordinates at rest have unit inertia; 0 for `C`, `∂M`).
+fn matrix<const N: usize>(flat: &[f64], n: usize, rest: f64) -> Matrix<N> {
+    Matrix::<N>::from_fn(|r, c| {
+        if r < n && c < n {
+            flat[r * n + c]
+        } else if r == c {
+            rest
+        } else {
+            0.0
+        }
+    })
 }
 
+/// `v` (`n` values), zeros beyond.
 fn vector<const N: usize>(v: &[f64]) -> Vector<N> {
-    Vector::<N>::from_fn(|i, _| v[i])
+    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(0.0))
 }
 
 fn diag(x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
@@ -59,28 +77,57 @@ fn built(joints: Vec<Joint>, gravity: [f64; 3], tip: Tip) -> Model {
 }
 
 impl<const N: usize> TreeArm<N> {
-    /// A tree with its motors. `None` when the tree does not have `N` joints.
+    /// A tree with its motors' friction and torque limits, one per joint. `None` when the
+    /// tree has more than `N` joints or a slice is not one per joint.
     pub fn new(
         model: Model,
         name: &'static str,
-        friction: [f64; N],
-        torque_limit: [f64; N],
+        friction: &[f64],
+        torque_limit: &[f64],
     ) -> Option<Self> {
-        (model.dof() == N).then(|| Self {
+        let n = model.dof();
+        if n > N || friction.len() != n || torque_limit.len() != n {
+            return None;
+        }
+        let last_limit = *torque_limit.last()?;
+        Some(Self {
             model: Arc::new(model),
+            n,
             name,
-            friction,
-            torque_limit,
+            friction: std::array::from_fn(|i| friction.get(i).copied().unwrap_or(0.0)),
+            torque_limit: std::array::from_fn(|i| {
+                torque_limit.get(i).copied().unwrap_or(last_limit)
+            }),
             geometry: None,
         })
     }
 
     /// A seed arm's tree, `N` joints by construction.
     fn seed(model: Model, name: &'static str, friction: [f64; N], torque_limit: [f64; N]) -> Self {
-        match Self::new(model, name, friction, torque_limit) {
+        match Self::new(model, name, &friction, &torque_limit) {
             Some(arm) => arm,
             None => unreachable!("{name} as a tree has {N} joints"),
         }
+    }
+
+    /// The same tree and motors in a simulation of capacity `M ≥ n` (the session runs every
+    /// tree at [`super::MAX_JOINTS`]).
+    pub fn with_capacity<const M: usize>(&self) -> Option<TreeArm<M>> {
+        let n = self.n;
+        let mut arm = TreeArm::<M>::new(
+            (*self.model).clone(),
+            self.name,
+            &self.friction[..n],
+            &self.torque_limit[..n],
+        )?;
+        arm.geometry = self.geometry;
+        Some(arm)
+    }
+
+    /// The joint positions and speeds of the tree (the first `n` coordinates).
+    #[inline(always)]
+    fn joint_slice<'a>(&self, v: &'a Vector<N>) -> &'a [f64] {
+        &v.as_slice()[..self.n]
     }
 
     /// The tree.
@@ -221,29 +268,49 @@ impl TreeArm<3> {
 }
 
 impl<const N: usize> Robot<N> for TreeArm<N> {
+    const INLINE_LAW: bool = false;
+
     fn name(&self) -> &'static str {
         self.name
     }
 
+    #[inline(always)]
+    fn joints(&self) -> usize {
+        self.n
+    }
+
+    #[inline(always)]
+    fn hold_rest(&self, tau: &mut Vector<N>) {
+        for t in tau.iter_mut().skip(self.n) {
+            *t = 0.0;
+        }
+    }
+
     fn inertia(&self, q: &Vector<N>) -> Matrix<N> {
-        matrix(&self.model.mass_matrix(q.as_slice()))
+        matrix(&self.model.mass_matrix(self.joint_slice(q)), self.n, 1.0)
     }
 
     fn inertia_partials(&self, q: &Vector<N>) -> [Matrix<N>; N] {
-        let p = self.model.inertia_partials(q.as_slice());
-        std::array::from_fn(|k| matrix(&p[k]))
+        let p = self.model.inertia_partials(self.joint_slice(q));
+        std::array::from_fn(|k| match p.get(k) {
+            Some(pk) => matrix(pk, self.n, 0.0),
+            None => Matrix::<N>::zeros(),
+        })
     }
 
     fn coriolis(&self, q: &Vector<N>, dq: &Vector<N>) -> Matrix<N> {
-        matrix(&self.model.coriolis_matrix(q.as_slice(), dq.as_slice()))
+        let c = self
+            .model
+            .coriolis_matrix(self.joint_slice(q), self.joint_slice(dq));
+        matrix(&c, self.n, 0.0)
     }
 
     fn gravity(&self, q: &Vector<N>) -> Vector<N> {
-        vector(&self.model.gravity_torques(q.as_slice()))
+        vector(&self.model.gravity_torques(self.joint_slice(q)))
     }
 
     fn potential_energy(&self, q: &Vector<N>) -> f64 {
-        self.model.potential_energy(q.as_slice())
+        self.model.potential_energy(self.joint_slice(q))
     }
 
     fn friction(&self) -> Vector<N> {
@@ -255,7 +322,7 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
     }
 
     fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]> {
-        self.model.joint_positions(q.as_slice())
+        self.model.joint_positions(self.joint_slice(q))
     }
 
     /// Body `i`: mass `· s_mᵢ`, inertia `· s_mᵢ s_lᵢ²`, centre of mass `· s_lᵢ`; the origins of
@@ -302,10 +369,12 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
 
     /// One forward-kinematics pass for `M` and `g`; `C` by differentiation.
     fn dynamics(&self, q: &Vector<N>, dq: &Vector<N>) -> Dynamics<N> {
-        let (m, c, g) = self.model.dynamics(q.as_slice(), dq.as_slice());
+        let (m, c, g) = self
+            .model
+            .dynamics(self.joint_slice(q), self.joint_slice(dq));
         Dynamics {
-            inertia: matrix(&m),
-            coriolis: matrix(&c),
+            inertia: matrix(&m, self.n, 1.0),
+            coriolis: matrix(&c, self.n, 0.0),
             gravity: vector(&g),
         }
     }

@@ -105,6 +105,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         metrics: MetricsAccumulator<N>,
     ) -> Self {
         let friction = robot.friction();
+        let metrics = metrics.with_joints(robot.joints());
         Self {
             robot,
             friction,
@@ -181,6 +182,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// The robot model.
     pub fn robot(&self) -> &R {
         &self.robot
+    }
+
+    /// The arm's number of joints (`≤ N`: see [`Robot`]).
+    pub fn joints(&self) -> usize {
+        self.robot.joints()
     }
 
     /// The controller in effect.
@@ -400,12 +406,16 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         input
     }
 
+    /// The applied torque: the command saturated, and none on the coordinates at rest
+    /// ([`Robot::hold_rest`], nothing to do for the seed arms).
     #[inline]
     fn saturate(&self, cmd: &Vector<N>) -> Vector<N> {
-        match &self.torque_limit {
+        let mut tau = match &self.torque_limit {
             None => *cmd,
             Some(l) => Vector::<N>::from_fn(|i, _| cmd[i].clamp(-l[i], l[i])),
-        }
+        };
+        self.robot.hold_rest(&mut tau);
+        tau
     }
 
     #[inline]
@@ -598,7 +608,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// The fastest closed-loop pole at the current state (controller evaluated continuously).
     pub fn stiffness(&self) -> Option<StiffnessEstimate> {
         let t_s = self.time_s();
-        stiffness::estimate(&self.state, |x| self.continuous_field(t_s, x))
+        stiffness::estimate(&self.state, self.joints(), |x| {
+            self.continuous_field(t_s, x)
+        })
     }
 
     /// Closed-loop vector field with the controller evaluated continuously (used by the

@@ -2,7 +2,7 @@
 //! all of them, and the plain RK4 loop), the integrator stages and the divergence checks.
 
 use super::{DivergenceBounds, Evaluation, Simulation};
-use crate::control::{dispatch, ControlLaw};
+use crate::control::{dispatch, ControlLaw, Controller};
 use crate::error::SimError;
 use crate::integrate::{
     dopri5_step, rk4_step, Derivative, Dopri5Failure, Dopri5State, Field, Integrator, State,
@@ -78,7 +78,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.control_update();
         // The law is dispatched once a step, not in every stage: each variant gets its own
         // copy of the stages with the law inlined.
-        let (e0, next, dopri) = dispatch!(&self.controller, law => self.advance::<_, false>(law))?;
+        let (e0, next, dopri) = if R::INLINE_LAW {
+            dispatch!(&self.controller, law => self.advance::<_, false>(law))?
+        } else {
+            self.advance::<Controller<N>, false>(&self.controller)?
+        };
         self.commit(&e0, next, dopri)?;
         Ok(e0)
     }
@@ -95,7 +99,11 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             return Ok(());
         }
         let controller = self.controller.clone();
-        dispatch!(&controller, law => self.steps_with(law, n))
+        if R::INLINE_LAW {
+            dispatch!(&controller, law => self.steps_with(law, n))
+        } else {
+            self.steps_with(&controller, n)
+        }
     }
 
     /// `n` steps with `law`, which is the controller in effect (no retune is pending, and
