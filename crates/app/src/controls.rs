@@ -191,7 +191,7 @@ pub fn first_gain(
             .and_then(|m| m.first().and_then(|row| row.first()).copied())
             .map(|v| (format!("{}1", spec.key), v)),
         Shape::Scalar => r.scalar(spec.key).ok().map(|v| (spec.key.to_string(), v)),
-        Shape::Pair | Shape::Choice(_) => None,
+        Shape::Pair | Shape::Choice(_) | Shape::Text | Shape::Triple | Shape::Words => None,
     })
 }
 
@@ -481,6 +481,15 @@ fn params_ui(
                 any.then_some(ParamValue::List(shown))
             }
             Shape::Matrix => matrix_ui(ui, spec, &reader, n),
+            // The file, the gravity and the locked joints of an arm read from URDF are the
+            // scenario's, shown as written (the file is read with the scenario).
+            Shape::Text | Shape::Triple | Shape::Words => {
+                if let Some(v) = set.get(spec.key) {
+                    ui.label(format!("{} = {}", spec.key, written_text(v)))
+                        .on_hover_text(spec.doc);
+                }
+                None
+            }
         };
         if let Some(v) = written {
             set.remove(spec.key);
@@ -519,4 +528,15 @@ fn matrix_ui(ui: &mut Ui, spec: &ParamSpec, reader: &Reader<'_>, n: usize) -> Op
             ParamValue::Matrix(m)
         }
     })
+}
+
+/// A value as the scenario file writes it.
+fn written_text(v: &ParamValue) -> String {
+    match v {
+        ParamValue::Number(x) => x.to_string(),
+        ParamValue::List(l) => format!("{l:?}"),
+        ParamValue::Matrix(m) => format!("{m:?}"),
+        ParamValue::Word(w) => format!("\"{w}\""),
+        ParamValue::Words(w) => format!("{w:?}"),
+    }
 }

@@ -84,10 +84,10 @@ pub enum Edit {
 }
 
 /// The planar projection of a 3-D point used by the arm view: planar arms as they are
-/// (x, y up); the 3-D `buap3` as a side view (radial distance, z up).
+/// (x, y up); the 3-D `buap3` and arms read from URDF as a side view (radial distance, z up).
 pub fn project(model: RobotModel, p: [f64; 3]) -> [f64; 2] {
     match model {
-        RobotModel::Buap3 => [p[0].hypot(p[1]), p[2]],
+        RobotModel::Buap3 | RobotModel::Urdf => [p[0].hypot(p[1]), p[2]],
         RobotModel::Planar2 | RobotModel::Cicese2 => [p[0], p[1]],
     }
 }

@@ -167,7 +167,7 @@ fn every_robot_can_be_chosen_and_runs() {
             "{:?}",
             app.runner.config_error
         );
-        assert_eq!(app.runner.session.dof(), model.dof());
+        assert_eq!(Some(app.runner.session.dof()), model.dof());
         assert!(
             app.runner.error.is_none(),
             "{model:?}: {:?}",
@@ -175,6 +175,6 @@ fn every_robot_can_be_chosen_and_runs() {
         );
         assert!(app.runner.session.time_s() > 0.19);
         // One slider per joint for the gains and the initial angles.
-        h.get_by_role_and_label(Role::Slider, &format!("q{}(0)", model.dof()));
+        h.get_by_role_and_label(Role::Slider, &format!("q{}(0)", app.runner.session.dof()));
     }
 }

@@ -26,6 +26,9 @@ fn shape_text(spec: &ParamSpec) -> String {
         Shape::Matrix => "matrix".into(),
         Shape::Pair => "[x, y]".into(),
         Shape::Choice(c) => c.join(" | "),
+        Shape::Text => "text".into(),
+        Shape::Triple => "[x, y, z]".into(),
+        Shape::Words => "[names]".into(),
     }
 }
 
@@ -35,7 +38,7 @@ fn rows(section: &str, specs: &[ParamSpec], out: &mut Vec<[String; 6]>) {
             Some(a) => format!("{} | {}", s.key, a.key),
             None => s.key.to_string(),
         };
-        let range = if matches!(s.shape, Shape::Choice(_)) {
+        let range = if matches!(s.shape, Shape::Choice(_) | Shape::Text | Shape::Words) {
             String::new()
         } else {
             s.range.describe()
@@ -70,7 +73,7 @@ pub fn table() -> Vec<[String; 6]> {
         brazo_sim::perturb::SENSOR_NOISE_PARAMS,
         &mut out,
     );
-    for m in RobotModel::ALL {
+    for m in RobotModel::ALL.into_iter().chain([RobotModel::Urdf]) {
         rows(&format!("robot ({})", m.key()), m.params(), &mut out);
     }
     for k in ReferenceKind::ALL {

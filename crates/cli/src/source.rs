@@ -9,5 +9,7 @@ use anyhow::Context as _;
 /// preset.
 pub(crate) fn load_scenario(path: &std::path::Path) -> anyhow::Result<brazo_sim::Loaded> {
     let text = brazo_sim::presets::read_scenario_source(path)?;
-    brazo_sim::load(&text).with_context(|| format!("{}", path.display()))
+    // The files a scenario names (`[robot] urdf`) are relative to it; a preset names none.
+    let base = path.parent().filter(|_| path.is_file());
+    brazo_sim::load_in(&text, base).with_context(|| format!("{}", path.display()))
 }

@@ -38,7 +38,8 @@ pub mod spans;
 pub mod stiffness;
 pub mod sweep;
 pub mod trace;
+pub mod urdf_arm;
 
 pub use error::{ConfigError, SimError};
 pub use scenario::Scenario;
-pub use session::{csv_header, load, Loaded, Sample, Session};
+pub use session::{csv_header, load, load_in, Loaded, Sample, Session};

@@ -28,6 +28,12 @@ pub enum Shape {
     Pair,
     /// One of the listed words.
     Choice(&'static [&'static str]),
+    /// Any text, checked where it is used (a file name: `[robot] urdf`).
+    Text,
+    /// Three numbers (a vector in space: `[robot] gravity_m_s2` of an arm read from a file).
+    Triple,
+    /// A list of words (names: `[robot] lock`).
+    Words,
 }
 
 /// Where the value of an unset parameter comes from.
@@ -246,6 +252,8 @@ pub enum ParamValue {
     Matrix(Vec<Vec<f64>>),
     /// A word.
     Word(String),
+    /// A list of words.
+    Words(Vec<String>),
 }
 
 impl From<f64> for ParamValue {
@@ -279,7 +287,7 @@ impl ParamValue {
             Self::Number(v) => vec![*v],
             Self::List(v) => v.clone(),
             Self::Matrix(m) => m.iter().flatten().copied().collect(),
-            Self::Word(_) => Vec::new(),
+            Self::Word(_) | Self::Words(_) => Vec::new(),
         }
     }
 }
@@ -425,6 +433,15 @@ impl Reader<'_> {
                 Shape::Scalar => {
                     self.scalar(spec.key)?;
                 }
+                Shape::Text => {
+                    self.text(spec.key)?;
+                }
+                Shape::Triple => {
+                    self.triple(spec.key)?;
+                }
+                Shape::Words => {
+                    self.words(spec.key)?;
+                }
             }
         }
         Ok(())
@@ -491,6 +508,50 @@ impl Reader<'_> {
             self.per_joint(key, n).map(Some)
         } else {
             Ok(None)
+        }
+    }
+
+    /// Three numbers (canonical unit), each checked against the range; `None` when unset.
+    pub fn triple(&self, key: &str) -> Result<Option<[f64; 3]>, ConfigError> {
+        let spec = self.spec(key);
+        match self.written(key) {
+            None => Ok(None),
+            Some((path, ParamValue::List(v), scale)) => {
+                if v.len() != 3 {
+                    return Err(wrong_type(
+                        &path,
+                        &format!("3 numbers [x, y, z], got {}", v.len()),
+                    ));
+                }
+                let mut out = [0.0; 3];
+                for (i, x) in v.iter().enumerate() {
+                    out[i] = spec
+                        .check(&format!("{path}[{i}]"), x * scale)
+                        .map_err(|e| restate(e, *x))?;
+                }
+                Ok(Some(out))
+            }
+            Some((path, _, _)) => Err(wrong_type(&path, "a list of 3 numbers")),
+        }
+    }
+
+    /// A text parameter as written; `None` when unset.
+    pub fn text(&self, key: &str) -> Result<Option<&str>, ConfigError> {
+        match self.written(key) {
+            None => Ok(None),
+            Some((_, ParamValue::Word(w), _)) => Ok(Some(w.as_str())),
+            Some((path, _, _)) => Err(wrong_type(&path, "a text in quotes")),
+        }
+    }
+
+    /// A list of words as written (one word alone counts as a list of one); empty when unset.
+    pub fn words(&self, key: &str) -> Result<Vec<String>, ConfigError> {
+        match self.written(key) {
+            None => Ok(Vec::new()),
+            Some((_, ParamValue::Words(w), _)) => Ok(w.clone()),
+            Some((_, ParamValue::Word(w), _)) => Ok(vec![w.clone()]),
+            Some((_, ParamValue::List(l), _)) if l.is_empty() => Ok(Vec::new()),
+            Some((path, _, _)) => Err(wrong_type(&path, "a list of names in quotes")),
         }
     }
 

@@ -344,6 +344,10 @@ fn overrides(sc: &Scenario) -> Result<Overrides, ConfigError> {
     let r = sc.robot_reader(&ctx);
     r.check_keys(&format!("model = \"{}\"", sc.robot.model.key()))?;
     let n = sc.dof();
+    if sc.robot.model == RobotModel::Urdf {
+        // An arm read from a file reads its keys itself (`urdf_arm::tree_arm`).
+        return Ok(Overrides::default());
+    }
     Ok(Overrides {
         l1_m: r.scalar_opt("l1_m")?,
         l2_m: r.scalar_opt("l2_m")?,
@@ -358,6 +362,7 @@ fn overrides(sc: &Scenario) -> Result<Overrides, ConfigError> {
 }
 
 /// The checked overrides of `[robot]`.
+#[derive(Default)]
 struct Overrides {
     l1_m: Option<f64>,
     l2_m: Option<f64>,
@@ -393,9 +398,19 @@ pub struct Loaded {
 }
 
 /// Parses, validates and builds a scenario once; every error carries its key, line and column.
+/// A file the scenario names (`[robot] urdf`) is read from the working directory: a scenario
+/// read from a file is loaded with [`load_in`].
 pub fn load(src: &str) -> Result<Loaded, ConfigError> {
+    load_in(src, None)
+}
+
+/// [`load`] for a scenario file in the directory `base`, from which the files it names are
+/// read (`[robot] urdf = "arm.urdf"` is `base/arm.urdf`).
+pub fn load_in(src: &str, base: Option<&std::path::Path>) -> Result<Loaded, ConfigError> {
     let spans = crate::spans::SpanIndex::parse(src)?;
-    let scenario: Scenario = toml::from_str(src).map_err(|e| crate::spans::toml_error(src, &e))?;
+    let mut scenario: Scenario =
+        toml::from_str(src).map_err(|e| crate::spans::toml_error(src, &e))?;
+    scenario.read_files(base).map_err(|e| spans.locate(e))?;
     let session = Session::new(&scenario).map_err(|e| spans.locate(e))?;
     Ok(Loaded { scenario, session })
 }
@@ -428,8 +443,8 @@ impl Session {
     /// Validates a scenario and builds its simulation at t = 0.
     pub fn new(scenario: &Scenario) -> Result<Self, ConfigError> {
         scenario.validate()?;
-        let o = overrides(scenario)?;
         let mut warnings = Vec::new();
+        let o = overrides(scenario)?;
         if o.tree && o.printed_coriolis {
             return Err(ConfigError::Invalid {
                 key: "robot.dynamics".into(),
@@ -463,6 +478,12 @@ impl Session {
                 } else {
                     AnySim::Cicese2(build_sim(arm, scenario, &mut warnings)?)
                 }
+            }
+            RobotModel::Urdf => {
+                let ctx = DefaultContext::default();
+                let r = scenario.robot_reader(&ctx);
+                let arm = crate::urdf_arm::tree_arm(&r, scenario.robot.source.as_deref())?;
+                tree_sim(&arm, scenario, &mut warnings)?
             }
             RobotModel::Buap3 => {
                 let arm = buap3_arm(&o);

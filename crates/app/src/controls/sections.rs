@@ -96,7 +96,9 @@ fn resize_set(set: &mut ParamSet, from: usize, to: usize) {
 pub fn fit_to_robot(scenario: &Scenario, model: RobotModel) -> (Scenario, Vec<String>) {
     let mut s = scenario.clone();
     let mut notes = Vec::new();
-    let (from, to) = (scenario.dof(), model.dof());
+    // The app switches between the closed-form models; an arm read from a file keeps its
+    // joints until its file is read.
+    let (from, to) = (scenario.dof(), model.dof().unwrap_or(scenario.dof()));
     if !s.robot.params.is_empty() {
         notes.push(format!(
             "The overrides of {} were dropped ({}).",

@@ -31,179 +31,9 @@ use crate::control::ControllerConfig;
 use crate::error::ConfigError;
 use crate::params::{DefaultContext, DefaultRule as D, ParamSet, ParamSpec, Range, Reader, Shape};
 
-/// Robot model names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RobotModel {
-    /// Seed 000's feeding arm.
-    Planar2,
-    /// CICESE 2-DOF direct-drive arm.
-    Cicese2,
-    /// Seed 003's 3-DOF arm (surrogate).
-    Buap3,
-}
+mod robot;
 
-impl RobotModel {
-    /// Every model.
-    pub const ALL: [Self; 3] = [Self::Planar2, Self::Cicese2, Self::Buap3];
-
-    /// Number of joints.
-    pub fn dof(self) -> usize {
-        match self {
-            Self::Planar2 | Self::Cicese2 => 2,
-            Self::Buap3 => 3,
-        }
-    }
-
-    /// Whether the first joint turns the arm about the vertical axis, so that the arm moves in
-    /// 3-D (drawn in perspective) rather than in one plane.
-    pub fn base_rotates(self) -> bool {
-        match self {
-            Self::Planar2 | Self::Cicese2 => false,
-            Self::Buap3 => true,
-        }
-    }
-
-    /// Scenario spelling.
-    pub fn key(self) -> &'static str {
-        match self {
-            Self::Planar2 => "planar2",
-            Self::Cicese2 => "cicese2",
-            Self::Buap3 => "buap3",
-        }
-    }
-}
-
-/// `[robot]`: the model and optional parameter overrides (declared per model by
-/// [`RobotModel::params`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RobotConfig {
-    /// Which model.
-    pub model: RobotModel,
-    /// Overrides of the model's parameters.
-    #[serde(flatten)]
-    pub params: ParamSet,
-}
-
-impl RobotConfig {
-    /// The model with no override.
-    pub fn new(model: RobotModel) -> Self {
-        Self {
-            model,
-            params: ParamSet::new(),
-        }
-    }
-}
-
-const LINK1: ParamSpec = ParamSpec::new(
-    "l1_m",
-    "m",
-    Shape::Scalar,
-    Range::open(0.0, 10.0),
-    D::Model,
-    "length of link 1 (shoulder to elbow); seed 000 eq. (1)",
-);
-const LINK2: ParamSpec = ParamSpec::new(
-    "l2_m",
-    "m",
-    Shape::Scalar,
-    Range::open(0.0, 10.0),
-    D::Model,
-    "length of link 2 (elbow to spoon tip); seed 000 eq. (1)",
-);
-const GRAVITY: ParamSpec = ParamSpec::new(
-    "gravity_m_s2",
-    "m/s²",
-    Shape::Scalar,
-    Range::closed(0.0, 100.0),
-    D::Model,
-    "gravitational acceleration g (0 = horizontal plane)",
-);
-const FRICTION: ParamSpec = ParamSpec::new(
-    "friction_nm_s_rad",
-    "N·m·s/rad",
-    Shape::PerJoint,
-    Range::closed(0.0, 1.0e4),
-    D::Model,
-    "viscous friction B of each joint; seed 000 eq. (3), seed 003 eq. (1)",
-);
-const MOTOR_LIMIT: ParamSpec = ParamSpec::new(
-    "torque_limit_nm",
-    "N·m",
-    Shape::PerJoint,
-    Range::open(0.0, 1.0e6),
-    D::Model,
-    "motor torque limits τ^max, used by torque_limit_nm = \"robot\" and rule (30) (seed 003 Table I)",
-);
-
-/// `[robot] coriolis` of `planar2`: the derived matrix or seed 000's printed one.
-pub const CORIOLIS_CHOICE: ParamSpec = ParamSpec::new(
-    "coriolis",
-    "",
-    Shape::Choice(&["derived", "printed"]),
-    Range::closed(0.0, 0.0),
-    D::Word("derived"),
-    "Coriolis matrix C: derived from M (Christoffel symbols) or as printed in seed 000 \
-     section 2 (wrong: Mdot - 2C is not skew and the free arm's energy drifts)",
-);
-
-/// `[robot] dynamics`: the model's closed form or the general tree algorithms.
-pub const DYNAMICS_CHOICE: ParamSpec = ParamSpec::new(
-    "dynamics",
-    "",
-    Shape::Choice(&["closed_form", "tree"]),
-    Range::closed(0.0, 0.0),
-    D::Word("closed_form"),
-    "how M, C and g are computed: the model's closed form (fast), or the general tree \
-     algorithms (CRBA, RNEA, C by differentiation) on the same arm written as a kinematic \
-     tree, the path an arm read from a file takes (equal to rounding, slower)",
-);
-
-const PLANAR2_PARAMS: &[ParamSpec] = &[
-    LINK1,
-    LINK2,
-    ParamSpec::new(
-        "m1_kg",
-        "kg",
-        Shape::Scalar,
-        Range::open(0.0, 1.0e4),
-        D::Model,
-        "point mass M1 at the elbow; seed 000 eq. (1)",
-    ),
-    ParamSpec::new(
-        "m2_kg",
-        "kg",
-        Shape::Scalar,
-        Range::open(0.0, 1.0e4),
-        D::Model,
-        "point mass M2 at the spoon tip; seed 000 eq. (1)",
-    ),
-    GRAVITY,
-    FRICTION,
-    MOTOR_LIMIT,
-    CORIOLIS_CHOICE,
-    DYNAMICS_CHOICE,
-];
-const CICESE2_PARAMS: &[ParamSpec] = &[
-    LINK1,
-    LINK2,
-    GRAVITY,
-    FRICTION,
-    MOTOR_LIMIT,
-    DYNAMICS_CHOICE,
-];
-const BUAP3_PARAMS: &[ParamSpec] = &[GRAVITY, FRICTION, MOTOR_LIMIT, DYNAMICS_CHOICE];
-
-impl RobotModel {
-    /// The parameters a scenario may override for this model.
-    pub fn params(self) -> &'static [ParamSpec] {
-        match self {
-            Self::Planar2 => PLANAR2_PARAMS,
-            Self::Cicese2 => CICESE2_PARAMS,
-            Self::Buap3 => BUAP3_PARAMS,
-        }
-    }
-}
+pub use robot::{RobotConfig, RobotModel, CORIOLIS_CHOICE, DYNAMICS_CHOICE};
 
 /// `[initial]`: initial joint state (declared by [`INITIAL_PARAMS`]; unset = zeros).
 pub type InitialConfig = ParamSet;
@@ -686,10 +516,35 @@ impl Scenario {
     /// the simulation (once), which checks what depends on the robot (the tip circle's
     /// workspace, the gain matrix).
     pub fn from_toml_str(src: &str) -> Result<Self, ConfigError> {
+        Self::from_toml_str_in(src, None)
+    }
+
+    /// [`Self::from_toml_str`] for a scenario file in the directory `base`, where a file the
+    /// scenario names (`[robot] urdf`) is read from (the working directory when `None`).
+    pub fn from_toml_str_in(
+        src: &str,
+        base: Option<&std::path::Path>,
+    ) -> Result<Self, ConfigError> {
         let spans = crate::spans::SpanIndex::parse(src)?;
-        let scenario: Self = toml::from_str(src).map_err(|e| crate::spans::toml_error(src, &e))?;
+        let mut scenario: Self =
+            toml::from_str(src).map_err(|e| crate::spans::toml_error(src, &e))?;
+        scenario.read_files(base).map_err(|e| spans.locate(e))?;
         scenario.validate().map_err(|e| spans.locate(e))?;
         Ok(scenario)
+    }
+
+    /// Reads the files the scenario names (`[robot] urdf`) from `base` (see
+    /// [`Self::from_toml_str_in`]).
+    pub fn read_files(&mut self, base: Option<&std::path::Path>) -> Result<(), ConfigError> {
+        if self.robot.model == RobotModel::Urdf {
+            let ctx = DefaultContext::default();
+            let name = self.robot_reader(&ctx).text("urdf")?.map(str::to_string);
+            if let Some(name) = name {
+                let source = crate::urdf_arm::read_source(&name, base)?;
+                self.robot.source = Some(std::sync::Arc::new(source));
+            }
+        }
+        Ok(())
     }
 
     /// Serialises to TOML (the format [`Self::from_toml_str`] reads).
@@ -699,7 +554,13 @@ impl Scenario {
 
     /// Number of joints of the chosen robot.
     pub fn dof(&self) -> usize {
-        self.robot.model.dof()
+        match self.robot.model.dof() {
+            Some(n) => n,
+            None => {
+                let ctx = DefaultContext::default();
+                crate::urdf_arm::dof(&self.robot_reader(&ctx), self.robot.source.as_deref())
+            }
+        }
     }
 
     /// Number of simulation steps.
@@ -771,6 +632,11 @@ impl Scenario {
     /// Checks keys, finiteness, ranges and lengths against the declarations, and the
     /// consistency of step, period and duration.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.robot.model == RobotModel::Urdf {
+            // The arm first: its joints are what every per-joint length is checked against.
+            let none = DefaultContext::default();
+            crate::urdf_arm::arm(&self.robot_reader(&none), self.robot.source.as_deref())?;
+        }
         let n = self.dof();
         DURATION.check("duration_s", self.duration_s)?;
         let h = STEP.check("integrator.step_s", self.integrator.step_s)?;

@@ -1,0 +1,156 @@
+//! `[robot] model = "urdf"`: the bundled arms and a file beside the scenario run as trees of
+//! their own joint count through the one simulation compiled for every count; every broken
+//! `[robot]` gets its error, naming the key and what to write.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns unwrap too
+
+use brazo_sim::{csv_header, load, load_in, Session};
+
+/// A set point run of `arm` under PD + gravity, `n` joints, from 0 to `target` each.
+fn pd_scenario(arm: &str, n: usize, kp: f64, kv: f64, target: f64) -> String {
+    let list = |v: f64| vec![v.to_string(); n].join(", ");
+    format!(
+        "name = \"{arm} PD + gravity\"\nduration_s = 1.5\n[robot]\nmodel = \"urdf\"\nurdf = \"{arm}\"\n\
+         [reference]\nkind = \"setpoint\"\nq0_rad = [{}]\n[controller]\nkind = \"pd_gravity\"\n\
+         kp = {kp}\nkv = {kv}\n[integrator]\nkind = \"rk4\"\nstep_s = 2e-4\n",
+        list(target)
+    )
+}
+
+/// `V` of the session's law now.
+fn v_now(s: &Session) -> f64 {
+    s.sample().unwrap().v.unwrap()
+}
+
+/// Every bundled arm, its joints counted from the file (Panda's fingers locked by default):
+/// PD + gravity's energy function never rises along the run and falls to under half (its
+/// `V̇ = −K_v |q̇|² ≤ 0`), the rows and metrics have one entry a joint, and the CSV header
+/// names them.
+#[test]
+fn every_bundled_arm_runs_under_pd_gravity() {
+    for (arm, n, kp, kv) in [
+        ("ur5", 6, 200.0, 20.0),
+        ("panda", 7, 100.0, 10.0),
+        ("so101", 6, 2.0, 0.05),
+        ("double_pendulum", 2, 5.0, 0.5),
+    ] {
+        let text = pd_scenario(arm, n, kp, kv, 0.2);
+        let mut s = load(&text).unwrap_or_else(|e| panic!("{arm}: {e}")).session;
+        assert_eq!(s.dof(), n, "{arm}");
+        let v0 = v_now(&s);
+        let mut last = v0;
+        for _ in 0..15 {
+            s.step_many(500).unwrap_or_else(|e| panic!("{arm}: {e}"));
+            let v = v_now(&s);
+            assert!(v <= last * (1.0 + 1e-9), "{arm}: V rose from {last} to {v}");
+            last = v;
+        }
+        assert!(last < 0.5 * v0, "{arm}: V from {v0} to {last}");
+        let row = s.sample().unwrap();
+        assert_eq!((row.q.len(), row.tau.len()), (n, n), "{arm}");
+        assert_eq!(s.metrics().joints.len(), n, "{arm}");
+        assert_eq!(s.robot_torque_limits().len(), n, "{arm}");
+        assert_eq!(csv_header(s.dof()).len(), 1 + 5 * n + 2, "{arm}");
+        assert_eq!(s.forward_kinematics(&row.q).len(), n + 1, "{arm}");
+    }
+}
+
+/// The motor limits are the file's efforts (UR5: 150, 150, 150, 28, 28, 28 N m) unless
+/// written; rule (30) reads them.
+#[test]
+fn the_motor_limits_are_the_files_efforts() {
+    let s = load(&pd_scenario("ur5", 6, 10.0, 1.0, 0.0))
+        .unwrap()
+        .session;
+    assert_eq!(
+        s.robot_torque_limits(),
+        vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0]
+    );
+    let text = pd_scenario("ur5", 6, 10.0, 1.0, 0.0)
+        .replace("urdf = \"ur5\"", "urdf = \"ur5\"\ntorque_limit_nm = 40.0");
+    assert_eq!(
+        load(&text).unwrap().session.robot_torque_limits(),
+        vec![40.0; 6]
+    );
+}
+
+/// A file is read relative to the scenario's directory; the same arm as the bundled one runs
+/// the same, bit for bit.
+#[test]
+fn a_file_beside_the_scenario_is_read_from_its_directory() {
+    let dir = std::env::temp_dir().join(format!("brazo-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("my_arm.urdf"), brazo_rbd::bundled("ur5").unwrap()).unwrap();
+    let text = pd_scenario("ur5", 6, 200.0, 20.0, 0.2);
+    let from_file = text.replace("urdf = \"ur5\"", "urdf = \"my_arm.urdf\"");
+    let mut a = load_in(&from_file, Some(&dir)).unwrap().session;
+    let mut b = load(&text).unwrap().session;
+    a.run_to_end().unwrap();
+    b.run_to_end().unwrap();
+    assert_eq!(a.sample().unwrap(), b.sample().unwrap());
+    // Not found where the scenario is: the error says where it looked and what else works.
+    let e = load(&from_file).err().unwrap().to_string();
+    assert!(
+        e.contains("robot.urdf") && e.contains("my_arm.urdf") && e.contains("ur5 | panda"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Every broken `[robot]` of an arm read from a file is refused, naming the key and the fix.
+#[test]
+fn a_broken_urdf_section_gets_its_error() {
+    let base = pd_scenario("panda", 7, 10.0, 1.0, 0.0);
+    let dir = std::env::temp_dir().join(format!("brazo-urdf-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("broken.urdf"),
+        "<robot name=\"x\">\n  <link name=\"a\"\n",
+    )
+    .unwrap();
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("urdf = \"panda\"", "", &["robot.urdf", "needs urdf ="]),
+        (
+            "urdf = \"panda\"",
+            "urdf = \"broken.urdf\"",
+            &["robot.urdf", "broken.urdf", "line 1", "not XML"],
+        ),
+        (
+            "urdf = \"panda\"",
+            "urdf = \"panda\"\nlock = []",
+            &["panda_finger_joint2", "lock it"],
+        ),
+        (
+            "urdf = \"panda\"",
+            "urdf = \"panda\"\ngravity_m_s2 = [0.0, -9.81]",
+            &["robot.gravity_m_s2", "3 numbers"],
+        ),
+        (
+            "urdf = \"panda\"",
+            "urdf = \"panda\"\ntip = \"no_such_link\"",
+            &["no_such_link"],
+        ),
+        (
+            "urdf = \"panda\"",
+            "urdf = \"panda\"\nl1_m = 0.5",
+            &["l1_m"],
+        ),
+        (
+            "kp = 10",
+            "kp = [1.0, 2.0, 3.0]",
+            &["controller.kp", "7 joints"],
+        ),
+        ("urdf = \"panda\"", "urdf = 3.0", &["robot.urdf", "text"]),
+    ];
+    for (from, to, needles) in cases {
+        let text = base.replacen(from, to, 1);
+        assert_ne!(text, base, "{from} is in the scenario");
+        let e = match load_in(&text, Some(&dir)) {
+            Ok(_) => panic!("{to}: accepted"),
+            Err(e) => e.to_string(),
+        };
+        for n in *needles {
+            assert!(e.contains(n), "{to}: {e}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
