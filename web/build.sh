@@ -32,8 +32,11 @@ OUT="$DIST/brazo_app_bg.wasm"
 RAW=$(stat -c %s "$OUT")
 GZ=$(gzip -9 -c "$OUT" | wc -c)
 echo "wasm: $RAW bytes raw, $GZ bytes gzipped"
-LIMIT=$((3 * 1024 * 1024))
+# The first load's budget: 3 MiB until 2026-12-21 (3,022,782 bytes then), raised by a quarter
+# MiB when arms read from URDF came to the browser (the URDF reader, the bundled arms' text and
+# the one simulation of every tree arm, 1 to 12 joints: +129 kB, 3,152,101 bytes).
+LIMIT=$((13 * 1024 * 1024 / 4))
 if [ "$GZ" -gt "$LIMIT" ]; then
-  echo "error: gzipped wasm is over 3 MiB ($GZ > $LIMIT)" >&2
+  echo "error: gzipped wasm is over 3.25 MiB ($GZ > $LIMIT)" >&2
   exit 1
 fi

@@ -263,7 +263,7 @@ fn every_declared_text_has_glyphs() {
     for k in ReferenceKind::ALL {
         add(k.params());
     }
-    for m in RobotModel::ALL {
+    for m in RobotModel::ALL.into_iter().chain([RobotModel::Urdf]) {
         add(m.params());
     }
     add(brazo_sim::scenario::INITIAL_PARAMS);

@@ -101,6 +101,36 @@ fn run_writes_the_documented_csv() {
     }
 }
 
+/// An arm read from URDF beside the scenario (the bundled UR5's text, copied): `brazo run`
+/// reads the file relative to the scenario, and the CSV has one column group a joint (six).
+#[test]
+fn run_reads_a_urdf_file_beside_the_scenario() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("urdf_beside");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("arm.urdf"), brazo_rbd::bundled("ur5").unwrap()).unwrap();
+    let text = std::fs::read_to_string(assets("urdf_ur5_pd_gravity.toml"))
+        .unwrap()
+        .replace("urdf = \"ur5\"", "urdf = \"arm.urdf\"")
+        .replace("duration_s = 3.0", "duration_s = 0.05");
+    std::fs::write(dir.join("scenario.toml"), text).unwrap();
+    let out = dir.join("run.csv");
+    let o = brazo()
+        .current_dir(std::env::temp_dir())
+        .arg("run")
+        .arg(dir.join("scenario.toml"))
+        .arg("--csv")
+        .arg(&out)
+        .args(["--every", "10"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 1 + 5 * 6 + 2, "{header:?}");
+    assert_eq!(header[6], "q6");
+    assert_eq!(csv.lines().count(), 1 + 11);
+}
+
 #[test]
 fn csv_is_reproducible_byte_for_byte() {
     let scen = short_scenario("seed003_table2_tau_a.toml", 0.2);

@@ -171,6 +171,22 @@ pub const PRESETS: &[(&str, &str)] = &[
         "seed003_table2_tau_sub.toml",
         include_str!("../../../assets/scenarios/seed003_table2_tau_sub.toml"),
     ),
+    (
+        "urdf_panda_computed_torque.toml",
+        include_str!("../../../assets/scenarios/urdf_panda_computed_torque.toml"),
+    ),
+    (
+        "urdf_so101_pd_gravity.toml",
+        include_str!("../../../assets/scenarios/urdf_so101_pd_gravity.toml"),
+    ),
+    (
+        "urdf_ur5_bounded_rule30.toml",
+        include_str!("../../../assets/scenarios/urdf_ur5_bounded_rule30.toml"),
+    ),
+    (
+        "urdf_ur5_pd_gravity.toml",
+        include_str!("../../../assets/scenarios/urdf_ur5_pd_gravity.toml"),
+    ),
 ];
 
 /// `(file name, TOML text)` of every comparison preset (`assets/compare/`, names containing

@@ -133,7 +133,10 @@ fn every_preset_runs_the_same_on_the_tree_algorithms() {
     let mut report = Vec::new();
     for (name, text) in PRESETS {
         let mut sc = Scenario::from_toml_str(text).unwrap();
-        if sc.robot.params.get("coriolis") == Some(&ParamValue::Word("printed".into())) {
+        // The printed Coriolis matrix is no tree's; an arm read from URDF is a tree already.
+        if sc.robot.params.get("coriolis") == Some(&ParamValue::Word("printed".into()))
+            || sc.robot.model == brazo_sim::scenario::RobotModel::Urdf
+        {
             continue;
         }
         sc.duration_s = sc.duration_s.min(1.0);

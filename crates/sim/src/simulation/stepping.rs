@@ -109,12 +109,14 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// `n` steps with `law`, which is the controller in effect (no retune is pending, and
     /// none can be asked for while this runs).
     fn steps_with<L: ControlLaw<N>>(&mut self, law: &L, n: u64) -> Result<(), SimError> {
-        if self.is_plain() && self.settings.integrator == Integrator::Rk4 {
+        if R::INLINE_LAW && self.is_plain() && self.settings.integrator == Integrator::Rk4 {
             self.plain_rk4_steps(law, n)
-        } else if cfg!(target_arch = "wasm32") {
+        } else if cfg!(target_arch = "wasm32") || !R::INLINE_LAW {
             // The web build keeps two copies of the step per law, not three or four (the
             // general one is `step`'s): each costs about 100 kB of gzipped wasm. A plain run
-            // under DOPRI5 takes the general step there.
+            // under DOPRI5 takes the general step there. An arm whose stages are its dynamics
+            // (`Robot::INLINE_LAW` false, a tree) takes only the general step everywhere: the
+            // plain copies save a few branches a stage, nothing beside the tree algorithms.
             for _ in 0..n {
                 self.step()?;
             }
