@@ -66,8 +66,32 @@ fn scalar(sc: &Scenario, start: &Start) -> LaneOutcome {
     }
 }
 
+/// Why the batch engine must refuse this scenario, if it must (what `Batch::new` names).
+fn must_refuse(sc: &Scenario) -> Option<&'static str> {
+    use brazo_sim::control::ControllerKind as K;
+    use brazo_sim::scenario::{IntegratorKind, RobotModel};
+    let tree = sc.robot.params.get("dynamics")
+        == Some(&brazo_sim::params::ParamValue::Word("tree".into()));
+    if sc.robot.model == RobotModel::Urdf || tree {
+        Some("tree")
+    } else if !sc.plant.is_empty() {
+        Some("[plant]")
+    } else if !sc.disturbance.is_empty() {
+        Some("[disturbance]")
+    } else if !sc.sensor_noise.is_empty() {
+        Some("[sensor_noise]")
+    } else if matches!(sc.controller.kind, K::PidGravity | K::SuperTwisting) {
+        Some("state of its own")
+    } else if sc.integrator.kind == IntegratorKind::Dopri5 {
+        Some("Dormand-Prince")
+    } else {
+        None
+    }
+}
+
 /// The presets of two or more joints that the batch engine runs, shortened to 1.5 s: long
-/// enough to settle or diverge in most, short enough for a test.
+/// enough to settle or diverge in most, short enough for a test. Every other preset is one the
+/// engine must refuse, refused for that reason.
 fn batch_presets() -> Vec<(&'static str, Scenario, Batch)> {
     PRESETS
         .iter()
@@ -77,8 +101,18 @@ fn batch_presets() -> Vec<(&'static str, Scenario, Batch)> {
                 return None;
             }
             sc.duration_s = sc.duration_s.min(1.5);
-            let batch = Batch::new(&Session::new(&sc).expect("builds")).ok()?;
-            Some((*name, sc, batch))
+            match (
+                Batch::new(&Session::new(&sc).expect("builds")),
+                must_refuse(&sc),
+            ) {
+                (Ok(batch), None) => Some((*name, sc, batch)),
+                (Err(e), Some(why)) => {
+                    assert!(e.to_string().contains(why), "{name}: refused with {e}");
+                    None
+                }
+                (Ok(_), Some(why)) => panic!("{name}: the batch engine runs it ({why})"),
+                (Err(e), None) => panic!("{name}: {e}"),
+            }
         })
         .collect()
 }

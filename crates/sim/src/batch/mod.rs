@@ -214,7 +214,7 @@ impl Batch {
             |s| Engine::of(s, total).map(AnyEngine::Buap3),
             || {
                 Err(Unsupported(
-                    "an arm on the tree algorithms (dynamics = \"tree\"): no lane form yet",
+                    "an arm on the tree algorithms (read from URDF, or dynamics = \"tree\"): no lane form yet",
                 ))
             },
         )?;
