@@ -208,8 +208,22 @@ impl View for PhaseView {
         let dof = runner.session.dof();
         self.joint = self.joint.min(dof.saturating_sub(1));
         ui.strong("Phase plane");
-        for j in 0..dof {
-            ui.selectable_value(&mut self.joint, j, format!("joint {}", j + 1));
+        if dof <= 3 {
+            for j in 0..dof {
+                ui.selectable_value(&mut self.joint, j, format!("joint {}", j + 1));
+            }
+        } else {
+            // An arm of many joints (read from URDF, up to 12): a list, so that the header
+            // stays one line at any joint count.
+            egui::ComboBox::from_id_salt("phase_joint")
+                .selected_text(format!("joint {}", self.joint + 1))
+                .show_ui(ui, |ui| {
+                    for j in 0..dof {
+                        ui.selectable_value(&mut self.joint, j, format!("joint {}", j + 1));
+                    }
+                })
+                .response
+                .on_hover_text("the joint whose (e, ė) the phase plane shows");
         }
         ui.checkbox(&mut self.levels, "V levels").on_hover_text(
             "level curves of the law's Lyapunov function V through the current state (other joints held)",
