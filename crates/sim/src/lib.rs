@@ -27,6 +27,7 @@ pub mod metrics;
 pub mod params;
 pub mod perturb;
 pub mod presets;
+pub mod real;
 pub mod record;
 pub mod reference;
 pub mod robot;

@@ -68,7 +68,6 @@ fn scalar(sc: &Scenario, start: &Start) -> LaneOutcome {
 
 /// Why the batch engine must refuse this scenario, if it must (what `Batch::new` names).
 fn must_refuse(sc: &Scenario) -> Option<&'static str> {
-    use brazo_sim::control::ControllerKind as K;
     use brazo_sim::scenario::{IntegratorKind, RobotModel};
     let tree = sc.robot.params.get("dynamics")
         == Some(&brazo_sim::params::ParamValue::Word("tree".into()));
@@ -80,8 +79,6 @@ fn must_refuse(sc: &Scenario) -> Option<&'static str> {
         Some("[disturbance]")
     } else if !sc.sensor_noise.is_empty() {
         Some("[sensor_noise]")
-    } else if matches!(sc.controller.kind, K::PidGravity | K::SuperTwisting) {
-        Some("state of its own")
     } else if sc.integrator.kind == IntegratorKind::Dopri5 {
         Some("Dormand-Prince")
     } else {
@@ -379,4 +376,60 @@ fn fast_numerics_draws_the_same_map_as_exact_on_the_bench_sweep() {
     let fast = exact.clone().with_numerics(Numerics::Fast);
     let cells = brazo_sim::sweep::run_points(&exact, &base, &points);
     assert_eq!(cells, brazo_sim::sweep::run_points(&fast, &base, &points));
+}
+
+#[test]
+fn laws_with_state_of_their_own_run_on_lanes_bit_for_bit() {
+    use brazo_sim::presets::preset;
+    let pid = preset("seed003_pid_payload")
+        .expect("preset")
+        .replace("[plant]\npayload_kg = 0.2\n", "");
+    let twisting = preset("seed000_super_twisting")
+        .expect("preset")
+        .to_string();
+    let cases = [
+        ("PID + gravity, 2.5 ms hold", pid.clone()),
+        (
+            "PID + gravity, continuous",
+            pid.replace("period_s = 2.5e-3", "period_s = 0.0"),
+        ),
+        ("super-twisting, 1 ms hold", twisting.clone()),
+        (
+            "super-twisting, continuous",
+            twisting.replace("period_s = 1e-3", "period_s = 0.0"),
+        ),
+    ];
+    let mut integral_checked = false;
+    for (name, text) in cases {
+        let mut sc = brazo_sim::load(&text).expect("loads").scenario;
+        sc.duration_s = 2.0;
+        let batch = Batch::new(&Session::new(&sc).expect("builds")).expect("runs on lanes");
+        let st = starts(&sc);
+        let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
+        let lanes = batch.run(&states);
+        assert_eq!(lanes, batch.run_baseline(&states), "{name}");
+        for (l, (start, got)) in st.iter().zip(&lanes).enumerate() {
+            let want = scalar(&sc, start);
+            assert_same(name, l, got, &want);
+            if want.failure.is_none() {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    (bits(&got.q), bits(&got.dq)),
+                    (bits(&want.q), bits(&want.dq)),
+                    "{name} lane {l}"
+                );
+            }
+        }
+        // The law's state did act: without it (a fresh law each step) the run differs.
+        if name.starts_with("PID") {
+            let mut pd = sc.clone();
+            pd.controller.set("ki", vec![0.0, 0.0, 0.0]);
+            let no_integral = Batch::new(&Session::new(&pd).expect("builds"))
+                .expect("runs")
+                .run(&states);
+            assert_ne!(no_integral, lanes, "{name}: the integral changed nothing");
+            integral_checked = true;
+        }
+    }
+    assert!(integral_checked);
 }

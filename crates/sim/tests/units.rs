@@ -360,7 +360,7 @@ mod perturb {
 }
 
 mod pid_gravity {
-    use brazo_sim::control::{ControlInput, ControlLaw, PidGravity};
+    use brazo_sim::control::{ControlInput, PidGravity};
     use brazo_sim::linalg::{Matrix, Vector};
     use brazo_sim::reference::ReferenceSample;
     use brazo_sim::robot::Dynamics;
@@ -389,7 +389,7 @@ mod pid_gravity {
             friction: None,
             mdot: None,
         };
-        (law.torque(&x), law.state_rate(&x))
+        (x.torque(law), x.state_rate(law))
     }
 
     #[test]

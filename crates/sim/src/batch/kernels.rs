@@ -1,24 +1,20 @@
-//! The robots' dynamics and the control laws on lane groups.
+//! The robots' dynamics on lane groups.
 //!
-//! Each function here performs **the same IEEE operations in the same order** as its scalar
-//! counterpart in [`crate::robot`] and [`crate::control`] (nalgebra's products included:
-//! `(A x)_i = (A_i0 x_0 + A_i1 x_1) + A_i2 x_2`), so a lane's numbers are the scalar engine's
-//! bit for bit; `tests::*_equal_scalar` check every robot and law on random states. A change
-//! to a scalar formula must be made here too, and those tests fail until it is.
+//! The control laws have no copy here: they are written once over the number type
+//! ([`crate::real::Real`]) and the batch engine runs them on lanes ([`super::Batch`]). The
+//! closed-form dynamics below perform **the same IEEE operations in the same order** as
+//! their scalar counterparts in [`crate::robot`] (with the exact trigonometry), so a lane's
+//! numbers are the scalar engine's bit for bit; `tests/batch.rs` checks every preset. A
+//! change to a scalar formula must be made here too, and that test fails until it is.
 
-use super::lanes::{Mask, F, LANES};
-use crate::control::{
-    bounded_f, log_cosh, BoundedFamily, ComputedTorque, LogCoshVariant, LyapunovCosh,
-    LyapunovLogCosh, LyapunovQuadratic, PdGravity, Sliding, Switch,
-};
-use crate::fmath;
-use crate::linalg::{Matrix, Vector};
+use super::lanes::{Mask, F};
+use crate::real::{mat_vec, Jm};
 use crate::robot::{Buap3, Cicese2, Planar2, Robot};
 
 /// `N` joint quantities, one lane group each.
 pub type V<const N: usize> = [F; N];
-/// Row-major `N × N`.
-pub type Mx<const N: usize> = [[F; N]; N];
+/// `N × N`, column-major ([`Jm`]).
+pub type Mx<const N: usize> = Jm<F, N>;
 
 /// `M`, `C`, `g` of every lane.
 #[derive(Clone, Copy)]
@@ -28,71 +24,16 @@ pub struct LaneDynamics<const N: usize> {
     pub gravity: V<N>,
 }
 
-/// `[f(0), …, f(N − 1)]`: `core::array::from_fn` for the lane kernels. The standard one
-/// runs its closure through iterator adapters that are not `#[inline(always)]`: inside the
-/// engine's `#[target_feature]` functions they stay calls (a function without the features
-/// cannot inline a closure that has them), each copying its arrays through memory. This loop
-/// inlines into its caller, and so does `f`.
+/// A matrix written row by row, stored column-major.
 #[inline(always)]
-pub fn lanes<const N: usize>(mut f: impl FnMut(usize) -> F) -> [F; N] {
-    let mut out = [F::zero(); N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = f(i);
-    }
-    out
-}
-
-/// Every lane of a scalar vector.
-#[inline(always)]
-pub fn splat_v<const N: usize>(v: &Vector<N>) -> V<N> {
-    lanes(|i| F::splat(v[i]))
-}
-
-/// Every lane of a scalar matrix.
-#[inline(always)]
-pub fn splat_m<const N: usize>(m: &Matrix<N>) -> Mx<N> {
+fn from_rows<const N: usize>(rows: [[F; N]; N]) -> Mx<N> {
     let mut out = [[F::zero(); N]; N];
-    for (r, row) in out.iter_mut().enumerate() {
-        *row = lanes(|c| F::splat(m[(r, c)]));
+    for (r, row) in rows.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            out[c][r] = *v;
+        }
     }
     out
-}
-
-/// `A x`, nalgebra's order.
-#[inline(always)]
-pub fn mat_vec<const N: usize>(a: &Mx<N>, x: &V<N>) -> V<N> {
-    lanes(|r| {
-        let mut y = a[r][0] * x[0];
-        for c in 1..N {
-            y = y + a[r][c] * x[c];
-        }
-        y
-    })
-}
-
-#[inline(always)]
-fn zip<const N: usize>(a: &V<N>, b: &V<N>, f: impl Fn(F, F) -> F) -> V<N> {
-    lanes(|i| f(a[i], b[i]))
-}
-
-#[inline(always)]
-pub fn add<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
-    zip(a, b, |x, y| x + y)
-}
-
-#[inline(always)]
-pub fn sub<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
-    zip(a, b, |x, y| x - y)
-}
-
-#[inline(always)]
-pub fn mul<const N: usize>(a: &V<N>, b: &V<N>) -> V<N> {
-    zip(a, b, |x, y| x * y)
-}
-
-#[inline(always)]
-fn scale<const N: usize>(k: f64, a: &V<N>) -> V<N> {
-    lanes(|i| F::splat(k) * a[i])
 }
 
 /// `(sin qᵢ, cos qᵢ)` of the joints a robot's dynamics read ([`LaneRobot::READS`]; zero
@@ -217,9 +158,9 @@ pub trait LaneRobot<const N: usize>: Robot<N> {
     ) -> LaneDynamics<N>;
 }
 
-/// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]`, as [`crate::robot::two_link_coriolis`].
+/// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]` (rows), as [`crate::robot::two_link_coriolis`].
 #[inline(always)]
-fn two_link_coriolis(h: F, dq: &V<2>) -> Mx<2> {
+fn two_link_coriolis(h: F, dq: &V<2>) -> [[F; 2]; 2] {
     [[-h * dq[1], -h * (dq[0] + dq[1])], [h * dq[0], F::zero()]]
 }
 
@@ -251,8 +192,8 @@ impl LaneRobot<2> for Planar2 {
         let g2 = F::splat(-m2 * g * l2) * s12;
         let g1 = F::splat(-(m1 + m2) * g * l1) * s1 + g2;
         LaneDynamics {
-            inertia: [[d1, d2], [d2, F::splat(d4)]],
-            coriolis,
+            inertia: from_rows([[d1, d2], [d2, F::splat(d4)]]),
+            coriolis: from_rows(coriolis),
             gravity: [g1, g2],
         }
     }
@@ -282,8 +223,8 @@ impl LaneRobot<2> for Cicese2 {
         let g2 = F::splat(m2 * lc2 * g) * s12;
         let g1 = F::splat((m1 * lc1 + m2 * l1) * g) * s1 + g2;
         LaneDynamics {
-            inertia: [[m11, m12], [m12, F::splat(m22)]],
-            coriolis: two_link_coriolis(h, dq),
+            inertia: from_rows([[m11, m12], [m12, F::splat(m22)]]),
+            coriolis: from_rows(two_link_coriolis(h, dq)),
             gravity: [g1, g2],
         }
     }
@@ -320,7 +261,7 @@ impl LaneRobot<3> for Buap3 {
             + sp(i2)
             + sp(i3);
         let z = F::zero();
-        let inertia = [[m11, z, z], [z, m22, m23], [z, m23, sp(m33)]];
+        let inertia = from_rows([[m11, z, z], [z, m22, m23], [z, m23, sp(m33)]]);
         // ∂M/∂q (Buap3::inertia_partials), then Christoffel's C.
         let d11_d2 = sp(2.0 * (i2 + m2 * lc2 * lc2)) * s2 * c2
             + sp(2.0 * i3) * s23 * c23
@@ -349,9 +290,10 @@ impl LaneRobot<3> for Buap3 {
     }
 }
 
-/// [`crate::robot::christoffel_coriolis`] on lanes.
+/// [`crate::robot::christoffel_coriolis`] on lanes: `partials[k][i][j] = ∂M_ij/∂q_k`; the
+/// result column-major.
 #[inline(always)]
-fn christoffel<const N: usize>(partials: &[Mx<N>; N], dq: &V<N>) -> Mx<N> {
+fn christoffel<const N: usize>(partials: &[[[F; N]; N]; N], dq: &V<N>) -> Mx<N> {
     let mut c = [[F::zero(); N]; N];
     for k in 0..N {
         for j in 0..N {
@@ -361,32 +303,33 @@ fn christoffel<const N: usize>(partials: &[Mx<N>; N], dq: &V<N>) -> Mx<N> {
                     * (partials[i][k][j] + partials[j][k][i] - partials[k][i][j])
                     * dq[i];
             }
-            c[k][j] = s;
+            c[j][k] = s;
         }
     }
     c
 }
 
 /// [`crate::linalg::solve_spd`] on lanes: the solution, and the lanes where `M` was singular
-/// (where the scalar function returns `None`). `FAST` ([`super::Numerics::Fast`]) divides once,
-/// by the determinant, and multiplies by its reciprocal (within an ulp of the quotients;
-/// the exact form divides every entry, as the scalar code does).
+/// (where the scalar function returns `None`); `m` is column-major (`m[c][r]` is `M_rc`).
+/// `FAST` ([`super::Numerics::Fast`]) divides once, by the determinant, and multiplies by
+/// its reciprocal (within an ulp of the quotients; the exact form divides every entry, as
+/// the scalar code does).
 #[inline(always)]
 pub fn solve_spd<const N: usize, const FAST: bool>(m: &Mx<N>, b: &V<N>) -> (V<N>, Mask) {
     let mut x = [F::zero(); N];
     let over = |num: F, det: F, inv: F| if FAST { num * inv } else { num / det };
     if N == 2 {
-        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        let det = m[0][0] * m[1][1] - m[1][0] * m[0][1];
         let ok = det.is_finite().and(det.gt(F::zero()));
         let inv = if FAST { F::splat(1.0) / det } else { det };
-        x[0] = over(m[1][1] * b[0] - m[0][1] * b[1], det, inv);
-        x[1] = over(m[0][0] * b[1] - m[1][0] * b[0], det, inv);
+        x[0] = over(m[1][1] * b[0] - m[1][0] * b[1], det, inv);
+        x[1] = over(m[0][0] * b[1] - m[0][1] * b[0], det, inv);
         (x, ok.invert())
     } else if N == 3 {
         // nalgebra's 3 × 3 `try_inverse`, then `inverse · b`.
-        let (m11, m12, m13) = (m[0][0], m[0][1], m[0][2]);
-        let (m21, m22, m23) = (m[1][0], m[1][1], m[1][2]);
-        let (m31, m32, m33) = (m[2][0], m[2][1], m[2][2]);
+        let (m11, m12, m13) = (m[0][0], m[1][0], m[2][0]);
+        let (m21, m22, m23) = (m[0][1], m[1][1], m[2][1]);
+        let (m31, m32, m33) = (m[0][2], m[1][2], m[2][2]);
         let minor_m12_m23 = m22 * m33 - m32 * m23;
         let minor_m11_m23 = m21 * m33 - m31 * m23;
         let minor_m11_m22 = m21 * m32 - m31 * m22;
@@ -412,174 +355,10 @@ pub fn solve_spd<const N: usize, const FAST: bool>(m: &Mx<N>, b: &V<N>) -> (V<N>
                 d(m11 * m22 - m21 * m12),
             ],
         ];
-        let y: V<3> = mat_vec(&inv, &[b[0], b[1], b[2]]);
+        let y: V<3> = mat_vec(&from_rows(inv), &[b[0], b[1], b[2]]);
         x[..3].copy_from_slice(&y);
         (x, singular)
     } else {
         unreachable!("the batch engine supports 2 and 3 joints")
-    }
-}
-
-/// What a law reads, on lanes (the reference is the same for every lane).
-pub struct LaneInput<'a, const N: usize> {
-    pub q: &'a V<N>,
-    pub dq: &'a V<N>,
-    pub rq: V<N>,
-    pub rdq: V<N>,
-    pub rddq: V<N>,
-    pub dynamics: &'a LaneDynamics<N>,
-    pub friction: &'a V<N>,
-}
-
-impl<const N: usize> LaneInput<'_, N> {
-    #[inline(always)]
-    fn error(&self) -> V<N> {
-        sub(self.q, &self.rq)
-    }
-
-    #[inline(always)]
-    fn error_rate(&self) -> V<N> {
-        sub(self.dq, &self.rdq)
-    }
-
-    /// `((M q̈_d + C q̇_d) + g) + B q̇_d`.
-    #[inline(always)]
-    fn tracking_feedforward(&self) -> V<N> {
-        let d = self.dynamics;
-        let a = add(
-            &mat_vec(&d.inertia, &self.rddq),
-            &mat_vec(&d.coriolis, &self.rdq),
-        );
-        add(&add(&a, &d.gravity), &mul(self.friction, &self.rdq))
-    }
-
-    /// `((M a + C q̇) + g) + B q̇` (computed torque).
-    #[inline(always)]
-    fn inverse_dynamics(&self, accel: &V<N>) -> V<N> {
-        let d = self.dynamics;
-        let a = add(&mat_vec(&d.inertia, accel), &mat_vec(&d.coriolis, self.dq));
-        add(&add(&a, &d.gravity), &mul(self.friction, self.dq))
-    }
-}
-
-/// A control law's torque on lanes, as [`crate::control::ControlLaw::torque`].
-pub trait LaneLaw<const N: usize> {
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N>;
-}
-
-impl<const N: usize> LaneLaw<N> for PdGravity<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let qt = sub(&x.rq, x.q);
-        let dqt = sub(&x.rdq, x.dq);
-        let p = add(
-            &mul(&splat_v(&self.kp), &qt),
-            &mul(&splat_v(&self.kv), &dqt),
-        );
-        add(&p, &x.dynamics.gravity)
-    }
-}
-
-impl<const N: usize> LaneLaw<N> for LyapunovQuadratic<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let ae = scale(2.0, &mat_vec(&splat_m(&self.alpha), &x.error()));
-        sub(&sub(&x.tracking_feedforward(), &ae), &x.error_rate())
-    }
-}
-
-impl<const N: usize> LaneLaw<N> for LyapunovCosh<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let e = x.error();
-        let (mut sh, mut ch) = ([F::zero(); N], [F::zero(); N]);
-        for i in 0..N {
-            for l in 0..LANES {
-                (sh[i].0[l], ch[i].0[l]) = fmath::sinh_cosh(e[i].0[l]);
-            }
-        }
-        let grad = mul(&sh, &mat_vec(&splat_m(&self.alpha), &ch));
-        sub(&sub(&x.tracking_feedforward(), &grad), &x.error_rate())
-    }
-}
-
-impl<const N: usize> LaneLaw<N> for LyapunovLogCosh<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let e = x.error();
-        let lc: V<N> = lanes(|i| e[i].map(log_cosh));
-        let th: V<N> = lanes(|i| e[i].map(fmath::tanh));
-        let half = mul(&th, &mat_vec(&splat_m(&self.alpha), &lc));
-        let feedback = match self.variant {
-            LogCoshVariant::Printed => half,
-            LogCoshVariant::Gradient => scale(2.0, &half),
-        };
-        sub(&sub(&x.tracking_feedforward(), &feedback), &x.error_rate())
-    }
-}
-
-/// [`Switch::apply`] on lanes.
-#[inline(always)]
-fn switch(sw: Switch, s: F) -> F {
-    match sw {
-        Switch::Sign => {
-            let pos = s.gt(F::zero());
-            let neg = s.lt(F::zero());
-            pos.select(F::splat(1.0), neg.select(F::splat(-1.0), F::zero()))
-        }
-        Switch::Sat { phi } => (s / F::splat(phi)).clamp(F::splat(-1.0), F::splat(1.0)),
-        Switch::Tanh { phi } => (s / F::splat(phi)).map(fmath::tanh),
-    }
-}
-
-impl<const N: usize> LaneLaw<N> for Sliding<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let de = x.error_rate();
-        let lambda = splat_v(&self.lambda);
-        let s = add(&mul(&lambda, &x.error()), &de);
-        let sw: V<N> = lanes(|i| switch(self.switch, s[i]));
-        let accel = sub(
-            &sub(&x.rddq, &mul(&lambda, &de)),
-            &mul(&splat_v(&self.k), &sw),
-        );
-        // (M a + g) + C q̇, then + B q̇: the scalar law's order.
-        let d = x.dynamics;
-        let a = add(&mat_vec(&d.inertia, &accel), &d.gravity);
-        add(
-            &add(&a, &mat_vec(&d.coriolis, x.dq)),
-            &mul(x.friction, x.dq),
-        )
-    }
-}
-
-impl<const N: usize> LaneLaw<N> for ComputedTorque<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let a = sub(
-            &sub(&x.rddq, &mul(&splat_v(&self.kv), &x.error_rate())),
-            &mul(&splat_v(&self.kp), &x.error()),
-        );
-        x.inverse_dynamics(&a)
-    }
-}
-
-impl<const N: usize> LaneLaw<N> for BoundedFamily<N> {
-    #[inline(always)]
-    fn lane_torque(&self, x: &LaneInput<'_, N>) -> V<N> {
-        let mut tau = x.dynamics.gravity;
-        for i in 0..N {
-            let mut add_i = [0.0; LANES];
-            for l in 0..LANES {
-                let qt = x.rq[i].0[l] - x.q[i].0[l];
-                let dq = x.dq[i].0[l];
-                let gain = fmath::cosh(self.shape.value(qt + dq));
-                add_i[l] = gain
-                    * (self.kp_hat[i] * bounded_f(self.psi[i], qt)
-                        - self.kv_hat[i] * bounded_f(self.psi[i], dq));
-            }
-            tau[i] = tau[i] + F(add_i);
-        }
-        tau
     }
 }

@@ -239,6 +239,88 @@ impl Mask {
     }
 }
 
+impl crate::real::Cond for Mask {
+    #[inline(always)]
+    fn and(self, other: Self) -> Self {
+        Mask::and(self, other)
+    }
+
+    #[inline(always)]
+    fn or(self, other: Self) -> Self {
+        Mask::or(self, other)
+    }
+}
+
+/// The laws run on lanes through this ([`crate::real`]): every operation is the `f64` one,
+/// lane by lane.
+impl crate::real::Real for F {
+    type Cond = Mask;
+
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        F::splat(v)
+    }
+
+    #[inline(always)]
+    fn zero() -> Self {
+        F::zero()
+    }
+
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        F::map(self, f)
+    }
+
+    #[inline(always)]
+    fn map2(self, f: impl Fn(f64) -> (f64, f64)) -> (Self, Self) {
+        let (mut a, mut b) = ([0.0; LANES], [0.0; LANES]);
+        for i in 0..LANES {
+            (a[i], b[i]) = f(self.0[i]);
+        }
+        (F(a), F(b))
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        F::abs(self)
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F::sqrt(self)
+    }
+
+    #[inline(always)]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        F::clamp(self, lo, hi)
+    }
+
+    #[inline(always)]
+    fn lt(self, other: Self) -> Mask {
+        F::lt(self, other)
+    }
+
+    #[inline(always)]
+    fn gt(self, other: Self) -> Mask {
+        F::gt(self, other)
+    }
+
+    #[inline(always)]
+    fn le(self, other: Self) -> Mask {
+        F::le(self, other)
+    }
+
+    #[inline(always)]
+    fn ge(self, other: Self) -> Mask {
+        F::le(other, self)
+    }
+
+    #[inline(always)]
+    fn select(c: Mask, a: Self, b: Self) -> Self {
+        c.select(a, b)
+    }
+}
+
 // musl's constants (libm 0.2: k_sin.rs, k_cos.rs, rem_pio2.rs), with musl's digits.
 #[allow(clippy::excessive_precision)]
 const S1: f64 = -1.666_666_666_666_663_243_48e-1;

@@ -30,17 +30,15 @@
 pub mod kernels;
 pub mod lanes;
 
-use kernels::{
-    lanes, solve_spd, splat_v, sub, Angles, LaneDynamics, LaneInput, LaneLaw, LaneRobot, LaneTrig,
-    V,
-};
+use kernels::{solve_spd, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
 pub use lanes::LANES;
 use lanes::{Mask, F};
 
-use crate::control::Controller;
+use crate::control::{ControlLaw, Controller, LawInput};
 use crate::integrate::Integrator;
 use crate::linalg::Vector;
 use crate::params::DefaultContext;
+use crate::real::{each as lanes, mat_vec, splat as splat_v, sub};
 use crate::reference::{Reference, ReferenceSample};
 use crate::robot::{Buap3, Cicese2, Planar2};
 use crate::scenario::Scenario;
@@ -132,6 +130,10 @@ struct Engine<R, const N: usize> {
     controller: Controller<N>,
     reference: Reference<N>,
     friction: Vector<N>,
+    /// `B = 0`: the laws skip its terms, as in the scalar engine.
+    frictionless: bool,
+    /// The law has state of its own, integrated with the plant.
+    stateful: bool,
     step_s: f64,
     period: u64,
     bounds: DivergenceBounds,
@@ -156,6 +158,8 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             controller: sim.controller().clone(),
             reference: sim.reference().clone(),
             friction: sim.robot().friction(),
+            frictionless: sim.robot().friction().iter().all(|b| *b == 0.0),
+            stateful: sim.controller().is_stateful(),
             step_s: settings.step_s,
             period: settings.control_period_steps,
             bounds: settings.bounds,
@@ -177,20 +181,7 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             let pick = |l: usize| &chunk[l.min(chunk.len() - 1)];
             let q0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).0[i])));
             let dq0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).1[i])));
-            let lanes = match &self.controller {
-                Controller::LyapunovCosh(law) => run_chunk(self, law, q0, dq0, level, numerics),
-                Controller::LyapunovLogCosh(law) => run_chunk(self, law, q0, dq0, level, numerics),
-                Controller::LyapunovQuadratic(law) => {
-                    run_chunk(self, law, q0, dq0, level, numerics)
-                }
-                Controller::Sliding(law) => run_chunk(self, law, q0, dq0, level, numerics),
-                Controller::BoundedFamily(law) => run_chunk(self, law, q0, dq0, level, numerics),
-                Controller::PdGravity(law) => run_chunk(self, law, q0, dq0, level, numerics),
-                Controller::ComputedTorque(law) => run_chunk(self, law, q0, dq0, level, numerics),
-                // The laws with state of its own have no lane form yet: [`Engine::of`]
-                // refuses them (`Simulation::batch_unsupported`), so no run meets one.
-                Controller::SuperTwisting(_) | Controller::PidGravity(_) => Vec::new(),
-            };
+            let lanes = run_chunk(self, &self.controller, q0, dq0, level, numerics);
             out.extend(lanes.into_iter().take(chunk.len()));
         }
         out
@@ -360,7 +351,7 @@ fn sin_cos_lanes_as<const FAST: bool>(x: &[F], s: &mut [F], c: &mut [F]) {
 /// profile, where brazo-sim is still optimised): half the lane loops to compile — the copies,
 /// robots × laws × instruction sets, are most of brazo-sim's compile time — for the same
 /// operations in the same order, so the same bits.
-fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
+fn run_chunk<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize>(
     e: &Engine<R, N>,
     law: &W,
     q0: V<N>,
@@ -380,7 +371,7 @@ fn run_chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize>(
 }
 
 /// The lane loop of `level` (`FAST` and `fast` as [`run_chunk`] says).
-fn run_chunk_as<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
+fn run_chunk_as<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize, const FAST: bool>(
     e: &Engine<R, N>,
     law: &W,
     q0: V<N>,
@@ -423,14 +414,6 @@ impl<const N: usize> RefLanes<N> {
     }
 }
 
-/// What an evaluation's command is: the law's at a reference sample, or the one held
-/// since the control period began (sampled control).
-#[derive(Clone, Copy)]
-enum Command<'a, const N: usize> {
-    Law(&'a RefLanes<N>),
-    Held(&'a V<N>),
-}
-
 /// Per-lane record of the first failure.
 struct Failures<const N: usize> {
     alive: Mask,
@@ -465,6 +448,40 @@ impl<const N: usize> Failures<N> {
     }
 }
 
+/// Settling on lanes (`MetricsAccumulator::record`): the time `|e_i|` last came below the
+/// threshold, NaN while above; "above" starts set, which is what `first` does there.
+struct Settling<const N: usize> {
+    threshold: F,
+    candidate: V<N>,
+    above: [Mask; N],
+}
+
+impl<const N: usize> Settling<N> {
+    #[inline(always)]
+    fn new(threshold_rad: f64) -> Self {
+        Self {
+            threshold: F::splat(threshold_rad),
+            candidate: [F::splat(f64::NAN); N],
+            above: [Mask::splat(true); N],
+        }
+    }
+
+    /// The row at `t`: positions `q`, reference `rq`.
+    #[inline(always)]
+    fn record(&mut self, q: &V<N>, rq: &V<N>, t: f64) {
+        let err = sub(q, rq);
+        for i in 0..N {
+            let over = err[i].abs().gt(self.threshold);
+            let came_below = self.above[i].and(over.invert());
+            self.candidate[i] = over.select(
+                F::splat(f64::NAN),
+                came_below.select(F::splat(t), self.candidate[i]),
+            );
+            self.above[i] = over;
+        }
+    }
+}
+
 /// `x + k h`, per component.
 #[inline(always)]
 fn axpy<const N: usize>(x: &V<N>, k: &V<N>, h: f64) -> V<N> {
@@ -480,60 +497,112 @@ struct Stage<'a, R, W, S, const N: usize> {
     friction: V<N>,
 }
 
-impl<R: LaneRobot<N>, W: LaneLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'_, R, W, S, N> {
-    /// The step's closed-loop evaluation on lanes: the law's command (or the held one) and
-    /// the plant's acceleration under the saturated torque, with the lanes whose `M` was
-    /// singular, given the `angles` at `q`. Not a `#[target_feature]` function, so that it
-    /// inlines into each instruction set's `chunk` and is compiled with its features;
-    /// `trig` calls that set's out-of-line `sin_cos`.
+/// A lane state: positions, velocities, the law's own state.
+#[derive(Clone, Copy)]
+struct LaneState<const N: usize> {
+    q: V<N>,
+    dq: V<N>,
+    z: V<N>,
+}
+
+/// An evaluation's result: the command, `q̈`, `ż` (zero for a law without state) and the
+/// lanes where `M` was singular.
+struct Rates<const N: usize> {
+    cmd: V<N>,
+    ddq: V<N>,
+    dz: V<N>,
+    singular: Mask,
+}
+
+impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'_, R, W, S, N> {
+    /// The step's closed-loop evaluation on lanes: the law's command at the reference `r`
+    /// (or the one `held` since the control period began), its state's rate, and the plant's
+    /// acceleration under the saturated torque, given the `angles` at `q`. Not a
+    /// `#[target_feature]` function, so that it inlines into each instruction set's `chunk`
+    /// and is compiled with its features; `trig` calls that set's out-of-line `sin_cos`.
     #[inline(always)]
     fn evaluate(
         &self,
-        q: &V<N>,
-        dq: &V<N>,
+        x: &LaneState<N>,
         angles: &Angles<N>,
-        command: Command<'_, N>,
-    ) -> (V<N>, V<N>, Mask) {
+        r: &RefLanes<N>,
+        held: Option<&V<N>>,
+    ) -> Rates<N> {
         let (e, friction) = (self.e, &self.friction);
-        let d = e.robot.lane_dynamics(q, dq, angles, &self.trig);
-        let cmd = match command {
-            Command::Held(h) => *h,
-            Command::Law(r) => self.torque(q, dq, r, &d),
+        let d = e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig);
+        let input = self.input(x, r, &d);
+        let cmd = match held {
+            Some(h) => *h,
+            None => self.law.torque(&input),
+        };
+        let dz = if e.stateful {
+            self.law.state_rate(&input)
+        } else {
+            [F::zero(); N]
         };
         let tau: V<N> = match &e.limit {
             None => cmd,
             Some(l) => lanes(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
         };
         // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
-        let cdq = kernels::mat_vec(&d.coriolis, dq);
-        let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
+        let cdq = mat_vec(&d.coriolis, &x.dq);
+        let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * x.dq[i]);
         let (ddq, singular) = if self.trig.fast {
             solve_spd::<N, true>(&d.inertia, &rhs)
         } else {
             solve_spd::<N, false>(&d.inertia, &rhs)
         };
-        (cmd, ddq, singular)
+        Rates {
+            cmd,
+            ddq,
+            dz,
+            singular,
+        }
     }
 
-    /// The law's torque at `(q, q̇)` and the reference `r`, given the dynamics there.
+    /// What the law reads at `x` and the reference `r`, given the dynamics there.
     #[inline(always)]
-    fn torque(&self, q: &V<N>, dq: &V<N>, r: &RefLanes<N>, d: &LaneDynamics<N>) -> V<N> {
-        self.law.lane_torque(&LaneInput {
-            q,
-            dq,
-            rq: r.q,
-            rdq: r.dq,
-            rddq: r.ddq,
-            dynamics: d,
-            friction: &self.friction,
-        })
+    fn input<'a>(
+        &'a self,
+        x: &'a LaneState<N>,
+        r: &'a RefLanes<N>,
+        d: &'a LaneDynamics<N>,
+    ) -> LawInput<'a, F, N> {
+        LawInput {
+            q: &x.q,
+            dq: &x.dq,
+            rq: &r.q,
+            rdq: &r.dq,
+            rddq: &r.ddq,
+            z: &x.z,
+            inertia: &d.inertia,
+            coriolis: &d.coriolis,
+            gravity: &d.gravity,
+            friction: (!self.e.frictionless).then_some(&self.friction),
+        }
     }
 
     /// The sampled law's command at the start of a control period.
     #[inline(always)]
-    fn command(&self, q: &V<N>, dq: &V<N>, angles: &Angles<N>, r: &RefLanes<N>) -> V<N> {
-        let d = self.e.robot.lane_dynamics(q, dq, angles, &self.trig);
-        self.torque(q, dq, r, &d)
+    fn command(&self, x: &LaneState<N>, angles: &Angles<N>, r: &RefLanes<N>) -> V<N> {
+        let d = self.e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig);
+        self.law.torque(&self.input(x, r, &d))
+    }
+}
+
+/// `x + k h` (`z` moved only where the law has state), as `State::add_scaled`.
+#[inline(always)]
+fn stage_state<const N: usize>(
+    x: &LaneState<N>,
+    dq: &V<N>,
+    k: &Rates<N>,
+    h: f64,
+    moves_z: bool,
+) -> LaneState<N> {
+    LaneState {
+        q: axpy(&x.q, dq, h),
+        dq: axpy(&x.dq, &k.ddq, h),
+        z: if moves_z { axpy(&x.z, &k.dz, h) } else { x.z },
     }
 }
 
@@ -573,7 +642,7 @@ macro_rules! isa {
 
 /// The lane loop: [`Simulation::step`] for [`LANES`] states at once, then `finish`.
 $(#[target_feature(enable = $features)])?
-        pub(super) fn chunk<R: LaneRobot<N>, W: LaneLaw<N>, const N: usize, const FAST: bool>(
+        pub(super) fn chunk<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize, const FAST: bool>(
     e: &Engine<R, N>,
     law: &W,
     q0: V<N>,
@@ -592,75 +661,65 @@ $(#[target_feature(enable = $features)])?
     };
     let (h, half, w) = (e.step_s, 0.5 * e.step_s, e.step_s / 6.0);
     let sampled = e.period > 0;
-    let (mut q, mut dq) = (q0, dq0);
+    let mut x = LaneState { q: q0, dq: dq0, z: [F::zero(); N] };
+    let moves_z = e.stateful;
+    // The stages need the reference at their times for the law's command, or (sampled
+    // control, the command held) for its state's rate only.
+    let stage_refs = !sampled || moves_z;
     let mut fail = Failures::<N> {
         alive: Mask::splat(true),
         first: Default::default(),
     };
     let mut held = [F::zero(); N];
-    // Settling (MetricsAccumulator::record): the time |e_i| last came below the threshold,
-    // NaN while above; "above" starts set, which is what `first` does there.
-    let thr = F::splat(e.settle_rad);
-    let mut candidate = [F::splat(f64::NAN); N];
-    let mut above = [Mask::splat(true); N];
-    let record = |q: &V<N>, rq: &V<N>, t: f64, candidate: &mut V<N>, above: &mut [Mask; N]| {
-        let err = sub(q, rq);
-        for i in 0..N {
-            let over = err[i].abs().gt(thr);
-            let came_below = above[i].and(over.invert());
-            candidate[i] = over.select(F::splat(f64::NAN), came_below.select(F::splat(t), candidate[i]));
-            above[i] = over;
-        }
-    };
+    let mut settling = Settling::<N>::new(e.settle_rad);
     let max_q = F::splat(e.bounds.max_angle_rad);
     let max_v = F::splat(e.bounds.max_speed_rad_s);
     for step in 0..e.total_steps {
         let t = step as f64 * h;
         let r0 = RefLanes::at(&e.reference, t);
-        let at_q = stage.trig.angles(&q, &R::READS);
+        let at_q = stage.trig.angles(&x.q, &R::READS);
         if sampled && step.is_multiple_of(e.period) {
-            held = stage.command(&q, &dq, &at_q, &r0);
+            held = stage.command(&x, &at_q, &r0);
         }
-        // The stages' commands: the held one, or the law's at t, t + h/2 (twice) and t + h.
-        let (r_half, r_end);
-        let [c0, c_half, c_end] = if sampled {
-            [Command::Held(&held); 3]
+        // The stages' references, at t, t + h/2 (twice) and t + h, and commands: the held
+        // one, or the law's.
+        let (r_half, r_end) = if stage_refs {
+            (RefLanes::at(&e.reference, t + half), RefLanes::at(&e.reference, t + h))
         } else {
-            r_half = RefLanes::at(&e.reference, t + half);
-            r_end = RefLanes::at(&e.reference, t + h);
-            [Command::Law(&r0), Command::Law(&r_half), Command::Law(&r_end)]
+            (r0, r0)
         };
+        let held = sampled.then_some(&held);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let (cmd0, a1, singular) = stage.evaluate(&q, &dq, &at_q, c0);
-        fail.mark(singular, t, step, None, "singular inertia");
+        let k1 = stage.evaluate(&x, &at_q, &r0, held);
+        fail.mark(k1.singular, t, step, None, "singular inertia");
         for i in 0..N {
-            let bad_cmd = cmd0[i].is_finite().invert();
-            let bad_acc = a1[i].is_finite().invert().and(bad_cmd.invert());
+            let bad_cmd = k1.cmd[i].is_finite().invert();
+            let bad_acc = k1.ddq[i].is_finite().invert().and(bad_cmd.invert());
             fail.mark(bad_cmd, t, step, Some(i + 1), "torque");
             fail.mark(bad_acc, t, step, Some(i + 1), "acceleration");
         }
         // RK4 (integrate::rk4_step).
-        let q2 = axpy(&q, &dq, half);
-        let v2 = axpy(&dq, &a1, half);
-        let at_q2 = stage.trig.angles_from(&q2, &q, &at_q, &R::READS);
-        let (_, a2, s2) = stage.evaluate(&q2, &v2, &at_q2, c_half);
-        fail.mark(s2, t + half, step, None, "singular inertia");
-        let q3 = axpy(&q, &v2, half);
-        let v3 = axpy(&dq, &a2, half);
-        let at_q3 = stage.trig.angles_from(&q3, &q, &at_q, &R::READS);
-        let (_, a3, s3) = stage.evaluate(&q3, &v3, &at_q3, c_half);
-        fail.mark(s3, t + half, step, None, "singular inertia");
-        let q4 = axpy(&q, &v3, h);
-        let v4 = axpy(&dq, &a3, h);
-        let at_q4 = stage.trig.angles_from(&q4, &q, &at_q, &R::READS);
-        let (_, a4, s4) = stage.evaluate(&q4, &v4, &at_q4, c_end);
-        fail.mark(s4, t + h, step, None, "singular inertia");
+        let x2 = stage_state(&x, &x.dq, &k1, half, moves_z);
+        let at_q2 = stage.trig.angles_from(&x2.q, &x.q, &at_q, &R::READS);
+        let k2 = stage.evaluate(&x2, &at_q2, &r_half, held);
+        fail.mark(k2.singular, t + half, step, None, "singular inertia");
+        let x3 = stage_state(&x, &x2.dq, &k2, half, moves_z);
+        let at_q3 = stage.trig.angles_from(&x3.q, &x.q, &at_q, &R::READS);
+        let k3 = stage.evaluate(&x3, &at_q3, &r_half, held);
+        fail.mark(k3.singular, t + half, step, None, "singular inertia");
+        let x4 = stage_state(&x, &x3.dq, &k3, h, moves_z);
+        let at_q4 = stage.trig.angles_from(&x4.q, &x.q, &at_q, &R::READS);
+        let k4 = stage.evaluate(&x4, &at_q4, &r_end, held);
+        fail.mark(k4.singular, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
-        let nq: V<N> = lanes(|i| q[i] + (dq[i] + (v2[i] + v3[i]) * two + v4[i]) * wl);
-        let nv: V<N> = lanes(|i| dq[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * wl);
+        let sum = |a: &V<N>, b: &V<N>, c: &V<N>, d: &V<N>, at: &V<N>| -> V<N> {
+            lanes(|i| at[i] + (a[i] + (b[i] + c[i]) * two + d[i]) * wl)
+        };
+        let nq = sum(&x.dq, &x2.dq, &x3.dq, &x4.dq, &x.q);
+        let nv = sum(&k1.ddq, &k2.ddq, &k3.ddq, &k4.ddq, &x.dq);
         // Metrics of the row at t (Simulation::record_metrics).
-        record(&q, &r0.q, t, &mut candidate, &mut above);
+        settling.record(&x.q, &r0.q, t);
         // Simulation::check_state at t + h.
         for i in 0..N {
             let bad_q = nq[i].is_finite().and(nq[i].abs().le(max_q)).invert();
@@ -669,10 +728,13 @@ $(#[target_feature(enable = $features)])?
             fail.mark(bad_v.and(bad_q.invert()), t + h, step, Some(i + 1), "velocity");
         }
         // Failed lanes keep their last good state (and stop costing NaN arithmetic).
-        for i in 0..N {
-            q[i] = fail.alive.select(nq[i], q[i]);
-            dq[i] = fail.alive.select(nv[i], dq[i]);
+        let alive = fail.alive;
+        if moves_z {
+            let nz = sum(&k1.dz, &k2.dz, &k3.dz, &k4.dz, &x.z);
+            x.z = lanes(|i| alive.select(nz[i], x.z[i]));
         }
+        x.q = lanes(|i| alive.select(nq[i], x.q[i]));
+        x.dq = lanes(|i| alive.select(nv[i], x.dq[i]));
         if !fail.alive.any() {
             break;
         }
@@ -680,13 +742,14 @@ $(#[target_feature(enable = $features)])?
     // Simulation::finish: the final row's metrics.
     let t_end = e.total_steps as f64 * h;
     let rq = splat_v(&e.reference.sample(t_end).q);
-    record(&q, &rq, t_end, &mut candidate, &mut above);
+    settling.record(&x.q, &rq, t_end);
+    let LaneState { q, dq, .. } = x;
     (0..LANES)
         .map(|l| LaneOutcome {
             q: (0..N).map(|i| q[i].0[l]).collect(),
             dq: (0..N).map(|i| dq[i].0[l]).collect(),
             settling_s: (0..N)
-                .map(|i| Some(candidate[i].0[l]).filter(|t| !t.is_nan()))
+                .map(|i| Some(settling.candidate[i].0[l]).filter(|t| !t.is_nan()))
                 .collect(),
             failure: fail.first[l].take(),
         })

@@ -22,9 +22,10 @@
 //!   The seed defines `V` for a constant `q_d`; with a moving reference Brazo uses
 //!   `d q̃/dt = q̇_d − q̇`.
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
+use crate::real::Real;
 
 use super::config::vector_of;
 use super::{Alternatives, Build, LawSpec};
@@ -220,15 +221,18 @@ impl<const N: usize> BoundedFamily<N> {
 
 impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let mut tau = x.dynamics.gravity;
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        // A loop, not `real::each`: LLVM does not inline a closure of this size, and the
+        // call would cost 7 % of a scalar step (and lose the batch engine's features).
+        let mut tau = *x.gravity;
         for i in 0..N {
-            let qt = x.reference.q[i] - x.q[i];
+            let qt = x.rq[i] - x.q[i];
             let dq = x.dq[i];
-            let gain = fmath::cosh(self.shape.value(qt + dq));
-            tau[i] += gain
-                * (self.kp_hat[i] * bounded_f(self.psi[i], qt)
-                    - self.kv_hat[i] * bounded_f(self.psi[i], dq));
+            let psi = self.psi[i];
+            let gain = (qt + dq).map(|s| fmath::cosh(self.shape.value(s)));
+            let pull = T::splat(self.kp_hat[i]) * qt.map(|v| bounded_f(psi, v))
+                - T::splat(self.kv_hat[i]) * dq.map(|v| bounded_f(psi, v));
+            tau[i] = tau[i] + gain * pull;
         }
         tau
     }

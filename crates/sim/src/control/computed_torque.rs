@@ -3,8 +3,9 @@
 //! `ë + K_v ė + K_p e = 0`. Not in the seeds; a reference point for the others.
 //! `V = ½ ėᵀė + ½ eᵀ K_p e`, nominal `V̇ = −ėᵀ K_v ė`.
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::linalg::Vector;
+use crate::real::{add, diag, mat_vec, sub, Real};
 
 use super::{Build, LawSpec};
 use crate::error::ConfigError;
@@ -21,12 +22,13 @@ pub struct ComputedTorque<const N: usize> {
 
 impl<const N: usize> ControlLaw<N> for ComputedTorque<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let d = x.dynamics;
-        let a = x.reference.ddq
-            - self.kv.component_mul(&x.error_rate())
-            - self.kp.component_mul(&x.error());
-        x.plus_friction(d.inertia * a + d.coriolis * x.dq + d.gravity, x.dq)
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let a = sub(
+            &sub(x.rddq, &diag(&self.kv, &x.error_rate())),
+            &diag(&self.kp, &x.error()),
+        );
+        let m = add(&mat_vec(x.inertia, &a), &mat_vec(x.coriolis, x.dq));
+        x.plus_friction(add(&m, x.gravity), x.dq)
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

@@ -5,9 +5,10 @@
 //! nominal case `V̇ = −ėᵀė` (eq. (18)). Note that `V` does not vanish at `e = 0`
 //! (`cosh 0 = 1`): its minimum is `½ 1ᵀα1`, as printed.
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
+use crate::real::{gain_vec, mul, sub, Real};
 
 use super::{Build, LawSpec};
 use crate::error::ConfigError;
@@ -34,9 +35,14 @@ impl<const N: usize> LyapunovCosh<N> {
 
 impl<const N: usize> ControlLaw<N> for LyapunovCosh<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let (grad, _) = self.gradient(&x.error());
-        x.tracking_feedforward() - grad - x.error_rate()
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let e = x.error();
+        let (mut sh, mut ch) = ([T::zero(); N], [T::zero(); N]);
+        for i in 0..N {
+            (sh[i], ch[i]) = e[i].map2(fmath::sinh_cosh);
+        }
+        let grad = mul(&sh, &gain_vec(&self.alpha, &ch));
+        sub(&sub(&x.tracking_feedforward(), &grad), &x.error_rate())
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

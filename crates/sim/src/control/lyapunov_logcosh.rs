@@ -13,9 +13,10 @@
 //! is cubic near `e = 0` (the seed's figures 6 and 9 end before the error is small).
 //! [`LogCoshVariant::Gradient`] uses the factor 2 and recovers `V̇ = −ėᵀė` for (20).
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
+use crate::real::{each, gain_vec, mul, scale, sub, Real};
 
 use super::lyapunov_cosh::ALPHA;
 use super::{Build, LawSpec};
@@ -60,13 +61,16 @@ pub(crate) fn log_cosh(x: f64) -> f64 {
 
 impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let (half, _) = self.half_gradient(&x.error());
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let e = x.error();
+        let lc: [T; N] = each(|i| e[i].map(log_cosh));
+        let th: [T; N] = each(|i| e[i].map(fmath::tanh));
+        let half = mul(&th, &gain_vec(&self.alpha, &lc));
         let feedback = match self.variant {
             LogCoshVariant::Printed => half,
-            LogCoshVariant::Gradient => 2.0 * half,
+            LogCoshVariant::Gradient => scale(2.0, &half),
         };
-        x.tracking_feedforward() - feedback - x.error_rate()
+        sub(&sub(&x.tracking_feedforward(), &feedback), &x.error_rate())
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

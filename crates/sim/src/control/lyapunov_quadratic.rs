@@ -2,8 +2,9 @@
 //! `V = ½ ėᵀ M ė + eᵀ α e`, `τ = M θ̈_d + C θ̇_d + g − 2 α e − ė`.
 //! Consistent as printed (for symmetric `α`): nominal `V̇ = −ėᵀė`.
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::linalg::{Matrix, Vector};
+use crate::real::{gain_vec, scale, sub, Real};
 
 use super::lyapunov_cosh::ALPHA;
 use super::{Build, LawSpec};
@@ -18,8 +19,9 @@ pub struct LyapunovQuadratic<const N: usize> {
 
 impl<const N: usize> ControlLaw<N> for LyapunovQuadratic<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        x.tracking_feedforward() - 2.0 * (self.alpha * x.error()) - x.error_rate()
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let ae = scale(2.0, &gain_vec(&self.alpha, &x.error()));
+        sub(&sub(&x.tracking_feedforward(), &ae), &x.error_rate())
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

@@ -35,7 +35,6 @@ pub use bounded_family::{
 pub use computed_torque::ComputedTorque;
 pub use config::{key_spec, Build, BuiltController, ControllerConfig};
 pub use lyapunov_cosh::LyapunovCosh;
-pub(crate) use lyapunov_logcosh::log_cosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;
 pub use pd_gravity::PdGravity;
@@ -48,10 +47,94 @@ use serde::{Deserialize, Serialize};
 use crate::error::ConfigError;
 use crate::linalg::{Matrix, Vector};
 use crate::params::ParamSpec;
+use crate::real::{add, arr, cols, mat_vec, mul, sub, Jm, Real};
 use crate::reference::ReferenceSample;
 use crate::robot::Dynamics;
 
-/// Everything a control law may read at one instant.
+/// What a law's torque and state rate read at one instant, over the number type `T`
+/// ([`Real`]: `f64` in the scalar engine, a lane group in the batch engine), so that both
+/// engines run the one law code. Matrices are column-major ([`Jm`]).
+#[derive(Clone, Copy)]
+pub struct LawInput<'a, T, const N: usize> {
+    /// Joint positions (rad).
+    pub q: &'a [T; N],
+    /// Joint velocities (rad/s).
+    pub dq: &'a [T; N],
+    /// Desired positions `q_d`.
+    pub rq: &'a [T; N],
+    /// Desired velocities `q̇_d`.
+    pub rdq: &'a [T; N],
+    /// Desired accelerations `q̈_d`.
+    pub rddq: &'a [T; N],
+    /// The law's own state `z` ([`ControlLaw::STATEFUL`]; zero for the others).
+    pub z: &'a [T; N],
+    /// `M(q)`.
+    pub inertia: &'a Jm<T, N>,
+    /// `C(q, q̇)`.
+    pub coriolis: &'a Jm<T, N>,
+    /// `g(q)`.
+    pub gravity: &'a [T; N],
+    /// Diagonal of the model's viscous friction `B`; `None` when the model has none (the
+    /// seeds' arms), so that the laws skip its terms.
+    pub friction: Option<&'a [T; N]>,
+}
+
+impl<T: Real, const N: usize> LawInput<'_, T, N> {
+    /// Seed 000's tracking error `e = θ − θ_d`.
+    #[inline(always)]
+    pub fn error(&self) -> [T; N] {
+        sub(self.q, self.rq)
+    }
+
+    /// Seed 000's velocity error `ė = θ̇ − θ̇_d`.
+    #[inline(always)]
+    pub fn error_rate(&self) -> [T; N] {
+        sub(self.dq, self.rdq)
+    }
+
+    /// Seed 003's position error `q̃ = q_d − q`.
+    #[inline(always)]
+    pub fn position_error(&self) -> [T; N] {
+        sub(self.rq, self.q)
+    }
+
+    /// `q̇_d − q̇`.
+    #[inline(always)]
+    pub fn velocity_error(&self) -> [T; N] {
+        sub(self.rdq, self.dq)
+    }
+
+    /// `sum + B rate` (`sum` when the model has no friction).
+    #[inline(always)]
+    pub fn plus_friction(&self, sum: [T; N], rate: &[T; N]) -> [T; N] {
+        match self.friction {
+            Some(b) => add(&sum, &mul(b, rate)),
+            None => sum,
+        }
+    }
+
+    /// Model feedforward of seed 000's Lyapunov laws: `M q̈_d + C q̇_d + g + B q̇_d`
+    /// (the `B q̇_d` term is zero for the seed's frictionless arm; with friction it keeps
+    /// the tracking error dynamics of eq. (25) plus a dissipative `−B ė`).
+    #[inline(always)]
+    pub fn tracking_feedforward(&self) -> [T; N] {
+        let a = add(
+            &mat_vec(self.inertia, self.rddq),
+            &mat_vec(self.coriolis, self.rdq),
+        );
+        self.plus_friction(add(&a, self.gravity), self.rdq)
+    }
+
+    /// `M a + g + C q̇ + B q̇`, in that order: the sliding laws' inverse dynamics.
+    #[inline(always)]
+    pub fn sliding_dynamics(&self, accel: &[T; N]) -> [T; N] {
+        let a = add(&mat_vec(self.inertia, accel), self.gravity);
+        self.plus_friction(add(&a, &mat_vec(self.coriolis, self.dq)), self.dq)
+    }
+}
+
+/// Everything a control law's `V`, `V̇` and sliding surface may read at one instant (the
+/// scalar engine's view; the torque reads [`ControlInput::law`]).
 #[derive(Clone, Copy, Debug)]
 pub struct ControlInput<'a, const N: usize> {
     /// Time (s).
@@ -74,7 +157,36 @@ pub struct ControlInput<'a, const N: usize> {
     pub mdot: Option<Matrix<N>>,
 }
 
-impl<const N: usize> ControlInput<'_, N> {
+impl<'a, const N: usize> ControlInput<'a, N> {
+    /// The same instant as the torque reads it (the scalar storage lent, no copy).
+    #[inline(always)]
+    pub fn law(&self) -> LawInput<'a, f64, N> {
+        LawInput {
+            q: arr(self.q),
+            dq: arr(self.dq),
+            rq: arr(&self.reference.q),
+            rdq: arr(&self.reference.dq),
+            rddq: arr(&self.reference.ddq),
+            z: arr(self.z),
+            inertia: cols(&self.dynamics.inertia),
+            coriolis: cols(&self.dynamics.coriolis),
+            gravity: arr(&self.dynamics.gravity),
+            friction: self.friction.map(arr),
+        }
+    }
+
+    /// The law's torque here.
+    #[inline(always)]
+    pub fn torque<L: ControlLaw<N>>(&self, law: &L) -> Vector<N> {
+        Vector::<N>::from(law.torque(&self.law()))
+    }
+
+    /// The rate of the law's own state here.
+    #[inline(always)]
+    pub fn state_rate<L: ControlLaw<N>>(&self, law: &L) -> Vector<N> {
+        Vector::<N>::from(law.state_rate(&self.law()))
+    }
+
     /// Seed 000's tracking error `e = θ − θ_d`.
     #[inline]
     pub fn error(&self) -> Vector<N> {
@@ -94,27 +206,6 @@ impl<const N: usize> ControlInput<'_, N> {
         match self.mdot {
             Some(m) => m,
             None => self.dynamics.coriolis + self.dynamics.coriolis.transpose(),
-        }
-    }
-
-    /// Model feedforward of seed 000's Lyapunov laws: `M q̈_d + C q̇_d + g + B q̇_d`
-    /// (the `B q̇_d` term is zero for the seed's frictionless arm; with friction it keeps
-    /// the tracking error dynamics of eq. (25) plus a dissipative `−B ė`).
-    #[inline]
-    pub fn tracking_feedforward(&self) -> Vector<N> {
-        let d = self.dynamics;
-        self.plus_friction(
-            d.inertia * self.reference.ddq + d.coriolis * self.reference.dq + d.gravity,
-            &self.reference.dq,
-        )
-    }
-
-    /// `sum + B rate` (`sum` when the model has no friction).
-    #[inline(always)]
-    pub fn plus_friction(&self, sum: Vector<N>, rate: &Vector<N>) -> Vector<N> {
-        match self.friction {
-            Some(b) => sum + b.component_mul(rate),
-            None => sum,
         }
     }
 
@@ -149,13 +240,14 @@ pub trait ControlLaw<const N: usize> {
     /// integrates continuously (an analogue integrator ahead of the sampler).
     const STATEFUL: bool = false;
 
-    /// Commanded torque `τ` (N m), before saturation.
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N>;
+    /// Commanded torque `τ` (N m), before saturation, written once over the number type:
+    /// the scalar engine computes it in `f64`, the batch engine on lane groups.
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N];
 
     /// `ż`, the rate of the law's own state at this input ([`ControlLaw::STATEFUL`] laws).
     #[inline(always)]
-    fn state_rate(&self, _x: &ControlInput<'_, N>) -> Vector<N> {
-        Vector::<N>::zeros()
+    fn state_rate<T: Real>(&self, _x: &LawInput<'_, T, N>) -> [T; N] {
+        [T::zero(); N]
     }
 
     /// `V` and `V̇` at this state given the actual joint acceleration `ddq`; `None` when the
@@ -346,12 +438,12 @@ impl<const N: usize> ControlLaw<N> for Controller<N> {
     const STATEFUL: bool = true;
 
     #[inline]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         dispatch!(self, law => law.torque(x))
     }
 
     #[inline]
-    fn state_rate(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+    fn state_rate<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         dispatch!(self, law => law.state_rate(x))
     }
 

@@ -3,8 +3,9 @@
 //! is the classical `K_p q̃ − K_v q̇ + g`). Energy function (Takegaki–Arimoto, seed 003 ref. [23]):
 //! `V = ½ q̇ᵀ M q̇ + ½ q̃ᵀ K_p q̃`; nominal `V̇ = −q̇ᵀ (K_v + B) q̇` for a setpoint.
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::linalg::Vector;
+use crate::real::{add, diag, Real};
 
 use super::{Build, LawSpec};
 use crate::error::ConfigError;
@@ -21,10 +22,10 @@ pub struct PdGravity<const N: usize> {
 
 impl<const N: usize> ControlLaw<N> for PdGravity<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let qt = x.reference.q - x.q;
-        let dqt = x.reference.dq - x.dq;
-        self.kp.component_mul(&qt) + self.kv.component_mul(&dqt) + x.dynamics.gravity
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let p = diag(&self.kp, &x.position_error());
+        let v = diag(&self.kv, &x.velocity_error());
+        add(&add(&p, &v), x.gravity)
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

@@ -14,10 +14,11 @@
 //! ([`super::PdGravity`]); this law adds the integral that removes a constant error (a
 //! gravity model that is wrong, a `[plant]` payload, a constant `[disturbance]`).
 
-use super::{Build, ControlInput, ControlLaw, LawSpec, Lyapunov};
+use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, Lyapunov};
 use crate::error::ConfigError;
 use crate::linalg::Vector;
 use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+use crate::real::{add, diag, each, Cond, Real};
 
 /// PID + gravity with diagonal gains and a clamped integral.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,8 +36,10 @@ pub struct PidGravity<const N: usize> {
 impl<const N: usize> PidGravity<N> {
     /// The integral term `sat(K_i z)`, joint by joint.
     #[inline(always)]
-    fn integral_term(&self, z: &Vector<N>) -> Vector<N> {
-        Vector::<N>::from_fn(|i, _| (self.ki[i] * z[i]).clamp(-self.i_max[i], self.i_max[i]))
+    fn integral_term<T: Real>(&self, z: &[T; N]) -> [T; N] {
+        each(|i| {
+            (T::splat(self.ki[i]) * z[i]).clamp(T::splat(-self.i_max[i]), T::splat(self.i_max[i]))
+        })
     }
 }
 
@@ -44,28 +47,24 @@ impl<const N: usize> ControlLaw<N> for PidGravity<N> {
     const STATEFUL: bool = true;
 
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let qt = x.reference.q - x.q;
-        let dqt = x.reference.dq - x.dq;
-        self.kp.component_mul(&qt)
-            + self.integral_term(x.z)
-            + self.kv.component_mul(&dqt)
-            + x.dynamics.gravity
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let p = add(
+            &diag(&self.kp, &x.position_error()),
+            &self.integral_term(x.z),
+        );
+        let v = diag(&self.kv, &x.velocity_error());
+        add(&add(&p, &v), x.gravity)
     }
 
     /// `ż = q̃`, held where the integral term is at its bound and `q̃` pushes it outward.
     #[inline(always)]
-    fn state_rate(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        Vector::<N>::from_fn(|i, _| {
-            let qt = x.reference.q[i] - x.q[i];
-            let term = self.ki[i] * x.z[i];
-            let outward =
-                (term >= self.i_max[i] && qt > 0.0) || (term <= -self.i_max[i] && qt < 0.0);
-            if outward {
-                0.0
-            } else {
-                qt
-            }
+    fn state_rate<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        each(|i| {
+            let qt = x.rq[i] - x.q[i];
+            let term = T::splat(self.ki[i]) * x.z[i];
+            let (bound, zero) = (T::splat(self.i_max[i]), T::zero());
+            let outward = (term.ge(bound).and(qt.gt(zero))).or(term.le(-bound).and(qt.lt(zero)));
+            T::select(outward, zero, qt)
         })
     }
 

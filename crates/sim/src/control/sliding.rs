@@ -9,9 +9,10 @@
 //! control; `sat(S/φ)` and `tanh(S/φ)` give a boundary layer of width `φ` (the seed's
 //! recommendation in its conclusions).
 
-use super::{ControlInput, ControlLaw, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
+use crate::real::{add, diag, each, sub, Real};
 
 use super::{Build, LawSpec};
 use crate::error::ConfigError;
@@ -36,20 +37,12 @@ pub enum Switch {
 
 impl Switch {
     /// Applies the switching function to one component.
-    #[inline]
-    pub fn apply(self, s: f64) -> f64 {
+    #[inline(always)]
+    pub fn apply<T: Real>(self, s: T) -> T {
         match self {
-            Self::Sign => {
-                if s > 0.0 {
-                    1.0
-                } else if s < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }
-            Self::Sat { phi } => (s / phi).clamp(-1.0, 1.0),
-            Self::Tanh { phi } => fmath::tanh(s / phi),
+            Self::Sign => s.sign(),
+            Self::Sat { phi } => (s / T::splat(phi)).clamp(T::splat(-1.0), T::splat(1.0)),
+            Self::Tanh { phi } => (s / T::splat(phi)).map(fmath::tanh),
         }
     }
 }
@@ -74,13 +67,12 @@ impl<const N: usize> Sliding<N> {
 
 impl<const N: usize> ControlLaw<N> for Sliding<N> {
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let de = x.error_rate();
-        let s = self.surface(&x.error(), &de);
-        let sw = s.map(|v| self.switch.apply(v));
-        let d = x.dynamics;
-        let accel = x.reference.ddq - self.lambda.component_mul(&de) - self.k.component_mul(&sw);
-        x.plus_friction(d.inertia * accel + d.gravity + d.coriolis * x.dq, x.dq)
+        let s = add(&diag(&self.lambda, &x.error()), &de);
+        let sw: [T; N] = each(|i| self.switch.apply(s[i]));
+        let accel = sub(&sub(x.rddq, &diag(&self.lambda, &de)), &diag(&self.k, &sw));
+        x.sliding_dynamics(&accel)
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

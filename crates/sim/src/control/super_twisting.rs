@@ -16,10 +16,11 @@
 //! `V` is not differentiable at `S = 0`: there the `∂V/∂S` term of that joint is left out
 //! (a set of zero measure in time, except once on the surface, where `Ṡ = 0` too).
 
-use super::{Build, ControlInput, ControlLaw, LawSpec, Lyapunov};
+use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, Lyapunov};
 use crate::error::ConfigError;
 use crate::linalg::Vector;
 use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
+use crate::real::{add, diag, each, sub, Real};
 
 /// Super-twisting with diagonal `Λ` and per-joint gains.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,20 +56,19 @@ impl<const N: usize> ControlLaw<N> for SuperTwisting<N> {
     const STATEFUL: bool = true;
 
     #[inline(always)]
-    fn torque(&self, x: &ControlInput<'_, N>) -> Vector<N> {
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let de = x.error_rate();
-        let s = self.surface(x);
-        let u = Vector::<N>::from_fn(|i, _| -self.k1[i] * s[i].abs().sqrt() * sign(s[i]) + x.z[i]);
-        let d = x.dynamics;
-        let accel = x.reference.ddq - self.lambda.component_mul(&de) + u;
-        x.plus_friction(d.inertia * accel + d.gravity + d.coriolis * x.dq, x.dq)
+        let s = add(&diag(&self.lambda, &x.error()), &de);
+        let u: [T; N] = each(|i| T::splat(-self.k1[i]) * s[i].abs().sqrt() * s[i].sign() + x.z[i]);
+        let accel = add(&sub(x.rddq, &diag(&self.lambda, &de)), &u);
+        x.sliding_dynamics(&accel)
     }
 
     /// `v̇ = −k2 sign(S)`.
     #[inline(always)]
-    fn state_rate(&self, x: &ControlInput<'_, N>) -> Vector<N> {
-        let s = self.surface(x);
-        Vector::<N>::from_fn(|i, _| -self.k2[i] * sign(s[i]))
+    fn state_rate<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        let s = add(&diag(&self.lambda, &x.error()), &x.error_rate());
+        each(|i| T::splat(-self.k2[i]) * s[i].sign())
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

@@ -142,8 +142,6 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             Some("[sensor_noise]")
         } else if self.pending.is_some() || !self.retunes.is_empty() {
             Some("a retuned controller")
-        } else if self.controller.is_stateful() {
-            Some("a law with state of its own (PID + gravity's integral, super-twisting's v)")
         } else {
             None
         }
@@ -293,7 +291,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         reference: &ReferenceSample<N>,
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
-        law.torque(&self.input(t_s, x, reference, dynamics))
+        self.input(t_s, x, reference, dynamics).torque(law)
     }
 
     /// The controller's command at the true state `x`: it sees `x` plus the held measurement
@@ -309,7 +307,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
         if PLAIN || self.sensor.is_none() {
-            return law.torque(&self.input_as::<PLAIN>(t_s, x, reference, dynamics));
+            return self
+                .input_as::<PLAIN>(t_s, x, reference, dynamics)
+                .torque(law);
         }
         let seen = State {
             q: x.q + self.held_offsets.0,
@@ -332,7 +332,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         dynamics: &Dynamics<N>,
     ) -> Vector<N> {
         if PLAIN || self.sensor.is_none() {
-            return law.state_rate(&self.input_as::<PLAIN>(t_s, x, reference, dynamics));
+            return self
+                .input_as::<PLAIN>(t_s, x, reference, dynamics)
+                .state_rate(law);
         }
         let seen = State {
             q: x.q + self.held_offsets.0,
@@ -340,7 +342,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
             z: x.z,
         };
         let model = self.robot.dynamics(&seen.q, &seen.dq);
-        law.state_rate(&self.input(t_s, &seen, reference, &model))
+        self.input(t_s, &seen, reference, &model).state_rate(law)
     }
 
     /// The plant's acceleration under the applied torque (and the disturbance), with the
