@@ -2,13 +2,20 @@
 //! state, advanced together — [`LANES`] at a time in SIMD registers (structure of arrays,
 //! one `f64` lane per trajectory).
 //!
-//! It runs what [`crate::Simulation`] runs — every robot and control law, RK4, continuous or
-//! sampled (zero-order hold) control, torque saturation, divergence and singular-inertia
-//! checks per lane, and the settling metric — and every lane's trajectory is the scalar
-//! engine's **bit for bit** (`tests/batch.rs`): the kernels repeat the scalar formulas'
-//! IEEE operations in the same order ([`kernels`]), and `sin`/`cos` are musl's algorithm
-//! on lanes ([`lanes::sin_cos`]). A diverging lane stops (its failure is kept) while the
-//! others go on.
+//! It runs what [`crate::Simulation`] runs — every closed-form robot and every control law
+//! (their own code, written over [`crate::real::Real`], with the law's own state integrated
+//! on lanes), RK4, continuous or sampled (zero-order hold) control, torque saturation,
+//! divergence and singular-inertia checks per lane, and the settling metric — and every
+//! lane's trajectory is the scalar engine's **bit for bit** (`tests/batch.rs`): the arms'
+//! kernels repeat the scalar formulas' IEEE operations in the same order ([`kernels`]), and
+//! `sin`/`cos` are musl's algorithm on lanes ([`lanes::sin_cos`]). A diverging lane stops
+//! (its failure is kept) while the others go on.
+//!
+//! The lane loop is compiled once per arm, numerics and instruction set, with the law
+//! matched in each stage ([`Controller`] as the law), not once per law too: brazo-sim's dev
+//! build from scratch took 87 s with one copy where the 63 copies of a law each took most
+//! of 256 s; the match costs 0.5–5 % more instructions a lane step on the seed-000 arm and
+//! 14 % on seed 003's PD (callgrind, `brazo sweep --grid 4`, baseline code, 2026-12-21).
 //!
 //! [`Numerics::Fast`] (opt-in: `brazo sweep --numerics fast`) trades the bits for speed: one
 //! argument reduction for every lane, its polynomials by fused multiply-adds, angle sums
@@ -20,7 +27,8 @@
 //!
 //! What it does not run, [`Batch::new`] names, and callers fall back to the scalar engine:
 //! the adaptive Dormand–Prince integrator (its step differs per lane), a `[plant]` that
-//! differs from the model, `[disturbance]` and `[sensor_noise]`.
+//! differs from the model, `[disturbance]`, `[sensor_noise]`, and an arm on the tree
+//! algorithms (read from URDF).
 //!
 //! On x86-64 the lane loop is compiled three times — AVX-512, AVX2 + FMA (Rust does not
 //! contract `a * b + c`: only the fast numerics' explicit `mul_add` fuses) and the
