@@ -39,6 +39,17 @@ pub fn solve_spd<const N: usize>(m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<
     }
 }
 
+/// `v` in the first coordinates and `fill` beyond its end (an arm's coordinates at rest).
+pub fn vector_padded<const N: usize>(v: &[f64], fill: f64) -> Vector<N> {
+    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(fill))
+}
+
+/// `v` in the first coordinates and its last value repeated beyond (`empty` everywhere for
+/// an empty `v`): a per-joint parameter or limit read for fewer joints than the capacity.
+pub fn vector_extended<const N: usize>(v: &[f64], empty: f64) -> Vector<N> {
+    vector_padded(v, v.last().copied().unwrap_or(empty))
+}
+
 /// Builds a vector from a slice that must hold exactly `N` values.
 pub fn vector_from_slice<const N: usize>(values: &[f64]) -> Option<Vector<N>> {
     (values.len() == N).then(|| Vector::<N>::from_column_slice(values))

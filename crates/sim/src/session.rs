@@ -156,7 +156,7 @@ fn sample_of<R: Robot<N>, const N: usize>(sim: &Simulation<R, N>, e: &Evaluation
 
 /// `v` in the first coordinates, zeros beyond (the coordinates at rest, see [`Robot`]).
 fn vector_of<const N: usize>(v: &[f64]) -> Vector<N> {
-    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(0.0))
+    crate::linalg::vector_padded(v, 0.0)
 }
 
 /// `v`, one value per joint of an arm of `n` joints, as the simulation's coordinates; `None`
@@ -222,8 +222,7 @@ fn build_reference<R: Robot<N>, const N: usize>(
 
 /// A saturation of the arm's joints; beyond them (no torque there) the last joint's.
 fn padded_limit<const N: usize>(v: &[f64]) -> Vector<N> {
-    let last = v.last().copied().unwrap_or(f64::INFINITY);
-    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(last))
+    crate::linalg::vector_extended(v, f64::INFINITY)
 }
 
 fn build_sim<R: Robot<N>, const N: usize>(

@@ -22,7 +22,7 @@ use std::sync::{Arc, Mutex};
 use brazo_rbd::{read_urdf, Urdf, UrdfOptions};
 
 use crate::error::ConfigError;
-use crate::params::{DefaultContext, DefaultRule as D, ParamSpec, Range, Reader, Shape};
+use crate::params::{DefaultRule as D, ParamSpec, Range, Reader, Shape};
 use crate::robot::{TreeArm, MAX_JOINTS};
 
 /// The file or bundled arm (`[robot] urdf`).
@@ -225,17 +225,4 @@ pub fn tree_arm(
             format!("{n} joints: an arm has at most {MAX_JOINTS}"),
         )
     })
-}
-
-/// What derived defaults of an arm read from a file depend on (its motor limits).
-pub fn default_context(r: &Reader<'_>, source: Option<&UrdfSource>) -> DefaultContext {
-    DefaultContext {
-        torque_limits_nm: tree_arm(r, source)
-            .map(|a| {
-                use crate::robot::Robot;
-                a.torque_limits().iter().take(a.joints()).copied().collect()
-            })
-            .unwrap_or_default(),
-        two_link: None,
-    }
 }

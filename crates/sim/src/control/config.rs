@@ -90,8 +90,7 @@ impl<const N: usize> Build<'_, N> {
 
 /// `v` in the first coordinates, its last value repeated beyond (see [`Build::joints`]).
 pub(super) fn vector_of<const N: usize>(v: &[f64]) -> Vector<N> {
-    let last = v.last().copied().unwrap_or(0.0);
-    Vector::<N>::from_fn(|i, _| v.get(i).copied().unwrap_or(last))
+    crate::linalg::vector_extended(v, 0.0)
 }
 
 fn check_spd<const N: usize>(key: &str, m: &Matrix<N>) -> Result<(), ConfigError> {

@@ -80,18 +80,19 @@ impl<const N: usize> TreeArm<N> {
     /// A tree with its motors' friction and torque limits, one per joint. `None` when the
     /// tree has more than `N` joints or a slice is not one per joint.
     pub fn new(
-        model: Model,
+        model: impl Into<Arc<Model>>,
         name: &'static str,
         friction: &[f64],
         torque_limit: &[f64],
     ) -> Option<Self> {
+        let model = model.into();
         let n = model.dof();
         if n > N || friction.len() != n || torque_limit.len() != n {
             return None;
         }
         let last_limit = *torque_limit.last()?;
         Some(Self {
-            model: Arc::new(model),
+            model,
             n,
             name,
             friction: std::array::from_fn(|i| friction.get(i).copied().unwrap_or(0.0)),
@@ -115,7 +116,7 @@ impl<const N: usize> TreeArm<N> {
     pub fn with_capacity<const M: usize>(&self) -> Option<TreeArm<M>> {
         let n = self.n;
         let mut arm = TreeArm::<M>::new(
-            (*self.model).clone(),
+            Arc::clone(&self.model),
             self.name,
             &self.friction[..n],
             &self.torque_limit[..n],
