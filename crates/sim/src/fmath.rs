@@ -53,6 +53,18 @@ pub fn acos(x: f64) -> f64 {
     libm::acos(x)
 }
 
+/// Arc sine (rad).
+#[inline]
+pub fn asin(x: f64) -> f64 {
+    libm::asin(x)
+}
+
+/// Tangent (rad).
+#[inline]
+pub fn tan(x: f64) -> f64 {
+    libm::tan(x)
+}
+
 /// Hyperbolic sine.
 #[inline]
 pub fn sinh(x: f64) -> f64 {

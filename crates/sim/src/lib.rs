@@ -19,6 +19,7 @@ pub mod compare;
 pub mod control;
 pub mod digest;
 pub mod error;
+pub mod expr;
 pub mod fmath;
 pub mod integrate;
 pub mod linalg;

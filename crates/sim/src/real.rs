@@ -45,6 +45,9 @@ pub trait Real:
     /// `f` of every element, for a function with two results (`sinh_cosh`).
     fn map2(self, f: impl Fn(f64) -> (f64, f64)) -> (Self, Self);
 
+    /// `f` of every pair of elements (`powf`, `atan2`).
+    fn zip_map(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self;
+
     /// `|x|` (`f64::abs`).
     fn abs(self) -> Self;
 
@@ -115,6 +118,11 @@ impl Real for f64 {
     #[inline(always)]
     fn map2(self, f: impl Fn(f64) -> (f64, f64)) -> (Self, Self) {
         f(self)
+    }
+
+    #[inline(always)]
+    fn zip_map(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        f(self, other)
     }
 
     #[inline(always)]

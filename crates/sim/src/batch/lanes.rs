@@ -281,6 +281,15 @@ impl crate::real::Real for F {
     }
 
     #[inline(always)]
+    fn zip_map(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let mut out = [0.0; LANES];
+        for i in 0..LANES {
+            out[i] = f(self.0[i], other.0[i]);
+        }
+        F(out)
+    }
+
+    #[inline(always)]
     fn abs(self) -> Self {
         F::abs(self)
     }
