@@ -5,7 +5,7 @@
 
 use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
 use crate::linalg::Vector;
-use crate::real::{add, diag, Real};
+use crate::real::{arr, each, Real};
 
 use super::{Build, LawSpec};
 use crate::error::ConfigError;
@@ -23,9 +23,12 @@ pub struct PdGravity<const N: usize> {
 impl<const N: usize> ControlLaw<N> for PdGravity<N> {
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
-        let p = diag(&self.kp, &x.position_error());
-        let v = diag(&self.kv, &x.velocity_error());
-        add(&add(&p, &v), x.gravity)
+        let (kp, kv) = (arr(&self.kp), arr(&self.kv));
+        each(|i| {
+            T::splat(kp[i]) * (x.rq[i] - x.q[i])
+                + T::splat(kv[i]) * (x.rdq[i] - x.dq[i])
+                + x.gravity[i]
+        })
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
