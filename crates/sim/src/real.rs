@@ -72,6 +72,10 @@ pub trait Real:
     /// `a` where `c` holds, `b` elsewhere.
     fn select(c: Self::Cond, a: Self, b: Self) -> Self;
 
+    /// Runs `f` on a scratch buffer of `len` numbers of this type, one kept per thread and
+    /// type (so an evaluation of a user's law allocates nothing once warm).
+    fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
+
     /// Zero.
     #[inline(always)]
     fn zero() -> Self {
@@ -102,8 +106,30 @@ impl Cond for bool {
     }
 }
 
+/// [`Real::with_scratch`] for a type with a thread-local `Vec` of its own: the buffer is
+/// taken out while `f` runs, so a nested call gets a fresh one instead of a borrow panic.
+macro_rules! scratch_of {
+    ($t:ty, $zero:expr) => {
+        fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R {
+            thread_local! {
+                static SCRATCH: core::cell::RefCell<Vec<$t>> = const { core::cell::RefCell::new(Vec::new()) };
+            }
+            let mut buf = SCRATCH.with(|s| s.take());
+            if buf.len() < len {
+                buf.resize(len, $zero);
+            }
+            let out = f(&mut buf[..len]);
+            SCRATCH.with(|s| s.replace(buf));
+            out
+        }
+    };
+}
+pub(crate) use scratch_of;
+
 impl Real for f64 {
     type Cond = bool;
+
+    scratch_of!(f64, 0.0);
 
     #[inline(always)]
     fn splat(v: f64) -> Self {

@@ -256,6 +256,8 @@ impl crate::real::Cond for Mask {
 impl crate::real::Real for F {
     type Cond = Mask;
 
+    crate::real::scratch_of!(F, F::zero());
+
     #[inline(always)]
     fn splat(v: f64) -> Self {
         F::splat(v)

@@ -403,6 +403,7 @@ fn run_chunk_as<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize, const FAST: b
 /// The reference at one time, on every lane.
 #[derive(Clone, Copy)]
 struct RefLanes<const N: usize> {
+    t_s: f64,
     q: V<N>,
     dq: V<N>,
     ddq: V<N>,
@@ -415,6 +416,7 @@ impl<const N: usize> RefLanes<N> {
     fn at(r: &Reference<N>, t: f64) -> Self {
         let s: ReferenceSample<N> = r.sample(t);
         Self {
+            t_s: t,
             q: splat_v(&s.q),
             dq: splat_v(&s.dq),
             ddq: splat_v(&s.ddq),
@@ -577,6 +579,7 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         d: &'a LaneDynamics<N>,
     ) -> LawInput<'a, F, N> {
         LawInput {
+            t_s: r.t_s,
             q: &x.q,
             dq: &x.dq,
             rq: &r.q,

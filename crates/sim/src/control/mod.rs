@@ -20,6 +20,7 @@
 mod bounded_family;
 mod computed_torque;
 mod config;
+mod custom;
 mod lyapunov_cosh;
 mod lyapunov_logcosh;
 mod lyapunov_quadratic;
@@ -34,6 +35,7 @@ pub use bounded_family::{
 };
 pub use computed_torque::ComputedTorque;
 pub use config::{key_spec, Build, BuiltController, ControllerConfig};
+pub use custom::CustomLaw;
 pub use lyapunov_cosh::LyapunovCosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;
@@ -56,6 +58,8 @@ use crate::robot::Dynamics;
 /// engines run the one law code. Matrices are column-major ([`Jm`]).
 #[derive(Clone, Copy)]
 pub struct LawInput<'a, T, const N: usize> {
+    /// Time (s), the same for every lane.
+    pub t_s: f64,
     /// Joint positions (rad).
     pub q: &'a [T; N],
     /// Joint velocities (rad/s).
@@ -162,6 +166,7 @@ impl<'a, const N: usize> ControlInput<'a, N> {
     #[inline(always)]
     pub fn law(&self) -> LawInput<'a, f64, N> {
         LawInput {
+            t_s: self.t_s,
             q: arr(self.q),
             dq: arr(self.dq),
             rq: arr(&self.reference.q),

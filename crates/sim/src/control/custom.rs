@@ -1,0 +1,353 @@
+//! The user's own law (#29, in progress): a torque written as text in the law language
+//! ([`crate::expr`]), compiled once, evaluated over the number type as the built-in laws are
+//! (`f64` in the scalar engine, lane groups in the batch engine), with no name lookup at
+//! run time.
+//!
+//! The text reads `t`; `q`, `dq`; the reference `qr`, `dqr`, `ddqr`; `e = q − qr`,
+//! `de = dq − dqr`; `M`, `C` (the matrix `C(q, q̇)`), `g`, `h = C·dq + g`; `tau_max` (the
+//! motor limits); `n` (joints); and the declared parameters (a scalar, or one value a
+//! joint). Its value is the torque, one entry a joint.
+//!
+//! Not yet in the registry: the scenario's `kind = "custom"`, `V` and its `V̇` by
+//! forward-mode differentiation, and the app's editor come next.
+
+use std::sync::Arc;
+
+use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use crate::expr::{ExprError, Program, Shape, Symbols};
+use crate::linalg::Vector;
+use crate::real::Real;
+
+/// Where the inputs of a compiled torque text live in its scratch space.
+#[derive(Clone, Debug, PartialEq)]
+struct Layout {
+    t: usize,
+    n: usize,
+    q: usize,
+    dq: usize,
+    qr: usize,
+    dqr: usize,
+    ddqr: usize,
+    e: usize,
+    de: usize,
+    m: usize,
+    c: usize,
+    g: usize,
+    h: usize,
+    tau_max: usize,
+}
+
+/// A torque law written by the user.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomLaw<const N: usize> {
+    tau: Arc<Program>,
+    layout: Layout,
+    /// Each parameter's slot and values (one: a scalar; `n`: one a joint).
+    params: Vec<(usize, Vec<f64>)>,
+    joints: usize,
+    tau_max: Vec<f64>,
+}
+
+/// The names a law's text reads for an arm of `n` joints, and its parameters.
+fn symbols(n: usize, params: &[(String, Vec<f64>)]) -> Symbols {
+    let (s, v, m) = (Shape::Scalar, Shape::Vector(n), Shape::Matrix(n));
+    let mut out = Symbols::new()
+        .with("t", s)
+        .with("n", s)
+        .with("q", v)
+        .with("dq", v)
+        .with("qr", v)
+        .with("dqr", v)
+        .with("ddqr", v)
+        .with("e", v)
+        .with("de", v)
+        .with("M", m)
+        .with("C", m)
+        .with("g", v)
+        .with("h", v)
+        .with("tau_max", v);
+    for (name, values) in params {
+        out = out.with(name, if values.len() == 1 { s } else { v });
+    }
+    out
+}
+
+fn whole_text_error(message: String) -> ExprError {
+    ExprError {
+        line: 1,
+        column: 1,
+        message,
+    }
+}
+
+impl<const N: usize> CustomLaw<N> {
+    /// Compiles `tau` for an arm of `joints ≤ N` joints with motor limits `tau_max` and the
+    /// parameters `params` (name, one value or one a joint).
+    ///
+    /// # Errors
+    /// The text's error (line, column, what is wrong), a parameter of the wrong length, or a
+    /// value that is not one torque a joint.
+    pub fn new(
+        tau: &str,
+        params: &[(String, Vec<f64>)],
+        joints: usize,
+        tau_max: &[f64],
+    ) -> Result<Self, ExprError> {
+        assert!(
+            joints <= N && tau_max.len() == joints,
+            "an arm of {joints} joints"
+        );
+        for (name, values) in params {
+            if values.len() != 1 && values.len() != joints {
+                return Err(whole_text_error(format!(
+                    "parameter `{name}` has {} values: give one, or one a joint ({joints})",
+                    values.len()
+                )));
+            }
+        }
+        let program = Program::compile(tau, &symbols(joints, params))?;
+        if program.shape() != Shape::Vector(joints) {
+            return Err(whole_text_error(format!(
+                "the torque is one value a joint, a {joints}-vector; this text gives {}",
+                match program.shape() {
+                    Shape::Scalar => "a scalar (write it per joint, e.g. `[x, x]`)".to_string(),
+                    Shape::Vector(k) => format!("a {k}-vector"),
+                    Shape::Matrix(k) => format!("a {k}×{k} matrix"),
+                }
+            )));
+        }
+        let at = |name: &str| program.input(name).expect("an input of the symbols");
+        let layout = Layout {
+            t: at("t"),
+            n: at("n"),
+            q: at("q"),
+            dq: at("dq"),
+            qr: at("qr"),
+            dqr: at("dqr"),
+            ddqr: at("ddqr"),
+            e: at("e"),
+            de: at("de"),
+            m: at("M"),
+            c: at("C"),
+            g: at("g"),
+            h: at("h"),
+            tau_max: at("tau_max"),
+        };
+        let params = params
+            .iter()
+            .map(|(name, values)| (at(name), values.clone()))
+            .collect();
+        Ok(Self {
+            tau: Arc::new(program),
+            layout,
+            params,
+            joints,
+            tau_max: tau_max.to_vec(),
+        })
+    }
+
+    /// Writes the inputs at `x` into `s`.
+    #[inline]
+    fn write_inputs<T: Real>(&self, x: &LawInput<'_, T, N>, s: &mut [T]) {
+        let (l, n) = (&self.layout, self.joints);
+        s[l.t] = T::splat(x.t_s);
+        s[l.n] = T::splat(n as f64);
+        for r in 0..n {
+            // h = C·dq + g over the arm's joints, in the order of `real::mat_vec`.
+            let mut y = x.coriolis[0][r] * x.dq[0];
+            for c in 1..n {
+                y = y + x.coriolis[c][r] * x.dq[c];
+            }
+            s[l.h + r] = y + x.gravity[r];
+        }
+        for i in 0..n {
+            s[l.q + i] = x.q[i];
+            s[l.dq + i] = x.dq[i];
+            s[l.qr + i] = x.rq[i];
+            s[l.dqr + i] = x.rdq[i];
+            s[l.ddqr + i] = x.rddq[i];
+            s[l.e + i] = x.q[i] - x.rq[i];
+            s[l.de + i] = x.dq[i] - x.rdq[i];
+            s[l.g + i] = x.gravity[i];
+            s[l.tau_max + i] = T::splat(self.tau_max[i]);
+            for r in 0..n {
+                s[l.m + i * n + r] = x.inertia[i][r];
+                s[l.c + i * n + r] = x.coriolis[i][r];
+            }
+        }
+        for (at, values) in &self.params {
+            for (k, v) in values.iter().enumerate() {
+                s[at + k] = T::splat(*v);
+            }
+        }
+    }
+}
+
+impl<const N: usize> ControlLaw<N> for CustomLaw<N> {
+    fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
+        T::with_scratch(self.tau.slots(), |s| {
+            self.write_inputs(x, s);
+            let tau = self.tau.eval(s);
+            let mut out = [T::zero(); N];
+            out[..self.joints].copy_from_slice(tau);
+            out
+        })
+    }
+
+    fn lyapunov(&self, _x: &ControlInput<'_, N>, _ddq: &Vector<N>) -> Option<Lyapunov> {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batch::lanes::{F, LANES};
+    use crate::control::{ComputedTorque, PdGravity, Sliding, Switch};
+    use crate::fmath;
+    use crate::real::Jm;
+
+    /// Inputs of a 3-joint arm, different on each of 8 lanes, and lane `l` alone as `f64`.
+    struct Inputs {
+        lanes: [[F; 3]; 10],
+        m: Jm<F, 3>,
+        c: Jm<F, 3>,
+    }
+
+    fn inputs(seed: f64) -> Inputs {
+        let v = |k: usize, l: usize| fmath::sin(seed + 1.3 * k as f64 + 0.7 * l as f64) * 2.0;
+        let lanes = core::array::from_fn(|k| {
+            core::array::from_fn(|i| F(core::array::from_fn(|l| v(3 * k + i, l))))
+        });
+        // M symmetric positive definite: diagonal dominant.
+        let m = core::array::from_fn(|c| {
+            core::array::from_fn(|r| {
+                F(core::array::from_fn(|l| {
+                    if r == c {
+                        3.0 + v(40 + r, l).abs()
+                    } else {
+                        0.3 * v(50 + r + c, l)
+                    }
+                }))
+            })
+        });
+        let c = core::array::from_fn(|c| {
+            core::array::from_fn(|r| F(core::array::from_fn(|l| v(60 + 3 * c + r, l))))
+        });
+        Inputs { lanes, m, c }
+    }
+
+    fn input<'a, T: Real>(
+        x: &'a [[T; 3]; 10],
+        m: &'a Jm<T, 3>,
+        c: &'a Jm<T, 3>,
+    ) -> LawInput<'a, T, 3> {
+        LawInput {
+            t_s: 0.5,
+            q: &x[0],
+            dq: &x[1],
+            rq: &x[2],
+            rdq: &x[3],
+            rddq: &x[4],
+            z: &x[5],
+            inertia: m,
+            coriolis: c,
+            gravity: &x[6],
+            friction: None,
+        }
+    }
+
+    fn lane<const K: usize>(a: &[F; K], l: usize) -> [f64; K] {
+        core::array::from_fn(|i| a[i].0[l])
+    }
+
+    /// `law` and `text` give the same torque bit for bit, in `f64` and on lanes.
+    fn same<L: ControlLaw<3>>(law: &L, text: &str, params: &[(&str, &[f64])]) {
+        let params: Vec<(String, Vec<f64>)> = params
+            .iter()
+            .map(|(n, v)| (n.to_string(), v.to_vec()))
+            .collect();
+        let custom = CustomLaw::<3>::new(text, &params, 3, &[10.0, 10.0, 10.0])
+            .unwrap_or_else(|e| panic!("{text}: {e}"));
+        for seed in [0.1, 0.9, 2.3] {
+            let Inputs { lanes: xs, m, c } = inputs(seed);
+            let on_lanes = custom.torque(&input(&xs, &m, &c));
+            assert_eq!(on_lanes, law.torque(&input(&xs, &m, &c)), "{text}: lanes");
+            for l in 0..LANES {
+                let x: [[f64; 3]; 10] = core::array::from_fn(|k| lane(&xs[k], l));
+                let (ml, cl) = (
+                    core::array::from_fn(|k| lane(&m[k], l)),
+                    core::array::from_fn(|k| lane(&c[k], l)),
+                );
+                let want = law.torque(&input(&x, &ml, &cl));
+                let got = custom.torque(&input(&x, &ml, &cl));
+                assert_eq!(
+                    got.map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "{text}, lane {l}"
+                );
+                assert_eq!(got, lane(&on_lanes, l), "{text}: lane {l} against f64");
+            }
+        }
+    }
+
+    #[test]
+    fn built_in_laws_written_as_text_give_their_torque_bit_for_bit() {
+        let (kp, kv) = ([10.0, 5.0, 2.5], [2.0, 1.0, 0.5]);
+        same(
+            &PdGravity {
+                kp: Vector::<3>::from(kp),
+                kv: Vector::<3>::from(kv),
+            },
+            "-kp*e - kv*de + g",
+            &[("kp", &kp), ("kv", &kv)],
+        );
+        same(
+            &ComputedTorque {
+                kp: Vector::<3>::from(kp),
+                kv: Vector::<3>::from(kv),
+            },
+            "M*(ddqr - kv*de - kp*e) + C*dq + g",
+            &[("kp", &kp), ("kv", &kv)],
+        );
+        let (lambda, k) = ([1.0, 2.0, 0.5], [3.0, 1.5, 4.0]);
+        same(
+            &Sliding {
+                lambda: Vector::<3>::from(lambda),
+                k: Vector::<3>::from(k),
+                switch: Switch::Sat { phi: 0.05 },
+            },
+            "let s = lambda*e + de  # the surface (33)\nM*(ddqr - lambda*de - k*sat(s, phi)) + g + C*dq",
+            &[("lambda", &lambda), ("k", &k), ("phi", &[0.05])],
+        );
+    }
+
+    #[test]
+    fn what_the_text_reads_and_gives_is_checked() {
+        let err = |text: &str, params: &[(String, Vec<f64>)]| {
+            CustomLaw::<3>::new(text, params, 2, &[1.0, 1.0])
+                .expect_err(text)
+                .to_string()
+        };
+        assert!(err("kp", &[]).contains("unknown name `kp`"));
+        assert!(err("1.5", &[]).contains("this text gives a scalar"));
+        assert!(err("M", &[]).contains("a 2×2 matrix"));
+        assert!(err("[1, 2, 3]", &[]).contains("a 3-vector"));
+        let three = vec![("kp".to_string(), vec![1.0, 2.0, 3.0])];
+        assert!(err("kp*e", &three).contains("parameter `kp` has 3 values"));
+        let law = CustomLaw::<3>::new("h - C*dq + 0*tau_max + t*[0, 0] + n", &[], 2, &[1.0, 1.0])
+            .expect("compiles");
+        let Inputs { lanes: xs, m, c } = inputs(0.4);
+        let x: [[f64; 3]; 10] = core::array::from_fn(|k| lane(&xs[k], 0));
+        let (ml, cl): (Jm<f64, 3>, Jm<f64, 3>) = (
+            core::array::from_fn(|k| lane(&m[k], 0)),
+            core::array::from_fn(|k| lane(&c[k], 0)),
+        );
+        let tau = law.torque(&input(&x, &ml, &cl));
+        // The arm has 2 joints: the third coordinate is at rest, no torque there.
+        assert_eq!(tau[2], 0.0);
+        for i in 0..2 {
+            assert!((tau[i] - (x[6][i] + 2.0)).abs() < 1e-12, "{tau:?}");
+        }
+    }
+}
