@@ -1,59 +1,244 @@
 //! Running a compiled program: one operation at a time on the scratch slots, over any
-//! [`Real`] (the same `f64` operations, in the same order, on every lane).
+//! [`Real`] (the same `f64` operations, in the same order, on every lane), or over dual
+//! numbers ([`Dual`]: a value and its derivative along one direction, forward mode), which
+//! give a Lyapunov function's `V̇` through the same program.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::{Bin, Op, Un};
 use crate::fmath;
 use crate::real::Real;
 
-#[inline]
-fn un<T: Real>(f: Un, x: T) -> T {
-    match f {
-        Un::Neg => -x,
-        Un::Sin => x.map(fmath::sin),
-        Un::Cos => x.map(fmath::cos),
-        Un::Tan => x.map(fmath::tan),
-        Un::Asin => x.map(fmath::asin),
-        Un::Acos => x.map(fmath::acos),
-        Un::Atan => x.map(fmath::atan),
-        Un::Sinh => x.map(fmath::sinh),
-        Un::Cosh => x.map(fmath::cosh),
-        Un::Tanh => x.map(fmath::tanh),
-        Un::Exp => x.map(fmath::exp),
-        Un::Ln => x.map(fmath::ln),
-        Un::Log10 => x.map(fmath::log10),
-        Un::Sqrt => x.sqrt(),
-        Un::Abs => x.abs(),
-        Un::Sign => x.sign(),
+/// What a program computes with: a [`Real`], or a [`Dual`].
+pub(super) trait Num:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    fn constant(v: f64) -> Self;
+    fn un(f: Un, x: Self) -> Self;
+    fn bin(f: Bin, a: Self, b: Self) -> Self;
+    /// `f64::clamp`'s choice (`lo` below it, `hi` above, NaN kept), without its panic for
+    /// `lo > hi`.
+    fn clamp3(x: Self, lo: Self, hi: Self) -> Self;
+}
+
+impl<T: Real> Num for T {
+    #[inline]
+    fn constant(v: f64) -> Self {
+        T::splat(v)
+    }
+
+    #[inline]
+    fn un(f: Un, x: T) -> T {
+        match f {
+            Un::Neg => -x,
+            Un::Sin => x.map(fmath::sin),
+            Un::Cos => x.map(fmath::cos),
+            Un::Tan => x.map(fmath::tan),
+            Un::Asin => x.map(fmath::asin),
+            Un::Acos => x.map(fmath::acos),
+            Un::Atan => x.map(fmath::atan),
+            Un::Sinh => x.map(fmath::sinh),
+            Un::Cosh => x.map(fmath::cosh),
+            Un::Tanh => x.map(fmath::tanh),
+            Un::Exp => x.map(fmath::exp),
+            Un::Ln => x.map(fmath::ln),
+            Un::Log10 => x.map(fmath::log10),
+            Un::Sqrt => x.sqrt(),
+            Un::Abs => x.abs(),
+            Un::Sign => x.sign(),
+        }
+    }
+
+    #[inline]
+    fn bin(f: Bin, a: T, b: T) -> T {
+        match f {
+            Bin::Add => a + b,
+            Bin::Sub => a - b,
+            Bin::Mul => a * b,
+            Bin::Div => a / b,
+            Bin::Pow => a.zip_map(b, fmath::powf),
+            Bin::Atan2 => a.zip_map(b, fmath::atan2),
+            Bin::Min => a.zip_map(b, f64::min),
+            Bin::Max => a.zip_map(b, f64::max),
+            Bin::Sat => (a / b).clamp(T::splat(-1.0), T::splat(1.0)),
+        }
+    }
+
+    #[inline]
+    fn clamp3(x: T, lo: T, hi: T) -> T {
+        T::select(x.lt(lo), lo, T::select(x.gt(hi), hi, x))
     }
 }
 
-#[inline]
-fn bin<T: Real>(f: Bin, a: T, b: T) -> T {
-    match f {
-        Bin::Add => a + b,
-        Bin::Sub => a - b,
-        Bin::Mul => a * b,
-        Bin::Div => a / b,
-        Bin::Pow => a.zip_map(b, fmath::powf),
-        Bin::Atan2 => a.zip_map(b, fmath::atan2),
-        Bin::Min => a.zip_map(b, f64::min),
-        Bin::Max => a.zip_map(b, f64::max),
-        Bin::Sat => (a / b).clamp(T::splat(-1.0), T::splat(1.0)),
+/// A value and its derivative along one direction (`d/dt` along the closed loop, for `V̇`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dual {
+    /// The value.
+    pub v: f64,
+    /// Its derivative.
+    pub d: f64,
+}
+
+impl Dual {
+    /// A value with derivative `d`.
+    pub fn new(v: f64, d: f64) -> Self {
+        Self { v, d }
+    }
+
+    /// `f(v)` with derivative `f'(v) · d`; no derivative where `d` is 0 (so that a function
+    /// singular where its argument does not move, `sqrt` at 0, gives 0, not NaN).
+    fn chain(self, v: f64, slope: impl FnOnce() -> f64) -> Self {
+        Self {
+            v,
+            d: if self.d == 0.0 { 0.0 } else { slope() * self.d },
+        }
     }
 }
 
-pub(super) fn run<T: Real>(op: &Op, s: &mut [T]) {
+impl Add for Dual {
+    type Output = Dual;
+    fn add(self, o: Dual) -> Dual {
+        Dual::new(self.v + o.v, self.d + o.d)
+    }
+}
+
+impl Sub for Dual {
+    type Output = Dual;
+    fn sub(self, o: Dual) -> Dual {
+        Dual::new(self.v - o.v, self.d - o.d)
+    }
+}
+
+impl Mul for Dual {
+    type Output = Dual;
+    fn mul(self, o: Dual) -> Dual {
+        Dual::new(self.v * o.v, self.d * o.v + self.v * o.d)
+    }
+}
+
+impl Div for Dual {
+    type Output = Dual;
+    fn div(self, o: Dual) -> Dual {
+        Dual::new(self.v / o.v, (self.d * o.v - self.v * o.d) / (o.v * o.v))
+    }
+}
+
+impl Neg for Dual {
+    type Output = Dual;
+    fn neg(self) -> Dual {
+        Dual::new(-self.v, -self.d)
+    }
+}
+
+impl Num for Dual {
+    fn constant(v: f64) -> Self {
+        Dual::new(v, 0.0)
+    }
+
+    fn un(f: Un, x: Dual) -> Dual {
+        let v = x.v;
+        match f {
+            Un::Neg => -x,
+            Un::Sin => x.chain(fmath::sin(v), || fmath::cos(v)),
+            Un::Cos => x.chain(fmath::cos(v), || -fmath::sin(v)),
+            Un::Tan => {
+                let t = fmath::tan(v);
+                x.chain(t, || 1.0 + t * t)
+            }
+            Un::Asin => x.chain(fmath::asin(v), || 1.0 / (1.0 - v * v).sqrt()),
+            Un::Acos => x.chain(fmath::acos(v), || -1.0 / (1.0 - v * v).sqrt()),
+            Un::Atan => x.chain(fmath::atan(v), || 1.0 / (1.0 + v * v)),
+            Un::Sinh => x.chain(fmath::sinh(v), || fmath::cosh(v)),
+            Un::Cosh => x.chain(fmath::cosh(v), || fmath::sinh(v)),
+            Un::Tanh => {
+                let t = fmath::tanh(v);
+                x.chain(t, || 1.0 - t * t)
+            }
+            Un::Exp => {
+                let e = fmath::exp(v);
+                x.chain(e, || e)
+            }
+            Un::Ln => x.chain(fmath::ln(v), || 1.0 / v),
+            Un::Log10 => x.chain(fmath::log10(v), || 1.0 / (v * std::f64::consts::LN_10)),
+            Un::Sqrt => {
+                let r = v.sqrt();
+                x.chain(r, || 0.5 / r)
+            }
+            Un::Abs => x.chain(v.abs(), || v.sign()),
+            Un::Sign => Dual::new(v.sign(), 0.0),
+        }
+    }
+
+    fn bin(f: Bin, a: Dual, b: Dual) -> Dual {
+        match f {
+            Bin::Add => a + b,
+            Bin::Sub => a - b,
+            Bin::Mul => a * b,
+            Bin::Div => a / b,
+            Bin::Pow => {
+                let p = fmath::powf(a.v, b.v);
+                let mut d = 0.0;
+                if a.d != 0.0 {
+                    d += b.v * fmath::powf(a.v, b.v - 1.0) * a.d;
+                }
+                if b.d != 0.0 {
+                    d += p * fmath::ln(a.v) * b.d;
+                }
+                Dual::new(p, d)
+            }
+            Bin::Atan2 => Dual::new(
+                fmath::atan2(a.v, b.v),
+                (b.v * a.d - a.v * b.d) / (a.v * a.v + b.v * b.v),
+            ),
+            Bin::Min => {
+                if b.v.is_nan() || a.v <= b.v {
+                    a
+                } else {
+                    b
+                }
+            }
+            Bin::Max => {
+                if b.v.is_nan() || a.v >= b.v {
+                    a
+                } else {
+                    b
+                }
+            }
+            Bin::Sat => {
+                let q = a / b;
+                Self::clamp3(q, Dual::constant(-1.0), Dual::constant(1.0))
+            }
+        }
+    }
+
+    fn clamp3(x: Dual, lo: Dual, hi: Dual) -> Dual {
+        if x.v < lo.v {
+            lo
+        } else if x.v > hi.v {
+            hi
+        } else {
+            x
+        }
+    }
+}
+
+pub(super) fn run<T: Num>(op: &Op, s: &mut [T]) {
     match *op {
-        Op::Const { dst, value } => s[dst] = T::splat(value),
+        Op::Const { dst, value } => s[dst] = T::constant(value),
         Op::Copy { src, dst, len } => s.copy_within(src..src + len, dst),
         Op::Un { f, src, dst, len } => {
             for k in 0..len {
-                s[dst + k] = un(f, s[src + k]);
+                s[dst + k] = T::un(f, s[src + k]);
             }
         }
         Op::Bin { f, a, b, dst, len } => {
             for k in 0..len {
-                s[dst + k] = bin(f, s[a.at + k * a.step], s[b.at + k * b.step]);
+                s[dst + k] = T::bin(f, s[a.at + k * a.step], s[b.at + k * b.step]);
             }
         }
         Op::Clamp {
@@ -70,7 +255,7 @@ pub(super) fn run<T: Real>(op: &Op, s: &mut [T]) {
                     s[hi.at + k * hi.step],
                 );
                 // max(lo, min(v, hi)) with f64::clamp's order, and no panic for lo > hi.
-                s[dst + k] = T::select(v.lt(l), l, T::select(v.gt(h), h, v));
+                s[dst + k] = T::clamp3(v, l, h);
             }
         }
         Op::MatVec { m, v, dst, n } => {
@@ -114,11 +299,11 @@ pub(super) fn run<T: Real>(op: &Op, s: &mut [T]) {
 /// `A⁻¹` by Gauss–Jordan elimination without pivoting (column-major), which is stable for
 /// the symmetric positive definite matrices a law inverts (`M`); a singular matrix gives
 /// infinities or NaN, which the simulation reports as a non-finite torque.
-fn inverse<T: Real>(s: &mut [T], src: usize, dst: usize, n: usize) {
+fn inverse<T: Num>(s: &mut [T], src: usize, dst: usize, n: usize) {
     let mut a: Vec<T> = s[src..src + n * n].to_vec();
-    let mut inv = vec![T::zero(); n * n];
+    let mut inv = vec![T::constant(0.0); n * n];
     for k in 0..n {
-        inv[k * n + k] = T::splat(1.0);
+        inv[k * n + k] = T::constant(1.0);
     }
     for p in 0..n {
         let pivot = a[p * n + p];

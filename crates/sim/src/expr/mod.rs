@@ -12,6 +12,8 @@
 mod eval;
 mod parse;
 
+pub use eval::Dual;
+
 use std::collections::HashMap;
 
 use crate::real::Real;
@@ -699,6 +701,21 @@ impl Program {
     /// # Panics
     /// When `scratch` is shorter than [`Program::slots`].
     pub fn eval<'s, T: Real>(&self, scratch: &'s mut [T]) -> &'s [T] {
+        let s = &mut scratch[..self.slots];
+        for op in &self.ops {
+            eval::run(op, s);
+        }
+        &s[self.out..self.out + self.shape.len()]
+    }
+
+    /// [`Program::eval`] over dual numbers: every input written with its derivative along
+    /// one direction (for `V̇`: each input's time derivative along the closed loop), the
+    /// value comes with its derivative, by forward-mode differentiation through the same
+    /// program.
+    ///
+    /// # Panics
+    /// When `scratch` is shorter than [`Program::slots`].
+    pub fn eval_dual<'s>(&self, scratch: &'s mut [Dual]) -> &'s [Dual] {
         let s = &mut scratch[..self.slots];
         for op in &self.ops {
             eval::run(op, s);

@@ -193,3 +193,80 @@ fn lanes_compute_what_f64_computes_bit_for_bit() {
         }
     }
 }
+
+fn duals(p: &Program, values: &[(&str, &[f64], &[f64])]) -> Vec<Dual> {
+    let mut s = vec![Dual::new(0.0, 0.0); p.slots()];
+    for (name, v, d) in values {
+        let at = p.input(name).expect("input");
+        for k in 0..v.len() {
+            s[at + k] = Dual::new(v[k], d[k]);
+        }
+    }
+    p.eval_dual(&mut s).to_vec()
+}
+
+#[test]
+fn the_energy_functions_derivative_by_forward_mode() {
+    // V = ½ q̇ᵀMq̇ + ½ eᵀ K e along q̇' = q̈, M' = Ṁ, e' = ė (a set point: ė = q̇).
+    let p = Program::compile("0.5*dot(dq, M*dq) + 0.5*dot(e, kp*e)", &symbols()).expect("compiles");
+    let (dq, ddq) = ([1.5, 0.25], [-0.4, 2.0]);
+    let (m, mdot) = ([2.0, 0.5, 0.5, 1.0], [0.3, -0.1, -0.1, 0.2]);
+    let (e, kp) = ([0.1, -0.2], [10.0, 5.0]);
+    let got = duals(
+        &p,
+        &[
+            ("dq", &dq, &ddq),
+            ("M", &m, &mdot),
+            ("e", &e, &dq),
+            ("kp", &kp, &[0.0, 0.0]),
+        ],
+    )[0];
+    let mv = |m: &[f64; 4], x: &[f64; 2]| [m[0] * x[0] + m[2] * x[1], m[1] * x[0] + m[3] * x[1]];
+    let dot = |a: &[f64; 2], b: &[f64; 2]| a[0] * b[0] + a[1] * b[1];
+    let want = dot(&dq, &mv(&m, &ddq))
+        + 0.5 * dot(&dq, &mv(&mdot, &dq))
+        + dot(&[kp[0] * e[0], kp[1] * e[1]], &dq);
+    assert!((got.d - want).abs() < 1e-13, "{} against {want}", got.d);
+    assert_eq!(got.v, eval("0.5*dot(dq, M*dq) + 0.5*dot(e, kp*e)")[0]);
+}
+
+#[test]
+fn every_function_differentiates_as_a_finite_difference_says() {
+    let h = 1e-6;
+    for text in [
+        "sin(t) * cos(2*t) + tan(t)",
+        "asin(t) + acos(t/2) + atan(3*t)",
+        "sinh(t) + cosh(t) * tanh(t)",
+        "exp(-t) * ln(1 + t) + log10(2 + t)",
+        "sqrt(t) + abs(t - 1) + t^3 + 2^t + t^t",
+        "atan2(t, 1 - t) + min(t, 0.3) + max(t, 0.1)",
+        "sat(t, 0.5) + clamp(t, 0, 0.2) + sign(t)",
+        "norm([t, 1]) + dot([t, t^2], [1, 2])",
+        "let A = inverse(M + t*C)\n(A*[1, t])[1] + (transpose(A)*[t, 1])[2]",
+    ] {
+        let p = Program::compile(text, &symbols()).unwrap_or_else(|e| panic!("{text}: {e}"));
+        let at = |t: f64| {
+            let mut s = vec![Dual::new(0.0, 0.0); p.slots()];
+            for (name, values) in INPUTS {
+                let a = p.input(name).expect("input");
+                for (k, v) in values.iter().enumerate() {
+                    s[a + k] = Dual::new(*v, 0.0);
+                }
+            }
+            s[p.input("t").expect("t")] = Dual::new(t, 1.0);
+            p.eval_dual(&mut s).to_vec()
+        };
+        for t in [0.35, 0.45] {
+            let mid = at(t);
+            let (up, down) = (at(t + h), at(t - h));
+            for k in 0..mid.len() {
+                let fd = (up[k].v - down[k].v) / (2.0 * h);
+                assert!(
+                    (mid[k].d - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{text} at t = {t}, entry {k}: {} against {fd}",
+                    mid[k].d
+                );
+            }
+        }
+    }
+}
