@@ -8,13 +8,18 @@
 //! motor limits); `n` (joints); and the declared parameters (a scalar, or one value a
 //! joint). Its value is the torque, one entry a joint.
 //!
-//! Not yet in the registry: the scenario's `kind = "custom"`, `V` and its `V̇` by
-//! forward-mode differentiation, and the app's editor come next.
+//! A Lyapunov candidate `V` may be written too; its `V̇` along the actual closed loop is
+//! computed by forward-mode differentiation through the same program ([`Program::eval_dual`]):
+//! each input enters with its time derivative (`q̇`, `q̈`, `Ṁ`, the reference's rates, 1 for
+//! `t`). `V` may not read `C`, `g` or `h`, whose rates are not computed, and `ddqr` enters
+//! with rate 0 (exact for set points and ramps).
+//!
+//! Not yet in the registry: the scenario's `kind = "custom"` and the app's editor come next.
 
 use std::sync::Arc;
 
 use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
-use crate::expr::{ExprError, Program, Shape, Symbols};
+use crate::expr::{Dual, ExprError, Program, Shape, Symbols};
 use crate::linalg::Vector;
 use crate::real::Real;
 
@@ -42,6 +47,10 @@ struct Layout {
 pub struct CustomLaw<const N: usize> {
     tau: Arc<Program>,
     layout: Layout,
+    /// `V` and where its inputs live.
+    lyapunov: Option<(Arc<Program>, Layout)>,
+    /// The parameters as declared (name, values).
+    declared: Vec<(String, Vec<f64>)>,
     /// Each parameter's slot and values (one: a scalar; `n`: one a joint).
     params: Vec<(usize, Vec<f64>)>,
     joints: usize,
@@ -116,36 +125,98 @@ impl<const N: usize> CustomLaw<N> {
                 }
             )));
         }
-        let at = |name: &str| program.input(name).expect("an input of the symbols");
-        let layout = Layout {
-            t: at("t"),
-            n: at("n"),
-            q: at("q"),
-            dq: at("dq"),
-            qr: at("qr"),
-            dqr: at("dqr"),
-            ddqr: at("ddqr"),
-            e: at("e"),
-            de: at("de"),
-            m: at("M"),
-            c: at("C"),
-            g: at("g"),
-            h: at("h"),
-            tau_max: at("tau_max"),
-        };
+        let layout = layout_of(&program);
+        let declared = params.to_vec();
         let params = params
             .iter()
-            .map(|(name, values)| (at(name), values.clone()))
+            .map(|(name, values)| (program.input(name).expect("declared"), values.clone()))
             .collect();
         Ok(Self {
             tau: Arc::new(program),
             layout,
+            lyapunov: None,
+            declared,
             params,
             joints,
             tau_max: tau_max.to_vec(),
         })
     }
 
+    /// The same law with the Lyapunov candidate `v` (a scalar text).
+    ///
+    /// # Errors
+    /// The text's error, a value that is not a scalar, or a read of `C`, `g` or `h`.
+    pub fn with_lyapunov(mut self, v: &str) -> Result<Self, ExprError> {
+        let program = Program::compile(v, &symbols(self.joints, &self.declared))?;
+        if program.shape() != Shape::Scalar {
+            return Err(whole_text_error(
+                "V is one number (a scalar): this text gives a vector or a matrix".into(),
+            ));
+        }
+        if let Some(name) = ["C", "g", "h"].into_iter().find(|n| program.reads(n)) {
+            return Err(whole_text_error(format!(
+                "V reads `{name}`: V may read t, q, dq, qr, dqr, ddqr, e, de, M, tau_max, n and \
+                 the parameters (the rates of C, g and h along the run are not computed)"
+            )));
+        }
+        let layout = layout_of(&program);
+        self.lyapunov = Some((Arc::new(program), layout));
+        Ok(self)
+    }
+
+    /// The inputs of `V` at `x`, each with its time derivative along the closed loop of
+    /// acceleration `ddq`.
+    fn write_duals(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>, l: &Layout, s: &mut [Dual]) {
+        let n = self.joints;
+        let r = x.reference;
+        let mdot = x.inertia_rate();
+        s[l.t] = Dual::new(x.t_s, 1.0);
+        s[l.n] = Dual::new(n as f64, 0.0);
+        for i in 0..n {
+            s[l.q + i] = Dual::new(x.q[i], x.dq[i]);
+            s[l.dq + i] = Dual::new(x.dq[i], ddq[i]);
+            s[l.qr + i] = Dual::new(r.q[i], r.dq[i]);
+            s[l.dqr + i] = Dual::new(r.dq[i], r.ddq[i]);
+            s[l.ddqr + i] = Dual::new(r.ddq[i], 0.0);
+            s[l.e + i] = Dual::new(x.q[i] - r.q[i], x.dq[i] - r.dq[i]);
+            s[l.de + i] = Dual::new(x.dq[i] - r.dq[i], ddq[i] - r.ddq[i]);
+            s[l.tau_max + i] = Dual::new(self.tau_max[i], 0.0);
+            for row in 0..n {
+                s[l.m + i * n + row] = Dual::new(x.dynamics.inertia[(row, i)], mdot[(row, i)]);
+            }
+        }
+        for (name, values) in &self.declared {
+            if let Some(at) = self.lyapunov.as_ref().and_then(|(p, _)| p.input(name)) {
+                for (k, v) in values.iter().enumerate() {
+                    s[at + k] = Dual::new(*v, 0.0);
+                }
+            }
+        }
+    }
+}
+
+/// Where the standard inputs live in `program`'s scratch space.
+fn layout_of(program: &Program) -> Layout {
+    let at = |name: &str| program.input(name).expect("an input of the symbols");
+    Layout {
+        t: at("t"),
+        n: at("n"),
+        q: at("q"),
+        dq: at("dq"),
+        qr: at("qr"),
+        dqr: at("dqr"),
+        ddqr: at("ddqr"),
+        e: at("e"),
+        de: at("de"),
+        m: at("M"),
+        c: at("C"),
+        g: at("g"),
+        h: at("h"),
+        tau_max: at("tau_max"),
+    }
+}
+
+impl<const N: usize> CustomLaw<N> {
     /// Writes the inputs at `x` into `s`.
     #[inline]
     fn write_inputs<T: Real>(&self, x: &LawInput<'_, T, N>, s: &mut [T]) {
@@ -194,8 +265,12 @@ impl<const N: usize> ControlLaw<N> for CustomLaw<N> {
         })
     }
 
-    fn lyapunov(&self, _x: &ControlInput<'_, N>, _ddq: &Vector<N>) -> Option<Lyapunov> {
-        None
+    fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
+        let (program, layout) = self.lyapunov.as_ref()?;
+        let mut s = vec![Dual::new(0.0, 0.0); program.slots()];
+        self.write_duals(x, ddq, layout, &mut s);
+        let v = program.eval_dual(&mut s)[0];
+        Some(Lyapunov { v: v.v, vdot: v.d })
     }
 }
 
@@ -320,6 +395,66 @@ mod tests {
             "let s = lambda*e + de  # the surface (33)\nM*(ddqr - lambda*de - k*sat(s, phi)) + g + C*dq",
             &[("lambda", &lambda), ("k", &k), ("phi", &[0.05])],
         );
+    }
+
+    #[test]
+    fn v_dot_of_the_energy_function_is_minus_the_damping_along_pd() {
+        use crate::linalg::solve_spd;
+        use crate::reference::ReferenceSample;
+        use crate::robot::{Planar2, Robot};
+        let robot = Planar2::default();
+        let params = vec![
+            ("kp".to_string(), vec![10.0, 5.0]),
+            ("kv".to_string(), vec![2.0]),
+        ];
+        let law = CustomLaw::<2>::new("-kp*e - kv*de + g", &params, 2, &[100.0, 100.0])
+            .and_then(|l| l.with_lyapunov("0.5*dot(dq, M*dq) + 0.5*dot(e, kp*e)"))
+            .expect("compiles");
+        let mut reference = ReferenceSample::<2>::zeros();
+        reference.q = Vector::<2>::new(0.5, 0.2);
+        for (q, dq) in [([0.3, -0.5], [1.2, -0.7]), ([-2.0, 1.0], [-0.3, 2.5])] {
+            let (q, dq) = (Vector::<2>::from(q), Vector::<2>::from(dq));
+            let z = Vector::<2>::zeros();
+            let dynamics = robot.dynamics(&q, &dq);
+            let x = ControlInput {
+                t_s: 1.0,
+                q: &q,
+                dq: &dq,
+                reference: &reference,
+                z: &z,
+                dynamics: &dynamics,
+                friction: None,
+                mdot: None,
+            };
+            let tau = x.torque(&law);
+            let rhs = tau - dynamics.coriolis * dq - dynamics.gravity;
+            let ddq = solve_spd(&dynamics.inertia, &rhs).expect("solves");
+            let l = law.lyapunov(&x, &ddq).expect("V");
+            let want = -2.0 * dq.dot(&dq);
+            assert!(
+                (l.vdot - want).abs() < 1e-9 * want.abs(),
+                "{} against {want}",
+                l.vdot
+            );
+            let e = q - reference.q;
+            let v = 0.5 * dq.dot(&(dynamics.inertia * dq))
+                + 0.5 * (10.0 * e[0] * e[0] + 5.0 * e[1] * e[1]);
+            assert!((l.v - v).abs() < 1e-12, "{} against {v}", l.v);
+        }
+        let base =
+            CustomLaw::<2>::new("-kp*e - kv*de + g", &params, 2, &[1.0, 1.0]).expect("compiles");
+        for (text, words) in [
+            ("dot(g, e)", "V reads `g`"),
+            ("dq", "V is one number"),
+            ("kpp", "did you mean `kp`?"),
+        ] {
+            let e = base
+                .clone()
+                .with_lyapunov(text)
+                .expect_err(text)
+                .to_string();
+            assert!(e.contains(words), "{text}: {e}");
+        }
     }
 
     #[test]

@@ -245,6 +245,7 @@ impl Symbols {
 pub struct Program {
     ops: Vec<Op>,
     inputs: Vec<(String, Val)>,
+    read: Vec<String>,
     out: usize,
     shape: Shape,
     slots: usize,
@@ -255,6 +256,8 @@ struct Compiler<'a> {
     slots: usize,
     names: HashMap<String, Val>,
     symbols: &'a Symbols,
+    /// The inputs the text reads.
+    read: Vec<String>,
 }
 
 fn error(pos: Pos, message: impl Into<String>) -> ExprError {
@@ -282,6 +285,14 @@ fn distance(a: &str, b: &str) -> usize {
 }
 
 impl Compiler<'_> {
+    /// Notes that the text reads `name`, if it is an input.
+    fn read(&mut self, name: &str) {
+        let input = self.symbols.names.iter().any(|(n, _)| n == name);
+        if input && !self.read.iter().any(|n| n == name) {
+            self.read.push(name.to_string());
+        }
+    }
+
     fn alloc(&mut self, shape: Shape) -> Val {
         let v = Val {
             at: self.slots,
@@ -316,13 +327,15 @@ impl Compiler<'_> {
 
     /// `name`, or `name` + a 1-based joint number of a vector input (`q1`, `e2`).
     fn name(&mut self, name: &str, pos: Pos) -> Result<Val, ExprError> {
-        if let Some(v) = self.names.get(name) {
-            return Ok(*v);
+        if let Some(v) = self.names.get(name).copied() {
+            self.read(name);
+            return Ok(v);
         }
         let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
         if digits > 0 && digits < name.len() {
             let (stem, num) = name.split_at(name.len() - digits);
             if let (Some(v), Ok(k)) = (self.names.get(stem).copied(), num.parse::<usize>()) {
+                self.read(stem);
                 return self.entry(v, k, &format!("`{stem}`"), pos);
             }
         }
@@ -650,6 +663,7 @@ impl Program {
             slots: 0,
             names: HashMap::new(),
             symbols,
+            read: Vec::new(),
         };
         let mut inputs = Vec::new();
         for (name, shape) in &c.symbols.names {
@@ -671,10 +685,16 @@ impl Program {
         Ok(Program {
             ops: c.ops,
             inputs,
+            read: c.read,
             out: out.at,
             shape: out.shape,
             slots: c.slots,
         })
+    }
+
+    /// Whether the text reads the input `name` (a `let` of the same name aside).
+    pub fn reads(&self, name: &str) -> bool {
+        self.read.iter().any(|n| n == name)
     }
 
     /// The shape of the value.
