@@ -309,7 +309,8 @@ fn controller_parameters_are_range_checked() {
 }
 
 /// The registry: every law's key, label and parameter keys are its own, its kind reads back
-/// from its key, and every law builds from its declared defaults on every arm and runs.
+/// from its key, and every law builds from its declared defaults on every arm and runs (a law
+/// written as text from the app's starter text).
 #[test]
 fn every_registered_law_builds_from_its_defaults_and_runs_on_every_arm() {
     let mut keys: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.key()).collect();
@@ -339,9 +340,16 @@ fn every_registered_law_builds_from_its_defaults_and_runs_on_every_arm() {
             ("cicese2", "[10.0, 20.0]"),
             ("buap3", "[10.0, 20.0, 30.0]"),
         ] {
+            // A law written as text has no default text: the app's starter (PD + gravity).
+            let text_law = if kind == ControllerKind::Custom {
+                "tau = \"-kp*e - kv*de + g\"\n[controller.param.kp]\nvalue = 10.0\n\
+                 [controller.param.kv]\nvalue = 2.0\n"
+            } else {
+                ""
+            };
             let text = format!(
                 "duration_s = 0.05\n[robot]\nmodel = \"{model}\"\n[initial]\nq_deg = {q}\n[reference]\nkind = \"setpoint\"\n\
-                 [controller]\nkind = \"{}\"\n[integrator]\nstep_s = 1e-5\n",
+                 [controller]\nkind = \"{}\"\n{text_law}[integrator]\nstep_s = 1e-5\n",
                 kind.key()
             );
             let mut s = session(&text);
