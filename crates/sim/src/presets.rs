@@ -8,6 +8,22 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../../assets/scenarios/cicese2_computed_torque.toml"),
     ),
     (
+        "custom_computed_torque.toml",
+        include_str!("../../../assets/scenarios/custom_computed_torque.toml"),
+    ),
+    (
+        "custom_ctrl23.toml",
+        include_str!("../../../assets/scenarios/custom_ctrl23.toml"),
+    ),
+    (
+        "custom_pd_gravity.toml",
+        include_str!("../../../assets/scenarios/custom_pd_gravity.toml"),
+    ),
+    (
+        "custom_sliding_sat.toml",
+        include_str!("../../../assets/scenarios/custom_sliding_sat.toml"),
+    ),
+    (
         "feeding_circle.toml",
         include_str!("../../../assets/scenarios/feeding_circle.toml"),
     ),

@@ -165,6 +165,9 @@ pub(super) fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<
                 c.params.insert(k.clone(), v.clone());
             }
         }
+        if kind == ControllerKind::Custom {
+            c = brazo_sim::control::custom_starter();
+        }
         *edit = Some(Edit::Retune(c));
         return;
     }

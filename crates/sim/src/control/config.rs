@@ -2,6 +2,8 @@
 //! its written parameters, checked against the one declaration of each law's parameters
 //! ([`super::LawSpec::params`]) and turned into a typed [`Controller`] by the law's own `build`.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use super::{bounded_family, Controller, ControllerKind};
@@ -9,12 +11,33 @@ use crate::error::ConfigError;
 use crate::linalg::{Matrix, Vector};
 use crate::params::{DefaultContext, ParamSet, ParamSpec, ParamValue, Reader};
 
+/// A parameter that a law written as text declares (`[controller.param.NAME]`): its value
+/// (one, or one a joint), the slider's range and its unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UserParam {
+    /// One number, or one a joint.
+    pub value: ParamValue,
+    /// The least value (the slider's lower end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// The largest value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    /// Its unit, as shown.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+}
+
 /// The `[controller]` table: the law and the parameters written for it. Keys that the law
 /// does not declare are rejected by [`ControllerConfig::build`] (and by scenario validation).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerConfig {
     /// Which law.
     pub kind: ControllerKind,
+    /// The parameters a law written as text declares (`kind = "custom"`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub param: BTreeMap<String, UserParam>,
     /// The written parameters; unset ones take their declared default.
     #[serde(flatten)]
     pub params: ParamSet,
@@ -39,6 +62,8 @@ pub struct Build<'a, const N: usize> {
     /// The arm's joints `n ≤ N`: a per-joint parameter has `n` values (see
     /// [`crate::robot::Robot`] for the coordinates beyond).
     pub joints: usize,
+    /// The parameters a law written as text declares.
+    pub declared: &'a BTreeMap<String, UserParam>,
     /// Non-fatal findings about the parameters.
     pub warnings: Vec<String>,
 }
@@ -120,6 +145,7 @@ impl ControllerConfig {
     pub fn new(kind: ControllerKind) -> Self {
         Self {
             kind,
+            param: BTreeMap::new(),
             params: ParamSet::new(),
         }
     }
@@ -179,10 +205,22 @@ impl ControllerConfig {
         };
         let reader = self.reader(&context);
         reader.check_keys(&format!("kind = \"{}\"", self.kind.key()))?;
+        if self.kind != ControllerKind::Custom && !self.param.is_empty() {
+            return Err(ConfigError::Invalid {
+                key: "controller.param".into(),
+                message: format!(
+                    "[controller.param.*] declares the parameters of a law written as text \
+                     (kind = \"custom\"); kind = \"{}\" takes its parameters as keys of \
+                     [controller]",
+                    self.kind.key()
+                ),
+            });
+        }
         let mut b = Build {
             reader,
             torque_limits,
             joints,
+            declared: &self.param,
             warnings: Vec::new(),
         };
         let controller = Controller::build(self.kind, &mut b)?;

@@ -4,9 +4,10 @@
 //! run time.
 //!
 //! The text reads `t`; `q`, `dq`; the reference `qr`, `dqr`, `ddqr`; `e = q − qr`,
-//! `de = dq − dqr`; `M`, `C` (the matrix `C(q, q̇)`), `g`, `h = C·dq + g`; `tau_max` (the
-//! motor limits); `n` (joints); and the declared parameters (a scalar, or one value a
-//! joint). Its value is the torque, one entry a joint.
+//! `de = dq − dqr`; `M`, `C` (the matrix `C(q, q̇)`), `g`, `h = C·dq + g`; `B` (the model's
+//! viscous friction, one value a joint); `tau_max` (the motor limits); `n` (joints); and the
+//! declared parameters (a scalar, or one value a joint). Its value is the torque, one entry
+//! a joint.
 //!
 //! A Lyapunov candidate `V` may be written too; its `V̇` along the actual closed loop is
 //! computed by forward-mode differentiation through the same program ([`Program::eval_dual`]):
@@ -18,10 +19,118 @@
 
 use std::sync::Arc;
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, Lyapunov};
+use crate::error::ConfigError;
 use crate::expr::{Dual, ExprError, Program, Shape, Symbols};
 use crate::linalg::Vector;
+use crate::params::{DefaultRule as D, ParamSpec, ParamValue, Range, Shape as Kind};
 use crate::real::Real;
+
+const PARAMS: &[ParamSpec] = &[
+    ParamSpec::new(
+        "tau",
+        "",
+        Kind::Text,
+        Range::closed(0.0, 0.0),
+        D::Unset,
+        "the torque, one entry a joint, in the law language (e.g. \"-kp*e - kv*de + g\"); \
+         parameters declared under [controller.param.NAME] (value, min, max, unit)",
+    ),
+    ParamSpec::new(
+        "v",
+        "",
+        Kind::Text,
+        Range::closed(0.0, 0.0),
+        D::Unset,
+        "optional Lyapunov candidate V, a scalar (e.g. \"0.5*dot(dq, M*dq) + 0.5*dot(e, kp*e)\"); \
+         its dV/dt along the run is computed by forward-mode differentiation",
+    ),
+];
+
+/// A law written as text in the registry.
+pub(super) const SPEC: LawSpec = LawSpec {
+    key: "custom",
+    label: "Your own law (written as text)",
+    params: PARAMS,
+    surface_slope: None,
+    alternatives: None,
+};
+
+/// A law written as text to start from: PD + gravity with its energy function (what the
+/// app switches to when "your own law" is picked).
+pub fn custom_starter() -> super::ControllerConfig {
+    let param = |value: f64, max: f64, unit: &str| super::UserParam {
+        value: ParamValue::Number(value),
+        min: Some(0.0),
+        max: Some(max),
+        unit: Some(unit.to_string()),
+    };
+    let mut c = super::ControllerConfig::new(super::ControllerKind::Custom)
+        .with("tau", "-kp*e - kv*de + g")
+        .with("v", "0.5*dot(dq, M*dq) + 0.5*dot(e, kp*e)");
+    c.param.insert("kp".into(), param(10.0, 1000.0, "N·m/rad"));
+    c.param.insert("kv".into(), param(2.0, 100.0, "N·m·s/rad"));
+    c
+}
+
+/// `controller.KEY`'s error for a text's error.
+fn text_error(key: &str, e: ExprError) -> ConfigError {
+    ConfigError::Invalid {
+        key: format!("controller.{key}"),
+        message: e.to_string(),
+    }
+}
+
+impl<const N: usize> CustomLaw<N> {
+    pub(super) fn build(b: &mut Build<'_, N>) -> Result<Self, ConfigError> {
+        let n = b.joints;
+        let tau = b.reader.text("tau")?.ok_or_else(|| ConfigError::Invalid {
+            key: "controller.tau".into(),
+            message: "kind = \"custom\" needs its torque as text: tau = \"-kp*e - kv*de + g\" \
+                      (one entry a joint)"
+                .into(),
+        })?;
+        let mut params = Vec::new();
+        for (name, p) in b.declared {
+            let key = format!("controller.param.{name}");
+            let invalid = |message: String| ConfigError::Invalid {
+                key: key.clone(),
+                message,
+            };
+            let values = match &p.value {
+                ParamValue::Number(v) => vec![*v],
+                ParamValue::List(v) if v.len() == 1 || v.len() == n => v.clone(),
+                ParamValue::List(v) => {
+                    return Err(invalid(format!(
+                        "{} values: give one, or one a joint ({n})",
+                        v.len()
+                    )))
+                }
+                _ => return Err(invalid("value is a number or a list of numbers".into())),
+            };
+            let (lo, hi) = (
+                p.min.unwrap_or(f64::NEG_INFINITY),
+                p.max.unwrap_or(f64::INFINITY),
+            );
+            if lo > hi {
+                return Err(invalid(format!("min = {lo} is above max = {hi}")));
+            }
+            if let Some(v) = values
+                .iter()
+                .find(|v| !v.is_finite() || **v < lo || **v > hi)
+            {
+                return Err(invalid(format!("{v} is outside [{lo}, {hi}]")));
+            }
+            params.push((name.clone(), values));
+        }
+        let limits: Vec<f64> = b.torque_limits.iter().take(n).copied().collect();
+        let law = Self::new(tau, &params, n, &limits).map_err(|e| text_error("tau", e))?;
+        match b.reader.text("v")? {
+            Some(v) => law.with_lyapunov(v).map_err(|e| text_error("v", e)),
+            None => Ok(law),
+        }
+    }
+}
 
 /// Where the inputs of a compiled torque text live in its scratch space.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,6 +148,7 @@ struct Layout {
     c: usize,
     g: usize,
     h: usize,
+    b: usize,
     tau_max: usize,
 }
 
@@ -74,6 +184,7 @@ fn symbols(n: usize, params: &[(String, Vec<f64>)]) -> Symbols {
         .with("C", m)
         .with("g", v)
         .with("h", v)
+        .with("B", v)
         .with("tau_max", v);
     for (name, values) in params {
         out = out.with(name, if values.len() == 1 { s } else { v });
@@ -181,6 +292,7 @@ impl<const N: usize> CustomLaw<N> {
             s[l.e + i] = Dual::new(x.q[i] - r.q[i], x.dq[i] - r.dq[i]);
             s[l.de + i] = Dual::new(x.dq[i] - r.dq[i], ddq[i] - r.ddq[i]);
             s[l.tau_max + i] = Dual::new(self.tau_max[i], 0.0);
+            s[l.b + i] = Dual::new(x.friction.map_or(0.0, |b| b[i]), 0.0);
             for row in 0..n {
                 s[l.m + i * n + row] = Dual::new(x.dynamics.inertia[(row, i)], mdot[(row, i)]);
             }
@@ -212,6 +324,7 @@ fn layout_of(program: &Program) -> Layout {
         c: at("C"),
         g: at("g"),
         h: at("h"),
+        b: at("B"),
         tau_max: at("tau_max"),
     }
 }
@@ -241,6 +354,7 @@ impl<const N: usize> CustomLaw<N> {
             s[l.de + i] = x.dq[i] - x.rdq[i];
             s[l.g + i] = x.gravity[i];
             s[l.tau_max + i] = T::splat(self.tau_max[i]);
+            s[l.b + i] = x.friction.map_or(T::zero(), |b| b[i]);
             for r in 0..n {
                 s[l.m + i * n + r] = x.inertia[i][r];
                 s[l.c + i * n + r] = x.coriolis[i][r];

@@ -34,8 +34,8 @@ pub use bounded_family::{
     TuningRule,
 };
 pub use computed_torque::ComputedTorque;
-pub use config::{key_spec, Build, BuiltController, ControllerConfig};
-pub use custom::CustomLaw;
+pub use config::{key_spec, Build, BuiltController, ControllerConfig, UserParam};
+pub use custom::{custom_starter, CustomLaw};
 pub use lyapunov_cosh::LyapunovCosh;
 pub use lyapunov_logcosh::{LogCoshVariant, LyapunovLogCosh};
 pub use lyapunov_quadratic::LyapunovQuadratic;
@@ -329,8 +329,11 @@ macro_rules! laws {
             }
         }
 
-        /// A built controller: one of the laws, chosen at run time.
+        /// A built controller: one of the laws, chosen at run time. Not boxed: the laws are
+        /// read in every stage of the loop, and a law's gains (an `N × N` `α` at most) are
+        /// read there, not moved.
         #[derive(Clone, Debug, PartialEq)]
+        #[allow(clippy::large_enum_variant)]
         pub enum Controller<const N: usize> {
             $(
                 #[doc = concat!("See [`", stringify!($ty), "`].")]
@@ -377,6 +380,7 @@ laws! {$
     ComputedTorque: ComputedTorque(computed_torque::ComputedTorque),
     SuperTwisting: SuperTwisting(super_twisting::SuperTwisting),
     PidGravity: PidGravity(pid_gravity::PidGravity),
+    Custom: Custom(custom::CustomLaw),
 }
 
 impl ControllerKind {
