@@ -71,6 +71,14 @@ fn timed_run(h: &mut Harness<'static, BrazoApp>) -> Result<(), TestCaseError> {
 fn pick(h: &mut Harness<'static, BrazoApp>, combo: &str, item: &str) -> Result<(), TestCaseError> {
     h.get_by_label(combo).click();
     timed_run(h)?;
+    // A long list scrolls: an item below its end is scrolled to before the click (a click at
+    // its clipped place would land on whatever lies under the popup).
+    let Some(node) = h.query_by_label(item) else {
+        h.key_press(egui::Key::Escape);
+        return timed_run(h);
+    };
+    node.scroll_to_me();
+    timed_run(h)?;
     match h.query_by_label(item) {
         Some(node) => node.click(),
         None => h.key_press(egui::Key::Escape),
@@ -134,7 +142,8 @@ fn sections(sc: &Scenario) -> Vec<(&'static str, String)> {
     ]
 }
 
-/// What each operation may change: a step nothing; a slider one section (its own); a switch of
+/// What each operation may change: a step nothing; a slider one section (its own; the step h
+/// the control period with it); a switch of
 /// the law only the controller; a switch of the reference only the reference; a switch of the
 /// robot the robot and what has one entry a joint (the start, the reference, the gains); a
 /// preset anything. And a switch that took effect selected what was picked.
@@ -152,7 +161,11 @@ fn only_the_edit_changed(
     let allowed: &[&str] = match op {
         Op::Step => &[],
         Op::Drag { .. } => {
-            prop_assert!(changed.len() <= 1, "{op:?} changed {changed:?}");
+            // The step slider moves Ts with h (Ts stays a whole multiple of h, with a note).
+            prop_assert!(
+                changed.len() <= 1 || changed == ["integrator", "control"],
+                "{op:?} changed {changed:?}"
+            );
             return Ok(());
         }
         Op::Controller(i) => {
@@ -330,4 +343,36 @@ fn dragging_every_slider_to_its_extreme_edits_and_stays_valid() {
         changed * 4 >= count * 3,
         "only {changed} of {count} sliders changed anything"
     );
+}
+
+/// A sequence the property once shrank to (a clean-clone CI run: "frames took 26 s"): sliding
+/// mode with a saturated switch on the 3-joint arm, a slider dragged far past its end.
+#[test]
+fn the_sequence_that_once_took_26_seconds_a_frame_is_bounded() {
+    let start = brazo_sim::presets::PRESETS
+        .iter()
+        .position(|(name, _)| *name == "seed000_sliding_sat.toml")
+        .expect("preset");
+    let ops = [
+        Op::Robot(2),
+        Op::Drag { index: 9, dx: 41.2 },
+        Op::Step,
+        Op::Reference(3),
+        Op::Drag {
+            index: 0,
+            dx: -1853.0,
+        },
+        Op::Step,
+        Op::Drag {
+            index: 18,
+            dx: 31.7,
+        },
+    ];
+    let mut h = harness(preset(start));
+    timed_run(&mut h).unwrap();
+    for op in &ops {
+        let t = Instant::now();
+        apply(&mut h, op).unwrap();
+        eprintln!("{op:?}: {:?}", t.elapsed());
+    }
 }

@@ -115,6 +115,14 @@ pub fn fit_to_robot(scenario: &Scenario, model: RobotModel) -> (Scenario, Vec<St
     resize_set(&mut s.initial, from, to);
     resize_set(&mut s.reference.params, from, to);
     resize_set(&mut s.controller.params, from, to);
+    for p in s.controller.param.values_mut() {
+        if let ParamValue::List(l) = &mut p.value {
+            if l.len() == from && from != to {
+                let last = l.last().copied().unwrap_or(0.0);
+                l.resize(to, last);
+            }
+        }
+    }
     if let TorqueLimit::Values(v) = &mut s.control.torque_limit_nm {
         if !v.is_empty() {
             let last = v.last().copied().unwrap_or(1.0);
@@ -130,10 +138,17 @@ pub fn fit_to_robot(scenario: &Scenario, model: RobotModel) -> (Scenario, Vec<St
         ));
     }
     if let Err(e) = Session::new(&s) {
-        s.controller = ControllerConfig::new(s.controller.kind);
-        notes.push(format!(
-            "The controller's gains were reset to their defaults ({e})."
-        ));
+        if s.controller.kind == ControllerKind::Custom {
+            s.controller = brazo_sim::control::custom_starter();
+            notes.push(format!(
+                "Your law was replaced by the PD + gravity text ({e})."
+            ));
+        } else {
+            s.controller = ControllerConfig::new(s.controller.kind);
+            notes.push(format!(
+                "The controller's gains were reset to their defaults ({e})."
+            ));
+        }
     }
     if let Err(e) = Session::new(&s) {
         s.reference = brazo_sim::scenario::ReferenceConfig::new(ReferenceKind::Setpoint);
