@@ -162,7 +162,8 @@ pub fn scan_values(values: Option<&[f64]>, range: Option<&str>) -> anyhow::Resul
 /// `brazo scan FILE --param KEY (--values a,b,c | --range LO:HI:N) [--csv OUT]`.
 pub fn scan(file: &Path, key: &str, values: &[f64], csv: Option<&Path>) -> anyhow::Result<()> {
     let base = crate::source::load_scenario(file)?.scenario;
-    if compare::declaration(&base, key).is_none() {
+    // A law written as text's own parameter is named by `set_number`'s error when undeclared.
+    if compare::declaration(&base, key).is_none() && !key.starts_with(compare::USER_PARAM) {
         anyhow::bail!(
             "--param {key}: not a numeric parameter of this scenario (law {}, robot {}, reference {}); `brazo params` lists every key",
             base.controller.kind.key(),

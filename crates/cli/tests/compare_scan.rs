@@ -423,3 +423,45 @@ fn scan_and_compare_errors_are_clear() {
         "{err}"
     );
 }
+
+/// A parameter a law written as text declares is a scan key (`controller.param.kp`): the scan
+/// of PD + gravity typed as text is the built-in's scan of `controller.kp`, row for row; an
+/// undeclared name and a value outside the declared range are refused by name.
+#[test]
+fn a_declared_parameter_of_a_law_written_as_text_is_a_scan_key() {
+    let t = "a_declared_parameter_of_a_law_written_as_text_is_a_scan_key";
+    let custom = short(t, "custom_pd_gravity", 2.0);
+    let built_in = short(t, "seed003_pd", 2.0);
+    let values = ["--values", "5,20,80"];
+    let a = scan_csv(
+        &custom,
+        &[&["--param", "controller.param.kp"][..], &values[..]].concat(),
+        &tmp(t, "custom.csv"),
+    );
+    let b = scan_csv(
+        &built_in,
+        &[&["--param", "controller.kp"][..], &values[..]].concat(),
+        &tmp(t, "built_in.csv"),
+    );
+    assert_eq!(a.len(), 1 + 3 * 3, "{a:?}");
+    assert_eq!(a, b);
+    // The gain matters: the three runs differ.
+    let settle = col(&a, "l2_rad");
+    assert_ne!(a[1][settle], a[7][settle]);
+    for (param, words) in [
+        (
+            "controller.param.nope",
+            "declares no `nope`; it declares kp, kv",
+        ),
+        ("controller.param.kv", "as declared"),
+    ] {
+        let o = brazo()
+            .arg("scan")
+            .arg(&custom)
+            .args(["--param", param, "--values", "1,500"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(words), "{param}: {err}");
+    }
+}

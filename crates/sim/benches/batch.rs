@@ -6,6 +6,8 @@
 //! runs it. Printed: M steps/s on one thread for
 //! - the batch engine with the best instruction set of this CPU (exact trigonometry, then
 //!   `Numerics::Fast`, whose map is checked equal first), and with the baseline one;
+//! - the batch engine with the same law written as text (`kind = "custom"`; its map checked
+//!   equal to the built-in's first);
 //! - the scalar engine (`Session::run_to_end`, one trajectory at a time);
 //! - a hand-written closed-form scalar loop of the same law (`fmath`'s and glibc's `sin`);
 //!
@@ -78,6 +80,22 @@ fn main() {
     let t_base = best_of(reps, || {
         black_box(batch.run_baseline(&starts));
     });
+    // The same law written as text (`kind = "custom"`, "edit as text"): the same map, its
+    // program evaluated on the lanes.
+    let mut text_base = base.clone();
+    text_base.controller = Session::new(&base)
+        .expect("builds")
+        .controller_as_text()
+        .expect("PD + gravity has a text");
+    let text_batch = batch_for(&text_base).expect("the batch engine runs a law written as text");
+    assert_eq!(
+        run_points(&text_batch, &text_base, &points),
+        scalar_cells,
+        "the law written as text gives another map"
+    );
+    let t_text = best_of(reps, || {
+        black_box(text_batch.run(&starts));
+    });
     let t_scalar = best_of(3, || {
         for (a, b) in &points {
             let mut s = Session::new(&point_scenario(&base, *a, *b)).expect("builds");
@@ -131,6 +149,13 @@ fn main() {
         t_fast,
     );
     row("batch, baseline (SSE2)", t_base);
+    row(
+        &format!(
+            "batch, {}, the law written as text",
+            Batch::instruction_set()
+        ),
+        t_text,
+    );
     row("batch via sweep::run_points (starts read too)", t_map);
     row("scalar engine (Session::run_to_end)", t_scalar);
     row("hand-written scalar loop (fmath sin)", t_hand);

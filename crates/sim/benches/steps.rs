@@ -37,13 +37,35 @@ fn config(kind: ControllerKind) -> ControllerConfig {
     c
 }
 
-fn session(kind: ControllerKind) -> Session {
+fn session_with(controller: ControllerConfig) -> Session {
     let text = "duration_s = 1e4\n[robot]\nmodel = \"planar2\"\n[initial]\nq_deg = [30.0, -60.0]\n[reference]\n\
                 kind = \"ramp\"\nq0_deg = [0.0, 0.0]\nrate_rad_s = [0.2, 0.2]\n[controller]\nkind = \"pd_gravity\"\n\
                 [integrator]\nstep_s = 1e-4\n";
     let mut sc = Scenario::from_toml_str(text).expect("bench scenario");
-    sc.controller = config(kind);
+    sc.controller = controller;
     Session::new(&sc).expect("bench session")
+}
+
+fn session(kind: ControllerKind) -> Session {
+    session_with(config(kind))
+}
+
+/// The built-in laws (the law written as text is measured as each one's text).
+fn built_in() -> impl Iterator<Item = ControllerKind> {
+    ControllerKind::ALL
+        .into_iter()
+        .filter(|k| *k != ControllerKind::Custom)
+}
+
+/// `kind`'s bench law written as text ("edit as text": the same run), if it has one.
+fn text_config(kind: ControllerKind) -> Option<ControllerConfig> {
+    session(kind).controller_as_text().ok()
+}
+
+fn text_steps(config: &ControllerConfig, steps: usize) -> f64 {
+    let mut s = session_with(config.clone());
+    s.step_many(steps as u64).expect("bench run diverged");
+    s.sample().expect("sample").q[0]
 }
 
 /// `Session::step_many`: how `brazo run`, sweeps, scans and the app advance a run.
@@ -75,7 +97,12 @@ fn hand_runtime_steps(kind: ControllerKind, steps: usize) -> f64 {
 fn bench_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar2_rk4_20k_steps");
     group.sample_size(20);
-    for kind in ControllerKind::ALL {
+    for kind in built_in() {
+        if let Some(text) = text_config(kind) {
+            group.bench_function(format!("text/{}", kind.key()), |b| {
+                b.iter(|| black_box(text_steps(&text, STEPS)))
+            });
+        }
         group.bench_function(format!("brazo/{}", kind.key()), |b| {
             b.iter(|| black_box(brazo_steps(kind, STEPS)))
         });
@@ -147,7 +174,7 @@ fn summary() {
         "hand rt",
         "ratio"
     );
-    for kind in ControllerKind::ALL {
+    for kind in built_in() {
         let hand_loop = common::has_hand_loop(kind);
         // Interleaved, best of 15 each: the machine's speed drifts between runs.
         let mut best = [f64::INFINITY; 5];
@@ -199,6 +226,7 @@ fn summary() {
             runtime / many
         );
     }
+    text_summary();
     let base = sweep_base();
     let n = rayon::current_num_threads();
     let one = rayon::ThreadPoolBuilder::new()
@@ -222,6 +250,39 @@ fn summary() {
         36.0 / tn,
         t1 / tn
     );
+}
+
+/// Each built-in law against itself written as text (`kind = "custom"`, the same run),
+/// interleaved in the same run: the cost of the law language's evaluation.
+fn text_summary() {
+    println!("\n== laws written as text: step_many, M steps/s (best of 15 x {STEPS} steps, interleaved) ==");
+    println!(
+        "{:<20} {:>11} {:>11} {:>7}",
+        "law", "built-in", "as text", "ratio"
+    );
+    for kind in built_in() {
+        let Some(text) = text_config(kind) else {
+            println!("{:<20} (no text: a state of its own)", kind.key());
+            continue;
+        };
+        let mut best = [f64::INFINITY; 2];
+        for _ in 0..15 {
+            best[0] = best[0].min(best_of(1, || {
+                black_box(brazo_steps(kind, STEPS));
+            }));
+            best[1] = best[1].min(best_of(1, || {
+                black_box(text_steps(&text, STEPS));
+            }));
+        }
+        let mps = |secs: f64| STEPS as f64 / secs / 1e6;
+        println!(
+            "{:<20} {:>11.3} {:>11.3} {:>7.3}",
+            kind.key(),
+            mps(best[0]),
+            mps(best[1]),
+            best[0] / best[1]
+        );
+    }
 }
 
 criterion_group!(benches, bench_steps, bench_sweep);

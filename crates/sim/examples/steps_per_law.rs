@@ -4,7 +4,8 @@
 //! `scripts/bench_wasm.sh` runs it natively and under Node's WASI and prints both.
 //!
 //! `cargo run --release -p brazo-sim --example steps_per_law [-- --steps N] [--law KEY]
-//! [--hand | --hand-runtime] [--run-steps R]`. With `--hand`, the bench's minimal
+//! [--hand | --hand-runtime | --text] [--run-steps R]`. With `--text`, each law runs written
+//! as text (`kind = "custom"`, its "edit as text" form: the same run), labelled `text:KEY`. With `--hand`, the bench's minimal
 //! hand-written loop of the same law (`common::hand_rk4` with `brazo_sim::fmath`, its plant and gains folded in as
 //! constants) runs instead of the engine; with `--hand-runtime`, the same loop reading them
 //! from memory (`common::hand_rk4_runtime`). Baselines for the web build or an instruction
@@ -51,6 +52,17 @@ fn session(kind: ControllerKind) -> Result<Session, String> {
     let mut sc = Scenario::from_toml_str(text).map_err(|e| format!("scenario: {e}"))?;
     sc.controller = config(kind);
     Session::new(&sc).map_err(|e| format!("{}: session: {e}", kind.key()))
+}
+
+/// The session of [`session`] with its law written as text (`kind = "custom"`: what the
+/// app's "edit as text" gives, the same run).
+fn as_text(s: Session, kind: ControllerKind) -> Result<Session, String> {
+    let config = s
+        .controller_as_text()
+        .map_err(|e| format!("{}: no text: {e}", kind.key()))?;
+    let mut sc = s.scenario().clone();
+    sc.controller = config;
+    Session::new(&sc).map_err(|e| format!("{} as text: session: {e}", kind.key()))
 }
 
 /// Steps of each law without `--steps`: about 0.5–1 s natively at the rates of
@@ -113,6 +125,8 @@ fn main() -> ExitCode {
     // `Some(runtime)`: the hand loop instead of the engine.
     let mut hand: Option<bool> = None;
     let mut run_steps = BENCH_RUN_STEPS;
+    // Each law written as text instead (`text:KEY`); the laws without a text are skipped.
+    let mut text = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -131,19 +145,27 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             },
+            "--text" => text = true,
             "--hand" => hand = Some(false),
             "--hand-runtime" => hand = Some(true),
             other => {
                 eprintln!(
-                    "unknown argument {other:?} (use --steps N, --law KEY, --hand, --hand-runtime, --run-steps R)"
+                    "unknown argument {other:?} (use --steps N, --law KEY, --hand, --hand-runtime, --text, --run-steps R)"
                 );
                 return ExitCode::FAILURE;
             }
         }
     }
     let mut ran = 0;
-    for kind in ControllerKind::ALL {
+    // The law written as text is measured as each built-in law's text (`--text`).
+    for kind in ControllerKind::ALL
+        .into_iter()
+        .filter(|k| *k != ControllerKind::Custom)
+    {
         if only.as_deref().is_some_and(|k| k != kind.key()) {
+            continue;
+        }
+        if text && (hand.is_some() || session(kind).and_then(|s| as_text(s, kind)).is_err()) {
             continue;
         }
         if hand.is_some() && !common::has_hand_loop(kind) {
@@ -155,7 +177,7 @@ fn main() -> ExitCode {
         // hand loop; its final `q[0]`.
         let start = match hand {
             Some(_) => None,
-            None => match session(kind) {
+            None => match session(kind).and_then(|s| if text { as_text(s, kind) } else { Ok(s) }) {
                 Ok(s) => Some(s),
                 Err(e) => {
                     eprintln!("{e}");
@@ -176,7 +198,8 @@ fn main() -> ExitCode {
         });
         match measured {
             Ok((secs, q)) => println!(
-                "{} {:.0} {n} {:016x}",
+                "{}{} {:.0} {n} {:016x}",
+                if text { "text:" } else { "" },
                 kind.key(),
                 n as f64 / secs,
                 q.to_bits()

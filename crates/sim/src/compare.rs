@@ -448,6 +448,25 @@ pub fn comparison_from_files(files: &[std::path::PathBuf]) -> Result<Comparison,
 /// The declaration of a dotted key in `scenario` (its section's declarations as they apply
 /// to the scenario's robot, reference and law), when it is a declared parameter.
 pub fn declaration(scenario: &Scenario, key: &str) -> Option<ParamSpec> {
+    if let Some(name) = key.strip_prefix(USER_PARAM) {
+        // A parameter the law's text declares: its range as declared.
+        let p = scenario.controller.param.get(name)?;
+        let shape = match p.value {
+            params::ParamValue::List(_) => params::Shape::PerJoint,
+            _ => params::Shape::Scalar,
+        };
+        return Some(ParamSpec::new(
+            "value",
+            "",
+            shape,
+            params::Range::closed(
+                p.min.unwrap_or(f64::NEG_INFINITY),
+                p.max.unwrap_or(f64::INFINITY),
+            ),
+            params::DefaultRule::Unset,
+            "a parameter the law's text declares ([controller.param.NAME])",
+        ));
+    }
     let (section, name) = key.rsplit_once('.').unwrap_or(("", key));
     let specs: &[ParamSpec] = match section {
         "initial" => INITIAL_PARAMS,
@@ -476,6 +495,9 @@ pub fn set_key(
     key: &str,
     value: toml::Value,
 ) -> Result<Scenario, ConfigError> {
+    if let Some(name) = key.strip_prefix(USER_PARAM) {
+        return set_user_param(scenario, key, name, &value);
+    }
     let (section, name) = match key.split_once('.') {
         Some((s, n)) if !n.contains('.') => (Some(s), n),
         None => (None, key),
@@ -508,9 +530,77 @@ pub fn set_key(
     Ok(sc)
 }
 
+/// The prefix of the keys of a law written as text's own parameters (`controller.param.kp`).
+pub const USER_PARAM: &str = "controller.param.";
+
+/// [`set_key`] of `controller.param.NAME`: a number sets every joint's value (a list stays a
+/// list), an array one a joint; within the declared `[min, max]`.
+fn set_user_param(
+    scenario: &Scenario,
+    key: &str,
+    name: &str,
+    value: &toml::Value,
+) -> Result<Scenario, ConfigError> {
+    let mut sc = scenario.clone();
+    let declared: Vec<String> = sc.controller.param.keys().cloned().collect();
+    let p = sc.controller.param.get_mut(name).ok_or_else(|| {
+        invalid(
+            key,
+            if declared.is_empty() {
+                "the law declares no parameters ([controller.param.NAME] with kind = \"custom\")"
+                    .to_string()
+            } else {
+                format!(
+                    "the law declares no `{name}`; it declares {}",
+                    declared.join(", ")
+                )
+            },
+        )
+    })?;
+    let number = |v: &toml::Value| match v {
+        toml::Value::Float(x) => Some(*x),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    };
+    let values: Vec<f64> = match value {
+        toml::Value::Array(a) => a
+            .iter()
+            .map(number)
+            .collect::<Option<Vec<f64>>>()
+            .ok_or_else(|| invalid(key, "a number or a list of numbers"))?,
+        v => vec![number(v).ok_or_else(|| invalid(key, "a number or a list of numbers"))?],
+    };
+    let (lo, hi) = (
+        p.min.unwrap_or(f64::NEG_INFINITY),
+        p.max.unwrap_or(f64::INFINITY),
+    );
+    if let Some(v) = values.iter().find(|v| !(**v >= lo && **v <= hi)) {
+        return Err(ConfigError::OutOfRange {
+            key: key.to_string(),
+            value: *v,
+            expected: format!("[{lo}, {hi}], as declared"),
+            location: String::new(),
+        });
+    }
+    p.value = match (&p.value, values.as_slice()) {
+        (params::ParamValue::List(l), [one]) => params::ParamValue::List(vec![*one; l.len()]),
+        (_, [one]) => params::ParamValue::Number(*one),
+        (_, v) => params::ParamValue::List(v.to_vec()),
+    };
+    sc.validate()?;
+    Ok(sc)
+}
+
 /// The number a dotted key has in `scenario` (canonical unit; the first joint's of a
 /// per-joint parameter; its default when unset), if it is a numeric parameter.
 pub fn current_number(scenario: &Scenario, key: &str) -> Option<f64> {
+    if let Some(name) = key.strip_prefix(USER_PARAM) {
+        return match &scenario.controller.param.get(name)?.value {
+            params::ParamValue::Number(x) => Some(*x),
+            params::ParamValue::List(l) => l.first().copied(),
+            _ => None,
+        };
+    }
     let spec = declaration(scenario, key)?;
     let section = key.rsplit_once('.').map_or("", |(s, _)| s);
     let table = toml::Table::try_from(scenario).ok()?;

@@ -677,6 +677,21 @@ impl Session {
         Ok(warnings)
     }
 
+    /// Whether `config` builds for this session's arm (its joints and motor limits), without
+    /// installing it: its warnings, or the error a retune would give.
+    pub fn check_controller(&self, config: &ControllerConfig) -> Result<Vec<String>, ConfigError> {
+        with_sim!(&self.sim, s => config
+            .build_for(&s.robot().torque_limits(), s.joints())
+            .map(|b| b.warnings))
+    }
+
+    /// The running law, gains as they are, written in the law language (`kind = "custom"`,
+    /// the same run: [`crate::control::ControlLaw::as_text`]); or why it has no text.
+    pub fn controller_as_text(&self) -> Result<ControllerConfig, String> {
+        use crate::control::ControlLaw as _;
+        with_sim!(&self.sim, s => s.controller().as_text(s.joints()).map(|t| t.config()))
+    }
+
     /// Changes the saturation at once (`[]` = unlimited, values per joint, or `"robot"`).
     pub fn set_torque_limit(&mut self, limit: TorqueLimit) -> Result<(), ConfigError> {
         let mut scenario = self.scenario.clone();

@@ -140,3 +140,90 @@ fn a_broken_law_is_refused_with_its_key_line_and_column() {
         assert!(err.contains(words), "{to}: {err}");
     }
 }
+
+/// "Edit as text" (`Session::controller_as_text`) on every preset: the text builds, and its
+/// run is the built-in law's — bit for bit for the laws whose text repeats their operations,
+/// to 1e-9 rad for laws (19) and (21) (the text computes `sinh`/`cosh` and `ln cosh` apart);
+/// the laws with a state of their own say why they have no text.
+#[test]
+fn every_built_in_law_edited_as_text_runs_as_itself() {
+    let mut seen = std::collections::BTreeMap::<&str, usize>::new();
+    for (name, text) in brazo_sim::presets::PRESETS {
+        let sc = scenario(text);
+        let kind = sc.controller.kind;
+        if kind.key() == "custom" {
+            continue;
+        }
+        let session = Session::new(&sc).expect("builds");
+        let config = match session.controller_as_text() {
+            Ok(c) => c,
+            Err(why) => {
+                assert!(
+                    ["pid_gravity", "super_twisting"].contains(&kind.key())
+                        || why.contains("off its diagonal"),
+                    "{name}: {why}"
+                );
+                continue;
+            }
+        };
+        *seen.entry(kind.key()).or_default() += 1;
+        let mut as_text = sc.clone();
+        as_text.controller = config;
+        // The text reads back from its own file.
+        let toml = as_text.to_toml_string().expect("writes");
+        assert_eq!(scenario(&toml), as_text, "{name}: the file\n{toml}");
+        let (a, _) = run(&sc, 2.0);
+        let (b, _) = run(&as_text, 2.0);
+        assert_eq!(a.len(), b.len(), "{name}");
+        let exact = !["lyapunov_cosh", "lyapunov_logcosh"].contains(&kind.key());
+        let n = sc.dof();
+        for (k, (ra, rb)) in a.iter().zip(&b).enumerate() {
+            // q, dq and tau (V is the text's own candidate).
+            let m = 3 * n;
+            if exact {
+                assert_eq!(ra[..m], rb[..m], "{name}: row {k}");
+            } else {
+                for (x, y) in ra[..2 * n].iter().zip(&rb[..2 * n]) {
+                    let (x, y) = (f64::from_bits(*x), f64::from_bits(*y));
+                    assert!(
+                        (x - y).abs() <= 1e-9 * (1.0 + x.abs()),
+                        "{name}: row {k}: {x} against {y}"
+                    );
+                }
+            }
+        }
+    }
+    for key in [
+        "pd_gravity",
+        "computed_torque",
+        "sliding",
+        "lyapunov_quadratic",
+        "lyapunov_cosh",
+        "lyapunov_logcosh",
+        "bounded_family",
+    ] {
+        assert!(
+            seen.contains_key(key),
+            "no preset of {key} was edited as text: {seen:?}"
+        );
+    }
+}
+
+/// A law written as text whose value stops being finite: the run stops at that time, on that
+/// joint, and names the sub-expression that gave the NaN.
+#[test]
+fn a_nan_in_the_text_is_reported_with_its_time_joint_and_sub_expression() {
+    let text = preset("custom_pd_gravity").expect("preset").replace(
+        "tau = \"-kp*e - kv*de + g\"",
+        "tau = \"-kp*e - kv*de + g + [0, 0.1*sqrt(0.2 - t), 0]\"",
+    );
+    let mut s = Session::new(&scenario(&text)).expect("builds");
+    let e = s.run_to_end().expect_err("diverges").to_string();
+    for words in [
+        "joint 2 torque = NaN",
+        "at t = 0.2",
+        "line 1, column 29: `sqrt(0.2 - t), 0]`",
+    ] {
+        assert!(e.contains(words), "{words:?} not in: {e}");
+    }
+}

@@ -22,7 +22,7 @@
 //!   The seed defines `V` for a constant `q_d`; with a moving reference Brazo uses
 //!   `d q̃/dt = q̇_d − q̇`.
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
 use crate::real::Real;
@@ -220,6 +220,28 @@ impl<const N: usize> BoundedFamily<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
+    /// The torque as text (bit for bit); its strict Lyapunov function (23) is an integral,
+    /// which the law language does not write, so the text has no `V`.
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        let shape = match self.shape {
+            GainShape::Tanh => "tanh(z)",
+            GainShape::Atan => "atan(z)",
+            GainShape::Algebraic => "z/sqrt(1 + z*z)",
+        };
+        let tau = format!(
+            "# seed 003 (13), (15) with f of (9): f(x) = tanh(psi x) / sqrt(1 + atan(psi x)^2)\n\
+             let qt = qr - q;\n\
+             let u = psi*qt; let a = atan(u); let fq = tanh(u)/sqrt(1 + a*a);\n\
+             let w = psi*dq; let b = atan(w); let fv = tanh(w)/sqrt(1 + b*b);\n\
+             let z = qt + dq;\n\
+             g + cosh({shape})*(kp_hat*fq - kv_hat*fv)"
+        );
+        Ok(LawText::new(&tau)
+            .gain("psi", &self.psi, joints, "1/rad")
+            .gain("kp_hat", &self.kp_hat, joints, "N·m")
+            .gain("kv_hat", &self.kv_hat, joints, "N·m"))
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         // A loop, not `real::each`: LLVM does not inline a closure of this size, and the

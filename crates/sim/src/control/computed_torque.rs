@@ -3,7 +3,7 @@
 //! `ë + K_v ė + K_p e = 0`. Not in the seeds; a reference point for the others.
 //! `V = ½ ėᵀė + ½ eᵀ K_p e`, nominal `V̇ = −ėᵀ K_v ė`.
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::linalg::Vector;
 use crate::real::{add, diag, mat_vec, sub, Real};
 
@@ -21,6 +21,13 @@ pub struct ComputedTorque<const N: usize> {
 }
 
 impl<const N: usize> ControlLaw<N> for ComputedTorque<N> {
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        Ok(LawText::new("M*(ddqr - kv*de - kp*e) + C*dq + g + B*dq")
+            .v("0.5*dot(de, de) + 0.5*dot(e, kp*e)")
+            .gain("kp", &self.kp, joints, "1/s²")
+            .gain("kv", &self.kv, joints, "1/s"))
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let a = sub(

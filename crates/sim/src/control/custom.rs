@@ -132,24 +132,25 @@ impl<const N: usize> CustomLaw<N> {
     }
 }
 
-/// Where the inputs of a compiled torque text live in its scratch space.
+/// Where the inputs a compiled text reads live in its scratch space (`None`: not read, not
+/// written).
 #[derive(Clone, Debug, PartialEq)]
 struct Layout {
-    t: usize,
-    n: usize,
-    q: usize,
-    dq: usize,
-    qr: usize,
-    dqr: usize,
-    ddqr: usize,
-    e: usize,
-    de: usize,
-    m: usize,
-    c: usize,
-    g: usize,
-    h: usize,
-    b: usize,
-    tau_max: usize,
+    t: Option<usize>,
+    n: Option<usize>,
+    q: Option<usize>,
+    dq: Option<usize>,
+    qr: Option<usize>,
+    dqr: Option<usize>,
+    ddqr: Option<usize>,
+    e: Option<usize>,
+    de: Option<usize>,
+    m: Option<usize>,
+    c: Option<usize>,
+    g: Option<usize>,
+    h: Option<usize>,
+    b: Option<usize>,
+    tau_max: Option<usize>,
 }
 
 /// A torque law written by the user.
@@ -280,22 +281,27 @@ impl<const N: usize> CustomLaw<N> {
     fn write_duals(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>, l: &Layout, s: &mut [Dual]) {
         let n = self.joints;
         let r = x.reference;
-        let mdot = x.inertia_rate();
-        s[l.t] = Dual::new(x.t_s, 1.0);
-        s[l.n] = Dual::new(n as f64, 0.0);
-        for i in 0..n {
-            s[l.q + i] = Dual::new(x.q[i], x.dq[i]);
-            s[l.dq + i] = Dual::new(x.dq[i], ddq[i]);
-            s[l.qr + i] = Dual::new(r.q[i], r.dq[i]);
-            s[l.dqr + i] = Dual::new(r.dq[i], r.ddq[i]);
-            s[l.ddqr + i] = Dual::new(r.ddq[i], 0.0);
-            s[l.e + i] = Dual::new(x.q[i] - r.q[i], x.dq[i] - r.dq[i]);
-            s[l.de + i] = Dual::new(x.dq[i] - r.dq[i], ddq[i] - r.ddq[i]);
-            s[l.tau_max + i] = Dual::new(self.tau_max[i], 0.0);
-            s[l.b + i] = Dual::new(x.friction.map_or(0.0, |b| b[i]), 0.0);
-            for row in 0..n {
-                s[l.m + i * n + row] = Dual::new(x.dynamics.inertia[(row, i)], mdot[(row, i)]);
-            }
+        put(s, l.t, 1, |_| Dual::new(x.t_s, 1.0));
+        put(s, l.n, 1, |_| Dual::new(n as f64, 0.0));
+        put(s, l.q, n, |i| Dual::new(x.q[i], x.dq[i]));
+        put(s, l.dq, n, |i| Dual::new(x.dq[i], ddq[i]));
+        put(s, l.qr, n, |i| Dual::new(r.q[i], r.dq[i]));
+        put(s, l.dqr, n, |i| Dual::new(r.dq[i], r.ddq[i]));
+        put(s, l.ddqr, n, |i| Dual::new(r.ddq[i], 0.0));
+        put(s, l.e, n, |i| Dual::new(x.q[i] - r.q[i], x.dq[i] - r.dq[i]));
+        put(s, l.de, n, |i| {
+            Dual::new(x.dq[i] - r.dq[i], ddq[i] - r.ddq[i])
+        });
+        put(s, l.tau_max, n, |i| Dual::new(self.tau_max[i], 0.0));
+        put(s, l.b, n, |i| {
+            Dual::new(x.friction.map_or(0.0, |b| b[i]), 0.0)
+        });
+        if l.m.is_some() {
+            let mdot = x.inertia_rate();
+            put(s, l.m, n * n, |k| {
+                let (col, row) = (k / n, k % n);
+                Dual::new(x.dynamics.inertia[(row, col)], mdot[(row, col)])
+            });
         }
         for (name, values) in &self.declared {
             if let Some(at) = self.lyapunov.as_ref().and_then(|(p, _)| p.input(name)) {
@@ -307,9 +313,13 @@ impl<const N: usize> CustomLaw<N> {
     }
 }
 
-/// Where the standard inputs live in `program`'s scratch space.
+/// Where the standard inputs `program` reads live in its scratch space.
 fn layout_of(program: &Program) -> Layout {
-    let at = |name: &str| program.input(name).expect("an input of the symbols");
+    let at = |name: &str| {
+        program
+            .reads(name)
+            .then(|| program.input(name).expect("an input of the symbols"))
+    };
     Layout {
         t: at("t"),
         n: at("n"),
@@ -329,35 +339,47 @@ fn layout_of(program: &Program) -> Layout {
     }
 }
 
+/// Writes `n` values `f(i)` from slot `at`, when the text reads them.
+#[inline(always)]
+fn put<T: Copy>(s: &mut [T], at: Option<usize>, n: usize, f: impl Fn(usize) -> T) {
+    if let Some(at) = at {
+        for (i, slot) in s[at..at + n].iter_mut().enumerate() {
+            *slot = f(i);
+        }
+    }
+}
+
 impl<const N: usize> CustomLaw<N> {
-    /// Writes the inputs at `x` into `s`.
+    /// Writes the inputs the torque text reads at `x` into `s`.
     #[inline]
     fn write_inputs<T: Real>(&self, x: &LawInput<'_, T, N>, s: &mut [T]) {
         let (l, n) = (&self.layout, self.joints);
-        s[l.t] = T::splat(x.t_s);
-        s[l.n] = T::splat(n as f64);
-        for r in 0..n {
-            // h = C·dq + g over the arm's joints, in the order of `real::mat_vec`.
+        put(s, l.t, 1, |_| T::splat(x.t_s));
+        put(s, l.n, 1, |_| T::splat(n as f64));
+        // h = C·dq + g over the arm's joints, in the order of `real::mat_vec`.
+        put(s, l.h, n, |r| {
             let mut y = x.coriolis[0][r] * x.dq[0];
             for c in 1..n {
                 y = y + x.coriolis[c][r] * x.dq[c];
             }
-            s[l.h + r] = y + x.gravity[r];
-        }
-        for i in 0..n {
-            s[l.q + i] = x.q[i];
-            s[l.dq + i] = x.dq[i];
-            s[l.qr + i] = x.rq[i];
-            s[l.dqr + i] = x.rdq[i];
-            s[l.ddqr + i] = x.rddq[i];
-            s[l.e + i] = x.q[i] - x.rq[i];
-            s[l.de + i] = x.dq[i] - x.rdq[i];
-            s[l.g + i] = x.gravity[i];
-            s[l.tau_max + i] = T::splat(self.tau_max[i]);
-            s[l.b + i] = x.friction.map_or(T::zero(), |b| b[i]);
-            for r in 0..n {
-                s[l.m + i * n + r] = x.inertia[i][r];
-                s[l.c + i * n + r] = x.coriolis[i][r];
+            y + x.gravity[r]
+        });
+        put(s, l.q, n, |i| x.q[i]);
+        put(s, l.dq, n, |i| x.dq[i]);
+        put(s, l.qr, n, |i| x.rq[i]);
+        put(s, l.dqr, n, |i| x.rdq[i]);
+        put(s, l.ddqr, n, |i| x.rddq[i]);
+        put(s, l.e, n, |i| x.q[i] - x.rq[i]);
+        put(s, l.de, n, |i| x.dq[i] - x.rdq[i]);
+        put(s, l.g, n, |i| x.gravity[i]);
+        put(s, l.tau_max, n, |i| T::splat(self.tau_max[i]));
+        put(s, l.b, n, |i| x.friction.map_or(T::zero(), |b| b[i]));
+        // Column-major, the arm's n × n block.
+        for (at, m) in [(l.m, x.inertia), (l.c, x.coriolis)] {
+            if let Some(at) = at {
+                for (c, col) in m.iter().take(n).enumerate() {
+                    s[at + c * n..at + c * n + n].copy_from_slice(&col[..n]);
+                }
             }
         }
         for (at, values) in &self.params {
@@ -377,6 +399,13 @@ impl<const N: usize> ControlLaw<N> for CustomLaw<N> {
             out[..self.joints].copy_from_slice(tau);
             out
         })
+    }
+
+    fn explain_fault(&self, x: &ControlInput<'_, N>) -> Option<String> {
+        let input = x.law();
+        let mut s = vec![0.0; self.tau.slots()];
+        self.write_inputs(&input, &mut s);
+        self.tau.first_non_finite(&mut s)
     }
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {

@@ -5,7 +5,7 @@
 //! nominal case `V̇ = −ėᵀė` (eq. (18)). Note that `V` does not vanish at `e = 0`
 //! (`cosh 0 = 1`): its minimum is `½ 1ᵀα1`, as printed.
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 use crate::real::{gain_vec, mul, sub, Real};
@@ -34,6 +34,13 @@ impl<const N: usize> LyapunovCosh<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovCosh<N> {
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        use super::text::{TRACKING_FEEDFORWARD as FF, TRACKING_KINETIC as VK};
+        LawText::new(&format!("{FF} - sinh(e)*(alpha*cosh(e)) - de"))
+            .v(&format!("{VK} + 0.5*dot(cosh(e), alpha*cosh(e))"))
+            .diagonal("alpha", &self.alpha, joints, "N·m")
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let e = x.error();

@@ -13,7 +13,7 @@
 //! is cubic near `e = 0` (the seed's figures 6 and 9 end before the error is small).
 //! [`LogCoshVariant::Gradient`] uses the factor 2 and recovers `V̇ = −ėᵀė` for (20).
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
 use crate::real::{each, gain_vec, mul, scale, sub, Real};
@@ -60,6 +60,19 @@ pub(crate) fn log_cosh(x: f64) -> f64 {
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        use super::text::{TRACKING_FEEDFORWARD as FF, TRACKING_KINETIC as VK};
+        let factor = match self.variant {
+            LogCoshVariant::Printed => "",
+            LogCoshVariant::Gradient => "2*",
+        };
+        LawText::new(&format!(
+            "let lc = ln(cosh(e));\n{FF} - {factor}tanh(e)*(alpha*lc) - de"
+        ))
+        .v(&format!("let lc = ln(cosh(e));\n{VK} + dot(lc, alpha*lc)"))
+        .diagonal("alpha", &self.alpha, joints, "N·m")
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let e = x.error();

@@ -2,7 +2,7 @@
 //! `V = ½ ėᵀ M ė + eᵀ α e`, `τ = M θ̈_d + C θ̇_d + g − 2 α e − ė`.
 //! Consistent as printed (for symmetric `α`): nominal `V̇ = −ėᵀė`.
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::linalg::{Matrix, Vector};
 use crate::real::{gain_vec, scale, sub, Real};
 
@@ -18,6 +18,13 @@ pub struct LyapunovQuadratic<const N: usize> {
 }
 
 impl<const N: usize> ControlLaw<N> for LyapunovQuadratic<N> {
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        use super::text::{TRACKING_FEEDFORWARD as FF, TRACKING_KINETIC as VK};
+        LawText::new(&format!("{FF} - 2*alpha*e - de"))
+            .v(&format!("{VK} + dot(e, alpha*e)"))
+            .diagonal("alpha", &self.alpha, joints, "N·m")
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let ae = scale(2.0, &gain_vec(&self.alpha, &x.error()));

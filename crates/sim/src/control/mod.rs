@@ -28,6 +28,7 @@ mod pd_gravity;
 mod pid_gravity;
 mod sliding;
 mod super_twisting;
+mod text;
 
 pub use bounded_family::{
     bounded_f, bounded_f_derivative, bounded_f_peak, BoundedFamily, GainShape, StrictBound,
@@ -43,6 +44,7 @@ pub use pd_gravity::PdGravity;
 pub use pid_gravity::PidGravity;
 pub use sliding::{Sliding, Switch};
 pub use super_twisting::SuperTwisting;
+pub use text::LawText;
 
 use serde::{Deserialize, Serialize};
 
@@ -263,6 +265,20 @@ pub trait ControlLaw<const N: usize> {
     fn sliding_surface(&self, _x: &ControlInput<'_, N>) -> Option<Vector<N>> {
         None
     }
+
+    /// Why the torque at `x` is not finite, in the law's own terms (a law written as text
+    /// names the sub-expression); `None` when it has nothing to add to the joint and time.
+    fn explain_fault(&self, x: &ControlInput<'_, N>) -> Option<String> {
+        let _ = x;
+        None
+    }
+
+    /// The law, gains as they are, written in the law language for an arm of `joints`
+    /// joints (the app's "edit as text"): the same run; or why it has no text.
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        let _ = joints;
+        Err("this law has no form in the law language".into())
+    }
 }
 
 /// What the rest of Brazo knows of a law without building it: one constant in the law's
@@ -463,5 +479,13 @@ impl<const N: usize> ControlLaw<N> for Controller<N> {
     #[inline]
     fn sliding_surface(&self, x: &ControlInput<'_, N>) -> Option<Vector<N>> {
         dispatch!(self, law => law.sliding_surface(x))
+    }
+
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        dispatch!(self, law => law.as_text(joints))
+    }
+
+    fn explain_fault(&self, x: &ControlInput<'_, N>) -> Option<String> {
+        dispatch!(self, law => law.explain_fault(x))
     }
 }

@@ -3,7 +3,7 @@
 //! is the classical `K_p q̃ − K_v q̇ + g`). Energy function (Takegaki–Arimoto, seed 003 ref. [23]):
 //! `V = ½ q̇ᵀ M q̇ + ½ q̃ᵀ K_p q̃`; nominal `V̇ = −q̇ᵀ (K_v + B) q̇` for a setpoint.
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::linalg::Vector;
 use crate::real::{arr, each, Real};
 
@@ -21,6 +21,14 @@ pub struct PdGravity<const N: usize> {
 }
 
 impl<const N: usize> ControlLaw<N> for PdGravity<N> {
+    /// `-kp*e - kv*de + g`: the same products and sums (`K_p q̃ = −K_p e` exactly).
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        Ok(LawText::new("-kp*e - kv*de + g")
+            .v("0.5*dot(dq, M*dq) + 0.5*dot(e, kp*e)")
+            .gain("kp", &self.kp, joints, "N·m/rad")
+            .gain("kv", &self.kv, joints, "N·m·s/rad"))
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let (kp, kv) = (arr(&self.kp), arr(&self.kv));

@@ -14,7 +14,7 @@
 //! ([`super::PdGravity`]); this law adds the integral that removes a constant error (a
 //! gravity model that is wrong, a `[plant]` payload, a constant `[disturbance]`).
 
-use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, Lyapunov};
+use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, LawText, Lyapunov};
 use crate::error::ConfigError;
 use crate::linalg::Vector;
 use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
@@ -44,6 +44,14 @@ impl<const N: usize> PidGravity<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for PidGravity<N> {
+    fn as_text(&self, _joints: usize) -> Result<LawText, String> {
+        Err(
+            "this law has a state of its own (an integral), which a law written as text \
+             does not have"
+                .into(),
+        )
+    }
+
     const STATEFUL: bool = true;
 
     #[inline(always)]

@@ -9,7 +9,7 @@
 //! control; `sat(S/φ)` and `tanh(S/φ)` give a boundary layer of width `φ` (the seed's
 //! recommendation in its conclusions).
 
-use super::{ControlInput, ControlLaw, LawInput, Lyapunov};
+use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
 use crate::real::{add, diag, each, sub, Real};
@@ -66,6 +66,26 @@ impl<const N: usize> Sliding<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for Sliding<N> {
+    fn as_text(&self, joints: usize) -> Result<LawText, String> {
+        let (switch, phi) = match self.switch {
+            Switch::Sign => ("sign(s)", None),
+            Switch::Sat { phi } => ("sat(s, phi)", Some(phi)),
+            Switch::Tanh { phi } => ("tanh(s/phi)", Some(phi)),
+        };
+        let tau = format!(
+            "let s = lambda*e + de;  # the surface (33)\n\
+             M*(ddqr - lambda*de - k*{switch}) + g + C*dq + B*dq"
+        );
+        let mut t = LawText::new(&tau)
+            .v("let s = lambda*e + de;\n0.5*dot(s, s)")
+            .gain("lambda", &self.lambda, joints, "1/s")
+            .gain("k", &self.k, joints, "rad/s²");
+        if let Some(phi) = phi {
+            t = t.param("phi", &[phi], "rad/s");
+        }
+        Ok(t)
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let de = x.error_rate();

@@ -16,7 +16,7 @@
 //! `V` is not differentiable at `S = 0`: there the `∂V/∂S` term of that joint is left out
 //! (a set of zero measure in time, except once on the surface, where `Ṡ = 0` too).
 
-use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, Lyapunov};
+use super::{Build, ControlInput, ControlLaw, LawInput, LawSpec, LawText, Lyapunov};
 use crate::error::ConfigError;
 use crate::linalg::Vector;
 use crate::params::{DefaultRule as D, ParamSpec, Range, Shape};
@@ -53,6 +53,14 @@ impl<const N: usize> SuperTwisting<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for SuperTwisting<N> {
+    fn as_text(&self, _joints: usize) -> Result<LawText, String> {
+        Err(
+            "this law has a state of its own (an integral), which a law written as text \
+             does not have"
+                .into(),
+        )
+    }
+
     const STATEFUL: bool = true;
 
     #[inline(always)]

@@ -237,8 +237,21 @@ pub(super) fn run<T: Num>(op: &Op, s: &mut [T]) {
             }
         }
         Op::Bin { f, a, b, dst, len } => {
-            for k in 0..len {
-                s[dst + k] = T::bin(f, s[a.at + k * a.step], s[b.at + k * b.step]);
+            // The four arithmetic operators get a loop each (no choice per entry).
+            macro_rules! each {
+                (|$x:ident, $y:ident| $e:expr) => {
+                    for k in 0..len {
+                        let ($x, $y) = (s[a.at + k * a.step], s[b.at + k * b.step]);
+                        s[dst + k] = $e;
+                    }
+                };
+            }
+            match f {
+                Bin::Add => each!(|x, y| x + y),
+                Bin::Sub => each!(|x, y| x - y),
+                Bin::Mul => each!(|x, y| x * y),
+                Bin::Div => each!(|x, y| x / y),
+                _ => each!(|x, y| T::bin(f, x, y)),
             }
         }
         Op::Clamp {

@@ -10,6 +10,7 @@
 //! `matrix * vector` and `matrix * matrix`, the products.
 
 mod eval;
+mod fault;
 mod parse;
 
 pub use eval::Dual;
@@ -244,6 +245,10 @@ impl Symbols {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
     ops: Vec<Op>,
+    /// Where in the text each operation comes from.
+    at: Vec<Pos>,
+    /// The text (for a run-time fault's excerpt).
+    source: String,
     inputs: Vec<(String, Val)>,
     read: Vec<String>,
     out: usize,
@@ -253,6 +258,8 @@ pub struct Program {
 
 struct Compiler<'a> {
     ops: Vec<Op>,
+    /// Where each operation comes from: the node that emitted it.
+    at: Vec<Pos>,
     slots: usize,
     names: HashMap<String, Val>,
     symbols: &'a Symbols,
@@ -363,7 +370,15 @@ impl Compiler<'_> {
         }
     }
 
+    /// Compiles `node`; its own operations (those its children did not emit) are marked as
+    /// coming from its place in the text.
     fn node(&mut self, node: &Node) -> Result<Val, ExprError> {
+        let v = self.node_ops(node);
+        self.at.resize(self.ops.len(), node.pos);
+        v
+    }
+
+    fn node_ops(&mut self, node: &Node) -> Result<Val, ExprError> {
         let pos = node.pos;
         match &node.expr {
             Expr::Num(v) => {
@@ -660,6 +675,7 @@ impl Program {
         let parsed = parse::parse(text)?;
         let mut c = Compiler {
             ops: Vec::new(),
+            at: Vec::new(),
             slots: 0,
             names: HashMap::new(),
             symbols,
@@ -682,8 +698,11 @@ impl Program {
             c.names.insert(name.clone(), v);
         }
         let out = c.node(&parsed.value)?;
+        c.at.resize(c.ops.len(), parsed.value.pos);
         Ok(Program {
             ops: c.ops,
+            at: c.at,
+            source: text.to_string(),
             inputs,
             read: c.read,
             out: out.at,

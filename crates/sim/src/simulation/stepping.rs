@@ -360,12 +360,25 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     #[cold]
     #[inline(never)]
     fn diverged(&self, t_s: f64, joint: usize, quantity: &'static str, value: f64) -> SimError {
-        let advice = match self.stiffness() {
+        let mut advice = match self.stiffness() {
             Some(est) => est.advice(self.settings.step_s, self.settings.control_period_steps, self.settings.integrator),
             None => "The closed-loop Jacobian could not be estimated at the last good state; reduce step_s \
                      or the gains."
                 .to_string(),
         };
+        if quantity == "torque" {
+            // The law's own account of its non-finite command (a law written as text names
+            // the sub-expression), at the state where the run stopped.
+            let (t, x) = (self.time_s(), &self.state);
+            let dynamics = self.robot.dynamics(&x.q, &x.dq);
+            let reference = self.reference.sample(t);
+            if let Some(why) = self
+                .controller
+                .explain_fault(&self.input(t, x, &reference, &dynamics))
+            {
+                advice = format!("{why}. {advice}");
+            }
+        }
         SimError::Diverged {
             t_s,
             step: self.step,
@@ -384,16 +397,25 @@ enum Failure {
     Diverged(f64, (usize, &'static str, f64)),
 }
 
-/// The first joint whose command or acceleration is not finite: the joint, which of the two
-/// and its value.
+/// The first joint whose command is not finite (the cause: one joint's NaN torque makes
+/// every coupled joint's acceleration NaN), else the first whose acceleration is not: the
+/// joint, which of the two and its value.
 #[inline(always)]
 fn torque_fault<const N: usize>(e: &Evaluation<N>) -> Option<(usize, &'static str, f64)> {
-    let i = (0..N).find(|&i| !finite(e.tau_cmd[i]) || !finite(e.ddq[i]))?;
-    Some(if e.tau_cmd[i].is_finite() {
-        (i, "acceleration", e.ddq[i])
-    } else {
-        (i, "torque", e.tau_cmd[i])
-    })
+    if (0..N).all(|i| finite(e.tau_cmd[i]) && finite(e.ddq[i])) {
+        return None;
+    }
+    fault_of(e)
+}
+
+#[cold]
+#[inline(never)]
+fn fault_of<const N: usize>(e: &Evaluation<N>) -> Option<(usize, &'static str, f64)> {
+    if let Some(i) = (0..N).find(|&i| !finite(e.tau_cmd[i])) {
+        return Some((i, "torque", e.tau_cmd[i]));
+    }
+    let i = (0..N).find(|&i| !finite(e.ddq[i]))?;
+    Some((i, "acceleration", e.ddq[i]))
 }
 
 /// The first joint whose angle or speed is not finite or past `bounds`.
