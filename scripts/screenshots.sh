@@ -37,6 +37,8 @@ shot seeds 1280x800 --seeds "Table 5" --frames 80
 # Seed 003's 3-DOF arm in 3-D, and its Figures 1-2 panel with the same parameters.
 shot arm3d 1280x800 --scenario seed003_table2_tau_so --prerun-s 2 --frames 30
 shot figures 1280x800 --scenario seed003_table2_tau_a --figures --frames 30
+# The user's own law: PD + gravity typed as text, its energy function V and V̇ computed.
+shot law_editor 1280x800 --scenario custom_pd_gravity --law-editor --prerun-s 3 --frames 30
 # A phone held upright: the views first, the controls behind the bar.
 shot phone 390x844 --scenario feeding_circle --prerun-s 6 --frames 30
 echo "screenshots written to $OUT"

@@ -199,6 +199,19 @@ pub fn first_gain(
 #[derive(Clone, Debug, Default)]
 pub struct ControlsState {
     pub preset: Option<usize>,
+    /// What the controller section asked of the law editor (the side panel passes it on).
+    pub law_editor: LawEditorRequest,
+}
+
+/// A request of the controller section to the law editor.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LawEditorRequest {
+    #[default]
+    None,
+    /// Open its window.
+    Open,
+    /// Turn the running built-in law into its text, and open the window.
+    AsText,
 }
 
 /// The whole side panel.
@@ -214,7 +227,7 @@ pub fn controls_ui(ui: &mut Ui, state: &mut ControlsState, runner: &mut Runner) 
         scenario_ui(ui, state, runner, &mut edit);
         preset_chosen = state.preset != preset_before;
         ui.separator();
-        controller_ui(ui, runner, &mut edit);
+        controller_ui(ui, runner, &mut edit, &mut state.law_editor);
         ui.separator();
         egui::CollapsingHeader::new("Initial conditions")
             .default_open(true)

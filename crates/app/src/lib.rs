@@ -21,6 +21,7 @@ pub mod controls;
 pub mod functions_panel;
 pub mod gpu;
 pub mod jobs;
+pub mod law_editor;
 pub mod mini_plot;
 pub mod panels;
 pub mod persist;
@@ -137,7 +138,10 @@ impl BrazoApp {
         let runner = Runner::new(scenario).map_err(|e| e.to_string())?;
         Ok(Self {
             runner,
-            controls: ControlsState { preset },
+            controls: ControlsState {
+                preset,
+                ..Default::default()
+            },
             views: views::Views::default(),
             tools: tools::Tools::default(),
             realtime: true,
@@ -277,6 +281,9 @@ impl BrazoApp {
                         self.load_scenario(*sc);
                     }
                     tools::ToolAction::Seed(load) => self.load_seed_item(load),
+                    tools::ToolAction::Retune(config) => {
+                        self.runner.apply(runner::Edit::Retune(*config));
+                    }
                 }
             }
             let cx = tools::ToolContext {

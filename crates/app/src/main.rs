@@ -1,5 +1,5 @@
 //! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
-//! [--seeds [ITEM]] [--figures] [--roa] [--link URL] [--no-restore] [--size WxH]
+//! [--seeds [ITEM]] [--figures] [--roa] [--law-editor] [--link URL] [--no-restore] [--size WxH]
 //! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] [--export-csv OUT.csv]]`.
 //!
 //! Without `--scenario`, `--compare`, `--link` or `--frames`, the setup of the last session is
@@ -45,12 +45,13 @@ mod native {
         seeds: Option<Option<String>>,
         figures: bool,
         roa: bool,
+        law_editor: bool,
     }
 
     const USAGE: &str =
         "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
-                         [--seeds [ITEM]] [--figures] [--roa] [--link URL] [--no-restore] [--size WxH] \
+                         [--seeds [ITEM]] [--figures] [--roa] [--law-editor] [--link URL] [--no-restore] [--size WxH] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] \
                          [--export-csv OUT.csv]]";
 
@@ -72,6 +73,7 @@ mod native {
             seeds: None,
             figures: false,
             roa: false,
+            law_editor: false,
         };
         let mut it = std::env::args().skip(1).peekable();
         while let Some(a) = it.next() {
@@ -123,6 +125,7 @@ mod native {
                 "--stats" => args.stats = true,
                 "--figures" => args.figures = true,
                 "--roa" => args.roa = true,
+                "--law-editor" => args.law_editor = true,
                 "-h" | "--help" => return Err(USAGE.into()),
                 other => return Err(format!("unknown argument {other}\n{USAGE}")),
             }
@@ -300,6 +303,9 @@ mod native {
         }
         if args.roa {
             app.tools.open::<brazo_app::roa::RoaUi>();
+        }
+        if args.law_editor {
+            app.tools.open::<brazo_app::law_editor::LawEditorUi>();
         }
         app.screenshot = s.plan;
         app.on_exit_stats = Some(s.stats_out);

@@ -309,6 +309,12 @@ pub fn scannable_keys(scenario: &Scenario) -> Vec<(String, ParamSpec)> {
             out.push((format!("{section}.{}", s.key), *s));
         }
     }
+    for name in scenario.controller.param.keys() {
+        let key = format!("{}{name}", brazo_sim::compare::USER_PARAM);
+        if let Some(s) = brazo_sim::compare::declaration(scenario, &key) {
+            out.push((key, s));
+        }
+    }
     for (section, s) in brazo_sim::scenario::RUN_PARAMS {
         if numeric(s) && !section.is_empty() && s.key != "torque_limit_nm" {
             out.push((format!("{section}.{}", s.key), *s));

@@ -18,6 +18,14 @@ impl BrazoApp {
             .default_open(true)
             .show(ui, |ui| self.compare_section(ui));
         controls::controls_ui(ui, &mut self.controls, &mut self.runner);
+        let request = std::mem::take(&mut self.controls.law_editor);
+        if request != controls::LawEditorRequest::None {
+            if let Some(editor) = self.tools.get_mut::<crate::law_editor::LawEditorUi>() {
+                editor.open = true;
+                editor.as_text_asked |= request == controls::LawEditorRequest::AsText;
+            }
+            ui.ctx().request_repaint();
+        }
     }
 
     /// The bar of a narrow window (a phone): the controls' toggle and the run's buttons,

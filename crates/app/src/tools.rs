@@ -12,6 +12,7 @@ use std::time::Duration;
 use brazo_sim::Scenario;
 
 use crate::functions_panel::{self, FunctionsUi};
+use crate::law_editor::{self, LawEditorUi};
 use crate::roa::{self, RoaUi};
 use crate::runner::Runner;
 use crate::scan::{self, ScanUi};
@@ -32,6 +33,8 @@ pub enum ToolAction {
     Load(Box<Scenario>),
     /// Load what a Seeds item names.
     Seed(brazo_sim::seeds::Load),
+    /// Retune the run's law live, as a slider does (the law editor's valid edit).
+    Retune(Box<brazo_sim::control::ControllerConfig>),
 }
 
 /// When a tool's background work wants the next frame.
@@ -98,6 +101,7 @@ impl Default for Tools {
             Box::new(SeedsUi::default()),
             Box::new(ScanUi::default()),
             Box::new(RoaUi::default()),
+            Box::new(LawEditorUi::default()),
             Box::new(HelpUi::default()),
             Box::new(FunctionsUi::default()),
         ])
@@ -180,6 +184,28 @@ impl Tools {
             }
         }
         (actions, repaint)
+    }
+}
+
+impl ToolWindow for LawEditorUi {
+    fn launcher(&self) -> Launcher {
+        Launcher {
+            label: "Your own law…",
+            hint: "type a control law and its Lyapunov candidate V (V̇ computed), or turn the running law into text; each valid edit retunes the run live",
+        }
+    }
+
+    fn is_open(&self) -> bool {
+        self.open
+    }
+
+    fn set_open(&mut self, open: bool) {
+        self.open = open;
+    }
+
+    fn show(&mut self, ctx: &egui::Context, cx: &ToolContext<'_>) -> Option<ToolAction> {
+        law_editor::law_editor_window(ctx, self, cx.runner)
+            .map(|config| ToolAction::Retune(Box::new(config)))
     }
 }
 

@@ -389,7 +389,10 @@ mod tests {
         let mut tools = crate::tools::Tools::default();
         tools.open::<crate::roa::RoaUi>();
         assert!(tools.get::<crate::roa::RoaUi>().is_some_and(|r| r.open));
-        assert_eq!(tools.open_states(), [false, false, true, false, false]);
+        assert_eq!(
+            tools.open_states(),
+            [false, false, true, false, false, false]
+        );
     }
 
     #[test]

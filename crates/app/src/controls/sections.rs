@@ -158,7 +158,70 @@ pub fn fit_to_robot(scenario: &Scenario, model: RobotModel) -> (Scenario, Vec<St
     (s, notes)
 }
 
-pub(super) fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<Edit>) {
+/// The sliders of the parameters a law written as text declares: one a value (one a joint for
+/// a list), over `[min, max]` as declared (a declared bound is a hard one: the law refuses a
+/// value outside it), logarithmic when `max/min ≥ 100`; whether any moved.
+fn declared_params_ui(ui: &mut Ui, c: &mut ControllerConfig) -> bool {
+    let mut changed = false;
+    for (name, p) in c.param.iter_mut() {
+        let values: Vec<f64> = match &p.value {
+            ParamValue::Number(v) => vec![*v],
+            ParamValue::List(l) => l.clone(),
+            _ => continue,
+        };
+        let top = values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let lo = p.min.unwrap_or(if values.iter().any(|v| *v < 0.0) {
+            -10.0 * top
+        } else {
+            0.0
+        });
+        let hi = p.max.unwrap_or((10.0 * top).max(lo + 1.0));
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            continue;
+        }
+        let log = lo >= 0.0 && (lo == 0.0 || hi / lo >= 100.0);
+        let unit = p.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
+        let mut shown = values.clone();
+        let mut any = false;
+        for (j, v) in shown.iter_mut().enumerate() {
+            let label = if values.len() == 1 {
+                name.clone()
+            } else {
+                format!("{name}[{}]", j + 1)
+            };
+            let response = ui
+                .add(
+                    Slider::new(v, lo..=hi)
+                        .text(&label)
+                        .suffix(&unit)
+                        .logarithmic(log)
+                        .smallest_positive((hi * 1e-6).max(1e-12))
+                        .clamping(egui::SliderClamping::Always)
+                        .custom_formatter(|v, _| significant(v)),
+                )
+                .on_hover_text(format!(
+                    "declared under [controller.param.{name}]: {lo} to {hi}{unit}"
+                ));
+            remember_rect(ui, &label, response.rect);
+            any |= response.changed();
+        }
+        if any {
+            p.value = match shown.as_slice() {
+                [one] => ParamValue::Number(*one),
+                l => ParamValue::List(l.to_vec()),
+            };
+            changed = true;
+        }
+    }
+    changed
+}
+
+pub(super) fn controller_ui(
+    ui: &mut Ui,
+    runner: &mut Runner,
+    edit: &mut Option<Edit>,
+    editor: &mut LawEditorRequest,
+) {
     let context = runner.session.default_context();
     let n = runner.session.dof();
     let current = runner.scenario().controller.clone();
@@ -204,6 +267,22 @@ pub(super) fn controller_ui(ui: &mut Ui, runner: &mut Runner, edit: &mut Option<
         &context,
         skip,
     );
+    if kind == ControllerKind::Custom {
+        changed |= declared_params_ui(ui, &mut c);
+        if ui
+            .button("Edit the law's text…")
+            .on_hover_text("τ, V and the parameters in the law editor")
+            .clicked()
+        {
+            *editor = LawEditorRequest::Open;
+        }
+    } else if ui
+        .small_button("Edit as text…")
+        .on_hover_text("this law, gains as they are, written in the law language (the law editor)")
+        .clicked()
+    {
+        *editor = LawEditorRequest::AsText;
+    }
     if let Some(a) = alternatives {
         let mut on = explicit;
         if ui.checkbox(&mut on, a.switch_label).changed() {
