@@ -106,21 +106,23 @@ impl Cond for bool {
     }
 }
 
-/// [`Real::with_scratch`] for a type with a thread-local `Vec` of its own: the buffer is
-/// taken out while `f` runs, so a nested call gets a fresh one instead of a borrow panic.
+/// [`Real::with_scratch`] for a type with a thread-local `Vec` of its own, borrowed while `f`
+/// runs; a nested call (the buffer in use) gets a fresh one instead of a borrow panic.
 macro_rules! scratch_of {
     ($t:ty, $zero:expr) => {
         fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R {
             thread_local! {
                 static SCRATCH: core::cell::RefCell<Vec<$t>> = const { core::cell::RefCell::new(Vec::new()) };
             }
-            let mut buf = SCRATCH.with(|s| s.take());
-            if buf.len() < len {
-                buf.resize(len, $zero);
-            }
-            let out = f(&mut buf[..len]);
-            SCRATCH.with(|s| s.replace(buf));
-            out
+            SCRATCH.with(|s| match s.try_borrow_mut() {
+                Ok(mut buf) => {
+                    if buf.len() < len {
+                        buf.resize(len, $zero);
+                    }
+                    f(&mut buf[..len])
+                }
+                Err(_) => f(&mut vec![$zero; len]),
+            })
         }
     };
 }

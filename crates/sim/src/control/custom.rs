@@ -241,7 +241,7 @@ impl<const N: usize> CustomLaw<N> {
         let declared = params.to_vec();
         let params = params
             .iter()
-            .map(|(name, values)| (program.input(name).expect("declared"), values.clone()))
+            .filter_map(|(name, values)| Some((program.input(name)?, values.clone())))
             .collect();
         Ok(Self {
             tau: Arc::new(program),

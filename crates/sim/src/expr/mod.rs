@@ -238,6 +238,11 @@ impl Symbols {
         self.names.push((name.to_string(), shape));
         self
     }
+
+    /// Whether `name` is one of them.
+    fn has(&self, name: &str) -> bool {
+        self.names.iter().any(|(n, _)| n == name)
+    }
 }
 
 /// A compiled text: evaluate it with [`Program::eval`] after writing its inputs at
@@ -257,6 +262,9 @@ pub struct Program {
 }
 
 struct Compiler<'a> {
+    /// The inputs the text reads, each given its slots when first read (an input the text
+    /// does not read takes no slot and is not written).
+    inputs: Vec<(String, Val)>,
     ops: Vec<Op>,
     /// Where each operation comes from: the node that emitted it.
     at: Vec<Pos>,
@@ -309,8 +317,31 @@ impl Compiler<'_> {
         v
     }
 
+    /// The input `name`'s slots (given them at its first read); `None` for a name that is
+    /// no input.
+    fn input_val(&mut self, name: &str) -> Option<Val> {
+        if let Some((_, v)) = self.inputs.iter().find(|(n, _)| n == name) {
+            return Some(*v);
+        }
+        let shape = self.symbols.names.iter().find(|(n, _)| n == name)?.1;
+        let v = self.alloc(shape);
+        self.inputs.push((name.to_string(), v));
+        Some(v)
+    }
+
+    /// A `let`'s value or an input, by name.
+    fn lookup(&mut self, name: &str) -> Option<Val> {
+        if let Some(v) = self.names.get(name).copied() {
+            return Some(v);
+        }
+        let v = self.input_val(name)?;
+        self.read(name);
+        Some(v)
+    }
+
     fn known_names(&self) -> Vec<String> {
         let mut all: Vec<String> = self.names.keys().cloned().collect();
+        all.extend(self.symbols.names.iter().map(|(n, _)| n.clone()));
         all.extend(UNARY.iter().map(|(n, _)| n.to_string()));
         all.extend(BINARY.iter().map(|(n, _)| n.to_string()));
         all.extend(OTHER.iter().map(|(n, _)| n.to_string()));
@@ -334,16 +365,16 @@ impl Compiler<'_> {
 
     /// `name`, or `name` + a 1-based joint number of a vector input (`q1`, `e2`).
     fn name(&mut self, name: &str, pos: Pos) -> Result<Val, ExprError> {
-        if let Some(v) = self.names.get(name).copied() {
-            self.read(name);
+        if let Some(v) = self.lookup(name) {
             return Ok(v);
         }
         let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
         if digits > 0 && digits < name.len() {
             let (stem, num) = name.split_at(name.len() - digits);
-            if let (Some(v), Ok(k)) = (self.names.get(stem).copied(), num.parse::<usize>()) {
-                self.read(stem);
-                return self.entry(v, k, &format!("`{stem}`"), pos);
+            if let Ok(k) = num.parse::<usize>() {
+                if let Some(v) = self.lookup(stem) {
+                    return self.entry(v, k, &format!("`{stem}`"), pos);
+                }
             }
         }
         Err(self.unknown(name, pos))
@@ -562,7 +593,7 @@ impl Compiler<'_> {
             return self.elementwise(*f, a, b, &format!("`{name}`"), pos);
         }
         let Some((_, want)) = OTHER.iter().find(|(n, _)| *n == name) else {
-            return Err(if self.names.contains_key(name) {
+            return Err(if self.names.contains_key(name) || self.symbols.has(name) {
                 error(pos, format!("`{name}` is a value, not a function"))
             } else {
                 self.unknown(name, pos)
@@ -674,6 +705,7 @@ impl Program {
         }
         let parsed = parse::parse(text)?;
         let mut c = Compiler {
+            inputs: Vec::new(),
             ops: Vec::new(),
             at: Vec::new(),
             slots: 0,
@@ -681,14 +713,8 @@ impl Program {
             symbols,
             read: Vec::new(),
         };
-        let mut inputs = Vec::new();
-        for (name, shape) in &c.symbols.names {
-            let v = c.alloc(*shape);
-            c.names.insert(name.clone(), v);
-            inputs.push((name.clone(), v));
-        }
         for (name, pos, value) in &parsed.lets {
-            if c.names.contains_key(name) || is_function(name) {
+            if c.names.contains_key(name) || c.symbols.has(name) || is_function(name) {
                 return Err(error(
                     *pos,
                     format!("`{name}` is taken: give the `let` another name"),
@@ -703,7 +729,7 @@ impl Program {
             ops: c.ops,
             at: c.at,
             source: text.to_string(),
-            inputs,
+            inputs: c.inputs,
             read: c.read,
             out: out.at,
             shape: out.shape,
@@ -726,7 +752,8 @@ impl Program {
         self.slots
     }
 
-    /// Where input `name`'s values go in the scratch space (`None` for a name not given).
+    /// Where input `name`'s values go in the scratch space (`None` for a name not given, or
+    /// one the text does not read: it has no slots).
     pub fn input(&self, name: &str) -> Option<usize> {
         self.inputs
             .iter()

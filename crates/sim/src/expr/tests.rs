@@ -36,7 +36,7 @@ fn eval(text: &str) -> Vec<f64> {
     let p = Program::compile(text, &symbols()).unwrap_or_else(|e| panic!("{text}: {e}"));
     let mut s = vec![0.0; p.slots()];
     for (name, values) in INPUTS {
-        let at = p.input(name).expect("input");
+        let Some(at) = p.input(name) else { continue };
         s[at..at + values.len()].copy_from_slice(values);
     }
     p.eval(&mut s).to_vec()
@@ -176,7 +176,7 @@ fn lanes_compute_what_f64_computes_bit_for_bit() {
     let mut lanes = vec![F::zero(); p.slots()];
     let mut scalars = vec![vec![0.0; p.slots()]; LANES];
     for (name, values) in INPUTS {
-        let at = p.input(name).expect("input");
+        let Some(at) = p.input(name) else { continue };
         for (k, v) in values.iter().enumerate() {
             for (l, s) in scalars.iter_mut().enumerate() {
                 let x = v * (1.0 + 0.1 * l as f64) - 0.05 * l as f64;
@@ -197,7 +197,7 @@ fn lanes_compute_what_f64_computes_bit_for_bit() {
 fn duals(p: &Program, values: &[(&str, &[f64], &[f64])]) -> Vec<Dual> {
     let mut s = vec![Dual::new(0.0, 0.0); p.slots()];
     for (name, v, d) in values {
-        let at = p.input(name).expect("input");
+        let Some(at) = p.input(name) else { continue };
         for k in 0..v.len() {
             s[at + k] = Dual::new(v[k], d[k]);
         }
@@ -248,12 +248,14 @@ fn every_function_differentiates_as_a_finite_difference_says() {
         let at = |t: f64| {
             let mut s = vec![Dual::new(0.0, 0.0); p.slots()];
             for (name, values) in INPUTS {
-                let a = p.input(name).expect("input");
+                let Some(a) = p.input(name) else { continue };
                 for (k, v) in values.iter().enumerate() {
                     s[a + k] = Dual::new(*v, 0.0);
                 }
             }
-            s[p.input("t").expect("t")] = Dual::new(t, 1.0);
+            if let Some(at) = p.input("t") {
+                s[at] = Dual::new(t, 1.0);
+            }
             p.eval_dual(&mut s).to_vec()
         };
         for t in [0.35, 0.45] {
