@@ -162,8 +162,8 @@ pub struct CustomLaw<const N: usize> {
     lyapunov: Option<(Arc<Program>, Layout)>,
     /// The parameters as declared (name, values).
     declared: Vec<(String, Vec<f64>)>,
-    /// Each parameter's slot and values (one: a scalar; `n`: one a joint).
-    params: Vec<(usize, Vec<f64>)>,
+    /// Each read parameter's value by slot (a list's entries one a slot).
+    params: Vec<(usize, f64)>,
     joints: usize,
     tau_max: Vec<f64>,
 }
@@ -241,7 +241,8 @@ impl<const N: usize> CustomLaw<N> {
         let declared = params.to_vec();
         let params = params
             .iter()
-            .filter_map(|(name, values)| Some((program.input(name)?, values.clone())))
+            .filter_map(|(name, values)| Some((program.input(name)?, values)))
+            .flat_map(|(at, values)| values.iter().enumerate().map(move |(k, v)| (at + k, *v)))
             .collect();
         Ok(Self {
             tau: Arc::new(program),
@@ -382,10 +383,8 @@ impl<const N: usize> CustomLaw<N> {
                 }
             }
         }
-        for (at, values) in &self.params {
-            for (k, v) in values.iter().enumerate() {
-                s[at + k] = T::splat(*v);
-            }
+        for &(at, v) in &self.params {
+            s[at] = T::splat(v);
         }
     }
 }
@@ -396,7 +395,10 @@ impl<const N: usize> ControlLaw<N> for CustomLaw<N> {
             self.write_inputs(x, s);
             let tau = self.tau.eval(s);
             let mut out = [T::zero(); N];
-            out[..self.joints].copy_from_slice(tau);
+            // Entry by entry: a slice copy of a few numbers is a call to memcpy.
+            for (o, t) in out.iter_mut().zip(tau) {
+                *o = *t;
+            }
             out
         })
     }

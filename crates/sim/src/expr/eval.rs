@@ -227,6 +227,7 @@ impl Num for Dual {
     }
 }
 
+#[inline(always)]
 pub(super) fn run<T: Num>(op: &Op, s: &mut [T]) {
     match *op {
         Op::Const { dst, value } => s[dst] = T::constant(value),
