@@ -278,30 +278,14 @@ impl LawEditorUi {
             return action;
         }
         let mut changed = false;
-        let label = ui.label(RichText::new("τ = (one entry a joint)").strong());
-        changed |= ui
-            .add(
-                TextEdit::multiline(&mut self.draft.tau)
-                    .code_editor()
-                    .desired_rows(4)
-                    .desired_width(f32::INFINITY)
-                    .id_salt("law tau"),
-            )
-            .labelled_by(label.id)
-            .changed();
+        changed |= code_field(ui, "τ = (one entry a joint)", &mut self.draft.tau, 4);
         self.error_ui(ui, &Field::Tau);
-        let label =
-            ui.label(RichText::new("V = (optional Lyapunov candidate; V̇ is computed)").strong());
-        changed |= ui
-            .add(
-                TextEdit::multiline(&mut self.draft.v)
-                    .code_editor()
-                    .desired_rows(2)
-                    .desired_width(f32::INFINITY)
-                    .id_salt("law v"),
-            )
-            .labelled_by(label.id)
-            .changed();
+        changed |= code_field(
+            ui,
+            "V = (optional Lyapunov candidate; V̇ is computed)",
+            &mut self.draft.v,
+            2,
+        );
         self.error_ui(ui, &Field::V);
         ui.label(RichText::new("Parameters (a slider each in the side panel)").strong());
         changed |= self.params_ui(ui);
@@ -378,6 +362,20 @@ impl LawEditorUi {
         }
         changed
     }
+}
+
+/// A text of the law under its title, in the code font; whether it changed.
+fn code_field(ui: &mut Ui, title: &str, text: &mut String, rows: usize) -> bool {
+    let label = ui.label(RichText::new(title).strong());
+    ui.add(
+        TextEdit::multiline(text)
+            .code_editor()
+            .desired_rows(rows)
+            .desired_width(f32::INFINITY)
+            .id_salt(title),
+    )
+    .labelled_by(label.id)
+    .changed()
 }
 
 const LANGUAGE_HELP: &str = "Symbols: t; q, dq; the reference qr, dqr, ddqr; e = q − qr, \
