@@ -10,6 +10,16 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "double_pendulum",
         include_str!("../../../assets/robots/double_pendulum.urdf"),
     ),
+    // The seeds' three arms, written as URDF here (their closed forms' parameters).
+    (
+        "planar2",
+        include_str!("../../../assets/robots/planar2.urdf"),
+    ),
+    (
+        "cicese2",
+        include_str!("../../../assets/robots/cicese2.urdf"),
+    ),
+    ("buap3", include_str!("../../../assets/robots/buap3.urdf")),
 ];
 
 /// The URDF text of the bundled arm `name`.

@@ -176,13 +176,15 @@ pub struct MetricsAccumulator<const N: usize> {
     peak_cmd: [f64; N],
     saturated: [u64; N],
     reach_s: [Option<f64>; N],
-    prev_s: Option<[f64; N]>,
+    /// The last sample's sliding surface (read only once `has_surface`: a sample had one).
+    prev_s: [f64; N],
     sign_changes: [u64; N],
     has_surface: bool,
     settle_candidate: [Option<f64>; N],
     above: [bool; N],
     tv: [f64; N],
-    prev_tau: Option<[f64; N]>,
+    /// The last sample's applied torque (read only after the first sample).
+    prev_tau: [f64; N],
     final_err: [f64; N],
     effort_samples: u64,
     vdot_positive: u64,
@@ -208,13 +210,13 @@ impl<const N: usize> MetricsAccumulator<N> {
             peak_cmd: [0.0; N],
             saturated: [0; N],
             reach_s: [None; N],
-            prev_s: None,
+            prev_s: [0.0; N],
             sign_changes: [0; N],
             has_surface: false,
             settle_candidate: [Some(0.0); N],
             above: [false; N],
             tv: [0.0; N],
-            prev_tau: None,
+            prev_tau: [0.0; N],
             final_err: [0.0; N],
             effort_samples: 0,
             vdot_positive: 0,
@@ -249,9 +251,11 @@ impl<const N: usize> MetricsAccumulator<N> {
         &self.cfg
     }
 
-    /// Adds the evaluation at one grid point (every step, in order). Inlined into the loop:
-    /// it reads the step's record where the step left it.
-    #[inline(always)]
+    /// Adds the evaluation at one grid point (every step, in order). Not inlined: inlined
+    /// into the step loop it left the loop's registers to spill (callgrind,
+    /// `examples/steps_per_law --steps 44000`, 2026-12-24: PD + gravity 63.74 → 62.81 M
+    /// instructions, every law 0.1–1.5 % fewer).
+    #[inline(never)]
     pub fn record(
         &mut self,
         e: &Evaluation<N>,
@@ -310,18 +314,19 @@ impl<const N: usize> MetricsAccumulator<N> {
                 self.settle_candidate[i] = Some(t);
             }
         }
-        if let Some(prev) = self.prev_tau {
+        if !first {
             for i in 0..N {
-                self.tv[i] += (tau_now[i] - prev[i]).abs();
+                self.tv[i] += (tau_now[i] - self.prev_tau[i]).abs();
             }
         }
-        self.prev_tau = Some(tau_now);
+        self.prev_tau = tau_now;
         if let Some(s) = surface {
+            let had_surface = self.has_surface;
             self.has_surface = true;
             let mut now = [0.0; N];
             for i in 0..N {
                 now[i] = s[i];
-                let crossed = self.prev_s.is_some_and(|p| p[i] * s[i] < 0.0);
+                let crossed = had_surface && self.prev_s[i] * s[i] < 0.0;
                 if self.reach_s[i].is_none() && (s[i].abs() <= self.reach_tol[i] || crossed) {
                     self.reach_s[i] = Some(t);
                 }
@@ -329,7 +334,7 @@ impl<const N: usize> MetricsAccumulator<N> {
                     self.sign_changes[i] += 1;
                 }
             }
-            self.prev_s = Some(now);
+            self.prev_s = now;
         }
         self.samples += 1;
         self.t_last = t;

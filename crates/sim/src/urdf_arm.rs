@@ -33,7 +33,7 @@ pub const URDF_FILE: ParamSpec = ParamSpec::new(
     Range::closed(0.0, 0.0),
     D::Unset,
     "the arm's URDF: a file, relative to the scenario file, or a bundled arm \
-     (ur5 | panda | so101 | double_pendulum)",
+     (ur5 | panda | so101 | double_pendulum | planar2 | cicese2 | buap3)",
 );
 
 /// Gravity of an arm read from a file.

@@ -26,6 +26,19 @@ fn max_rel<const R: usize, const C: usize>(
 }
 
 fn same_dynamics<R: Robot<N>, const N: usize>(closed: &R, tree: &TreeArm<N>) {
+    same_mechanics(closed, tree, |p| p);
+    assert_eq!(closed.friction(), tree.friction());
+    assert_eq!(closed.torque_limits(), tree.torque_limits());
+    assert_eq!(closed.two_link_geometry(), tree.two_link_geometry());
+}
+
+/// `M`, `g`, `C`, `∂M/∂q`, `U` to 1e-12 (C to 1e-11 of its scale) on 300 random states, and the
+/// joint and tip positions, the tree's point `p` being the closed form's `frame(p)`.
+fn same_mechanics<R: Robot<N>, const N: usize>(
+    closed: &R,
+    tree: &TreeArm<N>,
+    frame: impl Fn([f64; 3]) -> [f64; 3],
+) {
     let mut rng = Rng::new(0x7EE + N as u64);
     let pi = std::f64::consts::PI;
     for _ in 0..300 {
@@ -64,6 +77,7 @@ fn same_dynamics<R: Robot<N>, const N: usize>(closed: &R, tree: &TreeArm<N>) {
         let (fa, fb) = (closed.forward_kinematics(&q), tree.forward_kinematics(&q));
         assert_eq!(fa.len(), fb.len(), "{name}: points");
         for (x, y) in fa.iter().zip(&fb) {
+            let y = frame(*y);
             for k in 0..3 {
                 assert!(
                     (x[k] - y[k]).abs() < 1e-14,
@@ -72,9 +86,48 @@ fn same_dynamics<R: Robot<N>, const N: usize>(closed: &R, tree: &TreeArm<N>) {
             }
         }
     }
-    assert_eq!(closed.friction(), tree.friction());
-    assert_eq!(closed.torque_limits(), tree.torque_limits());
-    assert_eq!(closed.two_link_geometry(), tree.two_link_geometry());
+}
+
+/// The seed arm `name` read from its bundled URDF (`assets/robots/NAME.urdf`), with the
+/// closed form's friction and the file's effort limits, which must be the closed form's.
+fn from_urdf<R: Robot<N>, const N: usize>(closed: &R, name: &'static str) -> TreeArm<N> {
+    let text = brazo_rbd::bundled(name).unwrap_or_else(|| panic!("{name} is not bundled"));
+    let urdf = brazo_rbd::read_urdf(text, &brazo_rbd::UrdfOptions::default()).unwrap();
+    let efforts: Vec<f64> = urdf.limits.iter().map(|l| l.effort.unwrap()).collect();
+    assert_eq!(
+        efforts,
+        closed.torque_limits().as_slice(),
+        "{name}: efforts"
+    );
+    let friction = closed.friction();
+    TreeArm::new(urdf.model, name, friction.as_slice(), &efforts).unwrap()
+}
+
+/// The seeds' three arms written as URDF (`assets/robots/{planar2,cicese2,buap3}.urdf`, z up,
+/// URDF's default gravity) are their closed forms: `M`, `C`, `g`, `∂M/∂q`, `U` to 1e-12 and
+/// the joints' and tip's positions, the planar arms' plane x-y of the closed form being the
+/// file's x-z.
+#[test]
+fn the_seed_arms_written_as_urdf_equal_their_closed_forms() {
+    let plane = |p: [f64; 3]| {
+        assert_eq!(p[1], 0.0, "a planar arm leaves its x-z plane: {p:?}");
+        [p[0], p[2], 0.0]
+    };
+    same_mechanics(
+        &Planar2::default(),
+        &from_urdf(&Planar2::default(), "planar2"),
+        plane,
+    );
+    same_mechanics(
+        &Cicese2::default(),
+        &from_urdf(&Cicese2::default(), "cicese2"),
+        plane,
+    );
+    same_mechanics(
+        &Buap3::default(),
+        &from_urdf(&Buap3::default(), "buap3"),
+        |p| p,
+    );
 }
 
 #[test]
