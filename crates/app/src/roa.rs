@@ -12,7 +12,7 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use brazo_sim::sweep::{point_scenario, SweepCell};
+use brazo_sim::sweep::{point_scenario_on, Axes, SweepCell};
 use brazo_sim::{Scenario, Session};
 use egui::{Color32, Rect, Sense, Ui};
 use web_time::{Duration, Instant};
@@ -59,8 +59,8 @@ pub fn new_points(k: u32) -> Vec<(usize, usize)> {
 /// What the map's computation depends on: the scenario with the two swept initial angles
 /// set aside (every cell sets them), but every other part of the start — the initial
 /// velocities, the third joint's angle — kept, since each cell starts from them.
-fn signature(sc: &Scenario) -> Scenario {
-    let mut s = point_scenario(sc, 0.0, 0.0);
+fn signature(sc: &Scenario, axes: Axes) -> Scenario {
+    let mut s = point_scenario_on(sc, axes, 0.0, 0.0);
     s.name = String::new();
     s.description = None;
     s
@@ -81,6 +81,8 @@ struct Job {
 /// a task, and the cells they give.
 struct MapWork {
     base: Scenario,
+    /// The joints the map's axes are.
+    axes: Axes,
     order: Vec<(usize, usize)>,
     /// Cells on the finest grid (row-major in `q1`), `None` until computed.
     cells: Mutex<Vec<Option<SweepCell>>>,
@@ -127,10 +129,10 @@ impl Work for MapWork {
             .map(|&(i, j)| (angle_deg(i), angle_deg(j)))
             .collect();
         let result = match &self.batch {
-            Some(b) => brazo_sim::sweep::run_points(b, &self.base, &points),
+            Some(b) => brazo_sim::sweep::run_points_on(b, &self.base, self.axes, &points),
             None => points
                 .iter()
-                .map(|&(a, b)| brazo_sim::sweep::run_point(&self.base, a, b))
+                .map(|&(a, b)| brazo_sim::sweep::run_point_on(&self.base, self.axes, a, b))
                 .collect(),
         };
         if cancel.load(Ordering::Relaxed) {
@@ -160,7 +162,7 @@ impl Work for MapWork {
             let (a, b) = (angle_deg(i), angle_deg(j));
             let session = match &mut m.run {
                 Some(s) => s,
-                None => match Session::new(&point_scenario(&self.base, a, b)) {
+                None => match Session::new(&point_scenario_on(&self.base, self.axes, a, b)) {
                     Ok(s) => m.run.insert(s),
                     Err(_) => {
                         self.store((i, j), failed(a, b));
@@ -193,7 +195,7 @@ impl Work for MapWork {
 }
 
 impl Job {
-    fn new(base: Scenario) -> Self {
+    fn new(base: Scenario, axes: Axes) -> Self {
         let order: Vec<(usize, usize)> = (FIRST_LEVEL..=LEVELS).flat_map(new_points).collect();
         let n = points_per_axis(LEVELS);
         // The batch engine runs on worker threads; the browser's slices run scalar sessions.
@@ -205,6 +207,7 @@ impl Job {
         let batched = batch.is_some();
         let work = MapWork {
             base,
+            axes,
             order,
             cells: Mutex::new(vec![None; n * n]),
             done: AtomicUsize::new(0),
@@ -275,7 +278,10 @@ pub struct RoaUi {
     pub open: bool,
     job: Option<Job>,
     /// What the job was started for ([`signature`]).
-    for_scenario: Option<Scenario>,
+    for_scenario: Option<(Scenario, Axes)>,
+    /// The joints along the map's axes (the first two unless the user picks others; an arm of
+    /// more than two joints offers the choice).
+    pub axes: Axes,
     /// Why there is no map (fewer than two joints).
     pub note: Option<String>,
     /// Where the map was drawn last (tests click in it).
@@ -315,9 +321,13 @@ impl RoaUi {
             return false;
         }
         self.note = None;
-        let sig = signature(scenario);
+        if self.axes.check(scenario.dof()).is_err() {
+            // An arm of fewer joints than the axes chosen (another robot was loaded).
+            self.axes = Axes::default();
+        }
+        let sig = (signature(scenario, self.axes), self.axes);
         if self.for_scenario.as_ref() != Some(&sig) {
-            self.job = Some(Job::new(scenario.clone()));
+            self.job = Some(Job::new(scenario.clone(), self.axes));
             self.for_scenario = Some(sig);
             self.generation += 1;
             self.longest_slice = Duration::ZERO;
@@ -398,6 +408,10 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
         ui.label(note);
         return None;
     }
+    if scenario.dof() > 2 {
+        axes_ui(ui, &mut roa.axes, scenario.dof());
+    }
+    let axes = roa.axes;
     let Some(job) = &roa.job else {
         ui.label("starting…");
         return None;
@@ -485,9 +499,9 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
     if block <= 4 {
         diverged_marks(&painter, &cells, n, block, to_screen, cell_w);
     }
-    start_marker(&painter, rect, cell_w, n, scenario);
-    map_axes(&painter, rect, ui.visuals().text_color());
-    let action = pick_ui(&resp, rect, n, block, &cells, scenario);
+    start_marker(&painter, rect, cell_w, n, scenario, axes);
+    map_axes(&painter, rect, ui.visuals().text_color(), axes);
+    let action = pick_ui(&resp, rect, n, block, &cells, scenario, axes);
     roa.shown_cells = cells;
     action
 }
@@ -541,21 +555,55 @@ fn diverged_marks(
 }
 
 /// The current start, ringed.
-fn start_marker(painter: &egui::Painter, rect: Rect, cell_w: f32, n: usize, scenario: &Scenario) {
+fn start_marker(
+    painter: &egui::Painter,
+    rect: Rect,
+    cell_w: f32,
+    n: usize,
+    scenario: &Scenario,
+    axes: Axes,
+) {
     let q = scenario.initial_q_rad();
-    if q.len() >= 2 {
+    if axes.0 < q.len() && axes.1 < q.len() {
         let f = |deg: f64| ((deg + 180.0) / 360.0 * (n - 1) as f64) as f32;
         let p = egui::pos2(
-            rect.left() + (f(q[0].to_degrees()) + 0.5) * cell_w,
-            rect.bottom() - (f(q[1].to_degrees()) + 0.5) * cell_w,
+            rect.left() + (f(q[axes.0].to_degrees()) + 0.5) * cell_w,
+            rect.bottom() - (f(q[axes.1].to_degrees()) + 0.5) * cell_w,
         );
         painter.circle_stroke(p, 5.0, egui::Stroke::new(2.0, Color32::WHITE));
         painter.circle_stroke(p, 6.5, egui::Stroke::new(1.0, Color32::BLACK));
     }
 }
 
-/// Axes: q1(0) along the bottom, q2(0) up the left side, from −180° to 180°.
-fn map_axes(painter: &egui::Painter, rect: Rect, ink: Color32) {
+/// The two joints along the map's axes, picked from the arm's (the others start where the
+/// scenario starts them).
+fn axes_ui(ui: &mut Ui, axes: &mut Axes, dof: usize) {
+    ui.horizontal(|ui| {
+        ui.label("Axes: joint");
+        let pick = |ui: &mut Ui, id: &str, value: &mut usize, other: usize| {
+            egui::ComboBox::from_id_salt(id)
+                .selected_text(format!("q{}", *value + 1))
+                .width(48.0)
+                .show_ui(ui, |ui| {
+                    for j in (0..dof).filter(|&j| j != other) {
+                        ui.selectable_value(value, j, format!("q{}", j + 1));
+                    }
+                })
+                .response
+                .on_hover_text("the joint whose initial angle this axis sweeps");
+        };
+        let Axes(mut a, mut b) = *axes;
+        pick(ui, "roa-axis-x", &mut a, b);
+        ui.label("across, joint");
+        pick(ui, "roa-axis-y", &mut b, a);
+        ui.label("up; the others start as the scenario starts them");
+        *axes = Axes(a, b);
+    });
+}
+
+/// Axes: the first joint's initial angle along the bottom, the second's up the left side
+/// (`q1(0)`, `q2(0)` unless others are picked), from −180° to 180°.
+fn map_axes(painter: &egui::Painter, rect: Rect, ink: Color32, axes: Axes) {
     let font = egui::FontId::proportional(11.0);
     for (k, label) in ["−180°", "0°", "180°"].into_iter().enumerate() {
         let frac = 0.5 * k as f32;
@@ -579,14 +627,14 @@ fn map_axes(painter: &egui::Painter, rect: Rect, ink: Color32) {
     painter.text(
         egui::pos2(rect.left() + 0.75 * rect.width(), rect.bottom() + 2.0),
         egui::Align2::CENTER_TOP,
-        "q1(0)",
+        format!("q{}(0)", axes.0 + 1),
         font.clone(),
         ink,
     );
     painter.text(
         egui::pos2(rect.left() - 3.0, rect.top() + 0.25 * rect.height()),
         egui::Align2::RIGHT_CENTER,
-        "q2(0)",
+        format!("q{}(0)", axes.1 + 1),
         font,
         ink,
     );
@@ -601,6 +649,7 @@ fn pick_ui(
     block: usize,
     cells: &[Option<SweepCell>],
     scenario: &Scenario,
+    axes: Axes,
 ) -> Option<RoaAction> {
     let cell_w = rect.width() / n as f32;
     let pick = |pos: egui::Pos2| {
@@ -626,16 +675,19 @@ fn pick_ui(
             None => "not computed yet".into(),
         };
         resp.clone().on_hover_text(format!(
-            "q1(0) = {:.1}°, q2(0) = {:.1}°: {text}\nclick: run this start",
+            "q{}(0) = {:.1}°, q{}(0) = {:.1}°: {text}\nclick: run this start",
+            axes.0 + 1,
             angle_deg(i),
+            axes.1 + 1,
             angle_deg(j)
         ));
     }
     if resp.clicked() {
         if let Some(pos) = resp.interact_pointer_pos() {
             let (i, j) = pick(pos);
-            action = Some(RoaAction::Start(point_scenario(
+            action = Some(RoaAction::Start(point_scenario_on(
                 scenario,
+                axes,
                 angle_deg(i),
                 angle_deg(j),
             )));
@@ -702,6 +754,7 @@ fn legend(ui: &mut Ui, t_max: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use brazo_sim::sweep::point_scenario;
 
     /// The map of `seed000_ic_sweep_ctrl23` shortened to `duration_s`, computed to the end.
     fn finished_map(duration_s: f64) -> (Scenario, RoaUi) {
@@ -791,5 +844,52 @@ mod tests {
         pushed.set_initial_dq(vec![0.5, 0.0]);
         assert!(roa.poll(&pushed, Duration::from_millis(1)));
         assert!(roa.progress() < 1.0);
+    }
+
+    /// On a three-joint arm the map sweeps the joints picked: its cells are `brazo sweep
+    /// --joints 1,3`'s (the scalar engine, spot checks), the joint left out starts where the
+    /// scenario starts it (moving it restarts the map, moving a swept one does not), and
+    /// picking other joints restarts it.
+    #[test]
+    fn the_map_sweeps_the_joints_picked() {
+        let text = brazo_sim::presets::preset("seed003_table2_tau_b").expect("preset");
+        let mut sc = Scenario::from_toml_str(text).expect("parses");
+        sc.duration_s = 0.2;
+        let mut roa = RoaUi {
+            open: true,
+            axes: Axes(0, 2),
+            ..RoaUi::default()
+        };
+        let deadline = Instant::now() + Duration::from_secs(300);
+        while roa.poll(&sc, Duration::from_millis(20)) {
+            assert!(Instant::now() < deadline, "the map did not finish");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let cells = roa.cells();
+        let n = points_per_axis(LEVELS);
+        for &(i, j) in &[(0, 0), (n / 2, n / 2), (5, 40), (63, 1), (17, 33)] {
+            let want = brazo_sim::sweep::run_point_on(&sc, Axes(0, 2), angle_deg(i), angle_deg(j));
+            assert_eq!(cells[i * n + j].as_ref(), Some(&want), "cell ({i}, {j})");
+        }
+        let mut q: Vec<f64> = sc.initial_q_rad().iter().map(|v| v.to_degrees()).collect();
+        q[0] += 10.0;
+        q[2] -= 20.0;
+        let mut swept = sc.clone();
+        swept.set_initial_q_deg(q.clone());
+        assert!(
+            !roa.poll(&swept, Duration::from_millis(1)),
+            "moving a swept joint restarted it"
+        );
+        q[1] += 5.0;
+        let mut other = sc.clone();
+        other.set_initial_q_deg(q);
+        assert!(
+            roa.poll(&other, Duration::from_millis(1)),
+            "joint 2's start is the map's too"
+        );
+        roa.axes = Axes(1, 2);
+        let before = roa.generation;
+        roa.poll(&other, Duration::from_millis(1));
+        assert_eq!(roa.generation, before + 1, "new axes, a new map");
     }
 }

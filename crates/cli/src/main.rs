@@ -121,6 +121,10 @@ enum Command {
         /// the speed; trajectories within 1e-12 where the flow contracts, not bit for bit).
         #[arg(long, value_enum, default_value_t = sweep::NumericsArg::Exact)]
         numerics: sweep::NumericsArg,
+        /// The map's two axes: joints I,J (from 1; default 1,2), every other joint starting
+        /// where the scenario starts it. The CSV's first two columns are then `qI_0`, `qJ_0`.
+        #[arg(long, value_name = "I,J", value_parser = sweep::parse_joints)]
+        joints: Option<brazo_sim::sweep::Axes>,
     },
     /// Print the link (URL with `#v1=…`) that opens a scenario in the web app, exactly.
     Link {
@@ -138,7 +142,7 @@ enum Command {
     /// "ddq"}` (SI units; `bias` = `C(q, dq) dq + g`, `ddq` by ABA under `--tau`), gravity
     /// `[0, 0, -9.81]`.
     Dynamics {
-        /// URDF file, or the name of a bundled arm (`ur5`, `panda`, `so101`, `double_pendulum`).
+        /// URDF file, or the name of a bundled arm (`ur5`, `panda`, `so101`, `double_pendulum`, and the seeds' `planar2`, `cicese2`, `buap3`).
         file: PathBuf,
         /// Joint positions (rad or m), comma separated in the order of "joints"; zero if omitted.
         #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -208,14 +212,18 @@ fn main() -> ExitCode {
             shard,
             engine,
             numerics,
+            joints,
         } => sweep::sweep(
             &file,
             grid,
             csv.as_deref(),
             threads,
             shard,
-            engine,
-            numerics.into(),
+            sweep::Method {
+                engine,
+                numerics: numerics.into(),
+                axes: joints,
+            },
         ),
         Command::Link { file, base, decode } => link(file.as_deref(), &base, decode.as_deref()),
         Command::Merge { files, csv } => sweep::merge(&files, csv.as_deref()),

@@ -1,5 +1,7 @@
 //! `brazo sweep`: region-of-attraction map over initial `(q1, q2)`, whole or one shard of it;
 //! `brazo merge`: the shards' CSVs back into the whole map, checked for gaps and overlaps.
+//! `--joints I,J` maps any two joints of the arm (the others start where the scenario starts
+//! them); the CSV's first two columns then name them (`qI_0`, `qJ_0`).
 //!
 //! The map's cells are numbered row-major in `q1` (`cell = i·N + j` for `q1 = axis[i]`,
 //! `q2 = axis[j]`). Shard `I/S` (`I` from 0) computes the contiguous cells
@@ -11,12 +13,50 @@ use std::path::Path;
 
 use anyhow::Context as _;
 use brazo_sim::batch::Numerics;
-use brazo_sim::sweep::{grid, run_point, SweepCell};
+use brazo_sim::sweep::{grid, run_point_on, run_points_on, Axes, SweepCell};
 use rayon::prelude::*;
 
 /// The sweep CSV's header: the map, then each row's cell index and the grid size (what
 /// `brazo merge` checks).
 pub const HEADER: [&str; 6] = ["q1_0", "q2_0", "settled", "settling_s", "cell", "grid"];
+
+/// The header of a sweep of the joints `axes` (today's [`HEADER`] for joints 1 and 2).
+pub fn header(axes: Axes) -> Vec<String> {
+    let [a, b] = axes.columns();
+    let mut h = vec![a, b];
+    h.extend(HEADER[2..].iter().map(|s| (*s).to_string()));
+    h
+}
+
+/// Reads `--joints I,J` (from 1) into the map's [`Axes`] (checked against the arm later).
+///
+/// # Errors
+/// Anything but two whole numbers from 1, different.
+pub fn parse_joints(text: &str) -> Result<Axes, String> {
+    let bad = || format!("expected I,J: two different joints, numbered from 1 (got `{text}`)");
+    let (a, b) = text.split_once(',').ok_or_else(bad)?;
+    let one = |v: &str| {
+        v.trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|&j| j >= 1)
+            .ok_or_else(bad)
+    };
+    let (a, b) = (one(a)?, one(b)?);
+    if a == b {
+        return Err(bad());
+    }
+    Ok(Axes(a - 1, b - 1))
+}
+
+/// How a sweep's cells are computed: the engine, its numerics and the map's joints.
+#[derive(Clone, Copy, Debug)]
+pub struct Method {
+    pub engine: Engine,
+    pub numerics: Numerics,
+    /// `None`: joints 1 and 2.
+    pub axes: Option<Axes>,
+}
 
 /// `I/S`: shard `I` (from 0) of `S`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -97,9 +137,14 @@ pub fn run_cells(
     n: u32,
     range: std::ops::Range<u64>,
     progress: &indicatif::ProgressBar,
-    engine: Engine,
-    numerics: Numerics,
+    method: Method,
 ) -> anyhow::Result<(Vec<SweepCell>, String)> {
+    let Method {
+        engine,
+        numerics,
+        axes,
+    } = method;
+    let axes = axes.unwrap_or_default();
     let points = grid(n);
     let start = range.start as usize;
     let end = (range.end as usize).min(points.len());
@@ -118,7 +163,7 @@ pub fn run_cells(
             let cells = points
                 .par_chunks(BATCH_CHUNK)
                 .flat_map_iter(|chunk| {
-                    let c = brazo_sim::sweep::run_points(&batch, base, chunk);
+                    let c = run_points_on(&batch, base, axes, chunk);
                     progress.inc(chunk.len() as u64);
                     c
                 })
@@ -139,7 +184,7 @@ pub fn run_cells(
             let cells = points
                 .par_iter()
                 .map(|&(a, b)| {
-                    let c = run_point(base, a, b);
+                    let c = run_point_on(base, axes, a, b);
                     progress.inc(1);
                     c
                 })
@@ -185,13 +230,17 @@ pub fn sweep(
     csv: Option<&Path>,
     threads: Option<usize>,
     shard: Option<Shard>,
-    engine: Engine,
-    numerics: Numerics,
+    method: Method,
 ) -> anyhow::Result<()> {
     let scenario = crate::source::load_scenario(file)?.scenario;
     if scenario.dof() < 2 {
         anyhow::bail!("sweep needs at least two joints");
     }
+    let axes = method
+        .axes
+        .unwrap_or_default()
+        .check(scenario.dof())
+        .map_err(|e| anyhow::anyhow!("--joints: {e}"))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -201,11 +250,11 @@ pub fn sweep(
     let bar = progress_bar(range.end - range.start);
     let started = std::time::Instant::now();
     let (cells, engine_name) =
-        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, engine, numerics))?;
+        pool.install(|| run_cells(&scenario, n, range.clone(), &bar, method))?;
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let mut w = csv::Writer::from_writer(writer(csv)?);
-    w.write_record(HEADER)?;
+    w.write_record(header(axes))?;
     for (k, c) in (range.start..).zip(&cells) {
         w.write_record([
             c.q1_0_deg.to_string(),
@@ -253,16 +302,41 @@ pub fn merge(files: &[std::path::PathBuf], csv: Option<&Path>) -> anyhow::Result
     let mut grid_size: Option<(u64, usize)> = None;
     let mut rows: Vec<Option<Row>> = Vec::new();
     let mut overlaps = Vec::new();
+    let mut axes: Option<(csv::StringRecord, usize)> = None;
     for (fi, path) in files.iter().enumerate() {
         let name = path.display();
         let mut r = csv::Reader::from_path(path).with_context(|| format!("cannot read {name}"))?;
-        let header = r.headers().with_context(|| format!("{name}: no header"))?;
-        if header.iter().collect::<Vec<_>>() != HEADER {
+        let header = r
+            .headers()
+            .with_context(|| format!("{name}: no header"))?
+            .clone();
+        let is_axis = |f: Option<&str>| {
+            f.and_then(|f| f.strip_prefix('q')?.strip_suffix("_0"))
+                .is_some_and(|j| j.parse::<usize>().is_ok_and(|j| j >= 1))
+        };
+        if header.len() != HEADER.len()
+            || !is_axis(header.get(0))
+            || !is_axis(header.get(1))
+            || header.iter().skip(2).ne(HEADER[2..].iter().copied())
+        {
             anyhow::bail!(
-                "{name}: not a `brazo sweep` CSV (header {:?}, expected {})",
+                "{name}: not a `brazo sweep` CSV (header {:?}, expected {}, or qI_0,qJ_0 first \
+                 for a map of joints I and J)",
                 header.iter().collect::<Vec<_>>(),
                 HEADER.join(",")
             );
+        }
+        match &axes {
+            None => axes = Some((header.clone(), fi)),
+            Some((h, first)) if *h != header => anyhow::bail!(
+                "{name}: a map of {} and {}, but {} maps {} and {}: shards of different sweeps",
+                &header[0],
+                &header[1],
+                files[*first].display(),
+                &h[0],
+                &h[1]
+            ),
+            Some(_) => {}
         }
         for (line, rec) in r.records().enumerate() {
             let rec = rec.with_context(|| format!("{name}: row {}", line + 2))?;
@@ -340,7 +414,10 @@ pub fn merge(files: &[std::path::PathBuf], csv: Option<&Path>) -> anyhow::Result
         );
     }
     let mut w = csv::Writer::from_writer(writer(csv)?);
-    w.write_record(HEADER)?;
+    match &axes {
+        Some((h, _)) => w.write_record(h)?,
+        None => w.write_record(HEADER)?,
+    }
     for r in rows.iter().flatten() {
         w.write_record(&r.fields)?;
     }

@@ -236,6 +236,159 @@ fn sweep_maps_the_grid() {
     assert!(lines[5].ends_with(",4,3"), "{}", lines[5]);
 }
 
+/// `brazo sweep --grid N [--joints I,J] [--engine E]` of `scen`: the CSV's text (the run must succeed).
+fn sweep_csv(scen: &std::path::Path, name: &str, args: &[&str]) -> String {
+    let out = tmp(&format!("{name}.csv"));
+    let o = brazo()
+        .arg("sweep")
+        .arg(scen)
+        .args(args)
+        .arg("--csv")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::read_to_string(&out).unwrap()
+}
+
+/// `--joints I,J` maps any two joints (here of seed 003's three-joint arm and of the UR5 read
+/// from URDF), the others starting where the scenario starts them: its columns name the
+/// joints, `--joints 1,2` is the default map byte for byte, `--joints 3,1` is `--joints 1,3`
+/// transposed, the batch engine gives the scalar engine's bytes, shards of it merge (and do
+/// not merge with another pair's), and a joint the arm lacks is refused by name.
+#[test]
+fn sweep_maps_any_two_joints() {
+    let scen = short_scenario("seed003_table2_tau_b.toml", 4.0);
+    let grid = ["--grid", "5", "--threads", "2"];
+    let plain = sweep_csv(&scen, "joints_default", &grid);
+    let one_two = sweep_csv(
+        &scen,
+        "joints_12",
+        &[&grid[..], &["--joints", "1,2"]].concat(),
+    );
+    assert_eq!(plain, one_two, "--joints 1,2 is the default map");
+    let a = sweep_csv(
+        &scen,
+        "joints_13",
+        &[&grid[..], &["--joints", "1,3"]].concat(),
+    );
+    let b = sweep_csv(
+        &scen,
+        "joints_31",
+        &[&grid[..], &["--joints", "3,1"]].concat(),
+    );
+    assert!(
+        a.starts_with("q1_0,q3_0,settled,settling_s,cell,grid\n"),
+        "{a}"
+    );
+    assert!(b.starts_with("q3_0,q1_0,"), "{b}");
+    assert_ne!(
+        a, plain,
+        "moving joint 3 instead of joint 2 changes the map"
+    );
+    let rows = |t: &str| -> Vec<Vec<String>> {
+        t.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let (ra, rb) = (rows(&a), rows(&b));
+    let settled = ra.iter().filter(|r| r[2] == "true").count();
+    assert!(
+        0 < settled && settled < 25,
+        "a map with both outcomes: {settled} of 25 settled"
+    );
+    for i in 0..5 {
+        for j in 0..5 {
+            let (x, y) = (&ra[i * 5 + j], &rb[j * 5 + i]);
+            assert_eq!((&x[0], &x[1]), (&y[1], &y[0]), "cell ({i}, {j})");
+            assert_eq!(&x[2..4], &y[2..4], "cell ({i}, {j}): the same run");
+        }
+    }
+    for engine in ["batch", "scalar"] {
+        let e = sweep_csv(
+            &scen,
+            &format!("joints_13_{engine}"),
+            &[&grid[..], &["--joints", "1,3", "--engine", engine]].concat(),
+        );
+        assert_eq!(e, a, "--engine {engine}");
+    }
+    // Shards of the map of joints 1 and 3 merge to it; with a shard of joints 1 and 2 they do not.
+    let dir = tmp("joint_shards");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut files = Vec::new();
+    for i in 0..2 {
+        let f = dir.join(format!("s{i}.csv"));
+        let text = sweep_csv(
+            &scen,
+            &format!("joints_13_shard{i}"),
+            &[
+                &grid[..],
+                &["--joints", "1,3", "--shard", &format!("{i}/2")],
+            ]
+            .concat(),
+        );
+        std::fs::write(&f, text).unwrap();
+        files.push(f);
+    }
+    let merged = dir.join("merged.csv");
+    let o = brazo()
+        .arg("merge")
+        .args(&files)
+        .arg("--csv")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), a);
+    let other = dir.join("other.csv");
+    let text = sweep_csv(
+        &scen,
+        "joints_12_shard1",
+        &[&grid[..], &["--shard", "1/2"]].concat(),
+    );
+    std::fs::write(&other, text).unwrap();
+    let o = brazo()
+        .arg("merge")
+        .arg(&files[0])
+        .arg(&other)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("shards of different sweeps"),
+        "{err}"
+    );
+    // Refusals: a joint the arm lacks, the same joint twice, not two numbers.
+    for (joints, says) in [
+        ("1,4", "joint 4 is not one of this arm's joints 1 to 3"),
+        ("2,2", "two different joints"),
+        ("0,1", "numbered from 1"),
+        ("1", "expected I,J"),
+    ] {
+        let o = brazo()
+            .arg("sweep")
+            .arg(&scen)
+            .args(["--grid", "2", "--joints", joints])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(says),
+            "--joints {joints}: {err}"
+        );
+    }
+    // An arm read from URDF: the UR5's shoulder and elbow (joints 2 and 3).
+    let ur5 = short_scenario("urdf_ur5_pd_gravity.toml", 0.05);
+    let m = sweep_csv(&ur5, "joints_ur5", &["--grid", "2", "--joints", "2,3"]);
+    assert!(m.starts_with("q2_0,q3_0,"), "{m}");
+    assert_eq!(m.lines().count(), 5, "{m}");
+}
+
 /// `--engine batch` and `--engine scalar` write the same map byte for byte, for a law with
 /// sampled sign switching too; `--engine batch` names what it cannot run.
 #[test]

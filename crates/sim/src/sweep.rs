@@ -1,4 +1,5 @@
-//! Region-of-attraction sweeps: the outcome of a scenario from a grid of initial `(q1, q2)`.
+//! Region-of-attraction sweeps: the outcome of a scenario from a grid of initial `(q1, q2)`,
+//! or of any two joints' initial angles ([`Axes`]), the others as the scenario starts them.
 //! Each point is independent, so callers run them in parallel (the CLI with rayon).
 
 use crate::batch::Batch;
@@ -9,9 +10,9 @@ use crate::session::Session;
 /// One grid point's outcome.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepCell {
-    /// Initial `q1` (degrees).
+    /// Initial `q1` (degrees): the first axis's joint ([`Axes`]).
     pub q1_0_deg: f64,
-    /// Initial `q2` (degrees).
+    /// Initial `q2` (degrees): the second axis's joint.
     pub q2_0_deg: f64,
     /// Every joint below the settling threshold at the end of the run (and no divergence).
     pub settled: bool,
@@ -39,13 +40,60 @@ pub fn grid(n: u32) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The two joints a map's axes are (0-based coordinates): the first two by default; any two
+/// distinct joints of the arm, the others starting at the scenario's initial values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Axes(pub usize, pub usize);
+
+impl Default for Axes {
+    fn default() -> Self {
+        Self(0, 1)
+    }
+}
+
+impl Axes {
+    /// Checks the two joints against an arm of `dof` joints.
+    ///
+    /// # Errors
+    /// A joint past the arm's last, or the same joint twice.
+    pub fn check(self, dof: usize) -> Result<Self, String> {
+        if dof < 2 {
+            return Err(format!("a map needs two joints; this arm has {dof}"));
+        }
+        if self.0 >= dof || self.1 >= dof {
+            return Err(format!(
+                "joint {} is not one of this arm's joints 1 to {dof}",
+                self.0.max(self.1) + 1
+            ));
+        }
+        if self.0 == self.1 {
+            return Err(format!(
+                "the map's two axes are the same joint ({})",
+                self.0 + 1
+            ));
+        }
+        Ok(self)
+    }
+
+    /// The column names of the two axes in a sweep's CSV: `q1_0`, `q2_0` for the first two
+    /// joints, `qI_0`, `qJ_0` (from 1) for others.
+    pub fn columns(self) -> [String; 2] {
+        [format!("q{}_0", self.0 + 1), format!("q{}_0", self.1 + 1)]
+    }
+}
+
 /// `base` started from `q = (q1_0, q2_0, rest as in base)` (degrees).
 pub fn point_scenario(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> Scenario {
+    point_scenario_on(base, Axes::default(), q1_0_deg, q2_0_deg)
+}
+
+/// `base` started with joints `axes` at `(a, b)` (degrees), every other joint as in `base`.
+pub fn point_scenario_on(base: &Scenario, axes: Axes, a_deg: f64, b_deg: f64) -> Scenario {
     let mut sc = base.clone();
     let mut q: Vec<f64> = sc.initial_q_rad().iter().map(|v| v.to_degrees()).collect();
-    if q.len() >= 2 {
-        q[0] = q1_0_deg;
-        q[1] = q2_0_deg;
+    if axes.0 < q.len() && axes.1 < q.len() {
+        q[axes.0] = a_deg;
+        q[axes.1] = b_deg;
     }
     sc.set_initial_q_deg(q);
     sc
@@ -80,9 +128,15 @@ impl SweepCell {
 
 /// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
 pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
-    let sc = point_scenario(base, q1_0_deg, q2_0_deg);
+    run_point_on(base, Axes::default(), q1_0_deg, q2_0_deg)
+}
+
+/// Runs `base` with joints `axes` started at `(a, b)` (degrees) to its end; the cell's
+/// `q1_0_deg`, `q2_0_deg` are `a`, `b`.
+pub fn run_point_on(base: &Scenario, axes: Axes, a_deg: f64, b_deg: f64) -> SweepCell {
+    let sc = point_scenario_on(base, axes, a_deg, b_deg);
     let outcome = Session::new(&sc).ok().and_then(|mut s| s.run_to_end().ok());
-    SweepCell::from_report(q1_0_deg, q2_0_deg, outcome.as_ref())
+    SweepCell::from_report(a_deg, b_deg, outcome.as_ref())
 }
 
 /// The batch engine for a sweep of `base` (`Err`: run the points with [`run_point`]).
@@ -96,11 +150,21 @@ pub fn batch_for(base: &Scenario) -> Result<Batch, String> {
 
 /// [`run_point`] for many points with the batch engine, the same cells bit for bit.
 pub fn run_points(batch: &Batch, base: &Scenario, points: &[(f64, f64)]) -> Vec<SweepCell> {
+    run_points_on(batch, base, Axes::default(), points)
+}
+
+/// [`run_point_on`] for many points with the batch engine, the same cells bit for bit.
+pub fn run_points_on(
+    batch: &Batch,
+    base: &Scenario,
+    axes: Axes,
+    points: &[(f64, f64)],
+) -> Vec<SweepCell> {
     // Each start is read through the scenario, as the scalar run reads it; a start that does
     // not build is a cell that did not settle.
     let starts: Vec<Option<(Vec<f64>, Vec<f64>)>> = points
         .iter()
-        .map(|&(a, b)| batch.start_of(&point_scenario(base, a, b)))
+        .map(|&(a, b)| batch.start_of(&point_scenario_on(base, axes, a, b)))
         .collect();
     let runnable: Vec<(Vec<f64>, Vec<f64>)> = starts.iter().flatten().cloned().collect();
     let mut outcomes = batch.run(&runnable).into_iter();
