@@ -310,22 +310,7 @@ pub fn merge(files: &[std::path::PathBuf], csv: Option<&Path>) -> anyhow::Result
             .headers()
             .with_context(|| format!("{name}: no header"))?
             .clone();
-        let is_axis = |f: Option<&str>| {
-            f.and_then(|f| f.strip_prefix('q')?.strip_suffix("_0"))
-                .is_some_and(|j| j.parse::<usize>().is_ok_and(|j| j >= 1))
-        };
-        if header.len() != HEADER.len()
-            || !is_axis(header.get(0))
-            || !is_axis(header.get(1))
-            || header.iter().skip(2).ne(HEADER[2..].iter().copied())
-        {
-            anyhow::bail!(
-                "{name}: not a `brazo sweep` CSV (header {:?}, expected {}, or qI_0,qJ_0 first \
-                 for a map of joints I and J)",
-                header.iter().collect::<Vec<_>>(),
-                HEADER.join(",")
-            );
-        }
+        check_header(&name.to_string(), &header)?;
         match &axes {
             None => axes = Some((header.clone(), fi)),
             Some((h, first)) if *h != header => anyhow::bail!(
@@ -428,6 +413,28 @@ pub fn merge(files: &[std::path::PathBuf], csv: Option<&Path>) -> anyhow::Result
         rows.len(),
         files.len()
     )?;
+    Ok(())
+}
+
+/// A sweep CSV's header: [`HEADER`], or `qI_0,qJ_0` in its first two columns (a map of
+/// joints I and J).
+fn check_header(name: &str, header: &csv::StringRecord) -> anyhow::Result<()> {
+    let is_axis = |f: Option<&str>| {
+        f.and_then(|f| f.strip_prefix('q')?.strip_suffix("_0"))
+            .is_some_and(|j| j.parse::<usize>().is_ok_and(|j| j >= 1))
+    };
+    if header.len() != HEADER.len()
+        || !is_axis(header.get(0))
+        || !is_axis(header.get(1))
+        || header.iter().skip(2).ne(HEADER[2..].iter().copied())
+    {
+        anyhow::bail!(
+            "{name}: not a `brazo sweep` CSV (header {:?}, expected {}, or qI_0,qJ_0 first \
+             for a map of joints I and J)",
+            header.iter().collect::<Vec<_>>(),
+            HEADER.join(",")
+        );
+    }
     Ok(())
 }
 
