@@ -10,32 +10,33 @@
 //!
 //! Matrices are row-major `n × n` in a flat `Vec`.
 
-use crate::model::{JointKind, Model};
+use crate::model::{JointKind, Model, MAX_JOINTS};
 use crate::real::{Dual, Real};
 use crate::spatial::{Force, Inertia, Motion, M3, V3};
 
-/// Every body's placement and what the algorithms read of it, at one `q`.
+/// Every body's placement and what the algorithms read of it, at one `q`: the first
+/// [`Model::dof`] entries of each array (fixed arrays of [`MAX_JOINTS`], so that the
+/// algorithms allocate nothing but their result).
 #[derive(Clone, Debug)]
 pub struct Frames<T> {
     /// Each body's orientation (body → world).
-    pub rotation: Vec<M3<T>>,
+    pub rotation: [M3<T>; MAX_JOINTS],
     /// Each body's origin (the joint's position) in world coordinates.
-    pub origin: Vec<V3<T>>,
+    pub origin: [V3<T>; MAX_JOINTS],
     /// Each joint's motion subspace `Sᵢ` (world coordinates, about the origin).
-    pub axis: Vec<Motion<T>>,
+    pub axis: [Motion<T>; MAX_JOINTS],
     /// Each body's spatial inertia (world coordinates, about the origin).
-    pub inertia: Vec<Inertia<T>>,
+    pub inertia: [Inertia<T>; MAX_JOINTS],
 }
 
 impl Model {
     /// Forward kinematics at `q` (`q.len()` = [`Model::dof`]).
     pub fn frames<T: Real>(&self, q: &[T]) -> Frames<T> {
-        let n = self.dof();
         let mut fr = Frames {
-            rotation: Vec::with_capacity(n),
-            origin: Vec::with_capacity(n),
-            axis: Vec::with_capacity(n),
-            inertia: Vec::with_capacity(n),
+            rotation: [M3::identity(); MAX_JOINTS],
+            origin: [V3::zero(); MAX_JOINTS],
+            axis: [Motion::zero(); MAX_JOINTS],
+            inertia: [Inertia::zero(); MAX_JOINTS],
         };
         for (i, j) in self.joints.iter().enumerate() {
             let (rp, pp) = match j.parent {
@@ -69,11 +70,10 @@ impl Model {
             let ic = rotation
                 .times(&M3::cst(b.inertia_kg_m2))
                 .times(&rotation.transpose());
-            fr.inertia
-                .push(Inertia::from_com(T::cst(b.mass_kg), com, &ic));
-            fr.rotation.push(rotation);
-            fr.origin.push(origin);
-            fr.axis.push(axis);
+            fr.inertia[i] = Inertia::from_com(T::cst(b.mass_kg), com, &ic);
+            fr.rotation[i] = rotation;
+            fr.origin[i] = origin;
+            fr.axis[i] = axis;
         }
         fr
     }
@@ -89,9 +89,9 @@ impl Model {
                 V3::zero()
             },
         };
-        let mut v = Vec::with_capacity(n);
-        let mut f = Vec::with_capacity(n);
-        let mut a = Vec::with_capacity(n);
+        let mut v = [Motion::zero(); MAX_JOINTS];
+        let mut f = [Force::zero(); MAX_JOINTS];
+        let mut a = [Motion::zero(); MAX_JOINTS];
         for (i, j) in self.joints.iter().enumerate() {
             let (vp, ap) = match j.parent {
                 Some(p) => (v[p], a[p]),
@@ -103,9 +103,9 @@ impl Model {
                 .plus(s.times(ddq[i]))
                 .plus(vi.cross_motion(s.times(dq[i])));
             let inertia = &fr.inertia[i];
-            f.push(inertia.apply(ai).plus(vi.cross_force(inertia.apply(vi))));
-            v.push(vi);
-            a.push(ai);
+            f[i] = inertia.apply(ai).plus(vi.cross_force(inertia.apply(vi)));
+            v[i] = vi;
+            a[i] = ai;
         }
         let mut tau = vec![T::cst(0.0); n];
         for i in (0..n).rev() {
@@ -120,7 +120,7 @@ impl Model {
     /// The joint-space inertia matrix `M(q)` by CRBA.
     pub fn crba<T: Real>(&self, fr: &Frames<T>) -> Vec<T> {
         let n = self.dof();
-        let mut composite = fr.inertia.clone();
+        let mut composite = fr.inertia;
         for i in (0..n).rev() {
             if let Some(p) = self.joints[i].parent {
                 composite[p] = composite[p].plus(&composite[i]);
@@ -226,7 +226,9 @@ impl Model {
     pub fn potential_energy<T: Real>(&self, q: &[T]) -> T {
         let fr = self.frames(q);
         let g = V3::<T>::cst(self.gravity);
-        fr.inertia.iter().fold(T::cst(0.0), |u, b| u - g.dot(b.h))
+        fr.inertia[..self.dof()]
+            .iter()
+            .fold(T::cst(0.0), |u, b| u - g.dot(b.h))
     }
 
     /// Kinetic energy `½ q̇ᵀ M q̇`.
@@ -245,7 +247,7 @@ impl Model {
     /// World positions of every joint (in coordinate order) and of the tip: `n + 1` points.
     pub fn joint_positions(&self, q: &[f64]) -> Vec<[f64; 3]> {
         let fr = self.frames(q);
-        let mut out: Vec<[f64; 3]> = fr.origin.iter().map(|o| o.value()).collect();
+        let mut out: Vec<[f64; 3]> = fr.origin[..self.dof()].iter().map(|o| o.value()).collect();
         let t = self.tip;
         out.push(
             fr.origin[t.joint]
@@ -259,23 +261,23 @@ impl Model {
     pub fn aba(&self, q: &[f64], dq: &[f64], tau: &[f64]) -> Vec<f64> {
         let n = self.dof();
         let fr = self.frames(q);
-        let mut v = Vec::with_capacity(n);
-        let mut c = Vec::with_capacity(n);
-        let mut ia: Vec<[[f64; 6]; 6]> = Vec::with_capacity(n);
-        let mut pa: Vec<[f64; 6]> = Vec::with_capacity(n);
+        let mut v = [Motion::zero(); MAX_JOINTS];
+        let mut c = [Motion::zero(); MAX_JOINTS];
+        let mut ia = [[[0.0; 6]; 6]; MAX_JOINTS];
+        let mut pa = [[0.0; 6]; MAX_JOINTS];
         for (i, j) in self.joints.iter().enumerate() {
             let vp = j.parent.map_or(Motion::zero(), |p| v[p]);
             let s = fr.axis[i];
             let vi = vp.plus(s.times(dq[i]));
-            c.push(vi.cross_motion(s.times(dq[i])));
+            c[i] = vi.cross_motion(s.times(dq[i]));
             let inertia = &fr.inertia[i];
-            ia.push(inertia.matrix());
-            pa.push(force6(&vi.cross_force(inertia.apply(vi))));
-            v.push(vi);
+            ia[i] = inertia.matrix();
+            pa[i] = force6(&vi.cross_force(inertia.apply(vi)));
+            v[i] = vi;
         }
-        let mut u = vec![[0.0; 6]; n];
-        let mut d = vec![0.0; n];
-        let mut uu = vec![0.0; n];
+        let mut u = [[0.0; 6]; MAX_JOINTS];
+        let mut d = [0.0; MAX_JOINTS];
+        let mut uu = [0.0; MAX_JOINTS];
         for i in (0..n).rev() {
             let s = motion6(&fr.axis[i]);
             u[i] = mat6_vec(&ia[i], &s);
@@ -305,7 +307,7 @@ impl Model {
             -self.gravity[1],
             -self.gravity[2],
         ];
-        let mut a = vec![[0.0; 6]; n];
+        let mut a = [[0.0; 6]; MAX_JOINTS];
         let mut ddq = vec![0.0; n];
         for i in 0..n {
             let ap = self.joints[i].parent.map_or(a0, |p| a[p]);
@@ -338,5 +340,12 @@ fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 }
 
 fn mat6_vec(m: &[[f64; 6]; 6], x: &[f64; 6]) -> [f64; 6] {
-    m.map(|row| dot6(&row, x))
+    [
+        dot6(&m[0], x),
+        dot6(&m[1], x),
+        dot6(&m[2], x),
+        dot6(&m[3], x),
+        dot6(&m[4], x),
+        dot6(&m[5], x),
+    ]
 }

@@ -25,7 +25,7 @@ impl<T: Real> V3<T> {
     /// A constant vector.
     #[inline(always)]
     pub fn cst(v: [f64; 3]) -> Self {
-        Self(v.map(T::cst))
+        Self([T::cst(v[0]), T::cst(v[1]), T::cst(v[2])])
     }
     /// `self + o`.
     #[inline(always)]
@@ -57,7 +57,7 @@ impl<T: Real> V3<T> {
     /// The values (derivatives dropped).
     #[inline(always)]
     pub fn value(self) -> [f64; 3] {
-        self.0.map(T::value)
+        [self.0[0].value(), self.0[1].value(), self.0[2].value()]
     }
 }
 
@@ -71,34 +71,41 @@ impl<T: Real> M3<T> {
     /// A constant matrix.
     #[inline(always)]
     pub fn cst(m: [[f64; 3]; 3]) -> Self {
-        Self(m.map(|r| r.map(T::cst)))
+        Self::from_fn(|r, c| T::cst(m[r][c]))
+    }
+    /// The matrix of entries `f(row, column)`, written out: `[_; 3]::map` and
+    /// `std::array::from_fn` were left as calls in the tree algorithms' loops (callgrind: a
+    /// third of CRBA's instructions), where nine literal entries inline.
+    #[inline(always)]
+    fn from_fn(f: impl Fn(usize, usize) -> T) -> Self {
+        Self([
+            [f(0, 0), f(0, 1), f(0, 2)],
+            [f(1, 0), f(1, 1), f(1, 2)],
+            [f(2, 0), f(2, 1), f(2, 2)],
+        ])
     }
     /// `self x`.
     #[inline(always)]
     pub fn apply(&self, x: V3<T>) -> V3<T> {
-        V3(
-            [0, 1, 2]
-                .map(|r| self.0[r][0] * x.0[0] + self.0[r][1] * x.0[1] + self.0[r][2] * x.0[2]),
-        )
+        let row = |r: usize| self.0[r][0] * x.0[0] + self.0[r][1] * x.0[1] + self.0[r][2] * x.0[2];
+        V3([row(0), row(1), row(2)])
     }
     /// `self o`.
     #[inline(always)]
     pub fn times(&self, o: &Self) -> Self {
-        Self([0, 1, 2].map(|r| {
-            [0, 1, 2].map(|c| {
-                self.0[r][0] * o.0[0][c] + self.0[r][1] * o.0[1][c] + self.0[r][2] * o.0[2][c]
-            })
-        }))
+        Self::from_fn(|r, c| {
+            self.0[r][0] * o.0[0][c] + self.0[r][1] * o.0[1][c] + self.0[r][2] * o.0[2][c]
+        })
     }
     /// `selfᵀ`.
     #[inline(always)]
     pub fn transpose(&self) -> Self {
-        Self([0, 1, 2].map(|r| [0, 1, 2].map(|c| self.0[c][r])))
+        Self::from_fn(|r, c| self.0[c][r])
     }
     /// `self + o`.
     #[inline(always)]
     pub fn plus(&self, o: &Self) -> Self {
-        Self([0, 1, 2].map(|r| [0, 1, 2].map(|c| self.0[r][c] + o.0[r][c])))
+        Self::from_fn(|r, c| self.0[r][c] + o.0[r][c])
     }
     /// The rotation by `angle` about the unit `axis` (Rodrigues' formula,
     /// `I + sin θ [a]× + (1 − cos θ) [a]×²`).

@@ -1,0 +1,73 @@
+// Pinocchio's RNEA (the bias, q̈ = 0), CRBA and ABA per call on a URDF arm, with the states
+// and the output format of Brazo's `examples/bench_dynamics.rs` (scripts/bench_dynamics.sh
+// builds and runs both): `arm algorithm ns_per_call checksum`, best of 7 rounds of N calls.
+// Usage: bench_dynamics NAME FILE.urdf CALLS [JOINT_TO_LOCK ...] (locked joints at 0).
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/parsers/urdf.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace pin = pinocchio;
+
+template <class F>
+static void report(const char *arm, const char *algo, long calls, F f) {
+  double best = std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (int round = 0; round < 7; ++round) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < calls; ++k) {
+      sum = f();
+      asm volatile("" : : "g"(&sum) : "memory");
+    }
+    auto t1 = std::chrono::steady_clock::now();
+    double ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / calls;
+    if (ns < best) best = ns;
+  }
+  std::printf("%s %s %.1f %.12e\n", arm, algo, best, sum);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: %s NAME FILE.urdf CALLS [JOINT_TO_LOCK ...]\n", argv[0]);
+    return 2;
+  }
+  const char *arm = argv[1];
+  long calls = std::atol(argv[3]);
+  pin::Model full;
+  pin::urdf::buildModel(argv[2], full);
+  std::vector<pin::JointIndex> lock;
+  for (int i = 4; i < argc; ++i) lock.push_back(full.getJointId(argv[i]));
+  pin::Model model = lock.empty() ? full : pin::buildReducedModel(full, lock, pin::neutral(full));
+  pin::Data data(model);
+  const int n = model.nv;
+  Eigen::VectorXd q(model.nq), dq(n), tau(n), zero = Eigen::VectorXd::Zero(n);
+  // The states of examples/bench_dynamics.rs (revolute joints: nq = nv here).
+  for (int i = 0; i < n; ++i) {
+    q[i] = 0.3 + 0.1 * i;
+    dq[i] = 0.5 - 0.2 * i;
+    tau[i] = 1.0 + 0.5 * i;
+  }
+  if (model.nq != n) {
+    std::fprintf(stderr, "%s: nq %d != nv %d (continuous joints): not benchmarked\n", arm,
+                 model.nq, n);
+    return 1;
+  }
+  report(arm, "rnea", calls, [&] { return pin::rnea(model, data, q, dq, zero).sum(); });
+  report(arm, "crba", calls, [&] {
+    pin::crba(model, data, q);
+    data.M.triangularView<Eigen::StrictlyLower>() =
+        data.M.transpose().triangularView<Eigen::StrictlyLower>();
+    return data.M.sum();
+  });
+  report(arm, "aba", calls, [&] { return pin::aba(model, data, q, dq, tau).sum(); });
+  return 0;
+}
