@@ -17,6 +17,9 @@ use brazo_rbd::{read_urdf, Model, UrdfOptions};
 use brazo_sim::linalg::Vector;
 use brazo_sim::robot::{Planar2, Robot, TreeArm};
 
+/// One timed call, returning the sum of its output.
+type Call<'a> = Box<dyn Fn() -> f64 + 'a>;
+
 fn state(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let f = |a: f64, b: f64| (0..n).map(|i| a + b * i as f64).collect::<Vec<_>>();
     (f(0.3, 0.1), f(0.5, -0.2), f(1.0, 0.5))
@@ -52,7 +55,7 @@ fn run(calls: u32) -> Result<(), String> {
         let model = arm(name)?;
         let (q, dq, tau) = state(model.dof());
         let (q, dq, tau) = (black_box(q), black_box(dq), black_box(tau));
-        let rows: [(&str, Box<dyn Fn() -> f64>); 3] = [
+        let rows: [(&str, Call<'_>); 3] = [
             ("rnea", Box::new(|| model.bias(&q, &dq).iter().sum())),
             ("crba", Box::new(|| model.mass_matrix(&q).iter().sum())),
             ("aba", Box::new(|| model.aba(&q, &dq, &tau).iter().sum())),

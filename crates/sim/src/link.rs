@@ -4,7 +4,8 @@
 //! Version 1 is the scenario's TOML ([`Scenario::to_toml_string`], whose floats are written as
 //! the shortest decimal that reads back to the same bits), compressed with raw DEFLATE
 //! (level 9) and written in unpadded URL-safe base64 (RFC 4648 §5). A preset's link is
-//! typically 400–900 characters. The version prefix leaves room for another encoding later: a
+//! typically 400–900 characters. A scenario whose arm is a URDF file (`[robot] urdf =
+//! "my_arm.urdf"`, not a bundled arm) carries the file's text in its `[files]` table. The version prefix leaves room for another encoding later: a
 //! link of a version this build does not know is refused with a message, never guessed at.
 
 use base64::Engine as _;
@@ -17,9 +18,9 @@ pub const VERSION: u32 = 1;
 /// The base URL of links printed without `--base` (the local web build of `web/serve.sh`).
 pub const DEFAULT_BASE: &str = "http://127.0.0.1:8080/";
 
-/// Largest decompressed scenario a link may carry (a scenario is a few kB; this refuses
-/// decompression bombs).
-pub const MAX_SCENARIO_BYTES: usize = 256 * 1024;
+/// Largest decompressed scenario a link may carry (a scenario is a few kB, with the URDF
+/// file it names tens of kB; this refuses decompression bombs).
+pub const MAX_SCENARIO_BYTES: usize = 2 * 1024 * 1024;
 
 /// Why a link cannot be opened.
 #[derive(Debug, thiserror::Error)]
@@ -47,9 +48,26 @@ const B64: base64::engine::GeneralPurpose = base64::engine::general_purpose::URL
 /// # Errors
 /// When the scenario does not serialise (it always does for a validated scenario).
 pub fn encode_fragment(scenario: &Scenario) -> Result<String, ConfigError> {
-    let toml = scenario.to_toml_string()?;
+    let toml = carried(scenario).to_toml_string()?;
     let packed = miniz_oxide::deflate::compress_to_vec(toml.as_bytes(), 9);
     Ok(format!("v{VERSION}={}", B64.encode(packed)))
+}
+
+/// The scenario a link carries: `scenario` with the URDF file its `[robot] urdf` names in
+/// its `[files]` (a bundled arm's name needs none), so that the link opens where that file
+/// is not (another machine, the browser) and runs the same arm, bit for bit.
+fn carried(scenario: &Scenario) -> std::borrow::Cow<'_, Scenario> {
+    match &scenario.robot.source {
+        Some(src)
+            if brazo_rbd::bundled(&src.name).is_none()
+                && !scenario.files.contains_key(&src.name) =>
+        {
+            let mut sc = scenario.clone();
+            sc.files.insert(src.name.clone(), src.text.to_string());
+            std::borrow::Cow::Owned(sc)
+        }
+        _ => std::borrow::Cow::Borrowed(scenario),
+    }
 }
 
 /// The whole link: `base` (its own fragment, if any, replaced) + `#v1=…`.

@@ -92,7 +92,7 @@ impl PartialEq for UrdfSource {
 }
 
 impl UrdfSource {
-    fn new(name: &str, text: Arc<str>) -> Self {
+    pub fn new(name: &str, text: Arc<str>) -> Self {
         Self {
             name: name.to_string(),
             text,

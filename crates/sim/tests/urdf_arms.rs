@@ -96,6 +96,58 @@ fn a_file_beside_the_scenario_is_read_from_its_directory() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A link of a scenario whose arm is a URDF file carries the file (`[files]`): decoded where
+/// the file is not (here: after it is deleted), it builds the same arm and runs the same, bit
+/// for bit; a bundled arm's link carries no file; a link of the decoded scenario is the same.
+#[test]
+fn a_link_carries_the_urdf_file_its_scenario_names() {
+    let dir = std::env::temp_dir().join(format!("brazo-urdf-link-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The UR5 with a heavier forearm: not a bundled arm.
+    let ur5 = brazo_rbd::bundled("ur5").unwrap();
+    let text = ur5.replacen("<mass value=\"2.275\"/>", "<mass value=\"3.5\"/>", 1);
+    assert_ne!(text, ur5, "the forearm's mass was edited");
+    std::fs::write(dir.join("heavy_ur5.urdf"), &text).unwrap();
+    let bundled = pd_scenario("ur5", 6, 200.0, 20.0, 0.2);
+    let scenario = bundled.replace("urdf = \"ur5\"", "urdf = \"heavy_ur5.urdf\"");
+    let loaded = load_in(&scenario, Some(&dir)).unwrap();
+    let link = brazo_sim::link::encode_link("http://x/", &loaded.scenario).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let decoded = brazo_sim::link::decode(&link).unwrap();
+    assert_eq!(
+        decoded.files.get("heavy_ur5.urdf").map(String::as_str),
+        Some(text.as_str())
+    );
+    let mut a = loaded.session;
+    let mut b = Session::new(&decoded).unwrap();
+    let mut c = load(&bundled).unwrap().session;
+    a.run_to_end().unwrap();
+    b.run_to_end().unwrap();
+    c.run_to_end().unwrap();
+    assert_eq!(
+        a.sample().unwrap(),
+        b.sample().unwrap(),
+        "the link's run is the file's"
+    );
+    assert_ne!(
+        a.sample().unwrap().q,
+        c.sample().unwrap().q,
+        "and not the bundled UR5's"
+    );
+    assert_eq!(
+        brazo_sim::link::encode_link("http://x/", &decoded).unwrap(),
+        link
+    );
+    let plain = brazo_sim::link::decode(
+        &brazo_sim::link::encode_link("http://x/", &load(&bundled).unwrap().scenario).unwrap(),
+    )
+    .unwrap();
+    assert!(
+        plain.files.is_empty(),
+        "a bundled arm's link carries no file"
+    );
+}
+
 /// Every broken `[robot]` of an arm read from a file is refused, naming the key and the fix.
 #[test]
 fn a_broken_urdf_section_gets_its_error() {

@@ -504,6 +504,11 @@ pub struct Scenario {
     /// `[sensor_noise]`: what the controller sees ([`crate::perturb::SENSOR_NOISE_PARAMS`]).
     #[serde(default, skip_serializing_if = "ParamSet::is_empty")]
     pub sensor_noise: ParamSet,
+    /// `[files]`: files the scenario carries, by the name it gives them (`"my_arm.urdf" =
+    /// "<robot …>"`), read instead of the disk. A link carries the URDF file its scenario
+    /// names this way ([`crate::link`]), so that it opens anywhere, the browser included.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub files: std::collections::BTreeMap<String, String>,
 }
 
 /// Most steps one run may take (keeps every run bounded in time).
@@ -540,7 +545,10 @@ impl Scenario {
             let ctx = DefaultContext::default();
             let name = self.robot_reader(&ctx).text("urdf")?.map(str::to_string);
             if let Some(name) = name {
-                let source = crate::urdf_arm::read_source(&name, base)?;
+                let source = match self.files.get(&name) {
+                    Some(text) => crate::urdf_arm::UrdfSource::new(&name, text.as_str().into()),
+                    None => crate::urdf_arm::read_source(&name, base)?,
+                };
                 self.robot.source = Some(std::sync::Arc::new(source));
             }
         }
