@@ -27,8 +27,34 @@ impl BrazoApp {
         share::file_stem(&self.runner.scenario().name)
     }
 
-    /// The text of an opened file: a scenario (or a comparison of presets) replaces the run.
+    /// The text of an opened or dropped file: a scenario (or a comparison of presets) replaces
+    /// the run; an arm's URDF (`.urdf`, or XML whose root is `<robot>`) starts a first scenario
+    /// on it ([`Scenario::starter_for_urdf`]: PD + gravity, the file carried). A
+    /// scenario's own files (`[robot] urdf = "arm.urdf"`) are read beside it natively.
     pub(crate) fn open_text(&mut self, name: &str, text: &str) {
+        let path = std::path::Path::new(name);
+        if is_urdf(path, text) {
+            let file = path
+                .file_name()
+                .map_or(name.into(), |f| f.to_string_lossy());
+            let opened = brazo_sim::Scenario::starter_for_urdf(&file, text)
+                .map_err(|e| e.to_string())
+                .and_then(|sc| {
+                    if self.load_scenario(sc) {
+                        Ok(())
+                    } else {
+                        Err(self.runner.config_error.take().unwrap_or_default())
+                    }
+                });
+            self.share.message = Some(match opened {
+                Ok(()) => (
+                    format!("opened the arm {file}: PD + gravity to a set point, edit as you like"),
+                    false,
+                ),
+                Err(e) => (format!("{name}: {e}"), true),
+            });
+            return;
+        }
         if brazo_sim::compare::is_comparison(text) {
             match compare::comparison_from_presets(text).and_then(|c| self.open_comparison(c)) {
                 Ok(()) => self.share.message = Some((format!("opened {name}"), false)),
@@ -36,7 +62,7 @@ impl BrazoApp {
             }
             return;
         }
-        match brazo_sim::load(text) {
+        match brazo_sim::load_in(text, path.parent().filter(|d| !d.as_os_str().is_empty())) {
             Ok(l) => {
                 if self.load_scenario(l.scenario) {
                     self.share.message = Some((format!("opened {name}"), false));
@@ -46,6 +72,44 @@ impl BrazoApp {
                 }
             }
             Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+        }
+    }
+
+    /// Files dropped on the window, each opened as Open… opens it (a scenario, a comparison or
+    /// an arm's URDF); while files hover over the window, a line says what a drop does.
+    pub(crate) fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        let (hovered, dropped) =
+            ctx.input(|i| (!i.raw.hovered_files.is_empty(), i.raw.dropped_files.clone()));
+        if hovered {
+            egui::Area::new(egui::Id::unique("drop-hint"))
+                .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+                .show(ctx, |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| {
+                        ui.heading("Drop a scenario (TOML) or an arm (URDF) to open it");
+                    });
+                });
+        }
+        for f in dropped {
+            let name = f.path().display().to_string();
+            #[cfg(not(target_arch = "wasm32"))]
+            match f.bytes().and_then(|b| file_text(&b)) {
+                Ok(t) => self.open_text(&name, &t),
+                Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                // The browser reads a file asynchronously: it arrives as an opened file does.
+                let tx = self.share.sender();
+                let ctx = ctx.clone();
+                wasm_bindgen_futures::spawn_local(async move {
+                    let outcome = match f.bytes_async().await.and_then(|b| file_text(&b)) {
+                        Ok(text) => share::Outcome::Opened { name, text },
+                        Err(e) => share::Outcome::Failed(format!("{name}: {e}")),
+                    };
+                    tx.send(outcome).ok();
+                    ctx.request_repaint();
+                });
+            }
         }
     }
 
@@ -226,4 +290,20 @@ impl BrazoApp {
             self.runner.config_error = Some(e);
         }
     }
+}
+
+/// Whether an opened file is an arm's URDF rather than a scenario: its name says `.urdf`, or it
+/// is XML whose root element is `<robot>` (a scenario is TOML).
+fn is_urdf(path: &std::path::Path, text: &str) -> bool {
+    let by_name = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    // No TOML text starts with `<`.
+    by_name || (text.trim_start().starts_with('<') && text.contains("<robot"))
+}
+
+/// A file's bytes as text (a scenario and a URDF are both text).
+fn file_text(bytes: &[u8]) -> Result<String, String> {
+    String::from_utf8(bytes.to_vec())
+        .map_err(|_| "not a text file (a scenario is TOML, an arm URDF)".to_string())
 }

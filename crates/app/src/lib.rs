@@ -313,6 +313,7 @@ impl eframe::App for BrazoApp {
         if let Some(key) = controls::shortcut(&ctx) {
             self.apply_shortcut(key);
         }
+        self.take_dropped_files(&ctx);
         if self.realtime {
             match &mut self.compare {
                 Some(c) => c.frame(&mut self.runner),

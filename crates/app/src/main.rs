@@ -1,4 +1,4 @@
-//! Native entry: `brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X]
+//! Native entry: `brazo-app [--scenario FILE.toml|FILE.urdf|PRESET | --compare FILE...] [--speed X]
 //! [--seeds [ITEM]] [--figures] [--roa] [--law-editor] [--link URL] [--no-restore] [--size WxH]
 //! [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] [--export-csv OUT.csv]]`.
 //!
@@ -49,7 +49,7 @@ mod native {
     }
 
     const USAGE: &str =
-        "usage: brazo-app [--scenario FILE.toml|PRESET | --compare FILE...] [--speed X] \
+        "usage: brazo-app [--scenario FILE.toml|FILE.urdf|PRESET | --compare FILE...] [--speed X] \
                          [--at-end pause|continue|loop] [--prerun-s T] [--stats] \
                          [--seeds [ITEM]] [--figures] [--roa] [--law-editor] [--link URL] [--no-restore] [--size WxH] \
                          [--frames N [--screenshot OUT.png] [--save-scenario OUT.toml] \
@@ -230,12 +230,26 @@ mod native {
     fn inputs(args: &Args) -> Result<(Scenario, Option<Comparison>), String> {
         let scenario = match &args.scenario {
             // A path that exists is read as a file; a bare name may be a preset.
+            // An arm's URDF starts a first scenario on it (as Open… and a drop do); a
+            // scenario's own files are read beside it.
             Some(path) => brazo_sim::presets::read_scenario_source(path)
                 .map_err(|e| e.to_string())
                 .and_then(|s| {
-                    brazo_sim::load(&s)
+                    let shown = path.display();
+                    if path
+                        .extension()
+                        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+                    {
+                        let file = path
+                            .file_name()
+                            .map_or(shown.to_string(), |f| f.to_string_lossy().into_owned());
+                        return brazo_sim::Scenario::starter_for_urdf(&file, &s)
+                            .map_err(|e| format!("{shown}: {e}"));
+                    }
+                    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+                    brazo_sim::load_in(&s, dir)
                         .map(|l| l.scenario)
-                        .map_err(|e| format!("{}: {e}", path.display()))
+                        .map_err(|e| format!("{shown}: {e}"))
                 }),
             None => brazo_app::default_scenario().map_err(|e| e.to_string()),
         }?;

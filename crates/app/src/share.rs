@@ -60,8 +60,8 @@ impl Dialogs for SystemDialogs {
         std::thread::spawn(move || {
             let asked = std::time::Instant::now();
             let picked = rfd::FileDialog::new()
-                .set_title("Open a Brazo scenario")
-                .add_filter("Brazo scenario (TOML)", &["toml"])
+                .set_title("Open a Brazo scenario or an arm (URDF)")
+                .add_filter("Brazo scenario (TOML) or arm (URDF)", &["toml", "urdf"])
                 .add_filter("all files", &["*"])
                 .pick_file();
             let outcome = match picked {
@@ -111,8 +111,8 @@ pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Outcome {
 impl Dialogs for SystemDialogs {
     fn open(&self, tx: Sender<Outcome>) {
         let dialog = rfd::AsyncFileDialog::new()
-            .set_title("Open a Brazo scenario")
-            .add_filter("Brazo scenario (TOML)", &["toml"]);
+            .set_title("Open a Brazo scenario or an arm (URDF)")
+            .add_filter("Brazo scenario (TOML) or arm (URDF)", &["toml", "urdf"]);
         wasm_bindgen_futures::spawn_local(async move {
             let outcome = match dialog.pick_file().await {
                 None => Outcome::Cancelled,
@@ -197,6 +197,12 @@ impl ShareUi {
     pub fn save(&mut self, suggested: &str, bytes: Vec<u8>) {
         self.busy = true;
         self.dialogs.save(suggested, bytes, self.tx.clone());
+    }
+
+    /// A file read elsewhere (a dropped file, in the browser read asynchronously) arrives
+    /// as a dialog's does.
+    pub fn sender(&self) -> Sender<Outcome> {
+        self.tx.clone()
     }
 
     /// The scenario texts opened since the last call (the rest is reported in `message`).

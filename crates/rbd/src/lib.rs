@@ -23,4 +23,6 @@ pub use linalg::{cholesky, cholesky_solve};
 pub use model::{Body, Joint, JointKind, Model, ModelError, Placement, Tip, MAX_JOINTS};
 pub use real::{Dual, Real};
 pub use spatial::{Force, Inertia, Motion, M3, V3};
-pub use urdf::{read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError, UrdfOptions};
+pub use urdf::{
+    mimic_joints, read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError, UrdfOptions,
+};

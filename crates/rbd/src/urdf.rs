@@ -205,6 +205,19 @@ pub fn read_urdf_bytes(bytes: &[u8], options: &UrdfOptions) -> Result<Urdf, Urdf
     read_urdf(text, options)
 }
 
+/// The joints of a URDF text that mimic another (`<mimic>`), which a model must lock; empty
+/// when the text is not XML (reading it says why).
+pub fn mimic_joints(text: &str) -> Vec<String> {
+    let Ok(doc) = Document::parse(text) else {
+        return Vec::new();
+    };
+    doc.root_element()
+        .children()
+        .filter(|n| n.has_tag_name("joint") && child(*n, "mimic").is_some())
+        .filter_map(|n| n.attribute("name").map(str::to_string))
+        .collect()
+}
+
 /// Reads a URDF text into a model.
 ///
 /// # Errors

@@ -119,7 +119,7 @@ impl UrdfSource {
     }
 }
 
-fn invalid(key: &str, message: String) -> ConfigError {
+pub(crate) fn invalid(key: &str, message: String) -> ConfigError {
     ConfigError::Invalid {
         key: format!("robot.{key}"),
         message,

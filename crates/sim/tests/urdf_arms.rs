@@ -206,3 +206,43 @@ fn a_broken_urdf_section_gets_its_error() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A URDF file opened as it is (the app's Open… and drag and drop) gets a first scenario that
+/// carries it: every bundled arm, under its file name, builds with its joints (Panda's mimic
+/// finger locked, the finger it mimics a prismatic joint of its own: 7 + 1), runs 2 s under PD + gravity with its energy function falling, and saves
+/// and reads back to the same run; a file that is not an arm gets the reader's message.
+#[test]
+fn an_opened_urdf_file_gets_a_first_scenario_that_carries_it() {
+    for (arm, n) in [
+        ("ur5", 6),
+        ("panda", 8),
+        ("so101", 6),
+        ("double_pendulum", 2),
+        ("buap3", 3),
+    ] {
+        let file = format!("my_{arm}.urdf");
+        let text = brazo_rbd::bundled(arm).unwrap();
+        let sc = brazo_sim::Scenario::starter_for_urdf(&file, text)
+            .unwrap_or_else(|e| panic!("{arm}: {e}"));
+        assert_eq!(sc.dof(), n, "{arm}");
+        assert_eq!(sc.files.get(&file).map(String::as_str), Some(text), "{arm}");
+        let again = brazo_sim::Scenario::from_toml_str(&sc.to_toml_string().unwrap()).unwrap();
+        let mut a = Session::new(&sc).unwrap();
+        let mut b = Session::new(&again).unwrap();
+        let v0 = v_now(&a);
+        a.step_many(4000).unwrap_or_else(|e| panic!("{arm}: {e}"));
+        b.step_many(4000).unwrap();
+        assert_eq!(
+            a.sample().unwrap(),
+            b.sample().unwrap(),
+            "{arm}: saved and read back"
+        );
+        let v = v_now(&a);
+        assert!(v < 0.5 * v0, "{arm}: V from {v0} to {v}");
+    }
+    let e =
+        brazo_sim::Scenario::starter_for_urdf("x.urdf", "<robot name=\"x\">\n<link name=\"a\"\n")
+            .unwrap_err()
+            .to_string();
+    assert!(e.contains("x.urdf") && e.contains("line"), "{e}");
+}

@@ -32,6 +32,7 @@ use crate::error::ConfigError;
 use crate::params::{DefaultContext, DefaultRule as D, ParamSet, ParamSpec, Range, Reader, Shape};
 
 mod robot;
+mod starter;
 
 pub use robot::{RobotConfig, RobotModel, CORIOLIS_CHOICE, DYNAMICS_CHOICE};
 

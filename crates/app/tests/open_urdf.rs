@@ -1,0 +1,83 @@
+//! An arm's URDF dropped on the window (or opened with Open…, the same path) against the real
+//! app (`egui_kittest`): a first scenario on that arm replaces the run, the file carried in
+//! it, and the arm runs; a scenario file dropped opens as before; a broken URDF says where it
+//! is wrong and leaves the run as it was.
+
+mod common;
+
+use common::{harness, preset};
+
+/// A file dropped on the window, as the native integration hands it over.
+#[derive(Debug)]
+struct Dropped {
+    path: std::path::PathBuf,
+    text: String,
+}
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        Ok(self.text.as_bytes().to_vec())
+    }
+}
+
+fn drop_file(h: &mut egui_kittest::Harness<'static, brazo_app::BrazoApp>, name: &str, text: &str) {
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped {
+            path: name.into(),
+            text: text.into(),
+        }));
+    h.run_steps(3);
+}
+
+#[test]
+fn a_dropped_urdf_starts_a_scenario_on_that_arm() {
+    let mut h = harness(preset("seed003_pd.toml"));
+    h.run();
+    let ur5 = brazo_rbd_text("ur5");
+    drop_file(&mut h, "my_ur5.urdf", &ur5);
+    let app = h.state();
+    let sc = app.runner.scenario();
+    assert_eq!(sc.dof(), 6, "{:?}", app.share.message);
+    assert_eq!(
+        sc.files.get("my_ur5.urdf"),
+        Some(&ur5),
+        "the file is carried"
+    );
+    assert!(sc.name.contains("my_ur5.urdf"), "{}", sc.name);
+    let session = &mut h.state_mut().runner.session;
+    session.step_many(400).expect("the arm runs");
+    assert!(
+        session.time_s() > 0.19,
+        "the arm runs: t = {}",
+        session.time_s()
+    );
+    // A broken URDF: the message names the file and the line; the run stays.
+    drop_file(
+        &mut h,
+        "broken.urdf",
+        "<robot name=\"x\">\n  <link name=\"a\"\n",
+    );
+    let app = h.state();
+    let (message, is_error) = app.share.message.clone().expect("a message");
+    assert!(
+        is_error && message.contains("broken.urdf") && message.contains("line"),
+        "{message}"
+    );
+    assert_eq!(app.runner.scenario().dof(), 6, "the UR5 still runs");
+    // A scenario dropped opens as a scenario.
+    let text = brazo_sim::presets::preset("seed000_sliding_sat").unwrap();
+    drop_file(&mut h, "sliding.toml", text);
+    assert_eq!(h.state().runner.scenario().dof(), 2);
+}
+
+/// The bundled arm's URDF text, as a user's file would hold it.
+fn brazo_rbd_text(name: &str) -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/robots")
+        .join(format!("{name}.urdf"));
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
