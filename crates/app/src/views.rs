@@ -293,6 +293,8 @@ pub struct JointsView {
     pub spectrum_cache: SpectrumCache,
     /// Which plot a short view shows (q, e, τ).
     pub shown: usize,
+    /// The joint the plots draw alone (`None`: every joint); offered for more than three.
+    pub joint: Option<usize>,
 }
 
 impl View for JointsView {
@@ -300,8 +302,25 @@ impl View for JointsView {
         "joints"
     }
 
-    fn header(&mut self, ui: &mut Ui, body: Rect, _cx: &ViewContext<'_, '_>) {
+    fn header(&mut self, ui: &mut Ui, body: Rect, cx: &ViewContext<'_, '_>) {
         ui.strong("Joints");
+        let dof = cx.runs.main.session.dof();
+        if dof > 3 {
+            // An arm of many joints (read from URDF, up to 12): one joint, or all of them.
+            let shown = |j: Option<usize>| {
+                j.map_or("all joints".to_string(), |j| format!("joint {}", j + 1))
+            };
+            egui::ComboBox::from_label("plotted")
+                .selected_text(shown(self.joint.filter(|&j| j < dof)))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.joint, None, shown(None));
+                    for j in 0..dof {
+                        ui.selectable_value(&mut self.joint, Some(j), shown(Some(j)));
+                    }
+                })
+                .response
+                .on_hover_text("the joint whose q, e and τ the plots draw, or every joint");
+        }
         // Too short for three plots (a phone): one at a time.
         if body.height() < JOINT_PLOTS_MIN_HEIGHT {
             for (k, name) in ["q", "e", "τ"].into_iter().enumerate() {
@@ -322,6 +341,7 @@ impl View for JointsView {
             cx.runs,
             self.spectrum.then_some(&mut self.spectrum_cache),
             only,
+            self.joint,
         );
     }
 

@@ -81,3 +81,44 @@ fn brazo_rbd_text(name: &str) -> String {
         .join(format!("{name}.urdf"));
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
+
+/// An arm of more than three joints: the joints view offers one joint or all; picking joint 3
+/// draws joint 3's curves alone (`chosen_joints`), picking "all joints" every joint again.
+#[test]
+fn the_joints_view_draws_one_joint_of_many() {
+    use egui_kittest::kittest::Queryable as _;
+    let mut h = harness(preset("urdf_panda_computed_torque.toml"));
+    h.run();
+    h.get_by_label("plotted").click();
+    h.run();
+    h.get_by_label("joint 3").click();
+    h.run_steps(2);
+    let joint = h
+        .state()
+        .views
+        .get::<brazo_app::views::JointsView>()
+        .expect("the joints view")
+        .joint;
+    assert_eq!(joint, Some(2));
+    assert_eq!(brazo_app::panels::joints::chosen_joints(7, joint), vec![2]);
+    h.get_by_label("plotted").click();
+    h.run();
+    h.get_by_label("all joints").click();
+    h.run_steps(2);
+    let joint = h
+        .state()
+        .views
+        .get::<brazo_app::views::JointsView>()
+        .unwrap()
+        .joint;
+    assert_eq!(joint, None);
+    assert_eq!(
+        brazo_app::panels::joints::chosen_joints(7, joint),
+        (0..7).collect::<Vec<_>>()
+    );
+    // A joint past the arm's last (another arm was loaded) falls back to all.
+    assert_eq!(
+        brazo_app::panels::joints::chosen_joints(2, Some(5)),
+        vec![0, 1]
+    );
+}

@@ -19,11 +19,12 @@ pub fn joints_ui(
     runs: &super::Runs<'_>,
     mut spectrum: Option<&mut crate::spectrum::SpectrumCache>,
     only: Option<usize>,
+    joint: Option<usize>,
 ) {
     let runner = runs.main;
-    let n = runner.session.dof();
+    let chosen = chosen_joints(runner.session.dof(), joint);
     let t = runs.time_bounds();
-    let keys = |f: &dyn Fn(usize) -> SeriesKey| (0..n).map(f).collect::<Vec<_>>();
+    let keys = |f: &dyn Fn(usize) -> SeriesKey| chosen.iter().map(|&j| f(j)).collect::<Vec<_>>();
     let q_keys = [keys(&SeriesKey::Q), keys(&SeriesKey::QRef)].concat();
     let e_keys = keys(&SeriesKey::Error);
     let tau_keys = [keys(&SeriesKey::TauCmd), keys(&SeriesKey::Tau)].concat();
@@ -44,16 +45,20 @@ pub fn joints_ui(
         let mut v = Vec::new();
         if runs.comparing() {
             // Each run's curves in its colour (the reference once, from the selected run).
-            let keys: Vec<SeriesKey> = (0..n).map(a).collect();
+            let keys: Vec<SeriesKey> = chosen.iter().map(|&j| a(j)).collect();
             v.extend(runs.other_traces(&keys, 1.2));
             if let Some(b) = b.filter(|_| a(0) == SeriesKey::Q(0)) {
-                v.extend((0..n).map(|j| TraceSpec::own(b(j), [0.6, 0.6, 0.6, 0.8], w + 1.0)));
+                v.extend(
+                    chosen
+                        .iter()
+                        .map(|&j| TraceSpec::own(b(j), [0.6, 0.6, 0.6, 0.8], w + 1.0)),
+                );
             }
             let c = runs.main_color(joint_color(0));
             v.extend(keys.iter().map(|k| TraceSpec::own(*k, c, w + 0.3)));
             return v;
         }
-        for j in 0..n {
+        for &j in &chosen {
             if let Some(b) = b {
                 v.push(TraceSpec::own(b(j), joint_ref_color(j), w + 1.0));
             }
@@ -66,7 +71,7 @@ pub fn joints_ui(
             return runs.run_legend();
         }
         let mut v = Vec::new();
-        for j in 0..n {
+        for &j in &chosen {
             v.push((format!("{a}{}", j + 1), joint_color(j)));
             if let Some(b) = b {
                 v.push((format!("{b}{}", j + 1), joint_ref_color(j)));
@@ -101,7 +106,7 @@ pub fn joints_ui(
             continue;
         }
         if let (Some(cache), 2) = (spectrum.as_deref_mut(), i) {
-            spectrum_ui(ui, rects[2], runs, cache);
+            spectrum_ui(ui, rects[2], runs, cache, &chosen);
             continue;
         }
         plot_ui(
@@ -136,8 +141,8 @@ fn spectrum_ui(
     rect: Rect,
     runs: &super::Runs<'_>,
     cache: &mut crate::spectrum::SpectrumCache,
+    chosen: &[usize],
 ) {
-    let n = runs.main.session.dof();
     let shown: Vec<(&crate::runner::Runner, Option<(brazo_render::Rgba, &str)>)> =
         std::iter::once((runs.main, runs.compare))
             .chain(
@@ -150,7 +155,7 @@ fn spectrum_ui(
     let mut drawn = Vec::new();
     for (run, colour) in shown {
         let store = run.series.lock();
-        for j in 0..n {
+        for &j in chosen {
             let Some(s) = store.series.get(&SeriesKey::Tau(j)) else {
                 continue;
             };
@@ -185,4 +190,12 @@ fn spectrum_ui(
             curves,
         },
     );
+}
+
+/// The joints the plots draw: `joint` alone when it is one of the arm's, else every joint.
+pub fn chosen_joints(dof: usize, joint: Option<usize>) -> Vec<usize> {
+    match joint {
+        Some(j) if j < dof => vec![j],
+        _ => (0..dof).collect(),
+    }
 }
