@@ -445,10 +445,18 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         }),
         ..Scene3d::default()
     };
-    // The base: a motor housing above the shoulder.
+    // The base: a motor housing above the shoulder; for an arm whose first joint stands away
+    // from its root's origin (an arm read from URDF: the Panda's shoulder 0.333 m up), a column
+    // from the origin to that joint, so that the arm stands on its base.
+    let first = joints.first().copied().unwrap_or([0.0; 3]);
+    let top = if Vec3::from(first).length() > base_top {
+        first
+    } else {
+        [0.0, 0.0, base_top]
+    };
     scene.cylinders.push(Cylinder3d {
         a_m: [0.0, 0.0, 0.0],
-        b_m: [0.0, 0.0, base_top],
+        b_m: top,
         radius_m: radius_m * 2.2,
         color: [0.25, 0.25, 0.25, 1.0],
     });
