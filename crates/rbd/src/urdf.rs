@@ -223,9 +223,18 @@ pub fn mimic_joints(text: &str) -> Vec<String> {
 /// # Errors
 /// The first problem, with its line where one is known.
 pub fn read_urdf(text: &str, options: &UrdfOptions) -> Result<Urdf, UrdfError> {
-    let doc = Document::parse(text).map_err(|e| UrdfError {
-        line: Some(e.pos().row),
-        message: format!("not XML: {e}"),
+    let doc = Document::parse(text).map_err(|e| match e {
+        // roxmltree places the end of the text at 1:1: name the last line, where it ends.
+        roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode => UrdfError {
+            line: Some(text.lines().count().max(1) as u32),
+            message: format!(
+                "not XML: the text ends inside an element (a tag or element not closed: {e})"
+            ),
+        },
+        e => UrdfError {
+            line: Some(e.pos().row),
+            message: format!("not XML: {e}"),
+        },
     })?;
     let p = Parsed { doc: &doc };
     let robot = doc.root_element();

@@ -187,6 +187,8 @@ fn refused(text: &str) -> UrdfError {
 fn broken_files_are_refused_with_the_line_and_the_name() {
     let cases: Vec<(String, &str, Option<u32>)> = vec![
         ("<robot><link name=\"a\"></robot>".into(), "not XML", Some(1)),
+        // Cut short: the error is on the last line, where the text ends.
+        ("<robot name=\"x\">\n  <link name=\"a\"/>\n  <link name=\"b\"".into(), "ends inside an element", Some(3)),
         ("<model name=\"x\"/>".into(), "not a URDF robot", Some(1)),
         (two_links(r#"<joint name="f" type="fixed"><parent link="a"/><child link="ghost"/></joint>"#), "missing link `ghost`", Some(3)),
         (two_links(r#"<joint name="f" type="fixed"><parent link="base"/><child link="a"/></joint>"#), "link `a` has two parents", Some(3)),

@@ -164,7 +164,7 @@ fn a_broken_urdf_section_gets_its_error() {
         (
             "urdf = \"panda\"",
             "urdf = \"broken.urdf\"",
-            &["robot.urdf", "broken.urdf", "line 1", "not XML"],
+            &["robot.urdf", "broken.urdf", "line 2", "not XML"],
         ),
         (
             "urdf = \"panda\"",
