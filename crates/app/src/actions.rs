@@ -32,47 +32,29 @@ impl BrazoApp {
     /// on it ([`Scenario::starter_for_urdf`]: PD + gravity, the file carried). A
     /// scenario's own files (`[robot] urdf = "arm.urdf"`) are read beside it natively.
     pub(crate) fn open_text(&mut self, name: &str, text: &str) {
-        let path = std::path::Path::new(name);
-        if is_urdf(path, text) {
-            let file = path
-                .file_name()
-                .map_or(name.into(), |f| f.to_string_lossy());
-            let opened = brazo_sim::Scenario::starter_for_urdf(&file, text)
-                .map_err(|e| e.to_string())
-                .and_then(|sc| {
-                    if self.load_scenario(sc) {
-                        Ok(())
-                    } else {
-                        Err(self.runner.config_error.take().unwrap_or_default())
-                    }
-                });
-            self.share.message = Some(match opened {
-                Ok(()) => (
-                    format!("opened the arm {file}: PD + gravity to a set point, edit as you like"),
-                    false,
-                ),
-                Err(e) => (format!("{name}: {e}"), true),
-            });
-            return;
-        }
-        if brazo_sim::compare::is_comparison(text) {
+        if !is_urdf(std::path::Path::new(name), text) && brazo_sim::compare::is_comparison(text) {
             match compare::comparison_from_presets(text).and_then(|c| self.open_comparison(c)) {
                 Ok(()) => self.share.message = Some((format!("opened {name}"), false)),
                 Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
             }
             return;
         }
-        match brazo_sim::load_in(text, path.parent().filter(|d| !d.as_os_str().is_empty())) {
-            Ok(l) => {
-                if self.load_scenario(l.scenario) {
-                    self.share.message = Some((format!("opened {name}"), false));
-                } else {
-                    let e = self.runner.config_error.take().unwrap_or_default();
-                    self.share.message = Some((format!("{name}: {e}"), true));
-                }
+        let opened = scenario_from_file(name, text).and_then(|(sc, arm)| {
+            if self.load_scenario(sc) {
+                Ok(arm)
+            } else {
+                let e = self.runner.config_error.take().unwrap_or_default();
+                Err(format!("{name}: {e}"))
             }
-            Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
-        }
+        });
+        self.share.message = Some(match opened {
+            Ok(Some(file)) => (
+                format!("opened the arm {file}: PD + gravity to a set point, edit as you like"),
+                false,
+            ),
+            Ok(None) => (format!("opened {name}"), false),
+            Err(e) => (e, true),
+        });
     }
 
     /// Files dropped on the window, each opened as Open… opens it (a scenario, a comparison or
@@ -290,6 +272,29 @@ impl BrazoApp {
             self.runner.config_error = Some(e);
         }
     }
+}
+
+/// The scenario of a file's text: an arm's URDF ([`is_urdf`]) starts a first scenario on it
+/// ([`Scenario::starter_for_urdf`]), given with the arm's file name; a scenario TOML reads its
+/// own files (`[robot] urdf = "arm.urdf"`) beside it. What Open…, a drop and `brazo-app
+/// --scenario FILE` read. `Err` says what is wrong, after the file's name.
+///
+/// # Errors
+/// The file is neither a scenario nor an arm Brazo reads.
+pub fn scenario_from_file(name: &str, text: &str) -> Result<(Scenario, Option<String>), String> {
+    let path = std::path::Path::new(name);
+    if is_urdf(path, text) {
+        let file = path
+            .file_name()
+            .map_or_else(|| name.to_string(), |f| f.to_string_lossy().into_owned());
+        return Scenario::starter_for_urdf(&file, text)
+            .map(|sc| (sc, Some(file)))
+            .map_err(|e| format!("{name}: {e}"));
+    }
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    brazo_sim::load_in(text, dir)
+        .map(|l| (l.scenario, None))
+        .map_err(|e| format!("{name}: {e}"))
 }
 
 /// Whether an opened file is an arm's URDF rather than a scenario: its name says `.urdf`, or it

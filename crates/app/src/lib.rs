@@ -43,6 +43,7 @@ pub mod web;
 use brazo_sim::Scenario;
 use egui::Ui;
 
+pub use crate::actions::scenario_from_file;
 use crate::controls::{first_gain, ControlsState};
 use crate::runner::Runner;
 pub use crate::script::{FrameStatsSlot, ScreenshotPlan};

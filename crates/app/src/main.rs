@@ -229,27 +229,12 @@ mod native {
     /// The scenario (`--scenario`, or the default preset) and the comparison (`--compare`).
     fn inputs(args: &Args) -> Result<(Scenario, Option<Comparison>), String> {
         let scenario = match &args.scenario {
-            // A path that exists is read as a file; a bare name may be a preset.
-            // An arm's URDF starts a first scenario on it (as Open… and a drop do); a
-            // scenario's own files are read beside it.
+            // A path that exists is read as a file; a bare name may be a preset. An arm's
+            // URDF starts a first scenario on it, as Open… and a drop do.
             Some(path) => brazo_sim::presets::read_scenario_source(path)
                 .map_err(|e| e.to_string())
                 .and_then(|s| {
-                    let shown = path.display();
-                    if path
-                        .extension()
-                        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
-                    {
-                        let file = path
-                            .file_name()
-                            .map_or(shown.to_string(), |f| f.to_string_lossy().into_owned());
-                        return brazo_sim::Scenario::starter_for_urdf(&file, &s)
-                            .map_err(|e| format!("{shown}: {e}"));
-                    }
-                    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
-                    brazo_sim::load_in(&s, dir)
-                        .map(|l| l.scenario)
-                        .map_err(|e| format!("{shown}: {e}"))
+                    brazo_app::scenario_from_file(&path.display().to_string(), &s).map(|o| o.0)
                 }),
             None => brazo_app::default_scenario().map_err(|e| e.to_string()),
         }?;

@@ -236,6 +236,19 @@ fn sweep_maps_the_grid() {
     assert!(lines[5].ends_with(",4,3"), "{}", lines[5]);
 }
 
+/// `brazo merge FILES --csv OUT` (it must succeed): the merged CSV's text.
+fn merged(files: &[PathBuf], out: &std::path::Path) -> String {
+    let o = brazo()
+        .arg("merge")
+        .args(files)
+        .arg("--csv")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::read_to_string(out).unwrap()
+}
+
 /// `brazo sweep --grid N [--joints I,J] [--engine E]` of `scen`: the CSV's text (the run must succeed).
 fn sweep_csv(scen: &std::path::Path, name: &str, args: &[&str]) -> String {
     let out = tmp(&format!("{name}.csv"));
@@ -335,16 +348,7 @@ fn sweep_maps_any_two_joints() {
         std::fs::write(&f, text).unwrap();
         files.push(f);
     }
-    let merged = dir.join("merged.csv");
-    let o = brazo()
-        .arg("merge")
-        .args(&files)
-        .arg("--csv")
-        .arg(&merged)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(std::fs::read_to_string(&merged).unwrap(), a);
+    assert_eq!(merged(&files, &dir.join("merged.csv")), a);
     let other = dir.join("other.csv");
     let text = sweep_csv(
         &scen,
@@ -520,16 +524,8 @@ fn sharded_sweeps_concatenate_to_the_whole_map_and_merge_checks_them() {
         assert_eq!(joined, whole_text, "{count} shards concatenated");
         // Merged in reverse order: the same bytes.
         files.reverse();
-        let merged = dir.join(format!("merged{count}.csv"));
-        let o = brazo()
-            .arg("merge")
-            .args(&files)
-            .arg("--csv")
-            .arg(&merged)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        assert_eq!(std::fs::read_to_string(&merged).unwrap(), whole_text);
+        let out = dir.join(format!("merged{count}.csv"));
+        assert_eq!(merged(&files, &out), whole_text);
     }
     let merge_err = |files: &[std::path::PathBuf]| {
         let o = brazo().arg("merge").args(files).output().unwrap();
