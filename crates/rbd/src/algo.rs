@@ -6,7 +6,9 @@
 //! - [`Model::crba`]: the composite-rigid-body algorithm, `M`;
 //! - [`Model::aba`]: the articulated-body algorithm, `q̈ = M⁻¹ (τ − C q̇ − g)` in O(n);
 //! - [`Model::coriolis_matrix`]: `C(q, q̇)` from the Christoffel symbols of `M`, so that
-//!   `Ṁ − 2C` is skew-symmetric, by forward-mode differentiation ([`Dual`]) of the same code.
+//!   `Ṁ − 2C` is skew-symmetric, in O(n²) from the bodies' velocities and composite
+//!   inertias ([`Model::coriolis_from`]), and by forward-mode differentiation ([`Dual`]) of
+//!   the same code as its check ([`Model::coriolis_by_differentiation`]).
 //!
 //! Matrices are row-major `n × n` in a flat `Vec`.
 
@@ -117,6 +119,49 @@ impl Model {
         tau
     }
 
+    /// `g(q)` and the velocity product `C(q, q̇) q̇` in one RNEA sweep (no joint acceleration:
+    /// each body's force splits into the gravity part `Iᵢ a₀` and the velocity part
+    /// `Iᵢ cᵢ + vᵢ ×* Iᵢ vᵢ`, summed over subtrees apart).
+    pub fn gravity_and_velocity_product(
+        &self,
+        fr: &Frames<f64>,
+        dq: &[f64],
+    ) -> (Vec<f64>, Vec<f64>) {
+        let n = self.dof();
+        let a0 = Motion {
+            w: V3::zero(),
+            v: V3::cst(self.gravity.map(|g| -g)),
+        };
+        let mut v = [Motion::zero(); MAX_JOINTS];
+        let mut a = [Motion::zero(); MAX_JOINTS];
+        let mut fg = [Force::zero(); MAX_JOINTS];
+        let mut fv = [Force::zero(); MAX_JOINTS];
+        for (i, j) in self.joints.iter().enumerate() {
+            let (vp, ap) = match j.parent {
+                Some(p) => (v[p], a[p]),
+                None => (Motion::zero(), Motion::zero()),
+            };
+            let s = fr.axis[i].times(dq[i]);
+            let vi = vp.plus(s);
+            let ai = ap.plus(vi.cross_motion(s));
+            let inertia = &fr.inertia[i];
+            fg[i] = inertia.apply(a0);
+            fv[i] = inertia.apply(ai).plus(vi.cross_force(inertia.apply(vi)));
+            v[i] = vi;
+            a[i] = ai;
+        }
+        let (mut g, mut vq) = (vec![0.0; n], vec![0.0; n]);
+        for i in (0..n).rev() {
+            g[i] = fr.axis[i].dot(&fg[i]);
+            vq[i] = fr.axis[i].dot(&fv[i]);
+            if let Some(p) = self.joints[i].parent {
+                fg[p] = fg[p].plus(fg[i]);
+                fv[p] = fv[p].plus(fv[i]);
+            }
+        }
+        (g, vq)
+    }
+
     /// The joint-space inertia matrix `M(q)` by CRBA.
     pub fn crba<T: Real>(&self, fr: &Frames<T>) -> Vec<T> {
         let n = self.dof();
@@ -162,20 +207,86 @@ impl Model {
         self.rnea(&self.frames(q), dq, ddq, true)
     }
 
-    /// `M`, `C` and `g` at one state, sharing the kinematics: `C` from the Christoffel symbols
-    /// of `M`, `C = ½ (Ṁ + J − Jᵀ)` with `Ṁ = Σᵢ ∂M/∂qᵢ q̇ᵢ` and `J = ∂(M q̇)/∂q`, both by
-    /// forward-mode differentiation of CRBA and RNEA (one pass along `q̇`, one a joint).
+    /// `M`, `C` and `g` at one state, sharing the kinematics (one [`Model::frames`] for all
+    /// three; `C` by [`Model::coriolis_from`]).
     pub fn dynamics(&self, q: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let n = self.dof();
         let fr = self.frames(q);
         let m = self.crba(&fr);
-        let z = vec![0.0; n];
-        let g = self.rnea(&fr, &z, &z, true);
-        (m, self.coriolis_matrix(q, dq), g)
+        let z = [0.0; MAX_JOINTS];
+        let g = self.rnea(&fr, &z[..n], &z[..n], true);
+        (m, self.coriolis_from(&fr, dq), g)
     }
 
-    /// `C(q, q̇)` (Christoffel symbols of the first kind), see [`Model::dynamics`].
+    /// `C(q, q̇)` (Christoffel symbols of the first kind), see [`Model::coriolis_from`].
     pub fn coriolis_matrix(&self, q: &[f64], dq: &[f64]) -> Vec<f64> {
+        self.coriolis_from(&self.frames(q), dq)
+    }
+
+    /// `C(q, q̇)` from the Christoffel symbols of `M`, in O(n²) (Echeandia and Wensing, 2021,
+    /// "Numerical methods to compute the Coriolis matrix and Christoffel symbols for
+    /// rigid-body systems"), in world coordinates. With every body's Jacobian `J_k` (columns
+    /// `S_j` of its ancestors), `M = Σ_k J_kᵀ I_k J_k`, and
+    /// `C = Σ_k J_kᵀ (I_k J̇_k + B_k J_k)` with `Ṡ_j = v_j × S_j` and the body's
+    /// `B_k = ½ (v_k ×* I_k − I_k v_k × + (I_k v_k) ×̄*)`, where `(f ×̄*) u = u ×* f`:
+    /// `B_k + B_kᵀ = İ_k` (so `C + Cᵀ = Ṁ`), `B_k v_k = v_k ×* I_k v_k` (so `C q̇` is RNEA's
+    /// bias), and the symmetric part is the one of the Christoffel symbols. A tree's terms
+    /// gather over subtrees: for `j` an ancestor of `i` (or `i`),
+    /// `C_ji = S_jᵀ (Iᶜ_i Ṡ_i + Bᶜ_i S_i)` and `C_ij = Ṡ_jᵀ Iᶜ_i S_i + S_jᵀ Bᶜ_iᵀ S_i`, with
+    /// `Iᶜ`, `Bᶜ` the subtree sums; `C_ij = 0` across branches.
+    /// [`Model::coriolis_by_differentiation`] is the same matrix by another route (the tests
+    /// hold the two together to rounding).
+    pub fn coriolis_from(&self, fr: &Frames<f64>, dq: &[f64]) -> Vec<f64> {
+        let n = self.dof();
+        let mut sdot = [[0.0; 6]; MAX_JOINTS];
+        let mut ic = [[[0.0; 6]; 6]; MAX_JOINTS];
+        let mut bc = [[[0.0; 6]; 6]; MAX_JOINTS];
+        let mut v = [Motion::zero(); MAX_JOINTS];
+        for (i, j) in self.joints.iter().enumerate() {
+            let vp = j.parent.map_or(Motion::zero(), |p| v[p]);
+            let s = fr.axis[i];
+            let vi = vp.plus(s.times(dq[i]));
+            v[i] = vi;
+            sdot[i] = motion6(&vi.cross_motion(s));
+            let inertia = &fr.inertia[i];
+            ic[i] = inertia.matrix();
+            bc[i] = body_coriolis(&ic[i], &vi, &inertia.apply(vi));
+        }
+        for i in (0..n).rev() {
+            if let Some(p) = self.joints[i].parent {
+                for r in 0..6 {
+                    for k in 0..6 {
+                        ic[p][r][k] += ic[i][r][k];
+                        bc[p][r][k] += bc[i][r][k];
+                    }
+                }
+            }
+        }
+        let mut c = vec![0.0; n * n];
+        for i in 0..n {
+            let s = motion6(&fr.axis[i]);
+            let a = mat6_vec(&ic[i], &sdot[i]);
+            let b = mat6_vec(&bc[i], &s);
+            let f1: [f64; 6] = std::array::from_fn(|r| a[r] + b[r]);
+            let f2 = mat6_vec(&ic[i], &s);
+            let f3: [f64; 6] = std::array::from_fn(|k| (0..6).map(|r| bc[i][r][k] * s[r]).sum());
+            c[i * n + i] = dot6(&s, &f1);
+            let mut up = self.joints[i].parent;
+            while let Some(j) = up {
+                let sj = motion6(&fr.axis[j]);
+                c[j * n + i] = dot6(&sj, &f1);
+                c[i * n + j] = dot6(&sdot[j], &f2) + dot6(&sj, &f3);
+                up = self.joints[j].parent;
+            }
+        }
+        c
+    }
+
+    /// `C(q, q̇)` from the Christoffel symbols by forward-mode differentiation ([`Dual`]):
+    /// `C = ½ (Ṁ + J − Jᵀ)` with `Ṁ = Σᵢ ∂M/∂qᵢ q̇ᵢ` and `J = ∂(M q̇)/∂q`, both by
+    /// differentiating CRBA and RNEA (one pass along `q̇`, one a joint): the definition,
+    /// `n + 1` times the work of [`Model::coriolis_from`], kept as its check.
+    pub fn coriolis_by_differentiation(&self, q: &[f64], dq: &[f64]) -> Vec<f64> {
         let n = self.dof();
         let along = |dir: &dyn Fn(usize) -> f64| -> Vec<Dual> {
             (0..n).map(|i| Dual::new(q[i], dir(i))).collect()
@@ -333,6 +444,41 @@ fn motion6(m: &Motion<f64>) -> [f64; 6] {
 
 fn force6(f: &Force<f64>) -> [f64; 6] {
     [f.n.0[0], f.n.0[1], f.n.0[2], f.f.0[0], f.f.0[1], f.f.0[2]]
+}
+
+/// A body's `B = ½ (X + Xᵀ + (I v) ×̄*)` with `X = v ×* I` (`−I v× = Xᵀ`, `I` symmetric),
+/// given `I` as a matrix, `v` and the momentum `h = I v` (see [`Model::coriolis_from`]).
+fn body_coriolis(i6: &[[f64; 6]; 6], v: &Motion<f64>, h: &Force<f64>) -> [[f64; 6]; 6] {
+    // X's columns: v ×* (I's columns).
+    let mut x = [[0.0; 6]; 6];
+    for c in 0..6 {
+        let col = Force {
+            n: V3([i6[0][c], i6[1][c], i6[2][c]]),
+            f: V3([i6[3][c], i6[4][c], i6[5][c]]),
+        };
+        let y = force6(&v.cross_force(col));
+        for r in 0..6 {
+            x[r][c] = y[r];
+        }
+    }
+    // (h ×̄*) u = u ×* h = (ω × n + ν × f, ω × f) = [[−[n]×, −[f]×], [−[f]×, 0]] (ω; ν).
+    let [nx, ny, nz] = h.n.0;
+    let [fx, fy, fz] = h.f.0;
+    let ncross = [[0.0, -nz, ny], [nz, 0.0, -nx], [-ny, nx, 0.0]];
+    let fcross = [[0.0, -fz, fy], [fz, 0.0, -fx], [-fy, fx, 0.0]];
+    let mut b = [[0.0; 6]; 6];
+    for r in 0..6 {
+        for c in 0..6 {
+            let bar = match (r < 3, c < 3) {
+                (true, true) => -ncross[r][c],
+                (true, false) => -fcross[r][c - 3],
+                (false, true) => -fcross[r - 3][c],
+                (false, false) => 0.0,
+            };
+            b[r][c] = 0.5 * (x[r][c] + x[c][r] + bar);
+        }
+    }
+    b
 }
 
 fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {

@@ -460,3 +460,22 @@ fn impossible_trees_are_refused_by_name() {
         Err(ModelError::Tip { .. })
     ));
 }
+
+/// The O(n²) Christoffel matrix equals its definition, differentiated: every model, random
+/// states, to rounding.
+#[test]
+fn the_fast_coriolis_matrix_equals_the_differentiated_one() {
+    for (k, m) in models().iter().enumerate() {
+        for seed in 0..4 {
+            let (q, dq, _) = state(m, 100 + 7 * k as u64 + seed);
+            let fast = m.coriolis_matrix(&q, &dq);
+            let reference = m.coriolis_by_differentiation(&q, &dq);
+            close(
+                &fast,
+                &reference,
+                1e-12,
+                &format!("model {k} ({} joints), seed {seed}", m.dof()),
+            );
+        }
+    }
+}

@@ -374,11 +374,12 @@ mod pid_gravity {
             Vector::<2>::zeros(),
             Vector::<2>::new(z[0], z[1]),
         );
-        let dynamics = Dynamics {
-            inertia: Matrix::<2>::identity(),
-            coriolis: Matrix::<2>::zeros(),
-            gravity: Vector::<2>::new(0.5, 0.5),
-        };
+        let dynamics = Dynamics::new(
+            Matrix::<2>::identity(),
+            Matrix::<2>::zeros(),
+            Vector::<2>::new(0.5, 0.5),
+            &dq,
+        );
         let x = ControlInput {
             t_s: 0.0,
             q: &q,

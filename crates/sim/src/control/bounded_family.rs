@@ -242,6 +242,12 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
             .gain("kv_hat", &self.kv_hat, joints, "N·m"))
     }
 
+    /// `τ` reads `g` and the errors, never `C`.
+    #[inline(always)]
+    fn reads_coriolis(&self) -> bool {
+        false
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         // A loop, not `real::each`: LLVM does not inline a closure of this size, and the

@@ -390,6 +390,11 @@ impl<const N: usize> CustomLaw<N> {
 }
 
 impl<const N: usize> ControlLaw<N> for CustomLaw<N> {
+    /// Where the torque text names `C` or `h = C q̇ + g`.
+    fn reads_coriolis(&self) -> bool {
+        self.layout.c.is_some() || self.layout.h.is_some()
+    }
+
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         T::with_scratch(self.tau.slots(), |s| {
             self.write_inputs(x, s);

@@ -257,6 +257,16 @@ pub trait ControlLaw<const N: usize> {
         [T::zero(); N]
     }
 
+    /// Whether the torque or the state rate reads `C(q, q̇)` ([`LawInput::coriolis`]): a tree
+    /// arm's later integrator stages compute the matrix only for the laws that do (the plant
+    /// needs only `C q̇`, by RNEA; the matrix is a third of a 7-joint stage). The stage that
+    /// starts a step — the recorded row, which `V̇` reads — has it always. True unless the law
+    /// says otherwise.
+    #[inline(always)]
+    fn reads_coriolis(&self) -> bool {
+        true
+    }
+
     /// `V` and `V̇` at this state given the actual joint acceleration `ddq`; `None` when the
     /// law defines no Lyapunov function.
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov>;
@@ -474,6 +484,10 @@ impl<const N: usize> ControlLaw<N> for Controller<N> {
 
     fn lyapunov(&self, x: &ControlInput<'_, N>, ddq: &Vector<N>) -> Option<Lyapunov> {
         dispatch!(self, law => law.lyapunov(x, ddq))
+    }
+
+    fn reads_coriolis(&self) -> bool {
+        dispatch!(self, law => law.reads_coriolis())
     }
 
     #[inline]

@@ -29,6 +29,12 @@ impl<const N: usize> ControlLaw<N> for PdGravity<N> {
             .gain("kv", &self.kv, joints, "N·m·s/rad"))
     }
 
+    /// `τ` reads `g` and the errors, never `C`.
+    #[inline(always)]
+    fn reads_coriolis(&self) -> bool {
+        false
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let (kp, kv) = (arr(&self.kp), arr(&self.kv));

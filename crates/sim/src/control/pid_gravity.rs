@@ -54,6 +54,12 @@ impl<const N: usize> ControlLaw<N> for PidGravity<N> {
 
     const STATEFUL: bool = true;
 
+    /// `τ` reads `g` and the errors, never `C`.
+    #[inline(always)]
+    fn reads_coriolis(&self) -> bool {
+        false
+    }
+
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let p = add(

@@ -169,10 +169,11 @@ impl Robot<2> for Cicese2 {
     #[inline]
     fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
         let (s2, c2) = fmath::sin_cos(q[1]);
-        Dynamics {
-            inertia: self.inertia_from_cos(c2),
-            coriolis: self.coriolis_from_sin(s2, dq),
-            gravity: self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1])),
-        }
+        Dynamics::new(
+            self.inertia_from_cos(c2),
+            self.coriolis_from_sin(s2, dq),
+            self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1])),
+            dq,
+        )
     }
 }

@@ -28,6 +28,28 @@ pub struct Dynamics<const N: usize> {
     pub coriolis: Matrix<N>,
     /// Gravity torques `g(q) = ∂U/∂q`.
     pub gravity: Vector<N>,
+    /// The velocity product `C(q, q̇) q̇` (what the plant subtracts): `coriolis · q̇`
+    /// ([`Dynamics::new`]), or, in a lean stage that leaves `coriolis` out
+    /// ([`Robot::prepared_lean`]), the model's own route to it (RNEA for a tree).
+    pub velocity_product: Vector<N>,
+}
+
+impl<const N: usize> Dynamics<N> {
+    /// The terms at `(q, q̇)`, the velocity product `C q̇` from the matrix.
+    #[inline(always)]
+    pub fn new(
+        inertia: Matrix<N>,
+        coriolis: Matrix<N>,
+        gravity: Vector<N>,
+        dq: &Vector<N>,
+    ) -> Self {
+        Self {
+            inertia,
+            coriolis,
+            gravity,
+            velocity_product: coriolis * dq,
+        }
+    }
 }
 
 /// Geometry of a planar two-link arm, used by the closed-form inverse kinematics of the
@@ -133,13 +155,27 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
         move |q, dq| self.dynamics(q, dq)
     }
 
+    /// [`Robot::prepared`] for the integrator stages of a law that does not read `C`
+    /// ([`crate::control::ControlLaw::reads_coriolis`]): a model may leave
+    /// [`Dynamics::coriolis`] zero there, its [`Dynamics::velocity_product`] still `C q̇` (a
+    /// tree's RNEA, a third of the stage's work for 7 joints). The seed arms' closed forms
+    /// compute all of it (their `C` is a few products).
+    #[inline(always)]
+    fn prepared_lean(&self) -> impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N> + '_ {
+        self.prepared()
+    }
+
+    /// `M⁻¹ b` for this arm's inertia `m`; `None` when it is singular or not finite. The
+    /// whole matrix for the seed arms ([`crate::linalg::solve_spd`]); a tree solves its
+    /// `n × n` block (beyond it `M` is the identity).
+    #[inline(always)]
+    fn solve_inertia(&self, m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<N>> {
+        crate::linalg::solve_spd(m, b)
+    }
+
     /// `M`, `C` and `g` at one state. Models override this to share trigonometry.
     fn dynamics(&self, q: &Vector<N>, dq: &Vector<N>) -> Dynamics<N> {
-        Dynamics {
-            inertia: self.inertia(q),
-            coriolis: self.coriolis(q, dq),
-            gravity: self.gravity(q),
-        }
+        Dynamics::new(self.inertia(q), self.coriolis(q, dq), self.gravity(q), dq)
     }
 
     /// Kinetic energy `½ q̇ᵀ M q̇`.

@@ -186,26 +186,28 @@ impl Robot<2> for Planar2 {
             let d2 = d4 + k * c2;
             let h = k * s2;
             let g2 = c2g * fmath::sin(q[0] + q[1]);
-            Dynamics {
-                inertia: Matrix::<2>::new(a + b * c2, d2, d2, d4),
-                coriolis: if printed {
+            Dynamics::new(
+                Matrix::<2>::new(a + b * c2, d2, d2, d4),
+                if printed {
                     printed_matrix(h, dq)
                 } else {
                     two_link_coriolis(h, dq)
                 },
-                gravity: Vector::<2>::new(c1g * fmath::sin(q[0]) + g2, g2),
-            }
+                Vector::<2>::new(c1g * fmath::sin(q[0]) + g2, g2),
+                dq,
+            )
         }
     }
 
     #[inline(always)]
     fn dynamics(&self, q: &Vector<2>, dq: &Vector<2>) -> Dynamics<2> {
         let (s2, c2) = fmath::sin_cos(q[1]);
-        Dynamics {
-            inertia: self.inertia_from_cos(c2),
-            coriolis: self.coriolis_from_sin(s2, dq),
-            gravity: self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1])),
-        }
+        Dynamics::new(
+            self.inertia_from_cos(c2),
+            self.coriolis_from_sin(s2, dq),
+            self.gravity_from_sin(fmath::sin(q[0]), fmath::sin(q[0] + q[1])),
+            dq,
+        )
     }
 }
 

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use brazo_rbd::{Body, Joint, JointKind, Model, Placement, Tip};
 
-use super::{Buap3, Cicese2, Dynamics, Planar2, Robot, TwoLinkGeometry};
+use super::{Buap3, Cicese2, Dynamics, Planar2, Robot, TwoLinkGeometry, MAX_JOINTS};
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::PlantChange;
 
@@ -368,15 +368,75 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
         self.geometry
     }
 
-    /// One forward-kinematics pass for `M` and `g`; `C` by differentiation.
+    /// One forward-kinematics pass for `M` (CRBA), `g` (RNEA) and `C` (O(n²), see
+    /// [`Model::coriolis_from`]); `C q̇` from the matrix.
     fn dynamics(&self, q: &Vector<N>, dq: &Vector<N>) -> Dynamics<N> {
         let (m, c, g) = self
             .model
             .dynamics(self.joint_slice(q), self.joint_slice(dq));
-        Dynamics {
-            inertia: matrix(&m, self.n, 1.0),
-            coriolis: matrix(&c, self.n, 0.0),
-            gravity: vector(&g),
+        Dynamics::new(
+            matrix(&m, self.n, 1.0),
+            matrix(&c, self.n, 0.0),
+            vector(&g),
+            dq,
+        )
+    }
+
+    /// `M`, `g` and `C q̇` (one RNEA sweep for both, [`Model::gravity_and_velocity_product`]),
+    /// `C` left zero.
+    fn prepared_lean(&self) -> impl Fn(&Vector<N>, &Vector<N>) -> Dynamics<N> + '_ {
+        move |q, dq| {
+            let fr = self.model.frames(self.joint_slice(q));
+            let m = self.model.crba(&fr);
+            let (g, vp) = self
+                .model
+                .gravity_and_velocity_product(&fr, self.joint_slice(dq));
+            Dynamics {
+                inertia: matrix(&m, self.n, 1.0),
+                coriolis: Matrix::<N>::zeros(),
+                gravity: vector(&g),
+                velocity_product: vector(&vp),
+            }
         }
+    }
+
+    /// Cholesky of the tree's `n × n` block (the identity beyond it), no allocation: the
+    /// factor's rows packed at stride `n`, each pivot's reciprocal kept (one division a row).
+    fn solve_inertia(&self, m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<N>> {
+        let n = self.n.min(N);
+        let m = m.as_slice();
+        let mut l = [0.0f64; MAX_JOINTS * MAX_JOINTS];
+        let mut inv = [0.0f64; MAX_JOINTS];
+        if n > MAX_JOINTS {
+            return None;
+        }
+        let scale = (0..n).fold(0.0f64, |a, i| a.max(m[i * N + i].abs()));
+        for j in 0..n {
+            let lj = &l[j * n..j * n + j];
+            let d = m[j * N + j] - lj.iter().map(|x| x * x).sum::<f64>();
+            // Not positive (NaN fails too), or lost to rounding against the largest pivot.
+            if d.is_nan() || d <= 1e-14 * scale {
+                return None;
+            }
+            let d = d.sqrt();
+            let r = 1.0 / d;
+            inv[j] = r;
+            l[j * n + j] = d;
+            for i in j + 1..n {
+                // M is symmetric: row i of column j is column i of row j.
+                let s = m[i * N + j] - (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum::<f64>();
+                l[i * n + j] = s * r;
+            }
+        }
+        let mut x = *b;
+        for i in 0..n {
+            let s = x[i] - (0..i).map(|k| l[i * n + k] * x[k]).sum::<f64>();
+            x[i] = s * inv[i];
+        }
+        for i in (0..n).rev() {
+            let s = x[i] - (i + 1..n).map(|k| l[k * n + i] * x[k]).sum::<f64>();
+            x[i] = s * inv[i];
+        }
+        Some(x)
     }
 }

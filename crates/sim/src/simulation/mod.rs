@@ -10,7 +10,7 @@
 use crate::control::{ControlInput, ControlLaw, Controller, Lyapunov};
 use crate::error::SimError;
 use crate::integrate::{Derivative, Dopri5State, Integrator, State};
-use crate::linalg::{solve_spd, Vector};
+use crate::linalg::Vector;
 use crate::metrics::MetricsAccumulator;
 use crate::perturb::{Disturbance, SensorNoise};
 pub use crate::record::Evaluation;
@@ -357,9 +357,9 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         model: &Dynamics<N>,
     ) -> Option<Vector<N>> {
         if PLAIN {
-            return solve_spd(
+            return self.robot.solve_inertia(
                 &model.inertia,
-                &(tau - model.coriolis * x.dq - model.gravity),
+                &(tau - model.velocity_product - model.gravity),
             );
         }
         // Two calls, not one on a reference chosen at run time: a pointer to either the
@@ -379,14 +379,14 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         tau: &Vector<N>,
         d: &Dynamics<N>,
     ) -> Option<Vector<N>> {
-        let mut rhs = tau - d.coriolis * x.dq - d.gravity;
+        let mut rhs = tau - d.velocity_product - d.gravity;
         if !self.frictionless {
             rhs -= self.friction.component_mul(&x.dq);
         }
         if let Some(dist) = &self.disturbance {
             rhs += dist.at(t_s, &self.held_noise);
         }
-        solve_spd(&d.inertia, &rhs)
+        self.robot.solve_inertia(&d.inertia, &rhs)
     }
 
     /// The control input seen at an evaluation.

@@ -268,6 +268,16 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         let k1 = self.first_stage::<L, PLAIN>(law, &e0);
         let mut dopri = self.dopri;
         let next = match self.settings.integrator {
+            // A law that does not read `C` on an arm that can leave it out: the later stages
+            // without it (the row's evaluation above has it).
+            Integrator::Rk4 if !R::INLINE_LAW && !law.reads_coriolis() => rk4_step(
+                t,
+                &x,
+                &k1,
+                h,
+                Stages::<_, _, _, N, PLAIN>::new(self, law, &self.robot.prepared_lean()),
+            )
+            .map_err(Singular::error)?,
             Integrator::Rk4 => rk4_step(
                 t,
                 &x,
