@@ -55,10 +55,14 @@ fn run(calls: u32) -> Result<(), String> {
         let model = arm(name)?;
         let (q, dq, tau) = state(model.dof());
         let (q, dq, tau) = (black_box(q), black_box(dq), black_box(tau));
-        let rows: [(&str, Call<'_>); 3] = [
+        let rows: [(&str, Call<'_>); 4] = [
             ("rnea", Box::new(|| model.bias(&q, &dq).iter().sum())),
             ("crba", Box::new(|| model.mass_matrix(&q).iter().sum())),
             ("aba", Box::new(|| model.aba(&q, &dq, &tau).iter().sum())),
+            (
+                "coriolis",
+                Box::new(|| model.coriolis_matrix(&q, &dq).iter().sum()),
+            ),
         ];
         for (algo, f) in rows {
             let (ns, sum) = time(calls, f);
