@@ -79,8 +79,8 @@ pub struct TwoLinkGeometry {
 pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
     /// Whether the loop takes a copy of its stages per law, the law inlined (dispatched once
     /// a step). True for the seed arms' closed forms, whose stages are a few hundred
-    /// instructions; an arm whose dynamics dominate a stage (a tree: allocations, `n`
-    /// differentiated passes for `C`) sets it false and runs every law through one copy of
+    /// instructions; an arm whose dynamics dominate a stage (a tree: a microsecond of
+    /// kinematics, CRBA, RNEA and `C` for 7 joints) sets it false and runs every law through one copy of
     /// the loop, the law chosen in each stage — a ninth of the code (a copy of a 12-joint
     /// loop per law was 276 kB of gzipped wasm), no measurable cost.
     const INLINE_LAW: bool = true;

@@ -1,5 +1,6 @@
-//! Any arm written as a kinematic tree ([`brazo_rbd::Model`]): `M` by CRBA, `g` by RNEA and
-//! the Christoffel `C(q, q̇)` by forward-mode differentiation of both (see `brazo-rbd`). The
+//! Any arm written as a kinematic tree ([`brazo_rbd::Model`]): `M` by CRBA, `g` and `C q̇` by
+//! RNEA and the Christoffel `C(q, q̇)` in O(n²) (see `brazo-rbd`); the integrator stages of a
+//! law that does not read `C` leave the matrix out ([`Robot::prepared_lean`]). The
 //! number of joints `n` is the tree's, known when the tree is built (from a file); a
 //! `TreeArm<N>` holds any tree of `n ≤ N` joints, the coordinates beyond `n` at rest (see
 //! [`Robot`]): the session runs every tree in one simulation compiled for
