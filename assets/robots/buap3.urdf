@@ -5,7 +5,7 @@
      1 kg m^2, half that about x and y); shoulder and elbow turn about -y, angles from the
      downward vertical, the links hanging along -z. Effort limits 15, 50 and 5 N m (the seed's
      motors, the tau_max of its rule (30)). Friction (1.0, 2.288, 0.175 N m s/rad) is written
-     as <dynamics damping>; Brazo applies it through the scenario's `friction_nm_s_rad`.
+     as <dynamics damping>: Brazo's friction B unless the scenario writes `friction_nm_s_rad`.
      Its M, C, g equal the closed form to 1e-12 (crates/sim/tests/tree_arms.rs). -->
 <robot name="buap3">
   <link name="base"/>

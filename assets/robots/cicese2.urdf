@@ -5,8 +5,8 @@
      hanging; a positive angle swings the arm toward +x). Each link's centre of mass lies on
      its axis at lc, its moment of inertia about the centre of mass is I (about the joint
      axis; the arm is planar, so only that moment acts). Effort limits 150 and 15 N m. The
-     viscous friction (2.288, 0.175 N m s/rad) is written below as <dynamics damping>; Brazo
-     applies it through the scenario's `friction_nm_s_rad`, not from the file.
+     viscous friction (2.288, 0.175 N m s/rad) is written below as <dynamics damping>: Brazo's
+     friction B unless the scenario writes `friction_nm_s_rad`.
      Its M, C, g equal the closed form to 1e-12 (crates/sim/tests/tree_arms.rs). -->
 <robot name="cicese2">
   <link name="base"/>

@@ -7,7 +7,7 @@
 //! xyz/rpy, mass, inertia) is its body; links without one are massless. Joint origins
 //! (`xyz`, `rpy`: `R = Rz(yaw) Ry(pitch) Rx(roll)`) and axes (`xyz`, default `1 0 0`) are read
 //! as the URDF specification gives them; `<limit>` gives each joint's effort, position and
-//! velocity limits. Visuals are not read here.
+//! velocity limits, `<dynamics damping>` its viscous damping. Visuals are not read here.
 //!
 //! Refused with one message naming the line and the link or joint: not XML, not a `<robot>`,
 //! a binary file, a joint naming a missing link, a link with two parents, links not connected
@@ -77,6 +77,9 @@ pub struct Urdf {
     pub model: Model,
     /// The limits of each model joint.
     pub limits: Vec<JointLimits>,
+    /// Each model joint's viscous damping, `<dynamics damping>` (N m s/rad, or N s/m for a
+    /// prismatic joint; 0 where the file gives none).
+    pub damping: Vec<f64>,
     /// The root link's name.
     pub root: String,
     /// The tip link's name.
@@ -357,6 +360,7 @@ fn motion(kind: JointKind, axis: [f64; 3], value: f64) -> Placement {
 struct Built {
     joints: Vec<Joint>,
     limits: Vec<JointLimits>,
+    damping: Vec<f64>,
     /// Each model joint's name and line, for [`Model::new`]'s errors.
     lines: Vec<(String, Option<u32>)>,
 }
@@ -458,6 +462,7 @@ fn build(
     let Built {
         joints: model_joints,
         limits,
+        damping,
         lines,
     } = built;
     let model = Model::new(model_joints, options.gravity_m_s2, tip).map_err(|e| {
@@ -473,6 +478,7 @@ fn build(
         name,
         model,
         limits,
+        damping,
         root,
         tip,
     })
@@ -520,6 +526,7 @@ fn seat_child(
                 return Err(p.err(m, message));
             }
             built.limits.push(read_limits(p, j, &what)?);
+            built.damping.push(read_damping(p, j, &what)?);
             built.lines.push((j.name.clone(), p.line(j.node)));
             let (name, axis) = (j.name.clone(), axis()?);
             built.joints.push(Joint {
@@ -568,6 +575,21 @@ fn model_error_joint(e: &ModelError) -> Option<&str> {
         | ModelError::Singular { joint } => Some(joint),
         ModelError::JointCount { .. } | ModelError::Tip { .. } => None,
     }
+}
+
+/// `<dynamics damping>`: finite and not negative (a negative damping feeds energy in).
+fn read_damping(p: &Parsed<'_>, j: &FileJoint<'_, '_>, what: &str) -> Result<f64, UrdfError> {
+    let Some(d) = child(j.node, "dynamics") else {
+        return Ok(0.0);
+    };
+    let [b] = p.numbers::<1>(d, "damping", Some([0.0]), what)?;
+    if b < 0.0 {
+        return Err(p.err(
+            d,
+            format!("{what}: damping=\"{b}\" is negative (a damper takes energy out)"),
+        ));
+    }
+    Ok(b)
 }
 
 fn read_limits(

@@ -198,6 +198,8 @@ fn broken_files_are_refused_with_the_line_and_the_name() {
         (two_links(r#"<joint name="f" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/></joint>"#), "joint `f`: the axis", Some(3)),
         (two_links(r#"<joint name="f" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 nan 0"/></joint>"#), "not 3 finite numbers", Some(3)),
         (two_links(r#"<joint name="f" type="revolute"><parent link="a"/><child link="b"/><mimic joint="j1"/></joint>"#), "mimics `j1`", Some(3)),
+        (two_links(r#"<joint name="f" type="revolute"><parent link="a"/><child link="b"/><dynamics damping="-0.5"/></joint>"#), "damping=\"-0.5\" is negative", Some(3)),
+        (two_links(r#"<joint name="f" type="revolute"><parent link="a"/><child link="b"/><dynamics damping="inf"/></joint>"#), "not a finite number", Some(3)),
         (two_links(r#"<joint name="f" type="fixed"><parent link="a"/><child link="base"/></joint>"#), "cycle", Some(1)),
         (r#"<robot name="t"><link name="base"/><link name="a"><inertial><mass value="-1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link>
 <joint name="j" type="revolute"><parent link="base"/><child link="a"/></joint></robot>"#.into(), "link `a`: the mass -1 kg is negative", Some(1)),

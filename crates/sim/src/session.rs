@@ -644,6 +644,11 @@ impl Session {
         })
     }
 
+    /// Viscous friction of the model, the diagonal of `B` (N m s/rad).
+    pub fn robot_friction(&self) -> Vec<f64> {
+        with_sim!(&self.sim, s => vec_of(&s.robot().friction(), s.joints()))
+    }
+
     /// Motor torque limits of the model (N m).
     pub fn robot_torque_limits(&self) -> Vec<f64> {
         with_sim!(&self.sim, s => vec_of(&s.robot().torque_limits(), s.joints()))

@@ -12,8 +12,9 @@
 //! ```
 //!
 //! The motor limits are the file's `effort` limits unless `torque_limit_nm` is written (a joint
-//! without one, or with `effort = 0`, gets 1e6 N m: no limit in effect); friction is zero unless
-//! `friction_nm_s_rad` is written (URDF's `<dynamics damping>` is not read). The file's text is
+//! without one, or with `effort = 0`, gets 1e6 N m: no limit in effect); the viscous friction
+//! `B` is the file's `<dynamics damping>` (0 where it gives none) unless `friction_nm_s_rad` is
+//! written. The file's text is
 //! read once, when the scenario is read ([`UrdfSource`]); its parse is kept for the options it
 //! was read with.
 
@@ -200,8 +201,8 @@ pub fn dof(r: &Reader<'_>, source: Option<&UrdfSource>) -> usize {
     arm(r, source).map(|a| a.model.dof()).unwrap_or(0)
 }
 
-/// The tree arm of `[robot]` with its motors: friction and limits as written, else zero and
-/// the file's effort limits.
+/// The tree arm of `[robot]` with its motors: friction and limits as written, else the file's
+/// damping and effort limits.
 pub fn tree_arm(
     r: &Reader<'_>,
     source: Option<&UrdfSource>,
@@ -210,7 +211,7 @@ pub fn tree_arm(
     let n = urdf.model.dof();
     let friction = r
         .per_joint_opt("friction_nm_s_rad", n)?
-        .unwrap_or_else(|| vec![0.0; n]);
+        .unwrap_or_else(|| urdf.damping.clone());
     let limits = match r.per_joint_opt("torque_limit_nm", n)? {
         Some(l) => l,
         None => urdf

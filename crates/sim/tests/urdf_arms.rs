@@ -73,6 +73,21 @@ fn the_motor_limits_are_the_files_efforts() {
     );
 }
 
+/// The viscous friction `B` is the file's `<dynamics damping>` (the seed arms' URDF carry
+/// their friction so), unless the scenario writes `friction_nm_s_rad`.
+#[test]
+fn the_friction_is_the_files_damping_unless_written() {
+    let arm = |text: &str| load(text).unwrap().session.robot_friction();
+    let cicese = pd_scenario("cicese2", 2, 10.0, 1.0, 0.0);
+    assert_eq!(arm(&cicese), vec![2.288, 0.175]);
+    assert_eq!(arm(&pd_scenario("ur5", 6, 10.0, 1.0, 0.0)), vec![0.0; 6]);
+    let written = cicese.replace(
+        "urdf = \"cicese2\"",
+        "urdf = \"cicese2\"\nfriction_nm_s_rad = [0.5, 0.0]",
+    );
+    assert_eq!(arm(&written), vec![0.5, 0.0]);
+}
+
 /// A file is read relative to the scenario's directory; the same arm as the bundled one runs
 /// the same, bit for bit.
 #[test]
