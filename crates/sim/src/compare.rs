@@ -198,10 +198,27 @@ fn in_run(label: &str, e: ConfigError) -> ConfigError {
 }
 
 /// Parses a comparison file. `resolve` turns a `scenario`/`base` entry (preset name or path)
-/// into TOML text. Every run is validated (and its errors name the run and the key).
+/// into TOML text. Every run is validated (and its errors name the run and the key). The
+/// files a run names (`[robot] urdf`) are its own (`[files]`) or bundled arms; see
+/// [`parse_comparison_in`] for a comparison read from a folder.
 pub fn parse_comparison(
     src: &str,
     resolve: &dyn Fn(&str) -> Result<String, ConfigError>,
+) -> Result<Comparison, ConfigError> {
+    parse_comparison_in(src, None, &|name| resolve(name).map(|text| (text, None)))
+}
+
+/// A scenario's text and the folder the files it names are read from (`None`: it names only
+/// its own `[files]` and bundled arms).
+pub type Resolved = (String, Option<std::path::PathBuf>);
+
+/// [`parse_comparison`] for a comparison file in the folder `dir`: the files its own scenario
+/// keys and inline runs name (`[robot] urdf = "arm.urdf"`) are read from `dir`, and those of a
+/// run's scenario file from that file's folder, which `resolve` gives beside its text.
+pub fn parse_comparison_in(
+    src: &str,
+    dir: Option<&std::path::Path>,
+    resolve: &dyn Fn(&str) -> Result<Resolved, ConfigError>,
 ) -> Result<Comparison, ConfigError> {
     let spans = crate::spans::SpanIndex::parse(src)?;
     let mut table: toml::Table = src.parse().map_err(|e| crate::spans::toml_error(src, &e))?;
@@ -214,9 +231,10 @@ pub fn parse_comparison(
     let own_base = if table.is_empty() {
         None
     } else {
-        let sc: Scenario = toml::Value::Table(table)
+        let mut sc: Scenario = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| ConfigError::Parse(e.message().to_string()))?;
+        sc.read_files(dir).map_err(|e| spans.locate(e))?;
         sc.validate().map_err(|e| spans.locate(e))?;
         Some(sc)
     };
@@ -233,7 +251,7 @@ pub fn parse_comparison(
     };
     let runs = match &compare.vary {
         Some(key) => varied_runs(&compare, key, base.as_ref())?,
-        None => listed_runs(&compare, base.as_ref(), &load)?,
+        None => listed_runs(&compare, base.as_ref(), dir, &load)?,
     };
     if runs.is_empty() {
         return Err(invalid(
@@ -260,17 +278,17 @@ pub fn parse_comparison(
 
 /// A run's named scenario (a preset or a file, by `resolve`): a scenario, not a comparison.
 fn load_scenario(
-    resolve: &dyn Fn(&str) -> Result<String, ConfigError>,
+    resolve: &dyn Fn(&str) -> Result<Resolved, ConfigError>,
     name: &str,
 ) -> Result<Scenario, ConfigError> {
-    let text = resolve(name)?;
+    let (text, dir) = resolve(name)?;
     if is_comparison(&text) {
         return Err(invalid(
             "compare",
             format!("{name} is a comparison; a run needs a scenario"),
         ));
     }
-    Scenario::from_toml_str(&text)
+    Scenario::from_toml_str_in(&text, dir.as_deref())
         .map_err(|e| invalid(&format!("scenario \"{name}\""), e.to_string()))
 }
 
@@ -326,13 +344,14 @@ fn varied_runs(
 fn listed_runs(
     compare: &CompareTable,
     base: Option<&Scenario>,
+    dir: Option<&std::path::Path>,
     load: &dyn Fn(&str) -> Result<Scenario, ConfigError>,
 ) -> Result<Vec<CompareRun>, ConfigError> {
     let mut runs = Vec::new();
     for (i, r) in compare.run.iter().enumerate() {
         let from = match &r.scenario {
             Some(toml::Value::String(name)) => load(name)?,
-            Some(toml::Value::Table(keys)) => inline_scenario(keys)
+            Some(toml::Value::Table(keys)) => inline_scenario(keys, dir)
                 .map_err(|e| in_run(r.label.as_deref().unwrap_or(&format!("run {}", i + 1)), e))?,
             Some(other) => {
                 return Err(invalid(
@@ -370,10 +389,14 @@ fn listed_runs(
 }
 
 /// A run's inline `[compare.run.scenario]` table: the scenario, validated.
-fn inline_scenario(keys: &toml::Table) -> Result<Scenario, ConfigError> {
-    let sc: Scenario = toml::Value::Table(keys.clone())
+fn inline_scenario(
+    keys: &toml::Table,
+    dir: Option<&std::path::Path>,
+) -> Result<Scenario, ConfigError> {
+    let mut sc: Scenario = toml::Value::Table(keys.clone())
         .try_into()
         .map_err(|e: toml::de::Error| ConfigError::Parse(format!("scenario: {}", e.message())))?;
+    sc.read_files(dir)?;
     sc.validate()?;
     Ok(sc)
 }
@@ -411,19 +434,27 @@ pub fn comparison_from_files(files: &[std::path::PathBuf]) -> Result<Comparison,
                 .parent()
                 .map(std::path::Path::to_path_buf)
                 .unwrap_or_default();
-            let resolve = |name: &str| -> Result<String, ConfigError> {
+            let resolve = |name: &str| -> Result<Resolved, ConfigError> {
                 let p = std::path::Path::new(name);
                 let near = dir.join(p);
                 let target = if near.exists() { near.as_path() } else { p };
-                read_scenario_source(target).map_err(|e| invalid("scenario", e.to_string()))
+                let text =
+                    read_scenario_source(target).map_err(|e| invalid("scenario", e.to_string()))?;
+                // A file's own files beside it; a preset's are bundled.
+                let folder = target
+                    .exists()
+                    .then(|| target.parent().map(std::path::Path::to_path_buf))
+                    .flatten();
+                Ok((text, folder))
             };
-            let c = parse_comparison(&text, &resolve)
+            let c = parse_comparison_in(&text, Some(&dir), &resolve)
                 .map_err(|e| format!("{}: {e}", file.display()))?;
             titles.push(c.title);
             description = description.or(c.description);
             runs.extend(c.runs);
         } else {
-            let l = crate::load(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+            let l = crate::load_in(&text, file.parent().filter(|_| file.exists()))
+                .map_err(|e| format!("{}: {e}", file.display()))?;
             let label = if l.scenario.name.is_empty() {
                 file.display().to_string()
             } else {

@@ -111,6 +111,56 @@ fn a_file_beside_the_scenario_is_read_from_its_directory() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A comparison's runs read the URDF files they name from where they are written: a run's
+/// scenario file from its own folder, the comparison's inline runs from the comparison's,
+/// and a scenario named on the command line from its folder — not the working directory.
+#[test]
+fn a_comparisons_runs_read_their_urdf_beside_their_files() {
+    let dir = std::env::temp_dir().join(format!("brazo-urdf-cmp-{}", std::process::id()));
+    let sub = dir.join("arms");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::write(sub.join("my_arm.urdf"), brazo_rbd::bundled("ur5").unwrap()).unwrap();
+    std::fs::write(dir.join("near.urdf"), brazo_rbd::bundled("ur5").unwrap()).unwrap();
+    let text = pd_scenario("ur5", 6, 200.0, 20.0, 0.2);
+    std::fs::write(
+        sub.join("arm.toml"),
+        text.replace("urdf = \"ur5\"", "urdf = \"my_arm.urdf\""),
+    )
+    .unwrap();
+    // The same scenario as an inline run: its sections under [compare.run.scenario].
+    let inline: String = text
+        .lines()
+        .filter(|l| !l.starts_with("name ="))
+        .map(|l| match l.strip_prefix('[') {
+            Some(section) if l.ends_with(']') => format!("[compare.run.scenario.{section}\n"),
+            _ => format!("{}\n", l.replace("urdf = \"ur5\"", "urdf = \"near.urdf\"")),
+        })
+        .collect();
+    let inline = inline.replacen("duration_s", "[compare.run.scenario]\nduration_s", 1);
+    let cmp = format!(
+        "[compare]\ntitle = \"files\"\n[[compare.run]]\nscenario = \"arms/arm.toml\"\n\
+         label = \"from a file\"\n[[compare.run]]\nlabel = \"inline\"\n{inline}"
+    );
+    std::fs::write(dir.join("cmp.toml"), cmp).unwrap();
+    let c =
+        brazo_sim::compare::comparison_from_files(&[dir.join("cmp.toml"), sub.join("arm.toml")])
+            .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(c.runs.len(), 3);
+    let mut reference = load(&text).unwrap().session;
+    reference.run_to_end().unwrap();
+    for run in &c.runs {
+        let mut s = Session::new(&run.scenario).unwrap_or_else(|e| panic!("{}: {e}", run.label));
+        s.run_to_end().unwrap();
+        assert_eq!(
+            s.sample().unwrap(),
+            reference.sample().unwrap(),
+            "{}",
+            run.label
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A link of a scenario whose arm is a URDF file carries the file (`[files]`): decoded where
 /// the file is not (here: after it is deleted), it builds the same arm and runs the same, bit
 /// for bit; a bundled arm's link carries no file; a link of the decoded scenario is the same.
