@@ -649,6 +649,12 @@ impl Session {
         with_sim!(&self.sim, s => vec_of(&s.robot().friction(), s.joints()))
     }
 
+    /// Each joint's position limits `[lower, upper]` (rad), where the arm has them (a URDF's):
+    /// one entry a joint, or empty.
+    pub fn robot_position_limits(&self) -> Vec<Option<[f64; 2]>> {
+        with_sim!(&self.sim, s => s.robot().position_limits())
+    }
+
     /// Motor torque limits of the model (N m).
     pub fn robot_torque_limits(&self) -> Vec<f64> {
         with_sim!(&self.sim, s => vec_of(&s.robot().torque_limits(), s.joints()))

@@ -220,10 +220,21 @@ pub fn tree_arm(
             .map(|l| l.effort.filter(|e| *e > 0.0).unwrap_or(1.0e6))
             .collect(),
     };
-    TreeArm::new(urdf.model.clone(), "urdf", &friction, &limits).ok_or_else(|| {
-        invalid(
-            "urdf",
-            format!("{n} joints: an arm has at most {MAX_JOINTS}"),
-        )
-    })
+    // `lower = upper` (often both 0, as for a continuous joint written as revolute) is no limit.
+    let range = urdf
+        .limits
+        .iter()
+        .map(|l| match (l.lower, l.upper) {
+            (Some(lo), Some(hi)) if lo < hi => Some([lo, hi]),
+            _ => None,
+        })
+        .collect();
+    TreeArm::new(urdf.model.clone(), "urdf", &friction, &limits)
+        .map(|arm| arm.with_position_limits(range))
+        .ok_or_else(|| {
+            invalid(
+                "urdf",
+                format!("{n} joints: an arm has at most {MAX_JOINTS}"),
+            )
+        })
 }

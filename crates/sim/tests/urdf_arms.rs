@@ -73,6 +73,29 @@ fn the_motor_limits_are_the_files_efforts() {
     );
 }
 
+/// The position limits are the file's `<limit lower upper>`, one entry a joint; a joint whose
+/// limits are equal (the double pendulum's `0 0`) has none; the seed arms' closed forms none.
+#[test]
+fn the_position_limits_are_the_files() {
+    let limits = |arm: &str, n: usize| {
+        load(&pd_scenario(arm, n, 10.0, 1.0, 0.0))
+            .unwrap()
+            .session
+            .robot_position_limits()
+    };
+    let panda = limits("panda", 7);
+    assert_eq!(panda.len(), 7);
+    assert_eq!(panda[3], Some([-3.0718, -0.0698]));
+    assert_eq!(panda[5], Some([-0.0175, 3.7525]));
+    assert_eq!(limits("double_pendulum", 2), vec![None, None]);
+    let seed = brazo_sim::presets::preset("seed003_pd").unwrap();
+    assert!(load(seed)
+        .unwrap()
+        .session
+        .robot_position_limits()
+        .is_empty());
+}
+
 /// The viscous friction `B` is the file's `<dynamics damping>` (the seed arms' URDF carry
 /// their friction so), unless the scenario writes `friction_nm_s_rad`.
 #[test]

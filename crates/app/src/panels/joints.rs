@@ -79,9 +79,20 @@ pub fn joints_ui(
         }
         v
     };
+    // The plotted joints' position limits (a URDF's), in degrees.
+    let all_limits = runner.session.robot_position_limits();
+    let limits: Vec<(usize, [f64; 2])> = chosen
+        .iter()
+        .filter_map(|&j| all_limits.get(j).copied().flatten().map(|l| (j, l)))
+        .map(|(j, l)| (j, l.map(f64::to_degrees)))
+        .collect();
     let specs = [
         (
-            "Joints q vs q_ref",
+            if limits.is_empty() {
+                "Joints q vs q_ref"
+            } else {
+                "Joints q vs q_ref (dashed: position limits)"
+            },
             "deg",
             pairs(&SeriesKey::Q, Some(&SeriesKey::QRef), 1.5),
             legend("q", Some("q_ref")),
@@ -128,9 +139,31 @@ pub fn joints_ui(
                 log_y: false,
             },
             &runner.series,
-            |_, _, _| {},
+            |frame, x, _| {
+                if i == 0 {
+                    frame.polylines.extend(limit_lines(&limits, x));
+                }
+            },
         );
     }
+}
+
+/// A dashed line across the visible time range at each limit, in its joint's colour.
+fn limit_lines(limits: &[(usize, [f64; 2])], x: [f64; 2]) -> Vec<brazo_render::Polyline> {
+    limits
+        .iter()
+        .flat_map(|&(j, l)| l.map(|y| (j, y)))
+        .map(|(j, y)| {
+            let mut color = joint_color(j);
+            color[3] *= 0.7;
+            brazo_render::Polyline {
+                points: vec![[x[0] as f32, y as f32], [x[1] as f32, y as f32]],
+                width_px: 1.2,
+                color,
+                dash_px: Some(5.0),
+            }
+        })
+        .collect()
 }
 
 /// The amplitude spectrum of each joint's applied torque, log scale: in a comparison every
@@ -197,5 +230,22 @@ pub fn chosen_joints(dof: usize, joint: Option<usize>) -> Vec<usize> {
     match joint {
         Some(j) if j < dof => vec![j],
         _ => (0..dof).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each limit becomes a dashed line across the visible time range at its value.
+    #[test]
+    fn a_joints_limits_are_two_dashed_lines_across_the_plot() {
+        let lines = limit_lines(&[(3, [-176.0, -4.0])], [0.5, 2.0]);
+        assert_eq!(lines.len(), 2);
+        for (line, y) in lines.iter().zip([-176.0f32, -4.0]) {
+            assert_eq!(line.points, vec![[0.5, y], [2.0, y]]);
+            assert!(line.dash_px.is_some());
+            assert_eq!(line.color[..3], joint_color(3)[..3]);
+        }
     }
 }

@@ -131,6 +131,13 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
     /// Motor torque limits (N m), positive.
     fn torque_limits(&self) -> Vector<N>;
 
+    /// Each joint's position limits `[lower, upper]` (rad, or m for a prismatic joint), where
+    /// the arm has them (a URDF's `<limit lower upper>`; the views draw them): one entry a
+    /// joint, or none at all (the seed arms).
+    fn position_limits(&self) -> Vec<Option<[f64; 2]>> {
+        Vec::new()
+    }
+
     /// World positions (m) of every joint (joint 1 at the base first) and of the tool tip:
     /// `N + 1` points. Planar arms lie in the z = 0 plane with y up; spatial arms use z up.
     fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]>;

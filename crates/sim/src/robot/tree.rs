@@ -33,6 +33,8 @@ pub struct TreeArm<const N: usize> {
     /// tuning rule (30); the torque there is zero whatever it is).
     torque_limit: [f64; N],
     geometry: Option<TwoLinkGeometry>,
+    /// Each joint's position limits, where it has them (empty: none known).
+    position_limits: Vec<Option<[f64; 2]>>,
 }
 
 /// The `n × n` row-major `flat` in the top-left corner of an `N × N` matrix, `rest` on the
@@ -101,6 +103,7 @@ impl<const N: usize> TreeArm<N> {
                 torque_limit.get(i).copied().unwrap_or(last_limit)
             }),
             geometry: None,
+            position_limits: Vec::new(),
         })
     }
 
@@ -123,6 +126,7 @@ impl<const N: usize> TreeArm<N> {
             &self.torque_limit[..n],
         )?;
         arm.geometry = self.geometry;
+        arm.position_limits.clone_from(&self.position_limits);
         Some(arm)
     }
 
@@ -135,6 +139,16 @@ impl<const N: usize> TreeArm<N> {
     /// The tree.
     pub fn model(&self) -> &Model {
         &self.model
+    }
+
+    /// This arm with each joint's position limits (one entry a joint; `None` where a joint
+    /// has none). Shown in the views, not enforced: the URDF's limits are the arm's stops only
+    /// where the scenario's laws keep it inside them.
+    pub fn with_position_limits(mut self, limits: Vec<Option<[f64; 2]>>) -> Self {
+        if limits.len() == self.n {
+            self.position_limits = limits;
+        }
+        self
     }
 
     /// This arm, planar with two links of this geometry (the `tip_circle` reference reads it).
@@ -321,6 +335,10 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
 
     fn torque_limits(&self) -> Vector<N> {
         Vector::<N>::from(self.torque_limit)
+    }
+
+    fn position_limits(&self) -> Vec<Option<[f64; 2]>> {
+        self.position_limits.clone()
     }
 
     fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]> {
