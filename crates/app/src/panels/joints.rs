@@ -31,16 +31,7 @@ pub fn joints_ui(
     let b = |k: &[SeriesKey]| runs.bounds(k).map_or((t, [-1.0, 1.0]), |b| (t, b.1));
     let bounds = [b(&q_keys), b(&e_keys), b(&tau_keys)];
     let markers = runner.retune_times_s();
-    // One plot over the whole view when `only` picks it (short views), else three stacked.
-    let h = rect.height() / 3.0;
-    let rects: [Rect; 3] = std::array::from_fn(|i| match only {
-        Some(k) if k == i => rect,
-        Some(_) => Rect::NOTHING,
-        None => Rect::from_min_size(
-            rect.min + egui::vec2(0.0, h * i as f32),
-            egui::vec2(rect.width(), h),
-        ),
-    });
+    let rects = stacked(rect, only);
     let pairs = |a: &dyn Fn(usize) -> SeriesKey, b: Option<&dyn Fn(usize) -> SeriesKey>, w: f32| {
         let mut v = Vec::new();
         if runs.comparing() {
@@ -79,13 +70,7 @@ pub fn joints_ui(
         }
         v
     };
-    // The plotted joints' position limits (a URDF's), in degrees.
-    let all_limits = runner.session.robot_position_limits();
-    let limits: Vec<(usize, [f64; 2])> = chosen
-        .iter()
-        .filter_map(|&j| all_limits.get(j).copied().flatten().map(|l| (j, l)))
-        .map(|(j, l)| (j, l.map(f64::to_degrees)))
-        .collect();
+    let limits = plotted_limits(&runner.session.robot_position_limits(), &chosen);
     let specs = [
         (
             if limits.is_empty() {
@@ -146,6 +131,28 @@ pub fn joints_ui(
             },
         );
     }
+}
+
+/// One plot over the whole view when `only` picks it (short views), else three stacked.
+fn stacked(rect: Rect, only: Option<usize>) -> [Rect; 3] {
+    let h = rect.height() / 3.0;
+    std::array::from_fn(|i| match only {
+        Some(k) if k == i => rect,
+        Some(_) => Rect::NOTHING,
+        None => Rect::from_min_size(
+            rect.min + egui::vec2(0.0, h * i as f32),
+            egui::vec2(rect.width(), h),
+        ),
+    })
+}
+
+/// The plotted joints' position limits (a URDF's), in degrees.
+fn plotted_limits(all: &[Option<[f64; 2]>], chosen: &[usize]) -> Vec<(usize, [f64; 2])> {
+    chosen
+        .iter()
+        .filter_map(|&j| all.get(j).copied().flatten().map(|l| (j, l)))
+        .map(|(j, l)| (j, l.map(f64::to_degrees)))
+        .collect()
 }
 
 /// A dashed line across the visible time range at each limit, in its joint's colour.
