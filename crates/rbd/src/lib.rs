@@ -24,5 +24,6 @@ pub use model::{Body, Joint, JointKind, Model, ModelError, Placement, Tip, MAX_J
 pub use real::{Dual, Real};
 pub use spatial::{Force, Inertia, Motion, M3, V3};
 pub use urdf::{
-    mimic_joints, read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError, UrdfOptions,
+    mimic_joints, read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError, UrdfOptions, Visual,
+    VisualShape,
 };

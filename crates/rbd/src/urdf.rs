@@ -7,7 +7,9 @@
 //! xyz/rpy, mass, inertia) is its body; links without one are massless. Joint origins
 //! (`xyz`, `rpy`: `R = Rz(yaw) Ry(pitch) Rx(roll)`) and axes (`xyz`, default `1 0 0`) are read
 //! as the URDF specification gives them; `<limit>` gives each joint's effort, position and
-//! velocity limits, `<dynamics damping>` its viscous damping. Visuals are not read here.
+//! velocity limits, `<dynamics damping>` its viscous damping. Each link's `<visual>` (box,
+//! cylinder, sphere or mesh, its origin and colour) is kept with the body it moves with
+//! ([`Visual`]), for the views.
 //!
 //! Refused with one message naming the line and the link or joint: not XML, not a `<robot>`,
 //! a binary file, a joint naming a missing link, a link with two parents, links not connected
@@ -68,6 +70,35 @@ pub struct JointLimits {
     pub velocity: Option<f64>,
 }
 
+/// A link's `<visual>`: what to draw, on which body, where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Visual {
+    /// The link it belongs to.
+    pub link: String,
+    /// The model joint whose body carries it (`None`: fixed to the root, the base).
+    pub body: Option<usize>,
+    /// Its frame in that body's frame (the joint's; the root's for the base).
+    pub placement: Placement,
+    /// Its geometry.
+    pub shape: VisualShape,
+    /// `<material><color rgba>` (inline, or a material of the robot named), linear 0–1.
+    pub rgba: Option<[f64; 4]>,
+}
+
+/// A `<visual>`'s `<geometry>`, in its own frame: URDF's conventions (a box centred, a
+/// cylinder along z centred, a mesh in its file's coordinates, scaled).
+#[derive(Clone, Debug, PartialEq)]
+pub enum VisualShape {
+    /// `<box size>`: edge lengths along x, y, z (m).
+    Box { size_m: [f64; 3] },
+    /// `<cylinder radius length>` (m).
+    Cylinder { radius_m: f64, length_m: f64 },
+    /// `<sphere radius>` (m).
+    Sphere { radius_m: f64 },
+    /// `<mesh filename scale>`: drawn from its file when one is given, else not at all.
+    Mesh { filename: String, scale: [f64; 3] },
+}
+
 /// A robot read from URDF.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Urdf {
@@ -80,6 +111,8 @@ pub struct Urdf {
     /// Each model joint's viscous damping, `<dynamics damping>` (N m s/rad, or N s/m for a
     /// prismatic joint; 0 where the file gives none).
     pub damping: Vec<f64>,
+    /// Every link's `<visual>`, on the body it moves with.
+    pub visuals: Vec<Visual>,
     /// The root link's name.
     pub root: String,
     /// The tip link's name.
@@ -473,12 +506,14 @@ fn build(
             message: e.to_string(),
         }
     })?;
+    let visuals = read_visuals(p, links, &seats)?;
     let (root, tip) = (links[root].0.clone(), links[tip_link].0.clone());
     Ok(Urdf {
         name,
         model,
         limits,
         damping,
+        visuals,
         root,
         tip,
     })
@@ -575,6 +610,103 @@ fn model_error_joint(e: &ModelError) -> Option<&str> {
         | ModelError::Singular { joint } => Some(joint),
         ModelError::JointCount { .. } | ModelError::Tip { .. } => None,
     }
+}
+
+/// Every link's visuals, each on its link's seat (the body it moves with, where it sits).
+fn read_visuals(
+    p: &Parsed<'_>,
+    links: &[(String, Node<'_, '_>)],
+    seats: &[Option<Seat>],
+) -> Result<Vec<Visual>, UrdfError> {
+    // The robot's named materials, for a visual that names one.
+    let named: HashMap<&str, [f64; 4]> = p
+        .doc
+        .root_element()
+        .children()
+        .filter(|n| n.has_tag_name("material"))
+        .filter_map(|m| Some((m.attribute("name")?, color_of(p, m).ok()??)))
+        .collect();
+    let mut out = Vec::new();
+    for ((name, node), seat) in links.iter().zip(seats) {
+        let seat = seat.unwrap_or(BASE);
+        for v in node.children().filter(|n| n.has_tag_name("visual")) {
+            let what = format!("link `{name}`: <visual>");
+            let placement = seat.at.then(&p.origin(v, &what)?);
+            let geometry = child(v, "geometry")
+                .ok_or_else(|| p.err(v, format!("{what} has no <geometry>")))?;
+            let shape = visual_shape(p, geometry, &what)?;
+            let rgba = match child(v, "material") {
+                None => None,
+                Some(m) => match color_of(p, m)? {
+                    Some(c) => Some(c),
+                    None => m.attribute("name").and_then(|n| named.get(n).copied()),
+                },
+            };
+            out.push(Visual {
+                link: name.clone(),
+                body: seat.owner,
+                placement,
+                shape,
+                rgba,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// A `<material>`'s `<color rgba>`, when it has one (each in 0–1).
+fn color_of(p: &Parsed<'_>, m: Node<'_, '_>) -> Result<Option<[f64; 4]>, UrdfError> {
+    let Some(c) = child(m, "color") else {
+        return Ok(None);
+    };
+    let rgba = p.numbers::<4>(c, "rgba", Some([0.8, 0.8, 0.8, 1.0]), "<color>")?;
+    Ok(Some(rgba.map(|x| x.clamp(0.0, 1.0))))
+}
+
+/// A `<geometry>`'s one shape; sizes positive.
+fn visual_shape(p: &Parsed<'_>, g: Node<'_, '_>, what: &str) -> Result<VisualShape, UrdfError> {
+    let Some(s) = g.children().find(|n| n.is_element()) else {
+        return Err(p.err(g, format!("{what}: <geometry> is empty")));
+    };
+    let positive = |v: f64, attr: &str| {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            let message = format!(
+                "{what}: <{}> {attr} {v} is not positive",
+                s.tag_name().name()
+            );
+            Err(p.err(s, message))
+        }
+    };
+    Ok(match s.tag_name().name() {
+        "box" => {
+            let size = p.numbers::<3>(s, "size", None, what)?;
+            for v in size {
+                positive(v, "size")?;
+            }
+            VisualShape::Box { size_m: size }
+        }
+        "cylinder" => VisualShape::Cylinder {
+            radius_m: positive(p.numbers::<1>(s, "radius", None, what)?[0], "radius")?,
+            length_m: positive(p.numbers::<1>(s, "length", None, what)?[0], "length")?,
+        },
+        "sphere" => VisualShape::Sphere {
+            radius_m: positive(p.numbers::<1>(s, "radius", None, what)?[0], "radius")?,
+        },
+        "mesh" => VisualShape::Mesh {
+            filename: s
+                .attribute("filename")
+                .ok_or_else(|| p.err(s, format!("{what}: <mesh> has no filename")))?
+                .to_string(),
+            scale: p.numbers::<3>(s, "scale", Some([1.0; 3]), what)?,
+        },
+        other => {
+            let message =
+                format!("{what}: unknown geometry <{other}> (box, cylinder, sphere or mesh)");
+            return Err(p.err(s, message));
+        }
+    })
 }
 
 /// `<dynamics damping>`: finite and not negative (a negative damping feeds energy in).

@@ -264,3 +264,92 @@ fn a_deep_chain_of_fixed_links_neither_overflows_nor_hangs() {
     assert_eq!(urdf.model.dof(), 1);
     assert_eq!(urdf.tip, "f20000");
 }
+
+/// Each link's visuals are read with their geometry, colour and the body they move with: a
+/// fixed child's visual lands on its parent's body, placed through the fixed joint; a named
+/// material's colour is found; the base's visuals stay on the root.
+#[test]
+fn visuals_are_read_onto_the_bodies_they_move_with() {
+    let text = r#"<robot name="t">
+<material name="blue"><color rgba="0 0 1 1"/></material>
+<link name="base"><visual><geometry><box size="0.2 0.2 0.1"/></geometry></visual></link>
+<link name="a"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01"/></inertial>
+  <visual><origin xyz="0 0 0.25"/><geometry><cylinder radius="0.03" length="0.5"/></geometry>
+  <material name="blue"/></visual></link>
+<link name="tool"><visual><geometry><sphere radius="0.04"/></geometry>
+  <material name="red"><color rgba="1 0 0 0.5"/></material></visual>
+  <visual><geometry><mesh filename="package://x/tool.stl" scale="0.001 0.001 0.001"/></geometry></visual></link>
+<joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+<joint name="f" type="fixed"><parent link="a"/><child link="tool"/><origin xyz="0 0 0.5"/></joint>
+</robot>"#;
+    let u = read_urdf(text, &UrdfOptions::default()).unwrap();
+    let v = &u.visuals;
+    assert_eq!(v.len(), 4);
+    assert_eq!((v[0].link.as_str(), v[0].body), ("base", None));
+    assert_eq!(
+        v[0].shape,
+        brazo_rbd::VisualShape::Box {
+            size_m: [0.2, 0.2, 0.1]
+        }
+    );
+    assert_eq!(
+        (v[1].body, v[1].placement.translation),
+        (Some(0), [0.0, 0.0, 0.25])
+    );
+    assert_eq!(v[1].rgba, Some([0.0, 0.0, 1.0, 1.0]));
+    assert_eq!(
+        v[1].shape,
+        brazo_rbd::VisualShape::Cylinder {
+            radius_m: 0.03,
+            length_m: 0.5
+        }
+    );
+    // The tool is fixed to `a`: its visuals ride on joint 0's body, 0.5 m along z.
+    assert_eq!(
+        (v[2].body, v[2].placement.translation),
+        (Some(0), [0.0, 0.0, 0.5])
+    );
+    assert_eq!(v[2].rgba, Some([1.0, 0.0, 0.0, 0.5]));
+    assert_eq!(
+        v[3].shape,
+        brazo_rbd::VisualShape::Mesh {
+            filename: "package://x/tool.stl".into(),
+            scale: [0.001; 3]
+        }
+    );
+    // The seed arms' files draw their links as cylinders.
+    let cicese = read_urdf(
+        brazo_rbd::bundled("cicese2").unwrap(),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    let bodies: Vec<Option<usize>> = cicese.visuals.iter().map(|v| v.body).collect();
+    assert_eq!(bodies, vec![Some(0), Some(1)]);
+    // Broken visuals are refused with their line.
+    for (visual, expect) in [
+        (
+            r#"<visual><geometry><sphere radius="-1"/></geometry></visual>"#,
+            "radius -1 is not positive",
+        ),
+        (
+            r#"<visual><geometry></geometry></visual>"#,
+            "<geometry> is empty",
+        ),
+        (
+            r#"<visual><geometry><cone radius="1"/></geometry></visual>"#,
+            "unknown geometry <cone>",
+        ),
+        (
+            r#"<visual><origin xyz="0 0"/><geometry><sphere radius="1"/></geometry></visual>"#,
+            "not 3 finite numbers",
+        ),
+    ] {
+        let text = format!(
+            "<robot name=\"t\"><link name=\"base\"/>\n<link name=\"a\">{LINK}{visual}</link>\n\
+             <joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint></robot>"
+        );
+        let e = refused(&text);
+        assert!(e.message.contains(expect), "expected `{expect}`, got `{e}`");
+        assert_eq!(e.line, Some(2), "`{e}`");
+    }
+}

@@ -631,6 +631,15 @@ impl Session {
         })
     }
 
+    /// The simulated arm's visuals (a URDF's) placed at joint angles `q` (rad); empty for the
+    /// seed arms or a wrong length.
+    pub fn robot_visuals(&self, q: &[f64]) -> Vec<crate::robot::PlacedVisual> {
+        with_sim!(&self.sim, s => match joint_vector(q, s.joints()) {
+            Some(v) => s.plant().visuals(&v),
+            None => Vec::new(),
+        })
+    }
+
     /// The law's `V` at joint angles `q` and speeds `dq` (rad, rad/s), the current time and
     /// the law's current own state; `None` for a law without one or a wrong length.
     pub fn lyapunov_value(&self, q: &[f64], dq: &[f64]) -> Option<f64> {

@@ -230,7 +230,10 @@ pub fn tree_arm(
         })
         .collect();
     TreeArm::new(urdf.model.clone(), "urdf", &friction, &limits)
-        .map(|arm| arm.with_position_limits(range))
+        .map(|arm| {
+            arm.with_position_limits(range)
+                .with_visuals(urdf.visuals.clone())
+        })
         .ok_or_else(|| {
             invalid(
                 "urdf",

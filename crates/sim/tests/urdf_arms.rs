@@ -334,3 +334,38 @@ fn an_opened_urdf_file_gets_a_first_scenario_that_carries_it() {
             .to_string();
     assert!(e.contains("x.urdf") && e.contains("line"), "{e}");
 }
+
+/// A URDF's visuals move with their bodies: the CICESE arm's two link cylinders stay centred
+/// between the joints they join, along the link, at any pose; the seed arms' closed forms
+/// have none.
+#[test]
+fn the_visuals_ride_on_their_links() {
+    let s = load(&pd_scenario("cicese2", 2, 10.0, 1.0, 0.0))
+        .unwrap()
+        .session;
+    for q in [[0.0, 0.0], [0.7, -1.2], [-2.5, 3.0]] {
+        let points = s.forward_kinematics(&q);
+        let visuals = s.robot_visuals(&q);
+        assert_eq!(visuals.len(), 2);
+        for (k, v) in visuals.iter().enumerate() {
+            let (a, b) = (points[k], points[k + 1]);
+            let mid: Vec<f64> = (0..3).map(|i| 0.5 * (a[i] + b[i])).collect();
+            for i in 0..3 {
+                assert!(
+                    (v.origin_m[i] - mid[i]).abs() < 1e-12,
+                    "{q:?} link {k}: {v:?}"
+                );
+            }
+            // The cylinder's axis (its frame's z) along the link.
+            let len = ((0..3).map(|i| (b[i] - a[i]).powi(2)).sum::<f64>()).sqrt();
+            let along: f64 = (0..3).map(|i| v.rotation[i][2] * (b[i] - a[i]) / len).sum();
+            assert!((along.abs() - 1.0).abs() < 1e-12, "{q:?} link {k}: {along}");
+        }
+    }
+    let seed = brazo_sim::presets::preset("seed003_pd").unwrap();
+    assert!(load(seed)
+        .unwrap()
+        .session
+        .robot_visuals(&[0.0; 3])
+        .is_empty());
+}

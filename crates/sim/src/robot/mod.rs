@@ -52,6 +52,20 @@ impl<const N: usize> Dynamics<N> {
     }
 }
 
+/// A visual placed in the world at one pose ([`Robot::visuals`]), for the views.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacedVisual {
+    /// Its geometry, in its own frame (URDF's conventions: a box and a cylinder centred, the
+    /// cylinder along z).
+    pub shape: brazo_rbd::VisualShape,
+    /// Its frame's orientation in the world (its coordinates → world), row-major.
+    pub rotation: [[f64; 3]; 3],
+    /// Its frame's origin in the world (m).
+    pub origin_m: [f64; 3],
+    /// Its colour (linear RGBA, 0–1), where the file gives one.
+    pub rgba: Option<[f64; 4]>,
+}
+
 /// Geometry of a planar two-link arm, used by the closed-form inverse kinematics of the
 /// `tip_circle` reference. The tip is
 /// `x = l1 sin q1 + l2 sin(q1 + q2)`, `y = y_sign · (l1 cos q1 + l2 cos(q1 + q2))`:
@@ -147,6 +161,13 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
     /// scale with mass and with length squared (uniformly scaled links); the payload joins the
     /// last link by the parallel-axis theorem. `Err` says why a change cannot apply.
     fn perturbed(&self, change: &crate::perturb::PlantChange) -> Result<Self, String>;
+
+    /// The arm's visuals (a URDF's `<visual>`s) placed in the world at `q`; none for the seed
+    /// arms' closed forms, which the views draw from [`Robot::forward_kinematics`] alone.
+    fn visuals(&self, q: &Vector<N>) -> Vec<PlacedVisual> {
+        let _ = q;
+        Vec::new()
+    }
 
     /// Planar two-link geometry, when the arm is one.
     fn two_link_geometry(&self) -> Option<TwoLinkGeometry> {

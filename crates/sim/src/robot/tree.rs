@@ -14,9 +14,9 @@
 
 use std::sync::Arc;
 
-use brazo_rbd::{Body, Joint, JointKind, Model, Placement, Tip};
+use brazo_rbd::{Body, Joint, JointKind, Model, Placement, Tip, Visual, M3, V3};
 
-use super::{Buap3, Cicese2, Dynamics, Planar2, Robot, TwoLinkGeometry, MAX_JOINTS};
+use super::{Buap3, Cicese2, Dynamics, PlacedVisual, Planar2, Robot, TwoLinkGeometry, MAX_JOINTS};
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::PlantChange;
 
@@ -35,6 +35,8 @@ pub struct TreeArm<const N: usize> {
     geometry: Option<TwoLinkGeometry>,
     /// Each joint's position limits, where it has them (empty: none known).
     position_limits: Vec<Option<[f64; 2]>>,
+    /// The file's visuals, on their bodies (empty: none known).
+    visuals: Arc<[Visual]>,
 }
 
 /// The `n × n` row-major `flat` in the top-left corner of an `N × N` matrix, `rest` on the
@@ -104,6 +106,7 @@ impl<const N: usize> TreeArm<N> {
             }),
             geometry: None,
             position_limits: Vec::new(),
+            visuals: Arc::from(Vec::new()),
         })
     }
 
@@ -127,6 +130,7 @@ impl<const N: usize> TreeArm<N> {
         )?;
         arm.geometry = self.geometry;
         arm.position_limits.clone_from(&self.position_limits);
+        arm.visuals = Arc::clone(&self.visuals);
         Some(arm)
     }
 
@@ -148,6 +152,12 @@ impl<const N: usize> TreeArm<N> {
         if limits.len() == self.n {
             self.position_limits = limits;
         }
+        self
+    }
+
+    /// This arm with the visuals it is drawn with (a URDF's, each on the body it moves with).
+    pub fn with_visuals(mut self, visuals: Vec<Visual>) -> Self {
+        self.visuals = visuals.into();
         self
     }
 
@@ -339,6 +349,29 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
 
     fn position_limits(&self) -> Vec<Option<[f64; 2]>> {
         self.position_limits.clone()
+    }
+
+    /// Each visual's frame: its body's (the world's for the base) times its placement there.
+    fn visuals(&self, q: &Vector<N>) -> Vec<PlacedVisual> {
+        if self.visuals.is_empty() {
+            return Vec::new();
+        }
+        let fr = self.model.frames(self.joint_slice(q));
+        self.visuals
+            .iter()
+            .map(|v| {
+                let (r, o) = match v.body {
+                    Some(b) => (fr.rotation[b], fr.origin[b]),
+                    None => (M3::identity(), V3::zero()),
+                };
+                PlacedVisual {
+                    shape: v.shape.clone(),
+                    rotation: r.times(&M3(v.placement.rotation)).0,
+                    origin_m: o.plus(r.apply(V3(v.placement.translation))).0,
+                    rgba: v.rgba,
+                }
+            })
+            .collect()
     }
 
     fn forward_kinematics(&self, q: &Vector<N>) -> Vec<[f64; 3]> {
