@@ -206,6 +206,16 @@ pub struct Cylinder3d {
     pub color: Rgba,
 }
 
+/// A box (a URDF visual): its centre, its axes in the world (`rotation`, row-major: the
+/// box's coordinates → world) and its edge lengths along them.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub struct Box3d {
+    pub centre_m: [f32; 3],
+    pub rotation: [[f32; 3]; 3],
+    pub size_m: [f32; 3],
+    pub color: Rgba,
+}
+
 /// A 3-D line strip of constant width in pixels (a tip path), depth tested. A non-finite point
 /// breaks the strip; a strip of more than [`Scene3d::MAX_PATH_POINTS`] points is decimated.
 #[derive(Clone, PartialEq, Debug)]
@@ -241,6 +251,7 @@ pub struct Scene3d {
     pub arms: Vec<ArmPose3d>,
     pub spheres: Vec<Sphere3d>,
     pub cylinders: Vec<Cylinder3d>,
+    pub boxes: Vec<Box3d>,
     pub paths: Vec<Path3d>,
     pub grid: Option<Grid3d>,
 }
@@ -250,6 +261,7 @@ pub struct Scene3d {
 pub struct Scene3dStats {
     pub cylinders: usize,
     pub spheres: usize,
+    pub boxes: usize,
     pub line_segments: usize,
 }
 
@@ -277,6 +289,8 @@ pub(crate) struct Geometry {
     pub opaque_spheres: Vec<MeshInstance>,
     pub translucent_cylinders: Vec<MeshInstance>,
     pub translucent_spheres: Vec<MeshInstance>,
+    pub opaque_boxes: Vec<MeshInstance>,
+    pub translucent_boxes: Vec<MeshInstance>,
     pub lines: Vec<LineInstance>,
 }
 
@@ -285,6 +299,7 @@ impl Geometry {
         Scene3dStats {
             cylinders: self.opaque_cylinders.len() + self.translucent_cylinders.len(),
             spheres: self.opaque_spheres.len() + self.translucent_spheres.len(),
+            boxes: self.opaque_boxes.len() + self.translucent_boxes.len(),
             line_segments: self.lines.len(),
         }
     }
@@ -294,6 +309,37 @@ impl Geometry {
             + self.opaque_spheres.len()
             + self.translucent_cylinders.len()
             + self.translucent_spheres.len()
+            + self.opaque_boxes.len()
+            + self.translucent_boxes.len()
+    }
+
+    fn push_box(&mut self, b: &Box3d) {
+        if self.mesh_count() >= Scene3d::MAX_MESH_INSTANCES || !visible(b.color) {
+            return;
+        }
+        let c = Vec3::from(b.centre_m);
+        let r = b.rotation;
+        let sized = b.size_m.iter().all(|s| radius_ok(*s));
+        if !(c.is_finite() && sized && r.iter().flatten().all(|x| x.is_finite())) {
+            return;
+        }
+        // Columns: the box's axes scaled by its edges (the unit cube is centred).
+        let axis = |k: usize| Vec3::new(r[0][k], r[1][k], r[2][k]) * b.size_m[k];
+        let model = [
+            axis(0).extend(0.0).into(),
+            axis(1).extend(0.0).into(),
+            axis(2).extend(0.0).into(),
+            c.extend(1.0).into(),
+        ];
+        let inst = MeshInstance {
+            model,
+            color: b.color,
+        };
+        if b.color[3] < 1.0 {
+            self.translucent_boxes.push(inst);
+        } else {
+            self.opaque_boxes.push(inst);
+        }
     }
 
     fn push_cylinder(&mut self, a: [f32; 3], b: [f32; 3], radius_m: f32, color: Rgba) {
@@ -470,6 +516,9 @@ impl Scene3d {
         }
         for s in &self.spheres {
             g.push_sphere(s.centre_m, s.radius_m, s.color);
+        }
+        for b in &self.boxes {
+            g.push_box(b);
         }
         if let Some(grid) = &self.grid {
             g.push_grid(grid);

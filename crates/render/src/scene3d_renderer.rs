@@ -180,6 +180,33 @@ fn cylinder_mesh() -> (Vec<MeshVertex>, Vec<u16>) {
     (v, idx)
 }
 
+/// The unit cube centred on the origin (edges 1): flat-shaded faces.
+fn box_mesh() -> (Vec<MeshVertex>, Vec<u16>) {
+    let mut v = Vec::new();
+    let mut idx = Vec::new();
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let mut n = [0.0; 3];
+            n[axis] = sign;
+            // The face's two in-plane axes, ordered so that (u, w, n) is right-handed.
+            let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
+            let base = v.len() as u16;
+            for (a, b) in [(-0.5f32, -0.5f32), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
+                let mut p = [0.0; 3];
+                p[axis] = 0.5 * sign;
+                p[u] = a;
+                p[w] = b * sign;
+                v.push(MeshVertex {
+                    position: p,
+                    normal: n,
+                });
+            }
+            idx.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+    }
+    (v, idx)
+}
+
 /// A UV sphere of radius 1.
 fn sphere_mesh() -> (Vec<MeshVertex>, Vec<u16>) {
     let rings = SEGMENTS / 2;
@@ -232,6 +259,8 @@ struct Counts {
     lines: u32,
     translucent_cylinders: u32,
     translucent_spheres: u32,
+    opaque_boxes: u32,
+    translucent_boxes: u32,
 }
 
 struct ViewGpu {
@@ -255,6 +284,7 @@ pub struct Scene3dRenderer {
     sampler: wgpu::Sampler,
     cylinder: Mesh,
     sphere: Mesh,
+    cube: Mesh,
     target_format: wgpu::TextureFormat,
     sample_count: u32,
     encode_srgb: bool,
@@ -344,6 +374,7 @@ impl Scene3dRenderer {
 
         let (cv, ci) = cylinder_mesh();
         let (sv, si) = sphere_mesh();
+        let (bv, bi) = box_mesh();
         Self {
             opaque_pipeline,
             translucent_pipeline,
@@ -354,6 +385,7 @@ impl Scene3dRenderer {
             sampler,
             cylinder: Mesh::new(device, "brazo-render cylinder", &cv, &ci),
             sphere: Mesh::new(device, "brazo-render sphere", &sv, &si),
+            cube: Mesh::new(device, "brazo-render box", &bv, &bi),
             target_format,
             sample_count: sample_count.max(1),
             encode_srgb: !target_format.is_srgb(),
@@ -454,6 +486,7 @@ impl Scene3dRenderer {
         pass.set_pipeline(&self.opaque_pipeline);
         meshes(&mut pass, &self.cylinder, counts.opaque_cylinders);
         meshes(&mut pass, &self.sphere, counts.opaque_spheres);
+        meshes(&mut pass, &self.cube, counts.opaque_boxes);
         if counts.lines > 0 {
             pass.set_pipeline(&self.line_pipeline);
             let end = u64::from(counts.lines) * size_of::<LineInstance>() as u64;
@@ -463,6 +496,7 @@ impl Scene3dRenderer {
         pass.set_pipeline(&self.translucent_pipeline);
         meshes(&mut pass, &self.cylinder, counts.translucent_cylinders);
         meshes(&mut pass, &self.sphere, counts.translucent_spheres);
+        meshes(&mut pass, &self.cube, counts.translucent_boxes);
         stats
     }
 
@@ -594,8 +628,10 @@ impl Scene3dRenderer {
         let counts = Counts {
             opaque_cylinders: take(&g.opaque_cylinders),
             opaque_spheres: take(&g.opaque_spheres),
+            opaque_boxes: take(&g.opaque_boxes),
             translucent_cylinders: take(&g.translucent_cylinders),
             translucent_spheres: take(&g.translucent_spheres),
+            translucent_boxes: take(&g.translucent_boxes),
             lines: g.lines.len().min(max_lines) as u32,
         };
         let Some(v) = self.views.get_mut(&view) else {
@@ -714,6 +750,9 @@ mod tests {
             glam::Vec3::new(0.0, 0.0, p[2].clamp(0.25, 0.75))
         });
         let (v, i) = sphere_mesh();
+        outward(&v, &i, |_| glam::Vec3::ZERO);
+        let (v, i) = box_mesh();
+        assert_eq!((v.len(), i.len()), (24, 36));
         outward(&v, &i, |_| glam::Vec3::ZERO);
     }
 }

@@ -9,8 +9,8 @@ mod common;
 use std::sync::OnceLock;
 
 use brazo_render::{
-    ArmPose3d, Cylinder3d, Grid3d, OrbitCamera, Path3d, Rgba, Scene3d, Scene3dRenderer, Sphere3d,
-    ViewId,
+    ArmPose3d, Box3d, Cylinder3d, Grid3d, OrbitCamera, Path3d, Rgba, Scene3d, Scene3dRenderer,
+    Sphere3d, ViewId,
 };
 use glam::{Vec3, Vec4Swizzles};
 
@@ -107,6 +107,7 @@ fn arm_scene() -> Scene3d {
             color: [0.25, 0.25, 0.25, 1.0],
         }],
         spheres: Vec::new(),
+        boxes: Vec::new(),
         paths: vec![Path3d {
             points_m: helix,
             color: TIP_PATH,
@@ -302,6 +303,47 @@ fn a_nearer_sphere_occludes_a_farther_one_whatever_the_order() {
         c[0] > 120 && c[2] > 80,
         "red through translucent blue: {c:?}"
     );
+}
+
+/// A box is drawn where its centre, axes and edges put it: a bar tilted 45° about the view
+/// axis covers one diagonal of the view and not the other.
+#[test]
+fn a_box_lies_along_its_axes() {
+    let camera = OrbitCamera {
+        target: [0.0; 3],
+        yaw_rad: 0.0,
+        pitch_rad: 0.0,
+        distance_m: 3.0,
+    };
+    let (c, s) = (
+        std::f32::consts::FRAC_1_SQRT_2,
+        std::f32::consts::FRAC_1_SQRT_2,
+    );
+    let scene = Scene3d {
+        camera,
+        background: BACKGROUND,
+        // About x by 45°: the box's y axis along (0, c, s).
+        boxes: vec![Box3d {
+            centre_m: [0.0; 3],
+            rotation: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
+            size_m: [0.2, 1.2, 0.2],
+            color: RED,
+        }],
+        ..Scene3d::default()
+    };
+    let size = [128, 128];
+    let pixels = render(&scene, FORMAT, size);
+    let pixel = |p: [f32; 3]| {
+        let n = ndc(&camera, 1.0, p);
+        let x = ((n.x + 1.0) * 0.5 * size[0] as f32) as u32;
+        let y = ((1.0 - n.y) * 0.5 * size[1] as f32) as u32;
+        at(&pixels, size, x, y)
+    };
+    let red = |p: [u8; 4]| p[0] > 150 && p[1] < 60;
+    assert!(red(pixel([0.0; 3])), "centre");
+    assert!(red(pixel([0.0, 0.4 * c, 0.4 * s])), "along the bar");
+    assert!(!red(pixel([0.0, 0.4 * c, -0.4 * s])), "across the bar");
+    assert_eq!(scene.stats().boxes, 1);
 }
 
 #[test]
