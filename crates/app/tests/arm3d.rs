@@ -93,3 +93,47 @@ fn planar_arms_have_no_3d_toggle() {
     assert!(h.query_by_label("3-D").is_none());
     assert!(h.query_by_label("side").is_none());
 }
+
+/// Pixels of a clear red, whatever their shading.
+fn red_pixels(img: &image::RgbaImage) -> usize {
+    img.pixels()
+        .filter(|p| p[0] > 120 && p[0] > p[1].saturating_add(80) && p[0] > p[2].saturating_add(80))
+        .count()
+}
+
+/// An arm read from URDF is drawn with its file's visuals: a red box on its link shows in
+/// the 3-D view, and where its only visual is a mesh (not drawn), the link keeps its capsule.
+#[test]
+fn a_urdf_arm_is_drawn_with_its_visuals() {
+    let arm = |visual: &str| {
+        format!(
+            r#"<robot name="boxy"><link name="base"/>
+<link name="arm"><inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.02" izz="0.02"/></inertial>
+<visual><origin xyz="0.25 0 0"/>{visual}<material name="red"><color rgba="0.9 0.05 0.05 1"/></material></visual></link>
+<link name="tip"/>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit effort="20" lower="-3" upper="3"/></joint>
+<joint name="t" type="fixed"><parent link="arm"/><child link="tip"/><origin xyz="0.5 0 0"/></joint>
+</robot>"#
+        )
+    };
+    let open = |text: &str| {
+        let (scenario, _) = brazo_app::scenario_from_file("boxy.urdf", text).expect("opens");
+        let mut h = harness(scenario);
+        h.run();
+        arm_pixels(&mut h)
+    };
+    let boxed = open(&arm(r#"<geometry><box size="0.5 0.08 0.08"/></geometry>"#));
+    assert!(
+        red_pixels(&boxed) > 300,
+        "{} red pixels",
+        red_pixels(&boxed)
+    );
+    let meshed = open(&arm(r#"<geometry><mesh filename="arm.stl"/></geometry>"#));
+    assert_eq!(red_pixels(&meshed), 0);
+    // The capsule's blue (beside the "3-D" toggle's, in both) only where the mesh is.
+    let (b, m) = (link_pixels(&boxed).len(), link_pixels(&meshed).len());
+    assert!(
+        m > b + 1000,
+        "no capsule over the box: {b} blue pixels against {m}"
+    );
+}

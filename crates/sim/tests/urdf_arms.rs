@@ -357,7 +357,7 @@ fn the_visuals_ride_on_their_links() {
                 );
             }
             // The cylinder's axis (its frame's z) along the link.
-            let len = ((0..3).map(|i| (b[i] - a[i]).powi(2)).sum::<f64>()).sqrt();
+            let len = ((0..3).map(|i| (b[i] - a[i]) * (b[i] - a[i])).sum::<f64>()).sqrt();
             let along: f64 = (0..3).map(|i| v.rotation[i][2] * (b[i] - a[i]) / len).sum();
             assert!((along.abs() - 1.0).abs() < 1e-12, "{q:?} link {k}: {along}");
         }

@@ -8,9 +8,10 @@ use std::collections::HashMap;
 
 use brazo_render::glam::Vec3;
 use brazo_render::{
-    ArmPose3d, Capsule, Cylinder3d, Disc, Grid3d, Length, OrbitCamera, Outline, Path3d, Rgba,
-    Scene3d, Sphere3d, ViewId,
+    ArmPose3d, Box3d, Capsule, Cylinder3d, Disc, Grid3d, Length, OrbitCamera, Outline, Path3d,
+    Rgba, Scene3d, Sphere3d, ViewId,
 };
+use brazo_sim::robot::{PlacedVisual, VisualShape};
 use brazo_sim::scenario::RobotModel;
 use brazo_sim::session::Session;
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui, Vec2};
@@ -471,13 +472,19 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
     );
     run_paths(&mut scene, view, runs, radius_m);
 
-    // The arm, the spoon, the ghost.
+    // The arm (its file's visuals where it has them), the spoon, the ghost.
     spoon(&mut scene, &joints, radius_m);
+    let visuals = session.robot_visuals(&q);
+    let link_color = runs.main_color(LINK_COLOR);
+    let drawn = push_visuals(&mut scene, &visuals, link_color, !runs.comparing());
+    // The links as capsules, unless the file's visuals draw them all (a mesh is not drawn:
+    // an arm with one keeps its capsules).
+    let capsules = visuals.is_empty() || drawn < visuals.len();
     scene.arms.push(ArmPose3d {
         joints_m: joints,
         link_radius_m: radius_m,
         joint_radius_m: radius_m * 1.3,
-        link_color: runs.main_color(LINK_COLOR),
+        link_color: if capsules { link_color } else { [0.0; 4] },
         joint_color: JOINT_COLOR,
     });
     scene.arms.push(ArmPose3d::ghost(
@@ -486,6 +493,55 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         radius_m,
     ));
     scene
+}
+
+/// Pushes the visuals that can be drawn (boxes, cylinders, spheres; not meshes), in the file's
+/// colours when `file_colors` (else `fallback`, the run's colour); returns how many.
+fn push_visuals(
+    scene: &mut Scene3d,
+    visuals: &[PlacedVisual],
+    fallback: Rgba,
+    file_colors: bool,
+) -> usize {
+    let mut drawn = 0;
+    for v in visuals {
+        let color = match v.rgba.filter(|_| file_colors) {
+            // URDF colours are sRGB-like: linearise them as egui does.
+            Some(c) => {
+                let u = c.map(|x| (x * 255.0).round() as u8);
+                egui::Rgba::from(Color32::from_rgba_unmultiplied(u[0], u[1], u[2], u[3])).to_array()
+            }
+            None => fallback,
+        };
+        let r = v.rotation.map(|row| row.map(|x| x as f32));
+        let o = Vec3::from(v.origin_m.map(|x| x as f32));
+        match &v.shape {
+            VisualShape::Box { size_m } => scene.boxes.push(Box3d {
+                centre_m: o.into(),
+                rotation: r,
+                size_m: size_m.map(|x| x as f32),
+                color,
+            }),
+            VisualShape::Cylinder { radius_m, length_m } => {
+                // URDF's cylinder: along its frame's z, centred.
+                let half = Vec3::new(r[0][2], r[1][2], r[2][2]) * (*length_m as f32 * 0.5);
+                scene.cylinders.push(Cylinder3d {
+                    a_m: (o - half).into(),
+                    b_m: (o + half).into(),
+                    radius_m: *radius_m as f32,
+                    color,
+                });
+            }
+            VisualShape::Sphere { radius_m } => scene.spheres.push(Sphere3d {
+                centre_m: o.into(),
+                radius_m: *radius_m as f32,
+                color,
+            }),
+            VisualShape::Mesh { .. } => continue,
+        }
+        drawn += 1;
+    }
+    drawn
 }
 
 /// The arm's shadow on the floor (at `shadow_z`) and a drop line from the tip; pushed before the

@@ -11,6 +11,7 @@ mod cicese2;
 mod planar2;
 mod tree;
 
+pub use brazo_rbd::VisualShape;
 pub use buap3::Buap3;
 pub use cicese2::Cicese2;
 pub use planar2::{printed_coriolis_matrix, printed_coriolis_vector, Planar2};
