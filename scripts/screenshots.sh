@@ -39,6 +39,10 @@ shot arm3d 1280x800 --scenario seed003_table2_tau_so --prerun-s 2 --frames 30
 shot figures 1280x800 --scenario seed003_table2_tau_a --figures --frames 30
 # The user's own law: PD + gravity typed as text, its energy function V and V̇ computed.
 shot law_editor 1280x800 --scenario custom_pd_gravity --law-editor --prerun-s 3 --frames 30
+# Arms read from URDF: the UR5 under PD + gravity, the Panda under computed torque (their
+# browser twins, docs/img/*_browser.png, are tests/browser/e2e.mjs's screenshots).
+shot ur5 1280x800 --scenario urdf_ur5_pd_gravity --prerun-s 1 --frames 30
+shot panda 1280x800 --scenario urdf_panda_computed_torque --prerun-s 1 --frames 30
 # A phone held upright: the views first, the controls behind the bar.
 shot phone 390x844 --scenario feeding_circle --prerun-s 6 --frames 30
 echo "screenshots written to $OUT"

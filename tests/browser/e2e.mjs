@@ -327,6 +327,41 @@ async function main() {
     }
     await page.setViewportSize({ width: 1280, height: 800 });
 
+    // Arms read from URDF, in the browser: the UR5 and Panda presets (their bundled files) run
+    // and draw their links in 3-D, lit (pixels of the links' blue in many shades). The
+    // screenshots are the guide's (docs/img/ur5_browser.png, docs/img/panda_browser.png).
+    for (const [preset, shot] of [["urdf_ur5_pd_gravity", "e2e-ur5.png"], ["urdf_panda_computed_torque", "e2e-panda.png"]]) {
+      const armLink = execFileSync(brazo, ["link", preset, "--base", url]).toString().trim();
+      await page.goto("about:blank");
+      await page.goto(armLink);
+      await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 60000 });
+      await page.waitForFunction(() => window.brazo_handle.sim_time() > 1.0, null, { timeout: 60000 })
+        .catch(() => {});
+      await page.waitForTimeout(500);
+      const simTime = await page.evaluate(() => window.brazo_handle.sim_time());
+      const armPng = await page.screenshot({ path: path.join(outDir, shot) });
+      const { blue, shades } = await page.evaluate(async (b64) => {
+        const img = new Image();
+        img.src = "data:image/png;base64," + b64;
+        await img.decode();
+        const c = document.createElement("canvas");
+        c.width = img.width; c.height = img.height;
+        const g = c.getContext("2d");
+        g.drawImage(img, 0, 0);
+        // The arm view: the top-left quarter of the views, right of the side panel.
+        const d = g.getImageData(360, 30, 460, 370).data;
+        let blue = 0;
+        const shades = new Set();
+        for (let i = 0; i < d.length; i += 4) {
+          const [r, gr, b] = [d[i], d[i + 1], d[i + 2]];
+          if (b > 100 && b > r + 70 && gr > r + 30) { blue++; shades.add(b); }
+        }
+        return { blue, shades: shades.size };
+      }, armPng.toString("base64"));
+      check(simTime > 0.5 && blue > 400 && shades > 20,
+        `${preset} runs (t = ${simTime.toFixed(2)} s) and draws its arm in 3-D (${blue} link pixels, ${shades} shades)`);
+    }
+
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));
   } finally {
