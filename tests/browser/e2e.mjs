@@ -362,6 +362,47 @@ async function main() {
         `${preset} runs (t = ${simTime.toFixed(2)} s) and draws its arm in 3-D (${blue} link pixels, ${shades} shades)`);
     }
 
+    // Drag and drop: a URDF file dropped on the canvas opens a first scenario on its arm, drawn
+    // with its visuals (a red box on its link, the box pipeline on WebGL2).
+    const droppedUrdf = `<robot name="dropped_arm"><link name="base"/>
+<link name="arm"><inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.02" izz="0.02"/></inertial>
+<visual><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.08 0.08"/></geometry>
+<material name="red"><color rgba="0.9 0.05 0.05 1"/></material></visual></link>
+<link name="tip"/>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit effort="20" lower="-3" upper="3"/></joint>
+<joint name="t" type="fixed"><parent link="arm"/><child link="tip"/><origin xyz="0.5 0 0"/></joint>
+</robot>`;
+    await page.evaluate((text) => {
+      const canvas = document.getElementById("brazo_canvas");
+      const dt = new DataTransfer();
+      dt.items.add(new File([text], "dropped_arm.urdf", { type: "application/xml" }));
+      for (const type of ["dragover", "drop"]) {
+        canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }
+    }, droppedUrdf);
+    await page.waitForFunction(() => window.brazo_handle.scenario_name().includes("dropped_arm"), null,
+      { timeout: 15000 }).catch(() => {});
+    const droppedName = await page.evaluate(() => window.brazo_handle.scenario_name());
+    await page.waitForTimeout(1000);
+    const dropPng = await page.screenshot({ path: path.join(outDir, "e2e-dropped-urdf.png") });
+    const droppedRed = await page.evaluate(async (b64) => {
+      const img = new Image();
+      img.src = "data:image/png;base64," + b64;
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = img.width; c.height = img.height;
+      const g = c.getContext("2d");
+      g.drawImage(img, 0, 0);
+      const d = g.getImageData(360, 30, 460, 370).data;
+      let red = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i] > 120 && d[i] > d[i + 1] + 80 && d[i] > d[i + 2] + 80) red++;
+      }
+      return red;
+    }, dropPng.toString("base64"));
+    check(droppedName.includes("dropped_arm") && droppedRed > 300,
+      `a URDF dropped on the canvas opens its arm ("${droppedName}"), drawn with its red box (${droppedRed} pixels)`);
+
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));
   } finally {
