@@ -422,6 +422,9 @@ fn params_ui(
     skip: &[&str],
 ) -> bool {
     let mut changed = false;
+    // An arm of many joints: its per-joint sliders grouped under one header a joint.
+    let grouped = n > GROUP_JOINTS_ABOVE;
+    let mut deferred: Vec<Deferred> = Vec::new();
     for spec in specs {
         if skip.contains(&spec.key) {
             continue;
@@ -487,6 +490,16 @@ fn params_ui(
                     continue;
                 }
                 let mut shown: Vec<f64> = values.iter().map(|v| v * scale).collect();
+                if grouped {
+                    deferred.push(Deferred {
+                        spec,
+                        key,
+                        unit,
+                        scale,
+                        values: shown,
+                    });
+                    continue;
+                }
                 let mut any = false;
                 for (j, v) in shown.iter_mut().enumerate() {
                     any |= param_slider(ui, &joint_label(section, spec, j), spec, unit, scale, v);
@@ -505,15 +518,71 @@ fn params_ui(
             }
         };
         if let Some(v) = written {
-            set.remove(spec.key);
-            if let Some(a) = spec.alt {
-                set.remove(a.key);
-            }
-            set.insert(key.to_string(), v);
+            write(set, spec, key, v);
             changed = true;
         }
     }
+    for (d, v) in per_joint_groups_ui(ui, section, deferred, n) {
+        write(set, d.spec, d.key, v);
+        changed = true;
+    }
     changed
+}
+
+/// Above this many joints the per-joint sliders come grouped by joint.
+const GROUP_JOINTS_ABOVE: usize = 3;
+
+/// A per-joint parameter whose sliders are drawn under the joints' headers.
+struct Deferred {
+    spec: &'static ParamSpec,
+    key: &'static str,
+    unit: &'static str,
+    scale: f64,
+    /// As shown (scaled).
+    values: Vec<f64>,
+}
+
+/// Writes `v` under `key` (the spelling shown), replacing the spec's key and its alternative.
+fn write(set: &mut ParamSet, spec: &ParamSpec, key: &str, v: ParamValue) {
+    set.remove(spec.key);
+    if let Some(a) = spec.alt {
+        set.remove(a.key);
+    }
+    set.insert(key.to_string(), v);
+}
+
+/// One collapsing header a joint ("joint 1" open, the others closed), each holding that
+/// joint's slider of every deferred parameter; returns the parameters changed, with their lists.
+fn per_joint_groups_ui(
+    ui: &mut Ui,
+    section: &str,
+    mut deferred: Vec<Deferred>,
+    n: usize,
+) -> Vec<(Deferred, ParamValue)> {
+    if deferred.is_empty() {
+        return Vec::new();
+    }
+    let mut touched = vec![false; deferred.len()];
+    for j in 0..n {
+        egui::CollapsingHeader::new(format!("Joint {}", j + 1))
+            .id_salt((section, "joint", j))
+            .default_open(j == 0)
+            .show(ui, |ui| {
+                for (d, t) in deferred.iter_mut().zip(touched.iter_mut()) {
+                    let label = joint_label(section, d.spec, j);
+                    *t |= param_slider(ui, &label, d.spec, d.unit, d.scale, &mut d.values[j]);
+                }
+            });
+    }
+    deferred
+        .into_iter()
+        .zip(touched)
+        .filter(|(_, t)| *t)
+        .map(|(d, _)| {
+            let v = ParamValue::List(d.values.clone());
+            (d, v)
+        })
+        .collect()
 }
 
 /// A gain matrix: one slider per diagonal entry; off-diagonal entries are kept as loaded.

@@ -122,3 +122,35 @@ fn the_joints_view_draws_one_joint_of_many() {
         vec![0, 1]
     );
 }
+
+/// An arm of more than three joints has its sliders grouped by joint: "Joint 1" open, the
+/// others closed until clicked; a slider moved under "Joint 2" retunes that joint's gain alone.
+#[test]
+fn the_sliders_of_many_joints_come_grouped_by_joint() {
+    use egui_kittest::kittest::Queryable as _;
+    let mut h = harness(preset("urdf_ur5_pd_gravity.toml"));
+    h.run();
+    assert!(h.query_all_by_label("kp1").count() > 0, "joint 1 open");
+    assert_eq!(h.query_all_by_label("kp2").count(), 0, "joint 2 closed");
+    let before = h.state().runner.scenario().controller.params.clone();
+    // The controller's (the initial conditions' come next, with their own headers).
+    h.get_all_by_label("Joint 2")
+        .next()
+        .expect("a header")
+        .click();
+    h.run();
+    // The slider (its value box has the same label).
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "kp2")
+        .increment_accesskit();
+    h.run_steps(3);
+    let after = h.state().runner.scenario().controller.params.clone();
+    let list = |p: &brazo_sim::params::ParamSet| match p.get("kp") {
+        Some(brazo_sim::params::ParamValue::List(l)) => l.clone(),
+        other => panic!("kp: {other:?}"),
+    };
+    let (a, b) = (list(&before), list(&after));
+    assert!(b[1] > a[1], "kp2 {} → {}", a[1], b[1]);
+    for j in [0, 2, 3, 4, 5] {
+        assert_eq!(a[j], b[j], "kp{} unchanged", j + 1);
+    }
+}
