@@ -194,7 +194,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
                         break;
                     }
                 };
-                let (surface, vdot) = this.metric_inputs(&e0);
+                let (surface, vdot) = this.metric_inputs_with(law, &e0);
                 metrics.record(&e0, surface.as_ref(), vdot, limit.as_ref());
                 if let Some(f) = state_fault(&next, &bounds) {
                     failure = Some(Failure::Diverged(t + h, f));
@@ -324,24 +324,30 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
     /// and `(V, V̇)` (when [`Self::track_lyapunov`] is on and the law defines them).
     #[inline(always)]
     fn metric_inputs(&self, e: &Evaluation<N>) -> (Option<Vector<N>>, Option<(f64, f64)>) {
-        let sliding = self.controller_surface(e);
+        self.metric_inputs_with(&self.controller, e)
+    }
+
+    /// [`Self::metric_inputs`] with the law given: the controller, or its variant once
+    /// dispatched (the plain loop's, whose surface is then inlined, not matched a step).
+    #[inline(always)]
+    fn metric_inputs_with<L: ControlLaw<N>>(
+        &self,
+        law: &L,
+        e: &Evaluation<N>,
+    ) -> (Option<Vector<N>>, Option<(f64, f64)>) {
+        // Only the laws with a sliding surface record it (not a call per step for the others).
+        let sliding = if self.has_surface {
+            law.sliding_surface(&self.input_at(e))
+        } else {
+            None
+        };
         let vdot = if self.lyapunov_metric {
-            self.controller
-                .lyapunov(&self.lyapunov_input_at(e), &e.ddq)
+            law.lyapunov(&self.lyapunov_input_at(e), &e.ddq)
                 .map(|l| (l.v, l.vdot))
         } else {
             None
         };
         (sliding, vdot)
-    }
-
-    #[inline]
-    fn controller_surface(&self, e: &Evaluation<N>) -> Option<Vector<N>> {
-        // Only the laws with a sliding surface record it (not a call per step for the others).
-        if !self.has_surface {
-            return None;
-        }
-        self.controller.sliding_surface(&self.input_at(e))
     }
 
     /// Records the final state into the metrics (call once after the last step).
