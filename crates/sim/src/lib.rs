@@ -24,6 +24,7 @@ pub mod fmath;
 pub mod integrate;
 pub mod linalg;
 pub mod link;
+pub mod map;
 pub mod metrics;
 pub mod params;
 pub mod perturb;

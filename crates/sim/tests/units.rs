@@ -1,5 +1,5 @@
 //! Unit tests of brazo-sim's leaf modules (the lane maths, `fmath`, links, the noise of
-//! `perturb`, PID's clamp), kept outside the library: a unit-test harness would compile the
+//! `perturb`, PID's clamp, the map's refinement), kept outside the library: a unit-test harness would compile the
 //! whole crate a second time at opt-level 3 in every `cargo test`, the largest single cost of
 //! the test build. Everything they test is public.
 #![allow(clippy::unwrap_used)]
@@ -411,5 +411,99 @@ mod pid_gravity {
         assert!((tau[0] - (1.0 + 0.3 + 0.5)).abs() < 1e-15, "{tau}");
         assert!((tau[1] - (1.0 - 0.3 + 0.5)).abs() < 1e-15, "{tau}");
         assert_eq!(rate, Vector::<2>::new(0.0, 0.1));
+    }
+}
+
+mod map {
+    use brazo_sim::map::*;
+    use brazo_sim::sweep::SweepCell;
+
+    fn cell(a: f64, b: f64, class: Class, t: f64) -> SweepCell {
+        SweepCell {
+            q1_0_deg: a,
+            q2_0_deg: b,
+            settled: class == Class::Settled,
+            settling_s: (class == Class::Settled).then_some(t),
+            diverged: class == Class::Diverged,
+        }
+    }
+
+    #[test]
+    fn the_levels_cover_the_finest_grid_once() {
+        for finest in LEVELS {
+            let n = points_per_axis(finest);
+            let mut seen = vec![0; n * n];
+            for k in FIRST_LEVEL..=finest {
+                for (i, j) in new_points(k, finest) {
+                    seen[i * n + j] += 1;
+                }
+            }
+            assert!(seen.iter().all(|&c| c == 1), "level {finest}");
+            assert_eq!(angle_deg(0, n), -180.0);
+            assert_eq!(angle_deg(n - 1, n), 180.0);
+            assert_eq!(angle_deg(n / 2, n), 0.0);
+        }
+    }
+
+    /// A disc basin (settling time growing with the radius, diverging outside): the basin rule
+    /// runs the points near the rim and where the time varies fast, interpolates the rest, and
+    /// its map has the exact map's class on every cell but a thin band at the rim.
+    #[test]
+    fn the_basin_rule_runs_the_rim_and_interpolates_the_rest() {
+        let truth = |a: f64, b: f64| {
+            let r = (a * a + b * b).sqrt();
+            if r < 120.0 {
+                cell(a, b, Class::Settled, 1.0 + r / 60.0)
+            } else {
+                cell(a, b, Class::Diverged, 0.0)
+            }
+        };
+        let run = |pts: &[(f64, f64)]| pts.iter().map(|&(a, b)| truth(a, b)).collect();
+        let exact = refine_map(6, Refinement::Exact, run);
+        assert_eq!(exact.computed(), 65 * 65);
+        let basin = refine_map(6, Refinement::Basin { tolerance_s: 0.2 }, run);
+        let computed = basin.computed();
+        assert!(
+            computed < 65 * 65 / 2,
+            "the basin rule ran {computed} of 4225 points"
+        );
+        // The coarse levels are run whole.
+        assert!(computed >= 17 * 17);
+        let differ = exact
+            .cells
+            .iter()
+            .zip(&basin.cells)
+            .filter(|(e, b)| Class::of(e) != Class::of(b))
+            .count();
+        assert!(differ <= 42, "{differ} cells of another class");
+        for (k, (e, b)) in exact.cells.iter().zip(&basin.cells).enumerate() {
+            if !basin.interpolated[k] {
+                assert_eq!(e, b, "a computed cell is the exact map's");
+            } else if let (Some(te), Some(tb)) = (e.settling_s, b.settling_s) {
+                assert!((te - tb).abs() <= 0.2, "cell {k}: {te} vs {tb}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_tolerance_of_zero_runs_every_point_whose_neighbours_differ_at_all() {
+        let run = |pts: &[(f64, f64)]| {
+            pts.iter()
+                .map(|&(a, b)| cell(a, b, Class::Settled, 1.0 + a.abs()))
+                .collect()
+        };
+        let basin = refine_map(5, Refinement::Basin { tolerance_s: 0.0 }, run);
+        // Along q2 the time is constant: the points between two of one column are interpolated.
+        assert!(basin.computed() < 33 * 33);
+        let uniform = refine_map(5, Refinement::Basin { tolerance_s: 0.0 }, |pts| {
+            pts.iter()
+                .map(|&(a, b)| cell(a, b, Class::NotSettled, 0.0))
+                .collect()
+        });
+        assert_eq!(
+            uniform.computed(),
+            17 * 17,
+            "a uniform map runs its coarse levels only"
+        );
     }
 }
