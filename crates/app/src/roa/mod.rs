@@ -317,16 +317,7 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
     if remake {
         let mut image = egui::ColorImage::filled([n, n], background);
         paint_cells(&mut image, &cells, &interpolated, n, block, colour);
-        match &mut roa.texture {
-            Some(t) => t.set(image, egui::TextureOptions::NEAREST),
-            None => {
-                roa.texture = Some(ui.ctx().load_texture(
-                    "roa-map",
-                    image,
-                    egui::TextureOptions::NEAREST,
-                ));
-            }
-        }
+        upload(&mut roa.texture, ui.ctx(), image);
     }
     let texture = roa.texture.as_ref().expect("made above");
     painter.image(
@@ -351,6 +342,14 @@ fn roa_ui(ui: &mut Ui, roa: &mut RoaUi, scenario: &Scenario) -> Option<RoaAction
     );
     roa.shown_cells = cells;
     action
+}
+
+/// The map's image into its texture (made on the first call).
+fn upload(texture: &mut Option<egui::TextureHandle>, ctx: &egui::Context, image: egui::ColorImage) {
+    match texture {
+        Some(t) => t.set(image, egui::TextureOptions::NEAREST),
+        None => *texture = Some(ctx.load_texture("roa-map", image, egui::TextureOptions::NEAREST)),
+    }
 }
 
 /// Resolution, horizon and refinement.
