@@ -27,6 +27,8 @@ mkdir -p "$DIST"
 wasm-bindgen --target web --no-typescript --remove-name-section \
   --out-dir "$DIST" --out-name brazo_app "$WASM"
 cp "$ROOT/web/index.html" "$DIST/index.html"
+# The Web Workers that compute the map: each imports brazo_app.js and runs its own instance.
+cp "$ROOT/web/worker.js" "$DIST/worker.js"
 
 OUT="$DIST/brazo_app_bg.wasm"
 RAW=$(stat -c %s "$OUT")
@@ -35,8 +37,11 @@ echo "wasm: $RAW bytes raw, $GZ bytes gzipped"
 # The first load's budget: 3 MiB until 2026-12-21 (3,022,782 bytes then), raised by a quarter
 # MiB when arms read from URDF came to the browser (the URDF reader, the bundled arms' text and
 # the one simulation of every tree arm, 1 to 12 joints: +129 kB, 3,152,101 bytes).
-LIMIT=$((13 * 1024 * 1024 / 4))
+# Raised to 3.5 MiB when the map went to Web Workers: each runs the batch engine (the lanes of
+# every arm and law, as natively), which the page's thread alone had no use for (+177 kB,
+# 3,447,747 bytes; the workers load the same file, from the cache).
+LIMIT=$((7 * 1024 * 1024 / 2))
 if [ "$GZ" -gt "$LIMIT" ]; then
-  echo "error: gzipped wasm is over 3.25 MiB ($GZ > $LIMIT)" >&2
+  echo "error: gzipped wasm is over 3.5 MiB ($GZ > $LIMIT)" >&2
   exit 1
 fi

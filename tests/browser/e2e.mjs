@@ -123,6 +123,20 @@ async function main() {
     // of the run in hand, a few ms), and frames keep coming, none waiting 10 s (computing one
     // level of the map inside a frame would take minutes). The p50/p95 figures above are the
     // bench's, not the checks'.
+    // The map runs in Web Workers: the page's thread only hands out tasks and draws. The
+    // default map (65 × 65, following the basin) finishes in the time a new user waits.
+    const engine = await page.evaluate(() => window.brazo_handle.roa_engine());
+    console.log(`the map's engine: ${engine}`);
+    check(engine.startsWith("Web Workers"), "the map computes in Web Workers");
+    const mapStart = Date.now();
+    while (roaProgress < 1 && Date.now() - mapStart < 180000) {
+      await page.waitForTimeout(1000);
+      roaProgress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    }
+    const mapS = (Date.now() - mapStart) / 1000 + 19;
+    console.log(`the map: ${(100 * roaProgress).toFixed(1)} % done about ${mapS.toFixed(0)} s after it opened `
+      + `(${await page.evaluate(() => window.brazo_handle.roa_engine())})`);
+    check(roaProgress >= 1, "the default map finishes in the browser within 200 s of opening");
     const longestSlice = await page.evaluate(() => window.brazo_handle.roa_longest_slice_ms());
     console.log(`longest slice of the map in one frame: ${longestSlice.toFixed(1)} ms`);
     check(longestSlice > 0 && longestSlice <= 250,

@@ -1,7 +1,8 @@
 //! The app's one background-job engine: work split into tasks and computed off the frame —
-//! natively by worker threads (one per core but the UI's, each task whole), in the browser by
-//! time slices of the frame (each task resumable, a slice at most its budget) — and cancelled
-//! when dropped. The scan and the Seeds window's tables ([`crate::scan::Job`]) and the
+//! natively by worker threads (one per core but the UI's, each task whole); in the browser by
+//! Web Workers ([`crate::workers`], each task whole, sent as a message) where the work can be
+//! sent ([`Work::remote`]), else by time slices of the frame (each task resumable, a slice at
+//! most its budget) — and cancelled when dropped. The scan and the Seeds window's tables ([`crate::scan::Job`]) and the
 //! region-of-attraction map ([`crate::roa`]) run on it; each says what a task is ([`Work`]) and
 //! keeps its results in its own shared state.
 
@@ -9,6 +10,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use web_time::{Duration, Instant};
+
+use crate::workers::{
+    broken as remote_broken, forget as remote_forget, new_job as remote_job, send as remote_send,
+    take as remote_take, Remote,
+};
 
 /// Work split into tasks `0..tasks()`, each storing its own result.
 pub trait Work: Send + Sync + 'static {
@@ -25,6 +31,30 @@ pub trait Work: Send + Sync + 'static {
     /// Advances a begun task until `deadline` (or `cancel`): `true` when it ended, its
     /// result stored.
     fn advance(&self, task: &mut Self::Partial, deadline: Instant, cancel: &AtomicBool) -> bool;
+    /// Task `t` as a message for a Web Worker, which answers with [`crate::tasks::worker_task`]'s numbers
+    /// (`None`: this work runs on the page's thread).
+    fn remote(&self, _t: usize) -> Option<Remote> {
+        None
+    }
+    /// A Web Worker's answer to task `t`: stores it; `Err` when it does not read (the task is
+    /// then computed on the page's thread).
+    ///
+    /// # Errors
+    /// Numbers that are not an answer to task `t`.
+    fn accept(&self, _t: usize, _answer: &[f64]) -> Result<(), String> {
+        Err("this work takes no answers".into())
+    }
+}
+
+/// Where a job's tasks are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunsOn {
+    /// Native worker threads.
+    Threads,
+    /// This many Web Workers.
+    WebWorkers(usize),
+    /// The frame's time slices.
+    Slices,
 }
 
 /// A [`Work`] being computed.
@@ -37,6 +67,12 @@ pub struct Jobs<W: Work> {
     /// Time-sliced state: the next task to begin and the one in progress.
     next: usize,
     current: Option<W::Partial>,
+    /// Tasks done elsewhere (by Web Workers), which the time slices skip.
+    skip: Vec<bool>,
+    /// Handed to Web Workers: the pool's job number, the next task to send, the tasks out.
+    remote: Option<RemoteState>,
+    /// Why the Web Workers stopped, if they did.
+    pub remote_failure: Option<String>,
     /// When it started.
     pub started: Instant,
 }
@@ -48,12 +84,26 @@ impl<W: Work> Jobs<W> {
         let work = Arc::new(work);
         let cancel = Arc::new(AtomicBool::new(false));
         let threaded = spawn(name, &work, &cancel);
+        let remote = if threaded || work.tasks() == 0 || work.remote(0).is_none() {
+            None
+        } else {
+            remote_job().map(|(job, workers)| RemoteState {
+                job,
+                workers,
+                next: 0,
+                out: 0,
+            })
+        };
+        let tasks = work.tasks();
         Self {
             work,
             cancel,
             threaded,
             next: 0,
             current: None,
+            skip: vec![false; if remote.is_some() { tasks } else { 0 }],
+            remote,
+            remote_failure: None,
             started: Instant::now(),
         }
     }
@@ -63,11 +113,62 @@ impl<W: Work> Jobs<W> {
         self.threaded
     }
 
+    /// Where the tasks are computed.
+    pub fn runs_on(&self) -> RunsOn {
+        match (&self.remote, self.threaded) {
+            (_, true) => RunsOn::Threads,
+            (Some(r), false) => RunsOn::WebWorkers(r.workers),
+            (None, false) => RunsOn::Slices,
+        }
+    }
+
+    /// Web Workers: takes their answers and hands out tasks while a worker is idle. When the
+    /// pool fails, the tasks not answered go to the time slices.
+    fn poll_remote(&mut self) {
+        let Some(r) = &mut self.remote else { return };
+        let mut failure = None;
+        for reply in remote_take(r.job) {
+            r.out -= 1;
+            let stored = reply
+                .result
+                .and_then(|answer| self.work.accept(reply.task, &answer));
+            match stored {
+                Ok(()) => self.skip[reply.task] = true,
+                Err(e) => failure = Some(e),
+            }
+        }
+        let tasks = self.work.tasks();
+        while failure.is_none() && r.next < tasks {
+            let Some(message) = self.work.remote(r.next) else {
+                failure = Some("a task that cannot be sent".into());
+                break;
+            };
+            if !remote_send(r.job, r.next, &message) {
+                failure = remote_broken();
+                break;
+            }
+            r.next += 1;
+            r.out += 1;
+        }
+        if let Some(why) = failure {
+            log::warn!("the Web Workers stopped ({why}): the page's thread computes the rest");
+            remote_forget(r.job);
+            self.remote_failure = Some(why);
+            self.remote = None;
+        }
+    }
+
     /// Called every frame: without worker threads, computes for at most `budget` (the task
     /// in hand may run over by its last chunk of steps).
     pub fn poll(&mut self, budget: Duration) {
         if self.threaded || self.cancel.load(Ordering::Relaxed) {
             return;
+        }
+        if self.remote.is_some() {
+            self.poll_remote();
+            if self.remote.is_some() {
+                return;
+            }
         }
         let deadline = Instant::now() + budget;
         while Instant::now() < deadline {
@@ -78,6 +179,9 @@ impl<W: Work> Jobs<W> {
                     }
                 }
                 None => {
+                    while self.skip.get(self.next).copied().unwrap_or(false) {
+                        self.next += 1;
+                    }
                     if self.next >= self.work.tasks() {
                         return;
                     }
@@ -97,7 +201,20 @@ impl<W: Work> Jobs<W> {
 impl<W: Work> Drop for Jobs<W> {
     fn drop(&mut self) {
         self.cancel();
+        if let Some(r) = &self.remote {
+            remote_forget(r.job);
+        }
     }
+}
+
+/// A job handed to Web Workers.
+struct RemoteState {
+    job: u64,
+    workers: usize,
+    /// The next task to send.
+    next: usize,
+    /// Tasks sent and not answered.
+    out: usize,
 }
 
 /// Natively: worker threads — one per core but the UI's, at most one a task — that take the
@@ -130,7 +247,7 @@ fn spawn<W: Work>(name: &str, work: &Arc<W>, cancel: &Arc<AtomicBool>) -> bool {
     started > 0
 }
 
-/// The browser has no threads (the page's own; Web Workers are another issue's).
+/// The browser has no threads (the page's own; Web Workers take tasks as messages instead).
 #[cfg(target_arch = "wasm32")]
 fn spawn<W: Work>(_name: &str, _work: &Arc<W>, _cancel: &Arc<AtomicBool>) -> bool {
     false

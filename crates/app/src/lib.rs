@@ -35,10 +35,12 @@ pub mod series;
 pub mod share;
 mod side_panel;
 pub mod spectrum;
+pub mod tasks;
 pub mod tools;
 pub mod views;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod workers;
 
 use brazo_sim::Scenario;
 use egui::Ui;

@@ -312,6 +312,20 @@ impl WebHandle {
             .unwrap_or(0.0)
     }
 
+    /// Test hook: what computes the region-of-attraction map, and its cells run and
+    /// interpolated: "ENGINE; RUN; INTERPOLATED".
+    #[wasm_bindgen]
+    pub fn roa_engine(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| {
+                let roa = app.tools.get::<crate::roa::RoaUi>()?;
+                let (run, guessed) = roa.counts();
+                Some(format!("{}; {run}; {guessed}", roa.engine()?))
+            })
+            .unwrap_or_default()
+    }
+
     /// Test hook: the longest time one frame spent computing the region-of-attraction map
     /// since it started (ms).
     #[wasm_bindgen]

@@ -10,7 +10,8 @@ use brazo_sim::sweep::{point_scenario_on, Axes, SweepCell};
 use brazo_sim::{Scenario, Session};
 use web_time::{Duration, Instant};
 
-use crate::jobs::{Jobs, Work};
+use crate::jobs::{Jobs, RunsOn, Work};
+use crate::workers::Remote;
 
 /// Starts per task: whole lane groups of the batch engine.
 const TASK: usize = 2 * brazo_sim::batch::LANES;
@@ -60,15 +61,20 @@ pub struct Job {
     run_share: f64,
     /// The batch engine for the base scenario, natively where it applies.
     batch: Option<Arc<brazo_sim::batch::Batch>>,
+    /// The base scenario in TOML, for Web Workers (in the browser).
+    base_toml: Option<String>,
     pub started: Instant,
     pub finished_at: Option<Duration>,
     pub cancelled: bool,
-    pub engine: &'static str,
+    pub engine: String,
 }
 
 /// One level's points to run, `TASK` of them a task, and the cells they give.
 struct MapWork {
     base: Scenario,
+    /// The base scenario as a Web Worker reads it (`None`: it does not write as TOML, and
+    /// the page's thread computes).
+    base_toml: Option<String>,
     axes: Axes,
     n: usize,
     order: Vec<(usize, usize)>,
@@ -179,6 +185,83 @@ impl Work for MapWork {
         }
         m.next >= task.len()
     }
+
+    /// The task's scenario, axes and starts: `[axis_a, axis_b, a0, b0, a1, b1, …]`.
+    fn remote(&self, t: usize) -> Option<Remote> {
+        let mut args = vec![self.axes.0 as f64, self.axes.1 as f64];
+        for &p in self.task(t) {
+            let (a, b) = self.angles(p);
+            args.extend([a, b]);
+        }
+        Some(Remote {
+            kind: "map",
+            scenario: self.base_toml.clone()?,
+            args,
+        })
+    }
+
+    /// Three numbers a start ([`remote_task`]).
+    fn accept(&self, t: usize, answer: &[f64]) -> Result<(), String> {
+        let task = self.task(t);
+        if answer.len() != 3 * task.len() {
+            return Err(format!(
+                "{} numbers for {} starts",
+                answer.len(),
+                task.len()
+            ));
+        }
+        for (&at, c) in task.iter().zip(answer.chunks_exact(3)) {
+            let (a, b) = self.angles(at);
+            self.store(at, decode(a, b, c));
+        }
+        Ok(())
+    }
+}
+
+/// A Web Worker's map task: the cells of the starts in `args` (`[axis_a, axis_b, a0, b0, …]`,
+/// degrees) of the scenario `toml`, on the batch engine where it applies (as natively), three
+/// numbers a cell: its settling time (NaN: none), settled, diverged (1 or 0).
+///
+/// # Errors
+/// A scenario that does not read, axes that are not two of its joints, an odd count of angles.
+pub fn remote_task(toml: &str, args: &[f64]) -> Result<Vec<f64>, String> {
+    let base = Scenario::from_toml_str(toml).map_err(|e| e.to_string())?;
+    let [a, b, angles @ ..] = args else {
+        return Err("a map task names its two axes".into());
+    };
+    if angles.len() % 2 != 0 {
+        return Err("a map task's angles come in pairs".into());
+    }
+    let axes = Axes(*a as usize, *b as usize).check(base.dof())?;
+    let points: Vec<(f64, f64)> = angles.chunks_exact(2).map(|p| (p[0], p[1])).collect();
+    let cells: Vec<SweepCell> = match brazo_sim::sweep::batch_for(&base) {
+        Ok(batch) => brazo_sim::sweep::run_points_on(&batch, &base, axes, &points),
+        Err(_) => points
+            .iter()
+            .map(|&(a, b)| brazo_sim::sweep::run_point_on(&base, axes, a, b))
+            .collect(),
+    };
+    Ok(cells
+        .iter()
+        .flat_map(|c| {
+            [
+                c.settling_s.unwrap_or(f64::NAN),
+                f64::from(u8::from(c.settled)),
+                f64::from(u8::from(c.diverged)),
+            ]
+        })
+        .collect())
+}
+
+/// A cell from [`remote_task`]'s three numbers.
+fn decode(a: f64, b: f64, c: &[f64]) -> SweepCell {
+    SweepCell {
+        q1_0_deg: a,
+        q2_0_deg: b,
+        settling_s: (!c[0].is_nan()).then_some(c[0]),
+        settled: c[1] != 0.0,
+        diverged: c[2] != 0.0,
+    }
 }
 
 impl Job {
@@ -190,11 +273,10 @@ impl Job {
         } else {
             brazo_sim::sweep::batch_for(&spec.base).ok().map(Arc::new)
         };
-        let threaded = !cfg!(target_arch = "wasm32");
-        let engine = match (threaded, batch.is_some()) {
-            (true, true) => "batch engine, worker threads",
-            (true, false) => "scalar engine, worker threads",
-            (false, _) => "scalar engine, time slices",
+        let base_toml = if cfg!(target_arch = "wasm32") {
+            spec.base.to_toml_string().ok()
+        } else {
+            None
         };
         let mut job = Self {
             spec,
@@ -206,13 +288,33 @@ impl Job {
             computed_before: 0,
             run_share: 0.5,
             batch,
+            base_toml,
             started: Instant::now(),
             finished_at: None,
             cancelled: false,
-            engine,
+            engine: String::new(),
         };
         job.start_level();
+        job.note_engine();
         job
+    }
+
+    /// What computes the level in progress (the first level's engine stays named when the
+    /// map is done).
+    fn note_engine(&mut self) {
+        let Some(jobs) = &self.jobs else { return };
+        let batched = self.batch.is_some();
+        self.engine = match jobs.runs_on() {
+            RunsOn::Threads if batched => "batch engine, worker threads".into(),
+            RunsOn::Threads => "scalar engine, worker threads".into(),
+            RunsOn::WebWorkers(n) => {
+                format!("Web Workers ({n}), batch engine where it applies")
+            }
+            RunsOn::Slices => match &jobs.remote_failure {
+                Some(why) => format!("scalar engine, time slices: {why}"),
+                None => "scalar engine, time slices".into(),
+            },
+        };
     }
 
     /// Plans the level in progress, stores what it interpolates and starts its points (the
@@ -239,6 +341,7 @@ impl Job {
             if !plan.compute.is_empty() {
                 let work = MapWork {
                     base: self.spec.base.clone(),
+                    base_toml: self.base_toml.clone(),
                     axes: self.spec.axes,
                     n,
                     order: plan.compute,
@@ -271,6 +374,7 @@ impl Job {
                 self.start_level();
             }
         }
+        self.note_engine();
         if self.is_finished() && self.finished_at.is_none() {
             self.finished_at = Some(self.started.elapsed());
         }
@@ -349,5 +453,70 @@ impl Job {
     /// Which cells were interpolated.
     pub fn interpolated(&self) -> &[bool] {
         &self.interpolated
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn work(sc: &Scenario, order: &[(usize, usize)], n: usize, toml: bool) -> MapWork {
+        MapWork {
+            base: sc.clone(),
+            base_toml: toml.then(|| sc.to_toml_string().expect("writes")),
+            axes: Axes(0, 1),
+            n,
+            order: order.to_vec(),
+            cells: Arc::new(Mutex::new(vec![None; n * n])),
+            done: AtomicUsize::new(0),
+            batch: brazo_sim::sweep::batch_for(sc).ok().map(Arc::new),
+        }
+    }
+
+    /// A task sent to a Web Worker — its message through `worker_task`, the answer through
+    /// `accept` — gives the cells the worker threads compute, bit for bit: on the seed's arm
+    /// (batch engine) and on the UR5 (its URDF named in the message's TOML). Bad messages and
+    /// answers are errors.
+    #[test]
+    fn a_task_sent_to_a_web_worker_gives_the_cells_of_the_threads() {
+        let no = AtomicBool::new(false);
+        for (name, duration_s) in [
+            ("seed000_ic_sweep_sliding", 0.5),
+            ("urdf_ur5_pd_gravity", 0.02),
+        ] {
+            let text = brazo_sim::presets::preset(name).expect("preset");
+            let mut sc = Scenario::from_toml_str(text).expect("parses");
+            sc.duration_s = duration_s;
+            let order = new_points(map::FIRST_LEVEL, 3);
+            let (threads, remote) = (work(&sc, &order, 9, false), work(&sc, &order, 9, true));
+            assert!(threads.remote(0).is_none(), "no TOML, no message");
+            for t in 0..threads.tasks() {
+                assert!(threads.run(t, &no));
+                let m = remote.remote(t).expect("a message");
+                let answer = crate::tasks::worker_task(m.kind, &m.scenario, &m.args).expect("runs");
+                remote.accept(t, &answer).expect("an answer");
+            }
+            let (a, b) = (lock(&threads.cells).clone(), lock(&remote.cells).clone());
+            assert_eq!(a.iter().flatten().count(), 25, "{name}");
+            assert_eq!(a, b, "{name}");
+            assert!(remote.accept(0, &[1.0, 0.0]).is_err());
+        }
+        let bad =
+            |kind: &str, toml: &str, args: &[f64]| crate::tasks::worker_task(kind, toml, args);
+        assert!(bad("scan?", "", &[]).unwrap_err().contains("no task"));
+        assert!(bad("map", "duration_s = [", &[0.0, 1.0]).is_err());
+        let toml = Scenario::from_toml_str(
+            brazo_sim::presets::preset("seed000_ic_sweep_sliding").expect("preset"),
+        )
+        .expect("parses")
+        .to_toml_string()
+        .expect("writes");
+        assert!(bad("map", &toml, &[0.0, 1.0, 5.0])
+            .unwrap_err()
+            .contains("pairs"));
+        assert!(bad("map", &toml, &[0.0, 4.0])
+            .unwrap_err()
+            .contains("joint 5"));
+        assert!(bad("map", &toml, &[0.0]).is_err());
     }
 }

@@ -26,6 +26,7 @@ use web_time::{Duration, Instant};
 
 use draw::{axes_ui, diverged_marks, legend, map_axes, paint_cells, pick_ui, start_marker};
 pub use draw::{dimmed, settling_colour, DIVERGED, NOT_SETTLED};
+pub use job::remote_task;
 use job::{Job, MapSpec};
 
 /// How the map is computed: the panel's choices.
@@ -188,6 +189,11 @@ impl RoaUi {
         self.job
             .as_ref()
             .map_or((0, 0), |j| (j.computed(), j.interpolated_count()))
+    }
+
+    /// What computes the map (or computed it).
+    pub fn engine(&self) -> Option<String> {
+        self.job.as_ref().map(|j| j.engine.clone())
     }
 
     /// Seconds left, estimated.
