@@ -169,9 +169,11 @@ async function main() {
     check(title1 !== title0, "dragging the gain slider changed document.title");
     await page.screenshot({ path: path.join(outDir, "e2e-after-drag.png") });
 
-    // A scan in the browser: time slices within the frame budget (no threads).
+    // A scan in the browser: its runs in Web Workers, as the map's starts.
     const scanErr = await page.evaluate(() => window.brazo_handle.start_scan("controller.lambda", 1.0, 3.0, 2));
     check(scanErr === undefined || scanErr === null, `scan starts (${scanErr})`);
+    const scanEngine = await page.evaluate(() => window.brazo_handle.scan_engine());
+    check(scanEngine.startsWith("Web Workers"), `the scan runs in Web Workers (${scanEngine})`);
     const scanEnd = Date.now() + 90000;
     let progress = 0;
     while (Date.now() < scanEnd) {

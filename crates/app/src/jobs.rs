@@ -13,7 +13,7 @@ use web_time::{Duration, Instant};
 
 use crate::workers::{
     broken as remote_broken, forget as remote_forget, new_job as remote_job, send as remote_send,
-    take as remote_take, Remote,
+    take as remote_take, Answer, Remote,
 };
 
 /// Work split into tasks `0..tasks()`, each storing its own result.
@@ -41,7 +41,7 @@ pub trait Work: Send + Sync + 'static {
     ///
     /// # Errors
     /// Numbers that are not an answer to task `t`.
-    fn accept(&self, _t: usize, _answer: &[f64]) -> Result<(), String> {
+    fn accept(&self, _t: usize, _answer: &Answer) -> Result<(), String> {
         Err("this work takes no answers".into())
     }
 }
@@ -64,11 +64,9 @@ pub struct Jobs<W: Work> {
     cancel: Arc<AtomicBool>,
     /// Worker threads compute it (natively); otherwise [`Self::poll`]'s time slices do.
     threaded: bool,
-    /// Time-sliced state: the next task to begin and the one in progress.
-    next: usize,
+    /// Where each task stands, and the one in progress on the page's thread.
+    state: Vec<TaskState>,
     current: Option<W::Partial>,
-    /// Tasks done elsewhere (by Web Workers), which the time slices skip.
-    skip: Vec<bool>,
     /// Handed to Web Workers: the pool's job number, the next task to send, the tasks out.
     remote: Option<RemoteState>,
     /// Why the Web Workers stopped, if they did.
@@ -84,7 +82,8 @@ impl<W: Work> Jobs<W> {
         let work = Arc::new(work);
         let cancel = Arc::new(AtomicBool::new(false));
         let threaded = spawn(name, &work, &cancel);
-        let remote = if threaded || work.tasks() == 0 || work.remote(0).is_none() {
+        let sendable = (0..work.tasks()).any(|t| work.remote(t).is_some());
+        let remote = if threaded || !sendable {
             None
         } else {
             remote_job().map(|(job, workers)| RemoteState {
@@ -99,9 +98,8 @@ impl<W: Work> Jobs<W> {
             work,
             cancel,
             threaded,
-            next: 0,
+            state: vec![TaskState::Todo; if threaded { 0 } else { tasks }],
             current: None,
-            skip: vec![false; if remote.is_some() { tasks } else { 0 }],
             remote,
             remote_failure: None,
             started: Instant::now(),
@@ -122,8 +120,9 @@ impl<W: Work> Jobs<W> {
         }
     }
 
-    /// Web Workers: takes their answers and hands out tasks while a worker is idle. When the
-    /// pool fails, the tasks not answered go to the time slices.
+    /// Web Workers: takes their answers and hands out tasks while a worker is idle (a task
+    /// that cannot be sent is left to the page's thread). When the pool fails, the tasks not
+    /// answered go to the time slices.
     fn poll_remote(&mut self) {
         let Some(r) = &mut self.remote else { return };
         let mut failure = None;
@@ -133,29 +132,48 @@ impl<W: Work> Jobs<W> {
                 .result
                 .and_then(|answer| self.work.accept(reply.task, &answer));
             match stored {
-                Ok(()) => self.skip[reply.task] = true,
+                Ok(()) => self.state[reply.task] = TaskState::Done,
                 Err(e) => failure = Some(e),
             }
         }
-        let tasks = self.work.tasks();
-        while failure.is_none() && r.next < tasks {
-            let Some(message) = self.work.remote(r.next) else {
-                failure = Some("a task that cannot be sent".into());
-                break;
-            };
-            if !remote_send(r.job, r.next, &message) {
-                failure = remote_broken();
-                break;
+        while failure.is_none() && r.next < self.state.len() {
+            let t = r.next;
+            if self.state[t] == TaskState::Todo {
+                match self.work.remote(t) {
+                    Some(message) => {
+                        if !remote_send(r.job, t, &message) {
+                            // No worker idle (or the pool broke).
+                            failure = remote_broken();
+                            break;
+                        }
+                        self.state[t] = TaskState::Sent;
+                        r.out += 1;
+                    }
+                    None => self.state[t] = TaskState::Local,
+                }
             }
             r.next += 1;
-            r.out += 1;
         }
         if let Some(why) = failure {
             log::warn!("the Web Workers stopped ({why}): the page's thread computes the rest");
             remote_forget(r.job);
+            for s in &mut self.state {
+                if *s == TaskState::Sent {
+                    *s = TaskState::Todo;
+                }
+            }
             self.remote_failure = Some(why);
             self.remote = None;
         }
+    }
+
+    /// The next task for the page's thread: one left to it, or (without Web Workers) any not
+    /// begun.
+    fn next_local(&self) -> Option<usize> {
+        let remote = self.remote.is_some();
+        self.state
+            .iter()
+            .position(|&s| s == TaskState::Local || (!remote && s == TaskState::Todo))
     }
 
     /// Called every frame: without worker threads, computes for at most `budget` (the task
@@ -164,12 +182,7 @@ impl<W: Work> Jobs<W> {
         if self.threaded || self.cancel.load(Ordering::Relaxed) {
             return;
         }
-        if self.remote.is_some() {
-            self.poll_remote();
-            if self.remote.is_some() {
-                return;
-            }
-        }
+        self.poll_remote();
         let deadline = Instant::now() + budget;
         while Instant::now() < deadline {
             match &mut self.current {
@@ -179,14 +192,9 @@ impl<W: Work> Jobs<W> {
                     }
                 }
                 None => {
-                    while self.skip.get(self.next).copied().unwrap_or(false) {
-                        self.next += 1;
-                    }
-                    if self.next >= self.work.tasks() {
-                        return;
-                    }
-                    self.current = self.work.begin(self.next);
-                    self.next += 1;
+                    let Some(t) = self.next_local() else { return };
+                    self.state[t] = TaskState::Done;
+                    self.current = self.work.begin(t);
                 }
             }
         }
@@ -207,11 +215,24 @@ impl<W: Work> Drop for Jobs<W> {
     }
 }
 
+/// Where a task stands (without worker threads).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TaskState {
+    /// Not begun.
+    Todo,
+    /// For the page's thread (it could not be sent).
+    Local,
+    /// With a Web Worker.
+    Sent,
+    /// Answered, or begun on the page's thread.
+    Done,
+}
+
 /// A job handed to Web Workers.
 struct RemoteState {
     job: u64,
     workers: usize,
-    /// The next task to send.
+    /// The next task to look at for sending.
     next: usize,
     /// Tasks sent and not answered.
     out: usize,

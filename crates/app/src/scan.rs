@@ -1,6 +1,6 @@
 //! Scan one parameter in the app: runs of the current scenario with one dotted key set to each
-//! of N values, computed in the background (worker threads natively; time slices within the
-//! frame budget in the browser, which has no threads), with progress, and any metric plotted
+//! of N values, computed in the background (worker threads natively; Web Workers in the
+//! browser, or time slices within the frame budget where they cannot start), with progress, and any metric plotted
 //! against the parameter — the trade-offs of seed 000's conclusion (φ, `Ts`) measured live.
 //! The rows are those of `brazo scan` (`value,joint,` then the metrics).
 
@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use brazo_sim::compare::set_number;
-use brazo_sim::metrics::{MetricsReport, METRIC_COLUMNS, METRIC_DOCS};
+use brazo_sim::metrics::{JointMetrics, MetricsReport, METRIC_COLUMNS, METRIC_DOCS};
 use brazo_sim::params::{ParamSpec, Shape};
 use brazo_sim::{Scenario, Session};
 use egui::Ui;
@@ -16,6 +16,7 @@ use web_time::{Duration, Instant};
 
 use crate::jobs::{Jobs, Work};
 use crate::mini_plot::{mini_plot_ui, Curve, MiniPlot};
+use crate::workers::{Answer, Remote};
 
 /// Most values of one scan.
 pub const MAX_VALUES: usize = 64;
@@ -50,8 +51,8 @@ impl Outcome {
 /// Steps between checks of the cancel flag and the deadline.
 const CHUNK_STEPS: u64 = 1024;
 
-/// A set of runs computed off the frame ([`crate::jobs`]: worker threads natively, time slices
-/// in the browser).
+/// A set of runs computed off the frame ([`crate::jobs`]: worker threads natively, Web Workers
+/// or time slices in the browser).
 pub struct Job {
     pub key: String,
     pub values: Vec<f64>,
@@ -65,6 +66,10 @@ struct Runs {
     /// Each run's session, built once (a scan's while validating its values), taken by the
     /// worker or the time slice that runs it; or why it could not be built.
     sessions: Vec<Slot>,
+    /// Each run's scenario in TOML, for Web Workers (in the browser; `None` natively), and
+    /// whether the runs count the time with `V̇ > 0`.
+    remote: Vec<Option<String>>,
+    lyapunov: bool,
     results: Mutex<Vec<Option<Outcome>>>,
     steps_done: AtomicU64,
 }
@@ -124,6 +129,140 @@ impl Work for Runs {
             None => false,
         }
     }
+
+    /// Run `i`'s scenario and whether it counts `V̇ > 0` ([`remote_task`]); a run that could
+    /// not be built stays on the page's thread (its failure is stored at once).
+    fn remote(&self, i: usize) -> Option<Remote> {
+        let built = self.sessions.get(i)?.lock().ok()?.as_ref()?.is_ok();
+        if !built {
+            return None;
+        }
+        Some(Remote {
+            kind: "scan",
+            scenario: self.remote.get(i)?.clone()?,
+            args: vec![f64::from(u8::from(self.lyapunov))],
+        })
+    }
+
+    fn accept(&self, i: usize, answer: &Answer) -> Result<(), String> {
+        let (steps, outcome) = decode_outcome(answer)?;
+        // The worker ran it: the page's session is not needed.
+        drop(take_session(&self.sessions[i]));
+        self.steps_done.fetch_add(steps, Ordering::Relaxed);
+        self.store(i, outcome);
+        Ok(())
+    }
+}
+
+/// A Web Worker's scan task: the run of the scenario `toml` to its end (counting `V̇ > 0` when
+/// `args[0]` is 1), as the page's thread runs it; answered as numbers (steps run, whether it
+/// failed, the metrics: [`encode_outcome`]) and the failure's message.
+///
+/// # Errors
+/// A scenario that does not read.
+pub fn remote_task(toml: &str, args: &[f64]) -> Result<Answer, String> {
+    let sc = Scenario::from_toml_str(toml).map_err(|e| e.to_string())?;
+    let lyapunov = args.first().is_some_and(|&a| a != 0.0);
+    let (never, steps) = (AtomicBool::new(false), AtomicU64::new(0));
+    let outcome = match Session::new(&sc) {
+        Ok(s) => {
+            let mut s = if lyapunov {
+                s.with_lyapunov_metric()
+            } else {
+                s
+            };
+            // No deadline and no cancel: it runs to its end.
+            advance(&mut s, None, &never, &steps)
+                .unwrap_or_else(|| Outcome::failed("stopped".into()))
+        }
+        Err(e) => Outcome::failed(e.to_string()),
+    };
+    Ok(encode_outcome(steps.load(Ordering::Relaxed), &outcome))
+}
+
+/// `None` as NaN.
+fn opt(x: Option<f64>) -> f64 {
+    x.unwrap_or(f64::NAN)
+}
+
+fn unopt(x: f64) -> Option<f64> {
+    (!x.is_nan()).then_some(x)
+}
+
+/// Numbers of a joint's metrics.
+const JOINT_NUMBERS: usize = 9;
+
+/// An outcome as numbers: steps run, failed (1 or 0), the report's six, the joints' count,
+/// then nine a joint; the failure's message as the text.
+fn encode_outcome(steps: u64, o: &Outcome) -> Answer {
+    let r = &o.report;
+    let mut numbers = vec![
+        steps as f64,
+        f64::from(u8::from(o.error.is_some())),
+        r.duration_s,
+        r.l2_rad,
+        r.l2_window_s,
+        r.settle_threshold_rad,
+        r.effort_window_s,
+        opt(r.vdot_positive_s),
+        r.joints.len() as f64,
+    ];
+    for j in &r.joints {
+        numbers.extend([
+            j.effort_nm2_s,
+            opt(j.reaching_s),
+            opt(j.settling_s),
+            j.peak_tau_nm,
+            j.peak_tau_cmd_nm,
+            j.saturated_share,
+            opt(j.s_sign_changes_per_s),
+            j.tau_variation_nm_per_s,
+            j.final_error_rad,
+        ]);
+    }
+    Answer {
+        numbers,
+        text: o.error.clone().unwrap_or_default(),
+    }
+}
+
+/// [`encode_outcome`] read back: the steps run and the outcome.
+fn decode_outcome(a: &Answer) -> Result<(u64, Outcome), String> {
+    let n = &a.numbers;
+    let bad = || format!("a scan answer of {} numbers", n.len());
+    let [steps, failed, duration_s, l2_rad, l2_window_s, settle, effort_window_s, vdot, joints, rest @ ..] =
+        n.as_slice()
+    else {
+        return Err(bad());
+    };
+    if rest.len() != *joints as usize * JOINT_NUMBERS {
+        return Err(bad());
+    }
+    let joints = rest
+        .chunks_exact(JOINT_NUMBERS)
+        .map(|j| JointMetrics {
+            effort_nm2_s: j[0],
+            reaching_s: unopt(j[1]),
+            settling_s: unopt(j[2]),
+            peak_tau_nm: j[3],
+            peak_tau_cmd_nm: j[4],
+            saturated_share: j[5],
+            s_sign_changes_per_s: unopt(j[6]),
+            tau_variation_nm_per_s: j[7],
+            final_error_rad: j[8],
+        })
+        .collect();
+    let report = MetricsReport {
+        duration_s: *duration_s,
+        joints,
+        l2_rad: *l2_rad,
+        l2_window_s: *l2_window_s,
+        settle_threshold_rad: *settle,
+        effort_window_s: *effort_window_s,
+        vdot_positive_s: unopt(*vdot),
+    };
+    let error = (*failed != 0.0).then(|| a.text.clone());
+    Ok((*steps as u64, Outcome { report, error }))
 }
 
 /// Runs `session` for at most `budget_steps` steps or until `deadline`; `Some` when the run
@@ -179,18 +318,22 @@ impl Job {
         if values.is_empty() || values.len() > MAX_VALUES {
             return Err(format!("a scan takes 1 to {MAX_VALUES} values"));
         }
-        let sessions = values
+        let (scenarios, sessions): (Vec<Scenario>, Vec<Session>) = values
             .iter()
             .map(|v| {
                 let sc = set_number(base, key, *v).map_err(|e| format!("{key} = {v}: {e}"))?;
-                Session::new(&sc)
+                let session = Session::new(&sc)
                     .map(Session::with_lyapunov_metric)
-                    .map_err(|e| format!("{key} = {v}: {e}"))
+                    .map_err(|e| format!("{key} = {v}: {e}"))?;
+                Ok((sc, session))
             })
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<_>, String>>()?
+            .into_iter()
+            .unzip();
         Ok(Self::from_sessions(
             key,
             values,
+            (&scenarios, true),
             sessions.into_iter().map(Ok).collect(),
         ))
     }
@@ -203,19 +346,38 @@ impl Job {
             .iter()
             .map(|sc| Session::new(sc).map_err(|e| e.to_string()))
             .collect();
-        Self::from_sessions("", values, sessions)
+        Self::from_sessions("", values, (&scenarios, false), sessions)
     }
 
     /// A job of sessions built beforehand (those of a scan count the time with `V̇ > 0`,
     /// which costs up to 11× a step; a table's do not).
-    fn from_sessions(key: &str, values: Vec<f64>, sessions: Vec<Result<Session, String>>) -> Self {
+    /// `scenarios`: the runs' scenarios (sent to Web Workers in the browser) and whether the
+    /// sessions count `V̇ > 0`.
+    fn from_sessions(
+        key: &str,
+        values: Vec<f64>,
+        (scenarios, lyapunov): (&[Scenario], bool),
+        sessions: Vec<Result<Session, String>>,
+    ) -> Self {
         let total_steps = sessions
             .iter()
             .map(|s| s.as_ref().map_or(0, Session::steps_left))
             .sum();
         let n = sessions.len();
+        let remote = scenarios
+            .iter()
+            .map(|sc| {
+                if cfg!(target_arch = "wasm32") {
+                    sc.to_toml_string().ok()
+                } else {
+                    None
+                }
+            })
+            .collect();
         let runs = Runs {
             sessions: sessions.into_iter().map(|s| Mutex::new(Some(s))).collect(),
+            remote,
+            lyapunov,
             results: Mutex::new(vec![None; n]),
             steps_done: AtomicU64::new(0),
         };
@@ -234,6 +396,11 @@ impl Job {
         if !self.finished() {
             self.jobs.poll(budget);
         }
+    }
+
+    /// Where the runs are computed.
+    pub fn runs_on(&self) -> crate::jobs::RunsOn {
+        self.jobs.runs_on()
     }
 
     /// Share of the steps done (0–1).
@@ -556,4 +723,93 @@ fn scan_ui(ui: &mut Ui, scan: &mut ScanUi, base: &Scenario) {
             curves,
         },
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scan's runs sent to a Web Worker — each message through `worker_task`, each answer
+    /// through `accept` — give the outcomes the worker threads compute, bit for bit, with the
+    /// steps counted: a scan of the sliding law's gain (counting `V̇ > 0`), a run that fails
+    /// (a diverging one, its message kept) and a table's runs. A short answer is refused.
+    #[test]
+    fn runs_sent_to_a_web_worker_give_the_outcomes_of_the_threads() {
+        let text = brazo_sim::presets::preset("seed000_table2_sliding_k3").expect("preset");
+        let mut base = Scenario::from_toml_str(text).expect("parses");
+        base.duration_s = 0.3;
+        // One that does not build (its control period is not a multiple of its step) and one
+        // that diverges.
+        let mut unbuilt = base.clone();
+        unbuilt.integrator.step_s = 1e-2;
+        let mut wild = base.clone();
+        wild.controller.set("k", vec![1e9, 1e9]);
+        // The threads' outcomes.
+        let threads = [
+            Job::new(&base, "controller.k", vec![1.0, 5.0]).expect("a scan"),
+            Job::runs(vec![base.clone(), unbuilt.clone(), wild.clone()]),
+        ];
+        for job in &threads {
+            let deadline = Instant::now() + Duration::from_secs(120);
+            while !job.finished() {
+                assert!(Instant::now() < deadline, "the runs did not end");
+                std::thread::sleep(Duration::from_millis(5));
+            }
+        }
+        // The same runs through messages.
+        let scenarios = [
+            vec![
+                set_number(&base, "controller.k", 1.0).expect("sets"),
+                set_number(&base, "controller.k", 5.0).expect("sets"),
+            ],
+            vec![base.clone(), unbuilt.clone(), wild.clone()],
+        ];
+        for ((job, scs), lyapunov) in threads.iter().zip(&scenarios).zip([true, false]) {
+            let runs = Runs {
+                sessions: scs
+                    .iter()
+                    .map(|sc| Mutex::new(Some(Session::new(sc).map_err(|e| e.to_string()))))
+                    .collect(),
+                remote: scs.iter().map(|sc| sc.to_toml_string().ok()).collect(),
+                lyapunov,
+                results: Mutex::new(vec![None; scs.len()]),
+                steps_done: AtomicU64::new(0),
+            };
+            for i in 0..scs.len() {
+                match runs.remote(i) {
+                    Some(m) => {
+                        let answer =
+                            crate::tasks::worker_task(m.kind, &m.scenario, &m.args).expect("runs");
+                        runs.accept(i, &answer).expect("an answer");
+                    }
+                    // A run that could not be built is not sent.
+                    None => assert!(runs.run(i, &AtomicBool::new(false))),
+                }
+            }
+            let got = runs
+                .results
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .clone();
+            let want = job.results();
+            for (w, g) in want.iter().zip(&got) {
+                let (w, g) = (w.as_ref().expect("ran"), g.as_ref().expect("ran"));
+                assert_eq!(w.report, g.report);
+                assert_eq!(w.error, g.error);
+            }
+            assert_eq!(
+                runs.steps_done.load(Ordering::Relaxed),
+                job.jobs.work.steps_done.load(Ordering::Relaxed)
+            );
+        }
+        for k in [1, 2] {
+            let failed = threads[1].results()[k].clone().expect("ran");
+            assert!(failed.error.is_some(), "run {k} fails: {failed:?}");
+        }
+        let short = Answer {
+            numbers: vec![0.0; 5],
+            text: String::new(),
+        };
+        assert!(decode_outcome(&short).is_err());
+    }
 }

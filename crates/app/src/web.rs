@@ -190,6 +190,23 @@ impl WebHandle {
             .unwrap_or(-1.0)
     }
 
+    /// Test hook: where the running scan computes ("Web Workers (N)", "time slices",
+    /// "threads"), empty without one.
+    #[wasm_bindgen]
+    pub fn scan_engine(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| {
+                let scan = app.tools.get::<crate::scan::ScanUi>()?;
+                Some(match scan.job.as_ref()?.runs_on() {
+                    crate::jobs::RunsOn::WebWorkers(n) => format!("Web Workers ({n})"),
+                    crate::jobs::RunsOn::Slices => "time slices".into(),
+                    crate::jobs::RunsOn::Threads => "threads".into(),
+                })
+            })
+            .unwrap_or_default()
+    }
+
     /// Test hook: the recorded traces as CSV (`brazo run`'s header and numbers).
     #[wasm_bindgen]
     pub fn export_csv(&self) -> String {
@@ -310,6 +327,22 @@ impl WebHandle {
                     .map(crate::roa::RoaUi::progress)
             })
             .unwrap_or(0.0)
+    }
+
+    /// Test hook (the map bench): the map's finest level (`2^level + 1` points per axis), its
+    /// horizon (s; 0 or less: the scenario's duration) and whether it runs every point.
+    #[wasm_bindgen]
+    pub fn set_roa_settings(&self, level: u32, horizon_s: f64, exact: bool) {
+        if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            if let Some(roa) = app.tools.get_mut::<crate::roa::RoaUi>() {
+                roa.settings = crate::roa::MapSettings {
+                    level,
+                    horizon_s: (horizon_s > 0.0).then_some(horizon_s),
+                    basin: !exact,
+                    tolerance_s: None,
+                };
+            }
+        }
     }
 
     /// Test hook: what computes the region-of-attraction map, and its cells run and

@@ -4,7 +4,8 @@
 //! a task goes as a message (what it runs, the scenario's TOML, its numbers) and comes back as
 //! numbers.
 //!
-//! One worker per core but the page's (at least one, at most eight), started on first use. A
+//! One worker per core (at most eight: the page's thread only hands out tasks and draws, mostly
+//! on the GPU), started on first use. A
 //! worker that fails (its script does not load, its wasm panics) breaks the pool: the tasks it
 //! held come back as errors and the jobs compute on the page's thread, as without workers.
 
@@ -20,11 +21,19 @@ pub struct Remote {
     pub args: Vec<f64>,
 }
 
+/// A Web Worker's answer: numbers, and text where a task has something to say (an error's
+/// message).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Answer {
+    pub numbers: Vec<f64>,
+    pub text: String,
+}
+
 /// A worker's answer to task `task` of job `job`.
 pub struct Reply {
     pub job: u64,
     pub task: usize,
-    pub result: Result<Vec<f64>, String>,
+    pub result: Result<Answer, String>,
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -35,7 +44,7 @@ mod pool {
 
     use wasm_bindgen::prelude::*;
 
-    use super::{Remote, Reply};
+    use super::{Answer, Remote, Reply};
 
     struct Pool {
         workers: Vec<web_sys::Worker>,
@@ -79,7 +88,7 @@ mod pool {
         let cores = web_sys::window()
             .map(|w| w.navigator().hardware_concurrency())
             .unwrap_or(1.0) as usize;
-        let count = cores.saturating_sub(1).clamp(1, 8);
+        let count = cores.clamp(1, 8);
         let shared: Shared = Rc::new(RefCell::new(Pool {
             workers: Vec::new(),
             busy: Vec::new(),
@@ -132,8 +141,11 @@ mod pool {
             p.broken = Some(format!("a Web Worker failed: {e}"));
             Err(e)
         } else {
-            match get(data, "cells").dyn_into::<js_sys::Float64Array>() {
-                Ok(a) => Ok(a.to_vec()),
+            match get(data, "numbers").dyn_into::<js_sys::Float64Array>() {
+                Ok(a) => Ok(Answer {
+                    numbers: a.to_vec(),
+                    text: get(data, "text").as_string().unwrap_or_default(),
+                }),
                 Err(_) => Err("a Web Worker's answer holds no numbers".into()),
             }
         };

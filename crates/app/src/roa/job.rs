@@ -11,7 +11,7 @@ use brazo_sim::{Scenario, Session};
 use web_time::{Duration, Instant};
 
 use crate::jobs::{Jobs, RunsOn, Work};
-use crate::workers::Remote;
+use crate::workers::{Answer, Remote};
 
 /// Starts per task: whole lane groups of the batch engine.
 const TASK: usize = 2 * brazo_sim::batch::LANES;
@@ -201,7 +201,8 @@ impl Work for MapWork {
     }
 
     /// Three numbers a start ([`remote_task`]).
-    fn accept(&self, t: usize, answer: &[f64]) -> Result<(), String> {
+    fn accept(&self, t: usize, answer: &Answer) -> Result<(), String> {
+        let answer = &answer.numbers;
         let task = self.task(t);
         if answer.len() != 3 * task.len() {
             return Err(format!(
@@ -499,11 +500,15 @@ mod tests {
             let (a, b) = (lock(&threads.cells).clone(), lock(&remote.cells).clone());
             assert_eq!(a.iter().flatten().count(), 25, "{name}");
             assert_eq!(a, b, "{name}");
-            assert!(remote.accept(0, &[1.0, 0.0]).is_err());
+            let short = Answer {
+                numbers: vec![1.0, 0.0],
+                text: String::new(),
+            };
+            assert!(remote.accept(0, &short).is_err());
         }
         let bad =
             |kind: &str, toml: &str, args: &[f64]| crate::tasks::worker_task(kind, toml, args);
-        assert!(bad("scan?", "", &[]).unwrap_err().contains("no task"));
+        assert!(bad("what", "", &[]).unwrap_err().contains("no task"));
         assert!(bad("map", "duration_s = [", &[0.0, 1.0]).is_err());
         let toml = Scenario::from_toml_str(
             brazo_sim::presets::preset("seed000_ic_sweep_sliding").expect("preset"),

@@ -1,0 +1,60 @@
+// The map bench's browser half (scripts/bench_map.sh): the web app's region-of-attraction map
+// of its default preset, exact, GRID points per axis, HORIZON s a start, computed in Web
+// Workers; prints one JSON line: the seconds from opening the map to its last cell, the engine,
+// and the page's frame intervals (ms) idle and while the map computes, p50 and p95.
+import path from "node:path";
+import { serve, launch } from "./serve.mjs";
+
+const [dist, gridArg, horizonArg] = process.argv.slice(2);
+const grid = Number(gridArg || 65);
+const horizon = Number(horizonArg || 5);
+const level = Math.round(Math.log2(grid - 1));
+if (!dist || (1 << level) + 1 !== grid) {
+  console.error("usage: node bench_map.mjs DIST [GRID = 2^k + 1] [HORIZON_S]");
+  process.exit(2);
+}
+
+const pct = (v, p) => v.length ? v[Math.min(v.length - 1, Math.round((v.length - 1) * p))] : NaN;
+
+async function main() {
+  const { url, server } = await serve(path.resolve(dist));
+  const context = await launch("brazo-bench-map", { width: 1280, height: 800 });
+  try {
+    const page = context.pages()[0] || await context.newPage();
+    await page.goto(url);
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 120000 });
+    const frameIntervals = (ms) => page.evaluate((ms) => new Promise((done) => {
+      const t = [];
+      const tick = (now) => {
+        t.push(now);
+        if (now - t[0] < ms) requestAnimationFrame(tick);
+        else done(t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b));
+      };
+      requestAnimationFrame(tick);
+    }), ms);
+    await page.evaluate(([l, h]) => window.brazo_handle.set_roa_settings(l, h, true), [level, horizon]);
+    // The page idle first (the map closed), then while the map computes.
+    const idle = await frameIntervals(8000);
+    const t0 = Date.now();
+    await page.evaluate(() => window.brazo_handle.set_roa_open(true));
+    const during = frameIntervals(8000);
+    let progress = 0;
+    while (progress < 1 && Date.now() - t0 < 900000) {
+      await page.waitForTimeout(100);
+      progress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    }
+    const seconds = (Date.now() - t0) / 1000;
+    const busy = await during;
+    const engine = await page.evaluate(() => window.brazo_handle.roa_engine());
+    console.log(JSON.stringify({
+      seconds, progress, engine,
+      idle_p50: pct(idle, 0.5), idle_p95: pct(idle, 0.95), idle_frames: idle.length,
+      busy_p50: pct(busy, 0.5), busy_p95: pct(busy, 0.95), busy_frames: busy.length,
+    }));
+  } finally {
+    await context.close();
+    server.kill();
+  }
+}
+
+main().catch((e) => { console.error(e); process.exit(1); });
