@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The region-of-attraction map's speed natively and in headless Chromium, in the same run: the
 # default preset's map (exact: every point; GRID points per axis, default 65; HORIZON s a start,
-# default 5) computed by `brazo sweep` on every core (the batch engine, release build) and by
-# the web app (web/dist, built if missing) in Web Workers, one per core; prints each one's
+# default 1) computed by `brazo sweep` on every core (the batch engine, release build) and by
+# the web app (web/dist, built if missing) in Web Workers, one per core, on the batch engine and
+# then on the scalar one; prints each one's
 # seconds, cells/s and steps/s (cells × steps a start: what the map asks for; a diverged start
 # stops early in both), the browser against native, and the page's frame time p50/p95 idle
 # against while the map computes. Both compute the same cells (`brazo sweep`'s, bit for bit).
@@ -11,9 +12,9 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 GRID="${GRID:-65}"
-HORIZON="${HORIZON:-5}"
+HORIZON="${HORIZON:-1}"
 cargo build --release -p brazo-cli
-if [ ! -f web/dist/index.html ] || [ ! -f web/dist/worker.js ]; then
+if [ ! -f web/dist/index.html ] || [ ! -f web/dist/worker.js ] || [ "${REBUILD:-0}" = 1 ]; then
   bash web/build.sh
 fi
 if [ ! -d tests/browser/node_modules/playwright-core ]; then
@@ -40,11 +41,14 @@ cells = grid * grid
 steps = cells * round(horizon / step_s)
 print(f"map: default preset, {grid} x {grid} exact, {horizon} s a start at h = {step_s} s: "
       f"{cells} starts, {steps / 1e6:.0f} M steps; {cores} cores")
-print(f"{'':28} {'seconds':>9} {'cells/s':>9} {'M steps/s':>10}")
-for name, s in [(f"native (brazo sweep, {cores} threads)", native_s), ("browser (" + b["engine"].split(";")[0] + ")", b["seconds"])]:
-    print(f"{name:28} {s:9.2f} {cells / s:9.0f} {steps / s / 1e6:10.1f}")
-print(f"browser / native: {native_s / b['seconds']:.2f}  (the browser finished: {100 * b['progress']:.0f} %)")
+print(f"{'':56} {'seconds':>9} {'cells/s':>9} {'M steps/s':>10}")
+rows = [(f"native (brazo sweep, {cores} threads)", native_s),
+        ("browser: " + b["engine"].split(";")[0], b["seconds"]),
+        ("browser: " + b["scalar_engine"].split(";")[0], b["scalar_seconds"])]
+for name, s in rows:
+    print(f"{name:56} {s:9.2f} {cells / s:9.0f} {steps / s / 1e6:10.1f}   x{native_s / s:.2f} of native")
 print(f"page frame ms idle: p50 {b['idle_p50']:.1f} p95 {b['idle_p95']:.1f} ({b['idle_frames']} frames); "
       f"while the map computes: p50 {b['busy_p50']:.1f} p95 {b['busy_p95']:.1f} ({b['busy_frames']} frames); "
-      f"p95 ratio {b['busy_p95'] / b['idle_p95']:.2f}")
+      f"p95 ratio {b['busy_p95'] / b['idle_p95']:.2f}; the finished map drawn: p50 {b['drawn_p50']:.1f} "
+      f"p95 {b['drawn_p95']:.1f} ({b['drawn_frames']} frames): computing / drawn p95 {b['busy_p95'] / b['drawn_p95']:.2f}")
 PY

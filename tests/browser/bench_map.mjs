@@ -1,7 +1,8 @@
 // The map bench's browser half (scripts/bench_map.sh): the web app's region-of-attraction map
 // of its default preset, exact, GRID points per axis, HORIZON s a start, computed in Web
 // Workers; prints one JSON line: the seconds from opening the map to its last cell, the engine,
-// and the page's frame intervals (ms) idle and while the map computes, p50 and p95.
+// and the page's frame intervals (ms), p50 and p95: idle (the map closed), while the map
+// computes, and with the finished map drawn (the window's own cost, nothing computing).
 import path from "node:path";
 import { serve, launch } from "./serve.mjs";
 
@@ -46,10 +47,27 @@ async function main() {
     const seconds = (Date.now() - t0) / 1000;
     const busy = await during;
     const engine = await page.evaluate(() => window.brazo_handle.roa_engine());
+    // The window open on the finished map: what drawing it costs, without computing.
+    const drawn = await frameIntervals(8000);
+    // The same map on the scalar engine in the workers (the same cells).
+    await page.evaluate(() => window.brazo_handle.set_roa_workers_batch(false));
+    const t1 = Date.now();
+    progress = 1;
+    while (progress >= 1 && Date.now() - t1 < 20000) {
+      await page.waitForTimeout(50);
+      progress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    }
+    while (progress < 1 && Date.now() - t1 < 900000) {
+      await page.waitForTimeout(100);
+      progress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    }
+    const scalarSeconds = (Date.now() - t1) / 1000;
+    const scalarEngine = await page.evaluate(() => window.brazo_handle.roa_engine());
     console.log(JSON.stringify({
-      seconds, progress, engine,
+      seconds, progress, engine, scalar_seconds: scalarSeconds, scalar_engine: scalarEngine,
       idle_p50: pct(idle, 0.5), idle_p95: pct(idle, 0.95), idle_frames: idle.length,
       busy_p50: pct(busy, 0.5), busy_p95: pct(busy, 0.95), busy_frames: busy.length,
+      drawn_p50: pct(drawn, 0.5), drawn_p95: pct(drawn, 0.95), drawn_frames: drawn.length,
     }));
   } finally {
     await context.close();

@@ -136,14 +136,19 @@ impl<W: Work> Jobs<W> {
                 Err(e) => failure = Some(e),
             }
         }
+        if failure.is_none() {
+            failure = remote_broken();
+        }
+        // Every task that can be sent is queued for the pool at once: idle workers take the
+        // next as they answer, between the page's frames.
         while failure.is_none() && r.next < self.state.len() {
             let t = r.next;
             if self.state[t] == TaskState::Todo {
                 match self.work.remote(t) {
                     Some(message) => {
                         if !remote_send(r.job, t, &message) {
-                            // No worker idle (or the pool broke).
-                            failure = remote_broken();
+                            failure =
+                                Some(remote_broken().unwrap_or_else(|| "no Web Worker".into()));
                             break;
                         }
                         self.state[t] = TaskState::Sent;

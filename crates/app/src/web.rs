@@ -310,6 +310,10 @@ impl WebHandle {
     #[wasm_bindgen]
     pub fn set_roa_open(&self, open: bool) {
         if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            // The app may be idle (its run ended): a frame polls the map.
+            if let Some(ctx) = &app.egui_ctx {
+                ctx.request_repaint();
+            }
             if let Some(roa) = app.tools.get_mut::<crate::roa::RoaUi>() {
                 roa.open = open;
             }
@@ -334,6 +338,10 @@ impl WebHandle {
     #[wasm_bindgen]
     pub fn set_roa_settings(&self, level: u32, horizon_s: f64, exact: bool) {
         if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            // The app may be idle (its run ended): a frame polls the map.
+            if let Some(ctx) = &app.egui_ctx {
+                ctx.request_repaint();
+            }
             if let Some(roa) = app.tools.get_mut::<crate::roa::RoaUi>() {
                 roa.settings = crate::roa::MapSettings {
                     level,
@@ -341,6 +349,22 @@ impl WebHandle {
                     basin: !exact,
                     tolerance_s: None,
                 };
+            }
+        }
+    }
+
+    /// Test hook (the map bench): whether the Web Workers run the map on the batch engine or
+    /// on the scalar one (the same cells); the map computes anew.
+    #[wasm_bindgen]
+    pub fn set_roa_workers_batch(&self, batch: bool) {
+        crate::roa::WORKERS_BATCH.store(batch, std::sync::atomic::Ordering::Relaxed);
+        if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            // The app may be idle (its run ended): a frame polls the map.
+            if let Some(ctx) = &app.egui_ctx {
+                ctx.request_repaint();
+            }
+            if let Some(roa) = app.tools.get_mut::<crate::roa::RoaUi>() {
+                roa.restart();
             }
         }
     }

@@ -4,8 +4,9 @@
 //! a task goes as a message (what it runs, the scenario's TOML, its numbers) and comes back as
 //! numbers.
 //!
-//! One worker per core (at most eight: the page's thread only hands out tasks and draws, mostly
-//! on the GPU), started on first use. A
+//! One worker per core but the page's (at least one, at most eight), started on first use: with
+//! a worker on every core, the page's frames waited behind them (`scripts/bench_map.sh` on 2
+//! cores: p95 frame 6.8 s against 0.8 s idle, for 10 % more cells a second). A
 //! worker that fails (its script does not load, its wasm panics) breaks the pool: the tasks it
 //! held come back as errors and the jobs compute on the page's thread, as without workers.
 
@@ -53,6 +54,9 @@ mod pool {
         /// Why the pool stopped taking tasks.
         broken: Option<String>,
         inbox: VecDeque<Reply>,
+        /// Tasks waiting for an idle worker: handed out as workers answer, without waiting
+        /// for the page's next frame.
+        queue: VecDeque<(u64, usize, Remote)>,
         /// The jobs whose answers are still wanted.
         live: HashSet<u64>,
         next_job: u64,
@@ -88,12 +92,13 @@ mod pool {
         let cores = web_sys::window()
             .map(|w| w.navigator().hardware_concurrency())
             .unwrap_or(1.0) as usize;
-        let count = cores.clamp(1, 8);
+        let count = cores.saturating_sub(1).clamp(1, 8);
         let shared: Shared = Rc::new(RefCell::new(Pool {
             workers: Vec::new(),
             busy: Vec::new(),
             broken: None,
             inbox: VecDeque::new(),
+            queue: VecDeque::new(),
             live: HashSet::new(),
             next_job: 1,
         }));
@@ -152,6 +157,7 @@ mod pool {
         if p.live.contains(&job) {
             p.inbox.push_back(Reply { job, task, result });
         }
+        pump(&mut p);
     }
 
     /// Worker `w` failed outright (its script did not load, or it threw).
@@ -189,6 +195,7 @@ mod pool {
             let mut p = shared.borrow_mut();
             p.live.remove(&job);
             p.inbox.retain(|r| r.job != job);
+            p.queue.retain(|q| q.0 != job);
         }
     }
 
@@ -209,39 +216,50 @@ mod pool {
         pool().and_then(|s| s.borrow().broken.clone())
     }
 
-    /// Hands task `task` of `job` to an idle worker: `false` when none is idle (or the pool broke).
+    /// Queues task `task` of `job` for the next idle worker: `false` when the pool broke.
     pub fn send(job: u64, task: usize, remote: &Remote) -> bool {
         let Some(shared) = pool() else { return false };
         let mut p = shared.borrow_mut();
         if p.broken.is_some() {
             return false;
         }
-        let Some(w) = p.busy.iter().position(Option::is_none) else {
-            return false;
-        };
-        let message = js_sys::Object::new();
-        let set = |k: &str, v: &JsValue| {
-            // Setting a plain object's property does not fail.
-            if js_sys::Reflect::set(&message, &JsValue::from_str(k), v).is_err() {
-                log::warn!("a Web Worker's message has no {k}");
+        p.queue.push_back((job, task, remote.clone()));
+        pump(&mut p);
+        p.broken.is_none()
+    }
+
+    /// Hands queued tasks to the idle workers.
+    fn pump(p: &mut Pool) {
+        while p.broken.is_none() {
+            let Some(w) = p.busy.iter().position(Option::is_none) else {
+                return;
+            };
+            let Some((job, task, remote)) = p.queue.pop_front() else {
+                return;
+            };
+            if !p.live.contains(&job) {
+                continue;
             }
-        };
-        set("job", &JsValue::from_f64(job as f64));
-        set("task", &JsValue::from_f64(task as f64));
-        set("kind", &JsValue::from_str(remote.kind));
-        set("scenario", &JsValue::from_str(&remote.scenario));
-        set(
-            "args",
-            &js_sys::Float64Array::from(remote.args.as_slice()).into(),
-        );
-        match p.workers[w].post_message(&message) {
-            Ok(()) => {
-                p.busy[w] = Some((job, task));
-                true
-            }
-            Err(e) => {
-                p.broken = Some(format!("a Web Worker took no message: {}", js_text(&e)));
-                false
+            let message = js_sys::Object::new();
+            let set = |k: &str, v: &JsValue| {
+                // Setting a plain object's property does not fail.
+                if js_sys::Reflect::set(&message, &JsValue::from_str(k), v).is_err() {
+                    log::warn!("a Web Worker's message has no {k}");
+                }
+            };
+            set("job", &JsValue::from_f64(job as f64));
+            set("task", &JsValue::from_f64(task as f64));
+            set("kind", &JsValue::from_str(remote.kind));
+            set("scenario", &JsValue::from_str(&remote.scenario));
+            set(
+                "args",
+                &js_sys::Float64Array::from(remote.args.as_slice()).into(),
+            );
+            match p.workers[w].post_message(&message) {
+                Ok(()) => p.busy[w] = Some((job, task)),
+                Err(e) => {
+                    p.broken = Some(format!("a Web Worker took no message: {}", js_text(&e)));
+                }
             }
         }
     }

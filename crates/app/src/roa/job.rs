@@ -188,7 +188,8 @@ impl Work for MapWork {
 
     /// The task's scenario, axes and starts: `[axis_a, axis_b, a0, b0, a1, b1, …]`.
     fn remote(&self, t: usize) -> Option<Remote> {
-        let mut args = vec![self.axes.0 as f64, self.axes.1 as f64];
+        let batch = f64::from(u8::from(WORKERS_BATCH.load(Ordering::Relaxed)));
+        let mut args = vec![self.axes.0 as f64, self.axes.1 as f64, batch];
         for &p in self.task(t) {
             let (a, b) = self.angles(p);
             args.extend([a, b]);
@@ -219,25 +220,35 @@ impl Work for MapWork {
     }
 }
 
-/// A Web Worker's map task: the cells of the starts in `args` (`[axis_a, axis_b, a0, b0, …]`,
-/// degrees) of the scenario `toml`, on the batch engine where it applies (as natively), three
-/// numbers a cell: its settling time (NaN: none), settled, diverged (1 or 0).
+/// Whether Web Workers run the map's starts on the batch engine (where it applies) or on the
+/// scalar one: the same cells either way; the map bench measures both.
+pub static WORKERS_BATCH: AtomicBool = AtomicBool::new(true);
+
+/// A Web Worker's map task: the cells of the starts in `args` (`[axis_a, axis_b, batch, a0,
+/// b0, …]`, degrees) of the scenario `toml`, on the batch engine where it applies when `batch`
+/// is 1 (else the scalar one), three numbers a cell: its settling time (NaN: none), settled,
+/// diverged (1 or 0).
 ///
 /// # Errors
 /// A scenario that does not read, axes that are not two of its joints, an odd count of angles.
 pub fn remote_task(toml: &str, args: &[f64]) -> Result<Vec<f64>, String> {
     let base = Scenario::from_toml_str(toml).map_err(|e| e.to_string())?;
-    let [a, b, angles @ ..] = args else {
-        return Err("a map task names its two axes".into());
+    let [a, b, batched, angles @ ..] = args else {
+        return Err("a map task names its two axes and its engine".into());
     };
     if angles.len() % 2 != 0 {
         return Err("a map task's angles come in pairs".into());
     }
     let axes = Axes(*a as usize, *b as usize).check(base.dof())?;
     let points: Vec<(f64, f64)> = angles.chunks_exact(2).map(|p| (p[0], p[1])).collect();
-    let cells: Vec<SweepCell> = match brazo_sim::sweep::batch_for(&base) {
-        Ok(batch) => brazo_sim::sweep::run_points_on(&batch, &base, axes, &points),
-        Err(_) => points
+    let batch = if *batched != 0.0 {
+        brazo_sim::sweep::batch_for(&base).ok()
+    } else {
+        None
+    };
+    let cells: Vec<SweepCell> = match batch {
+        Some(batch) => brazo_sim::sweep::run_points_on(&batch, &base, axes, &points),
+        None => points
             .iter()
             .map(|&(a, b)| brazo_sim::sweep::run_point_on(&base, axes, a, b))
             .collect(),
@@ -308,9 +319,10 @@ impl Job {
         self.engine = match jobs.runs_on() {
             RunsOn::Threads if batched => "batch engine, worker threads".into(),
             RunsOn::Threads => "scalar engine, worker threads".into(),
-            RunsOn::WebWorkers(n) => {
+            RunsOn::WebWorkers(n) if WORKERS_BATCH.load(Ordering::Relaxed) => {
                 format!("Web Workers ({n}), batch engine where it applies")
             }
+            RunsOn::WebWorkers(n) => format!("Web Workers ({n}), scalar engine"),
             RunsOn::Slices => match &jobs.remote_failure {
                 Some(why) => format!("scalar engine, time slices: {why}"),
                 None => "scalar engine, time slices".into(),
@@ -495,6 +507,17 @@ mod tests {
                 assert!(threads.run(t, &no));
                 let m = remote.remote(t).expect("a message");
                 let answer = crate::tasks::worker_task(m.kind, &m.scenario, &m.args).expect("runs");
+                // The scalar engine in the worker gives the same numbers.
+                let mut scalar = m.args.clone();
+                scalar[2] = 0.0;
+                let by_scalar =
+                    crate::tasks::worker_task(m.kind, &m.scenario, &scalar).expect("runs");
+                let bits = |a: &Answer| a.numbers.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&by_scalar),
+                    bits(&answer),
+                    "{name}: task {t} on the scalar engine"
+                );
                 remote.accept(t, &answer).expect("an answer");
             }
             let (a, b) = (lock(&threads.cells).clone(), lock(&remote.cells).clone());
@@ -516,12 +539,12 @@ mod tests {
         .expect("parses")
         .to_toml_string()
         .expect("writes");
-        assert!(bad("map", &toml, &[0.0, 1.0, 5.0])
+        assert!(bad("map", &toml, &[0.0, 1.0, 1.0, 5.0])
             .unwrap_err()
             .contains("pairs"));
-        assert!(bad("map", &toml, &[0.0, 4.0])
+        assert!(bad("map", &toml, &[0.0, 4.0, 1.0])
             .unwrap_err()
             .contains("joint 5"));
-        assert!(bad("map", &toml, &[0.0]).is_err());
+        assert!(bad("map", &toml, &[0.0, 1.0]).is_err());
     }
 }

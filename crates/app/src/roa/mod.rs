@@ -26,7 +26,7 @@ use web_time::{Duration, Instant};
 
 use draw::{axes_ui, diverged_marks, legend, map_axes, paint_cells, pick_ui, start_marker};
 pub use draw::{dimmed, settling_colour, DIVERGED, NOT_SETTLED};
-pub use job::remote_task;
+pub use job::{remote_task, WORKERS_BATCH};
 use job::{Job, MapSpec};
 
 /// How the map is computed: the panel's choices.
