@@ -4,7 +4,7 @@
 // and the page's frame intervals (ms), p50 and p95: idle (the map closed), while the map
 // computes, and with the finished map drawn (the window's own cost, nothing computing).
 import path from "node:path";
-import { serve, launch } from "./serve.mjs";
+import { frameIntervals as framesOf, launch, pct, serve } from "./serve.mjs";
 
 const [dist, gridArg, horizonArg] = process.argv.slice(2);
 const grid = Number(gridArg || 65);
@@ -15,7 +15,6 @@ if (!dist || (1 << level) + 1 !== grid) {
   process.exit(2);
 }
 
-const pct = (v, p) => v.length ? v[Math.min(v.length - 1, Math.round((v.length - 1) * p))] : NaN;
 
 async function main() {
   const { url, server } = await serve(path.resolve(dist));
@@ -24,15 +23,7 @@ async function main() {
     const page = context.pages()[0] || await context.newPage();
     await page.goto(url);
     await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 120000 });
-    const frameIntervals = (ms) => page.evaluate((ms) => new Promise((done) => {
-      const t = [];
-      const tick = (now) => {
-        t.push(now);
-        if (now - t[0] < ms) requestAnimationFrame(tick);
-        else done(t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b));
-      };
-      requestAnimationFrame(tick);
-    }), ms);
+    const frameIntervals = (ms) => framesOf(page, ms);
     await page.evaluate(([l, h]) => window.brazo_handle.set_roa_settings(l, h, true), [level, horizon]);
     // The page idle first (the map closed), then while the map computes.
     const idle = await frameIntervals(8000);

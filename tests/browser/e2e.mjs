@@ -5,7 +5,7 @@ import { mkdirSync, writeFileSync, readFileSync, existsSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
-import { launch, serve } from "./serve.mjs";
+import { frameIntervals as framesOf, launch, pct, serve } from "./serve.mjs";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, "../..");
@@ -83,17 +83,8 @@ async function main() {
 
     // The region-of-attraction map in the browser: time slices within the frame budget. The
     // frame intervals (requestAnimationFrame) before and while it computes, p50 and p95.
-    const frameIntervals = (ms) => page.evaluate((ms) => new Promise((done) => {
-      const t = [];
-      const tick = (now) => {
-        t.push(now);
-        if (now - t[0] < ms) requestAnimationFrame(tick);
-        else done(t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b));
-      };
-      requestAnimationFrame(tick);
-    }), ms);
-    const pct = (v, p) => v.length ? v[Math.min(v.length - 1, Math.round((v.length - 1) * p))] : NaN;
-    const before = await frameIntervals(6000);
+    const frameIntervals = (ms) => framesOf(page, ms);
+        const before = await frameIntervals(6000);
     await page.evaluate(() => window.brazo_handle.set_roa_open(true));
     // The map window's first frames make its texture and pipelines, once (the longest frame
     // below); after them, every frame carries a slice of the map. The median compares those.

@@ -55,3 +55,19 @@ export function launch(name, viewport) {
       "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
   });
 }
+
+/// The page's frame intervals (ms, requestAnimationFrame) over `ms`, sorted.
+export function frameIntervals(page, ms) {
+  return page.evaluate((ms) => new Promise((done) => {
+    const t = [];
+    const tick = (now) => {
+      t.push(now);
+      if (now - t[0] < ms) requestAnimationFrame(tick);
+      else done(t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b));
+    };
+    requestAnimationFrame(tick);
+  }), ms);
+}
+
+/// The `p` quantile of sorted values (NaN for none).
+export const pct = (v, p) => v.length ? v[Math.min(v.length - 1, Math.round((v.length - 1) * p))] : NaN;

@@ -90,7 +90,6 @@ impl<W: Work> Jobs<W> {
                 job,
                 workers,
                 next: 0,
-                out: 0,
             })
         };
         let tasks = work.tasks();
@@ -104,11 +103,6 @@ impl<W: Work> Jobs<W> {
             remote_failure: None,
             started: Instant::now(),
         }
-    }
-
-    /// Whether worker threads compute the work.
-    pub fn threaded(&self) -> bool {
-        self.threaded
     }
 
     /// Where the tasks are computed.
@@ -127,7 +121,6 @@ impl<W: Work> Jobs<W> {
         let Some(r) = &mut self.remote else { return };
         let mut failure = None;
         for reply in remote_take(r.job) {
-            r.out -= 1;
             let stored = reply
                 .result
                 .and_then(|answer| self.work.accept(reply.task, &answer));
@@ -152,7 +145,6 @@ impl<W: Work> Jobs<W> {
                             break;
                         }
                         self.state[t] = TaskState::Sent;
-                        r.out += 1;
                     }
                     None => self.state[t] = TaskState::Local,
                 }
@@ -239,8 +231,6 @@ struct RemoteState {
     workers: usize,
     /// The next task to look at for sending.
     next: usize,
-    /// Tasks sent and not answered.
-    out: usize,
 }
 
 /// Natively: worker threads — one per core but the UI's, at most one a task — that take the

@@ -11,7 +11,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use brazo_sim::map::{refine_map, Class, RefinedMap, Refinement};
+use brazo_sim::map::{refine_map, RefinedMap, Refinement};
 use brazo_sim::sweep::{batch_for, run_point, run_points, SweepCell};
 use brazo_sim::Scenario;
 use rayon::prelude::*;
@@ -109,12 +109,7 @@ fn main() -> ExitCode {
         let (basin, t_basin) = timed(|| refine_map(args.level, basin_rule, |p| run_all(&sc, p)));
         let total = exact.cells.len();
         let run = basin.computed();
-        let differ = exact
-            .cells
-            .iter()
-            .zip(&basin.cells)
-            .filter(|(e, b)| Class::of(e) != Class::of(b))
-            .count();
+        let differ = exact.classes_differing(&basin);
         let max_dt = exact
             .cells
             .iter()

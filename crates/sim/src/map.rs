@@ -203,6 +203,15 @@ impl RefinedMap {
     pub fn computed(&self) -> usize {
         self.interpolated.iter().filter(|&&i| !i).count()
     }
+
+    /// The cells whose class differs from `other`'s (a map of the same grid).
+    pub fn classes_differing(&self, other: &Self) -> usize {
+        self.cells
+            .iter()
+            .zip(&other.cells)
+            .filter(|(a, b)| Class::of(a) != Class::of(b))
+            .count()
+    }
 }
 
 /// The map of finest level `finest` under `refinement`, level by level; `run` computes a

@@ -469,12 +469,7 @@ mod map {
         );
         // The coarse levels are run whole.
         assert!(computed >= 17 * 17);
-        let differ = exact
-            .cells
-            .iter()
-            .zip(&basin.cells)
-            .filter(|(e, b)| Class::of(e) != Class::of(b))
-            .count();
+        let differ = exact.classes_differing(&basin);
         assert!(differ <= 42, "{differ} cells of another class");
         for (k, (e, b)) in exact.cells.iter().zip(&basin.cells).enumerate() {
             if !basin.interpolated[k] {

@@ -67,6 +67,8 @@ pub struct Job {
     pub finished_at: Option<Duration>,
     pub cancelled: bool,
     pub engine: String,
+    /// Where the work ran when `engine` was written (it is rewritten only when that changes).
+    noted: Option<RunsOn>,
 }
 
 /// One level's points to run, `TASK` of them a task, and the cells they give.
@@ -305,6 +307,7 @@ impl Job {
             finished_at: None,
             cancelled: false,
             engine: String::new(),
+            noted: None,
         };
         job.start_level();
         job.note_engine();
@@ -315,8 +318,13 @@ impl Job {
     /// map is done).
     fn note_engine(&mut self) {
         let Some(jobs) = &self.jobs else { return };
+        let runs_on = jobs.runs_on();
+        if self.noted == Some(runs_on) {
+            return;
+        }
+        self.noted = Some(runs_on);
         let batched = self.batch.is_some();
-        self.engine = match jobs.runs_on() {
+        self.engine = match runs_on {
             RunsOn::Threads if batched => "batch engine, worker threads".into(),
             RunsOn::Threads => "scalar engine, worker threads".into(),
             RunsOn::WebWorkers(n) if WORKERS_BATCH.load(Ordering::Relaxed) => {

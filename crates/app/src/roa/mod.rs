@@ -535,11 +535,7 @@ mod tests {
             settings: MapSettings::exact(),
             ..RoaUi::default()
         };
-        let deadline = Instant::now() + Duration::from_secs(120);
-        while roa.poll(&sc, Duration::from_millis(20)) {
-            assert!(Instant::now() < deadline, "the map did not finish");
-            std::thread::sleep(Duration::from_millis(5));
-        }
+        finish(&mut roa, &sc, 120);
         (sc, roa)
     }
 
@@ -616,11 +612,7 @@ mod tests {
             settings: MapSettings::exact(),
             ..RoaUi::default()
         };
-        let deadline = Instant::now() + Duration::from_secs(300);
-        while roa.poll(&sc, Duration::from_millis(20)) {
-            assert!(Instant::now() < deadline, "the map did not finish");
-            std::thread::sleep(Duration::from_millis(5));
-        }
+        finish(&mut roa, &sc, 300);
         let cells = roa.cells();
         let n = roa.points_per_axis();
         for &(i, j) in &[(0, 0), (n / 2, n / 2), (5, 40), (63, 1), (17, 33)] {
