@@ -6,7 +6,9 @@ cd "$ROOT"
 TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
 DIST="$ROOT/web/dist"
 # Target features of the web build; scripts/bench_wasm.sh builds the simulation with the same.
-# simd128 was measured not to speed up the simulation under V8 (TOOLCHAIN.md, 2026-12-15): off.
+# simd128 as a target feature of the whole build was measured not to speed up the scalar
+# simulation under V8 (TOOLCHAIN.md, 2026-12-15): off. The batch engine enables it for its own
+# lane loops (brazo_sim::batch, `isa!(simd128)`: 1.3-1.9x its plain-f64 copy, same bits).
 WEB_RUSTFLAGS=""
 if [ -n "$WEB_RUSTFLAGS" ]; then
   export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WEB_RUSTFLAGS"

@@ -135,6 +135,23 @@ async function main() {
     check(during.length >= 4 && longest < 10000,
       "frames keep coming while the map computes (at least 4 in 16 s, none over 10 s)");
     await page.screenshot({ path: path.join(outDir, "e2e-roa.png") });
+    check(engine.includes("simd128"), "the Web Workers' batch engine runs on simd128 lanes");
+    // The same cells as natively, bit for bit: a 17 × 17 map of 3 s a start, every point run,
+    // against the digest brazo-sim's test computes with the scalar and the batch engine.
+    const golden = readFileSync(path.join(root, "tests/golden/map_digest.txt"), "utf8")
+      .split("\n").find((l) => l.startsWith("feeding_circle "));
+    const wantDigest = golden ? golden.trim().split(/\s+/).pop() : "(no golden line)";
+    await page.evaluate(() => window.brazo_handle.set_roa_settings(4, 3.0, true));
+    const smallStart = Date.now();
+    let digest = "";
+    while (!digest.startsWith("17x17 ") && Date.now() - smallStart < 120000) {
+      await page.waitForTimeout(500);
+      digest = await page.evaluate(() => window.brazo_handle.roa_cells_digest());
+    }
+    digest = digest.replace("17x17 ", "");
+    console.log(`the 17 × 17 map of 3 s: digest ${digest} in ${((Date.now() - smallStart) / 1000).toFixed(1)} s `
+      + `(tests/golden/map_digest.txt: ${wantDigest})`);
+    check(digest === wantDigest, "the browser's map cells equal the native engines' bit for bit");
     await page.evaluate(() => window.brazo_handle.set_roa_open(false));
 
     // Drag the first gain's slider (its rect comes from the app's test hook).

@@ -383,6 +383,23 @@ impl WebHandle {
             .unwrap_or_default()
     }
 
+    /// Test hook: the region-of-attraction map's grid and the digest of its cells
+    /// (`brazo_sim::sweep::cells_digest`, their exact bits), "NxN DIGEST", once it is
+    /// complete; empty before.
+    #[wasm_bindgen]
+    pub fn roa_cells_digest(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| {
+                let roa = app.tools.get::<crate::roa::RoaUi>()?;
+                (roa.progress() >= 1.0).then(|| {
+                    let n = roa.points_per_axis();
+                    format!("{n}x{n} {}", brazo_sim::sweep::cells_digest(&roa.cells()))
+                })
+            })
+            .unwrap_or_default()
+    }
+
     /// Test hook: the longest time one frame spent computing the region-of-attraction map
     /// since it started (ms).
     #[wasm_bindgen]

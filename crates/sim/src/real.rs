@@ -21,6 +21,72 @@ pub trait Cond: Copy {
     fn or(self, other: Self) -> Self;
 }
 
+/// The elementwise functions of one argument the laws call by name ([`Real::fun`]), so that
+/// a number type that records a law rather than computing it (the GPU's tracer,
+/// [`crate::wgsl`]) knows which function it is; `f64` and the lanes evaluate [`Fun::eval`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fun {
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Exp,
+    Ln,
+    Ln1p,
+    Log10,
+}
+
+impl Fun {
+    /// The function at `x` ([`crate::fmath`]).
+    #[inline(always)]
+    pub fn eval(self, x: f64) -> f64 {
+        use crate::fmath;
+        match self {
+            Self::Sin => fmath::sin(x),
+            Self::Cos => fmath::cos(x),
+            Self::Tan => fmath::tan(x),
+            Self::Asin => fmath::asin(x),
+            Self::Acos => fmath::acos(x),
+            Self::Atan => fmath::atan(x),
+            Self::Sinh => fmath::sinh(x),
+            Self::Cosh => fmath::cosh(x),
+            Self::Tanh => fmath::tanh(x),
+            Self::Exp => fmath::exp(x),
+            Self::Ln => fmath::ln(x),
+            Self::Ln1p => fmath::ln_1p(x),
+            Self::Log10 => fmath::log10(x),
+        }
+    }
+}
+
+/// The elementwise functions of two arguments the laws call by name ([`Real::fun2`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fun2 {
+    Pow,
+    Atan2,
+    Min,
+    Max,
+}
+
+impl Fun2 {
+    /// The function at `(a, b)` ([`crate::fmath`]; `f64::min`, `f64::max`).
+    #[inline(always)]
+    pub fn eval(self, a: f64, b: f64) -> f64 {
+        use crate::fmath;
+        match self {
+            Self::Pow => fmath::powf(a, b),
+            Self::Atan2 => fmath::atan2(a, b),
+            Self::Min => f64::min(a, b),
+            Self::Max => f64::max(a, b),
+        }
+    }
+}
+
 /// A number the laws compute with: `f64`, or several `f64` lanes at once.
 ///
 /// Every operation is the `f64` one applied element by element: a lane of a lane group
@@ -76,6 +142,21 @@ pub trait Real:
     /// type (so an evaluation of a user's law allocates nothing once warm).
     fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [Self]) -> R) -> R;
 
+    /// The named function `f` of every element ([`Fun::eval`]).
+    #[inline(always)]
+    fn fun(self, f: Fun) -> Self {
+        self.map(move |x| f.eval(x))
+    }
+    /// The named function `f` of every pair of elements ([`Fun2::eval`]).
+    #[inline(always)]
+    fn fun2(self, other: Self, f: Fun2) -> Self {
+        self.zip_map(other, move |a, b| f.eval(a, b))
+    }
+    /// `(sinh x, cosh x)` of every element ([`crate::fmath::sinh_cosh`]).
+    #[inline(always)]
+    fn sinh_cosh(self) -> (Self, Self) {
+        self.map2(crate::fmath::sinh_cosh)
+    }
     /// Zero.
     #[inline(always)]
     fn zero() -> Self {

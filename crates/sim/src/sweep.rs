@@ -126,6 +126,27 @@ impl SweepCell {
     }
 }
 
+/// A map's cells as one 64-bit FNV-1a digest (hex) of their exact bits: each cell's start,
+/// class and settling time (`f64::to_bits`), an unknown cell as a marker. Equal digests:
+/// the same cells bit for bit; the browser's map is checked against the native one so.
+pub fn cells_digest(cells: &[Option<SweepCell>]) -> String {
+    use crate::digest::{fnv1a, FNV1A_START};
+    let digest = cells.iter().fold(FNV1A_START, |h, cell| match cell {
+        None => fnv1a(h, b"?"),
+        Some(c) => {
+            let mut bytes = Vec::with_capacity(27);
+            bytes.extend_from_slice(&c.q1_0_deg.to_bits().to_le_bytes());
+            bytes.extend_from_slice(&c.q2_0_deg.to_bits().to_le_bytes());
+            bytes.push(u8::from(c.settled));
+            bytes.push(u8::from(c.diverged));
+            bytes.push(u8::from(c.settling_s.is_some()));
+            bytes.extend_from_slice(&c.settling_s.unwrap_or(0.0).to_bits().to_le_bytes());
+            fnv1a(h, &bytes)
+        }
+    });
+    format!("{digest:016x}")
+}
+
 /// Runs `base` from `q = (q1_0, q2_0, rest as in base)` (degrees) to its end.
 pub fn run_point(base: &Scenario, q1_0_deg: f64, q2_0_deg: f64) -> SweepCell {
     run_point_on(base, Axes::default(), q1_0_deg, q2_0_deg)

@@ -428,6 +428,49 @@ mod map {
         }
     }
 
+    /// The map the browser check computes (the default preset, 17 × 17, exact, 3 s a start):
+    /// the scalar engine's cells and the batch engine's have the committed digest, which the
+    /// browser's map (the batch engine in Web Workers, simd128 lanes) must equal bit for bit.
+    #[test]
+    fn the_browser_checks_map_has_the_committed_digest() {
+        let golden = include_str!("../../../tests/golden/map_digest.txt");
+        let line = golden
+            .lines()
+            .find(|l| l.starts_with("feeding_circle "))
+            .expect("a line for feeding_circle");
+        let want = line.split_whitespace().last().expect("a digest");
+        let mut sc = brazo_sim::Scenario::from_toml_str(
+            brazo_sim::presets::preset("feeding_circle").expect("the default preset"),
+        )
+        .expect("it parses");
+        sc.duration_s = 3.0;
+        let n = points_per_axis(4);
+        let points: Vec<(f64, f64)> = (0..n * n)
+            .map(|k| (angle_deg(k / n, n), angle_deg(k % n, n)))
+            .collect();
+        let scalar: Vec<Option<SweepCell>> = points
+            .iter()
+            .map(|&(a, b)| Some(brazo_sim::sweep::run_point(&sc, a, b)))
+            .collect();
+        let batch = brazo_sim::sweep::batch_for(&sc).expect("the batch engine runs it");
+        let lanes: Vec<Option<SweepCell>> = brazo_sim::sweep::run_points(&batch, &sc, &points)
+            .into_iter()
+            .map(Some)
+            .collect();
+        let digest = brazo_sim::sweep::cells_digest(&scalar);
+        assert_eq!(digest, brazo_sim::sweep::cells_digest(&lanes));
+        assert_eq!(
+            digest, want,
+            "tests/golden/map_digest.txt is stale: {digest}"
+        );
+        // A cell changed by one bit changes the digest.
+        let mut moved = scalar.clone();
+        if let Some(Some(c)) = moved.get_mut(7) {
+            c.q2_0_deg = f64::from_bits(c.q2_0_deg.to_bits() ^ 1);
+        }
+        assert_ne!(brazo_sim::sweep::cells_digest(&moved), digest);
+    }
+
     #[test]
     fn the_levels_cover_the_finest_grid_once() {
         for finest in LEVELS {

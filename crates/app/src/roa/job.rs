@@ -324,11 +324,14 @@ impl Job {
         }
         self.noted = Some(runs_on);
         let batched = self.batch.is_some();
+        // The lanes' instruction set: AVX-512 / AVX2 / baseline natively, simd128 in wasm (the
+        // Web Workers run the page's own module).
+        let isa = brazo_sim::batch::Batch::instruction_set();
         self.engine = match runs_on {
-            RunsOn::Threads if batched => "batch engine, worker threads".into(),
+            RunsOn::Threads if batched => format!("batch engine ({isa}), worker threads"),
             RunsOn::Threads => "scalar engine, worker threads".into(),
             RunsOn::WebWorkers(n) if WORKERS_BATCH.load(Ordering::Relaxed) => {
-                format!("Web Workers ({n}), batch engine where it applies")
+                format!("Web Workers ({n}), batch engine ({isa}) where it applies")
             }
             RunsOn::WebWorkers(n) => format!("Web Workers ({n}), scalar engine"),
             RunsOn::Slices => match &jobs.remote_failure {

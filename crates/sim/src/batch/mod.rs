@@ -274,6 +274,8 @@ impl Batch {
             Level::Avx2 => "AVX2",
             #[cfg(target_arch = "x86_64")]
             Level::Avx512 => "AVX-512",
+            #[cfg(target_arch = "wasm32")]
+            Level::Simd128 => "simd128",
         }
     }
 
@@ -311,6 +313,11 @@ enum Level {
     Avx2,
     #[cfg(target_arch = "x86_64")]
     Avx512,
+    /// wasm's 128-bit lanes (two `f64` an instruction). wasm has no run-time feature
+    /// detection: a module that holds these functions needs a browser with simd128 (every
+    /// current one: Chrome 91, Firefox 89, Safari 16.4), and does not load without it.
+    #[cfg(target_arch = "wasm32")]
+    Simd128,
 }
 
 impl Level {
@@ -334,6 +341,9 @@ impl Level {
                 return Self::Avx2;
             }
         }
+        #[cfg(target_arch = "wasm32")]
+        return Self::Simd128;
+        #[cfg(not(target_arch = "wasm32"))]
         Self::Baseline
     }
 }
@@ -348,6 +358,8 @@ fn sin_cos_lanes_as<const FAST: bool>(x: &[F], s: &mut [F], c: &mut [F]) {
         // SAFETY: as above.
         #[allow(unsafe_code)]
         Level::Avx2 => unsafe { avx2::sin_cos_slice::<FAST>(x, s, c) },
+        #[cfg(target_arch = "wasm32")]
+        Level::Simd128 => simd128::sin_cos_slice::<FAST>(x, s, c),
         Level::Baseline => baseline::sin_cos_slice::<FAST>(x, s, c),
     }
 }
@@ -396,6 +408,8 @@ fn run_chunk_as<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize, const FAST: b
         // SAFETY: as above.
         #[allow(unsafe_code)]
         Level::Avx2 => unsafe { avx2::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast) },
+        #[cfg(target_arch = "wasm32")]
+        Level::Simd128 => simd128::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast),
         Level::Baseline => baseline::chunk::<R, W, N, FAST>(e, law, q0, dq0, fast),
     }
 }
@@ -775,3 +789,5 @@ isa!(baseline);
 isa!(avx2, "avx2,fma");
 #[cfg(target_arch = "x86_64")]
 isa!(avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+#[cfg(target_arch = "wasm32")]
+isa!(simd128, "simd128");

@@ -25,7 +25,7 @@
 use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::fmath;
 use crate::linalg::Vector;
-use crate::real::Real;
+use crate::real::{Fun, Real};
 
 use super::config::vector_of;
 use super::{Alternatives, Build, LawSpec};
@@ -56,6 +56,16 @@ impl GainShape {
         }
     }
 
+    /// [`Shape::value`] of every element of `z` (the same operations, so the same bits).
+    #[inline(always)]
+    pub fn value_of<T: Real>(self, z: T) -> T {
+        match self {
+            Self::Tanh => z.fun(Fun::Tanh),
+            Self::Atan => z.fun(Fun::Atan),
+            Self::Algebraic => z / (T::splat(1.0) + z * z).sqrt(),
+        }
+    }
+
     /// `s'(z)`.
     #[inline]
     pub fn derivative(self, z: f64) -> f64 {
@@ -76,6 +86,14 @@ pub fn bounded_f(psi: f64, x: f64) -> f64 {
     let u = psi * x;
     let a = fmath::atan(u);
     fmath::tanh(u) / (1.0 + a * a).sqrt()
+}
+
+/// [`bounded_f`] of every element of `x` (the same operations, so the same bits).
+#[inline(always)]
+pub fn bounded_f_of<T: Real>(psi: f64, x: T) -> T {
+    let u = T::splat(psi) * x;
+    let a = u.fun(Fun::Atan);
+    u.fun(Fun::Tanh) / (T::splat(1.0) + a * a).sqrt()
 }
 
 /// `df/dx` of [`bounded_f`] (derived; seed 003 eq. (11) is misprinted).
@@ -257,9 +275,9 @@ impl<const N: usize> ControlLaw<N> for BoundedFamily<N> {
             let qt = x.rq[i] - x.q[i];
             let dq = x.dq[i];
             let psi = self.psi[i];
-            let gain = (qt + dq).map(|s| fmath::cosh(self.shape.value(s)));
-            let pull = T::splat(self.kp_hat[i]) * qt.map(|v| bounded_f(psi, v))
-                - T::splat(self.kv_hat[i]) * dq.map(|v| bounded_f(psi, v));
+            let gain = self.shape.value_of(qt + dq).fun(Fun::Cosh);
+            let pull = T::splat(self.kp_hat[i]) * bounded_f_of(psi, qt)
+                - T::splat(self.kv_hat[i]) * bounded_f_of(psi, dq);
             tau[i] = tau[i] + gain * pull;
         }
         tau

@@ -46,7 +46,7 @@ impl<const N: usize> ControlLaw<N> for LyapunovCosh<N> {
         let e = x.error();
         let (mut sh, mut ch) = ([T::zero(); N], [T::zero(); N]);
         for i in 0..N {
-            (sh[i], ch[i]) = e[i].map2(fmath::sinh_cosh);
+            (sh[i], ch[i]) = e[i].sinh_cosh();
         }
         let grad = mul(&sh, &gain_vec(&self.alpha, &ch));
         sub(&sub(&x.tracking_feedforward(), &grad), &x.error_rate())

@@ -16,7 +16,7 @@
 use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
 use crate::fmath;
 use crate::linalg::{Matrix, Vector};
-use crate::real::{each, gain_vec, mul, scale, sub, Real};
+use crate::real::{each, gain_vec, mul, scale, sub, Fun, Real};
 
 use super::lyapunov_cosh::ALPHA;
 use super::{Build, LawSpec};
@@ -52,6 +52,13 @@ impl<const N: usize> LyapunovLogCosh<N> {
     }
 }
 
+/// [`log_cosh`] of every element of `x` (the same operations, so the same bits).
+#[inline(always)]
+fn log_cosh_of<T: Real>(x: T) -> T {
+    let a = x.abs();
+    a + (T::splat(-2.0) * a).fun(Fun::Exp).fun(Fun::Ln1p) - T::splat(std::f64::consts::LN_2)
+}
+
 /// `ln cosh x`, accurate for large `|x|` (no overflow).
 #[inline]
 pub(crate) fn log_cosh(x: f64) -> f64 {
@@ -76,8 +83,8 @@ impl<const N: usize> ControlLaw<N> for LyapunovLogCosh<N> {
     #[inline(always)]
     fn torque<T: Real>(&self, x: &LawInput<'_, T, N>) -> [T; N] {
         let e = x.error();
-        let lc: [T; N] = each(|i| e[i].map(log_cosh));
-        let th: [T; N] = each(|i| e[i].map(fmath::tanh));
+        let lc: [T; N] = each(|i| log_cosh_of(e[i]));
+        let th: [T; N] = each(|i| e[i].fun(Fun::Tanh));
         let half = mul(&th, &gain_vec(&self.alpha, &lc));
         let feedback = match self.variant {
             LogCoshVariant::Printed => half,

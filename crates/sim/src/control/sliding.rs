@@ -10,9 +10,8 @@
 //! recommendation in its conclusions).
 
 use super::{ControlInput, ControlLaw, LawInput, LawText, Lyapunov};
-use crate::fmath;
 use crate::linalg::Vector;
-use crate::real::{add, diag, each, sub, Real};
+use crate::real::{add, diag, each, sub, Fun, Real};
 
 use super::{Build, LawSpec};
 use crate::error::ConfigError;
@@ -42,7 +41,7 @@ impl Switch {
         match self {
             Self::Sign => s.sign(),
             Self::Sat { phi } => (s / T::splat(phi)).clamp(T::splat(-1.0), T::splat(1.0)),
-            Self::Tanh { phi } => (s / T::splat(phi)).map(fmath::tanh),
+            Self::Tanh { phi } => (s / T::splat(phi)).fun(Fun::Tanh),
         }
     }
 }

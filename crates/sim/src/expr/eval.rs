@@ -7,7 +7,7 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use super::{Bin, Op, Un};
 use crate::fmath;
-use crate::real::Real;
+use crate::real::{Fun, Fun2, Real};
 
 /// What a program computes with: a [`Real`], or a [`Dual`].
 pub(super) trait Num:
@@ -36,18 +36,18 @@ impl<T: Real> Num for T {
     fn un(f: Un, x: T) -> T {
         match f {
             Un::Neg => -x,
-            Un::Sin => x.map(fmath::sin),
-            Un::Cos => x.map(fmath::cos),
-            Un::Tan => x.map(fmath::tan),
-            Un::Asin => x.map(fmath::asin),
-            Un::Acos => x.map(fmath::acos),
-            Un::Atan => x.map(fmath::atan),
-            Un::Sinh => x.map(fmath::sinh),
-            Un::Cosh => x.map(fmath::cosh),
-            Un::Tanh => x.map(fmath::tanh),
-            Un::Exp => x.map(fmath::exp),
-            Un::Ln => x.map(fmath::ln),
-            Un::Log10 => x.map(fmath::log10),
+            Un::Sin => x.fun(Fun::Sin),
+            Un::Cos => x.fun(Fun::Cos),
+            Un::Tan => x.fun(Fun::Tan),
+            Un::Asin => x.fun(Fun::Asin),
+            Un::Acos => x.fun(Fun::Acos),
+            Un::Atan => x.fun(Fun::Atan),
+            Un::Sinh => x.fun(Fun::Sinh),
+            Un::Cosh => x.fun(Fun::Cosh),
+            Un::Tanh => x.fun(Fun::Tanh),
+            Un::Exp => x.fun(Fun::Exp),
+            Un::Ln => x.fun(Fun::Ln),
+            Un::Log10 => x.fun(Fun::Log10),
             Un::Sqrt => x.sqrt(),
             Un::Abs => x.abs(),
             Un::Sign => x.sign(),
@@ -61,10 +61,10 @@ impl<T: Real> Num for T {
             Bin::Sub => a - b,
             Bin::Mul => a * b,
             Bin::Div => a / b,
-            Bin::Pow => a.zip_map(b, fmath::powf),
-            Bin::Atan2 => a.zip_map(b, fmath::atan2),
-            Bin::Min => a.zip_map(b, f64::min),
-            Bin::Max => a.zip_map(b, f64::max),
+            Bin::Pow => a.fun2(b, Fun2::Pow),
+            Bin::Atan2 => a.fun2(b, Fun2::Atan2),
+            Bin::Min => a.fun2(b, Fun2::Min),
+            Bin::Max => a.fun2(b, Fun2::Max),
             Bin::Sat => (a / b).clamp(T::splat(-1.0), T::splat(1.0)),
         }
     }
