@@ -3,8 +3,10 @@
 //! `f64`, built for wasm32-wasip1 and run under Node by `scripts/bench_wasm.sh --lanes`).
 //! The outcomes of both copies must be equal bit for bit (it exits non-zero when not).
 //!
-//!   cargo run --release -p brazo-sim --example batch_lanes -- [PRESET] [--starts N]
-//!       [--duration S] [--reps R]
+//! ```text
+//! cargo run --release -p brazo-sim --example batch_lanes -- [PRESET] [--starts N]
+//!     [--duration S] [--reps R]
+//! ```
 //!
 //! Prints one line per copy: its name, the best seconds of R repetitions, M steps/s, and the
 //! ratio to the baseline.

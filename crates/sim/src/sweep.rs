@@ -187,11 +187,22 @@ pub fn run_points_on(
         .iter()
         .map(|&(a, b)| batch.start_of(&point_scenario_on(base, axes, a, b)))
         .collect();
+    cells_of_starts(points, &starts, |runnable| batch.run(runnable))
+}
+
+/// The cells of `points` whose starts are `starts` (`None`: the start did not build, a
+/// cell that did not settle), the runnable starts run by `run` in order (the batch engine's
+/// lanes, or the GPU's trajectories).
+pub fn cells_of_starts(
+    points: &[(f64, f64)],
+    starts: &[Option<(Vec<f64>, Vec<f64>)>],
+    run: impl FnOnce(&[(Vec<f64>, Vec<f64>)]) -> Vec<crate::batch::LaneOutcome>,
+) -> Vec<SweepCell> {
     let runnable: Vec<(Vec<f64>, Vec<f64>)> = starts.iter().flatten().cloned().collect();
-    let mut outcomes = batch.run(&runnable).into_iter();
+    let mut outcomes = run(&runnable).into_iter();
     points
         .iter()
-        .zip(&starts)
+        .zip(starts)
         .map(|(&(a, b), start)| {
             let outcome = start.as_ref().and_then(|_| outcomes.next());
             let settling_s = outcome.as_ref().and_then(|o| o.settled_s());

@@ -545,3 +545,57 @@ mod map {
         );
     }
 }
+
+mod wgsl {
+    use brazo_sim::real::{Fun, Real};
+    use brazo_sim::wgsl::{Sym, Trace, TIME_INPUT};
+
+    fn name(k: u32) -> String {
+        if k == TIME_INPUT {
+            "t".into()
+        } else {
+            format!("x[{k}]")
+        }
+    }
+
+    /// A traced expression: constants folded in f64, equal nodes shared, only what the
+    /// outputs read written, WGSL's argument order for select.
+    #[test]
+    fn a_trace_folds_constants_shares_nodes_and_writes_wgsl() {
+        let trace = Trace::open().unwrap();
+        assert!(Trace::open().is_err(), "two traces open on one thread");
+        let x = Sym::input(0);
+        let k = Sym::splat(3.0) * Sym::splat(4.0); // folded: 12
+        let y = x * k + x * k; // `x * k` once
+        let s = Real::select(x.gt(Sym::zero()), y, -y);
+        let _unused = x.fun(Fun::Cosh);
+        let t = Sym::splat(Sym::TIME) * Sym::splat(2.0);
+        let out = trace
+            .finish(
+                &[("a".into(), s), ("b".into(), t.fun(Fun::Sin))],
+                &[],
+                &name,
+                "",
+            )
+            .unwrap();
+        assert!(out.contains("x[0] * 1.2e1f"), "{out}");
+        assert_eq!(out.matches("* 1.2e1f").count(), 1, "{out}");
+        assert!(out.contains("select("), "{out}");
+        assert!(out.contains("t * 2e0f"), "{out}");
+        assert!(!out.contains("cosh"), "an unread node was written: {out}");
+        assert!(out.lines().last().unwrap().starts_with("b = v"), "{out}");
+    }
+
+    /// A law that calls a function without naming it has no GPU form, and says so.
+    #[test]
+    fn an_unnamed_function_has_no_gpu_form() {
+        let trace = Trace::open().unwrap();
+        let y = Sym::input(0).map(|v| v * v);
+        let err = trace
+            .finish(&[("a".into(), y)], &[], &name, "")
+            .unwrap_err();
+        assert!(err.contains("Real::map"), "{err}");
+        // The trace closed: another opens.
+        drop(Trace::open().unwrap());
+    }
+}

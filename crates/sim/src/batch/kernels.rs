@@ -8,7 +8,7 @@
 //! change to a scalar formula must be made here too, and that test fails until it is.
 
 use super::lanes::{Mask, F};
-use crate::real::{mat_vec, Jm};
+use crate::real::{mat_vec, Jm, Real};
 use crate::robot::{Buap3, Cicese2, Planar2, Robot};
 
 /// `N` joint quantities, one lane group each.
@@ -16,18 +16,18 @@ pub type V<const N: usize> = [F; N];
 /// `N × N`, column-major ([`Jm`]).
 pub type Mx<const N: usize> = Jm<F, N>;
 
-/// `M`, `C`, `g` of every lane.
+/// `M`, `C`, `g` of every lane (`T`: a lane group, or the GPU's tracer, [`crate::wgsl`]).
 #[derive(Clone, Copy)]
-pub struct LaneDynamics<const N: usize> {
-    pub inertia: Mx<N>,
-    pub coriolis: Mx<N>,
-    pub gravity: V<N>,
+pub struct LaneDynamics<T, const N: usize> {
+    pub inertia: Jm<T, N>,
+    pub coriolis: Jm<T, N>,
+    pub gravity: [T; N],
 }
 
 /// A matrix written row by row, stored column-major.
 #[inline(always)]
-fn from_rows<const N: usize>(rows: [[F; N]; N]) -> Mx<N> {
-    let mut out = [[F::zero(); N]; N];
+fn from_rows<T: Real, const N: usize>(rows: [[T; N]; N]) -> Jm<T, N> {
+    let mut out = [[T::zero(); N]; N];
     for (r, row) in rows.iter().enumerate() {
         for (c, v) in row.iter().enumerate() {
             out[c][r] = *v;
@@ -38,7 +38,7 @@ fn from_rows<const N: usize>(rows: [[F; N]; N]) -> Mx<N> {
 
 /// `(sin qᵢ, cos qᵢ)` of the joints a robot's dynamics read ([`LaneRobot::READS`]; zero
 /// for the others), on every lane.
-pub type Angles<const N: usize> = [(F, F); N];
+pub type Angles<T, const N: usize> = [(T, T); N];
 
 /// The trigonometry the robots' dynamics use: a lane `sin_cos` compiled for the caller's
 /// instruction set, and whether it is the fast one ([`super::Numerics`]).
@@ -51,17 +51,23 @@ pub struct LaneTrig<S> {
     pub fast: bool,
 }
 
-impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
+impl<S> LaneTrig<S> {
     /// `(sin x, cos x)`.
     #[inline(always)]
-    pub fn sin_cos(&self, x: F) -> (F, F) {
+    pub fn sin_cos<T>(&self, x: T) -> (T, T)
+    where
+        S: Fn(T) -> (T, T),
+    {
         (self.sin_cos)(x)
     }
 
     /// The angles `reads` at `q`, evaluated.
     #[inline(always)]
-    pub fn angles<const N: usize>(&self, q: &V<N>, reads: &[bool; N]) -> Angles<N> {
-        let mut out = [(F::zero(), F::zero()); N];
+    pub fn angles<T: Real, const N: usize>(&self, q: &[T; N], reads: &[bool; N]) -> Angles<T, N>
+    where
+        S: Fn(T) -> (T, T),
+    {
+        let mut out = [(T::zero(), T::zero()); N];
         for i in 0..N {
             if reads[i] {
                 out[i] = self.sin_cos(q[i]);
@@ -70,6 +76,39 @@ impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
         out
     }
 
+    /// `(sin(a + b), cos(a + b))`, given `(sin a, cos a)` and `(sin b, cos b)`. Exact: the
+    /// scalar code's `sin(a + b)`, the sum rounded first. Fast: the addition formulas
+    /// (within a few ulps, one evaluation fewer).
+    #[inline(always)]
+    pub fn sin_cos_sum<T: Real>(&self, a: T, b: T, (sa, ca): (T, T), (sb, cb): (T, T)) -> (T, T)
+    where
+        S: Fn(T) -> (T, T),
+    {
+        if self.fast {
+            (sa * cb + ca * sb, ca * cb - sa * sb)
+        } else {
+            (self.sin_cos)(a + b)
+        }
+    }
+
+    /// The sines and cosines of [`Planar2`]'s and [`Cicese2`]'s dynamics.
+    #[inline(always)]
+    fn two_link<T: Real>(&self, q: &[T; 2], angles: &Angles<T, 2>) -> TwoLinkTrig<T>
+    where
+        S: Fn(T) -> (T, T),
+    {
+        let [sc1, (s2, c2)] = *angles;
+        let s12 = self.sin_cos_sum(q[0], q[1], sc1, (s2, c2)).0;
+        TwoLinkTrig {
+            s1: sc1.0,
+            s2,
+            c2,
+            s12,
+        }
+    }
+}
+
+impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
     /// The angles `reads` at an RK4 stage's `q`, given those at the step's start `q0`.
     /// Exact: evaluated, as the scalar engine does. Fast: a joint whose increment
     /// `qᵢ − q0ᵢ` is within [`super::lanes::SMALL_ANGLE`] rotates the start's values by it
@@ -81,9 +120,9 @@ impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
         &self,
         q: &V<N>,
         q0: &V<N>,
-        at_q0: &Angles<N>,
+        at_q0: &Angles<F, N>,
         reads: &[bool; N],
-    ) -> Angles<N> {
+    ) -> Angles<F, N> {
         if !self.fast {
             return self.angles(q, reads);
         }
@@ -105,41 +144,14 @@ impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
         }
         out
     }
-
-    /// `(sin(a + b), cos(a + b))`, given `(sin a, cos a)` and `(sin b, cos b)`. Exact: the
-    /// scalar code's `sin(a + b)`, the sum rounded first. Fast: the addition formulas
-    /// (within a few ulps, one evaluation fewer).
-    #[inline(always)]
-    pub fn sin_cos_sum(&self, a: F, b: F, (sa, ca): (F, F), (sb, cb): (F, F)) -> (F, F) {
-        if self.fast {
-            (sa * cb + ca * sb, ca * cb - sa * sb)
-        } else {
-            (self.sin_cos)(a + b)
-        }
-    }
 }
 
 /// What a two-link arm's dynamics read: `sin q1`, `sin q2`, `cos q2`, `sin(q1 + q2)`.
-struct TwoLinkTrig {
-    s1: F,
-    s2: F,
-    c2: F,
-    s12: F,
-}
-
-impl<S: Fn(F) -> (F, F)> LaneTrig<S> {
-    /// The sines and cosines of [`Planar2`]'s and [`Cicese2`]'s dynamics.
-    #[inline(always)]
-    fn two_link(&self, q: &V<2>, angles: &Angles<2>) -> TwoLinkTrig {
-        let [sc1, (s2, c2)] = *angles;
-        let s12 = self.sin_cos_sum(q[0], q[1], sc1, (s2, c2)).0;
-        TwoLinkTrig {
-            s1: sc1.0,
-            s2,
-            c2,
-            s12,
-        }
-    }
+struct TwoLinkTrig<T> {
+    s1: T,
+    s2: T,
+    c2: T,
+    s12: T,
 }
 
 /// Dynamics of one robot model on lane groups.
@@ -149,50 +161,50 @@ pub trait LaneRobot<const N: usize>: Robot<N> {
 
     /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`] (bit for bit with the
     /// exact trigonometry), given `angles` at `q` ([`LaneTrig::angles`] of [`Self::READS`]).
-    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
         &self,
-        q: &V<N>,
-        dq: &V<N>,
-        angles: &Angles<N>,
+        q: &[T; N],
+        dq: &[T; N],
+        angles: &Angles<T, N>,
         trig: &LaneTrig<S>,
-    ) -> LaneDynamics<N>;
+    ) -> LaneDynamics<T, N>;
 }
 
 /// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]` (rows), as [`crate::robot::two_link_coriolis`].
 #[inline(always)]
-fn two_link_coriolis(h: F, dq: &V<2>) -> [[F; 2]; 2] {
-    [[-h * dq[1], -h * (dq[0] + dq[1])], [h * dq[0], F::zero()]]
+fn two_link_coriolis<T: Real>(h: T, dq: &[T; 2]) -> [[T; 2]; 2] {
+    [[-h * dq[1], -h * (dq[0] + dq[1])], [h * dq[0], T::zero()]]
 }
 
 impl LaneRobot<2> for Planar2 {
     const READS: [bool; 2] = [true, true];
 
     #[inline(always)]
-    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
         &self,
-        q: &V<2>,
-        dq: &V<2>,
-        angles: &Angles<2>,
+        q: &[T; 2],
+        dq: &[T; 2],
+        angles: &Angles<T, 2>,
         trig: &LaneTrig<S>,
-    ) -> LaneDynamics<2> {
+    ) -> LaneDynamics<T, 2> {
         let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
         let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q, angles);
         // The scalar code's products associate left to right, so their constant prefixes
         // are computed once in f64 with the same bits.
         let d4 = m2 * l2 * l2;
-        let d2 = F::splat(d4) + F::splat(m2 * l1 * l2) * c2;
-        let d1 = F::splat((m1 + m2) * l1 * l1 + d4) + F::splat(2.0 * m2 * l1 * l2) * c2;
-        let h = F::splat(m2 * l1 * l2) * s2;
+        let d2 = T::splat(d4) + T::splat(m2 * l1 * l2) * c2;
+        let d1 = T::splat((m1 + m2) * l1 * l1 + d4) + T::splat(2.0 * m2 * l1 * l2) * c2;
+        let h = T::splat(m2 * l1 * l2) * s2;
         let coriolis = if self.printed_coriolis {
-            [[-h * (dq[0] + dq[1]), -h * dq[0]], [F::zero(), -h * dq[0]]]
+            [[-h * (dq[0] + dq[1]), -h * dq[0]], [T::zero(), -h * dq[0]]]
         } else {
             two_link_coriolis(h, dq)
         };
         let g = self.gravity_m_s2;
-        let g2 = F::splat(-m2 * g * l2) * s12;
-        let g1 = F::splat(-(m1 + m2) * g * l1) * s1 + g2;
+        let g2 = T::splat(-m2 * g * l2) * s12;
+        let g1 = T::splat(-(m1 + m2) * g * l1) * s1 + g2;
         LaneDynamics {
-            inertia: from_rows([[d1, d2], [d2, F::splat(d4)]]),
+            inertia: from_rows([[d1, d2], [d2, T::splat(d4)]]),
             coriolis: from_rows(coriolis),
             gravity: [g1, g2],
         }
@@ -203,27 +215,27 @@ impl LaneRobot<2> for Cicese2 {
     const READS: [bool; 2] = [true, true];
 
     #[inline(always)]
-    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
         &self,
-        q: &V<2>,
-        dq: &V<2>,
-        angles: &Angles<2>,
+        q: &[T; 2],
+        dq: &[T; 2],
+        angles: &Angles<T, 2>,
         trig: &LaneTrig<S>,
-    ) -> LaneDynamics<2> {
+    ) -> LaneDynamics<T, 2> {
         let [m1, m2] = self.m_kg;
         let [i1, i2] = self.inertia_kg_m2;
         let (l1, lc1, lc2) = (self.l1_m, self.lc1_m, self.lc2_m);
         let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q, angles);
         let m22 = m2 * lc2 * lc2 + i2;
-        let m12 = F::splat(m22) + F::splat(m2 * l1 * lc2) * c2;
-        let inner = F::splat(l1 * l1 + lc2 * lc2) + F::splat(2.0 * l1 * lc2) * c2;
-        let m11 = F::splat(m1 * lc1 * lc1) + F::splat(m2) * inner + F::splat(i1) + F::splat(i2);
-        let h = F::splat(m2 * l1 * lc2) * s2;
+        let m12 = T::splat(m22) + T::splat(m2 * l1 * lc2) * c2;
+        let inner = T::splat(l1 * l1 + lc2 * lc2) + T::splat(2.0 * l1 * lc2) * c2;
+        let m11 = T::splat(m1 * lc1 * lc1) + T::splat(m2) * inner + T::splat(i1) + T::splat(i2);
+        let h = T::splat(m2 * l1 * lc2) * s2;
         let g = self.gravity_m_s2;
-        let g2 = F::splat(m2 * lc2 * g) * s12;
-        let g1 = F::splat((m1 * lc1 + m2 * l1) * g) * s1 + g2;
+        let g2 = T::splat(m2 * lc2 * g) * s12;
+        let g1 = T::splat((m1 * lc1 + m2 * l1) * g) * s1 + g2;
         LaneDynamics {
-            inertia: from_rows([[m11, m12], [m12, F::splat(m22)]]),
+            inertia: from_rows([[m11, m12], [m12, T::splat(m22)]]),
             coriolis: from_rows(two_link_coriolis(h, dq)),
             gravity: [g1, g2],
         }
@@ -234,20 +246,20 @@ impl LaneRobot<3> for Buap3 {
     const READS: [bool; 3] = [false, true, true];
 
     #[inline(always)]
-    fn lane_dynamics<S: Fn(F) -> (F, F)>(
+    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
         &self,
-        q: &V<3>,
-        dq: &V<3>,
-        angles: &Angles<3>,
+        q: &[T; 3],
+        dq: &[T; 3],
+        angles: &Angles<T, 3>,
         trig: &LaneTrig<S>,
-    ) -> LaneDynamics<3> {
+    ) -> LaneDynamics<T, 3> {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
         let (l2, lc2, lc3) = (self.l2_m, self.lc2_m, self.lc3_m);
         let [_, sc2, sc3] = *angles;
         let (s23, c23) = trig.sin_cos_sum(q[1], q[2], sc2, sc3);
         let ((s2, c2), (s3, c3)) = (sc2, sc3);
-        let sp = |v: f64| F::splat(v);
+        let sp = |v: f64| T::splat(v);
         // Inertia (Buap3::inertia).
         let rho3 = sp(l2) * s2 + sp(lc3) * s23;
         let m11 = sp(self.base_inertia_kg_m2)
@@ -260,7 +272,7 @@ impl LaneRobot<3> for Buap3 {
             + sp(m3) * (sp(l2 * l2 + lc3 * lc3) + sp(2.0 * l2 * lc3) * c3)
             + sp(i2)
             + sp(i3);
-        let z = F::zero();
+        let z = T::zero();
         let inertia = from_rows([[m11, z, z], [z, m22, m23], [z, m23, sp(m33)]]);
         // ∂M/∂q (Buap3::inertia_partials), then Christoffel's C.
         let d11_d2 = sp(2.0 * (i2 + m2 * lc2 * lc2)) * s2 * c2
@@ -293,13 +305,13 @@ impl LaneRobot<3> for Buap3 {
 /// [`crate::robot::christoffel_coriolis`] on lanes: `partials[k][i][j] = ∂M_ij/∂q_k`; the
 /// result column-major.
 #[inline(always)]
-fn christoffel<const N: usize>(partials: &[[[F; N]; N]; N], dq: &V<N>) -> Mx<N> {
-    let mut c = [[F::zero(); N]; N];
+fn christoffel<T: Real, const N: usize>(partials: &[[[T; N]; N]; N], dq: &[T; N]) -> Jm<T, N> {
+    let mut c = [[T::zero(); N]; N];
     for k in 0..N {
         for j in 0..N {
-            let mut s = F::zero();
+            let mut s = T::zero();
             for i in 0..N {
-                s = s + F::splat(0.5)
+                s = s + T::splat(0.5)
                     * (partials[i][k][j] + partials[j][k][i] - partials[k][i][j])
                     * dq[i];
             }

@@ -35,6 +35,7 @@
 //! baseline — and the best one the CPU has is picked at run time; other targets use the
 //! baseline.
 
+pub mod gpu;
 pub mod kernels;
 pub mod lanes;
 
@@ -548,7 +549,7 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
     fn evaluate(
         &self,
         x: &LaneState<N>,
-        angles: &Angles<N>,
+        angles: &Angles<F, N>,
         r: &RefLanes<N>,
         held: Option<&V<N>>,
     ) -> Rates<N> {
@@ -590,7 +591,7 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         &'a self,
         x: &'a LaneState<N>,
         r: &'a RefLanes<N>,
-        d: &'a LaneDynamics<N>,
+        d: &'a LaneDynamics<F, N>,
     ) -> LawInput<'a, F, N> {
         LawInput {
             t_s: r.t_s,
@@ -609,7 +610,7 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
 
     /// The sampled law's command at the start of a control period.
     #[inline(always)]
-    fn command(&self, x: &LaneState<N>, angles: &Angles<N>, r: &RefLanes<N>) -> V<N> {
+    fn command(&self, x: &LaneState<N>, angles: &Angles<F, N>, r: &RefLanes<N>) -> V<N> {
         let d = self.e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig);
         self.law.torque(&self.input(x, r, &d))
     }

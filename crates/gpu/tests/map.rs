@@ -1,0 +1,120 @@
+//! The GPU map against the CPU map (the batch engine, itself the scalar engine's cells bit
+//! for bit) on the seeds' presets, on whatever adapter wgpu finds — lavapipe in CI. The
+//! GPU runs in `f32`: at least 99 % of cells must be in the CPU's class (settled, not
+//! settled, diverged) and the settled ones' settling times within 1 % or one control
+//! period (or one step under continuous control); the cells that disagree are listed.
+#![allow(clippy::unwrap_used)]
+
+use brazo_gpu::{run_points_on, GpuEngine};
+use brazo_sim::map::{angle_deg, points_per_axis, Class};
+use brazo_sim::sweep::{batch_for, run_points_on as cpu_points, Axes, SweepCell};
+use brazo_sim::Scenario;
+
+fn engine() -> GpuEngine {
+    GpuEngine::new().unwrap_or_else(|e| {
+        panic!(
+            "\n\n*** NO WGPU ADAPTER WITH COMPUTE: the GPU map cannot be checked. ***\n\
+             Install mesa-vulkan-drivers libvulkan1 (lavapipe).\n{e}\n"
+        )
+    })
+}
+
+/// One preset's map on both, `level` (`2^level + 1` points a side) at `horizon_s`.
+fn compare(
+    gpu: &GpuEngine,
+    preset: &str,
+    level: u32,
+    horizon_s: f64,
+) -> (usize, Vec<String>, String) {
+    let mut sc = Scenario::from_toml_str(brazo_sim::presets::preset(preset).unwrap()).unwrap();
+    if horizon_s > 0.0 {
+        sc.duration_s = horizon_s;
+    }
+    let n = points_per_axis(level);
+    let points: Vec<(f64, f64)> = (0..n * n)
+        .map(|k| (angle_deg(k / n, n), angle_deg(k % n, n)))
+        .collect();
+    let batch = batch_for(&sc).unwrap();
+    let kernel = batch
+        .gpu_kernel()
+        .unwrap_or_else(|e| panic!("{preset}: no GPU form: {e}"));
+    let cpu = cpu_points(&batch, &sc, Axes::default(), &points);
+    let on_gpu = run_points_on(gpu, &batch, &kernel, &sc, Axes::default(), &points, |_| {})
+        .unwrap_or_else(|e| panic!("{preset}: {e}"));
+    let period_s = sc.integrator.step_s * (sc.control_period_steps().max(1) as f64);
+    let mut differ = Vec::new();
+    for (c, g) in cpu.iter().zip(&on_gpu) {
+        if let Some(why) = disagreement(c, g, period_s) {
+            differ.push(format!("({:.1}°, {:.1}°): {why}", c.q1_0_deg, c.q2_0_deg));
+        }
+    }
+    let count = |k: Class| cpu.iter().filter(|c| Class::of(c) == k).count();
+    let classes = format!(
+        "CPU: {} settled, {} not settled, {} diverged",
+        count(Class::Settled),
+        count(Class::NotSettled),
+        count(Class::Diverged)
+    );
+    (cpu.len(), differ, classes)
+}
+
+fn disagreement(c: &SweepCell, g: &SweepCell, period_s: f64) -> Option<String> {
+    let (cc, gc) = (Class::of(c), Class::of(g));
+    if cc != gc {
+        return Some(format!("CPU {cc:?}, GPU {gc:?}"));
+    }
+    match (c.settling_s, g.settling_s) {
+        (Some(a), Some(b)) if (a - b).abs() > (0.01 * a).max(period_s) + 1e-9 => Some(format!(
+            "settled at {a:.4} s on the CPU, {b:.4} s on the GPU"
+        )),
+        _ => None,
+    }
+}
+
+fn check(preset: &str, level: u32, horizon_s: f64) {
+    let gpu = engine();
+    let (cells, differ, classes) = compare(&gpu, preset, level, horizon_s);
+    eprintln!(
+        "{preset}: {} of {cells} cells disagree on {} ({classes})",
+        differ.len(),
+        gpu.adapter()
+    );
+    for d in &differ {
+        eprintln!("  {d}");
+    }
+    assert!(
+        differ.len() * 100 <= cells,
+        "{preset}: {} of {cells} cells disagree (more than 1 %):\n{}",
+        differ.len(),
+        differ.join("\n")
+    );
+}
+
+/// Every map a test computes: 17 × 17 starts over ±180°, the horizon short enough for
+/// lavapipe (a software Vulkan) and long enough for most starts to settle or diverge.
+macro_rules! gpu_map {
+    ($($name:ident: $preset:literal, $horizon:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                check($preset, 4, $horizon);
+            }
+        )*
+    };
+}
+
+gpu_map! {
+    feeding_circle: "feeding_circle", 0.0;
+    seed000_ctrl19: "seed000_ic_sweep_ctrl19", 0.0;
+    seed000_ctrl21: "seed000_ic_sweep_ctrl21", 0.0;
+    seed000_ctrl23: "seed000_ic_sweep_ctrl23", 0.0;
+    seed000_sliding: "seed000_ic_sweep_sliding", 0.0;
+    seed000_sliding_sat_sampled: "seed000_sliding_sat", 0.0;
+    seed000_super_twisting: "seed000_super_twisting", 0.0;
+    seed003_pd: "seed003_pd", 0.0;
+    seed003_bounded_tau_b: "seed003_table2_tau_b", 0.0;
+    seed003_rule30: "seed003_rule30_delta085_a", 0.0;
+    cicese2_computed_torque: "cicese2_computed_torque", 0.0;
+    users_law_sliding_sat: "custom_sliding_sat", 0.0;
+    users_law_ctrl23: "custom_ctrl23", 0.0;
+}
