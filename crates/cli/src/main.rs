@@ -2,7 +2,7 @@
 //!
 //! - `brazo run FILE.toml [--csv OUT.csv] [--every N]`
 //! - `brazo tables [--findings | --errata]`
-//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar] [--numerics exact|fast]`
+//! - `brazo sweep FILE.toml --grid N [--shard I/S] [--csv OUT.csv] [--threads T] [--engine auto|batch|scalar|cpu|gpu] [--numerics exact|fast]`
 //! - `brazo merge A.csv B.csv... [--csv OUT.csv]`
 //! - `brazo link FILE [--base URL]`, `brazo link --decode LINK`
 //! - `brazo params [--markdown]`

@@ -101,6 +101,13 @@ pub enum Engine {
     Batch,
     /// One trajectory at a time.
     Scalar,
+    /// The CPU engines: the batch engine where it runs the scenario, the scalar one
+    /// otherwise (as `auto`).
+    Cpu,
+    /// The GPU (wgpu compute, `f32`): the map's cells within the CPU's by class and
+    /// settling time, not bit for bit; an error where no adapter offers compute or the
+    /// scenario has no GPU form.
+    Gpu,
 }
 
 /// `--numerics`: [`brazo_sim::batch::Numerics`] on the command line.
@@ -152,9 +159,12 @@ pub fn run_cells(
     if engine == Engine::Scalar && numerics == Numerics::Fast {
         anyhow::bail!("--numerics fast is the batch engine's: use --engine batch or auto");
     }
+    if engine == Engine::Gpu {
+        return run_cells_on_gpu(base, points, axes, progress, numerics);
+    }
     let batch = match engine {
-        Engine::Scalar => Err("--engine scalar".to_string()),
-        Engine::Auto | Engine::Batch => {
+        Engine::Scalar | Engine::Gpu => Err("--engine scalar".to_string()),
+        Engine::Auto | Engine::Cpu | Engine::Batch => {
             brazo_sim::sweep::batch_for(base).map(|b| b.with_numerics(numerics))
         }
     };
@@ -199,6 +209,32 @@ pub fn run_cells(
             Ok((cells, name))
         }
     }
+}
+
+/// `--engine gpu`: the points on the GPU, one trajectory an invocation.
+fn run_cells_on_gpu(
+    base: &brazo_sim::Scenario,
+    points: &[(f64, f64)],
+    axes: brazo_sim::sweep::Axes,
+    progress: &indicatif::ProgressBar,
+    numerics: Numerics,
+) -> anyhow::Result<(Vec<SweepCell>, String)> {
+    if numerics == Numerics::Fast {
+        anyhow::bail!("--numerics fast is the CPU batch engine's: the GPU has its own (f32)");
+    }
+    let batch = brazo_sim::sweep::batch_for(base)
+        .map_err(|why| anyhow::anyhow!("--engine gpu: {why} (use --engine cpu)"))?;
+    let kernel = batch
+        .gpu_kernel()
+        .map_err(|why| anyhow::anyhow!("--engine gpu: no GPU form: {why} (use --engine cpu)"))?;
+    let gpu = brazo_gpu::GpuEngine::new()
+        .map_err(|why| anyhow::anyhow!("--engine gpu: {why} (use --engine cpu)"))?;
+    let total = points.len() as u64;
+    let cells = brazo_gpu::run_points_on(&gpu, &batch, &kernel, base, axes, points, |done| {
+        progress.set_position((done * total as f64) as u64);
+    })
+    .map_err(|why| anyhow::anyhow!("--engine gpu: {why}"))?;
+    Ok((cells, format!("GPU, {}, f32", gpu.adapter())))
 }
 
 /// A progress bar on stderr when it is a terminal (hidden otherwise: logs stay clean).
@@ -267,6 +303,11 @@ pub fn sweep(
     }
     w.flush()?;
     let settled = cells.iter().filter(|c| c.settled).count();
+    let on = if engine_name.starts_with("GPU") {
+        "on the GPU".to_string()
+    } else {
+        format!("on {} threads", pool.current_num_threads())
+    };
     let of = match shard {
         Some(s) => format!(
             " (shard {}/{}: cells {}..{} of {total})",
@@ -277,12 +318,11 @@ pub fn sweep(
     writeln!(
         std::io::stderr().lock(),
         "{settled} of {} initial conditions settled (|e| < {} rad at the end){of}; {:.1} runs/s, \
-         {:.1} M steps/s on {} threads ({engine_name})",
+         {:.1} M steps/s {on} ({engine_name})",
         cells.len(),
         scenario.metrics.settle_threshold_rad,
         cells.len() as f64 / elapsed.max(1e-9),
         cells.len() as f64 * scenario.step_count() as f64 / elapsed.max(1e-9) / 1e6,
-        pool.current_num_threads()
     )?;
     Ok(())
 }

@@ -76,7 +76,9 @@ impl GpuKernel {
                     dq: lane[n..2 * n].iter().map(|&v| f64::from(v)).collect(),
                     settling_s: lane[4 * n..5 * n]
                         .iter()
-                        .map(|&t| (t >= 0.0).then_some(f64::from(t)))
+                        // The f32's shortest decimal, not its binary expansion in f64:
+                        // 4.4829, not 4.4828996658325195.
+                        .map(|&t| (t >= 0.0).then(|| t.to_string().parse().unwrap_or(f64::from(t))))
                         .collect(),
                     failure,
                 }
