@@ -348,6 +348,7 @@ impl WebHandle {
                     horizon_s: (horizon_s > 0.0).then_some(horizon_s),
                     basin: !exact,
                     tolerance_s: None,
+                    gpu: false,
                 };
             }
         }
@@ -384,7 +385,7 @@ impl WebHandle {
     }
 
     /// Test hook: the region-of-attraction map's grid and the digest of its cells
-    /// (`brazo_sim::sweep::cells_digest`, their exact bits), "NxN DIGEST", once it is
+    /// (`brazo_sim::sweep::cells_digest`, their exact bits), `"NxN DIGEST"`, once it is
     /// complete; empty before.
     #[wasm_bindgen]
     pub fn roa_cells_digest(&self) -> String {

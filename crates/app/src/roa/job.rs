@@ -24,6 +24,8 @@ pub struct MapSpec {
     pub axes: Axes,
     pub finest: u32,
     pub refinement: Refinement,
+    /// Run the points on the GPU where it can ([`gpu_for`]).
+    pub gpu: bool,
 }
 
 impl MapSpec {
@@ -61,6 +63,9 @@ pub struct Job {
     run_share: f64,
     /// The batch engine for the base scenario, natively where it applies.
     batch: Option<Arc<brazo_sim::batch::Batch>>,
+    /// The GPU and the kernel where the spec asks for it and it runs the scenario; why not
+    /// where it does not (the CPU runs the map).
+    gpu: Result<Gpu, String>,
     /// The base scenario in TOML, for Web Workers (in the browser).
     base_toml: Option<String>,
     pub started: Instant,
@@ -83,6 +88,37 @@ struct MapWork {
     cells: Arc<Mutex<Vec<Option<SweepCell>>>>,
     done: AtomicUsize,
     batch: Option<Arc<brazo_sim::batch::Batch>>,
+    /// The GPU and the scenario's kernel: the level runs there as one task.
+    gpu: Option<Gpu>,
+    /// Why the GPU gave up on this level (the CPU ran it).
+    gpu_failure: Mutex<Option<String>>,
+}
+
+/// A GPU that runs the map, and the scenario's kernel.
+#[derive(Clone)]
+struct Gpu {
+    engine: Arc<brazo_gpu::GpuEngine>,
+    kernel: Arc<brazo_sim::batch::gpu::GpuKernel>,
+}
+
+/// The GPU (made once, natively) and `batch`'s kernel, or why not.
+fn gpu_for(batch: Option<&brazo_sim::batch::Batch>) -> Result<Gpu, String> {
+    if cfg!(target_arch = "wasm32") {
+        return Err("not in the browser yet".into());
+    }
+    static ENGINE: std::sync::OnceLock<Result<Arc<brazo_gpu::GpuEngine>, String>> =
+        std::sync::OnceLock::new();
+    let batch = batch.ok_or("the batch engine does not run this scenario")?;
+    let kernel = batch
+        .gpu_kernel()
+        .map_err(|e| format!("no GPU form: {e}"))?;
+    let engine = ENGINE
+        .get_or_init(|| brazo_gpu::GpuEngine::new().map(Arc::new))
+        .clone()?;
+    Ok(Gpu {
+        engine,
+        kernel: Arc::new(kernel),
+    })
 }
 
 /// A task begun on the frame's thread: its next start and that start's run, if begun.
@@ -98,9 +134,14 @@ impl MapWork {
         self.done.fetch_add(1, Ordering::Relaxed);
     }
 
-    /// The starts of task `t`.
+    /// The starts of task `t` (on the GPU, the level is one task).
     fn task(&self, t: usize) -> &[(usize, usize)] {
-        &self.order[t * TASK..((t + 1) * TASK).min(self.order.len())]
+        let size = if self.gpu.is_some() {
+            self.order.len().max(1)
+        } else {
+            TASK
+        };
+        &self.order[t * size..((t + 1) * size).min(self.order.len())]
     }
 
     fn angles(&self, (i, j): (usize, usize)) -> (f64, f64) {
@@ -116,6 +157,9 @@ impl Work for MapWork {
     type Partial = MapTask;
 
     fn tasks(&self) -> usize {
+        if self.gpu.is_some() {
+            return usize::from(!self.order.is_empty());
+        }
         self.order.len().div_ceil(TASK)
     }
 
@@ -124,9 +168,28 @@ impl Work for MapWork {
     fn run(&self, t: usize, cancel: &AtomicBool) -> bool {
         let task = self.task(t);
         let points: Vec<(f64, f64)> = task.iter().map(|&p| self.angles(p)).collect();
-        let result = match &self.batch {
-            Some(b) => brazo_sim::sweep::run_points_on(b, &self.base, self.axes, &points),
-            None => points
+        let on_gpu = match (&self.gpu, &self.batch) {
+            (Some(g), Some(b)) => brazo_gpu::run_points_on(
+                &g.engine,
+                b,
+                &g.kernel,
+                &self.base,
+                self.axes,
+                &points,
+                |_| {},
+            )
+            .map_err(|e| *lock(&self.gpu_failure) = Some(e))
+            .ok(),
+            _ => None,
+        };
+        let result = match (on_gpu, &self.batch) {
+            (Some(cells), _) => cells,
+            (None, Some(b)) if self.gpu.is_some() => points
+                .chunks(TASK)
+                .flat_map(|c| brazo_sim::sweep::run_points_on(b, &self.base, self.axes, c))
+                .collect(),
+            (None, Some(b)) => brazo_sim::sweep::run_points_on(b, &self.base, self.axes, &points),
+            (None, None) => points
                 .iter()
                 .map(|&(a, b)| brazo_sim::sweep::run_point_on(&self.base, self.axes, a, b))
                 .collect(),
@@ -287,6 +350,11 @@ impl Job {
         } else {
             brazo_sim::sweep::batch_for(&spec.base).ok().map(Arc::new)
         };
+        let gpu = if spec.gpu {
+            gpu_for(batch.as_deref())
+        } else {
+            Err(String::new())
+        };
         let base_toml = if cfg!(target_arch = "wasm32") {
             spec.base.to_toml_string().ok()
         } else {
@@ -302,6 +370,7 @@ impl Job {
             computed_before: 0,
             run_share: 0.5,
             batch,
+            gpu,
             base_toml,
             started: Instant::now(),
             finished_at: None,
@@ -319,11 +388,23 @@ impl Job {
     fn note_engine(&mut self) {
         let Some(jobs) = &self.jobs else { return };
         let runs_on = jobs.runs_on();
-        if self.noted == Some(runs_on) {
+        let gpu_gave_up = lock(&jobs.work.gpu_failure).is_some() && !self.engine.contains("(GPU: ");
+        if self.noted == Some(runs_on) && !gpu_gave_up {
             return;
         }
         self.noted = Some(runs_on);
         let batched = self.batch.is_some();
+        let gpu_failure = lock(&jobs.work.gpu_failure).clone();
+        if let (Ok(g), None) = (&self.gpu, &gpu_failure) {
+            self.engine = format!("GPU, {}, f32", g.engine.adapter());
+            return;
+        }
+        // The GPU asked for and not running: why, after the CPU engine's name.
+        let why = match (&self.gpu, gpu_failure) {
+            (_, Some(e)) => format!(" (GPU: {e})"),
+            (Err(e), None) if !e.is_empty() => format!(" (GPU: {e})"),
+            _ => String::new(),
+        };
         // The lanes' instruction set: AVX-512 / AVX2 / baseline natively, simd128 in wasm (the
         // Web Workers run the page's own module).
         let isa = brazo_sim::batch::Batch::instruction_set();
@@ -338,7 +419,7 @@ impl Job {
                 Some(why) => format!("scalar engine, time slices: {why}"),
                 None => "scalar engine, time slices".into(),
             },
-        };
+        } + &why;
     }
 
     /// Plans the level in progress, stores what it interpolates and starts its points (the
@@ -372,6 +453,8 @@ impl Job {
                     cells: self.cells.clone(),
                     done: AtomicUsize::new(0),
                     batch: self.batch.clone(),
+                    gpu: self.gpu.as_ref().ok().cloned(),
+                    gpu_failure: Mutex::new(None),
                 };
                 self.jobs = Some(Jobs::start(work, "brazo-roa"));
                 return;
@@ -494,6 +577,8 @@ mod tests {
             cells: Arc::new(Mutex::new(vec![None; n * n])),
             done: AtomicUsize::new(0),
             batch: brazo_sim::sweep::batch_for(sc).ok().map(Arc::new),
+            gpu: None,
+            gpu_failure: Mutex::new(None),
         }
     }
 

@@ -40,6 +40,9 @@ pub struct MapSettings {
     pub basin: bool,
     /// The basin rule's tolerance on settling times (s); `None`: 2 % of the horizon.
     pub tolerance_s: Option<f64>,
+    /// Run the map's points on the GPU (natively, where an adapter offers compute and the
+    /// scenario has a GPU form; else the map says why and runs on the CPU).
+    pub gpu: bool,
 }
 
 impl Default for MapSettings {
@@ -49,6 +52,7 @@ impl Default for MapSettings {
             horizon_s: None,
             basin: true,
             tolerance_s: None,
+            gpu: false,
         }
     }
 }
@@ -79,6 +83,7 @@ impl MapSettings {
             axes,
             finest: self.level.clamp(*map::LEVELS.start(), *map::LEVELS.end()),
             refinement,
+            gpu: self.gpu,
         }
     }
 }
@@ -405,6 +410,13 @@ fn settings_ui(ui: &mut Ui, s: &mut MapSettings, mark: &mut bool, scenario_s: f6
             );
         ui.radio_value(&mut s.basin, false, "exact")
             .on_hover_text("run every point");
+        if cfg!(not(target_arch = "wasm32")) {
+            ui.checkbox(&mut s.gpu, "GPU").on_hover_text(
+                "run the points on the GPU (f32: the CPU's classes, settling times within 1 %); \
+                 where there is no adapter or the scenario has no GPU form, the map says why \
+                 and runs on the CPU",
+            );
+        }
         if s.basin {
             let horizon = s.horizon_s.unwrap_or(scenario_s);
             let mut tol = s.tolerance_s.unwrap_or(0.02 * horizon);
@@ -713,6 +725,46 @@ mod tests {
         eprintln!("basin: {run} run, {guessed} interpolated, {differ} of another class");
     }
 
+    /// Asked to, the map runs on the GPU (lavapipe here) and names it; its cells are in the
+    /// CPU map's classes (f32 trajectories, not bit for bit).
+    #[test]
+    fn the_map_runs_on_the_gpu_where_asked() {
+        let sc = brazo_sim::Scenario::from_toml_str(
+            brazo_sim::presets::preset("seed000_ic_sweep_sliding").unwrap(),
+        )
+        .unwrap();
+        let mut cells = Vec::new();
+        for gpu in [false, true] {
+            let mut roa = RoaUi {
+                open: true,
+                settings: MapSettings {
+                    level: 3,
+                    horizon_s: Some(4.0),
+                    basin: false,
+                    tolerance_s: None,
+                    gpu,
+                },
+                ..RoaUi::default()
+            };
+            finish(&mut roa, &sc, 120);
+            let engine = roa.engine().unwrap_or_default();
+            assert_eq!(engine.starts_with("GPU, "), gpu, "{engine}");
+            cells.push(roa.cells());
+        }
+        let class = |c: &Option<SweepCell>| c.as_ref().map(brazo_sim::map::Class::of);
+        let same = cells[0]
+            .iter()
+            .zip(&cells[1])
+            .filter(|(a, b)| class(a) == class(b))
+            .count();
+        assert_eq!(same, 81, "cells of another class on the GPU");
+        let settled = cells[0].iter().flatten().filter(|c| c.settled).count();
+        assert!(
+            settled > 0 && settled < 81,
+            "a map of one class proves little: {settled}"
+        );
+    }
+
     /// Cancel stops the map where it is (its cells stay, the window stops asking for frames);
     /// "Compute again" starts it anew; a new resolution or horizon is a new map.
     #[test]
@@ -742,6 +794,7 @@ mod tests {
             horizon_s: Some(0.2),
             basin: false,
             tolerance_s: None,
+            gpu: false,
         };
         let generation = roa.generation;
         finish(&mut roa, &sc, 120);
