@@ -226,6 +226,7 @@ fn run_cells_on_gpu(
         .map_err(|why| anyhow::anyhow!("--engine gpu: {why} (use --engine cpu)"))?;
     let kernel = batch
         .gpu_kernel()
+        .map(std::sync::Arc::new)
         .map_err(|why| anyhow::anyhow!("--engine gpu: no GPU form: {why} (use --engine cpu)"))?;
     let gpu = brazo_gpu::GpuEngine::new()
         .map_err(|why| anyhow::anyhow!("--engine gpu: {why} (use --engine cpu)"))?;

@@ -13,6 +13,7 @@ use brazo_sim::batch::gpu::GpuKernel;
 use brazo_sim::batch::{Batch, LaneOutcome};
 use brazo_sim::sweep::{cells_of_starts, point_scenario_on, Axes, SweepCell};
 use brazo_sim::Scenario;
+use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt as _;
 
 /// RK4 steps each dispatch advances every trajectory (a submission stays well under a
@@ -24,6 +25,8 @@ pub struct GpuEngine {
     device: wgpu::Device,
     queue: wgpu::Queue,
     info: wgpu::AdapterInfo,
+    /// Every validation error or loss the device reported (its uncaptured-error handler).
+    errors: Arc<Mutex<Vec<String>>>,
 }
 
 impl GpuEngine {
@@ -32,6 +35,7 @@ impl GpuEngine {
     ///
     /// # Errors
     /// No adapter, or none with compute shaders (a WebGL2-only one).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new() -> Result<Self, String> {
         pollster::block_on(Self::new_async())
     }
@@ -42,7 +46,10 @@ impl GpuEngine {
     /// As [`GpuEngine::new`].
     pub async fn new_async() -> Result<Self, String> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        if std::env::var_os("WGPU_BACKEND").is_none() {
+        if cfg!(target_arch = "wasm32") {
+            // Compute needs WebGPU: WebGL2 has none.
+            desc.backends = wgpu::Backends::BROWSER_WEBGPU;
+        } else if std::env::var_os("WGPU_BACKEND").is_none() {
             desc.backends = wgpu::Backends::all();
         }
         let instance = wgpu::Instance::new(desc);
@@ -84,10 +91,16 @@ impl GpuEngine {
             })
             .await
             .map_err(|e| format!("the adapter {} gave no device: {e}", info.name))?;
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            lock(&sink).push(e.to_string())
+        }));
         Ok(Self {
             device,
             queue,
             info,
+            errors,
         })
     }
 
@@ -96,24 +109,37 @@ impl GpuEngine {
         format!("{} ({:?})", self.info.name, self.info.backend)
     }
 
-    /// Runs every start `(q, q̇)` of `kernel`'s scenario to its end; `progress` hears the
-    /// share done after each dispatch.
+    /// Runs every start `(q, q̇)` of `kernel`'s scenario to its end, waiting for the GPU
+    /// (natively); `progress` hears the share done after each dispatch.
     ///
     /// # Errors
-    /// The shader did not compile or a buffer is larger than the device allows (a wgpu
-    /// validation error, with its message), or the device was lost.
+    /// As [`GpuRun::finish`].
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn run(
         &self,
-        kernel: &GpuKernel,
+        kernel: &Arc<GpuKernel>,
         starts: &[(Vec<f64>, Vec<f64>)],
         mut progress: impl FnMut(f64),
     ) -> Result<Vec<LaneOutcome>, String> {
-        if starts.is_empty() {
-            return Ok(Vec::new());
+        let mut run = self.start(kernel, starts);
+        loop {
+            run.advance(self, 1);
+            self.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| format!("the GPU: {e}"))?;
+            progress(run.progress());
+            if let Some(done) = run.finish(self) {
+                return done;
+            }
         }
+    }
+
+    /// Starts the trajectories of `starts` without waiting: [`GpuRun::advance`] submits
+    /// the dispatches, [`GpuRun::finish`] gives the outcomes once read back. The browser's
+    /// form (a frame submits a few dispatches), and what [`GpuEngine::run`] loops over.
+    pub fn start(&self, kernel: &Arc<GpuKernel>, starts: &[(Vec<f64>, Vec<f64>)]) -> GpuRun {
         let device = &self.device;
-        let count = u32::try_from(starts.len()).map_err(|_| "too many starts".to_string())?;
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let count = u32::try_from(starts.len()).unwrap_or(u32::MAX);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("brazo map kernel"),
             source: wgpu::ShaderSource::Wgsl(kernel.wgsl.as_str().into()),
@@ -126,7 +152,10 @@ impl GpuEngine {
             compilation_options: wgpu::PipelineCompilationOptions::default(),
             cache: None,
         });
-        let state = kernel.initial_state(starts);
+        // At least one float each: a buffer may not be empty.
+        let mut state = kernel.initial_state(starts);
+        let lanes_floats = state.len();
+        state.resize(state.len().max(1), 0.0);
         let state_bytes = (state.len() * 4) as u64;
         let lanes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("lanes"),
@@ -168,58 +197,133 @@ impl GpuEngine {
                 },
             ],
         });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(format!("the map's GPU kernel: {e}"));
+        GpuRun {
+            kernel: kernel.clone(),
+            pipeline,
+            bind,
+            params,
+            lanes,
+            readback,
+            count,
+            lanes_floats,
+            state_bytes,
+            step0: 0,
+            copied: false,
+            mapped: Arc::new(Mutex::new(None)),
+            errors_before: self.errors(),
         }
-        let groups = count.div_ceil(GpuKernel::WORKGROUP);
-        let total = kernel.total_steps;
-        let mut step0 = 0_u64;
-        while step0 < total {
-            let steps = (total - step0).min(u64::from(STEPS_PER_DISPATCH));
-            let words: [u32; 4] = [step0 as u32, steps as u32, count, 0];
-            self.queue
-                .write_buffer(&params, 0, bytemuck::cast_slice(&words));
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("brazo map"),
-            });
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("brazo map"),
-                    timestamp_writes: None,
+    }
+
+    /// Errors the device has reported so far.
+    fn errors(&self) -> usize {
+        lock(&self.errors).len()
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Trajectories on their way through the GPU ([`GpuEngine::start`]).
+pub struct GpuRun {
+    kernel: Arc<GpuKernel>,
+    pipeline: wgpu::ComputePipeline,
+    bind: wgpu::BindGroup,
+    params: wgpu::Buffer,
+    lanes: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    count: u32,
+    lanes_floats: usize,
+    state_bytes: u64,
+    /// Steps submitted.
+    step0: u64,
+    /// The state's copy to `readback` submitted and its mapping asked for.
+    copied: bool,
+    /// The mapping's result, once the GPU has given it.
+    mapped: Arc<Mutex<Option<Result<(), String>>>>,
+    /// The device's error count when this run began: a later one is this run's.
+    errors_before: usize,
+}
+
+impl GpuRun {
+    /// Submits up to `dispatches` more dispatches of [`STEPS_PER_DISPATCH`] steps (after the
+    /// last, the copy back and its mapping). Returns at once.
+    pub fn advance(&mut self, engine: &GpuEngine, dispatches: u32) {
+        let total = self.kernel.total_steps;
+        for _ in 0..dispatches {
+            if self.copied {
+                return;
+            }
+            let mut encoder =
+                engine
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("brazo map"),
+                    });
+            if self.step0 < total && self.count > 0 {
+                let steps = (total - self.step0).min(u64::from(STEPS_PER_DISPATCH));
+                let words: [u32; 4] = [self.step0 as u32, steps as u32, self.count, 0];
+                engine
+                    .queue
+                    .write_buffer(&self.params, 0, bytemuck::cast_slice(&words));
+                {
+                    let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some("brazo map"),
+                        timestamp_writes: None,
+                    });
+                    pass.set_pipeline(&self.pipeline);
+                    pass.set_bind_group(0, &self.bind, &[]);
+                    pass.dispatch_workgroups(self.count.div_ceil(GpuKernel::WORKGROUP), 1, 1);
+                }
+                self.step0 += steps;
+            } else {
+                self.step0 = total;
+            }
+            let last = self.step0 >= total;
+            if last {
+                encoder.copy_buffer_to_buffer(&self.lanes, 0, &self.readback, 0, self.state_bytes);
+            }
+            engine.queue.submit(Some(encoder.finish()));
+            if last {
+                let mapped = self.mapped.clone();
+                self.readback.map_async(wgpu::MapMode::Read, .., move |r| {
+                    *lock(&mapped) = Some(r.map_err(|e| format!("reading the map back: {e}")));
                 });
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind, &[]);
-                pass.dispatch_workgroups(groups, 1, 1);
+                self.copied = true;
             }
-            if step0 + steps >= total {
-                encoder.copy_buffer_to_buffer(&lanes, 0, &readback, 0, state_bytes);
-            }
-            self.queue.submit(Some(encoder.finish()));
-            device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| format!("the GPU: {e}"))?;
-            step0 += steps;
-            progress(step0 as f64 / total as f64);
         }
-        if total == 0 {
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("brazo map"),
-            });
-            encoder.copy_buffer_to_buffer(&lanes, 0, &readback, 0, state_bytes);
-            self.queue.submit(Some(encoder.finish()));
+    }
+
+    /// The share of the steps submitted (0–1).
+    pub fn progress(&self) -> f64 {
+        let total = self.kernel.total_steps.max(1);
+        self.step0.min(total) as f64 / total as f64
+    }
+
+    /// The outcomes, once the GPU has run every step and the state is read back (`None`
+    /// before: it does not wait; natively the caller polls the device).
+    ///
+    /// # Errors
+    /// The shader did not compile or a buffer is larger than the device allows (wgpu's
+    /// validation message), the device was lost, or the state could not be read back.
+    pub fn finish(&mut self, engine: &GpuEngine) -> Option<Result<Vec<LaneOutcome>, String>> {
+        if let Some(e) = lock(&engine.errors).get(self.errors_before) {
+            return Some(Err(format!("the map's GPU kernel: {e}")));
         }
-        readback.map_async(wgpu::MapMode::Read, .., |_| {});
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| format!("the GPU: {e}"))?;
-        let out: Vec<f32> = {
-            let data = readback
-                .get_mapped_range(..)
-                .map_err(|e| format!("reading the map back: {e}"))?;
-            bytemuck::cast_slice(&data).to_vec()
+        if !cfg!(target_arch = "wasm32") {
+            // Natively the callbacks run in poll; the browser runs them itself.
+            let _polled = engine.device.poll(wgpu::PollType::Poll);
+        }
+        let mapped = lock(&self.mapped).take()?;
+        if let Err(e) = mapped {
+            return Some(Err(e));
+        }
+        let out: Vec<f32> = match self.readback.get_mapped_range(..) {
+            Ok(data) => bytemuck::cast_slice(&data)[..self.lanes_floats].to_vec(),
+            Err(e) => return Some(Err(format!("reading the map back: {e}"))),
         };
-        readback.unmap();
-        Ok(kernel.outcomes(&out))
+        self.readback.unmap();
+        Some(Ok(self.kernel.outcomes(&out)))
     }
 }
 
@@ -228,10 +332,11 @@ impl GpuEngine {
 ///
 /// # Errors
 /// As [`GpuEngine::run`].
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_points_on(
     engine: &GpuEngine,
     batch: &Batch,
-    kernel: &GpuKernel,
+    kernel: &Arc<GpuKernel>,
     base: &Scenario,
     axes: Axes,
     points: &[(f64, f64)],

@@ -37,6 +37,7 @@ fn compare(
     let batch = batch_for(&sc).unwrap();
     let kernel = batch
         .gpu_kernel()
+        .map(std::sync::Arc::new)
         .unwrap_or_else(|e| panic!("{preset}: no GPU form: {e}"));
     let cpu = cpu_points(&batch, &sc, Axes::default(), &points);
     let on_gpu = run_points_on(gpu, &batch, &kernel, &sc, Axes::default(), &points, |_| {})
