@@ -152,6 +152,26 @@ async function main() {
     console.log(`the 17 × 17 map of 3 s: digest ${digest} in ${((Date.now() - smallStart) / 1000).toFixed(1)} s `
       + `(tests/golden/map_digest.txt: ${wantDigest})`);
     check(digest === wantDigest, "the browser's map cells equal the native engines' bit for bit");
+    cpuClasses = await page.evaluate(() => window.brazo_handle.roa_classes());
+    // Asked for the GPU where the browser offers no WebGPU (this page: WebGL2 only), the map
+    // says why and runs on the CPU: the same cells.
+    await page.evaluate(() => window.brazo_handle.set_roa_gpu(true));
+    const noGpuStart = Date.now();
+    let noGpuDigest = "";
+    // The new map (the GPU asked for) starts at the next frame: wait for its word on the GPU.
+    while (!(await page.evaluate(() => window.brazo_handle.roa_engine())).includes("(GPU: ")
+      && Date.now() - noGpuStart < 30000) {
+      await page.waitForTimeout(250);
+    }
+    while (!noGpuDigest.startsWith("17x17 ") && Date.now() - noGpuStart < 120000) {
+      await page.waitForTimeout(500);
+      noGpuDigest = await page.evaluate(() => window.brazo_handle.roa_cells_digest());
+    }
+    const noGpuEngine = await page.evaluate(() => window.brazo_handle.roa_engine());
+    console.log(`the map asked for the GPU without WebGPU: ${noGpuEngine}`);
+    check(noGpuEngine.includes("(GPU: ") && noGpuDigest.replace("17x17 ", "") === wantDigest,
+      "without WebGPU the map says why and runs on the CPU (the same cells)");
+    await page.evaluate(() => window.brazo_handle.set_roa_gpu(false));
     await page.evaluate(() => window.brazo_handle.set_roa_open(false));
 
     // Drag the first gain's slider (its rect comes from the app's test hook).
@@ -429,9 +449,52 @@ async function main() {
 
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));
+    await browser.close();
+    browser = null;
+    await gpuMap(url);
   } finally {
     if (browser) await browser.close();
     server.kill();
+  }
+}
+
+let cpuClasses = "";
+
+// The map on the GPU in a browser with WebGPU (Chromium's SwiftShader adapter): the same
+// 17 × 17 map of 3 s as above, its cells in the CPU map's classes (f32, not bit for bit).
+async function gpuMap(url) {
+  const context = await launch("brazo-chromium-webgpu", { width: 1280, height: 800 }, ["--enable-unsafe-webgpu"]);
+  try {
+    const page = context.pages()[0] || await context.newPage();
+    await page.goto(url);
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined
+      || document.getElementById("crash").style.display === "block", null, { timeout: 60000 });
+    const adapter = await page.evaluate(async () => {
+      const a = navigator.gpu && await navigator.gpu.requestAdapter();
+      return a ? `${a.info.vendor} ${a.info.architecture}` : "none";
+    });
+    await page.evaluate(() => {
+      window.brazo_handle.set_roa_settings(4, 3.0, true);
+      window.brazo_handle.set_roa_gpu(true);
+      window.brazo_handle.set_roa_open(true);
+    });
+    const start = Date.now();
+    let progress = 0;
+    while (progress < 1 && Date.now() - start < 150000) {
+      await page.waitForTimeout(1000);
+      progress = await page.evaluate(() => window.brazo_handle.roa_progress());
+    }
+    const engine = await page.evaluate(() => window.brazo_handle.roa_engine());
+    const classes = await page.evaluate(() => window.brazo_handle.roa_classes());
+    const same = [...classes].filter((c, i) => c === cpuClasses[i]).length;
+    console.log(`the map on WebGPU (adapter ${adapter}): ${(100 * progress).toFixed(1)} % in `
+      + `${((Date.now() - start) / 1000).toFixed(1)} s (${engine}); ${same} of ${cpuClasses.length} cells in the CPU's class`);
+    await page.screenshot({ path: path.join(outDir, "e2e-roa-gpu.png") });
+    check(engine.startsWith("GPU, "), "with WebGPU the map runs on the GPU");
+    check(progress >= 1 && cpuClasses.length === 289 && same * 100 >= 99 * 289,
+      "the GPU map's cells are in the CPU map's classes (at least 99 %)");
+  } finally {
+    await context.close();
   }
 }
 

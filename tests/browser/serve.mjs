@@ -46,13 +46,13 @@ export async function serve(dist) {
 }
 
 /// Headless Chromium at `viewport`, with a fresh profile named after `name`.
-export function launch(name, viewport) {
+export function launch(name, viewport, extraArgs = []) {
   return chromium.launchPersistentContext(mkdtempSync(path.join(tmpdir(), `${name}-`)), {
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     headless: true,
     viewport,
     args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
-      "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+      "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", ...extraArgs],
   });
 }
 

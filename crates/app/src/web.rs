@@ -348,10 +348,46 @@ impl WebHandle {
                     horizon_s: (horizon_s > 0.0).then_some(horizon_s),
                     basin: !exact,
                     tolerance_s: None,
-                    gpu: false,
+                    gpu: roa.settings.gpu,
                 };
             }
         }
+    }
+
+    /// Test hook: the map runs on the GPU (WebGPU) or on the CPU; it computes anew.
+    #[wasm_bindgen]
+    pub fn set_roa_gpu(&self, gpu: bool) {
+        if let Some(mut app) = self.runner.app_mut::<BrazoApp>() {
+            if let Some(ctx) = &app.egui_ctx {
+                ctx.request_repaint();
+            }
+            if let Some(roa) = app.tools.get_mut::<crate::roa::RoaUi>() {
+                roa.settings.gpu = gpu;
+            }
+        }
+    }
+
+    /// Test hook: the map's cells' classes, one letter a cell (row-major): `S` settled, `N`
+    /// not settled, `D` diverged, `?` not known yet.
+    #[wasm_bindgen]
+    pub fn roa_classes(&self) -> String {
+        self.runner
+            .app_mut::<BrazoApp>()
+            .and_then(|app| {
+                let roa = app.tools.get::<crate::roa::RoaUi>()?;
+                Some(
+                    roa.cells()
+                        .iter()
+                        .map(|c| match c.as_ref().map(brazo_sim::map::Class::of) {
+                            Some(brazo_sim::map::Class::Settled) => 'S',
+                            Some(brazo_sim::map::Class::NotSettled) => 'N',
+                            Some(brazo_sim::map::Class::Diverged) => 'D',
+                            None => '?',
+                        })
+                        .collect(),
+                )
+            })
+            .unwrap_or_default()
     }
 
     /// Test hook (the map bench): whether the Web Workers run the map on the batch engine or

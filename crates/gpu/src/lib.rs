@@ -10,9 +10,14 @@
 //! the CPU engine.
 
 use brazo_sim::batch::gpu::GpuKernel;
-use brazo_sim::batch::{Batch, LaneOutcome};
-use brazo_sim::sweep::{cells_of_starts, point_scenario_on, Axes, SweepCell};
-use brazo_sim::Scenario;
+use brazo_sim::batch::LaneOutcome;
+#[cfg(not(target_arch = "wasm32"))]
+use brazo_sim::{
+    batch::Batch,
+    sweep::{cells_of_starts, point_scenario_on, Axes, SweepCell},
+    Scenario,
+};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt as _;
 
@@ -45,6 +50,9 @@ impl GpuEngine {
     /// # Errors
     /// As [`GpuEngine::new`].
     pub async fn new_async() -> Result<Self, String> {
+        if cfg!(target_arch = "wasm32") && !wgpu::util::is_browser_webgpu_supported().await {
+            return Err("this browser offers no WebGPU (WebGL2 has no compute)".into());
+        }
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         if cfg!(target_arch = "wasm32") {
             // Compute needs WebGPU: WebGL2 has none.
@@ -106,7 +114,13 @@ impl GpuEngine {
 
     /// The adapter, as the map names it: "NAME (BACKEND)".
     pub fn adapter(&self) -> String {
-        format!("{} ({:?})", self.info.name, self.info.backend)
+        // A browser's WebGPU may keep the adapter's name to itself.
+        let name = if self.info.name.is_empty() {
+            "unnamed adapter"
+        } else {
+            &self.info.name
+        };
+        format!("{name} ({:?})", self.info.backend)
     }
 
     /// Runs every start `(q, q̇)` of `kernel`'s scenario to its end, waiting for the GPU
@@ -211,6 +225,7 @@ impl GpuEngine {
             copied: false,
             mapped: Arc::new(Mutex::new(None)),
             errors_before: self.errors(),
+            in_flight: Arc::new(AtomicU32::new(0)),
         }
     }
 
@@ -243,15 +258,20 @@ pub struct GpuRun {
     mapped: Arc<Mutex<Option<Result<(), String>>>>,
     /// The device's error count when this run began: a later one is this run's.
     errors_before: usize,
+    /// Submissions the GPU has not finished.
+    in_flight: Arc<AtomicU32>,
 }
+
+/// Submissions a run keeps queued at most (the browser's frames stay free of a long queue).
+const MAX_IN_FLIGHT: u32 = 2;
 
 impl GpuRun {
     /// Submits up to `dispatches` more dispatches of [`STEPS_PER_DISPATCH`] steps (after the
-    /// last, the copy back and its mapping). Returns at once.
+    /// last, the copy back and its mapping), while fewer than two are queued. Returns at once.
     pub fn advance(&mut self, engine: &GpuEngine, dispatches: u32) {
         let total = self.kernel.total_steps;
         for _ in 0..dispatches {
-            if self.copied {
+            if self.copied || self.in_flight.load(Ordering::Acquire) >= MAX_IN_FLIGHT {
                 return;
             }
             let mut encoder =
@@ -284,6 +304,11 @@ impl GpuRun {
                 encoder.copy_buffer_to_buffer(&self.lanes, 0, &self.readback, 0, self.state_bytes);
             }
             engine.queue.submit(Some(encoder.finish()));
+            self.in_flight.fetch_add(1, Ordering::AcqRel);
+            let in_flight = self.in_flight.clone();
+            engine.queue.on_submitted_work_done(move || {
+                in_flight.fetch_sub(1, Ordering::AcqRel);
+            });
             if last {
                 let mapped = self.mapped.clone();
                 self.readback.map_async(wgpu::MapMode::Read, .., move |r| {

@@ -428,8 +428,11 @@ fn operands(n: Node) -> Vec<u32> {
 /// The helper functions the emitted code calls (`inf_f32`, `nan_f32`, `tanh_f32`,
 /// `ln_1p_f32`), to be pasted once into the shader.
 pub const PRELUDE: &str = r"
-fn inf_f32() -> f32 { return bitcast<f32>(0x7f800000u); }
-fn nan_f32() -> f32 { return bitcast<f32>(0x7fc00000u); }
+// Through private variables: a constant expression may not be inf or NaN (Tint refuses it).
+var<private> INF_BITS: u32 = 0x7f800000u;
+var<private> NAN_BITS: u32 = 0x7fc00000u;
+fn inf_f32() -> f32 { return bitcast<f32>(INF_BITS); }
+fn nan_f32() -> f32 { return bitcast<f32>(NAN_BITS); }
 fn finite_f32(x: f32) -> bool { return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u; }
 // tanh that saturates instead of giving inf / inf for large |x|.
 fn tanh_f32(x: f32) -> f32 {

@@ -10,6 +10,7 @@ use brazo_sim::sweep::{point_scenario_on, Axes, SweepCell};
 use brazo_sim::{Scenario, Session};
 use web_time::{Duration, Instant};
 
+use super::gpu::{Gpu, GpuLevel, GpuState};
 use crate::jobs::{Jobs, RunsOn, Work};
 use crate::workers::{Answer, Remote};
 
@@ -24,7 +25,7 @@ pub struct MapSpec {
     pub axes: Axes,
     pub finest: u32,
     pub refinement: Refinement,
-    /// Run the points on the GPU where it can ([`gpu_for`]).
+    /// Run the points on the GPU where it can ([`super::gpu`]).
     pub gpu: bool,
 }
 
@@ -63,9 +64,13 @@ pub struct Job {
     run_share: f64,
     /// The batch engine for the base scenario, natively where it applies.
     batch: Option<Arc<brazo_sim::batch::Batch>>,
-    /// The GPU and the kernel where the spec asks for it and it runs the scenario; why not
-    /// where it does not (the CPU runs the map).
-    gpu: Result<Gpu, String>,
+    /// The GPU where the spec asks for it and it runs the scenario; why not where it does
+    /// not (the CPU runs the map).
+    gpu: GpuState,
+    /// The browser's level in progress on the GPU.
+    gpu_level: Option<(GpuLevel, MapWork)>,
+    /// A level waiting for the browser's adapter.
+    waiting: Option<MapWork>,
     /// The base scenario in TOML, for Web Workers (in the browser).
     base_toml: Option<String>,
     pub started: Instant,
@@ -94,33 +99,6 @@ struct MapWork {
     gpu_failure: Mutex<Option<String>>,
 }
 
-/// A GPU that runs the map, and the scenario's kernel.
-#[derive(Clone)]
-struct Gpu {
-    engine: Arc<brazo_gpu::GpuEngine>,
-    kernel: Arc<brazo_sim::batch::gpu::GpuKernel>,
-}
-
-/// The GPU (made once, natively) and `batch`'s kernel, or why not.
-fn gpu_for(batch: Option<&brazo_sim::batch::Batch>) -> Result<Gpu, String> {
-    if cfg!(target_arch = "wasm32") {
-        return Err("not in the browser yet".into());
-    }
-    static ENGINE: std::sync::OnceLock<Result<Arc<brazo_gpu::GpuEngine>, String>> =
-        std::sync::OnceLock::new();
-    let batch = batch.ok_or("the batch engine does not run this scenario")?;
-    let kernel = batch
-        .gpu_kernel()
-        .map_err(|e| format!("no GPU form: {e}"))?;
-    let engine = ENGINE
-        .get_or_init(|| brazo_gpu::GpuEngine::new().map(Arc::new))
-        .clone()?;
-    Ok(Gpu {
-        engine,
-        kernel: Arc::new(kernel),
-    })
-}
-
 /// A task begun on the frame's thread: its next start and that start's run, if begun.
 struct MapTask {
     task: usize,
@@ -129,6 +107,30 @@ struct MapTask {
 }
 
 impl MapWork {
+    /// Natively: the points on the GPU, waiting for it (`None`: no GPU, or it failed and
+    /// said why in `gpu_failure`).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn on_gpu(&self, points: &[(f64, f64)]) -> Option<Vec<SweepCell>> {
+        let g = self.gpu.as_ref()?;
+        brazo_gpu::run_points_on(
+            &g.engine,
+            &g.batch,
+            &g.kernel,
+            &self.base,
+            self.axes,
+            points,
+            |_| {},
+        )
+        .map_err(|e| *lock(&self.gpu_failure) = Some(e))
+        .ok()
+    }
+
+    /// In the browser the job drives the GPU ([`GpuLevel`]), not the tasks.
+    #[cfg(target_arch = "wasm32")]
+    fn on_gpu(&self, _points: &[(f64, f64)]) -> Option<Vec<SweepCell>> {
+        None
+    }
+
     fn store(&self, at: (usize, usize), cell: SweepCell) {
         lock(&self.cells)[at.0 * self.n + at.1] = Some(cell);
         self.done.fetch_add(1, Ordering::Relaxed);
@@ -168,20 +170,7 @@ impl Work for MapWork {
     fn run(&self, t: usize, cancel: &AtomicBool) -> bool {
         let task = self.task(t);
         let points: Vec<(f64, f64)> = task.iter().map(|&p| self.angles(p)).collect();
-        let on_gpu = match (&self.gpu, &self.batch) {
-            (Some(g), Some(b)) => brazo_gpu::run_points_on(
-                &g.engine,
-                b,
-                &g.kernel,
-                &self.base,
-                self.axes,
-                &points,
-                |_| {},
-            )
-            .map_err(|e| *lock(&self.gpu_failure) = Some(e))
-            .ok(),
-            _ => None,
-        };
+        let on_gpu = self.on_gpu(&points);
         let result = match (on_gpu, &self.batch) {
             (Some(cells), _) => cells,
             (None, Some(b)) if self.gpu.is_some() => points
@@ -350,11 +339,7 @@ impl Job {
         } else {
             brazo_sim::sweep::batch_for(&spec.base).ok().map(Arc::new)
         };
-        let gpu = if spec.gpu {
-            gpu_for(batch.as_deref())
-        } else {
-            Err(String::new())
-        };
+        let gpu = GpuState::new(spec.gpu, &spec.base);
         let base_toml = if cfg!(target_arch = "wasm32") {
             spec.base.to_toml_string().ok()
         } else {
@@ -371,6 +356,8 @@ impl Job {
             run_share: 0.5,
             batch,
             gpu,
+            gpu_level: None,
+            waiting: None,
             base_toml,
             started: Instant::now(),
             finished_at: None,
@@ -386,6 +373,16 @@ impl Job {
     /// What computes the level in progress (the first level's engine stays named when the
     /// map is done).
     fn note_engine(&mut self) {
+        if self.waiting.is_some() {
+            self.engine = "GPU: waiting for the browser's WebGPU adapter".into();
+            return;
+        }
+        if self.gpu_level.is_some() {
+            if let Some(g) = self.gpu.ready() {
+                self.engine = format!("GPU, {}, f32 (WebGPU)", g.engine.adapter());
+            }
+            return;
+        }
         let Some(jobs) = &self.jobs else { return };
         let runs_on = jobs.runs_on();
         let gpu_gave_up = lock(&jobs.work.gpu_failure).is_some() && !self.engine.contains("(GPU: ");
@@ -395,14 +392,16 @@ impl Job {
         self.noted = Some(runs_on);
         let batched = self.batch.is_some();
         let gpu_failure = lock(&jobs.work.gpu_failure).clone();
-        if let (Ok(g), None) = (&self.gpu, &gpu_failure) {
-            self.engine = format!("GPU, {}, f32", g.engine.adapter());
-            return;
+        if let (true, None) = (jobs.work.gpu.is_some(), &gpu_failure) {
+            if let Some(g) = self.gpu.ready() {
+                self.engine = format!("GPU, {}, f32", g.engine.adapter());
+                return;
+            }
         }
         // The GPU asked for and not running: why, after the CPU engine's name.
-        let why = match (&self.gpu, gpu_failure) {
+        let why = match (self.gpu.why_not(), gpu_failure) {
             (_, Some(e)) => format!(" (GPU: {e})"),
-            (Err(e), None) if !e.is_empty() => format!(" (GPU: {e})"),
+            (Some(e), None) => format!(" (GPU: {e})"),
             _ => String::new(),
         };
         // The lanes' instruction set: AVX-512 / AVX2 / baseline natively, simd128 in wasm (the
@@ -453,15 +452,73 @@ impl Job {
                     cells: self.cells.clone(),
                     done: AtomicUsize::new(0),
                     batch: self.batch.clone(),
-                    gpu: self.gpu.as_ref().ok().cloned(),
+                    // Natively a worker thread runs the level on the GPU, waiting for it.
+                    gpu: if cfg!(target_arch = "wasm32") {
+                        None
+                    } else {
+                        self.gpu.ready().cloned()
+                    },
                     gpu_failure: Mutex::new(None),
                 };
-                self.jobs = Some(Jobs::start(work, "brazo-roa"));
+                self.launch(work);
                 return;
             }
             self.level += 1;
         }
         self.jobs = None;
+    }
+
+    /// Starts a level's work: in the browser on the GPU where it is ready (or waits for its
+    /// adapter), else on the job engine.
+    fn launch(&mut self, work: MapWork) {
+        self.jobs = None;
+        if cfg!(target_arch = "wasm32") {
+            if self.gpu.pending() {
+                self.waiting = Some(work);
+                return;
+            }
+            if let Some(g) = self.gpu.ready() {
+                let points = work.order.iter().map(|&p| work.angles(p)).collect();
+                self.gpu_level = Some((GpuLevel::start(g, &work.base, work.axes, points), work));
+                return;
+            }
+        }
+        self.jobs = Some(Jobs::start(work, "brazo-roa"));
+    }
+
+    /// The browser's GPU: its adapter taken when it comes, a level's dispatches submitted,
+    /// its cells stored when read back (or, where the GPU failed, the level handed to the
+    /// CPU).
+    fn poll_gpu(&mut self) {
+        self.gpu.poll();
+        if !self.gpu.pending() {
+            if let Some(work) = self.waiting.take() {
+                self.launch(work);
+            }
+        }
+        let Some((level, work)) = &mut self.gpu_level else {
+            return;
+        };
+        let Some(gpu) = self.gpu.ready() else { return };
+        match level.poll(gpu) {
+            None => {}
+            Some(Ok(cells)) => {
+                for (&at, cell) in work.order.iter().zip(cells) {
+                    work.store(at, cell);
+                }
+                self.computed_before += work.order.len();
+                self.gpu_level = None;
+                self.level += 1;
+                self.start_level();
+            }
+            Some(Err(e)) => {
+                self.gpu = GpuState::Off(e);
+                if let Some((_, work)) = self.gpu_level.take() {
+                    self.jobs = Some(Jobs::start(work, "brazo-roa"));
+                }
+                self.noted = None;
+            }
+        }
     }
 
     /// Called every frame: moves on to the next level when one is done; in the browser (or
@@ -470,6 +527,7 @@ impl Job {
         if self.cancelled {
             return;
         }
+        self.poll_gpu();
         if let Some(jobs) = &mut self.jobs {
             if jobs.work.done.load(Ordering::Relaxed) < jobs.work.order.len() {
                 jobs.poll(budget);
@@ -492,12 +550,19 @@ impl Job {
         if let Some(jobs) = &self.jobs {
             jobs.cancel();
         }
+        self.gpu_level = None;
+        self.waiting = None;
         self.cancelled = true;
     }
 
     /// The points run so far.
     pub fn computed(&self) -> usize {
+        let on_gpu = self.gpu_level.as_ref().map_or(0, |(level, work)| {
+            // Stored when read back: the steps submitted say how far it is.
+            ((level.progress() * work.order.len() as f64) as usize).min(work.order.len() - 1)
+        });
         self.computed_before
+            + on_gpu
             + self
                 .jobs
                 .as_ref()

@@ -16,6 +16,7 @@
 //! start into the main views.
 
 mod draw;
+mod gpu;
 mod job;
 
 use brazo_sim::map::{self, points_per_axis, Refinement};
@@ -410,13 +411,11 @@ fn settings_ui(ui: &mut Ui, s: &mut MapSettings, mark: &mut bool, scenario_s: f6
             );
         ui.radio_value(&mut s.basin, false, "exact")
             .on_hover_text("run every point");
-        if cfg!(not(target_arch = "wasm32")) {
-            ui.checkbox(&mut s.gpu, "GPU").on_hover_text(
-                "run the points on the GPU (f32: the CPU's classes, settling times within 1 %); \
-                 where there is no adapter or the scenario has no GPU form, the map says why \
-                 and runs on the CPU",
-            );
-        }
+        ui.checkbox(&mut s.gpu, "GPU").on_hover_text(
+            "run the points on the GPU (f32: the CPU's classes, settling times within 1 %; \
+             WebGPU in a browser); where there is no adapter with compute or the scenario \
+             has no GPU form, the map says why and runs on the CPU",
+        );
         if s.basin {
             let horizon = s.horizon_s.unwrap_or(scenario_s);
             let mut tol = s.tolerance_s.unwrap_or(0.02 * horizon);
