@@ -25,10 +25,14 @@ fn compare(
     preset: &str,
     level: u32,
     horizon_s: f64,
+    step_s: Option<f64>,
 ) -> (usize, Vec<String>, String) {
     let mut sc = Scenario::from_toml_str(brazo_sim::presets::preset(preset).unwrap()).unwrap();
     if horizon_s > 0.0 {
         sc.duration_s = horizon_s;
+    }
+    if let Some(h) = step_s {
+        sc.integrator.step_s = h;
     }
     let n = points_per_axis(level);
     let points: Vec<(f64, f64)> = (0..n * n)
@@ -73,8 +77,12 @@ fn disagreement(c: &SweepCell, g: &SweepCell, period_s: f64) -> Option<String> {
 }
 
 fn check(preset: &str, level: u32, horizon_s: f64) {
+    check_at(preset, level, horizon_s, None);
+}
+
+fn check_at(preset: &str, level: u32, horizon_s: f64, step_s: Option<f64>) -> String {
     let gpu = engine();
-    let (cells, differ, classes) = compare(&gpu, preset, level, horizon_s);
+    let (cells, differ, classes) = compare(&gpu, preset, level, horizon_s, step_s);
     eprintln!(
         "{preset}: {} of {cells} cells disagree on {} ({classes})",
         differ.len(),
@@ -89,6 +97,7 @@ fn check(preset: &str, level: u32, horizon_s: f64) {
         differ.len(),
         differ.join("\n")
     );
+    classes
 }
 
 /// Every map a test computes: 17 × 17 starts over ±180°, the horizon short enough for
@@ -118,4 +127,23 @@ gpu_map! {
     cicese2_computed_torque: "cicese2_computed_torque", 0.0;
     users_law_sliding_sat: "custom_sliding_sat", 0.0;
     users_law_ctrl23: "custom_ctrl23", 0.0;
+}
+
+/// Near RK4's stability limit (law (19) at 0.55 ms, its preset's step ×2.75) half the
+/// starts settle and the rest are still moving after 10 s; at 0.65 ms nearly every start
+/// diverges — the divergence checks on the GPU find the same ones. (Between the two, at
+/// 0.6 ms, which starts diverge is chaotic: 35 of 289 cells are diverged on one engine and
+/// not settled on the other, both ways; `f32` does not decide that edge as `f64` does.)
+#[test]
+fn near_rk4s_stability_limit_the_gpu_finds_the_cpus_classes() {
+    let mixed = check_at("seed000_ic_sweep_ctrl19", 4, 10.0, Some(5.5e-4));
+    assert!(
+        !mixed.contains(" 0 settled") && !mixed.contains(" 0 not settled"),
+        "the map should hold settled and unsettled starts: {mixed}"
+    );
+    let diverging = check_at("seed000_ic_sweep_ctrl19", 4, 10.0, Some(6.5e-4));
+    assert!(
+        !diverging.contains(" 0 diverged"),
+        "the map should hold diverging starts: {diverging}"
+    );
 }
