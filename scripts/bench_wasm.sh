@@ -3,12 +3,18 @@
 # natively (release) and for wasm32-wasip1 with the web build's profile (`wasm-release`: "z"
 # for everything but the per-package overrides of Cargo.toml; the target features of
 # web/build.sh's WEB_RUSTFLAGS) — there as the `brazo-web-bench` crate (crates/web-bench), so
-# that it is linked as the web app is: fat LTO whose final pass runs at "z" — runs both (the wasm under Node's WASI) and prints, per law,
+# that it is linked as the web app is: brazo-sim at 3 inside a crate at "z" — runs both (the wasm under Node's WASI) and prints, per law,
 # native steps/s, wasm steps/s and their ratio. Each measurement is repeated (native and wasm
 # alternating) and the best kept, against noise from other work on the machine. The final
 # `q[0]` bits of every run must agree across builds (the same work was done).
 #
 #   bash scripts/bench_wasm.sh [--all] [--chromium] [--hand] [--reps R] [--steps N]
+#   bash scripts/bench_wasm.sh --lanes [PRESET]
+#
+# --lanes instead measures the batch engine's lanes: brazo-sim's `batch_lanes` example natively
+# (AVX-512 / AVX2 against its baseline copy) and as the web build builds it for wasm32-wasip1
+# under Node (simd128 against its plain-f64 copy), each copy against its baseline in the same
+# run, the outcomes of both copies equal bit for bit.
 #
 # --hand also runs the steps bench's hand-written loop (the example's --hand) in every build:
 # rows hand/<law>, the part of the gap that is the wasm engine's own (V8's code for the same
@@ -27,12 +33,16 @@ source scripts/machine.sh
 
 reps=3
 steps=()
+lanes=0
+lanes_args=()
 all=0
 chromium=0
 hand=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --all) all=1 ;;
+    --lanes) lanes=1 ;;
+    [a-z]*) lanes_args+=("$1") ;;
     --chromium) chromium=1 ;;
     --hand) hand=1 ;;
     --reps) reps="$2"; shift ;;
@@ -64,6 +74,24 @@ target_dir="${CARGO_TARGET_DIR:-target}"
 out="$target_dir/bench_wasm"
 mkdir -p "$out"
 
+if [ "$lanes" = 1 ]; then
+  cargo build --quiet --release -p brazo-sim --example batch_lanes
+  RUSTFLAGS="$WEB_RUSTFLAGS" cargo build --quiet --profile wasm-release -p brazo-web-bench \
+    --bin batch_lanes_web --target wasm32-wasip1
+  echo "== native"
+  "$target_dir/release/examples/batch_lanes" "${lanes_args[@]}" --reps "$reps"
+  echo "== wasm (web build's profile, Node $(node --version))"
+  node --no-warnings --input-type=module -e '
+import { readFile } from "node:fs/promises";
+import { WASI } from "node:wasi";
+const [wasm, ...args] = process.argv.slice(1);
+const wasi = new WASI({ version: "preview1", args: [wasm, ...args], env: {}, preopens: {}, returnOnExit: true });
+const module = await WebAssembly.compile(await readFile(wasm));
+process.exitCode = wasi.start(await WebAssembly.instantiate(module, wasi.getImportObject()));
+' "$target_dir/wasm32-wasip1/wasm-release/batch_lanes_web.wasm" "${lanes_args[@]}" --reps "$reps"
+  exit 0
+fi
+
 # Variants: name|cargo profile|RUSTFLAGS|extra --config. Profiles other than wasm-release are
 # defined here (inheriting it), so every variant keeps its own build directory.
 z_cfg=()
@@ -94,7 +122,7 @@ for v in "${variants[@]}"; do
   fi
   echo "bench_wasm: building wasm32-wasip1 '$name' (profile $profile, RUSTFLAGS='$flags'${zflag:+, opt-level z for every package})"
   # The example as crates/web-bench builds it: like the web app, a crate at the profile's
-  # opt-level links brazo-sim with fat LTO, whose last pass runs at the linking crate's level.
+  # opt-level links brazo-sim (with LTO, the last pass would run at the linking crate's level).
   RUSTFLAGS="$flags" cargo build --quiet "${args[@]}" -p brazo-web-bench --bin steps_per_law_web --target wasm32-wasip1
   cp "$target_dir/wasm32-wasip1/$profile/steps_per_law_web.wasm" "$out/$name.wasm"
   names+=("$name")
@@ -176,7 +204,7 @@ echo
 echo "build settings: $(rustc --version); node $(node --version) (name@chromium: $( [ "$chromium" = 1 ] && chromium --version 2>/dev/null | head -1 || echo not run))"
 machine_line
 echo "  native: --release (opt-level 3, thin-local LTO defaults), x86_64"
-echo "  web:    --profile wasm-release --target wasm32-wasip1 (opt-level \"z\", lto, codegen-units 1, panic abort;"
+echo "  web:    --profile wasm-release --target wasm32-wasip1 (opt-level \"z\", no lto, codegen-units 1, panic abort;"
 echo "          per-package opt-level 3: $(grep -o 'profile\.wasm-release\.package\.[a-z_-]*' Cargo.toml | sed 's/.*\.//' | paste -sd, -)); RUSTFLAGS='$WEB_RUSTFLAGS'"
 [ "$all" = 1 ] && echo "  z: opt-level \"z\" for every package; overrides: as web; +simd128: RUSTFLAGS='$simd'"
 echo "  best of $reps runs each, native and wasm alternating; build ${built} s, total $((SECONDS - start)) s"

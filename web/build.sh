@@ -8,7 +8,8 @@ DIST="$ROOT/web/dist"
 # Target features of the web build; scripts/bench_wasm.sh builds the simulation with the same.
 # simd128 as a target feature of the whole build was measured not to speed up the scalar
 # simulation under V8 (TOOLCHAIN.md, 2026-12-15): off. The batch engine enables it for its own
-# lane loops (brazo_sim::batch, `isa!(simd128)`: 1.3-1.9x its plain-f64 copy, same bits).
+# lane loops (brazo_sim::batch, `isa!(simd128)`: 1.55-1.74x its plain-f64 copy in this build,
+# the same bits; Cargo.toml's wasm-release profile says why it has no LTO).
 WEB_RUSTFLAGS=""
 if [ -n "$WEB_RUSTFLAGS" ]; then
   export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$WEB_RUSTFLAGS"

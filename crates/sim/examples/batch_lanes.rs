@@ -1,6 +1,7 @@
 //! The batch engine's best instruction set against its baseline copy, the same starts, the
 //! same run: natively (AVX-512 / AVX2 against SSE2) and in wasm (`simd128` against plain
-//! `f64`, built for wasm32-wasip1 and run under Node by `scripts/bench_wasm.sh --lanes`).
+//! `f64`, built as the web build builds it for wasm32-wasip1 and run under Node by
+//! `scripts/bench_wasm.sh --lanes [PRESET]`).
 //! The outcomes of both copies must be equal bit for bit (it exits non-zero when not).
 //!
 //! ```text
