@@ -411,11 +411,7 @@ fn settings_ui(ui: &mut Ui, s: &mut MapSettings, mark: &mut bool, scenario_s: f6
             );
         ui.radio_value(&mut s.basin, false, "exact")
             .on_hover_text("run every point");
-        ui.checkbox(&mut s.gpu, "GPU").on_hover_text(
-            "run the points on the GPU (f32: the CPU's classes, settling times within 1 %; \
-             WebGPU in a browser); where there is no adapter with compute or the scenario \
-             has no GPU form, the map says why and runs on the CPU",
-        );
+
         if s.basin {
             let horizon = s.horizon_s.unwrap_or(scenario_s);
             let mut tol = s.tolerance_s.unwrap_or(0.02 * horizon);
@@ -437,6 +433,16 @@ fn settings_ui(ui: &mut Ui, s: &mut MapSettings, mark: &mut bool, scenario_s: f6
             ui.checkbox(mark, "mark interpolated")
                 .on_hover_text("draw the cells not run dimmed");
         }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Run on:");
+        ui.radio_value(&mut s.gpu, false, "CPU")
+            .on_hover_text("the batch engine's SIMD lanes (the scalar engine's cells bit for bit)");
+        ui.radio_value(&mut s.gpu, true, "GPU").on_hover_text(
+            "one start a GPU thread, in f32 (the CPU's classes, settling times within 1 %; \
+             WebGPU in a browser); where there is no adapter with compute or the scenario \
+             has no GPU form, the map says why and runs on the CPU",
+        );
     });
 }
 
