@@ -436,6 +436,67 @@ fn the_batch_engine_maps_what_the_scalar_one_maps() {
     assert!(err.contains("Dormand-Prince"), "{err}");
 }
 
+/// `--engine gpu` draws the CPU's map by class on the adapter it finds (lavapipe here) and
+/// names it; it refuses, saying why, a scenario with no GPU form and `--numerics fast`;
+/// `--engine cpu` is the batch engine's map byte for byte.
+#[test]
+fn the_gpu_engine_maps_the_cpus_classes_and_says_what_it_cannot_run() {
+    let scen = short_scenario("seed000_ic_sweep_ctrl23.toml", 1.0);
+    let mut maps = Vec::new();
+    for engine in ["cpu", "batch", "gpu"] {
+        let out = tmp(&format!("engine_{engine}_ctrl23.csv"));
+        let o = brazo()
+            .arg("sweep")
+            .arg(&scen)
+            .args(["--grid", "7", "--engine", engine, "--csv"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(o.status.success(), "{engine}: {err}");
+        if engine == "gpu" {
+            assert!(
+                err.contains("on the GPU (GPU, ") && err.contains("f32"),
+                "{err}"
+            );
+        }
+        maps.push(std::fs::read_to_string(&out).unwrap());
+    }
+    assert_eq!(
+        maps[0], maps[1],
+        "--engine cpu is not the batch engine's map"
+    );
+    let settled = |csv: &str| -> Vec<String> {
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(2).unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(
+        settled(&maps[0]),
+        settled(&maps[2]),
+        "the GPU's classes differ"
+    );
+    for (args, why) in [
+        (vec!["urdf_ur5_pd_gravity"], "tree algorithms"),
+        (vec!["seed003_pid_payload"], "[plant]"),
+        (
+            vec!["feeding_circle", "--numerics", "fast"],
+            "--numerics fast",
+        ),
+    ] {
+        let o = brazo()
+            .arg("sweep")
+            .args(&args)
+            .args(["--grid", "2", "--engine", "gpu"])
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(why), "{args:?}: {err}");
+    }
+}
+
 /// `--numerics fast` (the batch engine's fast sines and cosines) draws the same map as the exact
 /// one here, says so on stderr, and is refused with `--engine scalar`.
 #[test]
