@@ -9,6 +9,10 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp/brazo-xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 
 cargo test --workspace
+# brazo-sim's own unit tests (inside its modules, on private items): its lib has no test
+# harness in `cargo test --workspace` (a second opt-level-3 build of the crate each time), so
+# they run here, once.
+cargo test -p brazo-sim --lib
 # The web build, once: the determinism check runs every preset in its wasm, the browser test
 # drives the app it holds.
 bash web/build.sh
