@@ -442,26 +442,31 @@ fn the_batch_engine_maps_what_the_scalar_one_maps() {
 #[test]
 fn the_gpu_engine_maps_the_cpus_classes_and_says_what_it_cannot_run() {
     let scen = short_scenario("seed000_ic_sweep_ctrl23.toml", 1.0);
-    let mut maps = Vec::new();
-    for engine in ["cpu", "batch", "gpu"] {
-        let out = tmp(&format!("engine_{engine}_ctrl23.csv"));
-        let o = brazo()
-            .arg("sweep")
-            .arg(&scen)
-            .args(["--grid", "7", "--engine", engine, "--csv"])
-            .arg(&out)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr).to_string();
-        assert!(o.status.success(), "{engine}: {err}");
-        if engine == "gpu" {
-            assert!(
-                err.contains("on the GPU (GPU, ") && err.contains("f32"),
-                "{err}"
-            );
-        }
-        maps.push(std::fs::read_to_string(&out).unwrap());
-    }
+    let mut maps: Vec<String> = ["cpu", "batch"]
+        .iter()
+        .map(|e| {
+            sweep_csv(
+                &scen,
+                &format!("engine_{e}_ctrl23"),
+                &["--grid", "7", "--engine", e],
+            )
+        })
+        .collect();
+    let out = tmp("engine_gpu_ctrl23.csv");
+    let o = brazo()
+        .arg("sweep")
+        .arg(&scen)
+        .args(["--grid", "7", "--engine", "gpu", "--csv"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "gpu: {err}");
+    assert!(
+        err.contains("on the GPU (GPU, ") && err.contains("f32"),
+        "{err}"
+    );
+    maps.push(std::fs::read_to_string(&out).unwrap());
     assert_eq!(
         maps[0], maps[1],
         "--engine cpu is not the batch engine's map"

@@ -35,14 +35,18 @@ pub enum GpuState {
 }
 
 impl GpuState {
-    /// The GPU for `base`'s map where `wanted`.
-    pub fn new(wanted: bool, base: &Scenario) -> Self {
+    /// The GPU for `base`'s map where `wanted`; `batch`: its batch engine where the caller
+    /// has one (else it is built here).
+    pub fn new(wanted: bool, base: &Scenario, batch: Option<&Arc<Batch>>) -> Self {
         if !wanted {
             return Self::Off(String::new());
         }
-        let batch = match brazo_sim::sweep::batch_for(base) {
-            Ok(b) => Arc::new(b),
-            Err(e) => return Self::Off(e),
+        let batch = match batch {
+            Some(b) => b.clone(),
+            None => match brazo_sim::sweep::batch_for(base) {
+                Ok(b) => Arc::new(b),
+                Err(e) => return Self::Off(e),
+            },
         };
         let kernel = match batch.gpu_kernel() {
             Ok(k) => Arc::new(k),

@@ -339,7 +339,7 @@ impl Job {
         } else {
             brazo_sim::sweep::batch_for(&spec.base).ok().map(Arc::new)
         };
-        let gpu = GpuState::new(spec.gpu, &spec.base);
+        let gpu = GpuState::new(spec.gpu, &spec.base, batch.as_ref());
         let base_toml = if cfg!(target_arch = "wasm32") {
             spec.base.to_toml_string().ok()
         } else {
