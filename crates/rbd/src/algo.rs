@@ -122,11 +122,11 @@ impl Model {
     /// `g(q)` and the velocity product `C(q, q̇) q̇` in one RNEA sweep (no joint acceleration:
     /// each body's force splits into the gravity part `Iᵢ a₀` and the velocity part
     /// `Iᵢ cᵢ + vᵢ ×* Iᵢ vᵢ`, summed over subtrees apart).
-    pub fn gravity_and_velocity_product(
+    pub fn gravity_and_velocity_product<T: Real>(
         &self,
-        fr: &Frames<f64>,
-        dq: &[f64],
-    ) -> (Vec<f64>, Vec<f64>) {
+        fr: &Frames<T>,
+        dq: &[T],
+    ) -> (Vec<T>, Vec<T>) {
         let n = self.dof();
         let a0 = Motion {
             w: V3::zero(),
@@ -150,7 +150,7 @@ impl Model {
             v[i] = vi;
             a[i] = ai;
         }
-        let (mut g, mut vq) = (vec![0.0; n], vec![0.0; n]);
+        let (mut g, mut vq) = (vec![T::cst(0.0); n], vec![T::cst(0.0); n]);
         for i in (0..n).rev() {
             g[i] = fr.axis[i].dot(&fg[i]);
             vq[i] = fr.axis[i].dot(&fv[i]);
@@ -236,11 +236,12 @@ impl Model {
     /// `Iᶜ`, `Bᶜ` the subtree sums; `C_ij = 0` across branches.
     /// [`Model::coriolis_by_differentiation`] is the same matrix by another route (the tests
     /// hold the two together to rounding).
-    pub fn coriolis_from(&self, fr: &Frames<f64>, dq: &[f64]) -> Vec<f64> {
+    pub fn coriolis_from<T: Real>(&self, fr: &Frames<T>, dq: &[T]) -> Vec<T> {
         let n = self.dof();
-        let mut sdot = [[0.0; 6]; MAX_JOINTS];
-        let mut ic = [[[0.0; 6]; 6]; MAX_JOINTS];
-        let mut bc = [[[0.0; 6]; 6]; MAX_JOINTS];
+        let z = T::cst(0.0);
+        let mut sdot = [[z; 6]; MAX_JOINTS];
+        let mut ic = [[[z; 6]; 6]; MAX_JOINTS];
+        let mut bc = [[[z; 6]; 6]; MAX_JOINTS];
         let mut v = [Motion::zero(); MAX_JOINTS];
         for (i, j) in self.joints.iter().enumerate() {
             let vp = j.parent.map_or(Motion::zero(), |p| v[p]);
@@ -262,14 +263,14 @@ impl Model {
                 }
             }
         }
-        let mut c = vec![0.0; n * n];
+        let mut c = vec![z; n * n];
         for i in 0..n {
             let s = motion6(&fr.axis[i]);
             let a = mat6_vec(&ic[i], &sdot[i]);
             let b = mat6_vec(&bc[i], &s);
-            let f1: [f64; 6] = std::array::from_fn(|r| a[r] + b[r]);
+            let f1: [T; 6] = std::array::from_fn(|r| a[r] + b[r]);
             let f2 = mat6_vec(&ic[i], &s);
-            let f3: [f64; 6] = std::array::from_fn(|k| (0..6).map(|r| bc[i][r][k] * s[r]).sum());
+            let f3: [T; 6] = std::array::from_fn(|k| sum((0..6).map(|r| bc[i][r][k] * s[r])));
             c[i * n + i] = dot6(&s, &f1);
             let mut up = self.joints[i].parent;
             while let Some(j) = up {
@@ -438,19 +439,20 @@ impl Model {
     }
 }
 
-fn motion6(m: &Motion<f64>) -> [f64; 6] {
+fn motion6<T: Real>(m: &Motion<T>) -> [T; 6] {
     [m.w.0[0], m.w.0[1], m.w.0[2], m.v.0[0], m.v.0[1], m.v.0[2]]
 }
 
-fn force6(f: &Force<f64>) -> [f64; 6] {
+fn force6<T: Real>(f: &Force<T>) -> [T; 6] {
     [f.n.0[0], f.n.0[1], f.n.0[2], f.f.0[0], f.f.0[1], f.f.0[2]]
 }
 
 /// A body's `B = ½ (X + Xᵀ + (I v) ×̄*)` with `X = v ×* I` (`−I v× = Xᵀ`, `I` symmetric),
 /// given `I` as a matrix, `v` and the momentum `h = I v` (see [`Model::coriolis_from`]).
-fn body_coriolis(i6: &[[f64; 6]; 6], v: &Motion<f64>, h: &Force<f64>) -> [[f64; 6]; 6] {
+fn body_coriolis<T: Real>(i6: &[[T; 6]; 6], v: &Motion<T>, h: &Force<T>) -> [[T; 6]; 6] {
     // X's columns: v ×* (I's columns).
-    let mut x = [[0.0; 6]; 6];
+    let z = T::cst(0.0);
+    let mut x = [[z; 6]; 6];
     for c in 0..6 {
         let col = Force {
             n: V3([i6[0][c], i6[1][c], i6[2][c]]),
@@ -464,28 +466,33 @@ fn body_coriolis(i6: &[[f64; 6]; 6], v: &Motion<f64>, h: &Force<f64>) -> [[f64; 
     // (h ×̄*) u = u ×* h = (ω × n + ν × f, ω × f) = [[−[n]×, −[f]×], [−[f]×, 0]] (ω; ν).
     let [nx, ny, nz] = h.n.0;
     let [fx, fy, fz] = h.f.0;
-    let ncross = [[0.0, -nz, ny], [nz, 0.0, -nx], [-ny, nx, 0.0]];
-    let fcross = [[0.0, -fz, fy], [fz, 0.0, -fx], [-fy, fx, 0.0]];
-    let mut b = [[0.0; 6]; 6];
+    let ncross = [[z, -nz, ny], [nz, z, -nx], [-ny, nx, z]];
+    let fcross = [[z, -fz, fy], [fz, z, -fx], [-fy, fx, z]];
+    let mut b = [[z; 6]; 6];
     for r in 0..6 {
         for c in 0..6 {
             let bar = match (r < 3, c < 3) {
                 (true, true) => -ncross[r][c],
                 (true, false) => -fcross[r][c - 3],
                 (false, true) => -fcross[r - 3][c],
-                (false, false) => 0.0,
+                (false, false) => z,
             };
-            b[r][c] = 0.5 * (x[r][c] + x[c][r] + bar);
+            b[r][c] = T::cst(0.5) * (x[r][c] + x[c][r] + bar);
         }
     }
     b
 }
 
-fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// `Σ`, as `f64`'s `Iterator::sum` (from `−0`, left to right): the same bits for every `T`.
+fn sum<T: Real>(terms: impl Iterator<Item = T>) -> T {
+    terms.fold(T::cst(-0.0), |a, b| a + b)
 }
 
-fn mat6_vec(m: &[[f64; 6]; 6], x: &[f64; 6]) -> [f64; 6] {
+fn dot6<T: Real>(a: &[T; 6], b: &[T; 6]) -> T {
+    sum(a.iter().zip(b).map(|(x, y)| *x * *y))
+}
+
+fn mat6_vec<T: Real>(m: &[[T; 6]; 6], x: &[T; 6]) -> [T; 6] {
     [
         dot6(&m[0], x),
         dot6(&m[1], x),

@@ -506,13 +506,13 @@ impl Session {
         planar2: impl FnOnce(&Simulation<Planar2, 2>) -> T,
         cicese2: impl FnOnce(&Simulation<Cicese2, 2>) -> T,
         buap3: impl FnOnce(&Simulation<Buap3, 3>) -> T,
-        tree: impl FnOnce() -> T,
+        tree: impl FnOnce(&TreeSim) -> T,
     ) -> T {
         match &self.sim {
             AnySim::Planar2(s) => planar2(s),
             AnySim::Cicese2(s) => cicese2(s),
             AnySim::Buap3(s) => buap3(s),
-            AnySim::Tree(_) => tree(),
+            AnySim::Tree(s) => tree(s),
         }
     }
 

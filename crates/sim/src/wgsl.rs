@@ -141,6 +141,32 @@ impl core::ops::Neg for Sym {
     }
 }
 
+impl core::ops::AddAssign for Sym {
+    fn add_assign(&mut self, rhs: Sym) {
+        *self = *self + rhs;
+    }
+}
+
+impl core::ops::SubAssign for Sym {
+    fn sub_assign(&mut self, rhs: Sym) {
+        *self = *self - rhs;
+    }
+}
+
+/// The tree algorithms ([`brazo_rbd`]) traced: an arm read from URDF gets a GPU form.
+impl brazo_rbd::Real for Sym {
+    fn cst(x: f64) -> Self {
+        Sym::konst(x)
+    }
+    /// Not known while tracing: NaN (the algorithms never read it).
+    fn value(self) -> f64 {
+        constant(self.0).unwrap_or(f64::NAN)
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        (self.fun(Fun::Sin), self.fun(Fun::Cos))
+    }
+}
+
 impl Cond for SymCond {
     fn and(self, other: Self) -> Self {
         match (node(self.0), node(other.0)) {

@@ -68,12 +68,8 @@ fn scalar(sc: &Scenario, start: &Start) -> LaneOutcome {
 
 /// Why the batch engine must refuse this scenario, if it must (what `Batch::new` names).
 fn must_refuse(sc: &Scenario) -> Option<&'static str> {
-    use brazo_sim::scenario::{IntegratorKind, RobotModel};
-    let tree = sc.robot.params.get("dynamics")
-        == Some(&brazo_sim::params::ParamValue::Word("tree".into()));
-    if sc.robot.model == RobotModel::Urdf || tree {
-        Some("tree")
-    } else if !sc.plant.is_empty() {
+    use brazo_sim::scenario::IntegratorKind;
+    if !sc.plant.is_empty() {
         Some("[plant]")
     } else if !sc.disturbance.is_empty() {
         Some("[disturbance]")
@@ -84,6 +80,13 @@ fn must_refuse(sc: &Scenario) -> Option<&'static str> {
     } else {
         None
     }
+}
+
+/// An arm on the tree algorithms (read from URDF, or a seed arm with `dynamics = "tree"`).
+fn is_tree(sc: &Scenario) -> bool {
+    sc.robot.model == brazo_sim::scenario::RobotModel::Urdf
+        || sc.robot.params.get("dynamics")
+            == Some(&brazo_sim::params::ParamValue::Word("tree".into()))
 }
 
 /// The presets of two or more joints that the batch engine runs, shortened to 1.5 s: long
@@ -186,12 +189,13 @@ fn assert_same(name: &str, lane: usize, got: &LaneOutcome, want: &LaneOutcome) {
 
 #[test]
 fn every_lane_equals_the_scalar_engine_bit_for_bit_on_every_preset() {
-    let mut ran = 0;
+    let (mut ran, mut trees) = (0, 0);
     let mut diverged = 0;
     let mut lanes = 0;
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     for (name, sc, batch) in batch_presets() {
         ran += 1;
+        trees += usize::from(is_tree(&sc));
         let st = starts(&sc);
         let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
         let best = batch.run(&states);
@@ -225,12 +229,13 @@ fn every_lane_equals_the_scalar_engine_bit_for_bit_on_every_preset() {
         }
     }
     assert!(ran >= 20, "only {ran} presets ran in the batch engine");
+    assert!(trees >= 4, "only {trees} arms on the tree algorithms ran");
     assert!(
         diverged >= 1,
         "no lane diverged: the failure path went untested"
     );
     eprintln!(
-        "{ran} presets, {lanes} lanes: {diverged} diverged at the same step and time, the other {} \
+        "{ran} presets ({trees} on the tree algorithms), {lanes} lanes: {diverged} diverged at the same step and time, the other {} \
          ended bit-identical to the scalar engine ({})",
         lanes - diverged,
         Batch::instruction_set()
@@ -323,6 +328,11 @@ fn fast_numerics_lanes_stay_within_1e_12_of_the_scalar_engine() {
     let (mut ran, mut differ, mut worst, mut chaotic_worst) = (0, 0, 0.0_f64, 0.0_f64);
     for (name, sc, exact) in batch_presets() {
         let batch = exact.clone().with_numerics(Numerics::Fast);
+        if is_tree(&sc) {
+            // The tree algorithms have no fast form: such a batch stays exact.
+            assert_eq!(batch.numerics(), Numerics::Exact, "{name}");
+            continue;
+        }
         ran += 1;
         let st = starts(&sc);
         let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
@@ -432,4 +442,47 @@ fn laws_with_state_of_their_own_run_on_lanes_bit_for_bit() {
         }
     }
     assert!(integral_checked);
+}
+
+/// The seed arms' presets run on the tree algorithms (`[robot] dynamics = "tree"`): the batch
+/// engine's tree lanes (brazo-rbd's code on lane groups) against the scalar tree engine, bit
+/// for bit — every law, sampled control, saturation, laws with state, the lean stages of the
+/// laws that do not read `C` and the full ones of those that do.
+#[test]
+fn the_seed_presets_on_the_tree_algorithms_run_on_lanes_bit_for_bit() {
+    use brazo_sim::params::ParamValue;
+    let (mut ran, mut lanes, mut diverged) = (0, 0, 0);
+    for (name, sc, _) in batch_presets() {
+        let printed = sc.robot.params.get("coriolis") == Some(&ParamValue::Word("printed".into()));
+        if is_tree(&sc) || printed {
+            continue;
+        }
+        let mut sc = sc;
+        sc.duration_s = sc.duration_s.min(0.5);
+        sc.robot
+            .params
+            .insert("dynamics".into(), ParamValue::Word("tree".into()));
+        let batch = Batch::new(&Session::new(&sc).expect("builds")).expect("runs on lanes");
+        assert_eq!(batch.lanes_instruction_set(), "baseline", "{name}");
+        let st = starts(&sc);
+        let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
+        for (l, (start, got)) in st.iter().zip(batch.run(&states)).enumerate() {
+            let want = scalar(&sc, start);
+            assert_same(name, l, &got, &want);
+            if got.failure.is_some() {
+                diverged += 1;
+            } else {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    (bits(&got.q), bits(&got.dq)),
+                    (bits(&want.q), bits(&want.dq)),
+                    "{name} lane {l} on the tree algorithms"
+                );
+            }
+            lanes += 1;
+        }
+        ran += 1;
+    }
+    assert!(ran >= 20, "only {ran} presets on the tree algorithms");
+    eprintln!("{ran} seed presets on the tree algorithms, {lanes} lanes ({diverged} diverged): bit-identical to the scalar tree engine");
 }

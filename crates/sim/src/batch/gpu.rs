@@ -129,6 +129,7 @@ impl Batch {
             AnyEngine::Planar2(e) => e.gpu_kernel(),
             AnyEngine::Cicese2(e) => e.gpu_kernel(),
             AnyEngine::Buap3(e) => e.gpu_kernel(),
+            AnyEngine::Tree(e) => e.gpu_kernel(),
         }
     }
 }
@@ -192,7 +193,10 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             fast: false,
         };
         let angles = trig.angles(&q, &R::READS);
-        let d = self.robot.lane_dynamics(&q, &dq, &angles, &trig);
+        // One stage function for all four: a tree's lean terms where the law does not read
+        // `C` (the CPU takes them in the later three; the first differs by rounding only).
+        let lean = R::TREE && !self.controller.reads_coriolis();
+        let d = self.robot.lane_dynamics(&q, &dq, &angles, &trig, lean);
         let friction: [Sym; N] = core::array::from_fn(|i| Sym::splat(self.friction[i]));
         let input = LawInput {
             t_s: Sym::TIME,
@@ -217,14 +221,20 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
         } else {
             [Sym::zero(); N]
         };
-        let tau: [Sym; N] = match &self.limit {
-            None => cmd,
-            Some(l) => core::array::from_fn(|i| cmd[i].clamp(Sym::splat(-l[i]), Sym::splat(l[i]))),
-        };
-        let cdq: [Sym; N] = crate::real::mat_vec(&d.coriolis, &dq);
+        let joints = self.robot.joints();
+        let tau: [Sym; N] = core::array::from_fn(|i| match &self.limit {
+            _ if i >= joints => Sym::zero(),
+            None => cmd[i],
+            Some(l) => cmd[i].clamp(Sym::splat(-l[i]), Sym::splat(l[i])),
+        });
+        let vp = &d.velocity_product;
         let rhs: [Sym; N] =
-            core::array::from_fn(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * dq[i]);
-        let (ddq, regular) = solve(&d.inertia, &rhs);
+            core::array::from_fn(|i| ((tau[i] - vp[i]) - d.gravity[i]) - friction[i] * dq[i]);
+        let (ddq, regular) = if R::TREE {
+            crate::robot::tree_solve(&d.inertia, &rhs, joints)
+        } else {
+            solve(&d.inertia, &rhs)
+        };
         (cmd, ddq, dz, regular)
     }
 

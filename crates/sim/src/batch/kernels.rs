@@ -9,19 +9,42 @@
 
 use super::lanes::{Mask, F};
 use crate::real::{mat_vec, Jm, Real};
-use crate::robot::{Buap3, Cicese2, Planar2, Robot};
+use crate::robot::{tree_solve, Buap3, Cicese2, Planar2, Robot, TreeArm, MAX_JOINTS};
 
 /// `N` joint quantities, one lane group each.
 pub type V<const N: usize> = [F; N];
 /// `N × N`, column-major ([`Jm`]).
 pub type Mx<const N: usize> = Jm<F, N>;
 
-/// `M`, `C`, `g` of every lane (`T`: a lane group, or the GPU's tracer, [`crate::wgsl`]).
+/// The numbers the lane kernels run on: the laws' ([`Real`]) and the tree algorithms'
+/// ([`brazo_rbd::Real`]) — a lane group, or the GPU's tracer ([`crate::wgsl::Sym`]).
+pub trait LaneReal: Real + brazo_rbd::Real {}
+impl<T: Real + brazo_rbd::Real> LaneReal for T {}
+
+/// `M`, `C`, `g` and `C q̇` of every lane (`T`: a lane group, or the GPU's tracer,
+/// [`crate::wgsl`]), as [`crate::robot::Dynamics`].
 #[derive(Clone, Copy)]
 pub struct LaneDynamics<T, const N: usize> {
     pub inertia: Jm<T, N>,
+    /// Zero where the stage asked for the lean terms (a tree's later stages, for a law that
+    /// does not read it).
     pub coriolis: Jm<T, N>,
     pub gravity: [T; N],
+    /// `C q̇`: the matrix's product, or a tree's RNEA in its lean stages.
+    pub velocity_product: [T; N],
+}
+
+impl<T: Real, const N: usize> LaneDynamics<T, N> {
+    /// The terms with `C q̇` from the matrix ([`crate::robot::Dynamics::new`]).
+    #[inline(always)]
+    fn new(inertia: Jm<T, N>, coriolis: Jm<T, N>, gravity: [T; N], dq: &[T; N]) -> Self {
+        Self {
+            inertia,
+            velocity_product: mat_vec(&coriolis, dq),
+            coriolis,
+            gravity,
+        }
+    }
 }
 
 /// A matrix written row by row, stored column-major.
@@ -159,15 +182,100 @@ pub trait LaneRobot<const N: usize>: Robot<N> {
     /// The joints whose sine and cosine the dynamics read.
     const READS: [bool; N];
 
-    /// `M`, `C`, `g` at every lane's state, as [`Robot::dynamics`] (bit for bit with the
-    /// exact trigonometry), given `angles` at `q` ([`LaneTrig::angles`] of [`Self::READS`]).
-    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
+    /// An arm on the tree algorithms ([`TreeArm`]): its later RK4 stages take the lean terms
+    /// for a law that does not read `C` ([`Robot::prepared_lean`]), its `M` is solved by
+    /// [`tree_solve`] ([`Robot::solve_inertia`]), the torque beyond its joints is held at zero
+    /// ([`Robot::hold_rest`]), and the lane loop has one copy, the baseline instruction set's
+    /// with the exact numerics: the tree algorithms are brazo-rbd's functions, not inlined
+    /// into the instruction sets' copies, and have no fast form.
+    const TREE: bool = false;
+
+    /// `M`, `C`, `g`, `C q̇` at every lane's state, as [`Robot::dynamics`] (bit for bit with
+    /// the exact trigonometry), given `angles` at `q` ([`LaneTrig::angles`] of
+    /// [`Self::READS`]); `lean`: as [`Robot::prepared_lean`] (`C` may be left zero).
+    fn lane_dynamics<T: LaneReal, S: Fn(T) -> (T, T)>(
         &self,
         q: &[T; N],
         dq: &[T; N],
         angles: &Angles<T, N>,
         trig: &LaneTrig<S>,
+        lean: bool,
     ) -> LaneDynamics<T, N>;
+}
+
+/// The `n × n` row-major `flat` in the top-left corner of an `N × N` column-major matrix,
+/// `diag` on the diagonal beyond it (as the scalar tree's `matrix`).
+#[inline(always)]
+fn padded<T: Real, const N: usize>(flat: &[T], n: usize, diag: T) -> Jm<T, N> {
+    let mut out = [[T::zero(); N]; N];
+    for (c, col) in out.iter_mut().enumerate() {
+        for (r, v) in col.iter_mut().enumerate() {
+            if r < n && c < n {
+                *v = flat[r * n + c];
+            } else if r == c {
+                *v = diag;
+            }
+        }
+    }
+    out
+}
+
+/// `v` (`n` values), zeros beyond.
+#[inline(always)]
+fn padded_vec<T: Real, const N: usize>(v: &[T]) -> [T; N] {
+    let mut out = [T::zero(); N];
+    out[..v.len()].copy_from_slice(v);
+    out
+}
+
+/// [`TreeArm`]'s `dynamics` and `prepared_lean` over lanes (or the tracer): brazo-rbd's
+/// algorithms are written over its number type, and lanes are one, so a lane runs the scalar
+/// engine's operations in its order (`tests/batch.rs` checks the bits).
+impl<const N: usize> LaneRobot<N> for TreeArm<N> {
+    const READS: [bool; N] = [false; N];
+    const TREE: bool = true;
+
+    fn lane_dynamics<T: LaneReal, S: Fn(T) -> (T, T)>(
+        &self,
+        q: &[T; N],
+        dq: &[T; N],
+        _angles: &Angles<T, N>,
+        _trig: &LaneTrig<S>,
+        lean: bool,
+    ) -> LaneDynamics<T, N> {
+        let (model, n) = (self.model(), self.joints());
+        let fr = model.frames(&q[..n]);
+        let inertia = padded(&model.crba(&fr), n, T::splat(1.0));
+        if lean {
+            let (g, vp) = model.gravity_and_velocity_product(&fr, &dq[..n]);
+            return LaneDynamics {
+                inertia,
+                coriolis: [[T::zero(); N]; N],
+                gravity: padded_vec(&g),
+                velocity_product: padded_vec(&vp),
+            };
+        }
+        let z = [<T as Real>::zero(); MAX_JOINTS];
+        let g = model.rnea(&fr, &z[..n], &z[..n], true);
+        let coriolis = padded(&model.coriolis_from(&fr, &dq[..n]), n, T::zero());
+        LaneDynamics::new(inertia, coriolis, padded_vec(&g), dq)
+    }
+}
+
+/// `M x = b` on lanes for `robot`: its own solve for a tree ([`tree_solve`]), else
+/// [`solve_spd`]; the lanes where `M` was singular.
+#[inline(always)]
+pub fn lane_solve<R: LaneRobot<N>, const N: usize, const FAST: bool>(
+    robot: &R,
+    m: &Mx<N>,
+    b: &V<N>,
+) -> (V<N>, Mask) {
+    if R::TREE {
+        let (x, regular) = tree_solve(m, b, robot.joints());
+        (x, regular.invert())
+    } else {
+        solve_spd::<N, FAST>(m, b)
+    }
 }
 
 /// `h [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]` (rows), as [`crate::robot::two_link_coriolis`].
@@ -180,12 +288,13 @@ impl LaneRobot<2> for Planar2 {
     const READS: [bool; 2] = [true, true];
 
     #[inline(always)]
-    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
+    fn lane_dynamics<T: LaneReal, S: Fn(T) -> (T, T)>(
         &self,
         q: &[T; 2],
         dq: &[T; 2],
         angles: &Angles<T, 2>,
         trig: &LaneTrig<S>,
+        _lean: bool,
     ) -> LaneDynamics<T, 2> {
         let (l1, l2, m1, m2) = (self.l1_m, self.l2_m, self.m1_kg, self.m2_kg);
         let TwoLinkTrig { s1, s2, c2, s12 } = trig.two_link(q, angles);
@@ -203,11 +312,12 @@ impl LaneRobot<2> for Planar2 {
         let g = self.gravity_m_s2;
         let g2 = T::splat(-m2 * g * l2) * s12;
         let g1 = T::splat(-(m1 + m2) * g * l1) * s1 + g2;
-        LaneDynamics {
-            inertia: from_rows([[d1, d2], [d2, T::splat(d4)]]),
-            coriolis: from_rows(coriolis),
-            gravity: [g1, g2],
-        }
+        LaneDynamics::new(
+            from_rows([[d1, d2], [d2, T::splat(d4)]]),
+            from_rows(coriolis),
+            [g1, g2],
+            dq,
+        )
     }
 }
 
@@ -215,12 +325,13 @@ impl LaneRobot<2> for Cicese2 {
     const READS: [bool; 2] = [true, true];
 
     #[inline(always)]
-    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
+    fn lane_dynamics<T: LaneReal, S: Fn(T) -> (T, T)>(
         &self,
         q: &[T; 2],
         dq: &[T; 2],
         angles: &Angles<T, 2>,
         trig: &LaneTrig<S>,
+        _lean: bool,
     ) -> LaneDynamics<T, 2> {
         let [m1, m2] = self.m_kg;
         let [i1, i2] = self.inertia_kg_m2;
@@ -234,11 +345,12 @@ impl LaneRobot<2> for Cicese2 {
         let g = self.gravity_m_s2;
         let g2 = T::splat(m2 * lc2 * g) * s12;
         let g1 = T::splat((m1 * lc1 + m2 * l1) * g) * s1 + g2;
-        LaneDynamics {
-            inertia: from_rows([[m11, m12], [m12, T::splat(m22)]]),
-            coriolis: from_rows(two_link_coriolis(h, dq)),
-            gravity: [g1, g2],
-        }
+        LaneDynamics::new(
+            from_rows([[m11, m12], [m12, T::splat(m22)]]),
+            from_rows(two_link_coriolis(h, dq)),
+            [g1, g2],
+            dq,
+        )
     }
 }
 
@@ -246,12 +358,13 @@ impl LaneRobot<3> for Buap3 {
     const READS: [bool; 3] = [false, true, true];
 
     #[inline(always)]
-    fn lane_dynamics<T: Real, S: Fn(T) -> (T, T)>(
+    fn lane_dynamics<T: LaneReal, S: Fn(T) -> (T, T)>(
         &self,
         q: &[T; 3],
         dq: &[T; 3],
         angles: &Angles<T, 3>,
         trig: &LaneTrig<S>,
+        _lean: bool,
     ) -> LaneDynamics<T, 3> {
         let [m2, m3] = self.m_kg;
         let [i2, i3] = self.inertia_kg_m2;
@@ -294,11 +407,7 @@ impl LaneRobot<3> for Buap3 {
         let g = self.gravity_m_s2;
         let g3 = sp(g * m3 * lc3) * s23;
         let g2 = sp(g * (m2 * lc2 + m3 * l2)) * s2 + g3;
-        LaneDynamics {
-            inertia,
-            coriolis,
-            gravity: [z, g2, g3],
-        }
+        LaneDynamics::new(inertia, coriolis, [z, g2, g3], dq)
     }
 }
 

@@ -45,6 +45,38 @@ binary!(Sub, sub, -);
 binary!(Mul, mul, *);
 binary!(Div, div, /);
 
+impl core::ops::AddAssign for F {
+    #[inline(always)]
+    fn add_assign(&mut self, rhs: F) {
+        *self = *self + rhs;
+    }
+}
+
+impl core::ops::SubAssign for F {
+    #[inline(always)]
+    fn sub_assign(&mut self, rhs: F) {
+        *self = *self - rhs;
+    }
+}
+
+/// The tree algorithms ([`brazo_rbd`]) run on lanes through this: every operation the `f64`
+/// one lane by lane, `sin_cos` [`sin_cos`] (musl's `sincos`, bit for bit).
+impl brazo_rbd::Real for F {
+    #[inline(always)]
+    fn cst(x: f64) -> Self {
+        F::splat(x)
+    }
+    /// The first lane's value.
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.0[0]
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        sin_cos(self)
+    }
+}
+
 impl Neg for F {
     type Output = F;
     #[inline(always)]

@@ -39,7 +39,7 @@ pub mod gpu;
 pub mod kernels;
 pub mod lanes;
 
-use kernels::{solve_spd, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
+use kernels::{lane_solve, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
 pub use lanes::LANES;
 use lanes::{Mask, F};
 
@@ -47,9 +47,9 @@ use crate::control::{ControlLaw, Controller, LawInput};
 use crate::integrate::Integrator;
 use crate::linalg::Vector;
 use crate::params::DefaultContext;
-use crate::real::{each as lanes, mat_vec, splat as splat_v, sub};
+use crate::real::{each as lanes, splat as splat_v, sub};
 use crate::reference::{Reference, ReferenceSample};
-use crate::robot::{Buap3, Cicese2, Planar2};
+use crate::robot::{Buap3, Cicese2, Planar2, TreeArm, MAX_JOINTS};
 use crate::scenario::Scenario;
 use crate::session::Session;
 use crate::simulation::{DivergenceBounds, Simulation};
@@ -131,6 +131,9 @@ enum AnyEngine {
     Planar2(Engine<Planar2, 2>),
     Cicese2(Engine<Cicese2, 2>),
     Buap3(Engine<Buap3, 3>),
+    /// Any tree of `n ≤` [`MAX_JOINTS`] joints, as the session runs it (the coordinates
+    /// beyond `n` at rest).
+    Tree(Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>),
 }
 
 #[derive(Clone, Debug)]
@@ -186,10 +189,14 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
     ) -> Vec<LaneOutcome> {
         let mut out = Vec::with_capacity(starts.len());
         for chunk in starts.chunks(LANES) {
-            // Short chunks repeat their last start; those lanes are dropped.
+            // Short chunks repeat their last start; those lanes are dropped. A tree's
+            // coordinates beyond its joints start (and stay) at rest.
             let pick = |l: usize| &chunk[l.min(chunk.len() - 1)];
-            let q0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).0[i])));
-            let dq0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| pick(l).1[i])));
+            let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+            let q0: V<N> =
+                core::array::from_fn(|i| F(core::array::from_fn(|l| at(&pick(l).0, i))));
+            let dq0: V<N> =
+                core::array::from_fn(|i| F(core::array::from_fn(|l| at(&pick(l).1, i))));
             let lanes = run_chunk(self, &self.controller, q0, dq0, level, numerics);
             out.extend(lanes.into_iter().take(chunk.len()));
         }
@@ -212,11 +219,7 @@ impl Batch {
             |s| Engine::of(s, total).map(AnyEngine::Planar2),
             |s| Engine::of(s, total).map(AnyEngine::Cicese2),
             |s| Engine::of(s, total).map(AnyEngine::Buap3),
-            || {
-                Err(Unsupported(
-                    "an arm on the tree algorithms (read from URDF, or dynamics = \"tree\"): no lane form yet",
-                ))
-            },
+            |s| Engine::of(s, total).map(AnyEngine::Tree),
         )?;
         Ok(Self {
             inner,
@@ -226,10 +229,13 @@ impl Batch {
         })
     }
 
-    /// This batch with the arithmetic `numerics` ([`Numerics::Exact`] unless set).
+    /// This batch with the arithmetic `numerics` ([`Numerics::Exact`] unless set). An arm on
+    /// the tree algorithms has no fast form and stays exact ([`Batch::numerics`] says so).
     #[must_use]
     pub fn with_numerics(mut self, numerics: Numerics) -> Self {
-        self.numerics = numerics;
+        if !matches!(self.inner, AnyEngine::Tree(_)) {
+            self.numerics = numerics;
+        }
         self
     }
 
@@ -302,6 +308,24 @@ impl Batch {
             AnyEngine::Planar2(e) => e.run(starts, level, self.numerics),
             AnyEngine::Cicese2(e) => e.run(starts, level, self.numerics),
             AnyEngine::Buap3(e) => e.run(starts, level, self.numerics),
+            AnyEngine::Tree(e) => {
+                let mut out = e.run(starts, Level::Baseline, Numerics::Exact);
+                for o in &mut out {
+                    o.q.truncate(self.dof);
+                    o.dq.truncate(self.dof);
+                    o.settling_s.truncate(self.dof);
+                }
+                out
+            }
+        }
+    }
+
+    /// The instruction set this batch's lanes run with: [`Batch::instruction_set`], or the
+    /// baseline for an arm on the tree algorithms ([`LaneRobot::TREE`]).
+    pub fn lanes_instruction_set(&self) -> &'static str {
+        match self.inner {
+            AnyEngine::Tree(_) => "baseline",
+            _ => Self::instruction_set(),
         }
     }
 }
@@ -381,6 +405,10 @@ fn run_chunk<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize>(
     numerics: Numerics,
 ) -> Vec<LaneOutcome> {
     let fast = numerics == Numerics::Fast;
+    if R::TREE {
+        // One copy (`LaneRobot::TREE` says why).
+        return baseline::chunk::<R, W, N, false>(e, law, q0, dq0, false);
+    }
     #[cfg(debug_assertions)]
     return run_chunk_as::<R, W, N, false>(e, law, q0, dq0, level, fast);
     #[cfg(not(debug_assertions))]
@@ -552,9 +580,10 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         angles: &Angles<F, N>,
         r: &RefLanes<N>,
         held: Option<&V<N>>,
+        lean: bool,
     ) -> Rates<N> {
         let (e, friction) = (self.e, &self.friction);
-        let d = e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig);
+        let d = e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig, lean);
         let input = self.input(x, r, &d);
         let cmd = match held {
             Some(h) => *h,
@@ -565,17 +594,26 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         } else {
             [F::zero(); N]
         };
-        let tau: V<N> = match &e.limit {
+        let mut tau: V<N> = match &e.limit {
             None => cmd,
             Some(l) => lanes(|i| cmd[i].clamp(F::splat(-l[i]), F::splat(l[i]))),
         };
-        // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration).
-        let cdq = mat_vec(&d.coriolis, &x.dq);
-        let rhs: V<N> = lanes(|i| ((tau[i] - cdq[i]) - d.gravity[i]) - friction[i] * x.dq[i]);
-        let (ddq, singular) = if self.trig.fast {
-            solve_spd::<N, true>(&d.inertia, &rhs)
+        // Robot::hold_rest: none on a tree's coordinates beyond its joints.
+        for t in tau.iter_mut().skip(e.robot.joints()) {
+            *t = F::zero();
+        }
+        // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration; B q̇ only where
+        // there is friction, as there).
+        let vp = &d.velocity_product;
+        let rhs: V<N> = if e.frictionless {
+            lanes(|i| (tau[i] - vp[i]) - d.gravity[i])
         } else {
-            solve_spd::<N, false>(&d.inertia, &rhs)
+            lanes(|i| ((tau[i] - vp[i]) - d.gravity[i]) - friction[i] * x.dq[i])
+        };
+        let (ddq, singular) = if self.trig.fast {
+            lane_solve::<R, N, true>(&e.robot, &d.inertia, &rhs)
+        } else {
+            lane_solve::<R, N, false>(&e.robot, &d.inertia, &rhs)
         };
         Rates {
             cmd,
@@ -611,7 +649,7 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
     /// The sampled law's command at the start of a control period.
     #[inline(always)]
     fn command(&self, x: &LaneState<N>, angles: &Angles<F, N>, r: &RefLanes<N>) -> V<N> {
-        let d = self.e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig);
+        let d = self.e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig, false);
         self.law.torque(&self.input(x, r, &d))
     }
 }
@@ -689,6 +727,8 @@ $(#[target_feature(enable = $features)])?
     let sampled = e.period > 0;
     let mut x = LaneState { q: q0, dq: dq0, z: [F::zero(); N] };
     let moves_z = e.stateful;
+    // A tree's later stages without `C` for a law that does not read it (Simulation::advance).
+    let lean = R::TREE && !law.reads_coriolis();
     // The stages need the reference at their times for the law's command, or (sampled
     // control, the command held) for its state's rate only.
     let stage_refs = !sampled || moves_z;
@@ -716,7 +756,7 @@ $(#[target_feature(enable = $features)])?
         };
         let held = sampled.then_some(&held);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let k1 = stage.evaluate(&x, &at_q, &r0, held);
+        let k1 = stage.evaluate(&x, &at_q, &r0, held, false);
         fail.mark(k1.singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = k1.cmd[i].is_finite().invert();
@@ -727,15 +767,15 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let x2 = stage_state(&x, &x.dq, &k1, half, moves_z);
         let at_q2 = stage.trig.angles_from(&x2.q, &x.q, &at_q, &R::READS);
-        let k2 = stage.evaluate(&x2, &at_q2, &r_half, held);
+        let k2 = stage.evaluate(&x2, &at_q2, &r_half, held, lean);
         fail.mark(k2.singular, t + half, step, None, "singular inertia");
         let x3 = stage_state(&x, &x2.dq, &k2, half, moves_z);
         let at_q3 = stage.trig.angles_from(&x3.q, &x.q, &at_q, &R::READS);
-        let k3 = stage.evaluate(&x3, &at_q3, &r_half, held);
+        let k3 = stage.evaluate(&x3, &at_q3, &r_half, held, lean);
         fail.mark(k3.singular, t + half, step, None, "singular inertia");
         let x4 = stage_state(&x, &x3.dq, &k3, h, moves_z);
         let at_q4 = stage.trig.angles_from(&x4.q, &x.q, &at_q, &R::READS);
-        let k4 = stage.evaluate(&x4, &at_q4, &r_end, held);
+        let k4 = stage.evaluate(&x4, &at_q4, &r_end, held, lean);
         fail.mark(k4.singular, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);

@@ -16,6 +16,7 @@ pub use buap3::Buap3;
 pub use cicese2::Cicese2;
 pub use planar2::{printed_coriolis_matrix, printed_coriolis_vector, Planar2};
 pub use tree::TreeArm;
+pub(crate) use tree::tree_solve;
 
 use crate::linalg::{Matrix, Vector};
 

@@ -19,6 +19,7 @@ use brazo_rbd::{Body, Joint, JointKind, Model, Placement, Tip, Visual, M3, V3};
 use super::{Buap3, Cicese2, Dynamics, PlacedVisual, Planar2, Robot, TwoLinkGeometry, MAX_JOINTS};
 use crate::linalg::{Matrix, Vector};
 use crate::perturb::PlantChange;
+use crate::real::{Cond, Real};
 
 /// A tree arm of `n ≤ N` joints, its motors' friction and limits.
 #[derive(Clone, Debug, PartialEq)]
@@ -452,43 +453,61 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
         }
     }
 
-    /// Cholesky of the tree's `n × n` block (the identity beyond it), no allocation: the
-    /// factor's rows packed at stride `n`, each pivot's reciprocal kept (one division a row).
+    /// Cholesky of the tree's `n × n` block (the identity beyond it), by [`tree_solve`].
     fn solve_inertia(&self, m: &Matrix<N>, b: &Vector<N>) -> Option<Vector<N>> {
-        let n = self.n.min(N);
-        let m = m.as_slice();
-        let mut l = [0.0f64; MAX_JOINTS * MAX_JOINTS];
-        let mut inv = [0.0f64; MAX_JOINTS];
-        if n > MAX_JOINTS {
-            return None;
-        }
-        let scale = (0..n).fold(0.0f64, |a, i| a.max(m[i * N + i].abs()));
-        for j in 0..n {
-            let lj = &l[j * n..j * n + j];
-            let d = m[j * N + j] - lj.iter().map(|x| x * x).sum::<f64>();
-            // Not positive (NaN fails too), or lost to rounding against the largest pivot.
-            if d.is_nan() || d <= 1e-14 * scale {
-                return None;
-            }
-            let d = d.sqrt();
-            let r = 1.0 / d;
-            inv[j] = r;
-            l[j * n + j] = d;
-            for i in j + 1..n {
-                // M is symmetric: row i of column j is column i of row j.
-                let s = m[i * N + j] - (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum::<f64>();
-                l[i * n + j] = s * r;
-            }
-        }
-        let mut x = *b;
-        for i in 0..n {
-            let s = x[i] - (0..i).map(|k| l[i * n + k] * x[k]).sum::<f64>();
-            x[i] = s * inv[i];
-        }
-        for i in (0..n).rev() {
-            let s = x[i] - (i + 1..n).map(|k| l[k * n + i] * x[k]).sum::<f64>();
-            x[i] = s * inv[i];
-        }
-        Some(x)
+        let (x, regular) = tree_solve(&m.data.0, &b.data.0[0], self.n);
+        regular.then(|| Vector::<N>::from(x))
     }
+}
+
+/// `Σ`, as `f64`'s `Iterator::sum` (from `−0`, left to right): the same bits on lanes.
+#[inline(always)]
+fn sum<T: Real>(terms: impl Iterator<Item = T>) -> T {
+    terms.fold(T::splat(-0.0), |a, b| a + b)
+}
+
+/// `M x = b` by Cholesky of `m`'s `n × n` block (`m` column-major, `m[c][r]`; `x = b` beyond
+/// it), no allocation: the factor's rows packed at stride `n`, each pivot's reciprocal kept
+/// (one division a row), and where `M` is regular: every pivot positive and not lost to
+/// rounding against the largest diagonal entry (NaN fails). Written over [`Real`], so that
+/// the scalar tree ([`Robot::solve_inertia`]) and the batch engine's lanes
+/// ([`crate::batch::kernels`]) run one code, and the GPU traces it.
+#[inline(always)]
+pub(crate) fn tree_solve<T: Real, const N: usize>(
+    m: &[[T; N]; N],
+    b: &[T; N],
+    n: usize,
+) -> ([T; N], T::Cond) {
+    let n = n.min(N).min(MAX_JOINTS);
+    let mut l = [T::zero(); MAX_JOINTS * MAX_JOINTS];
+    let mut inv = [T::zero(); MAX_JOINTS];
+    // f64::max from 0: a NaN entry is passed over.
+    let scale = (0..n).fold(T::zero(), |a, i| {
+        let d = m[i][i].abs();
+        T::select(d.gt(a), d, a)
+    });
+    let mut regular = T::zero().le(T::zero());
+    for j in 0..n {
+        let d = m[j][j] - sum((0..j).map(|k| l[j * n + k] * l[j * n + k]));
+        regular = regular.and(d.gt(T::splat(1e-14) * scale));
+        let d = d.sqrt();
+        let r = T::splat(1.0) / d;
+        inv[j] = r;
+        l[j * n + j] = d;
+        for i in j + 1..n {
+            // M is symmetric: row i of column j is column i of row j.
+            let s = m[i][j] - sum((0..j).map(|k| l[i * n + k] * l[j * n + k]));
+            l[i * n + j] = s * r;
+        }
+    }
+    let mut x = *b;
+    for i in 0..n {
+        let s = x[i] - sum((0..i).map(|k| l[i * n + k] * x[k]));
+        x[i] = s * inv[i];
+    }
+    for i in (0..n).rev() {
+        let s = x[i] - sum((i + 1..n).map(|k| l[k * n + i] * x[k]));
+        x[i] = s * inv[i];
+    }
+    (x, regular)
 }
