@@ -164,8 +164,9 @@ pub fn run_cells(
     }
     let batch = match engine {
         Engine::Scalar | Engine::Gpu => Err("--engine scalar".to_string()),
-        Engine::Auto | Engine::Cpu | Engine::Batch => {
-            brazo_sim::sweep::batch_for(base).map(|b| b.with_numerics(numerics))
+        Engine::Batch => brazo_sim::sweep::batch_for(base).map(|b| b.with_numerics(numerics)),
+        Engine::Auto | Engine::Cpu => {
+            brazo_sim::sweep::cpu_batch_for(base).map(|b| b.with_numerics(numerics))
         }
     };
     match batch {
@@ -181,10 +182,13 @@ pub fn run_cells(
             let name = format!(
                 "batch engine, {} lanes, {}{}",
                 brazo_sim::batch::LANES,
-                brazo_sim::batch::Batch::instruction_set(),
-                match batch.numerics() {
-                    Numerics::Exact => "",
-                    Numerics::Fast => ", fast numerics",
+                batch.lanes_instruction_set(),
+                match (numerics, batch.numerics()) {
+                    (_, Numerics::Fast) => ", fast numerics",
+                    (Numerics::Fast, Numerics::Exact) => {
+                        ", exact numerics (the tree algorithms have no fast form)"
+                    }
+                    _ => "",
                 }
             );
             Ok((cells, name))

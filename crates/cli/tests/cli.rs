@@ -401,6 +401,8 @@ fn the_batch_engine_maps_what_the_scalar_one_maps() {
         ("seed000_ic_sweep_ctrl23.toml", 1.0),
         ("seed000_table2_sliding_k3.toml", 0.6),
         ("seed003_table2_tau_b.toml", 0.4),
+        // An arm read from URDF: the batch engine's tree lanes (`auto` takes the scalar one).
+        ("urdf_ur5_pd_gravity.toml", 0.2),
     ] {
         let scen = short_scenario(name, secs);
         let mut maps = Vec::new();
@@ -434,6 +436,18 @@ fn the_batch_engine_maps_what_the_scalar_one_maps() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("Dormand-Prince"), "{err}");
+    let o = brazo()
+        .arg("sweep")
+        .arg(short_scenario("urdf_ur5_pd_gravity.toml", 0.05))
+        .args(["--grid", "2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("scalar engine (an arm on the tree algorithms: its lanes are no faster)"),
+        "{err}"
+    );
 }
 
 /// `--engine gpu` draws the CPU's map by class on the adapter it finds (lavapipe here) and
@@ -483,7 +497,6 @@ fn the_gpu_engine_maps_the_cpus_classes_and_says_what_it_cannot_run() {
         "the GPU's classes differ"
     );
     for (args, why) in [
-        (vec!["urdf_ur5_pd_gravity"], "tree algorithms"),
         (vec!["seed003_pid_payload"], "[plant]"),
         (
             vec!["feeding_circle", "--numerics", "fast"],

@@ -129,6 +129,27 @@ gpu_map! {
     users_law_ctrl23: "custom_ctrl23", 0.0;
 }
 
+/// Arms read from URDF: their tree algorithms (brazo-rbd's kinematics, CRBA, RNEA and the
+/// Cholesky solve) traced to WGSL, as the laws are. 9 × 9 starts of 1 s (a 6- or 7-joint
+/// tree's stage is some thousand operations: lavapipe's budget in CI).
+macro_rules! gpu_tree_map {
+    ($($name:ident: $preset:literal;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                check($preset, 3, 1.0);
+            }
+        )*
+    };
+}
+
+gpu_tree_map! {
+    urdf_ur5_pd_gravity: "urdf_ur5_pd_gravity";
+    urdf_ur5_bounded_rule30: "urdf_ur5_bounded_rule30";
+    urdf_panda_computed_torque: "urdf_panda_computed_torque";
+    urdf_so101_pd_gravity: "urdf_so101_pd_gravity";
+}
+
 /// Near RK4's stability limit (law (19) at 0.55 ms, its preset's step ×2.75) half the
 /// starts settle and the rest are still moving after 10 s; at 0.65 ms nearly every start
 /// diverges — the divergence checks on the GPU find the same ones. (Between the two, at

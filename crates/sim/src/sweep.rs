@@ -169,6 +169,20 @@ pub fn batch_for(base: &Scenario) -> Result<Batch, String> {
     Batch::new(&session).map_err(|e| e.to_string())
 }
 
+/// [`batch_for`] where its lanes are faster than the scalar engine
+/// ([`Batch::faster_than_scalar`]): what a map on the CPU runs with (`Err`: why not).
+///
+/// # Errors
+/// As [`batch_for`], or the lanes would be slower.
+pub fn cpu_batch_for(base: &Scenario) -> Result<Batch, String> {
+    let batch = batch_for(base)?;
+    if batch.faster_than_scalar() {
+        Ok(batch)
+    } else {
+        Err("an arm on the tree algorithms: its lanes are no faster".into())
+    }
+}
+
 /// [`run_point`] for many points with the batch engine, the same cells bit for bit.
 pub fn run_points(batch: &Batch, base: &Scenario, points: &[(f64, f64)]) -> Vec<SweepCell> {
     run_points_on(batch, base, Axes::default(), points)

@@ -296,7 +296,7 @@ pub fn remote_task(toml: &str, args: &[f64]) -> Result<Vec<f64>, String> {
     let axes = Axes(*a as usize, *b as usize).check(base.dof())?;
     let points: Vec<(f64, f64)> = angles.chunks_exact(2).map(|p| (p[0], p[1])).collect();
     let batch = if *batched != 0.0 {
-        brazo_sim::sweep::batch_for(&base).ok()
+        brazo_sim::sweep::cpu_batch_for(&base).ok()
     } else {
         None
     };
@@ -337,7 +337,9 @@ impl Job {
         let batch = if cfg!(target_arch = "wasm32") {
             None
         } else {
-            brazo_sim::sweep::batch_for(&spec.base).ok().map(Arc::new)
+            brazo_sim::sweep::cpu_batch_for(&spec.base)
+                .ok()
+                .map(Arc::new)
         };
         let gpu = GpuState::new(spec.gpu, &spec.base, batch.as_ref());
         let base_toml = if cfg!(target_arch = "wasm32") {
@@ -641,7 +643,7 @@ mod tests {
             order: order.to_vec(),
             cells: Arc::new(Mutex::new(vec![None; n * n])),
             done: AtomicUsize::new(0),
-            batch: brazo_sim::sweep::batch_for(sc).ok().map(Arc::new),
+            batch: brazo_sim::sweep::cpu_batch_for(sc).ok().map(Arc::new),
             gpu: None,
             gpu_failure: Mutex::new(None),
         }

@@ -29,8 +29,11 @@ const MAX_REFERENCE_SAMPLES: u64 = 2_000_000;
 pub struct GpuKernel {
     /// The compute shader (entry point `main`, workgroup size [`GpuKernel::WORKGROUP`]).
     pub wgsl: String,
-    /// Joints.
+    /// Joints the kernel computes (a tree's [`crate::robot::MAX_JOINTS`], its coordinates
+    /// beyond the arm's at rest).
     pub dof: usize,
+    /// The arm's joints (what a start and an outcome hold).
+    pub joints: usize,
     /// RK4 steps to the scenario's end.
     pub total_steps: u64,
     /// `f32` per trajectory in the state buffer.
@@ -52,8 +55,8 @@ impl GpuKernel {
         let mut out = vec![0.0_f32; self.stride * starts.len()];
         for (lane, (q, dq)) in out.chunks_mut(self.stride).zip(starts) {
             for i in 0..n {
-                lane[i] = q[i] as f32;
-                lane[n + i] = dq[i] as f32;
+                lane[i] = q.get(i).map_or(0.0, |&v| v as f32);
+                lane[n + i] = dq.get(i).map_or(0.0, |&v| v as f32);
                 lane[4 * n + i] = -1.0; // no settling time yet
                 lane[5 * n + i] = 1.0; // above the threshold
             }
@@ -64,7 +67,7 @@ impl GpuKernel {
 
     /// The trajectories' ends, from the state buffer after the last dispatch.
     pub fn outcomes(&self, state: &[f32]) -> Vec<LaneOutcome> {
-        let n = self.dof;
+        let (n, joints) = (self.dof, self.joints);
         state
             .chunks(self.stride)
             .map(|lane| {
@@ -72,9 +75,9 @@ impl GpuKernel {
                 let step = lane[6 * n + 1] as u64;
                 let failure = (lane[6 * n] == 0.0).then(|| failure_of(code, step, self.step_s));
                 LaneOutcome {
-                    q: lane[..n].iter().map(|&v| f64::from(v)).collect(),
-                    dq: lane[n..2 * n].iter().map(|&v| f64::from(v)).collect(),
-                    settling_s: lane[4 * n..5 * n]
+                    q: lane[..joints].iter().map(|&v| f64::from(v)).collect(),
+                    dq: lane[n..n + joints].iter().map(|&v| f64::from(v)).collect(),
+                    settling_s: lane[4 * n..4 * n + joints]
                         .iter()
                         // The f32's shortest decimal, not its binary expansion in f64:
                         // 4.4829, not 4.4828996658325195.
@@ -310,6 +313,7 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
         Ok(GpuKernel {
             wgsl,
             dof: N,
+            joints: self.robot.joints(),
             total_steps: self.total_steps,
             stride: 6 * N + 3,
             reference,

@@ -27,8 +27,12 @@
 //!
 //! What it does not run, [`Batch::new`] names, and callers fall back to the scalar engine:
 //! the adaptive Dormand–Prince integrator (its step differs per lane), a `[plant]` that
-//! differs from the model, `[disturbance]`, `[sensor_noise]`, and an arm on the tree
-//! algorithms (read from URDF).
+//! differs from the model, `[disturbance]`, `[sensor_noise]`.
+//!
+//! An arm on the tree algorithms (read from URDF, or `dynamics = "tree"`) runs on lanes
+//! through brazo-rbd's code over the lane type ([`kernels::LaneRobot::TREE`]), each lane the
+//! scalar tree's bit for bit; it is what its GPU form is traced from, but a CPU map takes the
+//! scalar engine for it ([`Batch::faster_than_scalar`]).
 //!
 //! On x86-64 the lane loop is compiled three times — AVX-512, AVX2 + FMA (Rust does not
 //! contract `a * b + c`: only the fast numerics' explicit `mul_add` fuses) and the
@@ -133,7 +137,7 @@ enum AnyEngine {
     Buap3(Engine<Buap3, 3>),
     /// Any tree of `n ≤` [`MAX_JOINTS`] joints, as the session runs it (the coordinates
     /// beyond `n` at rest).
-    Tree(Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>),
+    Tree(Box<Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>>),
 }
 
 #[derive(Clone, Debug)]
@@ -193,8 +197,7 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             // coordinates beyond its joints start (and stay) at rest.
             let pick = |l: usize| &chunk[l.min(chunk.len() - 1)];
             let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
-            let q0: V<N> =
-                core::array::from_fn(|i| F(core::array::from_fn(|l| at(&pick(l).0, i))));
+            let q0: V<N> = core::array::from_fn(|i| F(core::array::from_fn(|l| at(&pick(l).0, i))));
             let dq0: V<N> =
                 core::array::from_fn(|i| F(core::array::from_fn(|l| at(&pick(l).1, i))));
             let lanes = run_chunk(self, &self.controller, q0, dq0, level, numerics);
@@ -219,7 +222,7 @@ impl Batch {
             |s| Engine::of(s, total).map(AnyEngine::Planar2),
             |s| Engine::of(s, total).map(AnyEngine::Cicese2),
             |s| Engine::of(s, total).map(AnyEngine::Buap3),
-            |s| Engine::of(s, total).map(AnyEngine::Tree),
+            |s| Engine::of(s, total).map(|e| AnyEngine::Tree(Box::new(e))),
         )?;
         Ok(Self {
             inner,
@@ -327,6 +330,19 @@ impl Batch {
             AnyEngine::Tree(_) => "baseline",
             _ => Self::instruction_set(),
         }
+    }
+
+    /// Whether the lanes are faster than the scalar engine's one trajectory at a time (the
+    /// same cells either way), so that a map picks them: not for an arm on the tree
+    /// algorithms, whose lane groups' working set (a 6 × 6 matrix a body, 8 lanes deep, for
+    /// the Christoffel `C`) leaves the cache, and whose algorithms are brazo-rbd's functions
+    /// outside the instruction sets' copies: 0.6–0.9× the scalar engine (`brazo sweep --grid 8
+    /// --engine batch|scalar` of `urdf_ur5_pd_gravity` and `urdf_panda_computed_torque`, 2
+    /// threads, AVX-512 machine, 2026-12-25; inlining the algorithms into the AVX-512 copy changed
+    /// nothing and took brazo-sim's release build from 2 to 14 minutes). The tree lanes are
+    /// kept for what they give: [`Batch::gpu_kernel`] (traced from them) and `--engine batch`.
+    pub fn faster_than_scalar(&self) -> bool {
+        !matches!(self.inner, AnyEngine::Tree(_))
     }
 }
 
@@ -649,7 +665,10 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
     /// The sampled law's command at the start of a control period.
     #[inline(always)]
     fn command(&self, x: &LaneState<N>, angles: &Angles<F, N>, r: &RefLanes<N>) -> V<N> {
-        let d = self.e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig, false);
+        let d = self
+            .e
+            .robot
+            .lane_dynamics(&x.q, &x.dq, angles, &self.trig, false);
         self.law.torque(&self.input(x, r, &d))
     }
 }

@@ -15,8 +15,8 @@ pub use brazo_rbd::VisualShape;
 pub use buap3::Buap3;
 pub use cicese2::Cicese2;
 pub use planar2::{printed_coriolis_matrix, printed_coriolis_vector, Planar2};
-pub use tree::TreeArm;
 pub(crate) use tree::tree_solve;
+pub use tree::TreeArm;
 
 use crate::linalg::{Matrix, Vector};
 
