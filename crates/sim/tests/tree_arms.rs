@@ -225,7 +225,7 @@ fn every_preset_runs_the_same_on_the_tree_algorithms() {
 }
 
 #[test]
-fn the_tree_refuses_the_printed_coriolis_and_the_batch_engine() {
+fn the_tree_refuses_the_printed_coriolis_and_a_cpu_map_takes_its_scalar_engine() {
     let sc = common::scenario(
         PRESETS
             .iter()
@@ -240,8 +240,10 @@ fn the_tree_refuses_the_printed_coriolis_and_the_batch_engine() {
     );
     let sc = common::scenario(PRESETS[0].1);
     let s = Session::new(&on_tree(&sc)).unwrap();
-    let e = Batch::new(&s).unwrap_err().to_string();
-    assert!(e.contains("tree"), "{e}");
+    // The batch engine runs it (`tests/batch.rs`: bit for bit), but its lanes are no faster.
+    assert!(!Batch::new(&s).unwrap().faster_than_scalar());
+    let e = brazo_sim::sweep::cpu_batch_for(&on_tree(&sc)).unwrap_err();
+    assert!(e.contains("tree algorithms"), "{e}");
     let mut bad = sc.clone();
     bad.robot
         .params
