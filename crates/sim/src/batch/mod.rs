@@ -137,6 +137,9 @@ enum AnyEngine {
     Buap3(Engine<Buap3, 3>),
     /// Any tree of `n ≤` [`MAX_JOINTS`] joints, as the session runs it (the coordinates
     /// beyond `n` at rest).
+    /// Not in the web build: there its lane loop cost 116 KB of gzipped wasm (over the
+    /// first load's budget) and a browser's map takes the scalar engine for a tree anyway.
+    #[cfg(not(target_arch = "wasm32"))]
     Tree(Box<Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>>),
 }
 
@@ -156,6 +159,33 @@ struct Engine<R, const N: usize> {
     limit: Option<Vector<N>>,
     settle_rad: f64,
     total_steps: u64,
+}
+
+impl AnyEngine {
+    /// An arm on the tree algorithms.
+    fn is_tree(&self) -> bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        return matches!(self, Self::Tree(_));
+        #[cfg(target_arch = "wasm32")]
+        false
+    }
+}
+
+/// The tree's engine ([`AnyEngine::Tree`]; in the web build, why not).
+fn tree_engine(
+    total: u64,
+) -> impl FnOnce(&Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>) -> Result<AnyEngine, Unsupported> {
+    move |s| {
+        #[cfg(not(target_arch = "wasm32"))]
+        return Engine::of(s, total).map(|e| AnyEngine::Tree(Box::new(e)));
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = (s, total);
+            Err(Unsupported(
+                "an arm on the tree algorithms in the web build (its lanes are native only)",
+            ))
+        }
+    }
 }
 
 impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
@@ -222,7 +252,7 @@ impl Batch {
             |s| Engine::of(s, total).map(AnyEngine::Planar2),
             |s| Engine::of(s, total).map(AnyEngine::Cicese2),
             |s| Engine::of(s, total).map(AnyEngine::Buap3),
-            |s| Engine::of(s, total).map(|e| AnyEngine::Tree(Box::new(e))),
+            tree_engine(total),
         )?;
         Ok(Self {
             inner,
@@ -236,7 +266,7 @@ impl Batch {
     /// the tree algorithms has no fast form and stays exact ([`Batch::numerics`] says so).
     #[must_use]
     pub fn with_numerics(mut self, numerics: Numerics) -> Self {
-        if !matches!(self.inner, AnyEngine::Tree(_)) {
+        if !self.inner.is_tree() {
             self.numerics = numerics;
         }
         self
@@ -311,6 +341,7 @@ impl Batch {
             AnyEngine::Planar2(e) => e.run(starts, level, self.numerics),
             AnyEngine::Cicese2(e) => e.run(starts, level, self.numerics),
             AnyEngine::Buap3(e) => e.run(starts, level, self.numerics),
+            #[cfg(not(target_arch = "wasm32"))]
             AnyEngine::Tree(e) => {
                 let mut out = e.run(starts, Level::Baseline, Numerics::Exact);
                 for o in &mut out {
@@ -326,9 +357,10 @@ impl Batch {
     /// The instruction set this batch's lanes run with: [`Batch::instruction_set`], or the
     /// baseline for an arm on the tree algorithms ([`LaneRobot::TREE`]).
     pub fn lanes_instruction_set(&self) -> &'static str {
-        match self.inner {
-            AnyEngine::Tree(_) => "baseline",
-            _ => Self::instruction_set(),
+        if self.inner.is_tree() {
+            "baseline"
+        } else {
+            Self::instruction_set()
         }
     }
 
@@ -342,7 +374,7 @@ impl Batch {
     /// nothing and took brazo-sim's release build from 2 to 14 minutes). The tree lanes are
     /// kept for what they give: [`Batch::gpu_kernel`] (traced from them) and `--engine batch`.
     pub fn faster_than_scalar(&self) -> bool {
-        !matches!(self.inner, AnyEngine::Tree(_))
+        !self.inner.is_tree()
     }
 }
 
