@@ -262,6 +262,25 @@ impl<const N: usize> LaneRobot<N> for TreeArm<N> {
     }
 }
 
+/// The batch engine of a tree (in the web build, why there is none).
+pub(super) fn tree_engine(
+    total: u64,
+) -> impl FnOnce(
+    &crate::simulation::Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
+) -> Result<super::AnyEngine, super::Unsupported> {
+    move |s| {
+        #[cfg(not(target_arch = "wasm32"))]
+        return super::Engine::of(s, total).map(|e| super::AnyEngine::Tree(Box::new(e)));
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = (s, total);
+            Err(super::Unsupported(
+                "an arm on the tree algorithms in the web build (its lanes are native only)",
+            ))
+        }
+    }
+}
+
 /// `M x = b` on lanes for `robot`: its own solve for a tree ([`tree_solve`]), else
 /// [`solve_spd`]; the lanes where `M` was singular.
 #[inline(always)]

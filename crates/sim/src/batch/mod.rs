@@ -43,7 +43,7 @@ pub mod gpu;
 pub mod kernels;
 pub mod lanes;
 
-use kernels::{lane_solve, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
+use kernels::{lane_solve, tree_engine, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
 pub use lanes::LANES;
 use lanes::{Mask, F};
 
@@ -53,7 +53,9 @@ use crate::linalg::Vector;
 use crate::params::DefaultContext;
 use crate::real::{each as lanes, splat as splat_v, sub};
 use crate::reference::{Reference, ReferenceSample};
-use crate::robot::{Buap3, Cicese2, Planar2, TreeArm, MAX_JOINTS};
+use crate::robot::{Buap3, Cicese2, Planar2};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::robot::{TreeArm, MAX_JOINTS};
 use crate::scenario::Scenario;
 use crate::session::Session;
 use crate::simulation::{DivergenceBounds, Simulation};
@@ -137,8 +139,7 @@ enum AnyEngine {
     Buap3(Engine<Buap3, 3>),
     /// Any tree of `n ≤` [`MAX_JOINTS`] joints, as the session runs it (the coordinates
     /// beyond `n` at rest).
-    /// Not in the web build: there its lane loop cost 116 KB of gzipped wasm (over the
-    /// first load's budget) and a browser's map takes the scalar engine for a tree anyway.
+    /// Native only: in the web build its lane loop cost 116 KB of gzipped wasm.
     #[cfg(not(target_arch = "wasm32"))]
     Tree(Box<Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>>),
 }
@@ -168,23 +169,6 @@ impl AnyEngine {
         return matches!(self, Self::Tree(_));
         #[cfg(target_arch = "wasm32")]
         false
-    }
-}
-
-/// The tree's engine ([`AnyEngine::Tree`]; in the web build, why not).
-fn tree_engine(
-    total: u64,
-) -> impl FnOnce(&Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>) -> Result<AnyEngine, Unsupported> {
-    move |s| {
-        #[cfg(not(target_arch = "wasm32"))]
-        return Engine::of(s, total).map(|e| AnyEngine::Tree(Box::new(e)));
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = (s, total);
-            Err(Unsupported(
-                "an arm on the tree algorithms in the web build (its lanes are native only)",
-            ))
-        }
     }
 }
 
@@ -354,8 +338,7 @@ impl Batch {
         }
     }
 
-    /// The instruction set this batch's lanes run with: [`Batch::instruction_set`], or the
-    /// baseline for an arm on the tree algorithms ([`LaneRobot::TREE`]).
+    /// The instruction set of this batch's lanes (a tree's: the baseline, [`LaneRobot::TREE`]).
     pub fn lanes_instruction_set(&self) -> &'static str {
         if self.inner.is_tree() {
             "baseline"
@@ -364,15 +347,11 @@ impl Batch {
         }
     }
 
-    /// Whether the lanes are faster than the scalar engine's one trajectory at a time (the
-    /// same cells either way), so that a map picks them: not for an arm on the tree
-    /// algorithms, whose lane groups' working set (a 6 × 6 matrix a body, 8 lanes deep, for
-    /// the Christoffel `C`) leaves the cache, and whose algorithms are brazo-rbd's functions
-    /// outside the instruction sets' copies: 0.6–0.9× the scalar engine (`brazo sweep --grid 8
-    /// --engine batch|scalar` of `urdf_ur5_pd_gravity` and `urdf_panda_computed_torque`, 2
-    /// threads, AVX-512 machine, 2026-12-25; inlining the algorithms into the AVX-512 copy changed
-    /// nothing and took brazo-sim's release build from 2 to 14 minutes). The tree lanes are
-    /// kept for what they give: [`Batch::gpu_kernel`] (traced from them) and `--engine batch`.
+    /// Whether the lanes beat the scalar engine (the same cells either way), so that a map
+    /// takes them: not for a tree, whose lane groups' working set (6 × 6 matrices a body, 8
+    /// lanes deep) leaves L1 — `brazo sweep --grid 8` of the UR5 and Panda presets ran at
+    /// 0.6–0.9× the scalar engine, no faster with the algorithms inlined into the AVX-512 copy
+    /// (2026-12-25). Its lanes serve [`Batch::gpu_kernel`] and `--engine batch`.
     pub fn faster_than_scalar(&self) -> bool {
         !self.inner.is_tree()
     }
@@ -671,6 +650,37 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         }
     }
 
+    /// [`Self::evaluate`], inlined, or for a tree ([`LaneRobot::TREE`]: mostly calls of
+    /// brazo-rbd's algorithms) a call of its own: one copy of the law's match, not four
+    /// (brazo-sim's dev build 2 min 59 s → 2 min 20 s).
+    #[inline(always)]
+    fn rates(
+        &self,
+        x: &LaneState<N>,
+        angles: &Angles<F, N>,
+        r: &RefLanes<N>,
+        held: Option<&V<N>>,
+        lean: bool,
+    ) -> Rates<N> {
+        if R::TREE {
+            self.evaluate_outlined(x, angles, r, held, lean)
+        } else {
+            self.evaluate(x, angles, r, held, lean)
+        }
+    }
+
+    #[inline(never)]
+    fn evaluate_outlined(
+        &self,
+        x: &LaneState<N>,
+        angles: &Angles<F, N>,
+        r: &RefLanes<N>,
+        held: Option<&V<N>>,
+        lean: bool,
+    ) -> Rates<N> {
+        self.evaluate(x, angles, r, held, lean)
+    }
+
     /// What the law reads at `x` and the reference `r`, given the dynamics there.
     #[inline(always)]
     fn input<'a>(
@@ -807,7 +817,7 @@ $(#[target_feature(enable = $features)])?
         };
         let held = sampled.then_some(&held);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let k1 = stage.evaluate(&x, &at_q, &r0, held, false);
+        let k1 = stage.rates(&x, &at_q, &r0, held, false);
         fail.mark(k1.singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = k1.cmd[i].is_finite().invert();
@@ -818,15 +828,15 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let x2 = stage_state(&x, &x.dq, &k1, half, moves_z);
         let at_q2 = stage.trig.angles_from(&x2.q, &x.q, &at_q, &R::READS);
-        let k2 = stage.evaluate(&x2, &at_q2, &r_half, held, lean);
+        let k2 = stage.rates(&x2, &at_q2, &r_half, held, lean);
         fail.mark(k2.singular, t + half, step, None, "singular inertia");
         let x3 = stage_state(&x, &x2.dq, &k2, half, moves_z);
         let at_q3 = stage.trig.angles_from(&x3.q, &x.q, &at_q, &R::READS);
-        let k3 = stage.evaluate(&x3, &at_q3, &r_half, held, lean);
+        let k3 = stage.rates(&x3, &at_q3, &r_half, held, lean);
         fail.mark(k3.singular, t + half, step, None, "singular inertia");
         let x4 = stage_state(&x, &x3.dq, &k3, h, moves_z);
         let at_q4 = stage.trig.angles_from(&x4.q, &x.q, &at_q, &R::READS);
-        let k4 = stage.evaluate(&x4, &at_q4, &r_end, held, lean);
+        let k4 = stage.rates(&x4, &at_q4, &r_end, held, lean);
         fail.mark(k4.singular, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
