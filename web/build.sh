@@ -3,8 +3,17 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
-TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
+# Its own target directory (target/web): cargo locks a target directory while it builds, and the
+# web build shares nothing with the native one (another target, another profile, host crates
+# included), so it can run beside a native build or test (.ci/run runs it beside the lints).
+TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}/web"
+export CARGO_TARGET_DIR="$TARGET_DIR"
 DIST="$ROOT/web/dist"
+mkdir -p "$TARGET_DIR"
+# One web build at a time (web/dist is rewritten): a second waits for the first, then finds
+# cargo's work done.
+exec 9>"$TARGET_DIR/.web-build.lock"
+flock 9
 # Target features of the web build; scripts/bench_wasm.sh builds the simulation with the same.
 # simd128 as a target feature of the whole build was measured not to speed up the scalar
 # simulation under V8 (TOOLCHAIN.md, 2026-12-15): off. The batch engine enables it for its own
