@@ -15,6 +15,7 @@ mod linalg;
 mod model;
 mod real;
 mod spatial;
+mod stl;
 mod urdf;
 
 pub use algo::Frames;
@@ -23,7 +24,8 @@ pub use linalg::{cholesky, cholesky_solve};
 pub use model::{Body, Joint, JointKind, Model, ModelError, Placement, Tip, MAX_JOINTS};
 pub use real::{Dual, Real};
 pub use spatial::{Force, Inertia, Motion, M3, V3};
+pub use stl::{read_stl, MeshError, TriMesh, MAX_TRIANGLES};
 pub use urdf::{
-    mimic_joints, read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError, UrdfOptions, Visual,
-    VisualShape,
+    mesh_files, mimic_joints, read_urdf, read_urdf_bytes, JointLimits, Urdf, UrdfError,
+    UrdfOptions, Visual, VisualShape,
 };

@@ -254,6 +254,28 @@ pub fn mimic_joints(text: &str) -> Vec<String> {
         .collect()
 }
 
+/// The mesh files a URDF text's links draw (`<visual><geometry><mesh filename>`), each once,
+/// in the order the file names them; empty when the text is not XML.
+pub fn mesh_files(text: &str) -> Vec<String> {
+    let Ok(doc) = Document::parse(text) else {
+        return Vec::new();
+    };
+    let mut out: Vec<String> = Vec::new();
+    let meshes = doc
+        .root_element()
+        .children()
+        .filter(|n| n.has_tag_name("link"))
+        .flat_map(|l| l.children().filter(|n| n.has_tag_name("visual")))
+        .filter_map(|v| child(v, "geometry").and_then(|g| child(g, "mesh")))
+        .filter_map(|m| m.attribute("filename"));
+    for f in meshes {
+        if !out.iter().any(|o| o == f) {
+            out.push(f.to_string());
+        }
+    }
+    out
+}
+
 /// Reads a URDF text into a model.
 ///
 /// # Errors

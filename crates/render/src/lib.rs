@@ -18,6 +18,7 @@
 pub use glam;
 
 mod compile;
+mod file_mesh;
 mod frame;
 mod pipeline;
 mod renderer;
@@ -31,7 +32,8 @@ pub use frame::{
 };
 pub use renderer::Renderer;
 pub use scene3d::{
-    ArmPose3d, Box3d, Cylinder3d, Grid3d, OrbitCamera, Path3d, Scene3d, Scene3dStats, Sphere3d,
+    ArmPose3d, Box3d, Cylinder3d, Grid3d, Mesh3d, OrbitCamera, Path3d, Scene3d, Scene3dStats,
+    Sphere3d, Triangles,
 };
 pub use scene3d_renderer::Scene3dRenderer;
 pub use trace::{AppendStats, TraceId, TraceSet, TraceStats, LOD_LEVELS};

@@ -6,6 +6,8 @@
 //! into instances, skipping what cannot be drawn (non-finite points, zero-length links,
 //! non-positive radii) and bounding what could grow without limit (see the `MAX_*` constants).
 
+use std::sync::Arc;
+
 use glam::{Mat4, Vec3};
 
 use crate::Rgba;
@@ -216,6 +218,29 @@ pub struct Box3d {
     pub color: Rgba,
 }
 
+/// Triangles shared by the scenes that draw them and the renderer's GPU copy of them (one a
+/// distinct `Arc`, uploaded once). Two are equal when they are the same `Arc`.
+#[derive(Clone, Debug)]
+pub struct Triangles(pub Arc<[[[f32; 3]; 3]]>);
+
+impl PartialEq for Triangles {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// A triangle mesh (a URDF visual's STL file) placed in the world: a corner `p` of the mesh is
+/// drawn at `origin_m + rotation · (scale ∘ p)` (`rotation` row-major, as [`Box3d`]'s). Both
+/// sides of its triangles are lit (files do not all wind them alike).
+#[derive(Clone, PartialEq, Debug)]
+pub struct Mesh3d {
+    pub triangles: Triangles,
+    pub scale: [f32; 3],
+    pub rotation: [[f32; 3]; 3],
+    pub origin_m: [f32; 3],
+    pub color: Rgba,
+}
+
 /// A 3-D line strip of constant width in pixels (a tip path), depth tested. A non-finite point
 /// breaks the strip; a strip of more than [`Scene3d::MAX_PATH_POINTS`] points is decimated.
 #[derive(Clone, PartialEq, Debug)]
@@ -252,6 +277,7 @@ pub struct Scene3d {
     pub spheres: Vec<Sphere3d>,
     pub cylinders: Vec<Cylinder3d>,
     pub boxes: Vec<Box3d>,
+    pub meshes: Vec<Mesh3d>,
     pub paths: Vec<Path3d>,
     pub grid: Option<Grid3d>,
 }
@@ -262,6 +288,9 @@ pub struct Scene3dStats {
     pub cylinders: usize,
     pub spheres: usize,
     pub boxes: usize,
+    /// Triangle meshes, and their triangles.
+    pub meshes: usize,
+    pub mesh_triangles: usize,
     pub line_segments: usize,
 }
 
@@ -282,6 +311,13 @@ pub(crate) struct LineInstance {
     pub color: [f32; 4],
 }
 
+/// One placed triangle mesh: its triangles and its instance (`world_from_mesh`, colour).
+#[derive(Clone, Debug)]
+pub(crate) struct PlacedMesh {
+    pub triangles: Triangles,
+    pub instance: MeshInstance,
+}
+
 /// A scene turned into instances, in drawing order.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Geometry {
@@ -291,6 +327,8 @@ pub(crate) struct Geometry {
     pub translucent_spheres: Vec<MeshInstance>,
     pub opaque_boxes: Vec<MeshInstance>,
     pub translucent_boxes: Vec<MeshInstance>,
+    pub opaque_meshes: Vec<PlacedMesh>,
+    pub translucent_meshes: Vec<PlacedMesh>,
     pub lines: Vec<LineInstance>,
 }
 
@@ -300,6 +338,13 @@ impl Geometry {
             cylinders: self.opaque_cylinders.len() + self.translucent_cylinders.len(),
             spheres: self.opaque_spheres.len() + self.translucent_spheres.len(),
             boxes: self.opaque_boxes.len() + self.translucent_boxes.len(),
+            meshes: self.opaque_meshes.len() + self.translucent_meshes.len(),
+            mesh_triangles: self
+                .opaque_meshes
+                .iter()
+                .chain(&self.translucent_meshes)
+                .map(|m| m.triangles.0.len())
+                .sum(),
             line_segments: self.lines.len(),
         }
     }
@@ -311,6 +356,40 @@ impl Geometry {
             + self.translucent_spheres.len()
             + self.opaque_boxes.len()
             + self.translucent_boxes.len()
+            + self.opaque_meshes.len()
+            + self.translucent_meshes.len()
+    }
+
+    fn push_mesh(&mut self, m: &Mesh3d) {
+        if self.mesh_count() >= Scene3d::MAX_MESH_INSTANCES || !visible(m.color) {
+            return;
+        }
+        let c = Vec3::from(m.origin_m);
+        let r = m.rotation;
+        let scaled = m.scale.iter().all(|s| s.is_finite() && *s != 0.0);
+        let finite = r.iter().flatten().all(|x| x.is_finite());
+        if !(c.is_finite() && scaled && finite) || m.triangles.0.is_empty() {
+            return;
+        }
+        let axis = |k: usize| Vec3::new(r[0][k], r[1][k], r[2][k]) * m.scale[k];
+        let model = [
+            axis(0).extend(0.0).into(),
+            axis(1).extend(0.0).into(),
+            axis(2).extend(0.0).into(),
+            c.extend(1.0).into(),
+        ];
+        let placed = PlacedMesh {
+            triangles: m.triangles.clone(),
+            instance: MeshInstance {
+                model,
+                color: m.color,
+            },
+        };
+        if m.color[3] < 1.0 {
+            self.translucent_meshes.push(placed);
+        } else {
+            self.opaque_meshes.push(placed);
+        }
     }
 
     fn push_box(&mut self, b: &Box3d) {
@@ -519,6 +598,9 @@ impl Scene3d {
         }
         for b in &self.boxes {
             g.push_box(b);
+        }
+        for m in &self.meshes {
+            g.push_mesh(m);
         }
         if let Some(grid) = &self.grid {
             g.push_grid(grid);

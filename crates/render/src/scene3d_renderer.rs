@@ -10,6 +10,7 @@ use std::collections::HashMap;
 use bytemuck::{Pod, Zeroable};
 
 use crate::compile::srgb_from_linear;
+use crate::file_mesh::{self, FileMeshes};
 use crate::pipeline::{pipeline_layout, shader, PipelineSpec};
 use crate::renderer::FrameBuffer;
 use crate::scene3d::{Geometry, LineInstance, MeshInstance, Scene3d, Scene3dStats};
@@ -35,9 +36,9 @@ struct Globals {
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
-struct MeshVertex {
-    position: [f32; 3],
-    normal: [f32; 3],
+pub(crate) struct MeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
 }
 
 /// A unit mesh's vertex and index buffers.
@@ -263,6 +264,31 @@ struct Counts {
     translucent_boxes: u32,
 }
 
+impl Counts {
+    /// The instances of the unit meshes, before those of the file meshes.
+    fn unit_meshes(&self) -> u64 {
+        [
+            self.opaque_cylinders,
+            self.opaque_spheres,
+            self.opaque_boxes,
+            self.translucent_cylinders,
+            self.translucent_spheres,
+            self.translucent_boxes,
+        ]
+        .iter()
+        .map(|&n| u64::from(n))
+        .sum()
+    }
+}
+
+/// One file mesh's draw: its key in [`FileMeshes`] and whether it is translucent; its instance
+/// follows the unit meshes' in the view's instance buffer, in the order of the draws.
+#[derive(Clone, Copy)]
+struct FileDraw {
+    key: usize,
+    translucent: bool,
+}
+
 struct ViewGpu {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
@@ -277,6 +303,8 @@ struct ViewGpu {
 pub struct Scene3dRenderer {
     opaque_pipeline: wgpu::RenderPipeline,
     translucent_pipeline: wgpu::RenderPipeline,
+    file_opaque_pipeline: wgpu::RenderPipeline,
+    file_translucent_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     blit_pipeline: wgpu::RenderPipeline,
     globals_layout: wgpu::BindGroupLayout,
@@ -289,6 +317,7 @@ pub struct Scene3dRenderer {
     sample_count: u32,
     encode_srgb: bool,
     max_buffer_bytes: u64,
+    files: FileMeshes,
     views: HashMap<ViewId, ViewGpu>,
 }
 
@@ -358,6 +387,25 @@ impl Scene3dRenderer {
             ..spec
         }
         .build(device);
+        // File meshes: both sides drawn (and lit), since files do not all wind alike.
+        let file_opaque_pipeline = PipelineSpec {
+            label: "brazo-render scene3d file meshes",
+            vertex: "vs_file_mesh",
+            fragment: "fs_two_sided",
+            cull: None,
+            ..spec
+        }
+        .build(device);
+        let file_translucent_pipeline = PipelineSpec {
+            label: "brazo-render scene3d translucent file meshes",
+            vertex: "vs_file_mesh",
+            fragment: "fs_two_sided",
+            cull: None,
+            depth: Some((DEPTH_FORMAT, false)),
+            blend,
+            ..spec
+        }
+        .build(device);
         let line_pipeline = PipelineSpec {
             label: "brazo-render scene3d lines",
             vertex: "vs_line",
@@ -378,6 +426,8 @@ impl Scene3dRenderer {
         Self {
             opaque_pipeline,
             translucent_pipeline,
+            file_opaque_pipeline,
+            file_translucent_pipeline,
             line_pipeline,
             blit_pipeline,
             globals_layout,
@@ -390,6 +440,7 @@ impl Scene3dRenderer {
             sample_count: sample_count.max(1),
             encode_srgb: !target_format.is_srgb(),
             max_buffer_bytes: device.limits().max_buffer_size,
+            files: FileMeshes::default(),
             views: HashMap::new(),
         }
     }
@@ -412,7 +463,7 @@ impl Scene3dRenderer {
         let size = [size_px[0].max(1), size_px[1].max(1)];
         let geometry = scene.geometry();
         let stats = geometry.stats();
-        let counts = self.upload(device, queue, view, size, scene, &geometry);
+        let (counts, file_draws) = self.upload(device, queue, view, size, scene, &geometry);
         let sample_count = self.sample_count;
         let format = self.target_format;
         let Some(v) = self.views.get_mut(&view) else {
@@ -487,6 +538,24 @@ impl Scene3dRenderer {
         meshes(&mut pass, &self.cylinder, counts.opaque_cylinders);
         meshes(&mut pass, &self.sphere, counts.opaque_spheres);
         meshes(&mut pass, &self.cube, counts.opaque_boxes);
+        let files = &self.files;
+        let base = counts.unit_meshes();
+        let file_meshes = |pass: &mut wgpu::RenderPass<'_>, translucent: bool| {
+            for (i, d) in file_draws.iter().enumerate() {
+                let Some((vertices, n)) = files.get(d.key).filter(|_| d.translucent == translucent)
+                else {
+                    continue;
+                };
+                let start = (base + i as u64) * mesh_stride;
+                pass.set_vertex_buffer(0, vertices.slice(..));
+                pass.set_vertex_buffer(1, v.meshes.buffer.slice(start..start + mesh_stride));
+                pass.draw(0..n, 0..1);
+            }
+        };
+        if file_draws.iter().any(|d| !d.translucent) {
+            pass.set_pipeline(&self.file_opaque_pipeline);
+            file_meshes(&mut pass, false);
+        }
         if counts.lines > 0 {
             pass.set_pipeline(&self.line_pipeline);
             let end = u64::from(counts.lines) * size_of::<LineInstance>() as u64;
@@ -497,6 +566,10 @@ impl Scene3dRenderer {
         meshes(&mut pass, &self.cylinder, counts.translucent_cylinders);
         meshes(&mut pass, &self.sphere, counts.translucent_spheres);
         meshes(&mut pass, &self.cube, counts.translucent_boxes);
+        if file_draws.iter().any(|d| d.translucent) {
+            pass.set_pipeline(&self.file_translucent_pipeline);
+            file_meshes(&mut pass, true);
+        }
         stats
     }
 
@@ -591,8 +664,8 @@ impl Scene3dRenderer {
         });
     }
 
-    /// Writes the view's uniforms and instances; what would not fit the device's largest
-    /// buffer is left out.
+    /// Writes the view's uniforms and instances, and uploads the file meshes not yet on the GPU;
+    /// what would not fit the device's largest buffer is left out.
     fn upload(
         &mut self,
         device: &wgpu::Device,
@@ -601,8 +674,14 @@ impl Scene3dRenderer {
         size: [u32; 2],
         scene: &Scene3d,
         g: &Geometry,
-    ) -> Counts {
+    ) -> (Counts, Vec<FileDraw>) {
         self.view_gpu(device, view);
+        let placed = || g.opaque_meshes.iter().chain(&g.translucent_meshes);
+        self.files.prepare(
+            device,
+            self.max_buffer_bytes,
+            placed().map(|m| &m.triangles),
+        );
         let camera = &scene.camera;
         let light = camera.light_dir();
         let globals = Globals {
@@ -634,8 +713,21 @@ impl Scene3dRenderer {
             translucent_boxes: take(&g.translucent_boxes),
             lines: g.lines.len().min(max_lines) as u32,
         };
+        let mut file_draws = Vec::new();
+        for (m, translucent) in g
+            .opaque_meshes
+            .iter()
+            .map(|m| (m, false))
+            .chain(g.translucent_meshes.iter().map(|m| (m, true)))
+        {
+            let key = file_mesh::key(&m.triangles);
+            if meshes.len() < max_meshes && self.files.get(key).is_some() {
+                meshes.push(m.instance);
+                file_draws.push(FileDraw { key, translucent });
+            }
+        }
         let Some(v) = self.views.get_mut(&view) else {
-            return Counts::default();
+            return (Counts::default(), Vec::new());
         };
         queue.write_buffer(&v.globals, 0, bytemuck::bytes_of(&globals));
         v.meshes.write(device, queue, bytemuck::cast_slice(&meshes));
@@ -644,7 +736,7 @@ impl Scene3dRenderer {
             queue,
             bytemuck::cast_slice(&g.lines[..counts.lines as usize]),
         );
-        counts
+        (counts, file_draws)
     }
 }
 

@@ -9,8 +9,8 @@ mod common;
 use std::sync::OnceLock;
 
 use brazo_render::{
-    ArmPose3d, Box3d, Cylinder3d, Grid3d, OrbitCamera, Path3d, Rgba, Scene3d, Scene3dRenderer,
-    Sphere3d, ViewId,
+    ArmPose3d, Box3d, Cylinder3d, Grid3d, Mesh3d, OrbitCamera, Path3d, Rgba, Scene3d,
+    Scene3dRenderer, Sphere3d, Triangles, ViewId,
 };
 use glam::{Vec3, Vec4Swizzles};
 
@@ -108,6 +108,7 @@ fn arm_scene() -> Scene3d {
         }],
         spheres: Vec::new(),
         boxes: Vec::new(),
+        meshes: Vec::new(),
         paths: vec![Path3d {
             points_m: helix,
             color: TIP_PATH,
@@ -344,6 +345,63 @@ fn a_box_lies_along_its_axes() {
     assert!(red(pixel([0.0, 0.4 * c, 0.4 * s])), "along the bar");
     assert!(!red(pixel([0.0, 0.4 * c, -0.4 * s])), "across the bar");
     assert_eq!(scene.stats().boxes, 1);
+}
+
+/// A file mesh (a square of two triangles wound opposite ways, as files sometimes have them)
+/// placed by a mirror: both triangles are drawn, lit alike from the side seen, where the
+/// placement puts them; a second placement of the same triangles is drawn as well.
+#[test]
+fn a_file_mesh_is_placed_mirrored_and_lit_on_both_sides() {
+    let camera = OrbitCamera {
+        target: [0.0; 3],
+        yaw_rad: 0.0,
+        pitch_rad: 0.0,
+        distance_m: 3.0,
+    };
+    let square: std::sync::Arc<[[[f32; 3]; 3]]> = vec![
+        [[0.0, -0.5, -0.5], [0.0, 0.5, -0.5], [0.0, 0.5, 0.5]],
+        [[0.0, -0.5, -0.5], [0.0, -0.5, 0.5], [0.0, 0.5, 0.5]],
+    ]
+    .into();
+    let placed = |origin_m: [f32; 3], color: Rgba| Mesh3d {
+        triangles: Triangles(square.clone()),
+        scale: [1.0, 1.0, -1.0],
+        rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        origin_m,
+        color,
+    };
+    let scene = Scene3d {
+        camera,
+        background: BACKGROUND,
+        meshes: vec![placed([0.0; 3], RED), placed([0.0, 0.0, 1.1], GREEN)],
+        ..Scene3d::default()
+    };
+    let size = [128, 128];
+    let pixels = render(&scene, FORMAT, size);
+    let pixel = |p: [f32; 3]| {
+        let n = ndc(&camera, 1.0, p);
+        let x = ((n.x + 1.0) * 0.5 * size[0] as f32) as u32;
+        let y = ((1.0 - n.y) * 0.5 * size[1] as f32) as u32;
+        at(&pixels, size, x, y)
+    };
+    // The file's (0, 0.3, −0.2) (first triangle) is drawn at z = +0.2, its (0, −0.3, 0.2)
+    // (second triangle, wound the other way) at z = −0.2.
+    let (first, second) = (pixel([0.0, 0.3, 0.2]), pixel([0.0, -0.3, -0.2]));
+    let red = |p: [u8; 4]| p[0] > 80 && p[1] < 40 && p[2] < 40;
+    assert!(red(first) && red(second), "{first:?} {second:?}");
+    assert!(
+        first[0].abs_diff(second[0]) <= 2,
+        "both sides lit alike: {first:?} {second:?}"
+    );
+    let beside = pixel([0.0, 0.8, 0.0]);
+    assert!(!red(beside), "beside the square: {beside:?}");
+    let green = pixel([0.0, 0.0, 1.1]);
+    assert!(
+        green[1] > 80 && green[0] < 40,
+        "the second placement: {green:?}"
+    );
+    let stats = scene.stats();
+    assert_eq!((stats.meshes, stats.mesh_triangles), (2, 4));
 }
 
 #[test]

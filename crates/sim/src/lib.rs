@@ -42,6 +42,7 @@ pub mod stiffness;
 pub mod sweep;
 pub mod trace;
 pub mod urdf_arm;
+pub mod urdf_mesh;
 pub mod wgsl;
 
 pub use error::{ConfigError, SimError};

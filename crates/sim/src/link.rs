@@ -56,7 +56,19 @@ pub fn encode_fragment(scenario: &Scenario) -> Result<String, ConfigError> {
 /// The scenario a link carries: `scenario` with the URDF file its `[robot] urdf` names in
 /// its `[files]` (a bundled arm's name needs none), so that the link opens where that file
 /// is not (another machine, the browser) and runs the same arm, bit for bit.
+///
+/// A link leaves out `[binary_files]` (an arm's meshes, which only draw it: hundreds of
+/// kilobytes to megabytes, more than an address holds): where the link opens, the arm's links
+/// are drawn as capsules, and it runs the same.
 fn carried(scenario: &Scenario) -> std::borrow::Cow<'_, Scenario> {
+    if !scenario.binary_files.is_empty() {
+        let mut sc = scenario.clone();
+        sc.binary_files.clear();
+        return match carried(&sc) {
+            std::borrow::Cow::Owned(owned) => std::borrow::Cow::Owned(owned),
+            std::borrow::Cow::Borrowed(_) => std::borrow::Cow::Owned(sc),
+        };
+    }
     match &scenario.robot.source {
         Some(src)
             if brazo_rbd::bundled(&src.name).is_none()

@@ -640,6 +640,27 @@ impl Session {
         })
     }
 
+    /// The mesh the arm's URDF names `name` (a visual's `<mesh filename>`), where it was found
+    /// and read ([`crate::urdf_mesh`]); `None` for the seed arms.
+    pub fn robot_mesh(&self, name: &str) -> Option<std::sync::Arc<brazo_rbd::TriMesh>> {
+        self.scenario.robot.source.as_ref()?.mesh(name)
+    }
+
+    /// Every mesh the arm's URDF names, and what became of it: its triangle count, or why it
+    /// is not drawn.
+    pub fn robot_mesh_report(&self) -> Vec<(String, Result<usize, String>)> {
+        let Some(src) = self.scenario.robot.source.as_ref() else {
+            return Vec::new();
+        };
+        src.meshes()
+            .iter()
+            .map(|(k, v)| {
+                let r = v.as_ref().map(|m| m.triangles.len()).map_err(Clone::clone);
+                (k.clone(), r)
+            })
+            .collect()
+    }
+
     /// The law's `V` at joint angles `q` and speeds `dq` (rad, rad/s), the current time and
     /// the law's current own state; `None` for a law without one or a wrong length.
     pub fn lyapunov_value(&self, q: &[f64], dq: &[f64]) -> Option<f64> {

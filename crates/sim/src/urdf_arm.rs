@@ -18,13 +18,15 @@
 //! read once, when the scenario is read ([`UrdfSource`]); its parse is kept for the options it
 //! was read with.
 
-use std::sync::{Arc, Mutex};
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use brazo_rbd::{read_urdf, Urdf, UrdfOptions};
 
 use crate::error::ConfigError;
 use crate::params::{DefaultRule as D, ParamSpec, Range, Reader, Shape};
 use crate::robot::{TreeArm, MAX_JOINTS};
+use crate::urdf_mesh::{MeshFound, MeshPlaces};
 
 /// The file or bundled arm (`[robot] urdf`).
 pub const URDF_FILE: ParamSpec = ParamSpec::new(
@@ -84,6 +86,10 @@ pub struct UrdfSource {
     pub text: Arc<str>,
     /// The last parse and the options it was read with.
     parsed: Mutex<Option<(UrdfOptions, Parse)>>,
+    /// Where its meshes are looked for ([`crate::urdf_mesh`]).
+    places: MeshPlaces,
+    /// Its meshes, read when first asked for (drawing; a headless run never reads them).
+    meshes: OnceLock<BTreeMap<String, MeshFound>>,
 }
 
 impl PartialEq for UrdfSource {
@@ -98,7 +104,36 @@ impl UrdfSource {
             name: name.to_string(),
             text,
             parsed: Mutex::new(None),
+            places: MeshPlaces::default(),
+            meshes: OnceLock::new(),
         }
+    }
+
+    /// The source whose meshes are looked for in `places`.
+    pub fn with_mesh_places(mut self, places: MeshPlaces) -> Self {
+        self.places = places;
+        self.meshes = OnceLock::new();
+        self
+    }
+
+    /// Where its meshes are looked for.
+    pub fn mesh_places(&self) -> &MeshPlaces {
+        &self.places
+    }
+
+    /// Every mesh the file's visuals name, by the name the file gives it: its triangles, or
+    /// why it is not drawn (read on the first call).
+    pub fn meshes(&self) -> &BTreeMap<String, MeshFound> {
+        self.meshes
+            .get_or_init(|| crate::urdf_mesh::load_meshes(&self.text, &self.places))
+    }
+
+    /// The mesh the file names `name`, where it was found and read.
+    pub fn mesh(&self, name: &str) -> Option<Arc<brazo_rbd::TriMesh>> {
+        self.meshes()
+            .get(name)
+            .and_then(|m| m.as_ref().ok())
+            .cloned()
     }
 
     /// The arm read with `options` (parsed once for the same options).
@@ -128,7 +163,8 @@ pub(crate) fn invalid(key: &str, message: String) -> ConfigError {
 }
 
 /// Reads the text `urdf = "…"` names: a bundled arm by its name, else a file relative to
-/// `base` (the scenario file's directory; the working directory when `None`).
+/// `base` (the scenario file's directory; the working directory when `None`). Its meshes are
+/// looked for beside the file (see [`UrdfSource::with_mesh_places`]).
 pub fn read_source(name: &str, base: Option<&std::path::Path>) -> Result<UrdfSource, ConfigError> {
     if let Some(text) = brazo_rbd::bundled(name) {
         return Ok(UrdfSource::new(name, Arc::from(text)));
@@ -154,7 +190,11 @@ pub fn read_source(name: &str, base: Option<&std::path::Path>) -> Result<UrdfSou
             format!("{} is not a text file (URDF is XML)", path.display()),
         )
     })?;
-    Ok(UrdfSource::new(name, Arc::from(text)))
+    let places = MeshPlaces {
+        dir: path.parent().map(std::path::Path::to_path_buf),
+        ..MeshPlaces::default()
+    };
+    Ok(UrdfSource::new(name, Arc::from(text)).with_mesh_places(places))
 }
 
 /// The options `[robot]` gives for reading the file.

@@ -369,3 +369,115 @@ fn the_visuals_ride_on_their_links() {
         .robot_visuals(&[0.0; 3])
         .is_empty());
 }
+
+/// A one-joint arm whose link is drawn by two meshes: an STL and a COLLADA file.
+const MESHED_ARM: &str = r#"<robot name="meshed">
+  <link name="base"/>
+  <link name="arm">
+    <inertial><origin xyz="0.2 0 0"/><mass value="1.0"/>
+      <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><geometry><mesh filename="package://toy/meshes/Arm.STL" scale="0.001 0.001 0.001"/></geometry></visual>
+    <visual><geometry><mesh filename="package://toy/meshes/cover.dae"/></geometry></visual>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="50" velocity="5"/></joint>
+</robot>
+"#;
+
+/// A binary STL of `n` triangles (a fan about the origin).
+fn binary_stl(n: u32) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&n.to_le_bytes());
+    for k in 0..n {
+        let a = k as f32;
+        for v in [
+            [0.0, 0.0, 0.0],
+            [0.0; 3],
+            [1.0, a, 0.0],
+            [1.0, a + 1.0, 0.0],
+        ] {
+            for x in v {
+                b.extend_from_slice(&f32::to_le_bytes(x));
+            }
+        }
+        b.extend_from_slice(&[0, 0]);
+    }
+    b
+}
+
+/// An arm's STL meshes travel with its scenario: a mesh dropped with the URDF (matched by its
+/// file name, in any case) is carried in `[binary_files]` as base64, read back the same after a
+/// save, drawn from there, and left out of a link (which still runs the same arm); the COLLADA
+/// mesh, a broken STL and bad base64 each get a reason, and nothing panics.
+#[test]
+fn an_arms_meshes_travel_with_its_scenario_not_its_link() {
+    use std::sync::Arc;
+    let stl: Arc<[u8]> = binary_stl(3).into();
+    let given = vec![("arm.stl".to_string(), stl.clone())];
+    let mut sc = brazo_sim::Scenario::starter_for_urdf("meshed.urdf", MESHED_ARM).unwrap();
+    sc.binary_files = brazo_sim::urdf_mesh::gather(MESHED_ARM, &given, None);
+    let name = "package://toy/meshes/Arm.STL";
+    assert_eq!(sc.binary_files.keys().collect::<Vec<_>>(), [name]);
+    sc.read_files(None).unwrap();
+    let s = Session::new(&sc).unwrap();
+    assert_eq!(s.robot_mesh(name).unwrap().triangles.len(), 3);
+    let report = s.robot_mesh_report();
+    assert_eq!(report.len(), 2);
+    let dae = &report.iter().find(|(n, _)| n.ends_with(".dae")).unwrap().1;
+    assert!(dae.as_ref().unwrap_err().contains("STL only"), "{dae:?}");
+
+    let toml = sc.to_toml_string().unwrap();
+    assert!(toml.contains("[binary_files]"), "{toml}");
+    let again = brazo_sim::Scenario::from_toml_str(&toml).unwrap();
+    assert_eq!(again.binary_files, sc.binary_files);
+    let again = Session::new(&again).unwrap();
+    assert_eq!(again.robot_mesh(name).unwrap().triangles.len(), 3);
+
+    let link = brazo_sim::link::encode_fragment(&sc).unwrap();
+    let opened = brazo_sim::link::decode(&link).unwrap();
+    assert!(opened.binary_files.is_empty());
+    let mut a = Session::new(&sc).unwrap();
+    let mut b = Session::new(&opened).unwrap();
+    assert!(b.robot_mesh(name).is_none());
+    a.step_many(500).unwrap();
+    b.step_many(500).unwrap();
+    assert_eq!(a.sample().unwrap(), b.sample().unwrap());
+
+    // A truncated STL: its reason, no mesh, the arm still runs.
+    sc.binary_files
+        .insert(name.to_string(), stl[..stl.len() - 7].to_vec().into());
+    sc.read_files(None).unwrap();
+    let mut s = Session::new(&sc).unwrap();
+    assert!(s.robot_mesh(name).is_none());
+    let why = s.robot_mesh_report();
+    assert!(why.iter().all(|(_, r)| r.is_err()), "{why:?}");
+    s.step_many(10).unwrap();
+
+    let bad = toml.replace(
+        "[binary_files]\n",
+        "[binary_files]\n\"x.stl\" = \"not base64!\"\n",
+    );
+    let e = brazo_sim::Scenario::from_toml_str(&bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("base64") && e.contains("x.stl"), "{e}");
+}
+
+/// Natively, a URDF opened from disk finds its meshes where ROS packages keep them: a
+/// `package://` name under the package's directory above the URDF.
+#[test]
+fn a_urdf_on_disk_finds_its_meshes_in_its_package() {
+    let root = std::env::temp_dir().join(format!("brazo-meshes-{}", std::process::id()));
+    let urdf_dir = root.join("toy/urdf");
+    std::fs::create_dir_all(&urdf_dir).unwrap();
+    std::fs::create_dir_all(root.join("toy/meshes")).unwrap();
+    std::fs::write(urdf_dir.join("meshed.urdf"), MESHED_ARM).unwrap();
+    std::fs::write(root.join("toy/meshes/Arm.STL"), binary_stl(5)).unwrap();
+    let text = pd_scenario("toy/urdf/meshed.urdf", 1, 10.0, 1.0, 0.2);
+    let s = load_in(&text, Some(&root)).unwrap().session;
+    let mesh = s.robot_mesh("package://toy/meshes/Arm.STL").unwrap();
+    assert_eq!(mesh.triangles.len(), 5);
+    let gathered = brazo_sim::urdf_mesh::gather(MESHED_ARM, &[], Some(&urdf_dir));
+    assert_eq!(gathered.len(), 1);
+    std::fs::remove_dir_all(&root).ok();
+}

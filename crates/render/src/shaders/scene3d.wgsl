@@ -61,6 +61,48 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4<f32> {
     return vec4<f32>(encode(rgb) * a, a);
 }
 
+// Triangle meshes read from files (STL), placed by `world_from_mesh` (any scale, a mirror
+// included). A vertex's normal is its triangle's, `cross(b - a, c - a)` in the file's frame;
+// the cofactor matrix of the placement (`det · M⁻ᵀ`) carries it to the world's triangle's
+// own, whatever the scale, so it agrees with the winding the rasteriser sees. Files do not all
+// wind their triangles alike, so both sides are lit (`fs_two_sided`).
+@vertex
+fn vs_file_mesh(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+    @location(6) color: vec4<f32>,
+) -> MeshOut {
+    let world_from_mesh = mat4x4<f32>(m0, m1, m2, m3);
+    let cofactor = mat3x3<f32>(
+        cross(m1.xyz, m2.xyz),
+        cross(m2.xyz, m0.xyz),
+        cross(m0.xyz, m1.xyz),
+    );
+    var out: MeshOut;
+    out.clip = globals.clip_from_world * (world_from_mesh * vec4<f32>(position, 1.0));
+    out.normal = cofactor * normal;
+    out.color = color;
+    return out;
+}
+
+// `fs_mesh` with the normal of the side seen.
+@fragment
+fn fs_two_sided(in: MeshOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var n = normalize(in.normal);
+    if (!front) {
+        n = -n;
+    }
+    let lambert = max(dot(n, globals.light.xyz), 0.0);
+    let ambient = globals.light.w;
+    let rgb = in.color.rgb * (ambient + (1.0 - ambient) * lambert);
+    let a = in.color.a;
+    return vec4<f32>(encode(rgb) * a, a);
+}
+
 struct LineOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec4<f32>,

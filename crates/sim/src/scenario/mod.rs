@@ -510,6 +510,15 @@ pub struct Scenario {
     /// names this way ([`crate::link`]), so that it opens anywhere, the browser included.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub files: std::collections::BTreeMap<String, String>,
+    /// `[binary_files]`: binary files the scenario carries (an arm's STL meshes), by the name
+    /// the URDF gives them, each in standard base64 (`"package://my_arm/meshes/link1.stl" =
+    /// "…"`), read instead of the disk ([`crate::urdf_mesh`]).
+    #[serde(
+        default,
+        skip_serializing_if = "std::collections::BTreeMap::is_empty",
+        with = "crate::urdf_mesh::base64_files"
+    )]
+    pub binary_files: std::collections::BTreeMap<String, std::sync::Arc<[u8]>>,
 }
 
 /// Most steps one run may take (keeps every run bounded in time).
@@ -546,10 +555,24 @@ impl Scenario {
             let ctx = DefaultContext::default();
             let name = self.robot_reader(&ctx).text("urdf")?.map(str::to_string);
             if let Some(name) = name {
-                let source = match self.files.get(&name) {
-                    Some(text) => crate::urdf_arm::UrdfSource::new(&name, text.as_str().into()),
-                    None => crate::urdf_arm::read_source(&name, base)?,
+                let (source, dir) = match self.files.get(&name) {
+                    Some(text) => (
+                        crate::urdf_arm::UrdfSource::new(&name, text.as_str().into()),
+                        base.map(std::path::Path::to_path_buf),
+                    ),
+                    None => {
+                        let s = crate::urdf_arm::read_source(&name, base)?;
+                        let dir = s.mesh_places().dir.clone();
+                        (s, dir)
+                    }
                 };
+                // Meshes: those the scenario carries first, then the disk beside the file.
+                let places = crate::urdf_mesh::MeshPlaces {
+                    binary: self.binary_files.clone(),
+                    text: self.files.clone(),
+                    dir,
+                };
+                let source = source.with_mesh_places(places);
                 self.robot.source = Some(std::sync::Arc::new(source));
             }
         }
