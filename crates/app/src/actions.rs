@@ -31,7 +31,9 @@ impl BrazoApp {
     /// the run; an arm's URDF (`.urdf`, or XML whose root is `<robot>`) starts a first scenario
     /// on it ([`Scenario::starter_for_urdf`]: PD + gravity, the file carried). A
     /// scenario's own files (`[robot] urdf = "arm.urdf"`) are read beside it natively.
-    pub(crate) fn open_text(&mut self, name: &str, text: &str) {
+    /// An arm's URDF takes its STL meshes from `meshes` (files opened with it) or, natively,
+    /// from the disk beside it ([`brazo_sim::urdf_mesh::gather`]).
+    fn open_text(&mut self, name: &str, text: &str, meshes: &[share::NamedBytes]) {
         if !is_urdf(std::path::Path::new(name), text) && brazo_sim::compare::is_comparison(text) {
             match compare::comparison_from_presets(text).and_then(|c| self.open_comparison(c)) {
                 Ok(()) => self.share.message = Some((format!("opened {name}"), false)),
@@ -39,7 +41,7 @@ impl BrazoApp {
             }
             return;
         }
-        let opened = scenario_from_file(name, text).and_then(|(sc, arm)| {
+        let opened = scenario_from_files(name, text, meshes).and_then(|(sc, arm)| {
             if self.load_scenario(sc) {
                 Ok(arm)
             } else {
@@ -49,7 +51,10 @@ impl BrazoApp {
         });
         self.share.message = Some(match opened {
             Ok(Some(file)) => (
-                format!("opened the arm {file}: PD + gravity to a set point, edit as you like"),
+                format!(
+                    "opened the arm {file}: PD + gravity to a set point, edit as you like{}",
+                    self.mesh_summary()
+                ),
                 false,
             ),
             Ok(None) => (format!("opened {name}"), false),
@@ -57,8 +62,91 @@ impl BrazoApp {
         });
     }
 
-    /// Files dropped on the window, each opened as Open… opens it (a scenario, a comparison or
-    /// an arm's URDF); while files hover over the window, a line says what a drop does.
+    /// Files opened together (a drop, or a pick of several in the browser): each scenario or
+    /// URDF among them opened, a URDF with the STL meshes among them; meshes alone join the
+    /// open arm's.
+    pub(crate) fn open_files(&mut self, files: Vec<share::NamedBytes>) {
+        let (meshes, others): (Vec<_>, Vec<_>) =
+            files.into_iter().partition(|(name, _)| is_mesh_file(name));
+        if others.is_empty() {
+            if !meshes.is_empty() {
+                self.add_meshes(&meshes);
+            }
+            return;
+        }
+        for (name, bytes) in others {
+            match file_text(&bytes) {
+                Ok(text) => self.open_text(&name, &text, &meshes),
+                Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+            }
+        }
+    }
+
+    /// STL files opened without a URDF: those the open arm's URDF names (by file name) are
+    /// carried in its scenario from now on and drawn.
+    fn add_meshes(&mut self, meshes: &[share::NamedBytes]) {
+        let mut sc = self.runner.scenario().clone();
+        let Some(src) = sc.robot.source.clone() else {
+            self.share.message = Some((
+                "an STL mesh draws an arm read from URDF: open the URDF with its meshes".into(),
+                true,
+            ));
+            return;
+        };
+        let found = brazo_sim::urdf_mesh::gather(&src.text, meshes, None);
+        if found.is_empty() {
+            let names: Vec<&str> = meshes.iter().map(|(n, _)| n.as_str()).collect();
+            self.share.message = Some((
+                format!("{} names none of {}", src.name, names.join(", ")),
+                true,
+            ));
+            return;
+        }
+        let n = found.len();
+        sc.binary_files.extend(found);
+        // The URDF carried, so that the scenario reads it again wherever it came from.
+        sc.files
+            .entry(src.name.clone())
+            .or_insert_with(|| src.text.to_string());
+        let read = sc.read_files(None).map_err(|e| e.to_string());
+        match read.map(|()| self.load_scenario(sc)) {
+            Ok(true) => {
+                self.share.message = Some((
+                    format!("added {n} mesh(es) to {}{}", src.name, self.mesh_summary()),
+                    false,
+                ));
+            }
+            Ok(false) => {
+                let e = self.runner.config_error.take().unwrap_or_default();
+                self.share.message = Some((e, true));
+            }
+            Err(e) => self.share.message = Some((e, true)),
+        }
+    }
+
+    /// What became of the open arm's meshes, for a message: how many are drawn and why the
+    /// others are not; empty for an arm that names none.
+    pub(crate) fn mesh_summary(&self) -> String {
+        let report = self.runner.session.robot_mesh_report();
+        if report.is_empty() {
+            return String::new();
+        }
+        let drawn = report.iter().filter(|(_, r)| r.is_ok()).count();
+        let mut out = format!("; {drawn} of {} meshes drawn", report.len());
+        if let Some(why) = report.iter().find_map(|(_, r)| r.as_ref().err()) {
+            out.push_str(&format!(" ({why}"));
+            let more = report.len() - drawn - 1;
+            if more > 0 {
+                out.push_str(&format!("; {more} more not drawn"));
+            }
+            out.push(')');
+        }
+        out
+    }
+
+    /// Files dropped on the window, opened together as Open… opens one (a scenario, a
+    /// comparison or an arm's URDF, with the STL meshes dropped with it); while files hover
+    /// over the window, a line says what a drop does.
     pub(crate) fn take_dropped_files(&mut self, ctx: &egui::Context) {
         let (hovered, dropped) =
             ctx.input(|i| (!i.raw.hovered_files.is_empty(), i.raw.dropped_files.clone()));
@@ -67,31 +155,46 @@ impl BrazoApp {
                 .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
                 .show(ctx, |ui| {
                     egui::Frame::popup(ui.style()).show(ui, |ui| {
-                        ui.heading("Drop a scenario (TOML) or an arm (URDF) to open it");
+                        ui.heading(
+                            "Drop a scenario (TOML), or an arm (URDF, with its STL meshes), to open it",
+                        );
                     });
                 });
         }
-        for f in dropped {
-            let name = f.path().display().to_string();
-            #[cfg(not(target_arch = "wasm32"))]
-            match f.bytes().and_then(|b| file_text(&b)) {
-                Ok(t) => self.open_text(&name, &t),
-                Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+        if dropped.is_empty() {
+            return;
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let mut files = Vec::with_capacity(dropped.len());
+            for f in dropped {
+                let name = f.path().display().to_string();
+                match f.bytes() {
+                    Ok(b) => files.push((name, b.into())),
+                    Err(e) => self.share.message = Some((format!("{name}: {e}"), true)),
+                }
             }
-            #[cfg(target_arch = "wasm32")]
-            {
-                // The browser reads a file asynchronously: it arrives as an opened file does.
-                let tx = self.share.sender();
-                let ctx = ctx.clone();
-                wasm_bindgen_futures::spawn_local(async move {
-                    let outcome = match f.bytes_async().await.and_then(|b| file_text(&b)) {
-                        Ok(text) => share::Outcome::Opened { name, text },
-                        Err(e) => share::Outcome::Failed(format!("{name}: {e}")),
-                    };
-                    tx.send(outcome).ok();
-                    ctx.request_repaint();
-                });
-            }
+            self.open_files(files);
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            // The browser reads files asynchronously: they arrive together, as opened files do.
+            let tx = self.share.sender();
+            let ctx = ctx.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let mut files = Vec::with_capacity(dropped.len());
+                for f in dropped {
+                    let name = f.path().display().to_string();
+                    match f.bytes_async().await {
+                        Ok(b) => files.push((name, b.into())),
+                        Err(e) => {
+                            tx.send(share::Outcome::Failed(format!("{name}: {e}"))).ok();
+                        }
+                    }
+                }
+                tx.send(share::Outcome::Files(files)).ok();
+                ctx.request_repaint();
+            });
         }
     }
 
@@ -282,14 +385,32 @@ impl BrazoApp {
 /// # Errors
 /// The file is neither a scenario nor an arm Brazo reads.
 pub fn scenario_from_file(name: &str, text: &str) -> Result<(Scenario, Option<String>), String> {
+    scenario_from_files(name, text, &[])
+}
+
+/// [`scenario_from_file`], an arm's URDF carrying in its first scenario (`[binary_files]`) the
+/// STL meshes it names: those among `meshes` (files opened with it, matched by file name), else
+/// those found on disk beside `name` ([`brazo_sim::urdf_mesh::gather`]).
+///
+/// # Errors
+/// As [`scenario_from_file`].
+pub fn scenario_from_files(
+    name: &str,
+    text: &str,
+    meshes: &[share::NamedBytes],
+) -> Result<(Scenario, Option<String>), String> {
     let path = std::path::Path::new(name);
     if is_urdf(path, text) {
         let file = path
             .file_name()
             .map_or_else(|| name.to_string(), |f| f.to_string_lossy().into_owned());
-        return Scenario::starter_for_urdf(&file, text)
-            .map(|sc| (sc, Some(file)))
-            .map_err(|e| format!("{name}: {e}"));
+        let mut sc = Scenario::starter_for_urdf(&file, text).map_err(|e| format!("{name}: {e}"))?;
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+        sc.binary_files = brazo_sim::urdf_mesh::gather(text, meshes, dir);
+        if !sc.binary_files.is_empty() {
+            sc.read_files(None).map_err(|e| format!("{name}: {e}"))?;
+        }
+        return Ok((sc, Some(file)));
     }
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     brazo_sim::load_in(text, dir)
@@ -305,6 +426,16 @@ fn is_urdf(path: &std::path::Path, text: &str) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
     // No TOML text starts with `<`.
     by_name || (text.trim_start().starts_with('<') && text.contains("<robot"))
+}
+
+/// Whether an opened file is an arm's mesh (by its extension: STL, which Brazo draws, or
+/// COLLADA and OBJ, which it names as not drawn) rather than a scenario or a URDF.
+fn is_mesh_file(name: &str) -> bool {
+    std::path::Path::new(name).extension().is_some_and(|e| {
+        ["stl", "dae", "obj"]
+            .iter()
+            .any(|m| e.eq_ignore_ascii_case(m))
+    })
 }
 
 /// A file's bytes as text (a scenario and a URDF are both text).

@@ -45,7 +45,7 @@ pub mod workers;
 use brazo_sim::Scenario;
 use egui::Ui;
 
-pub use crate::actions::scenario_from_file;
+pub use crate::actions::{scenario_from_file, scenario_from_files};
 use crate::controls::{first_gain, ControlsState};
 use crate::runner::Runner;
 pub use crate::script::{FrameStatsSlot, ScreenshotPlan};

@@ -15,6 +15,9 @@ use std::sync::Arc;
 pub enum Outcome {
     /// A file was read: its name and text.
     Opened { name: String, text: String },
+    /// Files read together (dropped on the window, or picked at once in the browser): each
+    /// one's name and bytes; a URDF among them takes the meshes among them.
+    Files(Vec<NamedBytes>),
     /// Bytes were stored under this name or path.
     Saved(String),
     /// The user closed the dialog.
@@ -22,6 +25,9 @@ pub enum Outcome {
     /// Reading or writing failed.
     Failed(String),
 }
+
+/// A file's name and bytes.
+pub type NamedBytes = (String, Arc<[u8]>);
 
 /// File dialogs (native: rfd on a thread; browser: an upload input and a download link).
 pub trait Dialogs {
@@ -110,23 +116,23 @@ pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Outcome {
 #[cfg(target_arch = "wasm32")]
 impl Dialogs for SystemDialogs {
     fn open(&self, tx: Sender<Outcome>) {
+        // Several files at once: an arm's URDF with its STL meshes.
         let dialog = rfd::AsyncFileDialog::new()
-            .set_title("Open a Brazo scenario or an arm (URDF)")
-            .add_filter("Brazo scenario (TOML) or arm (URDF)", &["toml", "urdf"]);
+            .set_title("Open a Brazo scenario, or an arm (URDF, with its STL meshes)")
+            .add_filter(
+                "Brazo scenario (TOML) or arm (URDF, STL)",
+                &["toml", "urdf", "stl"],
+            );
         wasm_bindgen_futures::spawn_local(async move {
-            let outcome = match dialog.pick_file().await {
+            let outcome = match dialog.pick_files().await {
                 None => Outcome::Cancelled,
-                Some(file) => {
-                    let bytes = file.read().await;
-                    match String::from_utf8(bytes) {
-                        Ok(text) => Outcome::Opened {
-                            name: file.file_name(),
-                            text,
-                        },
-                        Err(_) => {
-                            Outcome::Failed(format!("{} is not UTF-8 text", file.file_name()))
-                        }
+                Some(files) => {
+                    let mut read = Vec::with_capacity(files.len());
+                    for file in files {
+                        let bytes: Arc<[u8]> = file.read().await.into();
+                        read.push((file.file_name(), bytes));
                     }
+                    Outcome::Files(read)
                 }
             };
             tx.send(outcome).ok();
@@ -205,13 +211,17 @@ impl ShareUi {
         self.tx.clone()
     }
 
-    /// The scenario texts opened since the last call (the rest is reported in `message`).
-    pub fn poll(&mut self) -> Vec<(String, String)> {
+    /// The files opened since the last call, each set of files opened together as one (the
+    /// rest is reported in `message`).
+    pub fn poll(&mut self) -> Vec<Vec<NamedBytes>> {
         let mut opened = Vec::new();
         while let Ok(outcome) = self.rx.try_recv() {
             self.busy = false;
             match outcome {
-                Outcome::Opened { name, text } => opened.push((name, text)),
+                Outcome::Opened { name, text } => {
+                    opened.push(vec![(name, text.into_bytes().into())])
+                }
+                Outcome::Files(files) => opened.push(files),
                 Outcome::Saved(to) => self.message = Some((format!("saved {to}"), false)),
                 Outcome::Cancelled => {}
                 Outcome::Failed(e) => self.message = Some((e, true)),

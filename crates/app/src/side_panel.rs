@@ -59,8 +59,8 @@ impl BrazoApp {
 
     /// The "File" section: open, save, link, export, reset.
     fn file_section(&mut self, ui: &mut Ui) {
-        for (name, text) in self.share.poll() {
-            self.open_text(&name, &text);
+        for files in self.share.poll() {
+            self.open_files(files);
         }
         let busy = self.share.busy;
         ui.horizontal_wrapped(|ui| {

@@ -128,7 +128,8 @@ fn a_urdf_arm_is_drawn_with_its_visuals() {
         "{} red pixels",
         red_pixels(&boxed)
     );
-    let meshed = open(&arm(r#"<geometry><mesh filename="arm.stl"/></geometry>"#));
+    let mesh_visual = r#"<geometry><mesh filename="package://boxy/meshes/arm.stl" scale="0.5 0.08 0.08"/></geometry>"#;
+    let meshed = open(&arm(mesh_visual));
     assert_eq!(red_pixels(&meshed), 0);
     // The capsule's blue (beside the "3-D" toggle's, in both) only where the mesh is.
     let (b, m) = (link_pixels(&boxed).len(), link_pixels(&meshed).len());
@@ -136,4 +137,56 @@ fn a_urdf_arm_is_drawn_with_its_visuals() {
         m > b + 1000,
         "no capsule over the box: {b} blue pixels against {m}"
     );
+    // The mesh opened with the URDF (a unit cube's STL, scaled by the file to the box): drawn,
+    // red as the box is, and no capsule.
+    let cube: std::sync::Arc<[u8]> = unit_cube_stl().into_bytes().into();
+    let (scenario, _) = brazo_app::scenario_from_files(
+        "boxy.urdf",
+        &arm(mesh_visual),
+        &[("ARM.stl".to_string(), cube)],
+    )
+    .expect("opens");
+    assert_eq!(scenario.binary_files.len(), 1);
+    let mut h = harness(scenario);
+    h.run();
+    let drawn = arm_pixels(&mut h);
+    let (red, blue) = (red_pixels(&drawn), link_pixels(&drawn).len());
+    assert!(
+        red > 300 && blue < m,
+        "{red} red pixels (the box's {}), {blue} blue ({m} with the capsule)",
+        red_pixels(&boxed)
+    );
+}
+
+/// An ASCII STL of the unit cube centred at the origin, its faces wound every which way.
+fn unit_cube_stl() -> String {
+    let mut out = String::from("solid cube\n");
+    for axis in 0..3 {
+        for side in [-0.5f32, 0.5] {
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            let corner = |a: f32, b: f32| {
+                let mut p = [0.0f32; 3];
+                p[axis] = side;
+                p[u] = a;
+                p[v] = b;
+                p
+            };
+            let quad = [
+                corner(-0.5, -0.5),
+                corner(0.5, -0.5),
+                corner(0.5, 0.5),
+                corner(-0.5, 0.5),
+            ];
+            for tri in [[0, 1, 2], [0, 3, 2]] {
+                out.push_str(" facet normal 0 0 0\n  outer loop\n");
+                for k in tri {
+                    let p = quad[k];
+                    out.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));
+                }
+                out.push_str("  endloop\n endfacet\n");
+            }
+        }
+    }
+    out.push_str("endsolid cube\n");
+    out
 }

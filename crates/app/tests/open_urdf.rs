@@ -11,7 +11,7 @@ use common::{harness, preset};
 #[derive(Debug)]
 struct Dropped {
     path: std::path::PathBuf,
-    text: String,
+    bytes: Vec<u8>,
 }
 
 impl egui::DroppedFile for Dropped {
@@ -19,18 +19,95 @@ impl egui::DroppedFile for Dropped {
         &self.path
     }
     fn bytes(&self) -> Result<Vec<u8>, String> {
-        Ok(self.text.as_bytes().to_vec())
+        Ok(self.bytes.clone())
     }
 }
 
 fn drop_file(h: &mut egui_kittest::Harness<'static, brazo_app::BrazoApp>, name: &str, text: &str) {
-    h.input_mut()
-        .dropped_files
-        .push(std::sync::Arc::new(Dropped {
-            path: name.into(),
-            text: text.into(),
-        }));
+    drop_files(h, &[(name, text.as_bytes())]);
+}
+
+/// Files dropped together, in one frame.
+fn drop_files(
+    h: &mut egui_kittest::Harness<'static, brazo_app::BrazoApp>,
+    files: &[(&str, &[u8])],
+) {
+    for (name, bytes) in files {
+        h.input_mut()
+            .dropped_files
+            .push(std::sync::Arc::new(Dropped {
+                path: name.into(),
+                bytes: bytes.to_vec(),
+            }));
+    }
     h.run_steps(3);
+}
+
+/// A one-joint arm drawn by an STL mesh and a COLLADA one.
+const MESHED: &str = r#"<robot name="meshed"><link name="base"/>
+<link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01"/></inertial>
+<visual><geometry><mesh filename="package://meshed/meshes/arm.stl"/></geometry></visual>
+<visual><geometry><mesh filename="package://meshed/meshes/cover.dae"/></geometry></visual></link>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/><limit effort="20" lower="-3" upper="3"/></joint>
+</robot>"#;
+
+/// A binary STL of one triangle.
+fn one_triangle_stl() -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&1u32.to_le_bytes());
+    for x in [
+        0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.05,
+    ] {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
+    b.extend_from_slice(&[0, 0]);
+    b
+}
+
+/// A URDF dropped with its STL mesh carries it into its first scenario and says what is drawn
+/// (the COLLADA mesh is not, and says why); an STL dropped alone joins the open arm's meshes,
+/// and one the arm does not name is refused with its name.
+#[test]
+fn a_urdf_dropped_with_its_meshes_carries_them() {
+    let mut h = harness(preset("seed003_pd.toml"));
+    h.run();
+    let stl = one_triangle_stl();
+    drop_files(
+        &mut h,
+        &[("meshed.urdf", MESHED.as_bytes()), ("arm.stl", &stl)],
+    );
+    let app = h.state();
+    let (message, is_error) = app.share.message.clone().expect("a message");
+    assert!(
+        !is_error && message.contains("1 of 2 meshes drawn") && message.contains(".dae"),
+        "{message}"
+    );
+    let sc = app.runner.scenario();
+    assert_eq!(
+        sc.binary_files.keys().collect::<Vec<_>>(),
+        ["package://meshed/meshes/arm.stl"]
+    );
+    assert!(app
+        .runner
+        .session
+        .robot_mesh("package://meshed/meshes/arm.stl")
+        .is_some());
+    // The URDF alone, then its mesh: the mesh joins it.
+    drop_file(&mut h, "meshed.urdf", MESHED);
+    assert!(h.state().runner.scenario().binary_files.is_empty());
+    drop_files(&mut h, &[("ARM.STL", &stl)]);
+    let app = h.state();
+    assert_eq!(
+        app.runner.scenario().binary_files.len(),
+        1,
+        "{:?}",
+        app.share.message
+    );
+    assert_eq!(app.runner.scenario().dof(), 1);
+    // A mesh the arm does not name.
+    drop_files(&mut h, &[("other.stl", &stl)]);
+    let (message, is_error) = h.state().share.message.clone().expect("a message");
+    assert!(is_error && message.contains("other.stl"), "{message}");
 }
 
 #[test]

@@ -8,8 +8,8 @@ use std::collections::HashMap;
 
 use brazo_render::glam::Vec3;
 use brazo_render::{
-    ArmPose3d, Box3d, Capsule, Cylinder3d, Disc, Grid3d, Length, OrbitCamera, Outline, Path3d,
-    Rgba, Scene3d, Sphere3d, ViewId,
+    ArmPose3d, Box3d, Capsule, Cylinder3d, Disc, Grid3d, Length, Mesh3d, OrbitCamera, Outline,
+    Path3d, Rgba, Scene3d, Sphere3d, Triangles, ViewId,
 };
 use brazo_sim::robot::{PlacedVisual, VisualShape};
 use brazo_sim::scenario::RobotModel;
@@ -476,9 +476,9 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
     spoon(&mut scene, &joints, radius_m);
     let visuals = session.robot_visuals(&q);
     let link_color = runs.main_color(LINK_COLOR);
-    let drawn = push_visuals(&mut scene, &visuals, link_color, !runs.comparing());
-    // The links as capsules, unless the file's visuals draw them all (a mesh is not drawn:
-    // an arm with one keeps its capsules).
+    let drawn = push_visuals(&mut scene, session, &visuals, link_color, !runs.comparing());
+    // The links as capsules, unless the file's visuals draw them all (a mesh whose file was not
+    // found or not read is not drawn: an arm with one keeps its capsules).
     let capsules = visuals.is_empty() || drawn < visuals.len();
     scene.arms.push(ArmPose3d {
         joints_m: joints,
@@ -495,10 +495,12 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
     scene
 }
 
-/// Pushes the visuals that can be drawn (boxes, cylinders, spheres; not meshes), in the file's
-/// colours when `file_colors` (else `fallback`, the run's colour); returns how many.
+/// Pushes the visuals that can be drawn (boxes, cylinders, spheres, and the meshes whose STL file
+/// the session found and read), in the file's colours when `file_colors` (else `fallback`, the
+/// run's colour); returns how many.
 fn push_visuals(
     scene: &mut Scene3d,
+    session: &Session,
     visuals: &[PlacedVisual],
     fallback: Rgba,
     file_colors: bool,
@@ -537,7 +539,18 @@ fn push_visuals(
                 radius_m: *radius_m as f32,
                 color,
             }),
-            VisualShape::Mesh { .. } => continue,
+            VisualShape::Mesh { filename, scale } => {
+                let Some(mesh) = session.robot_mesh(filename) else {
+                    continue;
+                };
+                scene.meshes.push(Mesh3d {
+                    triangles: Triangles(mesh.triangles.clone()),
+                    scale: scale.map(|x| x as f32),
+                    rotation: r,
+                    origin_m: o.into(),
+                    color,
+                });
+            }
         }
         drawn += 1;
     }
