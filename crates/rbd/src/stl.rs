@@ -22,6 +22,9 @@ pub struct TriMesh {
     /// The triangles' corners, as the file lists them. STL asks for counter-clockwise corners
     /// seen from outside; exporters do not all keep to it, so a viewer should light both sides.
     pub triangles: Arc<[[[f32; 3]; 3]]>,
+    /// The smallest box holding every corner: `[min, max]` (kept: a view fits its camera to
+    /// it every frame).
+    bounds: [[f32; 3]; 2],
 }
 
 /// Why a file is not a mesh Brazo draws.
@@ -32,15 +35,23 @@ pub struct MeshError(pub String);
 impl TriMesh {
     /// The smallest box holding every corner: `[min, max]`.
     pub fn bounds(&self) -> [[f32; 3]; 2] {
+        self.bounds
+    }
+
+    /// The mesh of `triangles`, whose corners are finite.
+    fn new(triangles: Arc<[[[f32; 3]; 3]]>) -> Self {
         let mut lo = [f32::INFINITY; 3];
         let mut hi = [f32::NEG_INFINITY; 3];
-        for p in self.triangles.iter().flatten() {
+        for p in triangles.iter().flatten() {
             for k in 0..3 {
                 lo[k] = lo[k].min(p[k]);
                 hi[k] = hi[k].max(p[k]);
             }
         }
-        [lo, hi]
+        Self {
+            triangles,
+            bounds: [lo, hi],
+        }
     }
 }
 
@@ -126,9 +137,7 @@ pub fn read_stl(bytes: &[u8]) -> Result<TriMesh, MeshError> {
             i + 1
         )));
     }
-    Ok(TriMesh {
-        triangles: triangles.into(),
-    })
+    Ok(TriMesh::new(triangles.into()))
 }
 
 fn too_many(n: usize) -> MeshError {

@@ -404,18 +404,27 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         Err(_) => (vec![0.0; session.dof()], vec![0.0; session.dof()]),
     };
     let joints = joints_f32(session, &q);
+    let arm_visuals = session.robot_visuals(&q);
+    // The chain's length, or the farthest corner of its meshes where they reach farther.
     let reach = joints
         .windows(2)
         .map(|w| Vec3::from(w[0]).distance(Vec3::from(w[1])))
         .sum::<f32>()
+        .max(mesh_reach(session, &arm_visuals))
         .max(0.05);
     let radius_m = reach * 0.03;
     // The floor lies under everything the arm can reach (buap3 hangs from its base).
     let floor_z = -reach * 1.05;
     let base_top = reach * 0.09;
+    // The seed arms hang from their base or lie in a plane; an arm read from URDF may stand
+    // up to its full reach (the double pendulum's links point up at q = 0).
+    let top = if session.scenario().robot.source.is_some() {
+        reach
+    } else {
+        base_top
+    };
     if view.auto_fit {
-        view.camera
-            .fit([-reach, -reach, floor_z], [reach, reach, base_top]);
+        view.camera.fit([-reach, -reach, floor_z], [reach, reach, top]);
         view.camera.zoom(1.3);
     }
     let visuals = ui.visuals();
@@ -474,7 +483,7 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
 
     // The arm (its file's visuals where it has them), the spoon, the ghost.
     spoon(&mut scene, &joints, radius_m);
-    let visuals = session.robot_visuals(&q);
+    let visuals = arm_visuals;
     let link_color = runs.main_color(LINK_COLOR);
     let drawn = push_visuals(&mut scene, session, &visuals, link_color, !runs.comparing());
     // The links as capsules, unless the file's visuals draw them all (a mesh whose file was not
@@ -493,6 +502,35 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         radius_m,
     ));
     scene
+}
+
+/// How far from the origin the corners of the boxes around the arm's meshes lie, as placed
+/// (0 without meshes).
+fn mesh_reach(session: &Session, visuals: &[PlacedVisual]) -> f32 {
+    let mut far = 0.0f32;
+    for v in visuals {
+        let VisualShape::Mesh { filename, scale } = &v.shape else {
+            continue;
+        };
+        let Some(mesh) = session.robot_mesh(filename) else {
+            continue;
+        };
+        let [lo, hi] = mesh.bounds();
+        let r = v.rotation.map(|row| Vec3::from(row.map(|x| x as f32)));
+        let o = Vec3::from(v.origin_m.map(|x| x as f32));
+        for k in 0..8 {
+            let c = Vec3::new(
+                if k & 1 == 0 { lo[0] } else { hi[0] } * scale[0] as f32,
+                if k & 2 == 0 { lo[1] } else { hi[1] } * scale[1] as f32,
+                if k & 4 == 0 { lo[2] } else { hi[2] } * scale[2] as f32,
+            );
+            let p = o + Vec3::new(r[0].dot(c), r[1].dot(c), r[2].dot(c));
+            if p.is_finite() {
+                far = far.max(p.length());
+            }
+        }
+    }
+    far
 }
 
 /// Pushes the visuals that can be drawn (boxes, cylinders, spheres, and the meshes whose STL file
