@@ -467,6 +467,62 @@ async function main() {
     check(droppedName.includes("dropped_arm") && droppedRed > 300,
       `a URDF dropped on the canvas opens its arm ("${droppedName}"), drawn with its red box (${droppedRed} pixels)`);
 
+    // A URDF dropped with its STL mesh (a unit cube the file scales to a bar, faces wound both
+    // ways): the mesh is carried and drawn, green, where the URDF's visual puts it.
+    const meshedUrdf = droppedUrdf
+      .replace('name="dropped_arm"', 'name="meshed_arm"')
+      .replace('<box size="0.5 0.08 0.08"/>',
+        '<mesh filename="package://meshed/meshes/bar.stl" scale="0.5 0.08 0.08"/>')
+      .replace('rgba="0.9 0.05 0.05 1"', 'rgba="0.05 0.9 0.05 1"');
+    let cube = "solid cube\n";
+    for (let axis = 0; axis < 3; axis++) {
+      for (const side of [-0.5, 0.5]) {
+        const corner = (a, b) => {
+          const p = [0, 0, 0];
+          p[axis] = side; p[(axis + 1) % 3] = a; p[(axis + 2) % 3] = b;
+          return p;
+        };
+        const quad = [corner(-0.5, -0.5), corner(0.5, -0.5), corner(0.5, 0.5), corner(-0.5, 0.5)];
+        for (const tri of [[0, 1, 2], [0, 3, 2]]) {
+          cube += " facet normal 0 0 0\n  outer loop\n";
+          for (const k of tri) cube += `   vertex ${quad[k].join(" ")}\n`;
+          cube += "  endloop\n endfacet\n";
+        }
+      }
+    }
+    cube += "endsolid cube\n";
+    await page.evaluate(([urdf, stl]) => {
+      const canvas = document.getElementById("brazo_canvas");
+      const dt = new DataTransfer();
+      dt.items.add(new File([urdf], "meshed_arm.urdf", { type: "application/xml" }));
+      dt.items.add(new File([stl], "bar.stl", { type: "model/stl" }));
+      for (const type of ["dragover", "drop"]) {
+        canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }
+    }, [meshedUrdf, cube]);
+    await page.waitForFunction(() => window.brazo_handle.scenario_name().includes("meshed_arm"), null,
+      { timeout: 15000 }).catch(() => {});
+    const meshedName = await page.evaluate(() => window.brazo_handle.scenario_name());
+    await page.waitForTimeout(1000);
+    const meshPng = await page.screenshot({ path: path.join(outDir, "e2e-dropped-urdf-stl.png") });
+    const meshGreen = await page.evaluate(async (b64) => {
+      const img = new Image();
+      img.src = "data:image/png;base64," + b64;
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = img.width; c.height = img.height;
+      const g = c.getContext("2d");
+      g.drawImage(img, 0, 0);
+      const d = g.getImageData(360, 30, 460, 370).data;
+      let green = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i + 1] > 120 && d[i + 1] > d[i] + 80 && d[i + 1] > d[i + 2] + 80) green++;
+      }
+      return green;
+    }, meshPng.toString("base64"));
+    check(meshedName.includes("meshed_arm") && meshGreen > 300,
+      `a URDF dropped with its STL mesh opens its arm ("${meshedName}"), the mesh drawn (${meshGreen} green pixels)`);
+
     check(consoleErrors.length === 0, `no console errors ${consoleErrors.length ? JSON.stringify(consoleErrors.slice(0, 5)) : ""}`);
     writeFileSync(path.join(outDir, "e2e.json"), JSON.stringify({ firstFrameMs, counts, distinct, title0, title1, consoleErrors }, null, 2));
     await browser.close();
