@@ -7,6 +7,8 @@ use crate::{default_scenario, BrazoApp};
 /// Storage key of the setup kept between starts (the scenario TOML; the selected run's in
 /// compare mode).
 pub const STORAGE_SCENARIO: &str = "brazo.scenario";
+/// The most mesh bytes (`[binary_files]`) the kept setup carries; larger, they are left out.
+const KEPT_MESH_BYTES: usize = 1 << 20;
 /// Storage key of the preset that setup came from.
 pub const STORAGE_ORIGIN: &str = "brazo.origin_preset";
 /// Storage key of the comparison kept between starts: a self-contained comparison file (every
@@ -109,7 +111,15 @@ impl BrazoApp {
         if !self.persist {
             return;
         }
-        match self.runner.scenario().to_toml_string() {
+        // An arm's meshes are kept while small: a browser's storage holds a few megabytes, and
+        // the setup is written every half minute (the arm is then restored with capsules).
+        let sc = self.runner.scenario();
+        let text = if sc.binary_bytes() <= KEPT_MESH_BYTES {
+            sc.to_toml_string()
+        } else {
+            sc.to_toml_string_for_running()
+        };
+        match text {
             Ok(t) => storage.set_string(STORAGE_SCENARIO, t),
             Err(e) => log::warn!("brazo: the setup is not kept: {e}"),
         }

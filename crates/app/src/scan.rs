@@ -368,7 +368,7 @@ impl Job {
             .iter()
             .map(|sc| {
                 if cfg!(target_arch = "wasm32") {
-                    sc.to_toml_string().ok()
+                    sc.to_toml_string_for_running().ok()
                 } else {
                     None
                 }

@@ -101,7 +101,8 @@ struct RunTable {
 impl Comparison {
     /// The comparison as a self-contained comparison file: its title, description and every
     /// run with its label and its whole scenario inline (`[compare.run.scenario]`), which
-    /// [`parse_comparison`] reads back to the same runs.
+    /// [`parse_comparison`] reads back to the same runs. An arm's meshes (`[binary_files]`)
+    /// are left out: they only draw it, and every run would carry them again.
     ///
     /// # Errors
     /// A scenario that does not serialise (not expected for a validated one).
@@ -123,7 +124,7 @@ impl Comparison {
                 basic_string(&r.label)
             ));
             let mut in_multiline = false;
-            for line in r.scenario.to_toml_string()?.lines() {
+            for line in r.scenario.to_toml_string_for_running()?.lines() {
                 let header = !in_multiline && line.starts_with('[');
                 if (line.matches("\"\"\"").count() + line.matches("\'\'\'").count()) % 2 == 1 {
                     in_multiline = !in_multiline;

@@ -433,6 +433,10 @@ fn an_arms_meshes_travel_with_its_scenario_not_its_link() {
     let again = Session::new(&again).unwrap();
     assert_eq!(again.robot_mesh(name).unwrap().triangles.len(), 3);
 
+    // What a worker is sent: no meshes.
+    let running =
+        brazo_sim::Scenario::from_toml_str(&sc.to_toml_string_for_running().unwrap()).unwrap();
+    assert!(running.binary_files.is_empty() && sc.binary_bytes() == stl.len());
     let link = brazo_sim::link::encode_fragment(&sc).unwrap();
     let opened = brazo_sim::link::decode(&link).unwrap();
     assert!(opened.binary_files.is_empty());

@@ -424,7 +424,8 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         base_top
     };
     if view.auto_fit {
-        view.camera.fit([-reach, -reach, floor_z], [reach, reach, top]);
+        view.camera
+            .fit([-reach, -reach, floor_z], [reach, reach, top]);
         view.camera.zoom(1.3);
     }
     let visuals = ui.visuals();

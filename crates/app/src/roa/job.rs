@@ -343,7 +343,7 @@ impl Job {
         };
         let gpu = GpuState::new(spec.gpu, &spec.base, batch.as_ref());
         let base_toml = if cfg!(target_arch = "wasm32") {
-            spec.base.to_toml_string().ok()
+            spec.base.to_toml_string_for_running().ok()
         } else {
             None
         };

@@ -584,6 +584,26 @@ impl Scenario {
         toml::to_string(self).map_err(|e| ConfigError::Parse(e.to_string()))
     }
 
+    /// [`Self::to_toml_string`] without `[binary_files]` (an arm's meshes, which only draw
+    /// it): what a worker that runs the scenario is sent, and the setup kept for the next start
+    /// when its meshes are large. It runs the same, bit for bit.
+    ///
+    /// # Errors
+    /// As [`Self::to_toml_string`].
+    pub fn to_toml_string_for_running(&self) -> Result<String, ConfigError> {
+        if self.binary_files.is_empty() {
+            return self.to_toml_string();
+        }
+        let mut sc = self.clone();
+        sc.binary_files.clear();
+        sc.to_toml_string()
+    }
+
+    /// The bytes of the meshes the scenario carries (`[binary_files]`).
+    pub fn binary_bytes(&self) -> usize {
+        self.binary_files.values().map(|b| b.len()).sum()
+    }
+
     /// Number of joints of the chosen robot.
     pub fn dof(&self) -> usize {
         match self.robot.model.dof() {
