@@ -7,8 +7,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::scene3d::Triangles;
-use crate::scene3d_renderer::MeshVertex;
+use crate::scene3d::{MeshVertex, Triangles};
 
 /// One uploaded mesh: its triangles (held, so that the key stays the address of a live `Arc`),
 /// its vertex buffer (three vertices a triangle, each with the triangle's normal) and their count.

@@ -311,6 +311,15 @@ pub(crate) struct LineInstance {
     pub color: [f32; 4],
 }
 
+/// A vertex of a lit mesh: its position and normal (the unit meshes', and the file meshes',
+/// which carry their triangle's normal).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct MeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}
+
 /// One placed triangle mesh: its triangles and its instance (`world_from_mesh`, colour).
 #[derive(Clone, Debug)]
 pub(crate) struct PlacedMesh {

@@ -13,7 +13,7 @@ use crate::compile::srgb_from_linear;
 use crate::file_mesh::{self, FileMeshes};
 use crate::pipeline::{pipeline_layout, shader, PipelineSpec};
 use crate::renderer::FrameBuffer;
-use crate::scene3d::{Geometry, LineInstance, MeshInstance, Scene3d, Scene3dStats};
+use crate::scene3d::{Geometry, LineInstance, MeshInstance, MeshVertex, Scene3d, Scene3dStats};
 use crate::ViewId;
 
 const SCENE3D_WGSL: &str = include_str!("shaders/scene3d.wgsl");
@@ -32,13 +32,6 @@ struct Globals {
     clip_from_world: [[f32; 4]; 4],
     light: [f32; 4],
     viewport: [f32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-pub(crate) struct MeshVertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
 }
 
 /// A unit mesh's vertex and index buffers.
@@ -236,6 +229,46 @@ fn sphere_mesh() -> (Vec<MeshVertex>, Vec<u16>) {
         }
     }
     (v, idx)
+}
+
+/// A frame's file meshes to draw: the uploaded meshes, the draws, and the instance buffer whose
+/// `first` instance is the first draw's.
+struct FileDraws<'a> {
+    meshes: &'a FileMeshes,
+    draws: &'a [FileDraw],
+    instances: &'a wgpu::Buffer,
+    first: u64,
+}
+
+impl FileDraws<'_> {
+    /// Draws the opaque or the translucent ones, with `pipeline`, one draw a mesh (instance
+    /// ranges by buffer offset: WebGL2 has no base instance).
+    fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipeline: &wgpu::RenderPipeline,
+        translucent: bool,
+    ) {
+        let stride = size_of::<MeshInstance>() as u64;
+        let mut set = false;
+        for (i, d) in self.draws.iter().enumerate() {
+            let Some((vertices, n)) = self
+                .meshes
+                .get(d.key)
+                .filter(|_| d.translucent == translucent)
+            else {
+                continue;
+            };
+            if !set {
+                pass.set_pipeline(pipeline);
+                set = true;
+            }
+            let start = (self.first + i as u64) * stride;
+            pass.set_vertex_buffer(0, vertices.slice(..));
+            pass.set_vertex_buffer(1, self.instances.slice(start..start + stride));
+            pass.draw(0..n, 0..1);
+        }
+    }
 }
 
 /// Depth (and multisampled colour) attachments of one size.
@@ -538,24 +571,13 @@ impl Scene3dRenderer {
         meshes(&mut pass, &self.cylinder, counts.opaque_cylinders);
         meshes(&mut pass, &self.sphere, counts.opaque_spheres);
         meshes(&mut pass, &self.cube, counts.opaque_boxes);
-        let files = &self.files;
-        let base = counts.unit_meshes();
-        let file_meshes = |pass: &mut wgpu::RenderPass<'_>, translucent: bool| {
-            for (i, d) in file_draws.iter().enumerate() {
-                let Some((vertices, n)) = files.get(d.key).filter(|_| d.translucent == translucent)
-                else {
-                    continue;
-                };
-                let start = (base + i as u64) * mesh_stride;
-                pass.set_vertex_buffer(0, vertices.slice(..));
-                pass.set_vertex_buffer(1, v.meshes.buffer.slice(start..start + mesh_stride));
-                pass.draw(0..n, 0..1);
-            }
+        let files = FileDraws {
+            meshes: &self.files,
+            draws: &file_draws,
+            instances: &v.meshes.buffer,
+            first: counts.unit_meshes(),
         };
-        if file_draws.iter().any(|d| !d.translucent) {
-            pass.set_pipeline(&self.file_opaque_pipeline);
-            file_meshes(&mut pass, false);
-        }
+        files.draw(&mut pass, &self.file_opaque_pipeline, false);
         if counts.lines > 0 {
             pass.set_pipeline(&self.line_pipeline);
             let end = u64::from(counts.lines) * size_of::<LineInstance>() as u64;
@@ -566,10 +588,7 @@ impl Scene3dRenderer {
         meshes(&mut pass, &self.cylinder, counts.translucent_cylinders);
         meshes(&mut pass, &self.sphere, counts.translucent_spheres);
         meshes(&mut pass, &self.cube, counts.translucent_boxes);
-        if file_draws.iter().any(|d| d.translucent) {
-            pass.set_pipeline(&self.file_translucent_pipeline);
-            file_meshes(&mut pass, true);
-        }
+        files.draw(&mut pass, &self.file_translucent_pipeline, true);
         stats
     }
 
