@@ -43,6 +43,18 @@ shot law_editor 1280x800 --scenario custom_pd_gravity --law-editor --prerun-s 3 
 # browser twins, docs/img/*_browser.png, are tests/browser/e2e.mjs's screenshots).
 shot ur5 1280x800 --scenario urdf_ur5_pd_gravity --prerun-s 1 --frames 30
 shot panda 1280x800 --scenario urdf_panda_computed_torque --prerun-s 1 --frames 30
+# The SO-101 drawn with its STL meshes, opened from example-robot-data's tree (PyPI, not
+# bundled): fetched into target/ when not there; the view's part of the window kept.
+ERD="$ROOT/target/example-robot-data"
+if [ ! -d "$ERD/cmeel.prefix" ]; then
+  mkdir -p "$ERD"
+  pip download example-robot-data==6.0.0 --no-deps -d "$ERD" -q
+  unzip -q -o "$ERD"/example_robot_data-*.whl -d "$ERD"
+fi
+shot so101_meshes_window 1500x950 --no-restore --frames 90 \
+  --scenario "$ERD/cmeel.prefix/share/example-robot-data/robots/so_arm_description/urdf/so101.urdf"
+convert "$OUT/so101_meshes_window.png" -crop 560x470+362+0 +repage "$OUT/so101_meshes.png"
+rm "$OUT/so101_meshes_window.png"
 # A phone held upright: the views first, the controls behind the bar.
 shot phone 390x844 --scenario feeding_circle --prerun-s 6 --frames 30
 echo "screenshots written to $OUT"
