@@ -1,6 +1,7 @@
 //! The arm view of an arm whose base turns (buap3) in 3-D, through the real app: drawn with
 //! shaded links, orbited by a drag, switched to the side view and back by its "3-D / side"
-//! toggle (keeping the camera); planar arms have no toggle.
+//! toggle (keeping the camera); planar arms have no toggle; an arm read from URDF draws its
+//! visuals, meshes and joint frames.
 
 mod common;
 
@@ -189,4 +190,34 @@ fn unit_cube_stl() -> String {
     }
     out.push_str("endsolid cube\n");
     out
+}
+
+/// An arm read from URDF shows each joint's frame and axis (the axis magenta) until its
+/// "frames" toggle hides them; the seed arm's closed form has no frames and no toggle.
+#[test]
+fn a_urdf_arms_joint_frames_show_until_toggled_off() {
+    let magenta = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p[0] > 170 && p[2] > 170 && p[0] > p[1].saturating_add(50))
+            .count()
+    };
+    let mut h = harness(preset("urdf_ur5_pd_gravity.toml"));
+    h.run();
+    let on = arm_pixels(&mut h);
+    assert!(magenta(&on) > 30, "{} axis pixels", magenta(&on));
+    h.get_by_label("frames").click();
+    h.run();
+    // Off the toggle's hover highlight.
+    h.hover_at(h.state().views.rects[0].center());
+    h.run();
+    let off = arm_pixels(&mut h);
+    assert!(
+        magenta(&off) < magenta(&on) / 10,
+        "{} axis pixels with the frames off, {} on",
+        magenta(&off),
+        magenta(&on)
+    );
+    let mut seed = harness(preset("seed003_pd.toml"));
+    seed.run();
+    assert!(seed.query_by_label("frames").is_none());
 }

@@ -640,6 +640,15 @@ impl Session {
         })
     }
 
+    /// The simulated arm's joint frames and axes placed at joint angles `q` (rad); empty for
+    /// the seed arms' closed forms or a wrong length.
+    pub fn joint_frames(&self, q: &[f64]) -> Vec<crate::robot::JointFrame> {
+        with_sim!(&self.sim, s => match joint_vector(q, s.joints()) {
+            Some(v) => s.plant().joint_frames(&v),
+            None => Vec::new(),
+        })
+    }
+
     /// The mesh the arm's URDF names `name` (a visual's `<mesh filename>`), where it was found
     /// and read ([`crate::urdf_mesh`]); `None` for the seed arms.
     pub fn robot_mesh(&self, name: &str) -> Option<std::sync::Arc<brazo_rbd::TriMesh>> {

@@ -485,3 +485,44 @@ fn a_urdf_on_disk_finds_its_meshes_in_its_package() {
     assert_eq!(gathered.len(), 1);
     std::fs::remove_dir_all(&root).ok();
 }
+
+/// Each joint's frame, for the 3-D view: its origin is the joint's position, its axes are
+/// orthonormal, its axis unit length and fixed by its own joint's rotation (a revolute joint
+/// turns about it); the seed arms' closed forms have none.
+#[test]
+fn joint_frames_sit_on_their_joints_and_turn_about_their_axes() {
+    let s = load(&pd_scenario("ur5", 6, 10.0, 1.0, 0.0))
+        .unwrap()
+        .session;
+    let q = [0.3, -1.1, 0.7, 0.2, -0.5, 1.3];
+    let frames = s.joint_frames(&q);
+    let points = s.forward_kinematics(&q);
+    assert_eq!(frames.len(), 6);
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    for (i, f) in frames.iter().enumerate() {
+        for k in 0..3 {
+            assert!((f.origin_m[k] - points[i][k]).abs() < 1e-12, "joint {i}");
+        }
+        let col = |c: usize| [f.rotation[0][c], f.rotation[1][c], f.rotation[2][c]];
+        for a in 0..3 {
+            for b in 0..3 {
+                let want = if a == b { 1.0 } else { 0.0 };
+                assert!((dot(col(a), col(b)) - want).abs() < 1e-12, "joint {i}");
+            }
+        }
+        assert!((dot(f.axis, f.axis) - 1.0).abs() < 1e-12 && !f.prismatic);
+        // Turning joint i alone leaves its own axis where it was.
+        let mut turned = q;
+        turned[i] += 0.9;
+        let g = &s.joint_frames(&turned)[i];
+        for k in 0..3 {
+            assert!((g.axis[k] - f.axis[k]).abs() < 1e-12, "joint {i}");
+            assert!((g.origin_m[k] - f.origin_m[k]).abs() < 1e-12, "joint {i}");
+        }
+    }
+    let seed = load(brazo_sim::presets::preset("seed003_pd").unwrap())
+        .unwrap()
+        .session;
+    assert!(seed.joint_frames(&[0.0; 3]).is_empty());
+    assert!(s.joint_frames(&[0.0; 2]).is_empty(), "a wrong length");
+}

@@ -99,7 +99,12 @@ pub fn arm_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs
     } else {
         side_ui(ui, rect, state, runs);
     }
-    view_toggle_ui(ui, rect, &mut view.show_3d);
+    let has_frames = !runs
+        .main
+        .session
+        .joint_frames(&vec![0.0; runs.main.session.dof()])
+        .is_empty();
+    view_toggle_ui(ui, rect, &mut view, has_frames);
     ui.data_mut(|d| d.insert_temp(id, view));
 }
 
@@ -219,6 +224,8 @@ struct Arm3dView {
     camera: OrbitCamera,
     /// Fit the camera to the workspace every frame (until the user pans or zooms).
     auto_fit: bool,
+    /// Draw each joint's frame and axis (arms that have them: those read from URDF).
+    frames: bool,
     /// Per recording (store id): its tip paths in 3-D.
     paths: HashMap<u64, TipPaths3d>,
 }
@@ -229,6 +236,7 @@ impl Default for Arm3dView {
             show_3d: true,
             camera: OrbitCamera::default(),
             auto_fit: true,
+            frames: true,
             paths: HashMap::new(),
         }
     }
@@ -497,12 +505,46 @@ fn scene(ui: &Ui, runs: &super::Runs<'_>, view: &mut Arm3dView, inner: Rect) -> 
         link_color: if capsules { link_color } else { [0.0; 4] },
         joint_color: JOINT_COLOR,
     });
+    if view.frames {
+        joint_frames(&mut scene, &session.joint_frames(&q), reach);
+    }
     scene.arms.push(ArmPose3d::ghost(
         joints_f32(session, &q_ref),
         [0.7, 0.7, 0.7, 1.0],
         radius_m,
     ));
     scene
+}
+
+/// Each joint's frame (its x, y, z axes in light red, green, blue) and its axis (magenta,
+/// through the joint), `0.15 reach` long: pale enough that no test or user mistakes them
+/// for a link's colour.
+fn joint_frames(scene: &mut Scene3d, frames: &[brazo_sim::robot::JointFrame], reach: f32) {
+    const AXES: [Rgba; 3] = [
+        [0.75, 0.3, 0.3, 1.0],
+        [0.3, 0.75, 0.3, 1.0],
+        [0.3, 0.4, 0.85, 1.0],
+    ];
+    let len = 0.15 * reach;
+    for f in frames {
+        let o = Vec3::from(f.origin_m.map(|x| x as f32));
+        let a = Vec3::from(f.axis.map(|x| x as f32));
+        // The axis first: the frame's lines are drawn over it.
+        scene.paths.push(Path3d {
+            points_m: vec![(o - a * len * 1.3).into(), (o + a * len * 1.3).into()],
+            color: [0.85, 0.3, 0.85, 1.0],
+            width_px: if f.prismatic { 5.0 } else { 3.0 },
+        });
+        for (k, color) in AXES.iter().enumerate() {
+            let r = f.rotation;
+            let dir = Vec3::new(r[0][k] as f32, r[1][k] as f32, r[2][k] as f32) * len;
+            scene.paths.push(Path3d {
+                points_m: vec![o.into(), (o + dir).into()],
+                color: *color,
+                width_px: 2.0,
+            });
+        }
+    }
 }
 
 /// How far from the origin the corners of the boxes around the arm's meshes lie, as placed
@@ -718,8 +760,9 @@ fn legend_ui(painter: &egui::Painter, rect: Rect, legend: &[(String, Rgba)], tex
 }
 
 /// The "3-D / side" toggle in the view's bottom-right corner (above the side view's x axis).
-fn view_toggle_ui(ui: &mut Ui, rect: Rect, show_3d: &mut bool) {
-    let size = Vec2::new(84.0, 20.0);
+fn view_toggle_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, has_frames: bool) {
+    let with_frames = has_frames && view.show_3d;
+    let size = Vec2::new(if with_frames { 146.0 } else { 84.0 }, 20.0);
     let corner = Rect::from_min_size(rect.right_bottom() - Vec2::new(12.0, 34.0) - size, size);
     let backing = if ui.visuals().dark_mode {
         Color32::from_black_alpha(160)
@@ -733,10 +776,17 @@ fn view_toggle_ui(ui: &mut Ui, rect: Rect, show_3d: &mut bool) {
             .layout(egui::Layout::left_to_right(egui::Align::Center)),
         |ui| {
             ui.spacing_mut().item_spacing.x = 2.0;
-            ui.selectable_value(show_3d, true, "3-D").on_hover_text(
-                "Perspective view: drag to orbit, right-drag to pan, scroll to zoom",
-            );
-            ui.selectable_value(show_3d, false, "side")
+            if with_frames {
+                ui.toggle_value(&mut view.frames, "frames").on_hover_text(
+                    "Each joint's frame (x, y, z: red, green, blue) and its axis (magenta)",
+                );
+                ui.separator();
+            }
+            ui.selectable_value(&mut view.show_3d, true, "3-D")
+                .on_hover_text(
+                    "Perspective view: drag to orbit, right-drag to pan, scroll to zoom",
+                );
+            ui.selectable_value(&mut view.show_3d, false, "side")
                 .on_hover_text("Side view: the arm projected on its vertical plane");
         },
     );

@@ -68,6 +68,20 @@ pub struct PlacedVisual {
     pub rgba: Option<[f64; 4]>,
 }
 
+/// A joint's frame placed in the world at one pose ([`Robot::joint_frames`]), for the views.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointFrame {
+    /// The frame's origin in the world (m): the joint's position.
+    pub origin_m: [f64; 3],
+    /// The frame's orientation in the world (its coordinates → world), row-major: its x, y
+    /// and z axes are the columns.
+    pub rotation: [[f64; 3]; 3],
+    /// The joint's axis in the world, unit length: the axis it turns about, or slides along.
+    pub axis: [f64; 3],
+    /// Whether it slides (prismatic) rather than turns.
+    pub prismatic: bool,
+}
+
 /// Geometry of a planar two-link arm, used by the closed-form inverse kinematics of the
 /// `tip_circle` reference. The tip is
 /// `x = l1 sin q1 + l2 sin(q1 + q2)`, `y = y_sign · (l1 cos q1 + l2 cos(q1 + q2))`:
@@ -167,6 +181,13 @@ pub trait Robot<const N: usize>: Clone + Send + Sync + 'static {
     /// The arm's visuals (a URDF's `<visual>`s) placed in the world at `q`; none for the seed
     /// arms' closed forms, which the views draw from [`Robot::forward_kinematics`] alone.
     fn visuals(&self, q: &Vector<N>) -> Vec<PlacedVisual> {
+        let _ = q;
+        Vec::new()
+    }
+
+    /// Every joint's frame and axis placed in the world at `q`, joint 1 first; none for the
+    /// seed arms' closed forms.
+    fn joint_frames(&self, q: &Vector<N>) -> Vec<JointFrame> {
         let _ = q;
         Vec::new()
     }

@@ -379,6 +379,29 @@ impl<const N: usize> Robot<N> for TreeArm<N> {
         self.model.joint_positions(self.joint_slice(q))
     }
 
+    fn joint_frames(&self, q: &Vector<N>) -> Vec<super::JointFrame> {
+        let fr = self.model.frames(self.joint_slice(q));
+        self.model
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let prismatic = j.kind == brazo_rbd::JointKind::Prismatic;
+                let a = if prismatic {
+                    fr.axis[i].v
+                } else {
+                    fr.axis[i].w
+                };
+                super::JointFrame {
+                    origin_m: fr.origin[i].0,
+                    rotation: fr.rotation[i].0,
+                    axis: a.0,
+                    prismatic,
+                }
+            })
+            .collect()
+    }
+
     /// Body `i`: mass `· s_mᵢ`, inertia `· s_mᵢ s_lᵢ²`, centre of mass `· s_lᵢ`; the origins of
     /// the joints it carries and the tip `· s_lᵢ`; then the payload, a point mass at the tip,
     /// folded into the tip's body.
