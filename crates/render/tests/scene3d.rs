@@ -131,6 +131,14 @@ fn ndc(camera: &OrbitCamera, aspect: f32, p: [f32; 3]) -> Vec3 {
     c.xyz() / c.w
 }
 
+/// The pixel of `pixels` (a square render of `size`) where `camera` projects the point `p`.
+fn pixel_of(pixels: &[u8], size: [u32; 2], camera: &OrbitCamera, p: [f32; 3]) -> [u8; 4] {
+    let n = ndc(camera, 1.0, p);
+    let x = ((n.x + 1.0) * 0.5 * size[0] as f32) as u32;
+    let y = ((1.0 - n.y) * 0.5 * size[1] as f32) as u32;
+    at(pixels, size, x, y)
+}
+
 #[test]
 fn the_target_projects_to_the_centre() {
     let mut camera = OrbitCamera::fitted([-0.5, -0.2, -1.0], [0.3, 0.4, 0.2]);
@@ -334,12 +342,7 @@ fn a_box_lies_along_its_axes() {
     };
     let size = [128, 128];
     let pixels = render(&scene, FORMAT, size);
-    let pixel = |p: [f32; 3]| {
-        let n = ndc(&camera, 1.0, p);
-        let x = ((n.x + 1.0) * 0.5 * size[0] as f32) as u32;
-        let y = ((1.0 - n.y) * 0.5 * size[1] as f32) as u32;
-        at(&pixels, size, x, y)
-    };
+    let pixel = |p: [f32; 3]| pixel_of(&pixels, size, &camera, p);
     let red = |p: [u8; 4]| p[0] > 150 && p[1] < 60;
     assert!(red(pixel([0.0; 3])), "centre");
     assert!(red(pixel([0.0, 0.4 * c, 0.4 * s])), "along the bar");
@@ -378,12 +381,7 @@ fn a_file_mesh_is_placed_mirrored_and_lit_on_both_sides() {
     };
     let size = [128, 128];
     let pixels = render(&scene, FORMAT, size);
-    let pixel = |p: [f32; 3]| {
-        let n = ndc(&camera, 1.0, p);
-        let x = ((n.x + 1.0) * 0.5 * size[0] as f32) as u32;
-        let y = ((1.0 - n.y) * 0.5 * size[1] as f32) as u32;
-        at(&pixels, size, x, y)
-    };
+    let pixel = |p: [f32; 3]| pixel_of(&pixels, size, &camera, p);
     // The file's (0, 0.3, −0.2) (first triangle) is drawn at z = +0.2, its (0, −0.3, 0.2)
     // (second triangle, wound the other way) at z = −0.2.
     let (first, second) = (pixel([0.0, 0.3, 0.2]), pixel([0.0, -0.3, -0.2]));

@@ -50,14 +50,18 @@ fn vs_mesh(
     return out;
 }
 
-// Lambert with an ambient term; premultiplied alpha out.
+// The unit meshes, lit.
 @fragment
 fn fs_mesh(in: MeshOut) -> @location(0) vec4<f32> {
-    let n = normalize(in.normal);
+    return shade(normalize(in.normal), in.color);
+}
+
+// Lambert with an ambient term for the unit normal `n`; premultiplied alpha out.
+fn shade(n: vec3<f32>, color: vec4<f32>) -> vec4<f32> {
     let lambert = max(dot(n, globals.light.xyz), 0.0);
     let ambient = globals.light.w;
-    let rgb = in.color.rgb * (ambient + (1.0 - ambient) * lambert);
-    let a = in.color.a;
+    let rgb = color.rgb * (ambient + (1.0 - ambient) * lambert);
+    let a = color.a;
     return vec4<f32>(encode(rgb) * a, a);
 }
 
@@ -92,15 +96,8 @@ fn vs_file_mesh(
 // `fs_mesh` with the normal of the side seen.
 @fragment
 fn fs_two_sided(in: MeshOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    var n = normalize(in.normal);
-    if (!front) {
-        n = -n;
-    }
-    let lambert = max(dot(n, globals.light.xyz), 0.0);
-    let ambient = globals.light.w;
-    let rgb = in.color.rgb * (ambient + (1.0 - ambient) * lambert);
-    let a = in.color.a;
-    return vec4<f32>(encode(rgb) * a, a);
+    let n = normalize(in.normal);
+    return shade(select(-n, n, front), in.color);
 }
 
 struct LineOut {
