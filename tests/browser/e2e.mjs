@@ -25,6 +25,28 @@ function check(ok, what) {
   if (!ok) failures.push(what);
 }
 
+// Pixels of the arm view (the top-left quarter of the views, right of the side panel) in a
+// clear primary colour (channel 0 red, 1 green, 2 blue), whatever their shading.
+async function armViewPixelsOf(page, png, channel) {
+  return page.evaluate(async ({ b64, channel }) => {
+    const img = new Image();
+    img.src = "data:image/png;base64," + b64;
+    await img.decode();
+    const c = document.createElement("canvas");
+    c.width = img.width; c.height = img.height;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(360, 30, 460, 370).data;
+    const [a, b] = [(channel + 1) % 3, (channel + 2) % 3];
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const v = d[i + channel];
+      if (v > 120 && v > d[i + a] + 80 && v > d[i + b] + 80) n++;
+    }
+    return n;
+  }, { b64: png.toString("base64"), channel });
+}
+
 async function countColours(page, png, targets = [ARM_RGB, TRAIL_RGB]) {
   return page.evaluate(async ({ b64, targets }) => {
     const img = new Image();
@@ -449,21 +471,7 @@ async function main() {
     const droppedName = await page.evaluate(() => window.brazo_handle.scenario_name());
     await page.waitForTimeout(1000);
     const dropPng = await page.screenshot({ path: path.join(outDir, "e2e-dropped-urdf.png") });
-    const droppedRed = await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = "data:image/png;base64," + b64;
-      await img.decode();
-      const c = document.createElement("canvas");
-      c.width = img.width; c.height = img.height;
-      const g = c.getContext("2d");
-      g.drawImage(img, 0, 0);
-      const d = g.getImageData(360, 30, 460, 370).data;
-      let red = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        if (d[i] > 120 && d[i] > d[i + 1] + 80 && d[i] > d[i + 2] + 80) red++;
-      }
-      return red;
-    }, dropPng.toString("base64"));
+    const droppedRed = await armViewPixelsOf(page, dropPng, 0);
     check(droppedName.includes("dropped_arm") && droppedRed > 300,
       `a URDF dropped on the canvas opens its arm ("${droppedName}"), drawn with its red box (${droppedRed} pixels)`);
 
@@ -505,21 +513,7 @@ async function main() {
     const meshedName = await page.evaluate(() => window.brazo_handle.scenario_name());
     await page.waitForTimeout(1000);
     const meshPng = await page.screenshot({ path: path.join(outDir, "e2e-dropped-urdf-stl.png") });
-    const meshGreen = await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = "data:image/png;base64," + b64;
-      await img.decode();
-      const c = document.createElement("canvas");
-      c.width = img.width; c.height = img.height;
-      const g = c.getContext("2d");
-      g.drawImage(img, 0, 0);
-      const d = g.getImageData(360, 30, 460, 370).data;
-      let green = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        if (d[i + 1] > 120 && d[i + 1] > d[i] + 80 && d[i + 1] > d[i + 2] + 80) green++;
-      }
-      return green;
-    }, meshPng.toString("base64"));
+    const meshGreen = await armViewPixelsOf(page, meshPng, 1);
     check(meshedName.includes("meshed_arm") && meshGreen > 300,
       `a URDF dropped with its STL mesh opens its arm ("${meshedName}"), the mesh drawn (${meshGreen} green pixels)`);
 
