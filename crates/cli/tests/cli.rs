@@ -496,8 +496,29 @@ fn the_gpu_engine_maps_the_cpus_classes_and_says_what_it_cannot_run() {
         settled(&maps[2]),
         "the GPU's classes differ"
     );
+    // A [plant] unlike the model has a GPU form; a [disturbance] has none yet.
+    let o = brazo()
+        .args([
+            "sweep",
+            "seed003_pid_payload",
+            "--grid",
+            "2",
+            "--engine",
+            "gpu",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let disturbed = tmp("disturbed.toml");
+    std::fs::write(
+        &disturbed,
+        std::fs::read_to_string(assets("seed003_pid_payload.toml")).unwrap()
+            + "\n[disturbance]\nkind = \"step\"\namplitude_nm = [1.0, 0.0, 0.0]\n",
+    )
+    .unwrap();
+    let disturbed = disturbed.to_string_lossy().into_owned();
     for (args, why) in [
-        (vec!["seed003_pid_payload"], "[plant]"),
+        (vec![disturbed.as_str()], "[disturbance]"),
         (
             vec!["feeding_circle", "--numerics", "fast"],
             "--numerics fast",

@@ -19,21 +19,15 @@ fn engine() -> GpuEngine {
     })
 }
 
-/// One preset's map on both, `level` (`2^level + 1` points a side) at `horizon_s`.
+/// One scenario's map on both, `level` (`2^level + 1` points a side): the number of cells,
+/// those that disagree, the CPU's classes and the GPU's cells.
 fn compare(
     gpu: &GpuEngine,
     preset: &str,
+    sc: &Scenario,
     level: u32,
-    horizon_s: f64,
-    step_s: Option<f64>,
-) -> (usize, Vec<String>, String) {
-    let mut sc = Scenario::from_toml_str(brazo_sim::presets::preset(preset).unwrap()).unwrap();
-    if horizon_s > 0.0 {
-        sc.duration_s = horizon_s;
-    }
-    if let Some(h) = step_s {
-        sc.integrator.step_s = h;
-    }
+) -> (usize, Vec<String>, String, Vec<SweepCell>) {
+    let sc = sc.clone();
     let n = points_per_axis(level);
     let points: Vec<(f64, f64)> = (0..n * n)
         .map(|k| (angle_deg(k / n, n), angle_deg(k % n, n)))
@@ -60,7 +54,7 @@ fn compare(
         count(Class::NotSettled),
         count(Class::Diverged)
     );
-    (cpu.len(), differ, classes)
+    (cpu.len(), differ, classes, on_gpu)
 }
 
 fn disagreement(c: &SweepCell, g: &SweepCell, period_s: f64) -> Option<String> {
@@ -80,9 +74,26 @@ fn check(preset: &str, level: u32, horizon_s: f64) {
     check_at(preset, level, horizon_s, None);
 }
 
+/// A preset at `horizon_s` (its own where 0) and the step `step_s` (its own where `None`).
+fn preset_at(preset: &str, horizon_s: f64, step_s: Option<f64>) -> Scenario {
+    let mut sc = Scenario::from_toml_str(brazo_sim::presets::preset(preset).unwrap()).unwrap();
+    if horizon_s > 0.0 {
+        sc.duration_s = horizon_s;
+    }
+    if let Some(h) = step_s {
+        sc.integrator.step_s = h;
+    }
+    sc
+}
+
 fn check_at(preset: &str, level: u32, horizon_s: f64, step_s: Option<f64>) -> String {
+    check_scenario(preset, &preset_at(preset, horizon_s, step_s), level).0
+}
+
+/// The map of `sc` (named `preset`) on both: the CPU's classes and the GPU's cells.
+fn check_scenario(preset: &str, sc: &Scenario, level: u32) -> (String, Vec<SweepCell>) {
     let gpu = engine();
-    let (cells, differ, classes) = compare(&gpu, preset, level, horizon_s, step_s);
+    let (cells, differ, classes, on_gpu) = compare(&gpu, preset, sc, level);
     eprintln!(
         "{preset}: {} of {cells} cells disagree on {} ({classes})",
         differ.len(),
@@ -97,7 +108,7 @@ fn check_at(preset: &str, level: u32, horizon_s: f64, step_s: Option<f64>) -> St
         differ.len(),
         differ.join("\n")
     );
-    classes
+    (classes, on_gpu)
 }
 
 /// Every map a test computes: 17 × 17 starts over ±180°, the horizon short enough for
@@ -127,6 +138,44 @@ gpu_map! {
     cicese2_computed_torque: "cicese2_computed_torque", 0.0;
     users_law_sliding_sat: "custom_sliding_sat", 0.0;
     users_law_ctrl23: "custom_ctrl23", 0.0;
+    seed003_pid_payload_plant: "seed003_pid_payload", 0.0;
+}
+
+/// A `[plant]` unlike the controller's model runs on the GPU (its terms traced beside the
+/// model's): the seed-000 arm under law (23) with a payload and mass and length errors the law
+/// does not know (small enough that the starts still settle, so that their times are
+/// compared), the CPU's classes and times, and settling times unlike the nominal arm's; a
+/// `[disturbance]` has no GPU form yet and says so.
+#[test]
+fn a_plant_unlike_the_model_runs_on_the_gpu() {
+    let nominal = preset_at("seed000_ic_sweep_ctrl23", 0.0, None);
+    let text = format!(
+        "{}\n[plant]\npayload_kg = 0.002\nmass_error_pct = [20.0, -10.0]\nlength_error_pct = [3.0, 3.0]\n",
+        brazo_sim::presets::preset("seed000_ic_sweep_ctrl23").unwrap()
+    );
+    let mut perturbed = Scenario::from_toml_str(&text).unwrap();
+    perturbed.duration_s = nominal.duration_s;
+    let (_, plain) = check_scenario("law (23), nominal", &nominal, 4);
+    let (classes, mismatched) = check_scenario("law (23), plant unlike the model", &perturbed, 4);
+    let moved = plain
+        .iter()
+        .zip(&mismatched)
+        .filter(|(a, b)| a.settling_s != b.settling_s || a.diverged != b.diverged)
+        .count();
+    eprintln!(
+        "the plant moved {moved} of {} cells ({classes})",
+        plain.len()
+    );
+    assert!(
+        moved * 4 >= plain.len(),
+        "the plant changed only {moved} cells"
+    );
+    let disturbed = Scenario::from_toml_str(&format!(
+        "{text}[disturbance]\nkind = \"step\"\namplitude_nm = [0.1, 0.0]\n"
+    ))
+    .unwrap();
+    let err = batch_for(&disturbed).unwrap().gpu_kernel().unwrap_err();
+    assert!(err.contains("[disturbance]"), "{err}");
 }
 
 /// Arms read from URDF: their tree algorithms (brazo-rbd's kinematics, CRBA, RNEA and the

@@ -69,11 +69,7 @@ fn scalar(sc: &Scenario, start: &Start) -> LaneOutcome {
 /// Why the batch engine must refuse this scenario, if it must (what `Batch::new` names).
 fn must_refuse(sc: &Scenario) -> Option<&'static str> {
     use brazo_sim::scenario::IntegratorKind;
-    if !sc.plant.is_empty() {
-        Some("[plant]")
-    } else if !sc.disturbance.is_empty() {
-        Some("[disturbance]")
-    } else if !sc.sensor_noise.is_empty() {
+    if !sc.sensor_noise.is_empty() {
         Some("[sensor_noise]")
     } else if sc.integrator.kind == IntegratorKind::Dopri5 {
         Some("Dormand-Prince")
@@ -298,7 +294,10 @@ fn what_the_batch_engine_does_not_run_is_named() {
             base.replace("kind = \"rk4\"", "kind = \"dopri5\""),
             "Dormand-Prince",
         ),
-        (format!("{base}\n[plant]\npayload_kg = 0.01\n"), "[plant]"),
+        (
+            format!("{base}\n[sensor_noise]\nq_std_rad = [0.001, 0.001]\n"),
+            "[sensor_noise]",
+        ),
     ] {
         let loaded = brazo_sim::load(&text).expect("loads");
         let session = Session::new(&loaded.scenario).expect("builds");
@@ -485,4 +484,80 @@ fn the_seed_presets_on_the_tree_algorithms_run_on_lanes_bit_for_bit() {
     }
     assert!(ran >= 20, "only {ran} presets on the tree algorithms");
     eprintln!("{ran} seed presets on the tree algorithms, {lanes} lanes ({diverged} diverged): bit-identical to the scalar tree engine");
+}
+
+/// A `[plant]` that differs from the model (payload, mass and length errors) and a
+/// `[disturbance]` of each kind run on lanes as in the scalar engine, bit for bit — on every
+/// closed-form arm and on the tree algorithms, continuous and sampled control, a law with state
+/// — and they act: the lanes differ from the same scenario's without them.
+#[test]
+fn a_plant_and_a_disturbance_run_on_lanes_bit_for_bit() {
+    use brazo_sim::presets::preset;
+    let with = |name: &str, extra: &str| format!("{}\n{extra}", preset(name).expect("preset"));
+    let plant2 = "[plant]\npayload_kg = 0.02\nmass_error_pct = [10.0, -5.0]\nlength_error_pct = [3.0, 0.0]\n";
+    let sine = "[disturbance]\nkind = \"sine\"\namplitude_nm = [0.05, -0.02]\nstart_s = 0.1\nfrequency_hz = 3.0\n";
+    let noise3 = "[disturbance]\nkind = \"noise\"\namplitude_nm = [0.5, 0.5, 0.2]\nseed = 7\n";
+    let cases = [
+        ("seed-000 arm, law (23), plant", with("seed000_ic_sweep_ctrl23", plant2)),
+        (
+            "seed-000 arm, sliding mode 1 ms hold, plant + sine",
+            with("seed000_table45_sliding", &format!("{plant2}{sine}")),
+        ),
+        (
+            "CICESE arm, computed torque, plant + step",
+            with(
+                "cicese2_computed_torque",
+                "[plant]\nmass_error_pct = [20.0, 20.0]\n[disturbance]\nkind = \"step\"\namplitude_nm = [2.0, -1.0]\nstart_s = 0.3\n",
+            ),
+        ),
+        (
+            "seed-003 arm, PID with the payload (the preset's plant) + noise",
+            with("seed003_pid_payload", noise3),
+        ),
+        (
+            "seed-003 arm on the tree algorithms, PD, plant + noise",
+            with(
+                "seed003_pd",
+                &format!("[plant]\npayload_kg = 0.1\nmass_error_pct = [0.0, 10.0, 10.0]\n{noise3}"),
+            )
+            .replace("[robot]\n", "[robot]\ndynamics = \"tree\"\n"),
+        ),
+    ];
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (name, text) in cases {
+        let mut sc = brazo_sim::load(&text).expect("loads").scenario;
+        sc.duration_s = sc
+            .duration_s
+            .min(if name.contains("tree") { 0.4 } else { 1.5 });
+        assert!(!sc.plant.is_empty() || !sc.disturbance.is_empty(), "{name}");
+        let batch = Batch::new(&Session::new(&sc).expect("builds")).expect("runs on lanes");
+        let st = starts(&sc);
+        let states: Vec<_> = st.iter().map(|s| s.state(&sc)).collect();
+        let lanes = batch.run(&states);
+        assert_eq!(lanes, batch.run_baseline(&states), "{name}");
+        let mut settled = 0;
+        for (l, (start, got)) in st.iter().zip(&lanes).enumerate() {
+            let want = scalar(&sc, start);
+            assert_same(name, l, got, &want);
+            if want.failure.is_none() {
+                settled += 1;
+                assert_eq!(
+                    (bits(&got.q), bits(&got.dq)),
+                    (bits(&want.q), bits(&want.dq)),
+                    "{name} lane {l}"
+                );
+            }
+        }
+        assert!(settled >= 2, "{name}: only {settled} lanes ran to the end");
+        let mut nominal = sc.clone();
+        nominal.plant = Default::default();
+        nominal.disturbance = Default::default();
+        let plain = Batch::new(&Session::new(&nominal).expect("builds"))
+            .expect("runs")
+            .run(&states);
+        assert_ne!(
+            plain, lanes,
+            "{name}: the plant and the disturbance changed nothing"
+        );
+    }
 }

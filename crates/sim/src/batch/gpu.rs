@@ -126,7 +126,9 @@ impl Batch {
     ///
     /// # Errors
     /// What has no GPU form: a law that calls an unnamed function, the fast numerics (the
-    /// GPU has its own), a horizon whose reference does not fit the kernel's buffer.
+    /// GPU has its own), a horizon whose reference does not fit the kernel's buffer, a
+    /// `[disturbance]`. A `[plant]` that differs from the model has one: its terms are traced
+    /// beside the model's.
     pub fn gpu_kernel(&self) -> Result<GpuKernel, String> {
         match &self.inner {
             AnyEngine::Planar2(e) => e.gpu_kernel(),
@@ -231,13 +233,20 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
             None => cmd[i],
             Some(l) => cmd[i].clamp(Sym::splat(-l[i]), Sym::splat(l[i])),
         });
-        let vp = &d.velocity_product;
+        // The simulated arm's terms: the plant's own where `[plant]` differs from the model
+        // (the CPU engine's `Stage::evaluate`).
+        let plant = self
+            .plant
+            .as_ref()
+            .map(|p| p.lane_dynamics(&q, &dq, &angles, &trig, false));
+        let p = plant.as_ref().unwrap_or(&d);
+        let vp = &p.velocity_product;
         let rhs: [Sym; N] =
-            core::array::from_fn(|i| ((tau[i] - vp[i]) - d.gravity[i]) - friction[i] * dq[i]);
+            core::array::from_fn(|i| ((tau[i] - vp[i]) - p.gravity[i]) - friction[i] * dq[i]);
         let (ddq, regular) = if R::TREE {
-            crate::robot::tree_solve(&d.inertia, &rhs, joints)
+            crate::robot::tree_solve(&p.inertia, &rhs, joints)
         } else {
-            solve(&d.inertia, &rhs)
+            solve(&p.inertia, &rhs)
         };
         (cmd, ddq, dz, regular)
     }
@@ -267,6 +276,11 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
     }
 
     fn gpu_kernel(&self) -> Result<GpuKernel, String> {
+        if self.disturbance.is_some() {
+            return Err(
+                "a [disturbance] (its GPU form is not written: the CPU engine runs it)".into(),
+            );
+        }
         let samples = 2 * self.total_steps + 1;
         if samples > MAX_REFERENCE_SAMPLES {
             return Err(format!(

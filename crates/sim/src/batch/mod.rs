@@ -25,9 +25,13 @@
 //! fused operations round once on every target ([`F::mul_add`]), so every instruction set
 //! gives the same bits and sharded sweeps on different machines agree.
 //!
+//! A `[plant]` that differs from the model runs as in the scalar engine: the law computes
+//! with the model's terms, the plant's own terms (the perturbed arm's, at the same angles)
+//! give `q̈`. So does a `[disturbance]`: the same torque on every lane, computed once a stage
+//! as the scalar engine computes it (its noise held through the step).
+//!
 //! What it does not run, [`Batch::new`] names, and callers fall back to the scalar engine:
-//! the adaptive Dormand–Prince integrator (its step differs per lane), a `[plant]` that
-//! differs from the model, `[disturbance]`, `[sensor_noise]`.
+//! the adaptive Dormand–Prince integrator (its step differs per lane) and `[sensor_noise]`.
 //!
 //! An arm on the tree algorithms (read from URDF, or `dynamics = "tree"`) runs on lanes
 //! through brazo-rbd's code over the lane type ([`kernels::LaneRobot::TREE`]), each lane the
@@ -42,17 +46,20 @@
 pub mod gpu;
 pub mod kernels;
 pub mod lanes;
+mod record;
 
 use kernels::{lane_solve, tree_engine, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
 pub use lanes::LANES;
 use lanes::{Mask, F};
+use record::{outcomes, Failures, RefLanes, Settling};
 
 use crate::control::{ControlLaw, Controller, LawInput};
 use crate::integrate::Integrator;
 use crate::linalg::Vector;
 use crate::params::DefaultContext;
-use crate::real::{each as lanes, splat as splat_v, sub};
-use crate::reference::{Reference, ReferenceSample};
+use crate::perturb::Disturbance;
+use crate::real::{each as lanes, splat as splat_v};
+use crate::reference::Reference;
 use crate::robot::{Buap3, Cicese2, Planar2};
 #[cfg(not(target_arch = "wasm32"))]
 use crate::robot::{TreeArm, MAX_JOINTS};
@@ -147,6 +154,10 @@ enum AnyEngine {
 #[derive(Clone, Debug)]
 struct Engine<R, const N: usize> {
     robot: R,
+    /// The simulated arm where it differs from `robot`, the law's model (`[plant]`).
+    plant: Option<R>,
+    /// The external joint torque (`[disturbance]`).
+    disturbance: Option<Disturbance<N>>,
     controller: Controller<N>,
     reference: Reference<N>,
     friction: Vector<N>,
@@ -185,6 +196,8 @@ impl<R: LaneRobot<N>, const N: usize> Engine<R, N> {
         }
         Ok(Self {
             robot: sim.robot().clone(),
+            plant: sim.distinct_plant().cloned(),
+            disturbance: sim.disturbance().copied(),
             controller: sim.controller().clone(),
             reference: sim.reference().clone(),
             friction: sim.robot().friction(),
@@ -470,98 +483,6 @@ fn run_chunk_as<R: LaneRobot<N>, W: ControlLaw<N>, const N: usize, const FAST: b
     }
 }
 
-/// The reference at one time, on every lane.
-#[derive(Clone, Copy)]
-struct RefLanes<const N: usize> {
-    t_s: f64,
-    q: V<N>,
-    dq: V<N>,
-    ddq: V<N>,
-}
-
-impl<const N: usize> RefLanes<N> {
-    /// `r` at `t`: sampled once (a step samples the times `t`, `t + h/2` and `t + h`
-    /// once each, not once per stage and once more for the metrics).
-    #[inline(always)]
-    fn at(r: &Reference<N>, t: f64) -> Self {
-        let s: ReferenceSample<N> = r.sample(t);
-        Self {
-            t_s: t,
-            q: splat_v(&s.q),
-            dq: splat_v(&s.dq),
-            ddq: splat_v(&s.ddq),
-        }
-    }
-}
-
-/// Per-lane record of the first failure.
-struct Failures<const N: usize> {
-    alive: Mask,
-    first: [Option<LaneFailure>; LANES],
-}
-
-impl<const N: usize> Failures<N> {
-    #[inline(always)]
-    fn mark(
-        &mut self,
-        bad: Mask,
-        t_s: f64,
-        step: u64,
-        joint: Option<usize>,
-        quantity: &'static str,
-    ) {
-        let new = bad.and(self.alive);
-        if !new.any() {
-            return;
-        }
-        for l in 0..LANES {
-            if new.get(l) {
-                self.first[l] = Some(LaneFailure {
-                    t_s,
-                    step,
-                    joint,
-                    quantity,
-                });
-            }
-        }
-        self.alive = self.alive.and(new.invert());
-    }
-}
-
-/// Settling on lanes (`MetricsAccumulator::record`): the time `|e_i|` last came below the
-/// threshold, NaN while above; "above" starts set, which is what `first` does there.
-struct Settling<const N: usize> {
-    threshold: F,
-    candidate: V<N>,
-    above: [Mask; N],
-}
-
-impl<const N: usize> Settling<N> {
-    #[inline(always)]
-    fn new(threshold_rad: f64) -> Self {
-        Self {
-            threshold: F::splat(threshold_rad),
-            candidate: [F::splat(f64::NAN); N],
-            above: [Mask::splat(true); N],
-        }
-    }
-
-    /// The row at `t`: positions `q`, reference `rq`.
-    #[inline(always)]
-    fn record(&mut self, q: &V<N>, rq: &V<N>, t: f64) {
-        let err = sub(q, rq);
-        for i in 0..N {
-            let over = err[i].abs().gt(self.threshold);
-            let came_below = self.above[i].and(over.invert());
-            self.candidate[i] = over.select(
-                F::splat(f64::NAN),
-                came_below.select(F::splat(t), self.candidate[i]),
-            );
-            self.above[i] = over;
-        }
-    }
-}
-
 /// `x + k h`, per component.
 #[inline(always)]
 fn axpy<const N: usize>(x: &V<N>, k: &V<N>, h: f64) -> V<N> {
@@ -597,7 +518,8 @@ struct Rates<const N: usize> {
 impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stage<'_, R, W, S, N> {
     /// The step's closed-loop evaluation on lanes: the law's command at the reference `r`
     /// (or the one `held` since the control period began), its state's rate, and the plant's
-    /// acceleration under the saturated torque, given the `angles` at `q`. Not a
+    /// acceleration under the saturated torque and the disturbance `dist` (at the stage's
+    /// time), given the `angles` at `q`. Not a
     /// `#[target_feature]` function, so that it inlines into each instruction set's `chunk`
     /// and is compiled with its features; `trig` calls that set's out-of-line `sin_cos`.
     #[inline(always)]
@@ -607,9 +529,10 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         angles: &Angles<F, N>,
         r: &RefLanes<N>,
         held: Option<&V<N>>,
+        dist: Option<&V<N>>,
         lean: bool,
     ) -> Rates<N> {
-        let (e, friction) = (self.e, &self.friction);
+        let e = self.e;
         let d = e.robot.lane_dynamics(&x.q, &x.dq, angles, &self.trig, lean);
         let input = self.input(x, r, &d);
         let cmd = match held {
@@ -629,24 +552,49 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         for t in tau.iter_mut().skip(e.robot.joints()) {
             *t = F::zero();
         }
-        // ((τ − C q̇) − g) − B q̇, then M⁻¹ (Simulation::plant_acceleration; B q̇ only where
-        // there is friction, as there).
-        let vp = &d.velocity_product;
-        let rhs: V<N> = if e.frictionless {
-            lanes(|i| (tau[i] - vp[i]) - d.gravity[i])
-        } else {
-            lanes(|i| ((tau[i] - vp[i]) - d.gravity[i]) - friction[i] * x.dq[i])
-        };
-        let (ddq, singular) = if self.trig.fast {
-            lane_solve::<R, N, true>(&e.robot, &d.inertia, &rhs)
-        } else {
-            lane_solve::<R, N, false>(&e.robot, &d.inertia, &rhs)
+        // The simulated arm's terms: the model's, or the plant's own (its full dynamics, as
+        // Simulation::plant_acceleration takes them) — two calls, as there, so that the
+        // model's case keeps its terms in registers.
+        let (ddq, singular) = match &e.plant {
+            None => self.acceleration(x, &tau, &d, dist),
+            Some(plant) => {
+                let p = plant.lane_dynamics(&x.q, &x.dq, angles, &self.trig, false);
+                self.acceleration(x, &tau, &p, dist)
+            }
         };
         Rates {
             cmd,
             ddq,
             dz,
             singular,
+        }
+    }
+
+    /// `M⁻¹ (((τ − C q̇) − g) − B q̇ + d)` with the terms `p` (`Simulation::acceleration_with`;
+    /// `B q̇` only where there is friction and `d` only where there is a disturbance, as
+    /// there), and the lanes where `M` was singular.
+    #[inline(always)]
+    fn acceleration(
+        &self,
+        x: &LaneState<N>,
+        tau: &V<N>,
+        p: &LaneDynamics<F, N>,
+        dist: Option<&V<N>>,
+    ) -> (V<N>, Mask) {
+        let (e, friction) = (self.e, &self.friction);
+        let vp = &p.velocity_product;
+        let mut rhs: V<N> = if e.frictionless {
+            lanes(|i| (tau[i] - vp[i]) - p.gravity[i])
+        } else {
+            lanes(|i| ((tau[i] - vp[i]) - p.gravity[i]) - friction[i] * x.dq[i])
+        };
+        if let Some(d) = dist {
+            rhs = lanes(|i| rhs[i] + d[i]);
+        }
+        if self.trig.fast {
+            lane_solve::<R, N, true>(&e.robot, &p.inertia, &rhs)
+        } else {
+            lane_solve::<R, N, false>(&e.robot, &p.inertia, &rhs)
         }
     }
 
@@ -660,12 +608,13 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         angles: &Angles<F, N>,
         r: &RefLanes<N>,
         held: Option<&V<N>>,
+        dist: Option<&V<N>>,
         lean: bool,
     ) -> Rates<N> {
         if R::TREE {
-            self.evaluate_outlined(x, angles, r, held, lean)
+            self.evaluate_outlined(x, angles, r, held, dist, lean)
         } else {
-            self.evaluate(x, angles, r, held, lean)
+            self.evaluate(x, angles, r, held, dist, lean)
         }
     }
 
@@ -676,9 +625,10 @@ impl<R: LaneRobot<N>, W: ControlLaw<N>, S: Fn(F) -> (F, F), const N: usize> Stag
         angles: &Angles<F, N>,
         r: &RefLanes<N>,
         held: Option<&V<N>>,
+        dist: Option<&V<N>>,
         lean: bool,
     ) -> Rates<N> {
-        self.evaluate(x, angles, r, held, lean)
+        self.evaluate(x, angles, r, held, dist, lean)
     }
 
     /// What the law reads at `x` and the reference `r`, given the dynamics there.
@@ -816,8 +766,15 @@ $(#[target_feature(enable = $features)])?
             (r0, r0)
         };
         let held = sampled.then_some(&held);
+        // The disturbance at the stages' times, its noise the step's
+        // (Simulation::control_update, acceleration_with).
+        let dist = e.disturbance.as_ref().map(|d| {
+            let noise = d.noise(step);
+            [t, t + half, t + h].map(|ts| splat_v(&d.at(ts, &noise)))
+        });
+        let dist_at = |k: usize| dist.as_ref().map(|d| &d[k]);
         // First stage: the row at the step's start (Simulation::evaluate_at, check_torque).
-        let k1 = stage.rates(&x, &at_q, &r0, held, false);
+        let k1 = stage.rates(&x, &at_q, &r0, held, dist_at(0), false);
         fail.mark(k1.singular, t, step, None, "singular inertia");
         for i in 0..N {
             let bad_cmd = k1.cmd[i].is_finite().invert();
@@ -828,15 +785,15 @@ $(#[target_feature(enable = $features)])?
         // RK4 (integrate::rk4_step).
         let x2 = stage_state(&x, &x.dq, &k1, half, moves_z);
         let at_q2 = stage.trig.angles_from(&x2.q, &x.q, &at_q, &R::READS);
-        let k2 = stage.rates(&x2, &at_q2, &r_half, held, lean);
+        let k2 = stage.rates(&x2, &at_q2, &r_half, held, dist_at(1), lean);
         fail.mark(k2.singular, t + half, step, None, "singular inertia");
         let x3 = stage_state(&x, &x2.dq, &k2, half, moves_z);
         let at_q3 = stage.trig.angles_from(&x3.q, &x.q, &at_q, &R::READS);
-        let k3 = stage.rates(&x3, &at_q3, &r_half, held, lean);
+        let k3 = stage.rates(&x3, &at_q3, &r_half, held, dist_at(1), lean);
         fail.mark(k3.singular, t + half, step, None, "singular inertia");
         let x4 = stage_state(&x, &x3.dq, &k3, h, moves_z);
         let at_q4 = stage.trig.angles_from(&x4.q, &x.q, &at_q, &R::READS);
-        let k4 = stage.rates(&x4, &at_q4, &r_end, held, lean);
+        let k4 = stage.rates(&x4, &at_q4, &r_end, held, dist_at(2), lean);
         fail.mark(k4.singular, t + h, step, None, "singular inertia");
         let wl = F::splat(w);
         let two = F::splat(2.0);
@@ -870,17 +827,7 @@ $(#[target_feature(enable = $features)])?
     let t_end = e.total_steps as f64 * h;
     let rq = splat_v(&e.reference.sample(t_end).q);
     settling.record(&x.q, &rq, t_end);
-    let LaneState { q, dq, .. } = x;
-    (0..LANES)
-        .map(|l| LaneOutcome {
-            q: (0..N).map(|i| q[i].0[l]).collect(),
-            dq: (0..N).map(|i| dq[i].0[l]).collect(),
-            settling_s: (0..N)
-                .map(|i| Some(settling.candidate[i].0[l]).filter(|t| !t.is_nan()))
-                .collect(),
-            failure: fail.first[l].take(),
-        })
-        .collect()
+    outcomes(&x.q, &x.dq, &settling, fail)
 }
         }
     };

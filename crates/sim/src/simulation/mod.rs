@@ -134,11 +134,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
 
     /// What of this simulation the batch engine cannot run (`None`: all of it).
     pub(crate) fn batch_unsupported(&self) -> Option<&'static str> {
-        if self.plant.is_some() {
-            Some("a [plant] that differs from the model")
-        } else if self.disturbance.is_some() {
-            Some("a [disturbance]")
-        } else if self.sensor.is_some() {
+        if self.sensor.is_some() {
             Some("[sensor_noise]")
         } else if self.pending.is_some() || !self.retunes.is_empty() {
             Some("a retuned controller")
@@ -170,6 +166,16 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         self.held_offsets = noise.offsets(self.step);
         self.sensor = Some(noise);
         self
+    }
+
+    /// The simulated arm where `[plant]` makes it differ from the model.
+    pub(crate) fn distinct_plant(&self) -> Option<&R> {
+        self.plant.as_ref()
+    }
+
+    /// The external joint torque (`[disturbance]`), if any.
+    pub(crate) fn disturbance(&self) -> Option<&Disturbance<N>> {
+        self.disturbance.as_ref()
     }
 
     /// The simulated arm (the model itself unless `[plant]` changes it).
