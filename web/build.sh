@@ -52,8 +52,10 @@ echo "wasm: $RAW bytes raw, $GZ bytes gzipped"
 # Raised to 3.5 MiB when the map went to Web Workers: each runs the batch engine (the lanes of
 # every arm and law, as natively), which the page's thread alone had no use for (+177 kB,
 # 3,447,747 bytes; the workers load the same file, from the cache).
-LIMIT=$((7 * 1024 * 1024 / 2))
+# Raised to 3.75 MiB when arms read from URDF came to WebGPU in the browser: every law and the
+# tree algorithms traced at 12 joints for the map's kernel (+145 kB, 3,761,276 bytes).
+LIMIT=$((15 * 1024 * 1024 / 4))
 if [ "$GZ" -gt "$LIMIT" ]; then
-  echo "error: gzipped wasm is over 3.5 MiB ($GZ > $LIMIT)" >&2
+  echo "error: gzipped wasm is over 3.75 MiB ($GZ > $LIMIT)" >&2
   exit 1
 fi

@@ -563,6 +563,43 @@ async function gpuMap(url) {
     check(engine.startsWith("GPU, "), "with WebGPU the map runs on the GPU");
     check(progress >= 1 && cpuClasses.length === 289 && same * 100 >= 99 * 289,
       "the GPU map's cells are in the CPU map's classes (at least 99 %)");
+
+    // An arm read from URDF on WebGPU: the UR5 preset's 9 × 9 map of 1 s (its tree algorithms
+    // traced to WGSL), first on the CPU (the scalar engine in Web Workers), then on the GPU.
+    const brazo = process.env.BRAZO || path.join(root, "target/debug/brazo");
+    const ur5Link = execFileSync(brazo, ["link", "urdf_ur5_pd_gravity", "--base", url]).toString().trim();
+    await page.goto("about:blank");
+    await page.goto(ur5Link);
+    await page.waitForFunction(() => window.brazo_first_frame_ms !== undefined, null, { timeout: 60000 });
+    const ur5Map = async (gpu) => {
+      await page.evaluate((gpu) => {
+        window.brazo_handle.set_roa_open(false);
+        window.brazo_handle.set_roa_settings(3, 1.0, true);
+        window.brazo_handle.set_roa_gpu(gpu);
+        window.brazo_handle.set_roa_open(true);
+      }, gpu);
+      const t0 = Date.now();
+      let p = 0;
+      await page.waitForTimeout(500);
+      while (p < 1 && Date.now() - t0 < 120000) {
+        await page.waitForTimeout(500);
+        p = await page.evaluate(() => window.brazo_handle.roa_progress());
+      }
+      return {
+        progress: p,
+        s: (Date.now() - t0) / 1000,
+        engine: await page.evaluate(() => window.brazo_handle.roa_engine()),
+        classes: await page.evaluate(() => window.brazo_handle.roa_classes()),
+      };
+    };
+    const ur5Cpu = await ur5Map(false);
+    const ur5Gpu = await ur5Map(true);
+    const ur5Same = [...ur5Gpu.classes].filter((c, i) => c === ur5Cpu.classes[i]).length;
+    console.log(`the UR5's map on the CPU: ${ur5Cpu.s.toFixed(1)} s (${ur5Cpu.engine}); on WebGPU: `
+      + `${ur5Gpu.s.toFixed(1)} s (${ur5Gpu.engine}); ${ur5Same} of ${ur5Cpu.classes.length} cells in the CPU's class`);
+    check(ur5Gpu.engine.startsWith("GPU, ") && ur5Gpu.progress >= 1 && ur5Cpu.progress >= 1
+      && ur5Cpu.classes.length === 81 && ur5Same * 100 >= 99 * 81,
+      "an arm read from URDF maps on WebGPU, its cells in the CPU map's classes (at least 99 %)");
   } finally {
     await context.close();
   }

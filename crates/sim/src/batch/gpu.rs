@@ -134,8 +134,7 @@ impl Batch {
             AnyEngine::Planar2(e) => e.gpu_kernel(),
             AnyEngine::Cicese2(e) => e.gpu_kernel(),
             AnyEngine::Buap3(e) => e.gpu_kernel(),
-            #[cfg(not(target_arch = "wasm32"))]
-            AnyEngine::Tree(e) => e.gpu_kernel(),
+            AnyEngine::Tree(e) => e.lanes.gpu_kernel(),
         }
     }
 }

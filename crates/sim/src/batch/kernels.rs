@@ -262,22 +262,21 @@ impl<const N: usize> LaneRobot<N> for TreeArm<N> {
     }
 }
 
-/// The batch engine of a tree (in the web build, why there is none).
+/// The batch engine of a tree; in the web build with the unstarted simulation beside it,
+/// which runs its starts ([`super::TreeEngine`] says why).
 pub(super) fn tree_engine(
     total: u64,
 ) -> impl FnOnce(
     &crate::simulation::Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
 ) -> Result<super::AnyEngine, super::Unsupported> {
     move |s| {
-        #[cfg(not(target_arch = "wasm32"))]
-        return super::Engine::of(s, total).map(|e| super::AnyEngine::Tree(Box::new(e)));
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = (s, total);
-            Err(super::Unsupported(
-                "an arm on the tree algorithms in the web build (its lanes are native only)",
-            ))
-        }
+        super::Engine::of(s, total).map(|lanes| {
+            super::AnyEngine::Tree(Box::new(super::TreeEngine {
+                lanes,
+                #[cfg(target_arch = "wasm32")]
+                scalar: s.clone(),
+            }))
+        })
     }
 }
 

@@ -61,7 +61,6 @@ use crate::perturb::Disturbance;
 use crate::real::{each as lanes, splat as splat_v};
 use crate::reference::Reference;
 use crate::robot::{Buap3, Cicese2, Planar2};
-#[cfg(not(target_arch = "wasm32"))]
 use crate::robot::{TreeArm, MAX_JOINTS};
 use crate::scenario::Scenario;
 use crate::session::Session;
@@ -146,9 +145,18 @@ enum AnyEngine {
     Buap3(Engine<Buap3, 3>),
     /// Any tree of `n ≤` [`MAX_JOINTS`] joints, as the session runs it (the coordinates
     /// beyond `n` at rest).
-    /// Native only: in the web build its lane loop cost 116 KB of gzipped wasm.
-    #[cfg(not(target_arch = "wasm32"))]
-    Tree(Box<Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>>),
+    Tree(Box<TreeEngine>),
+}
+
+/// A tree's batch engine. Its lanes give the GPU kernel everywhere and run the starts
+/// natively; in the web build the unstarted simulation runs them, one start after another —
+/// the lane loop cost 116 KB of gzipped wasm there, and a tree's lanes are no faster than
+/// the scalar engine ([`Batch::faster_than_scalar`]), whose steps they equal bit for bit.
+#[derive(Clone, Debug)]
+struct TreeEngine {
+    lanes: Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
+    #[cfg(target_arch = "wasm32")]
+    scalar: Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
 }
 
 #[derive(Clone, Debug)]
@@ -173,13 +181,59 @@ struct Engine<R, const N: usize> {
     total_steps: u64,
 }
 
+#[cfg(target_arch = "wasm32")]
+impl TreeEngine {
+    /// Every start on the scalar engine: the lanes' outcome (a failed run keeps the state
+    /// its failure was found at, where the lanes keep the last good one).
+    fn run_scalar(&self, starts: &[(Vec<f64>, Vec<f64>)]) -> Vec<LaneOutcome> {
+        use crate::error::SimError;
+        starts
+            .iter()
+            .map(|(q, dq)| {
+                let mut sim = self.scalar.clone();
+                sim.set_start(q, dq);
+                let ran = sim
+                    .step_many(self.lanes.total_steps)
+                    .and_then(|()| sim.finish());
+                let failure = ran.err().map(|e| {
+                    let (step, joint, quantity) = match &e {
+                        SimError::Diverged {
+                            step,
+                            joint,
+                            quantity,
+                            ..
+                        } => (*step, Some(*joint), *quantity),
+                        _ => (sim.steps(), None, "singular inertia"),
+                    };
+                    LaneFailure {
+                        t_s: e.time_s(),
+                        step,
+                        joint,
+                        quantity,
+                    }
+                });
+                let x = sim.state();
+                LaneOutcome {
+                    q: x.q.iter().copied().collect(),
+                    dq: x.dq.iter().copied().collect(),
+                    settling_s: sim
+                        .metrics()
+                        .report()
+                        .joints
+                        .iter()
+                        .map(|j| j.settling_s)
+                        .collect(),
+                    failure,
+                }
+            })
+            .collect()
+    }
+}
+
 impl AnyEngine {
     /// An arm on the tree algorithms.
     fn is_tree(&self) -> bool {
-        #[cfg(not(target_arch = "wasm32"))]
-        return matches!(self, Self::Tree(_));
-        #[cfg(target_arch = "wasm32")]
-        false
+        matches!(self, Self::Tree(_))
     }
 }
 
@@ -338,9 +392,11 @@ impl Batch {
             AnyEngine::Planar2(e) => e.run(starts, level, self.numerics),
             AnyEngine::Cicese2(e) => e.run(starts, level, self.numerics),
             AnyEngine::Buap3(e) => e.run(starts, level, self.numerics),
-            #[cfg(not(target_arch = "wasm32"))]
             AnyEngine::Tree(e) => {
-                let mut out = e.run(starts, Level::Baseline, Numerics::Exact);
+                #[cfg(not(target_arch = "wasm32"))]
+                let mut out = e.lanes.run(starts, Level::Baseline, Numerics::Exact);
+                #[cfg(target_arch = "wasm32")]
+                let mut out = e.run_scalar(starts);
                 for o in &mut out {
                     o.q.truncate(self.dof);
                     o.dq.truncate(self.dof);

@@ -213,6 +213,17 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
         &self.state
     }
 
+    /// An unstarted simulation's start `(q, q̇)` (as long as the joints; the law's own state
+    /// zero), as the batch engine's lanes take it.
+    #[cfg(target_arch = "wasm32")]
+    pub(crate) fn set_start(&mut self, q: &[f64], dq: &[f64]) {
+        self.state = State {
+            q: Vector::<N>::from_fn(|i, _| q.get(i).copied().unwrap_or(0.0)),
+            dq: Vector::<N>::from_fn(|i, _| dq.get(i).copied().unwrap_or(0.0)),
+            z: Vector::<N>::zeros(),
+        };
+    }
+
     /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.step
