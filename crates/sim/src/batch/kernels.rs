@@ -270,13 +270,8 @@ pub(super) fn tree_engine(
     &crate::simulation::Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
 ) -> Result<super::AnyEngine, super::Unsupported> {
     move |s| {
-        super::Engine::of(s, total).map(|lanes| {
-            super::AnyEngine::Tree(Box::new(super::TreeEngine {
-                lanes,
-                #[cfg(target_arch = "wasm32")]
-                scalar: s.clone(),
-            }))
-        })
+        super::Engine::of(s, total)
+            .map(|lanes| super::AnyEngine::Tree(Box::new(super::TreeEngine::new(lanes, s))))
     }
 }
 

@@ -47,11 +47,13 @@ pub mod gpu;
 pub mod kernels;
 pub mod lanes;
 mod record;
+mod tree;
 
 use kernels::{lane_solve, tree_engine, Angles, LaneDynamics, LaneRobot, LaneTrig, V};
 pub use lanes::LANES;
 use lanes::{Mask, F};
 use record::{outcomes, Failures, RefLanes, Settling};
+use tree::TreeEngine;
 
 use crate::control::{ControlLaw, Controller, LawInput};
 use crate::integrate::Integrator;
@@ -61,7 +63,6 @@ use crate::perturb::Disturbance;
 use crate::real::{each as lanes, splat as splat_v};
 use crate::reference::Reference;
 use crate::robot::{Buap3, Cicese2, Planar2};
-use crate::robot::{TreeArm, MAX_JOINTS};
 use crate::scenario::Scenario;
 use crate::session::Session;
 use crate::simulation::{DivergenceBounds, Simulation};
@@ -143,20 +144,9 @@ enum AnyEngine {
     Planar2(Engine<Planar2, 2>),
     Cicese2(Engine<Cicese2, 2>),
     Buap3(Engine<Buap3, 3>),
-    /// Any tree of `n ≤` [`MAX_JOINTS`] joints, as the session runs it (the coordinates
+    /// Any tree of `n ≤` [`crate::robot::MAX_JOINTS`] joints, as the session runs it (the coordinates
     /// beyond `n` at rest).
     Tree(Box<TreeEngine>),
-}
-
-/// A tree's batch engine. Its lanes give the GPU kernel everywhere and run the starts
-/// natively; in the web build the unstarted simulation runs them, one start after another —
-/// the lane loop cost 116 KB of gzipped wasm there, and a tree's lanes are no faster than
-/// the scalar engine ([`Batch::faster_than_scalar`]), whose steps they equal bit for bit.
-#[derive(Clone, Debug)]
-struct TreeEngine {
-    lanes: Engine<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
-    #[cfg(target_arch = "wasm32")]
-    scalar: Simulation<TreeArm<MAX_JOINTS>, MAX_JOINTS>,
 }
 
 #[derive(Clone, Debug)]
@@ -179,55 +169,6 @@ struct Engine<R, const N: usize> {
     limit: Option<Vector<N>>,
     settle_rad: f64,
     total_steps: u64,
-}
-
-#[cfg(target_arch = "wasm32")]
-impl TreeEngine {
-    /// Every start on the scalar engine: the lanes' outcome (a failed run keeps the state
-    /// its failure was found at, where the lanes keep the last good one).
-    fn run_scalar(&self, starts: &[(Vec<f64>, Vec<f64>)]) -> Vec<LaneOutcome> {
-        use crate::error::SimError;
-        starts
-            .iter()
-            .map(|(q, dq)| {
-                let mut sim = self.scalar.clone();
-                sim.set_start(q, dq);
-                let ran = sim
-                    .step_many(self.lanes.total_steps)
-                    .and_then(|()| sim.finish());
-                let failure = ran.err().map(|e| {
-                    let (step, joint, quantity) = match &e {
-                        SimError::Diverged {
-                            step,
-                            joint,
-                            quantity,
-                            ..
-                        } => (*step, Some(*joint), *quantity),
-                        _ => (sim.steps(), None, "singular inertia"),
-                    };
-                    LaneFailure {
-                        t_s: e.time_s(),
-                        step,
-                        joint,
-                        quantity,
-                    }
-                });
-                let x = sim.state();
-                LaneOutcome {
-                    q: x.q.iter().copied().collect(),
-                    dq: x.dq.iter().copied().collect(),
-                    settling_s: sim
-                        .metrics()
-                        .report()
-                        .joints
-                        .iter()
-                        .map(|j| j.settling_s)
-                        .collect(),
-                    failure,
-                }
-            })
-            .collect()
-    }
 }
 
 impl AnyEngine {

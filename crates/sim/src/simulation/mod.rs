@@ -215,7 +215,7 @@ impl<R: Robot<N>, const N: usize> Simulation<R, N> {
 
     /// An unstarted simulation's start `(q, q̇)` (as long as the joints; the law's own state
     /// zero), as the batch engine's lanes take it.
-    #[cfg(target_arch = "wasm32")]
+    #[cfg(any(test, target_arch = "wasm32"))]
     pub(crate) fn set_start(&mut self, q: &[f64], dq: &[f64]) {
         self.state = State {
             q: Vector::<N>::from_fn(|i, _| q.get(i).copied().unwrap_or(0.0)),
