@@ -268,6 +268,10 @@ pub const COMPARE_PRESETS: &[(&str, &str)] = &[
         "compare_seed003_table2_vs_pd.toml",
         include_str!("../../../assets/compare/compare_seed003_table2_vs_pd.toml"),
     ),
+    (
+        "compare_urdf_panda_payload.toml",
+        include_str!("../../../assets/compare/compare_urdf_panda_payload.toml"),
+    ),
 ];
 
 /// The text of the preset or comparison preset `name` (with or without `.toml`).

@@ -526,3 +526,64 @@ fn joint_frames_sit_on_their_joints_and_turn_about_their_axes() {
     assert!(seed.joint_frames(&[0.0; 3]).is_empty());
     assert!(s.joint_frames(&[0.0; 2]).is_empty(), "a wrong length");
 }
+
+/// `compare_urdf_panda_payload` tells its runs truly: computed torque with its exact model
+/// ends within 1e-8 rad; with 2 kg in the hand that the model does not know it keeps an error
+/// (over 0.05 rad on the elbow, joint 4). PD + gravity ends within 0.025 rad without the
+/// payload and 0.04 rad with it, and with the payload tracks closer than computed torque does
+/// (a smaller L2 norm).
+#[test]
+fn the_panda_payload_comparison_tells_its_runs_truly() {
+    let text = brazo_sim::presets::preset("compare_urdf_panda_payload").unwrap();
+    let c = brazo_sim::compare::comparison_from_presets(text).unwrap();
+    let reports: Vec<_> = c
+        .runs
+        .iter()
+        .map(|r| {
+            let mut s = Session::new(&r.scenario).unwrap();
+            assert_eq!(s.dof(), 7, "{}", r.label);
+            (r.label.as_str(), s.run_to_end().unwrap())
+        })
+        .collect();
+    let final_error = |i: usize| -> Vec<f64> {
+        reports[i]
+            .1
+            .joints
+            .iter()
+            .map(|j| j.final_error_rad)
+            .collect()
+    };
+    let largest = |i: usize| final_error(i).into_iter().fold(0.0, f64::max);
+    let labels: Vec<&str> = reports.iter().map(|(l, _)| *l).collect();
+    assert_eq!(
+        labels,
+        [
+            "computed torque",
+            "computed torque, 2 kg payload",
+            "PD + gravity",
+            "PD + gravity, 2 kg payload"
+        ]
+    );
+    assert!(
+        largest(0) < 1e-8,
+        "exact computed torque: {:?}",
+        final_error(0)
+    );
+    assert!(
+        final_error(1)[3] > 0.05,
+        "computed torque, payload: {:?}",
+        final_error(1)
+    );
+    assert!(largest(2) < 0.025, "PD + gravity: {:?}", final_error(2));
+    assert!(
+        largest(3) < 0.04,
+        "PD + gravity, payload: {:?}",
+        final_error(3)
+    );
+    assert!(
+        reports[3].1.l2_rad < reports[1].1.l2_rad,
+        "with the payload: PD + gravity's L2 {} against computed torque's {}",
+        reports[3].1.l2_rad,
+        reports[1].1.l2_rad
+    );
+}
