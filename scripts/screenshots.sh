@@ -43,6 +43,8 @@ shot law_editor 1280x800 --scenario custom_pd_gravity --law-editor --prerun-s 3 
 # browser twins, docs/img/*_browser.png, are tests/browser/e2e.mjs's screenshots).
 shot ur5 1280x800 --scenario urdf_ur5_pd_gravity --prerun-s 1 --frames 30
 shot panda 1280x800 --scenario urdf_panda_computed_torque --prerun-s 1 --frames 30
+# The Panda compared under computed torque and PD + gravity, with and without a payload.
+shot panda_compare 1280x800 --compare compare_urdf_panda_payload --speed 1 --frames 120
 # The SO-101 drawn with its STL meshes, opened from example-robot-data's tree (PyPI, not
 # bundled): fetched into target/ when not there; the view's part of the window kept.
 ERD="$ROOT/target/example-robot-data"

@@ -200,7 +200,12 @@ pub fn plot_ui(
     series: &SharedSeries,
     extra: impl FnOnce(&mut Frame, [f64; 2], [f64; 2]),
 ) -> egui::Response {
-    let legend = LegendLayout::new(ui.painter(), rect, &spec);
+    let legend = LegendLayout::new(
+        ui.painter(),
+        rect,
+        &format!("{}  [{}]", spec.title, spec.y_label),
+        &spec.legend,
+    );
     let inner = Rect::from_min_max(
         rect.min + Vec2::new(LEFT_PX, TOP_PX + legend.extra_top()),
         rect.max - Vec2::new(RIGHT_PX, BOTTOM_PX),
@@ -449,8 +454,8 @@ fn axes(
 
 /// The legend's entries in rows: right-aligned on the title line where they fit beside the
 /// title, otherwise in rows of their own under it (the plot starts below them), so that a
-/// legend never covers the title or the curves.
-struct LegendLayout {
+/// legend never covers the title or the curves (the plots', and the 3-D arm view's).
+pub struct LegendLayout {
     galleys: Vec<(std::sync::Arc<egui::Galley>, Rgba)>,
     rows: Vec<Vec<usize>>,
     on_title_line: bool,
@@ -461,17 +466,20 @@ struct LegendLayout {
 const LEGEND_ROW_PX: f32 = 14.0;
 
 impl LegendLayout {
-    fn new(painter: &egui::Painter, rect: Rect, spec: &PlotSpec<'_>) -> Self {
+    /// The legend `entries` of the view in `rect` whose title line reads `title` (12 px, at the
+    /// top left).
+    pub fn new(
+        painter: &egui::Painter,
+        rect: Rect,
+        title: &str,
+        entries: &[(String, Rgba)],
+    ) -> Self {
         let font = FontId::proportional(11.0);
         let text_color = painter.ctx().global_style().visuals.text_color();
-        let title_galley = painter.layout_no_wrap(
-            format!("{}  [{}]", spec.title, spec.y_label),
-            FontId::proportional(12.0),
-            text_color,
-        );
+        let title_galley =
+            painter.layout_no_wrap(title.to_string(), FontId::proportional(12.0), text_color);
         let title_right = rect.left() + 2.0 + title_galley.size().x + 8.0;
-        let galleys: Vec<_> = spec
-            .legend
+        let galleys: Vec<_> = entries
             .iter()
             .map(|(label, color)| {
                 (
@@ -519,7 +527,7 @@ impl LegendLayout {
     }
 
     /// Height taken from the plot for rows under the title.
-    fn extra_top(&self) -> f32 {
+    pub fn extra_top(&self) -> f32 {
         if self.on_title_line || self.galleys.is_empty() {
             0.0
         } else {
@@ -527,7 +535,7 @@ impl LegendLayout {
         }
     }
 
-    fn paint(&self, painter: &egui::Painter, text_color: Color32) {
+    pub fn paint(&self, painter: &egui::Painter, text_color: Color32) {
         for (r, row) in self.rows.iter().enumerate() {
             let y = self.top + r as f32 * LEGEND_ROW_PX;
             let mut lx = self.right;
@@ -597,5 +605,35 @@ mod tests {
         assert_eq!(&bands[0].color[..3], &a[..3]);
         assert_eq!(&bands[2].color[..3], &b[..3]);
         assert_eq!((bands[2].x0, bands[2].x1), (0.3, 0.4));
+    }
+
+    /// A legend that fits beside its title stays on the title line; one too wide for it goes
+    /// in rows under the title (the view starts below them), never over it.
+    #[test]
+    fn a_legend_too_wide_for_its_title_line_goes_under_it() {
+        let ctx = egui::Context::default();
+        let mut extra = (f32::NAN, f32::NAN, 0);
+        let mut output = ctx.run_ui(egui::RawInput::default(), |ui| {
+            let painter = ui.painter();
+            let rect = Rect::from_min_size(Pos2::ZERO, Vec2::new(450.0, 300.0));
+            let title = "Arm (3-D)  [m, grid 0.1 m]";
+            let short = LegendLayout::new(painter, rect, title, &[("tip".into(), [1.0; 4])]);
+            let runs: Vec<(String, Rgba)> = [
+                "computed torque",
+                "computed torque, 2 kg payload",
+                "PD + gravity",
+                "PD + gravity, 2 kg payload",
+            ]
+            .iter()
+            .map(|l| ((*l).to_string(), [1.0; 4]))
+            .collect();
+            let long = LegendLayout::new(painter, rect, title, &runs);
+            extra = (short.extra_top(), long.extra_top(), long.rows.len());
+        });
+        // The font atlas the layouts made (nothing draws it here).
+        output.textures_delta.clear();
+        assert_eq!(extra.0, 0.0, "one entry fits beside the title");
+        assert!(extra.2 >= 2, "four long labels in {} rows", extra.2);
+        assert_eq!(extra.1, LEGEND_ROW_PX * extra.2 as f32 + 2.0);
     }
 }

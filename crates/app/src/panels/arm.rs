@@ -14,10 +14,10 @@ use brazo_render::{
 use brazo_sim::robot::{PlacedVisual, VisualShape};
 use brazo_sim::scenario::RobotModel;
 use brazo_sim::session::Session;
-use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui, Vec2};
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Ui, Vec2};
 
 use crate::gpu::{Scene3dCallback, TraceSpec};
-use crate::plot::{plot_ui, to_color32, PlotSpec, PlotState, MARKER_COLOR};
+use crate::plot::{plot_ui, LegendLayout, PlotSpec, PlotState, MARKER_COLOR};
 use crate::runner::project;
 use crate::series::{Series, SeriesKey, SeriesStore};
 
@@ -320,12 +320,23 @@ fn linear(c: Color32) -> Rgba {
 }
 
 const TITLE_PX: f32 = 18.0;
+const ARM3D_TITLE: &str = "Arm (3-D)  [m, grid 0.1 m]";
 
 /// The arm in 3-D: drag orbits, right/middle-drag or Shift-drag pans, scroll zooms, a
 /// double-click fits the workspace again.
 fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_>) {
+    let legend = if runs.comparing() {
+        runs.run_legend()
+    } else {
+        vec![
+            ("tip".into(), TIP_TRAIL_COLOR),
+            ("desired tip".into(), TIP_REF_TRAIL_COLOR),
+            ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
+        ]
+    };
+    let legend = LegendLayout::new(ui.painter(), rect, ARM3D_TITLE, &legend);
     let inner = Rect::from_min_max(
-        rect.min + Vec2::new(2.0, TITLE_PX),
+        rect.min + Vec2::new(2.0, TITLE_PX + legend.extra_top()),
         rect.max - Vec2::new(2.0, 2.0),
     );
     let response = ui.interact(
@@ -351,7 +362,7 @@ fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_
     painter.text(
         Pos2::new(rect.left() + 2.0, rect.top() + 1.0),
         Align2::LEFT_TOP,
-        "Arm (3-D)  [m, grid 0.1 m]",
+        ARM3D_TITLE,
         FontId::proportional(12.0),
         text_color,
     );
@@ -362,16 +373,7 @@ fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_
         FontId::proportional(10.0),
         visuals.weak_text_color(),
     );
-    let legend = if runs.comparing() {
-        runs.run_legend()
-    } else {
-        vec![
-            ("tip".into(), TIP_TRAIL_COLOR),
-            ("desired tip".into(), TIP_REF_TRAIL_COLOR),
-            ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
-        ]
-    };
-    legend_ui(&painter, rect, &legend, text_color);
+    legend.paint(&painter, text_color);
 }
 
 fn camera_input(ui: &Ui, response: &egui::Response, inner: Rect, view: &mut Arm3dView) {
@@ -739,24 +741,6 @@ fn spoon(scene: &mut Scene3d, joints: &[[f32; 3]], radius_m: f32) {
         radius_m: radius_m * 0.9,
         color: SPOON_COLOR,
     });
-}
-
-/// Legend entries right-aligned on the title line.
-fn legend_ui(painter: &egui::Painter, rect: Rect, legend: &[(String, Rgba)], text: Color32) {
-    let font = FontId::proportional(11.0);
-    let mut x = rect.right() - 8.0;
-    let y = rect.top() + 3.0;
-    for (label, color) in legend.iter().rev() {
-        let galley = painter.layout_no_wrap(label.clone(), font.clone(), text);
-        x -= galley.size().x;
-        painter.galley(Pos2::new(x, y), galley, text);
-        x -= 16.0;
-        painter.line_segment(
-            [Pos2::new(x, y + 6.0), Pos2::new(x + 12.0, y + 6.0)],
-            Stroke::new(3.0, to_color32(*color)),
-        );
-        x -= 10.0;
-    }
 }
 
 /// The "3-D / side" toggle in the view's bottom-right corner (above the side view's x axis).
