@@ -555,9 +555,16 @@ pub fn set_key(
         }
     }
     target.insert(name.to_string(), value);
-    let sc: Scenario = toml::Value::Table(table)
+    let mut sc: Scenario = toml::Value::Table(table)
         .try_into()
         .map_err(|e: toml::de::Error| invalid(key, e.message().to_string()))?;
+    // What the table does not hold: the arm's URDF text (and meshes) as the scenario read
+    // it, the same unless the key names another arm — then read as a scenario reads it.
+    if matches!(key, "robot.urdf" | "robot.model") {
+        sc.read_files(None)?;
+    } else {
+        sc.robot.source.clone_from(&scenario.robot.source);
+    }
     sc.validate()?;
     Ok(sc)
 }

@@ -162,15 +162,18 @@ fn a_comparisons_runs_read_their_urdf_beside_their_files() {
     let inline = inline.replacen("duration_s", "[compare.run.scenario]\nduration_s", 1);
     let cmp = format!(
         "[compare]\ntitle = \"files\"\n[[compare.run]]\nscenario = \"arms/arm.toml\"\n\
-         label = \"from a file\"\n[[compare.run]]\nlabel = \"inline\"\n{inline}"
+         label = \"from a file\"\n[[compare.run]]\nscenario = \"arms/arm.toml\"\nlabel = \"set\"\n\
+         set = {{ \"controller.kv\" = 20.0 }}\n[[compare.run]]\nlabel = \"inline\"\n{inline}"
     );
     std::fs::write(dir.join("cmp.toml"), cmp).unwrap();
     let c =
         brazo_sim::compare::comparison_from_files(&[dir.join("cmp.toml"), sub.join("arm.toml")])
             .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(c.runs.len(), 3);
+    assert_eq!(c.runs.len(), 4);
     let mut reference = load(&text).unwrap().session;
     reference.run_to_end().unwrap();
+    // Every run carries its arm, a run with `set` too: the files are gone before they build.
+    std::fs::remove_dir_all(&dir).unwrap();
     for run in &c.runs {
         let mut s = Session::new(&run.scenario).unwrap_or_else(|e| panic!("{}: {e}", run.label));
         s.run_to_end().unwrap();
@@ -181,7 +184,6 @@ fn a_comparisons_runs_read_their_urdf_beside_their_files() {
             run.label
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A link of a scenario whose arm is a URDF file carries the file (`[files]`): decoded where
