@@ -145,15 +145,7 @@ fn side_ui(ui: &mut Ui, rect: Rect, state: &mut PlotState, runs: &super::Runs<'_
         title,
         x_label,
         y_label: "m",
-        legend: if runs.comparing() {
-            runs.run_legend()
-        } else {
-            vec![
-                ("tip".into(), TIP_TRAIL_COLOR),
-                ("desired tip".into(), TIP_REF_TRAIL_COLOR),
-                ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
-            ]
-        },
+        legend: arm_legend(runs),
         traces: [
             vec![TraceSpec::own(SeriesKey::TipRef, TIP_REF_TRAIL_COLOR, 1.5)],
             runs.other_traces(&[SeriesKey::Tip], 1.5),
@@ -320,12 +312,10 @@ fn linear(c: Color32) -> Rgba {
 }
 
 const TITLE_PX: f32 = 18.0;
-const ARM3D_TITLE: &str = "Arm (3-D)  [m, grid 0.1 m]";
 
-/// The arm in 3-D: drag orbits, right/middle-drag or Shift-drag pans, scroll zooms, a
-/// double-click fits the workspace again.
-fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_>) {
-    let legend = if runs.comparing() {
+/// The arm views' legend: each run in compare mode, else the tip, its reference and the pose.
+fn arm_legend(runs: &super::Runs<'_>) -> Vec<(String, Rgba)> {
+    if runs.comparing() {
         runs.run_legend()
     } else {
         vec![
@@ -333,8 +323,14 @@ fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_
             ("desired tip".into(), TIP_REF_TRAIL_COLOR),
             ("desired pose".into(), [0.7, 0.7, 0.7, 1.0]),
         ]
-    };
-    let legend = LegendLayout::new(ui.painter(), rect, ARM3D_TITLE, &legend);
+    }
+}
+const ARM3D_TITLE: &str = "Arm (3-D)  [m, grid 0.1 m]";
+
+/// The arm in 3-D: drag orbits, right/middle-drag or Shift-drag pans, scroll zooms, a
+/// double-click fits the workspace again.
+fn arm3d_ui(ui: &mut Ui, rect: Rect, view: &mut Arm3dView, runs: &super::Runs<'_>) {
+    let legend = LegendLayout::new(ui.painter(), rect, ARM3D_TITLE, &arm_legend(runs));
     let inner = Rect::from_min_max(
         rect.min + Vec2::new(2.0, TITLE_PX + legend.extra_top()),
         rect.max - Vec2::new(2.0, 2.0),

@@ -99,6 +99,13 @@ pub struct LaneOutcome {
 }
 
 impl LaneOutcome {
+    /// Only the first `dof` joints (a tree's lanes carry [`crate::robot::MAX_JOINTS`]).
+    fn cut_to(&mut self, dof: usize) {
+        self.q.truncate(dof);
+        self.dq.truncate(dof);
+        self.settling_s.truncate(dof);
+    }
+
     /// Settled (every joint) and not diverged: the largest joint settling time.
     pub fn settled_s(&self) -> Option<f64> {
         if self.failure.is_some() {
@@ -339,9 +346,7 @@ impl Batch {
                 #[cfg(target_arch = "wasm32")]
                 let mut out = e.run_scalar(starts);
                 for o in &mut out {
-                    o.q.truncate(self.dof);
-                    o.dq.truncate(self.dof);
-                    o.settling_s.truncate(self.dof);
+                    o.cut_to(self.dof);
                 }
                 out
             }

@@ -114,9 +114,7 @@ mod tests {
         // Each cut to the arm's joints, as `Batch::run_at` cuts them.
         let cut = |mut out: Vec<super::super::LaneOutcome>| {
             for o in &mut out {
-                o.q.truncate(batch.dof);
-                o.dq.truncate(batch.dof);
-                o.settling_s.truncate(batch.dof);
+                o.cut_to(batch.dof);
             }
             out
         };
